@@ -1,0 +1,866 @@
+"""The result of :func:`iso15066_report.compliance.analyze`: frozen dataclasses and their JSON.
+
+Everything the report prints lives here; renderers never recompute. The tree is::
+
+    Analysis
+    ├── campaign: CampaignInfo            identifiers, campaign date from the logs
+    ├── parameters: AnalysisParameters    actuator, controller, observer, analysis settings
+    ├── inputs: InputFile...              every input file with its SHA-256 and status
+    ├── rejected: RejectedInput...        files that could not be analysed, with the reason
+    ├── trials: TrialResult...            one row per trial (speed, repetition, peak force, ...)
+    │   └── impacts: ImpactResult...      each impact: checks and per-observer metrics
+    ├── regions: RegionResult...          per assessed body region: fits, bands, speeds, verdict
+    │   ├── fits: ForceSpeedFit x 2       "intercept" and "origin" models (Eq. 27)
+    │   └── observers: ObserverComparison aggregates per observer, gamma, a representative trace
+    ├── observers: ObserverComparison     the same aggregates over the whole campaign
+    ├── overall: OverallResult            maximum permissible speed, limiting region
+    └── versions: PackageVersion...       package and dependency versions
+
+Conventions: SI units inside, ``_rpm`` suffix for motor speeds in rpm; a speed that cannot be
+given as a number is a :class:`SpeedBound` with a ``status`` other than ``"bounded"`` and
+``speed_rpm`` None ("not bounded", "insufficient data"), never a number. Missing floats are
+None, never NaN, so the JSON is standard JSON.
+
+:meth:`Analysis.to_json` and :meth:`Analysis.from_json` round-trip losslessly
+(``Analysis.from_json(a.to_json()) == a``); floats are written with Python's shortest repr.
+
+Examples
+--------
+>>> bound = SpeedBound(status="not bounded", speed_rpm=None,
+...                    note="the prediction band widens faster than the fit rises")
+>>> SpeedBound.from_dict(bound.to_dict()) == bound
+True
+>>> bound.is_number
+False
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import types
+import typing
+from dataclasses import dataclass
+from typing import Any, Literal, TypeVar, get_args, get_origin, get_type_hints
+
+from .actuator import ActuatorParams, ControllerParams
+from .iso import EnergyModelSpeed
+from .observers import ObserverParams
+
+#: Version of the JSON layout below; bump when a field changes meaning.
+SCHEMA_VERSION = 1
+
+Verdict = Literal["PASS", "FAIL", "NOT ASSESSED"]
+PASS: Verdict = "PASS"
+FAIL: Verdict = "FAIL"
+NOT_ASSESSED: Verdict = "NOT ASSESSED"
+
+BoundStatus = Literal["bounded", "not bounded", "insufficient data", "exceeded at zero speed"]
+ModelName = Literal["intercept", "origin"]
+
+_T = TypeVar("_T", bound="_Serialisable")
+
+
+class _Serialisable:
+    """Mixin: ``to_dict``/``from_dict`` driven by the dataclass type hints."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-able dict (tuples become lists, nested dataclasses dicts)."""
+        return _encode(self)  # type: ignore[no-any-return]
+
+    @classmethod
+    def from_dict(cls: type[_T], data: dict[str, Any]) -> _T:
+        """Inverse of :meth:`to_dict`; unknown keys are an error."""
+        return _decode(cls, data)  # type: ignore[no-any-return]
+
+
+# --------------------------------------------------------------------------- small records
+
+
+@dataclass(frozen=True)
+class SpeedBound(_Serialisable):
+    """A speed derived from a fit, or the reason there is none.
+
+    Attributes
+    ----------
+    status : str
+        ``"bounded"`` (``speed_rpm`` holds the number), ``"not bounded"`` (the data cannot bound
+        it: slope not positive, or the band widens faster than the fit rises),
+        ``"insufficient data"`` (fewer than three distinct speeds), ``"exceeded at zero speed"``
+        (the curve is above the limit already at 0 rpm; ``speed_rpm`` is 0.0).
+    speed_rpm : float or None
+        [rpm] motor speed at which the curve reaches the limit.
+    note : str
+        One sentence for the report explaining the status.
+    """
+
+    status: BoundStatus
+    speed_rpm: float | None
+    note: str = ""
+
+    @property
+    def is_number(self) -> bool:
+        """True when ``speed_rpm`` is a usable speed (bounded or exceeded at zero speed)."""
+        return self.speed_rpm is not None
+
+
+@dataclass(frozen=True)
+class Check(_Serialisable):
+    """One limit check of ISO/TS 15066 (transient force, quasi-static force, pressure).
+
+    Attributes
+    ----------
+    name : str
+        ``"transient force"``, ``"quasi-static force"``, ``"transient pressure"`` or
+        ``"quasi-static pressure"``.
+    verdict : str
+        PASS / FAIL / NOT ASSESSED.
+    value : float or None
+        The measured quantity ([N] or [Pa]); None when not measurable (no contact area, no
+        contact beyond 0.5 s).
+    limit : float or None
+        The limit of the body region ([N] or [Pa]).
+    unit : str
+        ``"N"`` or ``"Pa"``.
+    margin : float or None
+        ``limit - value`` in ``unit`` (positive = below the limit).
+    margin_percent : float or None
+        [%] ``100 * margin / limit``.
+    note : str
+        Why a check is NOT ASSESSED or passes without a value.
+    """
+
+    name: str
+    verdict: Verdict
+    value: float | None
+    limit: float | None
+    unit: str
+    margin: float | None
+    margin_percent: float | None
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class ObserverImpactMetrics(_Serialisable):
+    """How one observer estimated one impact (DESIGN.md "Metrics").
+
+    Attributes
+    ----------
+    observer : str
+        ``"simple"`` or ``"hosm"``.
+    baseline : float
+        [N m] estimate's median before onset, subtracted from it for every number below.
+    measured_peak : float
+        [N m] A_meas, peak of the measured contact torque (force x lever arm).
+    estimated_peak : float
+        [N m] A_est, peak of the baseline-corrected estimate in the impact window.
+    nu : float
+        [-] signed relative peak error ``(A_est - A_meas) / A_meas``.
+    abs_nu : float
+        [-] ``|nu|``.
+    peak_lag : float
+        [s] time of the estimate's peak minus the time of the measured peak.
+    half_width : float or None
+        [s] t_peak of Eq. 26: width of the estimate at half its peak; None when the estimate
+        does not fall below half its peak on both sides within the data.
+    integral_error : float or None
+        [-] Eq. 25 over the impact window; None when the measured integral is 0.
+    """
+
+    observer: str
+    baseline: float
+    measured_peak: float
+    estimated_peak: float
+    nu: float
+    abs_nu: float
+    peak_lag: float
+    half_width: float | None
+    integral_error: float | None
+
+
+@dataclass(frozen=True)
+class ImpactResult(_Serialisable):
+    """One impact of a trial: timing, forces, checks and observer metrics.
+
+    Attributes
+    ----------
+    index : int
+        0-based impact number within the trial.
+    onset_time, peak_time, end_time : float
+        [s] on the control clock: first sample above the threshold, measured peak, last sample
+        above the threshold.
+    duration : float
+        [s] ``end_time - onset_time``.
+    threshold : float
+        [N] force threshold used for segmentation.
+    peak_force : float
+        [N] measured peak force of the impact.
+    quasi_static_force : float or None
+        [N] highest force more than 0.5 s after onset; None when contact ended before.
+    transient, quasi_static : Check
+        The force checks.
+    pressures : tuple of Check
+        Pressure checks (empty when neither contact area nor pressure is known).
+    verdict : str
+        FAIL if any check fails, else PASS.
+    observers : tuple of ObserverImpactMetrics
+        One per observer re-run offline, in ``OBSERVERS`` order.
+    """
+
+    index: int
+    onset_time: float
+    peak_time: float
+    end_time: float
+    duration: float
+    threshold: float
+    peak_force: float
+    quasi_static_force: float | None
+    transient: Check
+    quasi_static: Check
+    pressures: tuple[Check, ...]
+    verdict: Verdict
+    observers: tuple[ObserverImpactMetrics, ...]
+
+
+@dataclass(frozen=True)
+class TrialResult(_Serialisable):
+    """One row of a region's trial table, with its impacts.
+
+    Attributes
+    ----------
+    trial_id, source_file, sha256 : str
+        Identity and traceability (file relative to the campaign folder, hex SHA-256).
+    body_region : str
+        Canonical region key.
+    speed_rpm : float
+        [rpm] commanded motor speed.
+    repetition : int
+        1-based repetition.
+    online_observer : str
+        Observer that ran online during the recording.
+    start_time_ns : int or None
+        [ns since epoch] recording start, when the log has it.
+    clock_offset : float or None
+        [s] device-to-control clock offset found by alignment.
+    sample_rate, device_sample_rate : float
+        [Hz] median control-loop and force-device sample rates.
+    noise_std : float
+        [N] device noise estimated from the force record.
+    peak_force : float
+        [N] highest measured force of the trial (the regression's y).
+    quasi_static_force : float or None
+        [N] highest force more than 0.5 s after an impact onset, None when none.
+    transient, quasi_static : Check
+        Trial-level checks (worst over impacts; from the whole record when no impact found).
+    pressures : tuple of Check
+        Trial-level pressure checks, when known.
+    margin, margin_percent : float
+        [N], [%] transient margin ``limit - peak_force`` (the report's margin column).
+    verdict : str
+        FAIL if any check of the trial fails, else PASS.
+    impacts : tuple of ImpactResult
+        Empty when no impact was found (``note`` says so).
+    warnings : tuple of str
+        Reader warnings and analysis findings (no impact, diagnostics).
+    note : str
+        One sentence when something about the trial needs saying (e.g. "no impact detected").
+    """
+
+    trial_id: str
+    source_file: str
+    sha256: str
+    body_region: str
+    speed_rpm: float
+    repetition: int
+    online_observer: str
+    start_time_ns: int | None
+    clock_offset: float | None
+    sample_rate: float
+    device_sample_rate: float
+    noise_std: float
+    peak_force: float
+    quasi_static_force: float | None
+    transient: Check
+    quasi_static: Check
+    pressures: tuple[Check, ...]
+    margin: float
+    margin_percent: float
+    verdict: Verdict
+    impacts: tuple[ImpactResult, ...]
+    warnings: tuple[str, ...] = ()
+    note: str = ""
+
+
+# --------------------------------------------------------------------------- regression
+
+
+@dataclass(frozen=True)
+class Band(_Serialisable):
+    """A fit's mean and bands over a speed grid (statsmodels ``summary_frame``).
+
+    Attributes
+    ----------
+    speed_rpm : tuple of float
+        [rpm] the grid, from 0 to beyond the allowed speed and the highest tested speed.
+    mean : tuple of float
+        [N] fitted force.
+    confidence_lower, confidence_upper : tuple of float
+        [N] (1 - alpha) confidence band of the mean (``mean_ci_*``).
+    prediction_lower, prediction_upper : tuple of float
+        [N] (1 - alpha) prediction band of one new test (``obs_ci_*``).
+    """
+
+    speed_rpm: tuple[float, ...]
+    mean: tuple[float, ...]
+    confidence_lower: tuple[float, ...]
+    confidence_upper: tuple[float, ...]
+    prediction_lower: tuple[float, ...]
+    prediction_upper: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Diagnostic(_Serialisable):
+    """A residual test: flagged, not hidden, when it fails.
+
+    Attributes
+    ----------
+    name : str
+        ``"Shapiro-Wilk normality"`` or ``"Breusch-Pagan heteroscedasticity"``.
+    statistic, p_value : float or None
+        None when ``n`` is too small to run the test (``note`` says so).
+    passed : bool or None
+        ``p_value >= 0.05``; None when not run.
+    note : str
+    """
+
+    name: str
+    statistic: float | None
+    p_value: float | None
+    passed: bool | None
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class ForceSpeedFit(_Serialisable):
+    """OLS of peak force [N] against motor speed [rpm] for one region and one model.
+
+    Attributes
+    ----------
+    model : str
+        ``"intercept"`` (F = b0 + b1 x) or ``"origin"`` (F = b1 x, Eq. 27).
+    status : str
+        ``"fitted"`` or ``"insufficient data"`` (fewer than three distinct speeds: every
+        number below is None and the speeds say "insufficient data").
+    n, distinct_speeds : int
+        Number of trials and of distinct commanded speeds.
+    alpha : float
+        [-] 1 - confidence level of the bands (0.1: the paper's 90 %).
+    intercept, intercept_se : float or None
+        [N] b0 and its standard error (0.0 and None for the origin model).
+    slope, slope_se : float or None
+        [N/rpm] b1 and its standard error.
+    intercept_p_value : float or None
+        Two-sided t-test of b0 = 0 (intercept model only).
+    covariance : tuple of tuple of float
+        ``cov_params`` in parameter order (b0, b1) or (b1,).
+    residual_variance : float or None
+        [N^2] s^2 (``scale``).
+    residual_std_error : float or None
+        [N] s.
+    df_resid : float or None
+        Residual degrees of freedom.
+    t_quantile : float or None
+        t(1 - alpha/2, df_resid).
+    r_squared : float or None
+        statsmodels ``rsquared`` (uncentred for the origin model, as statsmodels defines it).
+    diagnostics : tuple of Diagnostic
+    band : Band or None
+    allowed_speed : SpeedBound
+        Where the fit reaches the transient limit (point estimate).
+    confidence_speed : SpeedBound
+        Where the upper confidence band of the mean reaches it (the paper's 90 % band).
+    conservative_speed : SpeedBound
+        Where the upper prediction band of one new test reaches it.
+    """
+
+    model: ModelName
+    status: Literal["fitted", "insufficient data"]
+    n: int
+    distinct_speeds: int
+    alpha: float
+    intercept: float | None
+    intercept_se: float | None
+    slope: float | None
+    slope_se: float | None
+    intercept_p_value: float | None
+    covariance: tuple[tuple[float, ...], ...]
+    residual_variance: float | None
+    residual_std_error: float | None
+    df_resid: float | None
+    t_quantile: float | None
+    r_squared: float | None
+    diagnostics: tuple[Diagnostic, ...]
+    band: Band | None
+    allowed_speed: SpeedBound
+    confidence_speed: SpeedBound
+    conservative_speed: SpeedBound
+
+
+# --------------------------------------------------------------------------- observers
+
+
+@dataclass(frozen=True)
+class ObserverAggregate(_Serialisable):
+    """Accuracy of one observer over a set of impacts (a region or the whole campaign).
+
+    Attributes
+    ----------
+    observer : str
+    n_impacts : int
+        Impacts the nu numbers stand on.
+    mean_abs_nu, std_abs_nu : float or None
+        [-] mean and sample standard deviation (ddof 1; None for n < 2) of |nu|.
+    mean_nu : float or None
+        [-] mean signed nu.
+    n_half_width : int
+        Impacts with a measurable half-width.
+    mean_half_width : float or None
+        [s] mean t_peak.
+    mean_peak_lag : float or None
+        [s]
+    mean_integral_error : float or None
+        [-] mean Eq. 25 error.
+    """
+
+    observer: str
+    n_impacts: int
+    mean_abs_nu: float | None
+    std_abs_nu: float | None
+    mean_nu: float | None
+    n_half_width: int
+    mean_half_width: float | None
+    mean_peak_lag: float | None
+    mean_integral_error: float | None
+
+
+@dataclass(frozen=True)
+class Gamma(_Serialisable):
+    """gamma of Eq. 26 in the positive convention: HOSM's amplitude-per-width over simple's, - 1.
+
+    Attributes
+    ----------
+    value : float or None
+        [-] positive when HOSM outperforms simple (the paper's "+35 %"); None when either
+        observer lacks a half-width.
+    n_impacts : int
+        Paired impacts it stands on.
+    convention : str
+        The sign convention in words (Eq. 26 as printed is the negative of ``value``).
+    """
+
+    value: float | None
+    n_impacts: int
+    convention: str
+
+
+@dataclass(frozen=True)
+class Trace(_Serialisable):
+    """Signals of one representative impact, downsampled for the observer-comparison plot.
+
+    Attributes
+    ----------
+    trial_id, source_file : str
+    impact_index : int
+    time : tuple of float
+        [s] control-clock times.
+    measured_torque : tuple of float
+        [N m] force x lever arm.
+    simple_estimate, hosm_estimate : tuple of float
+        [N m] baseline-corrected observer estimates.
+    decimation : int
+        Keep-every-n factor applied to the 1 kHz signals.
+    """
+
+    trial_id: str
+    source_file: str
+    impact_index: int
+    time: tuple[float, ...]
+    measured_torque: tuple[float, ...]
+    simple_estimate: tuple[float, ...]
+    hosm_estimate: tuple[float, ...]
+    decimation: int
+
+
+@dataclass(frozen=True)
+class ObserverComparison(_Serialisable):
+    """Both observers on the same impacts (paired): aggregates, gamma and a trace."""
+
+    aggregates: tuple[ObserverAggregate, ...]
+    gamma: Gamma
+    trace: Trace | None
+
+
+# --------------------------------------------------------------------------- regions, overall
+
+
+@dataclass(frozen=True)
+class RegionResult(_Serialisable):
+    """The assessment of one body region.
+
+    Attributes
+    ----------
+    key, name : str
+        Canonical key and printed name (ISO/TS 15066 Table A.2).
+    quasi_static_force_limit, transient_force_limit : float
+        [N]
+    spring_constant : float
+        [N/m] K (Table A.3).
+    human_mass : float
+        [kg] m_H (Table A.3).
+    transient_contact_advised_against : bool
+        True for skull/forehead and face: the report says so whatever the numbers.
+    n_trials : int
+    trial_ids : tuple of str
+        In table order (speed, repetition, file).
+    max_peak_force : float
+        [N] highest peak force of the region's trials.
+    max_quasi_static_force : float or None
+        [N]
+    fits : tuple of ForceSpeedFit
+        ``("intercept", "origin")`` in that order.
+    chosen_model : str
+        Model the allowed speeds below come from.
+    chosen_model_reason : str
+    allowed_speed, confidence_speed, conservative_speed : SpeedBound
+        Copied from the chosen fit.
+    energy_model : EnergyModelSpeed
+        Eq. 1-3 with the controller's virtual inertia J_d (m_R = J_d / l^2).
+    energy_model_reflected : EnergyModelSpeed
+        Eq. 1-3 with the reflected inertia J_hat (for reference: no inertia shaping).
+    verdict : str
+        PASS when every impact of every trial passes, FAIL otherwise.
+    verdict_reason : str
+    observers : ObserverComparison
+    """
+
+    key: str
+    name: str
+    quasi_static_force_limit: float
+    transient_force_limit: float
+    spring_constant: float
+    human_mass: float
+    transient_contact_advised_against: bool
+    n_trials: int
+    trial_ids: tuple[str, ...]
+    max_peak_force: float
+    max_quasi_static_force: float | None
+    fits: tuple[ForceSpeedFit, ...]
+    chosen_model: ModelName
+    chosen_model_reason: str
+    allowed_speed: SpeedBound
+    confidence_speed: SpeedBound
+    conservative_speed: SpeedBound
+    energy_model: EnergyModelSpeed
+    energy_model_reflected: EnergyModelSpeed
+    verdict: Verdict
+    verdict_reason: str
+    observers: ObserverComparison
+
+    def fit(self, model: ModelName) -> ForceSpeedFit:
+        """The fit of one model (``"intercept"`` or ``"origin"``)."""
+        for candidate in self.fits:
+            if candidate.model == model:
+                return candidate
+        raise KeyError(model)
+
+
+@dataclass(frozen=True)
+class OverallResult(_Serialisable):
+    """The campaign's verdict and maximum permissible speed.
+
+    Attributes
+    ----------
+    verdict : str
+        FAIL if any assessed region fails; PASS if all assessed pass; NOT ASSESSED if none.
+    basis : str
+        Which speed the maximum stands on (``"conservative_speed"``: upper prediction bound).
+    status : str
+        ``"bounded"`` when at least one region gives a number, else the reason.
+    motor_speed_rpm, load_speed_rpm : float or None
+        [rpm] minimum over regions with a number; load = motor / i.
+    contact_speed : float or None
+        [m/s] at the contact point, ``l * load speed``.
+    limiting_region : str or None
+        Key of the region that sets the minimum.
+    point_motor_speed_rpm : float or None
+        [rpm] the same minimum over the fits' point estimates (the paper's kind of number).
+    point_limiting_region : str or None
+    regions_not_assessed : tuple of str
+        Keys of ISO regions without any trial: "not assessed", never "pass".
+    regions_without_bound : tuple of str
+        Assessed regions whose speed is "not bounded" or "insufficient data": the maximum does
+        not account for them.
+    """
+
+    verdict: Verdict
+    basis: str
+    status: BoundStatus
+    motor_speed_rpm: float | None
+    load_speed_rpm: float | None
+    contact_speed: float | None
+    limiting_region: str | None
+    point_motor_speed_rpm: float | None
+    point_limiting_region: str | None
+    regions_not_assessed: tuple[str, ...]
+    regions_without_bound: tuple[str, ...]
+
+
+# --------------------------------------------------------------------------- campaign, provenance
+
+
+@dataclass(frozen=True)
+class CampaignInfo(_Serialisable):
+    """Who, what and when, from ``campaign.toml`` and the logs (never from the wall clock).
+
+    Attributes
+    ----------
+    campaign_id, device : str
+    fields : tuple of (str, str)
+        Every other campaign identifier (operator, site, notes, ...) as printed.
+    folder : str
+        Name of the campaign folder (not its absolute path, to keep output reproducible).
+    start_time_ns, end_time_ns : int or None
+        [ns since epoch] earliest and latest trial start in the logs.
+    date : str or None
+        ISO 8601 UTC date (YYYY-MM-DD) of ``start_time_ns``.
+    """
+
+    campaign_id: str
+    device: str
+    fields: tuple[tuple[str, str], ...]
+    folder: str
+    start_time_ns: int | None
+    end_time_ns: int | None
+    date: str | None
+
+
+@dataclass(frozen=True)
+class AnalysisSettings(_Serialisable):
+    """Settings of the analysis itself (DESIGN.md "Metrics", "Compliance per impact").
+
+    Attributes
+    ----------
+    alpha : float
+        [-] band level: (1 - alpha) confidence and prediction bands.
+    threshold_fraction : float
+        [-] impact threshold as a fraction of the trial's peak force.
+    noise_factor : float
+        [-] the threshold is at least this many device-noise standard deviations.
+    merge_gap : float
+        [s] spans above the threshold closer than this are one impact (a bounce).
+    min_impact_duration : float
+        [s] shorter spans are noise spikes, not impacts.
+    quasi_static_delay : float
+        [s] force this long after onset counts as quasi-static (ISO/TS 15066: 0.5 s).
+    baseline_window : float
+        [s] length of the window before onset whose median is the estimate's baseline.
+    tail_window : float
+        [s] the impact window extends this far past the end, for the estimate's lag.
+    observer_discretisation : str
+        How the observers were integrated (named in the report).
+    """
+
+    alpha: float = 0.1
+    threshold_fraction: float = 0.05
+    noise_factor: float = 3.0
+    merge_gap: float = 0.1
+    min_impact_duration: float = 0.01
+    quasi_static_delay: float = 0.5
+    baseline_window: float = 0.2
+    tail_window: float = 0.3
+    observer_discretisation: str = "explicit Euler at the log's sample period"
+
+
+@dataclass(frozen=True)
+class AnalysisParameters(_Serialisable):
+    """Every parameter the numbers depend on."""
+
+    actuator: ActuatorParams
+    controller: ControllerParams
+    observer: ObserverParams
+    settings: AnalysisSettings
+
+
+@dataclass(frozen=True)
+class InputFile(_Serialisable):
+    """An input file with its SHA-256 (the report's traceability appendix).
+
+    Attributes
+    ----------
+    path : str
+        Relative to the campaign folder.
+    sha256 : str
+        Hex digest; empty when the file could not be read at all.
+    status : str
+        ``"analysed"`` or ``"rejected"``.
+    """
+
+    path: str
+    sha256: str
+    status: Literal["analysed", "rejected"]
+
+
+@dataclass(frozen=True)
+class RejectedInput(_Serialisable):
+    """A file that could not be analysed and why (one line, names the problem)."""
+
+    path: str
+    reason: str
+
+
+@dataclass(frozen=True)
+class PackageVersion(_Serialisable):
+    """A package name and its installed version."""
+
+    name: str
+    version: str
+
+
+@dataclass(frozen=True)
+class Analysis(_Serialisable):
+    """Everything :func:`~iso15066_report.compliance.analyze` found for one campaign.
+
+    Attributes
+    ----------
+    schema_version : int
+    campaign : CampaignInfo
+    parameters : AnalysisParameters
+    inputs : tuple of InputFile
+        Sorted by path.
+    rejected : tuple of RejectedInput
+        Sorted by path.
+    trials : tuple of TrialResult
+        Sorted by region (table order), speed, repetition, file.
+    regions : tuple of RegionResult
+        Assessed regions in the standard's order (head to feet).
+    observers : ObserverComparison
+        Aggregates over every impact of the campaign (trace None).
+    overall : OverallResult
+    versions : tuple of PackageVersion
+        This package first, then its dependencies.
+    command : tuple of str
+        The command line that produced it (filled by the CLI; empty from Python).
+    """
+
+    schema_version: int
+    campaign: CampaignInfo
+    parameters: AnalysisParameters
+    inputs: tuple[InputFile, ...]
+    rejected: tuple[RejectedInput, ...]
+    trials: tuple[TrialResult, ...]
+    regions: tuple[RegionResult, ...]
+    observers: ObserverComparison
+    overall: OverallResult
+    versions: tuple[PackageVersion, ...]
+    command: tuple[str, ...] = ()
+
+    def to_json(self, indent: int | None = 1) -> str:
+        """JSON text; lossless (floats by shortest repr), keys in field order, no NaN."""
+        return json.dumps(self.to_dict(), indent=indent, allow_nan=False, ensure_ascii=False)
+
+    @classmethod
+    def from_json(cls, text: str) -> "Analysis":
+        """Inverse of :meth:`to_json`."""
+        data = json.loads(text)
+        version = data.get("schema_version")
+        if version != SCHEMA_VERSION:
+            raise ValueError(
+                f"metrics JSON has schema_version {version!r}; this package reads {SCHEMA_VERSION}"
+            )
+        return cls.from_dict(data)
+
+    def region(self, key: str) -> RegionResult:
+        """The result of one assessed region by canonical key."""
+        for candidate in self.regions:
+            if candidate.key == key:
+                return candidate
+        raise KeyError(key)
+
+    def trials_of(self, key: str) -> tuple[TrialResult, ...]:
+        """The trial rows of one region, in table order."""
+        return tuple(t for t in self.trials if t.body_region == key)
+
+
+# --------------------------------------------------------------------------- JSON machinery
+
+
+def _encode(value: Any) -> Any:
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: _encode(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    if isinstance(value, (tuple, list)):
+        return [_encode(v) for v in value]
+    if isinstance(value, float):
+        if value != value or value in (float("inf"), float("-inf")):
+            raise ValueError(f"non-finite float {value!r} in an Analysis; use None")
+        return value
+    if value is None or isinstance(value, (bool, int, str)):
+        return value
+    if hasattr(value, "item"):  # numpy scalar slipped through
+        return _encode(value.item())
+    raise TypeError(f"cannot serialise {type(value).__name__} in an Analysis")
+
+
+_HINTS: dict[type, dict[str, Any]] = {}
+
+
+def _hints(cls: type) -> dict[str, Any]:
+    if cls not in _HINTS:
+        _HINTS[cls] = get_type_hints(cls)
+    return _HINTS[cls]
+
+
+def _decode(tp: Any, data: Any) -> Any:
+    origin = get_origin(tp)
+    if origin is typing.Union or origin is types.UnionType:
+        args = get_args(tp)
+        if data is None and type(None) in args:
+            return None
+        non_none = [a for a in args if a is not type(None)]
+        if len(non_none) != 1:
+            raise TypeError(f"ambiguous union {tp}")
+        return _decode(non_none[0], data)
+    if origin is Literal:
+        if data not in get_args(tp):
+            raise ValueError(f"{data!r} is not one of {get_args(tp)}")
+        return data
+    if origin is tuple:
+        args = get_args(tp)
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_decode(args[0], v) for v in data)
+        if len(args) != len(data):
+            raise ValueError(f"expected {len(args)} items, got {len(data)}")
+        return tuple(_decode(a, v) for a, v in zip(args, data))
+    if isinstance(tp, type) and dataclasses.is_dataclass(tp):
+        if not isinstance(data, dict):
+            raise TypeError(f"expected an object for {tp.__name__}, got {type(data).__name__}")
+        hints = _hints(tp)
+        names = {f.name for f in dataclasses.fields(tp) if f.init}
+        unknown = set(data) - names
+        if unknown:
+            raise ValueError(f"unknown keys for {tp.__name__}: {sorted(unknown)}")
+        return tp(**{k: _decode(hints[k], v) for k, v in data.items()})
+    if tp is float:
+        if isinstance(data, bool) or not isinstance(data, (int, float)):
+            raise TypeError(f"expected a number, got {data!r}")
+        return float(data)
+    if tp is int:
+        if isinstance(data, bool) or not isinstance(data, int):
+            raise TypeError(f"expected an integer, got {data!r}")
+        return data
+    if tp is bool or tp is str:
+        if not isinstance(data, tp):
+            raise TypeError(f"expected {tp.__name__}, got {data!r}")
+        return data
+    if tp is Any:
+        return data
+    raise TypeError(f"cannot decode type {tp}")
