@@ -58,13 +58,20 @@ class GroundTruth:
         [N m] true load-side contact (disturbance) torque.
     load_position : ndarray
         [rad] true load angle.
+    clock_offset : float or None
+        [s] true device-to-control clock offset, ``t_control = t_device + offset``.
     """
 
     contact_torque: np.ndarray
     load_position: np.ndarray
+    clock_offset: float | None = None
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, GroundTruth) and _arrays_equal(self, other)
+        return (
+            isinstance(other, GroundTruth)
+            and self.clock_offset == other.clock_offset
+            and _arrays_equal(self, other)
+        )
 
 
 _ARRAY_FIELDS = (
