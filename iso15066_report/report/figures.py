@@ -1,0 +1,245 @@
+"""The report's figures, drawn by matplotlib as inline SVG text.
+
+Every function takes numbers the analysis already computed and returns an SVG document as a
+string; none of them fits, filters or integrates anything (renderers never recompute).
+
+Reproducible output: matplotlib writes random ids and the current date into SVG unless
+``svg.hashsalt`` is fixed and ``metadata={"Date": None}`` (DESIGN.md, "Library facts"). Each
+figure gets its own salt, so two figures inlined in the same HTML page never share an id.
+Text stays text (``svg.fonttype = "none"``) so it is searchable in the HTML and extractable from
+the PDF.
+"""
+
+from __future__ import annotations
+
+import functools
+import io
+import math
+import re
+from typing import Any, Callable, Sequence, TypeVar
+
+import matplotlib
+from matplotlib.figure import Figure
+
+#: Verdict colours of the report (colour-blind safe pair plus grey), the same as the CSS.
+VERDICT_COLOURS = {"PASS": "#1b7837", "FAIL": "#b2182b", "NOT ASSESSED": "#6b6b6b"}
+_MEASURED = "#000000"
+_SIMPLE = "#e08214"
+_HOSM = "#2166ac"
+_FIGURE_WIDTH_IN = 6.6  # fits the A4 text width (170 mm) of the PDF
+
+
+_RC = {
+    "svg.fonttype": "none",
+    "font.family": "DejaVu Sans",
+    "font.size": 8.5,
+    "axes.titlesize": 9.0,
+    "axes.labelsize": 8.5,
+    "legend.fontsize": 7.5,
+    "xtick.labelsize": 7.5,
+    "ytick.labelsize": 7.5,
+    "axes.grid": True,
+    "grid.color": "#d9d9d9",
+    "grid.linewidth": 0.5,
+    "lines.linewidth": 1.2,
+    "svg.image_inline": True,
+}
+
+
+def _to_svg(figure: Figure, figure_id: str) -> str:
+    """Serialise ``figure`` to deterministic SVG text without the XML prologue."""
+    buffer = io.StringIO()
+    with matplotlib.rc_context({**_RC, "svg.hashsalt": f"iso15066-report:{figure_id}"}):
+        figure.savefig(buffer, format="svg", metadata={"Date": None}, bbox_inches="tight")
+    text = buffer.getvalue()
+    # Drop the XML declaration and DOCTYPE: the SVG is inlined into an HTML5 document.
+    start = text.find("<svg")
+    text = text[start:]
+    # Scale with the page: keep the viewBox, let CSS set the width.
+    text = re.sub(r'<svg([^>]*?) width="[^"]*" height="[^"]*"', r"<svg\1", text, count=1)
+    return text.replace("<svg ", f'<svg class="figure" role="img" aria-label="{figure_id}" ', 1)
+
+
+def _figure(height_in: float) -> Figure:
+    return Figure(figsize=(_FIGURE_WIDTH_IN, height_in), layout="constrained")
+
+
+_F = TypeVar("_F", bound=Callable[..., str])
+
+
+def _styled(function: _F) -> _F:
+    """Build the whole figure under the report's rcParams (axes read them when created)."""
+
+    @functools.wraps(function)
+    def wrapper(*args: Any, **kwargs: Any) -> str:
+        with matplotlib.rc_context(_RC):
+            return function(*args, **kwargs)
+
+    return wrapper  # type: ignore[return-value]
+
+
+def _finite(values: Sequence[float | None]) -> list[float]:
+    return [math.nan if v is None else float(v) for v in values]
+
+
+@_styled
+def force_speed_svg(
+    *,
+    figure_id: str,
+    region_name: str,
+    speeds_rpm: Sequence[float],
+    peak_forces: Sequence[float],
+    verdicts: Sequence[str],
+    grid_rpm: Sequence[float],
+    fit_mean: Sequence[float],
+    confidence_band: tuple[Sequence[float], Sequence[float]] | None,
+    prediction_band: tuple[Sequence[float], Sequence[float]] | None,
+    transient_limit: float,
+    allowed_speed_rpm: float | None,
+    conservative_speed_rpm: float | None,
+    energy_model_speed_rpm: float | None,
+    fit_label: str,
+    confidence_level: float,
+) -> str:
+    """Peak force against commanded motor speed for one body region.
+
+    Parameters
+    ----------
+    figure_id : str
+        Unique id of the figure in the report (also its SVG salt).
+    region_name : str
+        Printed in the title.
+    speeds_rpm, peak_forces : sequence of float
+        [rpm], [N] one point per impact.
+    verdicts : sequence of str
+        ``"PASS"``/``"FAIL"`` per point (colours the markers).
+    grid_rpm, fit_mean : sequence of float
+        [rpm], [N] the chosen fit evaluated on the analysis' speed grid.
+    confidence_band, prediction_band : (lower, upper) or None
+        [N] bands on the same grid.
+    transient_limit : float
+        [N] the region's transient force limit, drawn as a horizontal line.
+    allowed_speed_rpm, conservative_speed_rpm, energy_model_speed_rpm : float or None
+        [rpm] speeds marked by vertical lines when they exist.
+    fit_label : str
+        Legend text of the fitted line (e.g. ``"OLS through origin"``).
+    confidence_level : float
+        [-] e.g. 0.9, for the legend.
+    """
+    figure = _figure(3.0)
+    axes = figure.add_subplot()
+    percent = f"{confidence_level * 100:.0f} %"
+    grid = _finite(grid_rpm)
+    if prediction_band is not None:
+        axes.fill_between(grid, _finite(prediction_band[0]), _finite(prediction_band[1]),
+                          color="#9ecae1", alpha=0.35, linewidth=0,
+                          label=f"{percent} prediction band")
+    if confidence_band is not None:
+        axes.fill_between(grid, _finite(confidence_band[0]), _finite(confidence_band[1]),
+                          color="#3182bd", alpha=0.35, linewidth=0,
+                          label=f"{percent} confidence band")
+    if len(grid) and len(fit_mean):
+        axes.plot(grid, _finite(fit_mean), color="#08519c", label=fit_label)
+    axes.axhline(transient_limit, color=VERDICT_COLOURS["FAIL"], linestyle="--", linewidth=1.0,
+                 label=f"transient limit {transient_limit:.0f} N")
+    for verdict in ("PASS", "FAIL"):
+        xs = [s for s, v in zip(speeds_rpm, verdicts) if v == verdict]
+        ys = [f for f, v in zip(peak_forces, verdicts) if v == verdict]
+        if xs:
+            axes.scatter(xs, ys, s=16, marker="o" if verdict == "PASS" else "X",
+                         color=VERDICT_COLOURS[verdict], zorder=3,
+                         label=f"impact, {verdict.lower()}")
+    markers = (
+        (allowed_speed_rpm, "-", "#08519c", "allowed (fit)"),
+        (conservative_speed_rpm, ":", "#6a3d9a", f"allowed (upper {percent} prediction)"),
+        (energy_model_speed_rpm, "-.", "#33a02c", "energy model Eq. 1-3"),
+    )
+    for speed, style, colour, label in markers:
+        if speed is not None and math.isfinite(speed):
+            axes.axvline(speed, color=colour, linestyle=style, linewidth=1.1,
+                         label=f"{label}: {speed:.0f} rpm")
+    axes.set_xlabel("commanded motor speed [rpm]")
+    axes.set_ylabel("peak contact force [N]")
+    axes.set_title(f"{region_name}: peak force against speed")
+    axes.set_xlim(left=0.0)
+    axes.set_ylim(bottom=0.0)
+    figure.legend(loc="outside lower center", ncols=3, frameon=False)
+    return _to_svg(figure, figure_id)
+
+
+@_styled
+def observer_comparison_svg(
+    *,
+    figure_id: str,
+    title: str,
+    t: Sequence[float],
+    measured: Sequence[float],
+    estimates: dict[str, Sequence[float]],
+) -> str:
+    """Measured contact torque against the observers' estimates for one impact.
+
+    Parameters
+    ----------
+    t : sequence of float
+        [s] time from the impact's onset (or the trace's own origin).
+    measured : sequence of float
+        [N m] measured contact torque (force x lever arm).
+    estimates : dict of str to sequence of float
+        [N m] observer name (``"simple"``, ``"hosm"``) to its load-side estimate.
+    """
+    figure = _figure(2.4)
+    axes = figure.add_subplot()
+    axes.plot(_finite(t), _finite(measured), color=_MEASURED, label="measured (force x lever arm)")
+    colours = {"simple": _SIMPLE, "hosm": _HOSM}
+    labels = {"simple": "simple DOB, Eq. 18", "hosm": "HOSM DOB, Eq. 19-20"}
+    for name, values in estimates.items():
+        axes.plot(_finite(t), _finite(values), color=colours.get(name, "#777777"),
+                  linestyle="--" if name == "simple" else "-", label=labels.get(name, name))
+    axes.set_xlabel("time [s]")
+    axes.set_ylabel("load-side torque [N m]")
+    axes.set_title(title)
+    axes.legend(loc="upper right", frameon=True, framealpha=0.9)
+    return _to_svg(figure, figure_id)
+
+
+@_styled
+def bandwidth_svg(
+    *,
+    figure_id: str,
+    gear_ratios: Sequence[float],
+    curves: Sequence[tuple[str, str, Sequence[float]]],
+    design_gear_ratio: float | None = None,
+) -> str:
+    """Forward and backward drive bandwidth against gear ratio (the paper's Figure 3).
+
+    Parameters
+    ----------
+    gear_ratios : sequence of float
+        [-] the x axis (log scale).
+    curves : sequence of (kind, label, bandwidth)
+        ``kind`` is ``"forward"`` or ``"backward"``; ``bandwidth`` [rad/s] on ``gear_ratios``.
+    design_gear_ratio : float, optional
+        [-] the actuator's own gear ratio, marked by a vertical line.
+    """
+    figure = _figure(3.0)
+    axes = figure.add_subplot()
+    styles = {"forward": "--", "backward": "-"}
+    forward_colours = ["#fdae6b", "#e6550d", "#a63603", "#7f2704"]
+    backward_colours = ["#9ecae1", "#3182bd", "#08519c", "#08306b"]
+    counts = {"forward": 0, "backward": 0}
+    for kind, label, bandwidth in curves:
+        palette = forward_colours if kind == "forward" else backward_colours
+        colour = palette[counts[kind] % len(palette)]
+        counts[kind] += 1
+        axes.plot(_finite(gear_ratios), _finite(bandwidth), linestyle=styles.get(kind, "-"),
+                  color=colour, label=f"{kind}, {label}")
+    if design_gear_ratio is not None:
+        axes.axvline(design_gear_ratio, color="#444444", linestyle=":", linewidth=0.9,
+                     label=f"this actuator, i = {design_gear_ratio:g}")
+    axes.set_xscale("log")
+    axes.set_yscale("log")
+    axes.set_xlabel("gear ratio i [-]")
+    axes.set_ylabel("bandwidth [rad/s]")
+    axes.set_title("Forward and backward drive bandwidth (Eq. 12-15, Figure 3)")
+    figure.legend(loc="outside lower center", ncols=3, frameon=False)
+    return _to_svg(figure, figure_id)

@@ -1,0 +1,103 @@
+"""HTML and PDF rendering of the report from the jinja2 templates in ``templates/``.
+
+The HTML is one self-contained file: the CSS is inlined and the figures are inline SVG, so it
+opens in a browser without network access. The PDF is made by WeasyPrint from the same HTML (A4
+pages with page numbers from the CSS ``@page`` rules). WeasyPrint embeds font timestamps unless
+``SOURCE_DATE_EPOCH`` is set; :func:`render_pdf` sets it from the campaign date when the
+environment does not, so the same analysis gives the same PDF bytes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Iterator
+
+import jinja2
+
+from .view import ReportView, verdict_class
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..compliance import Analysis
+
+_PACKAGE_DIR = Path(__file__).resolve().parent.parent
+
+
+def templates_dir() -> Path:
+    """Folder of the report templates: inside the installed package, else the repository's."""
+    for candidate in (_PACKAGE_DIR / "templates", _PACKAGE_DIR.parent / "templates"):
+        if (candidate / "report.html.j2").is_file():
+            return candidate
+    raise FileNotFoundError(
+        f"report templates not found in {_PACKAGE_DIR / 'templates'} or "
+        f"{_PACKAGE_DIR.parent / 'templates'}; reinstall iso15066-report"
+    )
+
+
+def _environment() -> jinja2.Environment:
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(templates_dir())),
+        autoescape=True,  # every string from a log is escaped (XSS test)
+        undefined=jinja2.StrictUndefined,
+        keep_trailing_newline=True,
+        trim_blocks=False,
+        lstrip_blocks=False,
+    )
+    env.filters["verdict_class"] = verdict_class
+    return env
+
+
+def html_from_view(view: ReportView) -> str:
+    """The report's HTML text for a :class:`ReportView`."""
+    env = _environment()
+    css = (templates_dir() / "report.css").read_text(encoding="utf-8")
+    template = env.get_template("report.html.j2")
+    return template.render(view=view, css=jinja2.utils.markupsafe.Markup(css))
+
+
+def pdf_from_view(view: ReportView, path: Path, *, source_date_epoch: int | None = None) -> None:
+    """Write the PDF of a :class:`ReportView` to ``path`` (WeasyPrint, A4)."""
+    import weasyprint  # slow import; only the PDF needs it
+
+    html = html_from_view(view)
+    with _source_date_epoch(source_date_epoch):
+        document = weasyprint.HTML(string=html, base_url=str(templates_dir()))
+        document.write_pdf(str(path))
+
+
+@contextlib.contextmanager
+def _source_date_epoch(default: int | None) -> Iterator[None]:
+    """Set ``SOURCE_DATE_EPOCH`` for the duration of the block unless the caller already did."""
+    if default is None or "SOURCE_DATE_EPOCH" in os.environ:
+        yield
+        return
+    os.environ["SOURCE_DATE_EPOCH"] = str(int(default))
+    try:
+        yield
+    finally:
+        os.environ.pop("SOURCE_DATE_EPOCH", None)
+
+
+def render_html(analysis: "Analysis", path: Path) -> None:
+    """Write the self-contained HTML report of ``analysis`` to ``path`` (UTF-8).
+
+    Parameters
+    ----------
+    analysis : Analysis
+        What :func:`iso15066_report.compliance.analyze` returned.
+    path : Path
+        Output file.
+    """
+    from .assemble import build_view
+
+    text = html_from_view(build_view(analysis))
+    Path(path).write_bytes(text.encode("utf-8"))
+
+
+def render_pdf(analysis: "Analysis", path: Path) -> None:
+    """Write the A4 PDF report of ``analysis`` to ``path`` (same templates as the HTML)."""
+    from .assemble import build_view, campaign_epoch
+
+    pdf_from_view(build_view(analysis), Path(path),
+                  source_date_epoch=campaign_epoch(analysis))

@@ -1,0 +1,118 @@
+"""The per-impact and per-region CSV tables written beside the report.
+
+Columns carry their unit in the name (``peak_force_N``); missing values are empty cells; floats
+are written with Python's shortest round-trip repr, so the CSVs are as exact as ``metrics.json``
+and byte-identical for the same analysis.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+from .. import iso
+from ..analysis import Analysis
+from ..observers import OBSERVERS
+
+IMPACT_COLUMNS: tuple[str, ...] = (
+    "trial_id", "source_file", "body_region", "speed_rpm", "repetition", "impact_index",
+    "onset_time_s", "peak_time_s", "end_time_s", "duration_s", "threshold_N", "peak_force_N",
+    "quasi_static_force_N", "transient_limit_N", "transient_margin_N",
+    "transient_margin_percent", "transient_verdict", "quasi_static_limit_N",
+    "quasi_static_verdict", "verdict",
+) + tuple(
+    f"{observer}_{column}"
+    for observer in OBSERVERS
+    for column in ("measured_peak_Nm", "estimated_peak_Nm", "nu", "abs_nu", "peak_lag_s",
+                   "half_width_s", "integral_error")
+)
+
+REGION_COLUMNS: tuple[str, ...] = (
+    "body_region", "name", "verdict", "n_trials", "max_peak_force_N", "transient_limit_N",
+    "quasi_static_limit_N", "chosen_model", "slope_N_per_rpm", "intercept_N",
+    "allowed_speed_rpm", "allowed_speed_status", "confidence_speed_rpm",
+    "conservative_speed_rpm", "conservative_speed_status", "energy_model_speed_rpm",
+    "energy_model_contact_speed_m_per_s", "transient_contact_advised_against",
+)
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def _csv_text(columns: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(columns)
+    for row in rows:
+        writer.writerow([_cell(v) for v in row])
+    return buffer.getvalue()
+
+
+def impacts_csv(analysis: Analysis) -> str:
+    """One row per impact of every analysed trial (trials without impact get one empty row)."""
+    rows = []
+    for trial in analysis.trials:
+        head = [trial.trial_id, trial.source_file, trial.body_region, trial.speed_rpm,
+                trial.repetition]
+        if not trial.impacts:
+            rows.append(head + [None] * (len(IMPACT_COLUMNS) - len(head)))
+            continue
+        for impact in trial.impacts:
+            metrics = {m.observer: m for m in impact.observers}
+            row = head + [
+                impact.index, impact.onset_time, impact.peak_time, impact.end_time,
+                impact.duration, impact.threshold, impact.peak_force, impact.quasi_static_force,
+                impact.transient.limit, impact.transient.margin, impact.transient.margin_percent,
+                impact.transient.verdict, impact.quasi_static.limit, impact.quasi_static.verdict,
+                impact.verdict,
+            ]
+            for observer in OBSERVERS:
+                m = metrics.get(observer)
+                row += ([None] * 7 if m is None else
+                        [m.measured_peak, m.estimated_peak, m.nu, m.abs_nu, m.peak_lag,
+                         m.half_width, m.integral_error])
+            rows.append(row)
+    return _csv_text(IMPACT_COLUMNS, rows)
+
+
+def regions_csv(analysis: Analysis) -> str:
+    """One row per ISO body region: assessed ones with their numbers, the others NOT ASSESSED."""
+    assessed = {r.key: r for r in analysis.regions}
+    rows = []
+    for key, table in iso.BODY_REGIONS.items():
+        r = assessed.get(key)
+        if r is None:
+            rows.append([key, table.name, "NOT ASSESSED", 0, None, table.transient_force_limit,
+                         table.quasi_static_force_limit] + [None] * 10
+                        + [table.transient_contact_advised_against])
+            continue
+        fit = r.fit(r.chosen_model)
+        rows.append([
+            r.key, r.name, r.verdict, r.n_trials, r.max_peak_force, r.transient_force_limit,
+            r.quasi_static_force_limit, r.chosen_model, fit.slope, fit.intercept,
+            r.allowed_speed.speed_rpm, r.allowed_speed.status, r.confidence_speed.speed_rpm,
+            r.conservative_speed.speed_rpm, r.conservative_speed.status,
+            r.energy_model.motor_speed_rpm, r.energy_model.contact_speed,
+            r.transient_contact_advised_against,
+        ])
+    return _csv_text(REGION_COLUMNS, rows)
+
+
+def write_tables(analysis: Analysis, folder: Path) -> list[Path]:
+    """Write ``impacts.csv`` and ``regions.csv`` into ``folder``; return their paths."""
+    out = []
+    for name, text in (("impacts.csv", impacts_csv(analysis)),
+                       ("regions.csv", regions_csv(analysis))):
+        path = Path(folder) / name
+        path.write_bytes(text.encode("utf-8"))
+        out.append(path)
+    return out

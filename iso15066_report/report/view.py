@@ -1,0 +1,165 @@
+"""What the report templates print: plain, already formatted rows (the "view").
+
+The templates never format a number or look anything up: :func:`build_view` in
+:mod:`iso15066_report.report.assemble` turns an :class:`~iso15066_report.compliance.Analysis`
+into a :class:`ReportView` whose every number is a string with its unit. Keeping the view flat
+keeps the templates readable and makes the HTML and the PDF print exactly the same text.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from markupsafe import Markup
+
+NBSP = "\u00a0"
+MISSING = "\u2014"  # em dash: no value
+
+
+def number(value: float | None, digits: int = 1, unit: str = "") -> str:
+    """``value`` with ``digits`` decimals and its unit, or an em dash when there is none.
+
+    >>> number(259.94, 1, "N"), number(None, 1, "N"), number(0.45, 3, "m/s")
+    ('259.9\\xa0N', '\u2014', '0.450\\xa0m/s')
+    """
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return MISSING
+    text = f"{value:,.{digits}f}".replace(",", NBSP) if abs(value) >= 10_000 else f"{value:.{digits}f}"
+    if text.startswith("-") and float(text.replace(NBSP, "")) == 0.0:
+        text = text[1:]
+    return f"{text}{NBSP}{unit}" if unit else text
+
+
+def percent(value: float | None, digits: int = 1) -> str:
+    """A fraction (0.085) printed as a percentage (``8.5 %``).
+
+    >>> percent(0.085), percent(-0.35, 0)
+    ('8.5\\xa0%', '-35\\xa0%')
+    """
+    return MISSING if value is None else number(100.0 * value, digits, "%")
+
+
+def verdict_class(verdict: str) -> str:
+    """CSS class of a verdict cell (``verdict-pass``, ``verdict-fail``, ``verdict-na``).
+
+    >>> verdict_class("PASS"), verdict_class("NOT ASSESSED")
+    ('verdict-pass', 'verdict-na')
+    """
+    return {"PASS": "verdict-pass", "FAIL": "verdict-fail"}.get(verdict.upper(), "verdict-na")
+
+
+Row = tuple[str, str]
+
+
+@dataclass(frozen=True)
+class SummaryRow:
+    region: str
+    trials: str
+    max_force: str
+    limit: str
+    allowed_speed: str
+    conservative_speed: str
+    energy_speed: str
+    verdict: str
+
+
+@dataclass(frozen=True)
+class TrialRow:
+    trial: str
+    file: str
+    speed: str
+    repetition: str
+    peak_force: str
+    quasi_static_force: str
+    margin: str
+    margin_percent: str
+    verdict: str
+
+
+@dataclass(frozen=True)
+class FitRow:
+    model: str
+    chosen: bool
+    slope: str
+    intercept: str
+    r_squared: str
+    residual_se: str
+    n: str
+    allowed_speed: str
+    conservative_speed: str
+    diagnostics: str
+
+
+@dataclass(frozen=True)
+class ObserverRow:
+    observer: str
+    abs_nu: str
+    half_width: str
+    lag: str
+    integral_error: str
+    gamma: str
+    impacts: str
+
+
+@dataclass(frozen=True)
+class RegionView:
+    key: str
+    name: str
+    verdict: str
+    reason: str
+    notes: tuple[str, ...]
+    limit_rows: tuple[Row, ...]
+    speed_rows: tuple[Row, ...]
+    trials: tuple[TrialRow, ...]
+    fits: tuple[FitRow, ...]
+    fit_caption: str
+    force_speed_svg: Markup | None
+    observers: tuple[ObserverRow, ...]
+    observer_caption: str
+    observer_svg: Markup | None
+
+
+@dataclass(frozen=True)
+class ActuatorView:
+    parameter_rows: tuple[Row, ...]
+    inertia_rows: tuple[Row, ...]
+    sensitivity_rows: tuple[Row, ...]
+    bandwidth_rows: tuple[Row, ...]
+    figure3_header: tuple[str, ...]
+    figure3_rows: tuple[tuple[str, ...], ...]
+    bandwidth_svg: Markup | None
+
+
+@dataclass(frozen=True)
+class FileRow:
+    file: str
+    sha256: str
+    trial: str
+    region: str
+
+
+@dataclass(frozen=True)
+class AppendixView:
+    files: tuple[FileRow, ...]
+    rejected: tuple[Row, ...]
+    parameter_rows: tuple[Row, ...]
+    version_rows: tuple[Row, ...]
+    command_line: str
+
+
+@dataclass(frozen=True)
+class ReportView:
+    title: str
+    campaign_id: str
+    campaign_rows: tuple[Row, ...]
+    overall_verdict: str
+    overall_statement: str
+    max_speed_rows: tuple[Row, ...]
+    limiting_region: str
+    not_assessed: tuple[str, ...]
+    summary: tuple[SummaryRow, ...]
+    regions: tuple[RegionView, ...]
+    actuator: ActuatorView | None
+    appendix: AppendixView
+    warnings: tuple[str, ...] = field(default=())
