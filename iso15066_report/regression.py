@@ -1,0 +1,326 @@
+"""Peak force against motor speed: OLS fits, bands, inverse prediction (DESIGN.md).
+
+Per body region the peak force F [N] of each trial is regressed on the commanded motor speed
+x [rpm] by ordinary least squares (statsmodels), with an intercept (``F = b0 + b1 x``) and
+through the origin (``F = b1 x``, the proportionality of Eq. 27). For each fit:
+
+- the (1 - alpha) confidence band of the mean and prediction band of one new test over a speed
+  grid (statsmodels ``get_prediction(X).summary_frame(alpha)``: ``mean_ci_*``, ``obs_ci_*``);
+- the speed at which the fit reaches the transient limit L (point estimate), the speed at which
+  the upper confidence band reaches it, and the conservative speed at which the upper
+  prediction band reaches it. A band ``b0 + b1 x + t sqrt(V00 + 2 V01 x + V11 x^2 + q s^2)``
+  reaches L where
+
+      (b1^2 - t^2 V11) x^2 - 2 ((L - b0) b1 + t^2 V01) x + (L - b0)^2 - t^2 (V00 + q s^2) = 0,
+
+  b = params, V = cov_params, s^2 = scale, t = t(1 - alpha/2, df_resid), q = 0 for the
+  confidence band and 1 for the prediction band; through the origin b0 = V00 = V01 = 0. The
+  upper band is convex in x, so with ``b1^2 > t^2 V11`` it crosses L once, at the smaller root.
+  When ``t^2 V11 / b1^2 >= 1`` (or b1 <= 0) the band never reaches L: "not bounded".
+- fewer than three distinct speeds: "insufficient data", no numbers at all.
+
+Examples
+--------
+Through the origin the slope is sum(x y) / sum(x^2) = 910000 / 30e6 = 0.030333 N/rpm, and it
+reaches 220 N at 220 / 0.030333 = 7253 rpm:
+
+>>> fit = fit_force_speed([1000, 2000, 3000, 4000], [31.0, 62.0, 89.0, 122.0], model="origin",
+...                       limit=220.0)
+>>> round(fit.slope, 6), fit.allowed_speed.status, round(fit.allowed_speed.speed_rpm)
+(0.030333, 'bounded', 7253)
+>>> fit.conservative_speed.speed_rpm < fit.confidence_speed.speed_rpm < 7253
+True
+>>> fit_force_speed([3000, 3000, 5000], [90.0, 92.0, 150.0], model="origin",
+...                 limit=220.0).allowed_speed.status
+'insufficient data'
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from typing import Sequence
+
+import numpy as np
+import statsmodels.api as sm
+from scipy import stats
+from statsmodels.stats.diagnostic import het_breuschpagan
+
+from .analysis import Band, Diagnostic, ForceSpeedFit, ModelName, SpeedBound
+
+#: Fewer distinct speeds than this give "insufficient data".
+MIN_DISTINCT_SPEEDS = 3
+#: Residual tests run from these sample sizes on (below: reported as not run).
+MIN_N_NORMALITY = 3
+MIN_N_HETEROSCEDASTICITY = 6
+#: A residual test fails (and is flagged) below this p-value.
+DIAGNOSTIC_LEVEL = 0.05
+#: Points of the band grid.
+GRID_POINTS = 101
+
+_NOT_BOUNDED_SLOPE = "the fitted force does not rise with speed, so no speed reaches the limit"
+_NOT_BOUNDED_BAND = (
+    "the band widens faster than the fit rises (t^2 V11 / b1^2 >= 1): the data cannot bound "
+    "the speed"
+)
+
+
+def band_crossing_speed(
+    intercept: float,
+    slope: float,
+    covariance: np.ndarray,
+    residual_variance: float,
+    t_quantile: float,
+    limit: float,
+    *,
+    prediction: bool,
+) -> SpeedBound:
+    """[rpm] speed at which the upper band reaches ``limit`` (DESIGN.md inverse prediction).
+
+    Parameters
+    ----------
+    intercept, slope : float
+        [N], [N/rpm] b0 (0 through the origin) and b1.
+    covariance : ndarray
+        ``cov_params``: 2x2 for (b0, b1), or 1x1 for b1 alone (through the origin).
+    residual_variance : float
+        [N^2] s^2.
+    t_quantile : float
+        t(1 - alpha/2, df_resid).
+    limit : float
+        [N] the force limit L.
+    prediction : bool
+        True for the prediction band of one new test (q = 1), False for the confidence band.
+
+    Through the origin with b1 = 0.03 N/rpm, V11 = 1e-8, s^2 = 4 N^2, t = 2: solves
+    (220 - 0.03 x)^2 = 4 (1e-8 x^2 + 4).
+
+    >>> bound = band_crossing_speed(0.0, 0.03, np.array([[1e-8]]), 4.0, 2.0, 220.0,
+    ...                             prediction=True)
+    >>> bound.status, round(bound.speed_rpm, 2)
+    ('bounded', 7191.64)
+    """
+    cov = np.atleast_2d(np.asarray(covariance, dtype=np.float64))
+    if cov.shape == (1, 1):
+        v00, v01, v11 = 0.0, 0.0, float(cov[0, 0])
+    else:
+        v00, v01, v11 = float(cov[0, 0]), float(cov[0, 1]), float(cov[1, 1])
+    q = 1.0 if prediction else 0.0
+    t2 = t_quantile**2
+    if slope <= 0:
+        return SpeedBound("not bounded", None, _NOT_BOUNDED_SLOPE)
+    a = slope**2 - t2 * v11
+    if a <= 0:
+        return SpeedBound("not bounded", None, _NOT_BOUNDED_BAND)
+    at_zero = intercept + t_quantile * math.sqrt(max(v00 + q * residual_variance, 0.0))
+    if at_zero >= limit:
+        return SpeedBound(
+            "exceeded at zero speed", 0.0,
+            f"the upper band is {at_zero:.1f} N at 0 rpm, above the {limit:g} N limit",
+        )
+    d = limit - intercept
+    b = d * slope + t2 * v01
+    c = d**2 - t2 * (v00 + q * residual_variance)
+    disc = max(b * b - a * c, 0.0)
+    # Smaller root in the cancellation-free form c / (b + sqrt(disc)); b > 0 here (see module).
+    return SpeedBound("bounded", float(c / (b + math.sqrt(disc))))
+
+
+def point_speed(intercept: float, slope: float, limit: float) -> SpeedBound:
+    """[rpm] speed at which the fitted line ``b0 + b1 x`` reaches ``limit``.
+
+    >>> round(point_speed(10.0, 0.03, 220.0).speed_rpm, 9)
+    7000.0
+    """
+    if slope <= 0:
+        return SpeedBound("not bounded", None, _NOT_BOUNDED_SLOPE)
+    if intercept >= limit:
+        return SpeedBound("exceeded at zero speed", 0.0,
+                          f"the fit is {intercept:.1f} N at 0 rpm, above the {limit:g} N limit")
+    return SpeedBound("bounded", float((limit - intercept) / slope))
+
+
+def _insufficient(model: ModelName, n: int, distinct: int, alpha: float) -> ForceSpeedFit:
+    note = (f"{distinct} distinct speed{'s' if distinct != 1 else ''} (at least "
+            f"{MIN_DISTINCT_SPEEDS} needed for a fit with a band)")
+    bound = SpeedBound("insufficient data", None, note)
+    return ForceSpeedFit(
+        model=model, status="insufficient data", n=n, distinct_speeds=distinct, alpha=alpha,
+        intercept=None, intercept_se=None, slope=None, slope_se=None, intercept_p_value=None,
+        covariance=(), residual_variance=None, residual_std_error=None, df_resid=None,
+        t_quantile=None, r_squared=None, diagnostics=(), band=None,
+        allowed_speed=bound, confidence_speed=bound, conservative_speed=bound,
+    )
+
+
+def residual_diagnostics(speed_rpm: np.ndarray, residuals: np.ndarray) -> tuple[Diagnostic, ...]:
+    """Shapiro-Wilk normality and Breusch-Pagan heteroscedasticity tests of the residuals.
+
+    Each test is run when the sample allows (n >= 3 and n >= 6) and flagged ``passed=False``
+    when its p-value is below 0.05; not run (None) otherwise, with the reason.
+    """
+    x = np.asarray(speed_rpm, dtype=np.float64)
+    r = np.asarray(residuals, dtype=np.float64)
+    n = r.size
+    degenerate = not np.ptp(r) > 1e-12 * max(1.0, float(np.max(np.abs(r))))
+    out = []
+    name = "Shapiro-Wilk normality"
+    if n < MIN_N_NORMALITY:
+        out.append(Diagnostic(name, None, None, None, f"not run: n = {n} < {MIN_N_NORMALITY}"))
+    elif degenerate:
+        out.append(Diagnostic(name, None, None, None, "not run: residuals are all equal"))
+    else:
+        w, p = stats.shapiro(r)
+        out.append(Diagnostic(name, float(w), float(p), bool(p >= DIAGNOSTIC_LEVEL),
+                              "" if p >= DIAGNOSTIC_LEVEL else
+                              f"residuals not normal (p = {p:.3g} < {DIAGNOSTIC_LEVEL})"))
+    name = "Breusch-Pagan heteroscedasticity"
+    if n < MIN_N_HETEROSCEDASTICITY:
+        out.append(Diagnostic(name, None, None, None,
+                              f"not run: n = {n} < {MIN_N_HETEROSCEDASTICITY}"))
+    elif degenerate:
+        out.append(Diagnostic(name, None, None, None, "not run: residuals are all equal"))
+    else:
+        lm, p, _, _ = het_breuschpagan(r, sm.add_constant(x, has_constant="add"))
+        out.append(Diagnostic(name, float(lm), float(p), bool(p >= DIAGNOSTIC_LEVEL),
+                              "" if p >= DIAGNOSTIC_LEVEL else
+                              f"residual variance changes with speed (p = {p:.3g} < "
+                              f"{DIAGNOSTIC_LEVEL})"))
+    return tuple(out)
+
+
+def speed_grid(speed_rpm: np.ndarray, bounds: Sequence[SpeedBound],
+               points: int = GRID_POINTS) -> np.ndarray:
+    """[rpm] grid from 0 to 1.25x the highest tested speed or 1.1x the highest bounded speed
+    (at most 4x the highest tested speed), for the bands."""
+    top_tested = float(np.max(speed_rpm))
+    top = 1.25 * top_tested
+    numbers = [b.speed_rpm for b in bounds if b.speed_rpm is not None]
+    if numbers:
+        top = max(top, min(1.1 * max(numbers), 4.0 * top_tested))
+    return np.linspace(0.0, top, points)
+
+
+def fit_force_speed(
+    speed_rpm: Sequence[float] | np.ndarray,
+    peak_force: Sequence[float] | np.ndarray,
+    *,
+    model: ModelName,
+    limit: float,
+    alpha: float = 0.1,
+    grid_rpm: np.ndarray | None = None,
+) -> ForceSpeedFit:
+    """OLS of peak force on motor speed with bands and the three speeds at ``limit``.
+
+    Parameters
+    ----------
+    speed_rpm : array_like
+        [rpm] commanded motor speed of each trial.
+    peak_force : array_like
+        [N] measured peak force of each trial.
+    model : {"intercept", "origin"}
+        With an intercept, or through the origin (Eq. 27).
+    limit : float
+        [N] the region's transient force limit.
+    alpha : float
+        Bands at level 1 - alpha (0.1: the paper's 90 %).
+    grid_rpm : ndarray, optional
+        [rpm] where to evaluate the bands; default :func:`speed_grid`.
+    """
+    x = np.asarray(speed_rpm, dtype=np.float64)
+    y = np.asarray(peak_force, dtype=np.float64)
+    if x.shape != y.shape or x.ndim != 1:
+        raise ValueError(f"speed and force must be 1-D of equal length, got {x.shape}, {y.shape}")
+    if not 0 < alpha < 1:
+        raise ValueError(f"alpha must be in (0, 1), got {alpha}")
+    n = int(x.size)
+    distinct = int(np.unique(x).size)
+    if distinct < MIN_DISTINCT_SPEEDS:
+        return _insufficient(model, n, distinct, alpha)
+    exog = sm.add_constant(x, has_constant="add") if model == "intercept" else x[:, None]
+    result = sm.OLS(y, exog).fit()
+    params = np.asarray(result.params, dtype=np.float64)
+    cov = np.asarray(result.cov_params(), dtype=np.float64)
+    bse = np.asarray(result.bse, dtype=np.float64)
+    scale = float(result.scale)
+    df = float(result.df_resid)
+    t_q = float(stats.t.ppf(1.0 - alpha / 2.0, df))
+    if model == "intercept":
+        b0, b1 = float(params[0]), float(params[1])
+        b0_se: float | None = float(bse[0])
+        b0_p: float | None = float(result.pvalues[0])
+        b1_se = float(bse[1])
+    else:
+        b0, b1, b0_se, b0_p, b1_se = 0.0, float(params[0]), None, None, float(bse[0])
+    allowed = point_speed(b0, b1, limit)
+    confidence = band_crossing_speed(b0, b1, cov, scale, t_q, limit, prediction=False)
+    conservative = band_crossing_speed(b0, b1, cov, scale, t_q, limit, prediction=True)
+    grid = speed_grid(x, (allowed, confidence, conservative)) if grid_rpm is None else grid_rpm
+    grid = np.asarray(grid, dtype=np.float64)
+    grid_exog = sm.add_constant(grid, has_constant="add") if model == "intercept" else grid[:, None]
+    frame = result.get_prediction(grid_exog).summary_frame(alpha=alpha)
+    band = Band(
+        speed_rpm=tuple(float(v) for v in grid),
+        mean=tuple(float(v) for v in frame["mean"]),
+        confidence_lower=tuple(float(v) for v in frame["mean_ci_lower"]),
+        confidence_upper=tuple(float(v) for v in frame["mean_ci_upper"]),
+        prediction_lower=tuple(float(v) for v in frame["obs_ci_lower"]),
+        prediction_upper=tuple(float(v) for v in frame["obs_ci_upper"]),
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # rsquared of a perfect fit divides 0 by 0
+        r2 = float(result.rsquared)
+    return ForceSpeedFit(
+        model=model, status="fitted", n=n, distinct_speeds=distinct, alpha=float(alpha),
+        intercept=b0, intercept_se=b0_se, slope=b1, slope_se=b1_se, intercept_p_value=b0_p,
+        covariance=tuple(tuple(float(v) for v in row) for row in cov),
+        residual_variance=scale, residual_std_error=math.sqrt(scale), df_resid=df,
+        t_quantile=t_q, r_squared=r2 if math.isfinite(r2) else None,
+        diagnostics=residual_diagnostics(x, np.asarray(result.resid, dtype=np.float64)),
+        band=band, allowed_speed=allowed, confidence_speed=confidence,
+        conservative_speed=conservative,
+    )
+
+
+def fit_both(
+    speed_rpm: Sequence[float] | np.ndarray,
+    peak_force: Sequence[float] | np.ndarray,
+    *,
+    limit: float,
+    alpha: float = 0.1,
+) -> tuple[ForceSpeedFit, ForceSpeedFit]:
+    """The intercept and through-origin fits on one common speed grid (for one plot)."""
+    x = np.asarray(speed_rpm, dtype=np.float64)
+    first = [fit_force_speed(x, peak_force, model=m, limit=limit, alpha=alpha)
+             for m in ("intercept", "origin")]
+    if any(f.status != "fitted" for f in first):
+        return first[0], first[1]
+    bounds = [b for f in first
+              for b in (f.allowed_speed, f.confidence_speed, f.conservative_speed)]
+    grid = speed_grid(x, bounds)
+    return (fit_force_speed(x, peak_force, model="intercept", limit=limit, alpha=alpha,
+                            grid_rpm=grid),
+            fit_force_speed(x, peak_force, model="origin", limit=limit, alpha=alpha,
+                            grid_rpm=grid))
+
+
+def choose_model(intercept_fit: ForceSpeedFit, origin_fit: ForceSpeedFit) -> tuple[ModelName, str]:
+    """The model the region's speeds come from, and why.
+
+    Through the origin (Eq. 27: force proportional to speed) unless the intercept model's
+    intercept differs from zero at the fits' level alpha (two-sided t-test), in which case the
+    data contradict proportionality and the intercept model is used.
+    """
+    if intercept_fit.status != "fitted" or intercept_fit.intercept_p_value is None:
+        return "origin", "through the origin (Eq. 27); too few distinct speeds to test an intercept"
+    p = intercept_fit.intercept_p_value
+    alpha = intercept_fit.alpha
+    if p < alpha:
+        return "intercept", (
+            f"with intercept: the intercept {intercept_fit.intercept:.1f} N differs from zero "
+            f"(p = {p:.3g} < {alpha:g}), so force is not proportional to speed here"
+        )
+    return "origin", (
+        f"through the origin (Eq. 27): the intercept {intercept_fit.intercept:.1f} N is not "
+        f"significant (p = {p:.3g} >= {alpha:g})"
+    )

@@ -1,0 +1,228 @@
+"""Force-against-speed regression: closed-form OLS, inverse prediction, explicit states, coverage."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import statsmodels.api as sm
+from scipy import stats
+
+from iso15066_report import regression
+
+# A small campaign like the paper's Figure 8: abdomen, 220 N limit, 5 speeds x 3 repetitions.
+SPEEDS = np.repeat([1000.0, 2000.0, 3000.0, 4000.0, 5000.0], 3)
+LIMIT = 220.0
+
+
+def _hand_ols(x: np.ndarray, y: np.ndarray, with_intercept: bool) -> dict[str, object]:
+    """Closed-form OLS: normal equations, s^2 = SSR / (n - p), V = s^2 (X'X)^-1."""
+    X = np.column_stack([np.ones_like(x), x]) if with_intercept else x[:, None]
+    xtx_inv = np.linalg.inv(X.T @ X)
+    beta = xtx_inv @ X.T @ y
+    resid = y - X @ beta
+    df = x.size - X.shape[1]
+    s2 = float(resid @ resid / df)
+    return {"beta": beta, "V": s2 * xtx_inv, "s2": s2, "df": df}
+
+
+def _data(seed: int, intercept: float = 0.0, slope: float = 0.03, sigma: float = 6.0):
+    rng = np.random.default_rng(seed)
+    return SPEEDS, intercept + slope * SPEEDS + rng.normal(0.0, sigma, SPEEDS.size)
+
+
+def test_intercept_fit_matches_closed_form_ols_and_t_quantile() -> None:
+    x, y = _data(10, intercept=15.0, slope=0.028)
+    fit = regression.fit_force_speed(x, y, model="intercept", limit=LIMIT, alpha=0.1)
+    hand = _hand_ols(x, y, with_intercept=True)
+    b0, b1 = hand["beta"]  # type: ignore[misc]
+    # Closed form: b1 = Sxy / Sxx, b0 = ybar - b1 xbar (same numbers, another route).
+    sxy = np.sum((x - x.mean()) * (y - y.mean()))
+    sxx = np.sum((x - x.mean()) ** 2)
+    assert b1 == pytest.approx(sxy / sxx, rel=1e-12)
+    assert fit.slope == pytest.approx(sxy / sxx, rel=1e-10)
+    assert fit.intercept == pytest.approx(y.mean() - b1 * x.mean(), rel=1e-10)
+    assert fit.residual_variance == pytest.approx(hand["s2"], rel=1e-10)
+    assert fit.df_resid == 13
+    t = stats.t.ppf(0.95, 13)  # two-sided 90 %: t(1 - 0.1/2, n - 2)
+    assert fit.t_quantile == pytest.approx(t, rel=1e-12)
+    V = hand["V"]
+    assert np.allclose(fit.covariance, V, rtol=1e-9, atol=0)  # type: ignore[arg-type]
+    # Bands at every grid speed: mean +- t sqrt(x0' V x0 [+ s^2]).
+    grid = np.array(fit.band.speed_rpm)  # type: ignore[union-attr]
+    x0 = np.column_stack([np.ones_like(grid), grid])
+    var_mean = np.einsum("ij,jk,ik->i", x0, V, x0)  # type: ignore[arg-type]
+    mean = b0 + b1 * grid
+    assert np.allclose(fit.band.mean, mean, rtol=1e-10)  # type: ignore[union-attr]
+    assert np.allclose(fit.band.confidence_upper, mean + t * np.sqrt(var_mean), rtol=1e-10)
+    assert np.allclose(fit.band.prediction_lower,  # type: ignore[union-attr]
+                       mean - t * np.sqrt(var_mean + hand["s2"]), rtol=1e-10)
+    # The speeds: the line, the upper confidence band and the upper prediction band reach L.
+    assert fit.allowed_speed.speed_rpm == pytest.approx((LIMIT - b0) / b1, rel=1e-10)
+
+    def upper(xs: float, q: float) -> float:
+        v = np.array([1.0, xs])
+        return b0 + b1 * xs + t * math.sqrt(v @ V @ v + q * hand["s2"])  # type: ignore[operator]
+
+    assert upper(fit.confidence_speed.speed_rpm, 0.0) == pytest.approx(LIMIT, rel=1e-10)
+    assert upper(fit.conservative_speed.speed_rpm, 1.0) == pytest.approx(LIMIT, rel=1e-10)
+    assert (fit.conservative_speed.speed_rpm < fit.confidence_speed.speed_rpm
+            < fit.allowed_speed.speed_rpm)  # wider band, lower speed
+
+
+def test_band_crossing_agrees_with_statsmodels_prediction_at_that_speed() -> None:
+    # statsmodels' obs_ci_upper evaluated at the conservative speed is the limit (to 1e-9).
+    x, y = _data(11)
+    for model in ("intercept", "origin"):
+        fit = regression.fit_force_speed(x, y, model=model, limit=LIMIT)
+        exog = sm.add_constant(x) if model == "intercept" else x[:, None]
+        result = sm.OLS(y, exog).fit()
+        for bound, column in ((fit.conservative_speed, "obs_ci_upper"),
+                              (fit.confidence_speed, "mean_ci_upper")):
+            xs = np.array([bound.speed_rpm])
+            row = np.column_stack([np.ones(1), xs]) if model == "intercept" else xs[:, None]
+            frame = result.get_prediction(row).summary_frame(alpha=0.1)
+            assert frame[column].iloc[0] == pytest.approx(LIMIT, rel=1e-9)
+
+
+def test_origin_fit_matches_closed_form() -> None:
+    x, y = _data(12)
+    fit = regression.fit_force_speed(x, y, model="origin", limit=LIMIT)
+    slope = float(x @ y / (x @ x))  # Eq. 27 proportional model: b1 = sum xy / sum x^2
+    s2 = float(np.sum((y - slope * x) ** 2) / (x.size - 1))
+    assert fit.slope == pytest.approx(slope, rel=1e-12)
+    assert fit.intercept == 0.0 and fit.intercept_se is None
+    assert fit.residual_variance == pytest.approx(s2, rel=1e-10)
+    assert fit.covariance[0][0] == pytest.approx(s2 / (x @ x), rel=1e-10)
+    assert fit.df_resid == 14
+    assert fit.allowed_speed.speed_rpm == pytest.approx(LIMIT / slope, rel=1e-12)
+    # The prediction band through the origin is t s wide at 0 rpm, not 0.
+    t = stats.t.ppf(0.95, 14)
+    assert fit.band.prediction_upper[0] == pytest.approx(t * math.sqrt(s2), rel=1e-10)
+    assert fit.band.confidence_upper[0] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_fewer_than_three_distinct_speeds_is_insufficient_data_never_a_number() -> None:
+    x = np.array([3000.0, 3000.0, 3000.0, 5000.0, 5000.0, 5000.0])
+    y = 0.03 * x + np.array([1.0, -1.0, 0.5, 2.0, -2.0, 0.0])
+    for model in ("intercept", "origin"):
+        fit = regression.fit_force_speed(x, y, model=model, limit=LIMIT)
+        assert fit.status == "insufficient data"
+        assert (fit.n, fit.distinct_speeds) == (6, 2)
+        for bound in (fit.allowed_speed, fit.confidence_speed, fit.conservative_speed):
+            assert bound.status == "insufficient data" and bound.speed_rpm is None
+        assert fit.slope is None and fit.band is None
+
+
+def test_noisy_flat_data_is_not_bounded() -> None:
+    # Slope 0.001 N/rpm buried in 40 N noise: t^2 V11 >= b1^2, the bands never reach 220 N
+    # with any certainty, so there is no conservative speed; the point estimate exists.
+    x, y = _data(13, intercept=0.0, slope=0.01, sigma=40.0)
+    fit = regression.fit_force_speed(x, y, model="intercept", limit=LIMIT)
+    t2v11 = fit.t_quantile**2 * fit.covariance[1][1]
+    assert t2v11 >= fit.slope**2
+    assert fit.conservative_speed.status == "not bounded"
+    assert fit.conservative_speed.speed_rpm is None
+    assert fit.confidence_speed.status == "not bounded"
+    # Force falling with speed: nothing is bounded, not even the point estimate.
+    fit = regression.fit_force_speed(SPEEDS, 200.0 - 0.01 * SPEEDS + np.tile([1, -1, 0], 5),
+                                     model="intercept", limit=LIMIT)
+    assert fit.slope < 0
+    assert fit.allowed_speed.status == "not bounded" and fit.allowed_speed.speed_rpm is None
+
+
+def test_limit_already_exceeded_at_zero_speed_gives_zero_not_a_negative_speed() -> None:
+    x, y = _data(14, intercept=230.0, slope=0.01, sigma=1.0)
+    fit = regression.fit_force_speed(x, y, model="intercept", limit=LIMIT)
+    assert fit.allowed_speed.status == "exceeded at zero speed"
+    assert fit.allowed_speed.speed_rpm == 0.0
+    assert fit.conservative_speed.status == "exceeded at zero speed"
+
+
+def test_band_level_follows_alpha() -> None:
+    # A 95 % band (alpha 0.05) is wider, so its conservative speed is lower than the 90 % one.
+    x, y = _data(15)
+    f90 = regression.fit_force_speed(x, y, model="origin", limit=LIMIT, alpha=0.1)
+    f95 = regression.fit_force_speed(x, y, model="origin", limit=LIMIT, alpha=0.05)
+    assert f95.t_quantile == pytest.approx(stats.t.ppf(0.975, 14), rel=1e-12)
+    assert f95.conservative_speed.speed_rpm < f90.conservative_speed.speed_rpm
+
+
+def test_bands_cover_the_truth_at_the_nominal_rate_over_many_seeds() -> None:
+    # Known truth F = 0.03 x + N(0, 6^2): the true speed at 220 N is 7333.3 rpm.
+    # Fieller: the speed where the upper 90 % confidence band reaches L is a one-sided 95 %
+    # lower confidence bound of the true speed. At a fixed grid speed the 90 % confidence band
+    # covers the true mean and the 90 % prediction band a new test, each 90 % of the time.
+    # 300 seeds: binomial standard error 0.013 (95 %) and 0.017 (90 %); margin 0.045, ~3 s.e.
+    seeds = 300
+    true_speed = LIMIT / 0.03
+    grid = np.array([0.0, 3000.0, 7000.0])
+    below, mean_cov, new_cov = 0, np.zeros(3), np.zeros(3)
+    rng_new = np.random.default_rng(999)
+    for seed in range(seeds):
+        x, y = _data(1000 + seed)
+        fit = regression.fit_force_speed(x, y, model="origin", limit=LIMIT, grid_rpm=grid)
+        below += fit.confidence_speed.speed_rpm <= true_speed
+        band = fit.band
+        truth = 0.03 * grid
+        mean_cov += (np.array(band.confidence_lower) <= truth) & (
+            truth <= np.array(band.confidence_upper))
+        new = truth + rng_new.normal(0.0, 6.0, grid.size)
+        new_cov += (np.array(band.prediction_lower) <= new) & (
+            new <= np.array(band.prediction_upper))
+    assert below / seeds == pytest.approx(0.95, abs=0.045)
+    # At 0 rpm the origin model's confidence band is exactly 0 and covers the true 0 always.
+    assert mean_cov[0] == seeds
+    assert mean_cov[1:] / seeds == pytest.approx([0.90, 0.90], abs=0.045)
+    assert new_cov / seeds == pytest.approx([0.90, 0.90, 0.90], abs=0.045)
+
+
+def test_intercept_model_lower_bound_covers_at_the_nominal_rate() -> None:
+    # Same Fieller argument with an intercept: truth 20 N + 0.028 N/rpm, 220 N at 7142.9 rpm.
+    seeds = 300
+    true_speed = (LIMIT - 20.0) / 0.028
+    below = 0
+    for seed in range(seeds):
+        x, y = _data(5000 + seed, intercept=20.0, slope=0.028)
+        fit = regression.fit_force_speed(x, y, model="intercept", limit=LIMIT,
+                                         grid_rpm=np.array([0.0]))
+        below += fit.confidence_speed.speed_rpm <= true_speed
+    assert below / seeds == pytest.approx(0.95, abs=0.045)
+
+
+def test_heteroscedastic_residuals_are_flagged_not_hidden() -> None:
+    # Noise standard deviation proportional to speed^2 over 40 trials: Breusch-Pagan rejects.
+    rng = np.random.default_rng(20)
+    x = np.repeat(np.linspace(500.0, 6000.0, 8), 5)
+    y = 0.03 * x + rng.normal(0.0, 1.0, x.size) * (x / 1000.0) ** 2
+    fit = regression.fit_force_speed(x, y, model="origin", limit=LIMIT)
+    bp = {d.name: d for d in fit.diagnostics}["Breusch-Pagan heteroscedasticity"]
+    assert bp.p_value < 0.05 and bp.passed is False
+    assert "variance" in bp.note
+    # With n = 4 the Breusch-Pagan test is not run, and says so.
+    small = regression.fit_force_speed([1e3, 2e3, 3e3, 4e3], [30.0, 61.0, 89.0, 121.0],
+                                       model="origin", limit=LIMIT)
+    bp = {d.name: d for d in small.diagnostics}["Breusch-Pagan heteroscedasticity"]
+    assert bp.p_value is None and bp.passed is None and "n = 4" in bp.note
+
+
+def test_r_squared_and_residual_standard_error() -> None:
+    x, y = _data(16, intercept=10.0)
+    fit = regression.fit_force_speed(x, y, model="intercept", limit=LIMIT)
+    resid = y - (fit.intercept + fit.slope * x)
+    assert fit.r_squared == pytest.approx(1 - resid @ resid / np.sum((y - y.mean()) ** 2),
+                                          rel=1e-10)
+    assert fit.residual_std_error == pytest.approx(math.sqrt(resid @ resid / 13), rel=1e-10)
+
+
+def test_model_choice_follows_the_intercepts_significance() -> None:
+    x, y = _data(17)  # truly proportional (Eq. 27)
+    both = regression.fit_both(x, y, limit=LIMIT)
+    assert [f.model for f in both] == ["intercept", "origin"]
+    assert both[0].band.speed_rpm == both[1].band.speed_rpm  # one grid for one plot
+    assert both[0].intercept_p_value > 0.1  # seed 17: p = 0.59, intercept -2.5 N
+    assert regression.choose_model(*both)[0] == "origin"
+    x, y = _data(18, intercept=60.0, slope=0.02, sigma=2.0)  # a clear 60 N offset
+    model, reason = regression.choose_model(*regression.fit_both(x, y, limit=LIMIT))
+    assert model == "intercept" and "differs from zero" in reason
