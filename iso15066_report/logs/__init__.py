@@ -1,5 +1,51 @@
-"""Trial logs: one :class:`Trial` type, readers, writers, validation and clock alignment."""
+"""Trial logs: one :class:`Trial` type, readers, writers, validation and clock alignment.
 
+>>> from iso15066_report.logs import CampaignConfig, campaign_toml_text
+>>> campaign_toml_text(CampaignConfig()).splitlines()[0]
+'[campaign]'
+"""
+
+from .align import Alignment, estimate_clock_offset
+from .campaign import (
+    CAMPAIGN_FILE,
+    AnalysisSettings,
+    CampaignConfig,
+    CampaignInfo,
+    TrialEntry,
+    ValidationSettings,
+    campaign_toml_text,
+    load_campaign_config,
+)
+from .discover import RejectedFile, campaign_config, discover_trial_files, iter_campaign
+from .mapping import Columns, Mapping, Units
+from .reader import decode_file, read_trial
 from .trial import GroundTruth, Trial, TrialMeta
+from .writer import FORMATS, TrialFormat, write_trial
 
-__all__ = ["GroundTruth", "Trial", "TrialMeta"]
+__all__ = [
+    "CAMPAIGN_FILE",
+    "FORMATS",
+    "Alignment",
+    "AnalysisSettings",
+    "CampaignConfig",
+    "CampaignInfo",
+    "Columns",
+    "GroundTruth",
+    "Mapping",
+    "RejectedFile",
+    "Trial",
+    "TrialEntry",
+    "TrialFormat",
+    "TrialMeta",
+    "Units",
+    "ValidationSettings",
+    "campaign_config",
+    "campaign_toml_text",
+    "decode_file",
+    "discover_trial_files",
+    "estimate_clock_offset",
+    "iter_campaign",
+    "load_campaign_config",
+    "read_trial",
+    "write_trial",
+]

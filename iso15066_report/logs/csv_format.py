@@ -1,0 +1,126 @@
+"""CSV pairs: ``NAME.csv`` (control loop) and ``NAME.force.csv`` (measurement device).
+
+One header row; column names from ``[mapping.columns]``, units from ``[mapping.units]``;
+``mapping.delimiter`` (``,``, ``;`` or tab) and ``mapping.decimal`` (``.`` or ``,``). Trial
+metadata comes from the ``[trials]`` table of ``campaign.toml`` (CSV has no metadata record);
+our writer writes no metadata. Floats are written with ``repr`` so they read back exactly.
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..errors import LogFormatError
+from .decoded import optional_signal
+from .mapping import Mapping
+from .trial import Trial
+from .units import to_si
+from .writer_common import signal_columns
+
+FORCE_SUFFIX = ".force.csv"
+_OPTIONAL = ("motor_velocity", "load_position", "online_estimate")
+
+
+def force_csv_path(control_csv: Path) -> Path:
+    """``NAME.force.csv`` next to ``NAME.csv``."""
+    control_csv = Path(control_csv)
+    return control_csv.with_name(control_csv.name[: -len(".csv")] + FORCE_SUFFIX)
+
+
+def _text(header: list[str], columns: list[np.ndarray], mapping: Mapping) -> str:
+    if mapping.decimal == "," and mapping.delimiter == ",":
+        raise ValueError("a decimal comma needs another delimiter (';' or tab)")
+    rows = zip(*[np.asarray(c, dtype=np.float64).tolist() for c in columns])
+    lines = [mapping.delimiter.join(header)]
+    for row in rows:
+        cells = [repr(v) for v in row]
+        if mapping.decimal == ",":
+            cells = [c.replace(".", ",") for c in cells]
+        lines.append(mapping.delimiter.join(cells))
+    return "\n".join(lines) + "\n"
+
+
+def write_csv_pair(trial: Trial, folder: Path, name: str, mapping: Mapping) -> list[Path]:
+    """Write ``NAME.csv`` and ``NAME.force.csv`` (deterministic) and return both paths."""
+    if mapping.units.time != "s":
+        raise ValueError("the CSV writer writes times in s; use a mapping with units.time = 's'")
+    values = signal_columns(trial, mapping)
+    c = mapping.columns
+    header = [c.time, c.motor_position, c.motor_torque]
+    columns = [trial.t, values["motor_position"], values["motor_torque"]]
+    for key in _OPTIONAL:
+        if values[key] is not None:
+            header.append(getattr(c, key))
+            columns.append(values[key])
+    control = Path(folder) / f"{name}.csv"
+    force = Path(folder) / f"{name}{FORCE_SUFFIX}"
+    control.write_text(_text(header, columns, mapping), encoding="utf-8", newline="")
+    force.write_text(
+        _text([c.force_time, c.force], [trial.force_t, values["force"]], mapping),
+        encoding="utf-8",
+        newline="",
+    )
+    return [control, force]
+
+
+def _read_table(path: Path, data: bytes, mapping: Mapping) -> pd.DataFrame:
+    try:
+        table = pd.read_csv(
+            io.BytesIO(data),
+            sep=mapping.delimiter,
+            decimal=mapping.decimal,
+            float_precision="round_trip",
+            skipinitialspace=True,
+        )
+    except (ValueError, pd.errors.ParserError, UnicodeDecodeError) as error:
+        raise LogFormatError(f"{path}: not a readable CSV table ({error})") from error
+    table.columns = [str(name).strip() for name in table.columns]
+    return table
+
+
+def _column(path: Path, table: pd.DataFrame, name: str, required: bool) -> np.ndarray | None:
+    if name not in table.columns:
+        if required:
+            raise LogFormatError(
+                f"{path}: no column '{name}' (columns: {', '.join(table.columns) or 'none'})"
+            )
+        return None
+    series = table[name]
+    numeric = pd.to_numeric(series, errors="coerce")
+    bad = numeric.isna() & series.notna()
+    if bool(bad.any()):
+        row = int(np.flatnonzero(bad.to_numpy())[0])
+        raise LogFormatError(
+            f"{path}: column '{name}' row {row + 1}: {series.iloc[row]!r} is not a number"
+        )
+    if series.dtype.kind in "iu":
+        return series.to_numpy(dtype=np.int64)
+    return numeric.to_numpy(dtype=np.float64)
+
+
+def decode_csv(
+    control_path: Path, control_data: bytes, force_path: Path, force_data: bytes,
+    mapping: Mapping, torque_constant: float,
+) -> dict[str, Any]:
+    """Signals (SI) and raw times (``control_time``/``force_time``) of a CSV pair."""
+    c, u = mapping.columns, mapping.units
+    control = _read_table(control_path, control_data, mapping)
+    force = _read_table(force_path, force_data, mapping)
+    out: dict[str, Any] = {
+        "control_time": _column(control_path, control, c.time, True),
+        "force_time": _column(force_path, force, c.force_time, True),
+        "motor_position": to_si(_column(control_path, control, c.motor_position, True), u.motor_position),
+        "motor_torque": to_si(
+            _column(control_path, control, c.motor_torque, True), u.motor_torque, torque_constant
+        ),
+        "force": to_si(_column(force_path, force, c.force, True), u.force),
+    }
+    for key in _OPTIONAL:
+        values = _column(control_path, control, getattr(c, key), False)
+        out[key] = optional_signal(None if values is None else to_si(values, getattr(u, key)))
+    return out

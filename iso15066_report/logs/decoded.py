@@ -1,0 +1,43 @@
+"""What a format reader hands over before validation: :class:`DecodedLog` (SI arrays)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..actuator import ActuatorParams, ControllerParams
+from .trial import TrialMeta
+
+
+@dataclass
+class DecodedLog:
+    """Signals of one trial file in SI units, times in seconds from the log's start.
+
+    ``meta``, ``actuator`` and ``controller`` are what the file itself carries (None when it
+    carries nothing); ``error`` is the low-level error that cut a truncated file short.
+    """
+
+    path: str
+    sha256: str
+    t: np.ndarray
+    motor_position: np.ndarray
+    motor_torque: np.ndarray
+    force_t: np.ndarray
+    force: np.ndarray
+    motor_velocity: np.ndarray | None = None
+    load_position: np.ndarray | None = None
+    online_estimate: np.ndarray | None = None
+    meta: TrialMeta | None = None
+    actuator: ActuatorParams | None = None
+    controller: ControllerParams | None = None
+    start_time_ns: int | None = None
+    error: Exception | None = None
+    warnings: list[str] = field(default_factory=list)
+
+
+def optional_signal(values: np.ndarray | None) -> np.ndarray | None:
+    """An optional signal, None when absent or entirely NaN (our writers' "not logged")."""
+    if values is None or values.size == 0 or bool(np.all(np.isnan(values))):
+        return None
+    return values

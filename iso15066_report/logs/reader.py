@@ -1,0 +1,249 @@
+"""``read_trial``: any trial file -> validated, clock-aligned :class:`Trial` (or our error).
+
+Order of work: read the bytes (SHA-256), decode by format (:mod:`.mcap_ros2`,
+:mod:`.mcap_json`, :mod:`.csv_format`), convert times, attach metadata (the MCAP record
+``iso15066``, else the ``[trials]`` table, else an error naming what is missing), choose the
+parameters (an explicit ``campaign.toml`` section wins over the file's, with a warning when they
+differ), validate (:mod:`.validate`), salvage or reject a truncated MCAP, align the clocks
+(:mod:`.align`).
+
+Salvage policy: a truncated or corrupt MCAP whose intact part holds both topics and a
+complete impact (the force falls back below the impact threshold after its peak) is read with a
+warning on ``Trial.warnings``; otherwise it is rejected naming the low-level error.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..actuator import ActuatorParams, ControllerParams
+from ..errors import LogFormatError, ReportError
+from .align import estimate_clock_offset
+from .campaign import CampaignConfig
+from .csv_format import FORCE_SUFFIX, decode_csv, force_csv_path
+from .decoded import DecodedLog
+from .mcap_io import describe_error, read_bytes, scan_mcap
+from .mcap_json import decode_json
+from .mcap_ros2 import Decoder, decode_ros2
+from .metadata import METADATA_NAME, meta_from_record, params_from_record, time_origin_from_record
+from .trial import Trial, TrialMeta
+from .units import NS_PER_UNIT, WALL_CLOCK_MIN_NS, time_to_seconds
+from .validate import check_decoded, impact_is_complete
+
+
+def _stem(path: Path) -> str:
+    name = path.name
+    for suffix in (FORCE_SUFFIX, ".csv", ".mcap"):
+        if name.endswith(suffix):
+            return name[: -len(suffix)]
+    return path.stem
+
+
+def _choose_params(
+    config: CampaignConfig, record: dict[str, str] | None, path: str
+) -> tuple[ActuatorParams, ControllerParams, list[str]]:
+    warnings: list[str] = []
+    chosen: list[Any] = []
+    for section, cls in (("actuator", ActuatorParams), ("controller", ControllerParams)):
+        configured = getattr(config, section)
+        embedded = params_from_record(record, section, cls) if record else None
+        if section in config.explicit_sections or embedded is None:
+            if embedded is not None and embedded != configured:
+                diffs = [
+                    f"{f.name} {getattr(embedded, f.name)!r} -> {getattr(configured, f.name)!r}"
+                    for f in dataclasses.fields(cls)
+                    if getattr(embedded, f.name) != getattr(configured, f.name)
+                ]
+                warnings.append(
+                    f"{path}: [{section}] of campaign.toml overrides the file's values: "
+                    + ", ".join(diffs)
+                )
+            chosen.append(configured)
+        else:
+            chosen.append(embedded)
+    return chosen[0], chosen[1], warnings
+
+
+def _seconds(decoded: dict[str, Any], origin_ns: int | None, time_unit: str) -> tuple[np.ndarray, np.ndarray, int | None]:
+    """Control and force times [s] from the log's start, and the wall-clock start [ns]."""
+    if "control_ns" in decoded:
+        control, force = decoded["control_ns"], decoded["force_ns"]
+        origin = origin_ns if origin_ns is not None else (int(control[0]) if control.size else 0)
+        start = origin if origin >= WALL_CLOCK_MIN_NS else None
+        return time_to_seconds(control, "ns", origin), time_to_seconds(force, "ns", origin), start
+    control, force = decoded["control_time"], decoded["force_time"]
+    per_unit = NS_PER_UNIT[time_unit]
+    first = control[0] if control.size else 0
+    if control.size and float(first) * per_unit >= WALL_CLOCK_MIN_NS:
+        origin: Any = int(first) if control.dtype.kind in "iu" else float(first)
+        start = int(origin * per_unit) if isinstance(origin, int) else int(round(origin * per_unit))
+    else:
+        origin, start = 0, None
+    return time_to_seconds(control, time_unit, origin), time_to_seconds(force, time_unit, origin), start
+
+
+def decode_file(
+    path: Path, config: CampaignConfig | None = None, decoder: Decoder = "fast"
+) -> DecodedLog:
+    """The signals, metadata and parameters of one trial file, not yet validated or aligned."""
+    path = Path(path)
+    config = config or CampaignConfig()
+    mapping = config.mapping
+    record: dict[str, str] | None = None
+    scan_error: Exception | None = None
+    name = str(path)
+    if path.name.endswith(".csv"):
+        if path.name.endswith(FORCE_SUFFIX):
+            raise LogFormatError(f"{path}: a device file; read its control file NAME.csv instead")
+        force_path = force_csv_path(path)
+        data = read_bytes(path)
+        force_data = read_bytes(force_path)
+        import hashlib
+
+        sha = hashlib.sha256(data).hexdigest()
+        actuator, controller, warnings = _choose_params(config, None, name)
+        decoded = decode_csv(path, data, force_path, force_data, mapping, actuator.torque_constant)
+    else:
+        data = read_bytes(path)
+        wanted = (mapping.control_topic, mapping.force_topic)
+        scan = scan_mcap(path, data, wanted)
+        sha = scan.sha256
+        scan_error = scan.error
+        missing = [topic for topic in wanted if topic not in scan.topics]
+        if missing:
+            present = ", ".join(sorted(scan.message_counts)) or "none"
+            cut = f"; the file is truncated or corrupt ({describe_error(scan_error)})" if scan_error else ""
+            raise LogFormatError(
+                f"{path}: missing topic{'s' if len(missing) > 1 else ''} "
+                f"{', '.join(repr(m) for m in missing)} (topics in the file: {present}){cut}"
+            )
+        record = scan.metadata.get(METADATA_NAME)
+        actuator, controller, warnings = _choose_params(config, record, name)
+        encoding = scan.topics[mapping.control_topic].message_encoding
+        try:
+            if encoding == "cdr":
+                decoded = decode_ros2(scan, mapping, actuator.torque_constant, decoder)
+            elif encoding == "json":
+                decoded = decode_json(scan, mapping, actuator.torque_constant)
+            else:
+                raise LogFormatError(
+                    f"{path}: topic '{mapping.control_topic}' has message encoding "
+                    f"{encoding!r}; expected cdr (ROS 2) or json"
+                )
+        except LogFormatError as error:
+            if scan_error is not None:
+                raise LogFormatError(
+                    f"{error}; the file is truncated or corrupt ({describe_error(scan_error)})"
+                ) from scan_error
+            raise
+    origin = time_origin_from_record(record) if record else None
+    t, force_t, start = _seconds(decoded, origin, mapping.units.time)
+    meta = _meta(path, record, config)
+    if meta.start_time_ns is None and start is not None and record is None:
+        meta = dataclasses.replace(meta, start_time_ns=start)
+    return DecodedLog(
+        path=name,
+        sha256=sha,
+        t=t,
+        force_t=force_t,
+        motor_position=decoded["motor_position"],
+        motor_torque=decoded["motor_torque"],
+        force=decoded["force"],
+        motor_velocity=decoded["motor_velocity"],
+        load_position=decoded["load_position"],
+        online_estimate=decoded["online_estimate"],
+        meta=dataclasses.replace(meta, source_file=path.name, sha256=sha),
+        actuator=actuator,
+        controller=controller,
+        start_time_ns=start,
+        error=scan_error,
+        warnings=warnings,
+    )
+
+
+def _meta(path: Path, record: dict[str, str] | None, config: CampaignConfig) -> TrialMeta:
+    if record is not None:
+        try:
+            return meta_from_record(record, _stem(path))
+        except (ValueError, TypeError) as error:
+            raise LogFormatError(f"{path}: bad '{METADATA_NAME}' metadata record: {error}") from error
+    entry = config.trial_entry(path.name)
+    if entry is None:
+        raise LogFormatError(
+            f"{path}: no trial metadata: neither an MCAP metadata record '{METADATA_NAME}' nor a "
+            f"[trials.\"{path.name}\"] entry in campaign.toml (body_region, speed_rpm, repetition)"
+        )
+    return entry.to_meta(_stem(path))
+
+
+def read_trial(
+    path: Path, config: CampaignConfig | None = None, *, align: bool = True, decoder: Decoder = "fast"
+) -> Trial:
+    """Read, validate and clock-align one trial file.
+
+    Parameters
+    ----------
+    path : Path
+        ``*.mcap`` or the control file ``NAME.csv`` of a CSV pair.
+    config : CampaignConfig, optional
+        The campaign's configuration (mapping, parameters, trials table); defaults otherwise.
+    align : bool
+        Estimate ``Trial.clock_offset`` (:mod:`.align`); False leaves it None.
+    decoder : {"fast", "rosbags"}
+        ROS 2 CDR decoder: the vectorised one or rosbags' ``deserialize_cdr``.
+
+    Raises
+    ------
+    LogFormatError
+        Naming the file and the problem (subclass ``AlignmentError`` for the clocks).
+    """
+    config = config or CampaignConfig()
+    try:
+        log = decode_file(path, config, decoder)
+    except ReportError:
+        raise
+    except Exception as error:  # noqa: BLE001 - last line of defence for corrupt input
+        raise LogFormatError(f"{path}: cannot decode ({describe_error(error)})") from error
+    settings = config.validation
+    warnings = list(log.warnings)
+    if log.error is not None:
+        complete = log.force.size > 0 and impact_is_complete(log.force, settings)
+        if not complete:
+            raise LogFormatError(
+                f"{path}: truncated or corrupt MCAP ({describe_error(log.error)}); the intact part "
+                f"({log.t.size} control and {log.force.size} force samples) does not hold a "
+                f"complete impact"
+            ) from log.error
+        warnings.append(
+            f"{path}: truncated or corrupt MCAP ({describe_error(log.error)}); salvaged the intact "
+            f"part ({log.t.size} control and {log.force.size} force samples, the impact is complete)"
+        )
+    check_decoded(log, settings)
+    assert log.meta is not None and log.actuator is not None and log.controller is not None
+    offset = None
+    if align:
+        offset = estimate_clock_offset(
+            log.t, log.motor_position, log.motor_torque, log.force_t, log.force, log.actuator,
+            max_offset=settings.max_clock_offset,
+            min_correlation=settings.min_alignment_correlation,
+            path=str(path),
+        ).offset
+    return Trial(
+        t=log.t,
+        motor_position=log.motor_position,
+        motor_torque=log.motor_torque,
+        force_t=log.force_t,
+        force=log.force,
+        meta=log.meta,
+        actuator=log.actuator,
+        controller=log.controller,
+        motor_velocity=log.motor_velocity,
+        load_position=log.load_position,
+        online_estimate=log.online_estimate,
+        clock_offset=offset,
+        warnings=tuple(warnings),
+    )

@@ -1,0 +1,138 @@
+"""Checks every decoded trial passes before it is analysed (DESIGN.md "Bad input").
+
+Each failure is a :class:`~iso15066_report.errors.LogFormatError` naming the file, the signal
+and the first bad index and time. Limits come from ``[validation]`` of ``campaign.toml``
+(:class:`~.campaign.ValidationSettings`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import LogFormatError
+from .campaign import ValidationSettings
+from .decoded import DecodedLog
+
+MIN_SAMPLES = 10
+"""Fewer samples than this on either clock cannot hold an impact."""
+
+_MAD_TO_SIGMA = 1.4826  # sigma of a normal distribution per median absolute deviation
+
+
+def check_times(path: str, name: str, t: np.ndarray, settings: ValidationSettings) -> None:
+    """Strictly increasing, finite, a plausible rate, no period more than the tolerance off.
+
+    The drift test: every sample period must lie within ``max_period_deviation`` (a fraction)
+    of the median period; gaps, bursts and a rate that drifts away all fail it.
+    """
+    if t.size < MIN_SAMPLES:
+        raise LogFormatError(f"{path}: {name} has {t.size} samples; at least {MIN_SAMPLES} needed")
+    _check_finite(path, name, t, None)
+    dt = np.diff(t)
+    bad = np.flatnonzero(dt <= 0.0)
+    if bad.size:
+        i = int(bad[0]) + 1
+        kind = "duplicated" if dt[i - 1] == 0.0 else "non-monotonic"
+        raise LogFormatError(
+            f"{path}: {name} timestamps are {kind} at index {i} (t = {t[i]:.6f} s after "
+            f"{t[i - 1]:.6f} s)"
+        )
+    period = float(np.median(dt))
+    rate = 1.0 / period
+    if not settings.min_rate <= rate <= settings.max_rate:
+        raise LogFormatError(
+            f"{path}: {name} sample rate {rate:.4g} Hz is outside {settings.min_rate:g} to "
+            f"{settings.max_rate:g} Hz (check the time unit of the mapping)"
+        )
+    deviation = np.abs(dt - period) / period
+    worst = np.flatnonzero(deviation > settings.max_period_deviation)
+    if worst.size:
+        i = int(worst[0]) + 1
+        raise LogFormatError(
+            f"{path}: {name} sample period drifts: {dt[i - 1] * 1e3:.4g} ms at index {i} "
+            f"(t = {t[i]:.6f} s) against the median {period * 1e3:.4g} ms (tolerance "
+            f"{settings.max_period_deviation:.0%})"
+        )
+
+
+def _check_finite(path: str, name: str, values: np.ndarray, t: np.ndarray | None) -> None:
+    bad = np.flatnonzero(~np.isfinite(values))
+    if bad.size:
+        i = int(bad[0])
+        when = f" (t = {t[i]:.6f} s)" if t is not None and i < t.size else ""
+        raise LogFormatError(f"{path}: signal '{name}' is {values[i]} at index {i}{when}")
+
+
+def force_noise(force: np.ndarray) -> float:
+    """[N] noise sigma of the force from its sample-to-sample differences (robust to impacts).
+
+    sigma = 1.4826 MAD(diff(force)) / sqrt(2): differencing removes the slow impact shape and
+    doubles the variance of white noise.
+    """
+    steps = np.diff(force)
+    return float(_MAD_TO_SIGMA * np.median(np.abs(steps - np.median(steps))) / np.sqrt(2.0))
+
+
+def check_decoded(log: DecodedLog, settings: ValidationSettings) -> None:
+    """Validate the signals of a decoded trial (raises ``LogFormatError``)."""
+    path = log.path
+    check_times(path, "control clock 't'", log.t, settings)
+    check_times(path, "force clock 'force_t'", log.force_t, settings)
+    signals = {
+        "motor_position": log.motor_position,
+        "motor_torque": log.motor_torque,
+        "motor_velocity": log.motor_velocity,
+        "load_position": log.load_position,
+        "online_estimate": log.online_estimate,
+    }
+    for name, values in signals.items():
+        if values is None:
+            continue
+        if values.shape != log.t.shape:
+            raise LogFormatError(
+                f"{path}: signal '{name}' has {values.size} samples, the control clock {log.t.size}"
+            )
+        _check_finite(path, name, values, log.t)
+    if log.force.shape != log.force_t.shape:
+        raise LogFormatError(
+            f"{path}: signal 'force' has {log.force.size} samples, its clock {log.force_t.size}"
+        )
+    _check_finite(path, "force", log.force, log.force_t)
+    _check_range(path, "force", log.force, log.force_t, settings.max_abs_force, "N")
+    _check_range(path, "motor_torque", log.motor_torque, log.t, settings.max_abs_motor_torque, "N m")
+    baseline = float(np.median(log.force))
+    rise = float(np.max(log.force)) - baseline
+    sigma = force_noise(log.force)
+    needed = max(settings.force_noise_multiple * sigma, settings.min_force_rise)
+    if not rise > needed:
+        raise LogFormatError(
+            f"{path}: signal 'force' never rises above its noise: peak {rise:.4g} N above the "
+            f"baseline {baseline:.4g} N, needed {needed:.4g} N ({settings.force_noise_multiple:g} x "
+            f"noise {sigma:.3g} N, at least {settings.min_force_rise:g} N)"
+        )
+
+
+def _check_range(path: str, name: str, values: np.ndarray, t: np.ndarray, limit: float, unit: str) -> None:
+    bad = np.flatnonzero(np.abs(values) > limit)
+    if bad.size:
+        i = int(bad[0])
+        raise LogFormatError(
+            f"{path}: signal '{name}' is {values[i]:.4g} {unit} at index {i} (t = {t[i]:.6f} s), "
+            f"beyond the plausible {limit:g} {unit}: units out of range (check the mapping)"
+        )
+
+
+def impact_is_complete(force: np.ndarray, settings: ValidationSettings, fraction: float = 0.05) -> bool:
+    """True when the force falls back below the impact threshold after its peak.
+
+    The threshold is DESIGN.md's: ``fraction`` of the peak above baseline and at least the
+    noise multiple. A truncated file is salvaged only when this holds for its intact part.
+    """
+    if force.size < MIN_SAMPLES:
+        return False
+    baseline = float(np.median(force))
+    peak_index = int(np.argmax(force))
+    rise = float(force[peak_index]) - baseline
+    threshold = max(fraction * rise, 3.0 * force_noise(force))
+    after = force[peak_index:] - baseline
+    return bool(rise > 0 and np.any(after < threshold))

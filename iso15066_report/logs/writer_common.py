@@ -1,0 +1,60 @@
+"""Pieces shared by the writers: the time origin, integer stamps, signals in mapping units."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .mapping import Mapping
+from .trial import Trial
+from .units import from_si
+
+DEFAULT_ORIGIN_NS = 1_000_000_000_000
+"""[ns] log time of ``t = 0`` when the trial has no wall-clock start (1000 s after the epoch:
+far below any wall-clock time, and leaves room for device stamps before the control start)."""
+
+
+def time_origin(trial: Trial) -> int:
+    """[ns] log time written for ``t = 0``: the trial's wall-clock start, else a fixed value."""
+    start = trial.meta.start_time_ns
+    return int(start) if start is not None else DEFAULT_ORIGIN_NS
+
+
+def stamps_ns(t: np.ndarray, origin_ns: int) -> np.ndarray:
+    """[ns] integer stamps ``origin + round(t * 1e9)``.
+
+    Times are quantised to 1 ns; a time that is ``integer_ns / 1e9`` reads back bit-identical
+    (the readers compute ``(stamp - origin) / 1e9``).
+    """
+    relative = np.rint(np.asarray(t, dtype=np.float64) * 1e9).astype(np.int64)
+    stamps = relative + np.int64(origin_ns)
+    if stamps.size and int(stamps.min()) < 0:
+        raise ValueError("times before the log time origin cannot be written as MCAP log times")
+    return stamps
+
+
+def signal_columns(trial: Trial, mapping: Mapping) -> dict[str, np.ndarray | None]:
+    """Every signal of ``trial`` in the units the mapping names (the inverse of the readers)."""
+    units = mapping.units
+    torque_constant = trial.actuator.torque_constant
+
+    def convert(values: np.ndarray | None, unit: str) -> np.ndarray | None:
+        return None if values is None else from_si(values, unit, torque_constant)
+
+    return {
+        "motor_position": convert(trial.motor_position, units.motor_position),
+        "motor_torque": convert(trial.motor_torque, units.motor_torque),
+        "motor_velocity": convert(trial.motor_velocity, units.motor_velocity),
+        "load_position": convert(trial.load_position, units.load_position),
+        "online_estimate": convert(trial.online_estimate, units.online_estimate),
+        "force": convert(trial.force, units.force),
+    }
+
+
+def force_vector(force: np.ndarray, axis: str) -> np.ndarray:
+    """``(n, 3)`` force vectors carrying ``force`` on ``axis`` (``norm``: along +z)."""
+    vectors = np.zeros((force.size, 3))
+    if axis == "norm":
+        vectors[:, 2] = force
+    else:
+        vectors[:, "xyz".index(axis[-1])] = -force if axis.startswith("-") else force
+    return vectors
