@@ -74,7 +74,6 @@ def _read_table(path: Path, data: bytes, mapping: Mapping) -> pd.DataFrame:
             io.BytesIO(data),
             sep=mapping.delimiter,
             decimal=mapping.decimal,
-            float_precision="round_trip",
             skipinitialspace=True,
         )
     except (ValueError, pd.errors.ParserError, UnicodeDecodeError) as error:
