@@ -312,23 +312,32 @@ def backward_drive_transfer(
     )
 
 
-def solve_bandwidth(transfer: Callable[..., Any], *args: float) -> float:
+def solve_bandwidth(
+    transfer: Callable[..., Any], *args: float, bracket: tuple[float, float] | None = None
+) -> float:
     """-3 dB bandwidth of Eq. 13 by root finding [rad/s]: the lowest omega at which
     ``|G(j omega)|`` falls through ``|G(0)| / sqrt(2)``.
 
-    The magnitude is scanned on a log grid (1e-3 to 1e7 rad/s, 2000 points) for the first
-    crossing from above, then refined with Brent's method to 1e-12 relative.
+    Without ``bracket`` the magnitude is scanned on a log grid (1e-3 to 1e7 rad/s, 4000 points)
+    for the first crossing from above; a notch narrower than the grid (F(s) near its
+    anti-resonance when ``J_L << i^2 J_M``) needs a ``bracket`` (lo, hi) with the crossing
+    inside. Brent's method then refines to 1e-12 relative.
     """
     target = abs(transfer(0.0, *args)) / math.sqrt(2.0)
-    grid = np.logspace(-3, 7, 2000)
-    excess = np.abs(transfer(1j * grid, *args)) - target
-    crossings = np.nonzero((excess[:-1] > 0) & (excess[1:] <= 0))[0]
-    if crossings.size == 0:
-        raise ValueError("no -3 dB crossing between 1e-3 and 1e7 rad/s")
-    k = int(crossings[0])
-    return float(
-        brentq(lambda w: abs(transfer(1j * w, *args)) - target, grid[k], grid[k + 1], rtol=1e-12)
-    )
+
+    def excess(w: float) -> float:
+        return float(abs(transfer(1j * w, *args)) - target)
+
+    if bracket is None:
+        grid = np.logspace(-3, 7, 4000)
+        above = np.abs(transfer(1j * grid, *args)) - target
+        crossings = np.nonzero((above[:-1] > 0) & (above[1:] <= 0))[0]
+        if crossings.size == 0:
+            raise ValueError("no -3 dB crossing found between 1e-3 and 1e7 rad/s")
+        lo, hi = float(grid[crossings[0]]), float(grid[crossings[0] + 1])
+    else:
+        lo, hi = bracket
+    return float(brentq(excess, lo, hi, xtol=1e-300, rtol=1e-12))
 
 
 def backward_bandwidth(
