@@ -153,3 +153,219 @@ def example_analysis() -> an.Analysis:
                   an.PackageVersion("numpy", "2.4.6")),
         command=("iso15066-report", "analyze", "logs", "-o", "out"),
     )
+
+
+# --------------------------------------------------------------------------- fixtures
+
+
+@pytest.fixture(scope="module")
+def analysis() -> an.Analysis:
+    return example_analysis()
+
+
+@pytest.fixture(scope="module")
+def html_text(analysis: an.Analysis, tmp_path_factory: pytest.TempPathFactory) -> str:
+    path = tmp_path_factory.mktemp("html") / "report.html"
+    render_html(analysis, path)
+    return path.read_text(encoding="utf-8")
+
+
+@pytest.fixture(scope="module")
+def pdf_file(analysis: an.Analysis, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("pdf") / "report.pdf"
+    render_pdf(analysis, path)
+    return path
+
+
+def _pdf_pages(path: Path) -> list[str]:
+    from pypdf import PdfReader
+
+    return [page.extract_text() or "" for page in PdfReader(str(path)).pages]
+
+
+def _squash(text: str) -> str:
+    return " ".join(text.replace("\u00a0", " ").split())
+
+
+def _html_words(html_text: str) -> str:
+    """The visible text of the HTML body, entities decoded, whitespace squashed."""
+    import html
+
+    body = html_text[html_text.index("<body>"):]
+    return _squash(html.unescape(re.sub(r"<[^>]+>", " ", body)))
+
+
+# --------------------------------------------------------------------------- HTML
+
+
+def test_html_escapes_every_string_from_the_logs(html_text: str) -> None:
+    # The campaign id, an operator name, a trial id, a warning and a rejection reason all hold
+    # a <script> element; autoescape must print each as text. The report has no script at all.
+    assert "<script" not in html_text.lower()
+    escaped = "&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt;"
+    # campaign id (title, running header, title page), operator, trial id (region table and
+    # appendix), warning, rejection reason (appendix and warnings): at least 7 places.
+    assert html_text.count(escaped) >= 7
+
+
+def test_html_is_self_contained_without_network_references(html_text: str) -> None:
+    # Only the SVG/XLink namespace URIs may look like URLs; nothing is fetched.
+    urls = set(re.findall(r"https?://[^\s\"')<>]+", html_text))
+    assert urls <= {"http://www.w3.org/2000/svg", "http://www.w3.org/1999/xlink"}
+    assert not re.search(r"""\b(src|href)=["'](?!#)""", html_text)
+    assert "@import" not in html_text
+    # One inline SVG per figure: 3 regions x (force-speed, observers) (+ Figure 3 when the
+    # actuator module tabulates it).
+    assert html_text.count("<svg ") in (6, 7)
+
+
+def test_inline_svg_ids_are_unique_in_the_page(html_text: str) -> None:
+    # Several matplotlib figures in one HTML page: a repeated id would make one figure's
+    # clip path or marker resolve to another's. Each figure has its own hash salt.
+    ids = re.findall(r'\bid="([^"]+)"', html_text)
+    assert len(ids) == len(set(ids)), sorted({i for i in ids if ids.count(i) > 1})[:5]
+
+
+def test_html_prints_the_numbers_of_the_analysis(html_text: str) -> None:
+    text = _html_words(html_text)
+    # Overall: 5200 rpm motor, 5200/222 = 23.42 rpm load, 23.42 rpm x 2 pi/60 x 0.145 m
+    # = 0.356 m/s at the contact point (hand computation).
+    assert "Motor speed 5200 rpm" in text
+    assert "Load (joint) speed 23.42 rpm" in text
+    assert "Contact-point speed 0.356 m/s" in text
+    assert "Limiting region: Face" in text
+    # The chest trial at 8000 rpm: peak 0.036 x 8000 + 1 = 289.0 N against the 280 N transient
+    # limit, margin -9.0 N = -3.2 % of the limit, FAIL.
+    assert "289.0 N none (< 0.5 s) -9.0 N -3.2 % FAIL" in text
+    # Summary row of the abdomen: 6 trials, max 0.03 x 6000 + 2 = 182.0 N, limit 220 N.
+    assert "Abdomen 6 182.0 N 220 N 7333 rpm 6900 rpm" in text
+    # Regions without trials are NOT ASSESSED, never PASS (12 ISO regions, 3 assessed).
+    assert text.count("NOT ASSESSED") >= 9
+    # gamma in the positive convention, as a percentage.
+    assert "+35.0 %" in text
+    # Skull/forehead and face: the standard advises against transient contact.
+    assert text.count("advises against any transient contact") == 1
+
+
+def test_html_lists_rejected_files_with_their_reasons(html_text: str) -> None:
+    text = _html_words(html_text)
+    assert "broken.mcap truncated MCAP: record at byte 1234 ends early" in text
+    assert "elbow_bad_region.mcap unknown body region 'elbw' <script>" in text
+
+
+def test_html_is_byte_identical_for_the_same_analysis(analysis: an.Analysis,
+                                                      html_text: str, tmp_path: Path) -> None:
+    again = tmp_path / "again.html"
+    render_html(an.Analysis.from_json(analysis.to_json()), again)
+    assert again.read_text(encoding="utf-8") == html_text
+    # Nothing from the wall clock: the only dates are the campaign's, from the logs.
+    years = set(re.findall(r"\b(20\d\d)-\d\d-\d\d\b", html_text))
+    assert years == {"2025"}
+
+
+# --------------------------------------------------------------------------- PDF
+
+
+def test_pdf_is_a4_with_page_numbers_and_every_region(pdf_file: Path) -> None:
+    from pypdf import PdfReader
+
+    reader = PdfReader(str(pdf_file))
+    pages = [_squash(p) for p in _pdf_pages(pdf_file)]
+    n = len(pages)
+    # Title, summary, 2 pages per region (3), actuator, appendix (2): about 10; bounded so
+    # an overflowing table (one row per page) or a lost section shows.
+    assert 7 <= n <= 14
+    for page in reader.pages:
+        # A4 is 210 x 297 mm = 595.28 x 841.89 pt (1 pt = 25.4/72 mm); 0.5 pt rounding.
+        assert float(page.mediabox.width) == pytest.approx(595.28, abs=0.5)
+        assert float(page.mediabox.height) == pytest.approx(841.89, abs=0.5)
+    for k, text in enumerate(pages, start=1):
+        assert f"Page {k} of {n}" in text
+    everything = " ".join(pages)
+    for name in ("Face", "Chest", "Abdomen"):
+        assert f"{name} PASS" in everything or f"{name} FAIL" in everything
+    assert "Chest FAIL" in everything and "Abdomen PASS" in everything
+    assert "<script>" in everything  # printed as text, not swallowed
+
+
+def test_pdf_is_byte_identical_with_source_date_epoch(analysis: an.Analysis, pdf_file: Path,
+                                                      tmp_path: Path,
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    # render_pdf sets SOURCE_DATE_EPOCH from the campaign start when the caller did not;
+    # a second run with it set explicitly to the same value gives the same bytes.
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", str(1_765_000_000))
+    again = tmp_path / "again.pdf"
+    render_pdf(analysis, again)
+    assert again.read_bytes() == pdf_file.read_bytes()
+
+
+# --------------------------------------------------------------------------- CSV
+
+
+def test_impacts_csv_round_trips_every_float(analysis: an.Analysis) -> None:
+    import csv
+
+    rows = list(csv.DictReader(io.StringIO(impacts_csv(analysis))))
+    assert tuple(rows[0].keys()) == IMPACT_COLUMNS
+    impacts = [(t, i) for t in analysis.trials for i in t.impacts]
+    assert len(rows) == len(impacts) == 15
+    for row, (trial, impact) in zip(rows, impacts):
+        assert row["trial_id"] == trial.trial_id
+        assert float(row["peak_force_N"]) == impact.peak_force  # repr round-trips exactly
+        assert float(row["hosm_nu"]) == impact.observers[1].nu
+        assert row["quasi_static_force_N"] == ""  # None is an empty cell, never "nan"
+
+
+def test_regions_csv_has_every_iso_region(analysis: an.Analysis) -> None:
+    import csv
+
+    rows = list(csv.DictReader(io.StringIO(regions_csv(analysis))))
+    assert tuple(rows[0].keys()) == REGION_COLUMNS
+    assert [r["body_region"] for r in rows] == list(iso.BODY_REGIONS)
+    by_key = {r["body_region"]: r for r in rows}
+    assert by_key["chest"]["verdict"] == "FAIL"
+    assert float(by_key["chest"]["conservative_speed_rpm"]) == 7400.0
+    assert by_key["neck"]["verdict"] == "NOT ASSESSED" and by_key["neck"]["n_trials"] == "0"
+    assert by_key["face"]["transient_contact_advised_against"] == "true"
+
+
+# --------------------------------------------------------------------------- browser
+
+CHROMIUM = Path("/usr/bin/chromium")
+
+
+def _chromium(url: str, profile: Path, screenshot: Path) -> str:
+    result = subprocess.run(
+        [str(CHROMIUM), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+         "--no-first-run", "--disable-background-networking", "--disable-component-update",
+         "--disable-sync", f"--user-data-dir={profile}", "--enable-logging=stderr", "--v=0",
+         "--window-size=1000,1400", f"--screenshot={screenshot}", url],
+        capture_output=True, text=True, timeout=120, check=False,
+    )
+    return result.stderr
+
+
+@pytest.mark.skipif(not CHROMIUM.exists(), reason="Debian chromium not installed (.ci/run)")
+def test_html_renders_in_headless_chromium_without_console_errors(
+        analysis: an.Analysis, tmp_path: Path) -> None:
+    from PIL import Image
+
+    report = tmp_path / "report.html"
+    render_html(analysis, report)
+    # Control: a page that logs an error proves console messages reach stderr here.
+    control = tmp_path / "control.html"
+    control.write_text("<html><body><script>console.error('control-error')</script></body></html>")
+    log = _chromium(control.as_uri(), tmp_path / "profile", tmp_path / "control.png")
+    assert "CONSOLE" in log and "control-error" in log
+
+    shot = tmp_path / "report.png"
+    log = _chromium(report.as_uri(), tmp_path / "profile", shot)
+    console = [line for line in log.splitlines() if ":CONSOLE" in line]
+    assert console == []
+    # The screenshot shows the page: the requested size, and not blank (the red FAIL box and
+    # black text make well over 1 % of the pixels non-white).
+    image = Image.open(shot).convert("L")
+    assert image.size == (1000, 1400)
+    histogram = image.histogram()
+    non_white = sum(histogram[:200]) / (image.size[0] * image.size[1])
+    assert non_white > 0.01

@@ -113,7 +113,7 @@ def _level(analysis: Analysis) -> str:
 
 def _campaign_rows(analysis: Analysis) -> tuple[Row, ...]:
     campaign = analysis.campaign
-    rows: list[Row] = [("Campaign", campaign.campaign_id), ("Device", campaign.device)]
+    rows: list[Row] = [("Device", campaign.device)]
     rows += [(label[:1].upper() + label[1:], value) for label, value in campaign.fields]
     rows.append(("Campaign folder", campaign.folder))
     rows.append(("Date of the campaign (from the logs)",

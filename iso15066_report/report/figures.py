@@ -55,6 +55,14 @@ def _to_svg(figure: Figure, figure_id: str) -> str:
     # Drop the XML declaration and DOCTYPE: the SVG is inlined into an HTML5 document.
     start = text.find("<svg")
     text = text[start:]
+    # The RDF metadata block names matplotlib's web site: not needed inline.
+    text = re.sub(r"<metadata>.*?</metadata>\s*", "", text, count=1, flags=re.DOTALL)
+    # matplotlib numbers its group ids per figure (figure_1, axes_1, ...): prefix every id and
+    # every reference with the figure id so several figures can share one HTML page.
+    prefix = f"{figure_id}-"
+    text = re.sub(r'\bid="([^"]+)"', lambda m: f'id="{prefix}{m.group(1)}"', text)
+    text = re.sub(r"url\(#([^)]+)\)", lambda m: f"url(#{prefix}{m.group(1)})", text)
+    text = re.sub(r'href="#([^"]+)"', lambda m: f'href="#{prefix}{m.group(1)}"', text)
     # Scale with the page: keep the viewBox, let CSS set the width.
     text = re.sub(r'<svg([^>]*?) width="[^"]*" height="[^"]*"', r"<svg\1", text, count=1)
     return text.replace("<svg ", f'<svg class="figure" role="img" aria-label="{figure_id}" ', 1)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import contextlib
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterator
+from typing import TYPE_CHECKING, Iterable, Iterator
 
 import jinja2
 
@@ -56,14 +56,18 @@ def html_from_view(view: ReportView) -> str:
     return template.render(view=view, css=jinja2.utils.markupsafe.Markup(css))
 
 
-def pdf_from_view(view: ReportView, path: Path, *, source_date_epoch: int | None = None) -> None:
-    """Write the PDF of a :class:`ReportView` to ``path`` (WeasyPrint, A4)."""
+def pdf_from_html(html: str, path: Path, *, source_date_epoch: int | None = None) -> None:
+    """Write the PDF of the report's HTML text to ``path`` (WeasyPrint, A4)."""
     import weasyprint  # slow import; only the PDF needs it
 
-    html = html_from_view(view)
     with _source_date_epoch(source_date_epoch):
         document = weasyprint.HTML(string=html, base_url=str(templates_dir()))
         document.write_pdf(str(path))
+
+
+def pdf_from_view(view: ReportView, path: Path, *, source_date_epoch: int | None = None) -> None:
+    """Write the PDF of a :class:`ReportView` to ``path`` (WeasyPrint, A4)."""
+    pdf_from_html(html_from_view(view), path, source_date_epoch=source_date_epoch)
 
 
 @contextlib.contextmanager
@@ -93,6 +97,22 @@ def render_html(analysis: "Analysis", path: Path) -> None:
 
     text = html_from_view(build_view(analysis))
     Path(path).write_bytes(text.encode("utf-8"))
+
+
+def render_reports(analysis: "Analysis", folder: Path, formats: Iterable[str]) -> list[Path]:
+    """Write ``report.html`` and/or ``report.pdf`` into ``folder``, drawing the figures once."""
+    from .assemble import build_view, campaign_epoch
+
+    wanted = set(formats)
+    html = html_from_view(build_view(analysis))
+    written = []
+    if "html" in wanted:
+        (folder / "report.html").write_bytes(html.encode("utf-8"))
+        written.append(folder / "report.html")
+    if "pdf" in wanted:
+        pdf_from_html(html, folder / "report.pdf", source_date_epoch=campaign_epoch(analysis))
+        written.append(folder / "report.pdf")
+    return written
 
 
 def render_pdf(analysis: "Analysis", path: Path) -> None:

@@ -1,0 +1,68 @@
+"""The summary ``analyze`` prints on the terminal (plain text, same wording as the report)."""
+
+from __future__ import annotations
+
+from ..analysis import Analysis
+from .assemble import region_name, speed
+from .view import NBSP, number
+
+_HEADER = ("Body region", "Trials", "Max force", "Limit", "Allowed speed", "Prediction bound",
+           "Verdict")
+
+
+def _plain(text: str) -> str:
+    return text.replace(NBSP, " ")
+
+
+def summary_table(analysis: Analysis) -> str:
+    """One line per assessed region, then the overall verdict and maximum speed.
+
+    Columns: region, trials, max peak force [N], transient limit [N], allowed speed where the
+    fit reaches the limit [rpm], the conservative speed of the prediction bound [rpm], verdict.
+    """
+    rows = [_HEADER]
+    for r in analysis.regions:
+        rows.append((r.name, str(r.n_trials), number(r.max_peak_force, 1, "N"),
+                     number(r.transient_force_limit, 0, "N"), speed(r.allowed_speed),
+                     speed(r.conservative_speed), r.verdict))
+    rows = [tuple(_plain(c) for c in row) for row in rows]
+    widths = [max(len(row[k]) for row in rows) for k in range(len(_HEADER))]
+    right = {1, 2, 3, 4, 5}
+    lines = []
+    for n, row in enumerate(rows):
+        cells = [c.rjust(w) if k in right else c.ljust(w)
+                 for k, (c, w) in enumerate(zip(row, widths))]
+        lines.append("  ".join(cells).rstrip())
+        if n == 0:
+            lines.append("  ".join("-" * w for w in widths))
+    overall = analysis.overall
+    lines.append("")
+    lines.append(f"Overall verdict: {overall.verdict}")
+    if overall.motor_speed_rpm is not None:
+        limiting = region_name(overall.limiting_region) if overall.limiting_region else "?"
+        lines.append(_plain(
+            f"Maximum permissible speed: {number(overall.motor_speed_rpm, 0, 'rpm')} motor, "
+            f"{number(overall.load_speed_rpm, 2, 'rpm')} load, "
+            f"{number(overall.contact_speed, 3, 'm/s')} at the contact point "
+            f"(limited by {limiting})"))
+    else:
+        lines.append(f"Maximum permissible speed: none ({overall.status})")
+    if overall.regions_not_assessed:
+        lines.append("Not assessed: " + ", ".join(region_name(k)
+                                                  for k in overall.regions_not_assessed))
+    for rejected in analysis.rejected:
+        lines.append(f"REJECTED {rejected.path}: {rejected.reason}")
+    return "\n".join(lines)
+
+
+def exit_code(analysis: Analysis) -> int:
+    """0 every assessed region passes, 1 any region fails, 2 any input rejected or nothing assessed.
+
+    Rejected input wins over a failing region: the assessment is incomplete, so the run must not
+    be read as a plain FAIL either.
+    """
+    if analysis.rejected or not analysis.regions:
+        return 2
+    if any(r.verdict == "FAIL" for r in analysis.regions):
+        return 1
+    return 0
