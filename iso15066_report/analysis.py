@@ -702,12 +702,12 @@ class InputFile(_Serialisable):
     sha256 : str
         Hex digest; empty when the file could not be read at all.
     status : str
-        ``"analysed"`` or ``"rejected"``.
+        ``"analysed"``, ``"rejected"`` or ``"configuration"`` (``campaign.toml``).
     """
 
     path: str
     sha256: str
-    status: Literal["analysed", "rejected"]
+    status: Literal["analysed", "rejected", "configuration"]
 
 
 @dataclass(frozen=True)

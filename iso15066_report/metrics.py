@@ -30,7 +30,7 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Protocol, Sequence
 
 import numpy as np
 
@@ -431,6 +431,22 @@ def eq26_as_printed(
     return -gamma_from_errors(nu_hosm, t_peak_hosm, nu_simple, t_peak_simple)
 
 
+class ImpactEstimate(Protocol):
+    """Anything with an impact's estimate metrics (:class:`EstimateMetrics`, or the report's
+    ``ObserverImpactMetrics``)."""
+
+    @property
+    def nu(self) -> float: ...
+    @property
+    def abs_nu(self) -> float: ...
+    @property
+    def peak_lag(self) -> float: ...
+    @property
+    def half_width(self) -> float | None: ...
+    @property
+    def integral_error(self) -> float | None: ...
+
+
 @dataclass(frozen=True)
 class Aggregate:
     """Mean and spread of an observer's metrics over impacts, with the counts behind them."""
@@ -450,7 +466,7 @@ def _mean(values: Sequence[float | None]) -> tuple[float | None, int]:
     return (float(np.mean(kept)) if kept else None), len(kept)
 
 
-def aggregate(metrics: Sequence[EstimateMetrics]) -> Aggregate:
+def aggregate(metrics: Sequence[ImpactEstimate]) -> Aggregate:
     """Aggregate :class:`EstimateMetrics` (one observer, several impacts).
 
     ``std_abs_nu`` is the sample standard deviation (ddof 1), None for fewer than 2 impacts.
@@ -477,7 +493,7 @@ def aggregate(metrics: Sequence[EstimateMetrics]) -> Aggregate:
 
 
 def paired_gamma(
-    hosm: Sequence[EstimateMetrics], simple: Sequence[EstimateMetrics]
+    hosm: Sequence[ImpactEstimate], simple: Sequence[ImpactEstimate]
 ) -> tuple[float | None, int]:
     """gamma over paired impacts (same impacts, both observers), and how many it stands on.
 

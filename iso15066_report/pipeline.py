@@ -1,0 +1,456 @@
+"""The campaign runner behind :func:`iso15066_report.compliance.analyze`.
+
+One trial at a time (:func:`analyze_trial`, pure: a :class:`Trial` in, a :class:`TrialOutcome`
+out, so it runs in worker processes): segment the measured force into impacts on the device
+clock, re-run both observers offline on the recorded motor position and torque, compare each
+estimate with the measured contact torque (force x lever arm on the control clock), check the
+limits. Then per region (in this process, in a fixed order): fits, speeds, energy model,
+observer aggregates, verdicts. The result does not depend on ``jobs``.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import datetime as _dt
+import hashlib
+import importlib.metadata
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterable, Sequence
+
+import numpy as np
+
+from . import __version__, metrics
+from .actuator import ActuatorParams, ControllerParams
+from .analysis import (
+    NOT_ASSESSED,
+    SCHEMA_VERSION,
+    Analysis,
+    AnalysisParameters,
+    AnalysisSettings,
+    CampaignInfo,
+    Check,
+    Gamma,
+    ImpactResult,
+    InputFile,
+    ObserverAggregate,
+    ObserverComparison,
+    ObserverImpactMetrics,
+    PackageVersion,
+    RegionResult,
+    RejectedInput,
+    Trace,
+    TrialResult,
+)
+from .compliance import (
+    QUASI_STATIC_FORCE,
+    TRANSIENT_FORCE,
+    combine,
+    force_check,
+    not_assessed_check,
+    overall_result,
+    pressure_checks,
+    region_assessment,
+    worst_check,
+)
+from .errors import CampaignConfigError, ReportError
+from .iso import BODY_REGIONS, body_region
+from .logs import CAMPAIGN_FILE, CampaignConfig, iter_campaign, load_campaign_config
+from .logs.discover import discover_trial_files
+from .logs.trial import Trial
+from .observers import OBSERVERS, ObserverParams, run_observer
+
+#: Points a representative trace keeps at most (JSON size).
+TRACE_POINTS = 400
+#: [s] a trace starts this long before onset and ends this long after the impact's end.
+TRACE_BEFORE, TRACE_AFTER = 0.2, 0.5
+#: Dependencies whose versions the report lists.
+DEPENDENCIES = ("numpy", "scipy", "numba", "statsmodels", "pandas", "mcap", "mcap-ros2-support",
+                "rosbags", "pydantic", "matplotlib", "jinja2", "weasyprint")
+
+
+@dataclass(frozen=True)
+class TrialOutcome:
+    """What :func:`analyze_trial` returns: the trial's row and its largest impact's trace."""
+
+    result: TrialResult
+    trace: Trace | None
+
+
+def _median_rate(t: np.ndarray) -> float:
+    if t.size < 2:
+        return 0.0
+    return float(1.0 / np.median(np.diff(t)))
+
+
+def _to_control(t: np.ndarray, measured: np.ndarray, impact: metrics.Impact,
+                offset: float) -> metrics.Impact | None:
+    """The same impact as indices on the control clock (None when outside its record)."""
+    onset = int(np.searchsorted(t, impact.onset_time + offset, side="left"))
+    end = int(np.searchsorted(t, impact.end_time + offset, side="right")) - 1
+    if onset >= t.size or end < 0 or end < onset:
+        return None
+    peak = onset + int(np.argmax(measured[onset : end + 1]))
+    return metrics.Impact(onset, peak, end, float(t[onset]), float(t[peak]), float(t[end]),
+                          float(measured[peak]), impact.threshold)
+
+
+def _trace(trial: Trial, measured: np.ndarray, corrected: dict[str, np.ndarray],
+           impact: metrics.Impact, index: int) -> Trace:
+    t = trial.t
+    start = int(np.searchsorted(t, impact.onset_time - TRACE_BEFORE))
+    stop = int(np.searchsorted(t, impact.end_time + TRACE_AFTER, side="right"))
+    step = max(1, math.ceil((stop - start) / TRACE_POINTS))
+    sl = slice(start, stop, step)
+
+    def pack(a: np.ndarray) -> tuple[float, ...]:
+        return tuple(float(v) for v in a[sl])
+
+    return Trace(trial_id=trial.meta.trial_id, source_file=trial.meta.source_file,
+                 impact_index=index, time=pack(t), measured_torque=pack(measured),
+                 simple_estimate=pack(corrected["simple"]), hosm_estimate=pack(corrected["hosm"]),
+                 decimation=step)
+
+
+def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
+                  settings: AnalysisSettings = AnalysisSettings()) -> TrialOutcome:
+    """Impacts, observer metrics and limit checks of one trial (no files, no plotting).
+
+    Parameters
+    ----------
+    trial : Trial
+        A validated, clock-aligned trial (``clock_offset`` None means equal clocks).
+    observer : ObserverParams
+        Gains of both observers, re-run offline on the recorded motor signals.
+    settings : AnalysisSettings
+        Segmentation and window settings.
+    """
+    region = body_region(trial.meta.body_region)
+    actuator = trial.actuator
+    offset = 0.0 if trial.clock_offset is None else float(trial.clock_offset)
+    t = trial.t
+    dt = float(np.median(np.diff(t)))
+    noise = metrics.device_noise_std(trial.force)
+    device_impacts = metrics.segment_impacts(
+        trial.force_t, trial.force, noise_std=noise,
+        threshold_fraction=settings.threshold_fraction, noise_factor=settings.noise_factor,
+        merge_gap=settings.merge_gap, min_duration=settings.min_impact_duration,
+    )
+    measured = trial.force_on_control_clock * actuator.lever_arm
+    estimates = {name: run_observer(name, trial.motor_position, trial.motor_torque, dt,
+                                    actuator, observer).estimate for name in OBSERVERS}
+    control = [_to_control(t, measured, imp, offset) for imp in device_impacts]
+    kept = [i for i, c in enumerate(control) if c is not None]
+    warnings: list[str] = list(trial.warnings)
+    impacts: list[ImpactResult] = []
+    trace: Trace | None = None
+    largest = -1.0
+    for position, (imp, ctl) in enumerate(zip(device_impacts, control)):
+        qs = metrics.quasi_static_force(trial.force_t, trial.force, imp,
+                                        settings.quasi_static_delay)
+        transient = force_check(TRANSIENT_FORCE, imp.peak_force, region.transient_force_limit)
+        quasi = force_check(QUASI_STATIC_FORCE, qs, region.quasi_static_force_limit,
+                            note="contact ended within 0.5 s of onset")
+        pressures = pressure_checks(region, imp.peak_force, qs, trial.meta.contact_area)
+        per_observer: list[ObserverImpactMetrics] = []
+        if ctl is None:
+            warnings.append(f"impact {position} at {imp.onset_time:.3f} s (device clock) lies "
+                            "outside the control record: no observer metrics")
+        else:
+            k = kept.index(position)
+            previous_end = control[kept[k - 1]].end if k > 0 else None  # type: ignore[union-attr]
+            next_onset = control[kept[k + 1]].onset if k + 1 < len(kept) else None  # type: ignore[union-attr]
+            corrected: dict[str, np.ndarray] = {}
+            for name in OBSERVERS:
+                m = metrics.estimate_metrics(
+                    t, measured, estimates[name], ctl, previous_end=previous_end,
+                    next_onset=next_onset, baseline_window=settings.baseline_window,
+                    tail=settings.tail_window,
+                )
+                corrected[name] = estimates[name] - m.baseline
+                per_observer.append(ObserverImpactMetrics(
+                    observer=name, baseline=m.baseline, measured_peak=m.measured_peak,
+                    estimated_peak=m.estimated_peak, nu=m.nu, abs_nu=m.abs_nu,
+                    peak_lag=m.peak_lag, half_width=m.half_width,
+                    integral_error=m.integral_error,
+                ))
+            if imp.peak_force > largest:
+                largest = imp.peak_force
+                trace = _trace(trial, measured, corrected, ctl, position)
+        checks = [transient, quasi, *pressures]
+        impacts.append(ImpactResult(
+            index=position, onset_time=ctl.onset_time if ctl else imp.onset_time + offset,
+            peak_time=ctl.peak_time if ctl else imp.peak_time + offset,
+            end_time=ctl.end_time if ctl else imp.end_time + offset, duration=imp.duration,
+            threshold=imp.threshold, peak_force=imp.peak_force, quasi_static_force=qs,
+            transient=transient, quasi_static=quasi, pressures=pressures,
+            verdict=combine([c.verdict for c in checks]), observers=tuple(per_observer),
+        ))
+    note = ""
+    if impacts:
+        peak_force = max(i.peak_force for i in impacts)
+        qs_values = [i.quasi_static_force for i in impacts if i.quasi_static_force is not None]
+        quasi_static = max(qs_values) if qs_values else None
+        transient = worst_check([i.transient for i in impacts], TRANSIENT_FORCE,
+                                region.transient_force_limit, "N")
+        quasi = worst_check([i.quasi_static for i in impacts], QUASI_STATIC_FORCE,
+                            region.quasi_static_force_limit, "N")
+        pressures = pressure_checks(region, peak_force, quasi_static, trial.meta.contact_area)
+        verdict = combine([i.verdict for i in impacts])
+    else:
+        peak_force = float(np.max(trial.force)) if trial.force.size else 0.0
+        quasi_static = None
+        threshold = metrics.impact_threshold(trial.force, noise=noise,
+                                             threshold_fraction=settings.threshold_fraction,
+                                             noise_factor=settings.noise_factor)
+        note = (f"no impact detected: the force never stays above {threshold:.3g} N for "
+                f"{settings.min_impact_duration * 1000:g} ms")
+        warnings.append(note)
+        transient = not_assessed_check(TRANSIENT_FORCE, region.transient_force_limit, "N", note)
+        quasi = not_assessed_check(QUASI_STATIC_FORCE, region.quasi_static_force_limit, "N",
+                                   note)
+        pressures = ()
+        verdict = NOT_ASSESSED
+    limit = region.transient_force_limit
+    result = TrialResult(
+        trial_id=trial.meta.trial_id, source_file=trial.meta.source_file,
+        sha256=trial.meta.sha256, body_region=region.key, speed_rpm=float(trial.meta.speed_rpm),
+        repetition=int(trial.meta.repetition), online_observer=trial.meta.online_observer,
+        start_time_ns=trial.meta.start_time_ns, clock_offset=trial.clock_offset,
+        sample_rate=_median_rate(t), device_sample_rate=_median_rate(trial.force_t),
+        noise_std=noise, peak_force=peak_force, quasi_static_force=quasi_static,
+        transient=transient, quasi_static=quasi, pressures=pressures,
+        margin=limit - peak_force, margin_percent=100.0 * (limit - peak_force) / limit,
+        verdict=verdict, impacts=tuple(impacts), warnings=tuple(warnings), note=note,
+    )
+    return TrialOutcome(result=result, trace=trace)
+
+
+# --------------------------------------------------------------------------- aggregation
+
+
+def observer_comparison(trials: Sequence[TrialResult], trace: Trace | None) -> ObserverComparison:
+    """Aggregates per observer and gamma over the impacts of ``trials`` (paired by impact)."""
+    paired = [i for t in trials for i in t.impacts
+              if {m.observer for m in i.observers} >= set(OBSERVERS)]
+    by_name = {name: [next(m for m in i.observers if m.observer == name) for i in paired]
+               for name in OBSERVERS}
+    aggregates = []
+    for name in OBSERVERS:
+        a = metrics.aggregate(by_name[name])
+        aggregates.append(ObserverAggregate(
+            observer=name, n_impacts=a.n_impacts, mean_abs_nu=a.mean_abs_nu,
+            std_abs_nu=a.std_abs_nu, mean_nu=a.mean_nu, n_half_width=a.n_half_width,
+            mean_half_width=a.mean_half_width, mean_peak_lag=a.mean_peak_lag,
+            mean_integral_error=a.mean_integral_error,
+        ))
+    value, n = metrics.paired_gamma(by_name["hosm"], by_name["simple"])
+    return ObserverComparison(tuple(aggregates), Gamma(value, n, metrics.GAMMA_CONVENTION), trace)
+
+
+def representative_trace(trials: Sequence[TrialResult],
+                         traces: dict[str, Trace | None]) -> Trace | None:
+    """The trace of the assessed trial whose peak force is closest to the region's median."""
+    candidates = [t for t in trials if t.verdict != NOT_ASSESSED and traces.get(t.source_file)]
+    if not candidates:
+        return None
+    median = float(np.median([t.peak_force for t in candidates]))
+    best = min(candidates, key=lambda t: abs(t.peak_force - median))  # first on ties
+    return traces[best.source_file]
+
+
+def _table_order(result: TrialResult) -> tuple[int, float, int, str]:
+    return (list(BODY_REGIONS).index(result.body_region), result.speed_rpm, result.repetition,
+            result.source_file)
+
+
+def assemble(
+    outcomes: Iterable[TrialOutcome],
+    rejected: Iterable[RejectedInput],
+    *,
+    actuator: ActuatorParams,
+    controller: ControllerParams,
+    observer: ObserverParams,
+    settings: AnalysisSettings,
+    campaign: CampaignInfo,
+    inputs: Sequence[InputFile] = (),
+) -> Analysis:
+    """The :class:`Analysis` from per-trial outcomes (any order in, one fixed order out)."""
+    outcomes = sorted(outcomes, key=lambda o: _table_order(o.result))
+    trials = tuple(o.result for o in outcomes)
+    traces = {o.result.source_file: o.trace for o in outcomes}
+    regions: list[RegionResult] = []
+    for key, region in BODY_REGIONS.items():
+        rows = [t for t in trials if t.body_region == key]
+        if not rows:
+            continue
+        comparison = observer_comparison(rows, representative_trace(rows, traces))
+        regions.append(region_assessment(region, rows, comparison, actuator=actuator,
+                                         controller=controller, alpha=settings.alpha))
+    starts = [t.start_time_ns for t in trials if t.start_time_ns is not None]
+    if starts:
+        date = _dt.datetime.fromtimestamp(min(starts) / 1e9, tz=_dt.timezone.utc).date()
+        campaign = CampaignInfo(campaign.campaign_id, campaign.device, campaign.fields,
+                                campaign.folder, min(starts), max(starts), date.isoformat())
+    return Analysis(
+        schema_version=SCHEMA_VERSION,
+        campaign=campaign,
+        parameters=AnalysisParameters(actuator, controller, observer, settings),
+        inputs=tuple(sorted(inputs, key=lambda f: f.path)),
+        rejected=tuple(sorted(rejected, key=lambda r: r.path)),
+        trials=trials,
+        regions=tuple(regions),
+        observers=observer_comparison(trials, None),
+        overall=overall_result(regions, actuator),
+        versions=package_versions(),
+    )
+
+
+def package_versions() -> tuple[PackageVersion, ...]:
+    """This package's version, then its dependencies' (``"not installed"`` when missing)."""
+    out = [PackageVersion("iso15066-report", __version__)]
+    for name in DEPENDENCIES:
+        try:
+            out.append(PackageVersion(name, importlib.metadata.version(name)))
+        except importlib.metadata.PackageNotFoundError:
+            out.append(PackageVersion(name, "not installed"))
+    return tuple(out)
+
+
+# --------------------------------------------------------------------------- the runner
+
+
+def _sha256(path: Path) -> str:
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:
+        return ""
+
+
+def _relative(path: str | Path, folder: Path) -> str:
+    p = Path(path)
+    try:
+        return p.relative_to(folder).as_posix() if p.is_absolute() else p.as_posix()
+    except ValueError:
+        return p.name
+
+
+def _campaign_info(config: CampaignConfig, folder: Path) -> CampaignInfo:
+    info = getattr(config, "campaign", None)
+    campaign_id = str(getattr(info, "id", "") or folder.name)
+    device = str(getattr(info, "device", ""))
+    fields = tuple((name, str(getattr(info, name))) for name in ("operator", "site", "date",
+                                                                   "notes")
+                   if getattr(info, name, ""))
+    date = str(getattr(info, "date", "")) or None
+    return CampaignInfo(campaign_id, device, fields, folder.name, None, None, date)
+
+
+def _settings(config: CampaignConfig, alpha: float | None) -> AnalysisSettings:
+    section = getattr(config, "analysis", None)
+    return AnalysisSettings(
+        alpha=float(alpha if alpha is not None else getattr(section, "alpha", 0.1)),
+        threshold_fraction=float(getattr(section, "force_threshold_fraction",
+                                         metrics.THRESHOLD_FRACTION)),
+        noise_factor=float(getattr(section, "noise_multiple", metrics.NOISE_FACTOR)),
+    )
+
+
+def run_analysis(
+    folder: Path | str,
+    *,
+    jobs: int = 1,
+    observer: ObserverParams | None = None,
+    alpha: float | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> Analysis:
+    """See :func:`iso15066_report.compliance.analyze`."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise CampaignConfigError(f"{folder}: not a campaign folder (no such directory)")
+    if jobs < 1:
+        raise ValueError(f"jobs must be at least 1, got {jobs}")
+    toml = folder / CAMPAIGN_FILE
+    config = load_campaign_config(toml) if toml.exists() else CampaignConfig()
+    observer = config.observer if observer is None else observer
+    settings = _settings(config, alpha)
+    files = [Path(p) for p in discover_trial_files(folder)]
+    total = len(files)
+    outcomes: list[TrialOutcome] = []
+    rejected: list[RejectedInput] = []
+    done = 0
+
+    def tick() -> None:
+        nonlocal done
+        done += 1
+        if progress is not None:
+            progress(done, total)
+
+    used: dict[str, tuple[ActuatorParams, ControllerParams]] = {}
+
+    def take(trial: Trial, outcome_or_error: TrialOutcome | BaseException) -> None:
+        used[trial.meta.source_file] = (trial.actuator, trial.controller)
+        if isinstance(outcome_or_error, BaseException):
+            if not isinstance(outcome_or_error, (ReportError, ValueError, FloatingPointError)):
+                raise outcome_or_error
+            rejected.append(RejectedInput(_relative(trial.meta.source_file, folder),
+                                          f"analysis failed: {outcome_or_error}"))
+        else:
+            outcomes.append(outcome_or_error)
+        tick()
+
+    items = iter_campaign(folder, config)
+    if jobs == 1:
+        for item in items:
+            if not isinstance(item, Trial):
+                rejected.append(RejectedInput(_relative(item.path, folder), item.reason))
+                tick()
+                continue
+            try:
+                result: TrialOutcome | BaseException = analyze_trial(item, observer, settings)
+            except (ReportError, ValueError, FloatingPointError) as error:
+                result = error
+            take(item, result)
+    else:
+        with cf.ProcessPoolExecutor(max_workers=jobs) as pool:
+            pending: dict[cf.Future[TrialOutcome], Trial] = {}
+
+            def drain(block_until: int) -> None:
+                while len(pending) > block_until:
+                    finished, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+                    for future in finished:
+                        trial = pending.pop(future)
+                        error = future.exception()
+                        take(trial, error if error is not None else future.result())
+
+            for item in items:
+                if not isinstance(item, Trial):
+                    rejected.append(RejectedInput(_relative(item.path, folder), item.reason))
+                    tick()
+                    continue
+                pending[pool.submit(analyze_trial, item, observer, settings)] = item
+                drain(2 * jobs)  # bounded: at most 2 x jobs trials in flight
+            drain(0)
+    rejected_paths = {r.path for r in rejected}
+    inputs = []
+    if toml.exists():
+        inputs.append(InputFile(toml.name, _sha256(toml), "configuration"))
+    sha_of = {o.result.source_file: o.result.sha256 for o in outcomes}
+    for path in files:
+        rel = _relative(path, folder)
+        status = "rejected" if rel in rejected_paths else "analysed"
+        inputs.append(InputFile(rel, sha_of.get(rel) or _sha256(folder / rel), status))
+        if path.suffix == ".csv":
+            companion = folder / rel.replace(".csv", ".force.csv")
+            if companion.exists():
+                inputs.append(InputFile(_relative(companion, folder), _sha256(companion), status))
+    first = min(outcomes, key=lambda o: _table_order(o.result), default=None)
+    # The parameters the trials were analysed with (the reader resolves campaign.toml against
+    # the file's own), taken from the first trial in table order; campaign.toml's otherwise.
+    actuator, controller = config.actuator, config.controller
+    if first is not None:
+        actuator, controller = used[first.result.source_file]
+    return assemble(outcomes, rejected, actuator=actuator, controller=controller,
+                    observer=observer, settings=settings,
+                    campaign=_campaign_info(config, folder), inputs=inputs)

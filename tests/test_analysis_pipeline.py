@@ -1,0 +1,222 @@
+"""analyze() and its parts on hand-made trials with a known answer.
+
+The trials are built here: a static link (motor position constant, so gravity and friction are
+zero and the plant is exact), the contact force a half-sine pulse of known peak on the device
+clock, and the motor torque exactly the one that balances the contact torque (tau_M = F l / i).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from iso15066_report import metrics, regression
+from iso15066_report.actuator import ActuatorParams, ControllerParams
+from iso15066_report.analysis import Analysis, AnalysisSettings, CampaignInfo, RejectedInput
+from iso15066_report.compliance import analyze
+from iso15066_report.iso import BODY_REGIONS, body_region
+from iso15066_report.logs import Trial, TrialMeta, write_trial
+from iso15066_report.observers import ObserverParams, run_observer
+from iso15066_report.pipeline import analyze_trial, assemble
+
+ACTUATOR = ActuatorParams()
+
+
+def make_trial(region: str, speed: float, repetition: int, peak: float, *,
+               offset: float = 0.0, starts: tuple[float, ...] = (1.0,), width: float = 0.3,
+               noise: float = 0.3, seed: int = 0, hold: float | None = None) -> Trial:
+    """A trial whose contact force is ``peak`` half-sines at ``starts`` (+ optional hold)."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(0.0, 3.0, 0.001)
+    device_t = np.arange(0.0, 3.0, 0.0005) - offset  # t_control = t_device + offset
+
+    def force_at(tc: np.ndarray) -> np.ndarray:
+        f = sum(np.where((tc > s) & (tc < s + width),
+                         peak * np.sin(np.pi * (tc - s) / width), 0.0) for s in starts)
+        if hold is not None:  # a clamp: held force from the first onset to 2.0 s
+            f = f + np.where((tc > starts[0]) & (tc < 2.0), hold, 0.0)
+        return np.asarray(f, dtype=np.float64)
+
+    meta = TrialMeta(trial_id=f"{region}_{speed:g}_r{repetition}", body_region=region,
+                     speed_rpm=speed, repetition=repetition,
+                     source_file=f"{region}_{speed:g}_r{repetition}.mcap",
+                     start_time_ns=1_765_000_000_000_000_000 + int(speed) * 1000 + repetition)
+    return Trial(t=t, motor_position=np.zeros_like(t),
+                 motor_torque=force_at(t) * ACTUATOR.lever_arm / ACTUATOR.gear_ratio,
+                 force_t=device_t, force=force_at(device_t + offset)
+                 + rng.normal(0.0, noise, device_t.size),
+                 meta=meta, actuator=ACTUATOR, clock_offset=offset)
+
+
+def test_trial_peak_margin_and_verdict_are_the_hand_values() -> None:
+    outcome = analyze_trial(make_trial("abdomen", 3000.0, 1, 180.0, noise=0.0))
+    row = outcome.result
+    assert len(row.impacts) == 1
+    # 2 kHz samples of a 0.3 s half-sine hit its peak within 1 - cos(pi 0.00025/0.3) ~ 3e-6.
+    assert row.peak_force == pytest.approx(180.0, rel=1e-5)
+    assert row.margin == pytest.approx(220.0 - 180.0, abs=1e-3)  # abdomen transient 220 N
+    assert row.margin_percent == pytest.approx(100 * 40 / 220, abs=1e-3)
+    assert row.transient.verdict == "PASS" and row.verdict == "PASS"
+    # 0.3 s contact: nothing after 0.5 s, so the quasi-static check passes without a value.
+    assert row.quasi_static.value is None and row.quasi_static.verdict == "PASS"
+    assert row.sample_rate == pytest.approx(1000.0) and row.device_sample_rate == pytest.approx(2000.0)
+    fail = analyze_trial(make_trial("abdomen", 6000.0, 1, 250.0)).result
+    assert fail.verdict == "FAIL" and fail.margin == pytest.approx(-30.0, abs=0.5)
+
+
+def test_clamp_fails_the_quasi_static_limit_but_not_the_transient_one() -> None:
+    # 60 N pulse on a 120 N hold until 2.0 s: peak 180 N < 220 N, but 120 N > 110 N after 0.5 s.
+    row = analyze_trial(make_trial("abdomen", 2000.0, 1, 60.0, hold=120.0, noise=0.0)).result
+    assert row.transient.verdict == "PASS"
+    assert row.quasi_static_force == pytest.approx(120.0, abs=1e-9)
+    assert row.quasi_static.verdict == "FAIL"
+    assert row.quasi_static.margin == pytest.approx(110.0 - 120.0, abs=1e-9)
+    assert row.verdict == "FAIL"
+
+
+def test_measured_torque_is_force_times_lever_arm_and_metrics_match_the_observers() -> None:
+    trial = make_trial("lower_legs", 3000.0, 1, 150.0, starts=(0.8, 1.9), seed=4)
+    row = analyze_trial(trial).result
+    assert len(row.impacts) == 2  # two contacts 1.1 s apart: two impacts, not one
+    dt = 0.001
+    for name in ("simple", "hosm"):
+        estimate = run_observer(name, trial.motor_position, trial.motor_torque, dt, ACTUATOR,
+                                ObserverParams()).estimate
+        measured = trial.force_on_control_clock * ACTUATOR.lever_arm
+        control = metrics.segment_impacts(trial.t, trial.force_on_control_clock)
+        for k, impact in enumerate(row.impacts):
+            got = next(m for m in impact.observers if m.observer == name)
+            # The measured peak is the device peak x l to the interpolation error (< 0.2 %).
+            assert got.measured_peak == pytest.approx(impact.peak_force * ACTUATOR.lever_arm,
+                                                      rel=2e-3)
+            direct = metrics.estimate_metrics(
+                trial.t, measured, estimate, control[k],
+                previous_end=control[k - 1].end if k else None,
+                next_onset=control[k + 1].onset if k + 1 < len(control) else None)
+            assert got.nu == pytest.approx(direct.nu, abs=1e-9)
+            assert got.half_width == pytest.approx(direct.half_width, abs=1e-9)
+
+
+def test_device_clock_offset_is_applied_before_comparing() -> None:
+    # The same contact recorded with the device clock 50 ms behind: identical results on the
+    # control clock (the offset is a multiple of the device period, so the samples coincide).
+    aligned = analyze_trial(make_trial("chest", 3000.0, 1, 150.0, noise=0.0)).result
+    shifted = analyze_trial(make_trial("chest", 3000.0, 1, 150.0, noise=0.0,
+                                       offset=0.05)).result
+    assert shifted.impacts[0].onset_time == pytest.approx(aligned.impacts[0].onset_time, abs=1e-9)
+    for a, b in zip(aligned.impacts[0].observers, shifted.impacts[0].observers):
+        assert b.nu == pytest.approx(a.nu, abs=1e-9)
+
+
+def test_trial_without_contact_is_not_assessed_and_kept_out_of_the_fit() -> None:
+    row = analyze_trial(make_trial("abdomen", 3000.0, 1, 0.0, noise=0.5)).result
+    assert row.impacts == () and row.verdict == "NOT ASSESSED"
+    assert "no impact detected" in row.note
+
+
+def _campaign(trials: list[Trial]) -> Analysis:
+    outcomes = [analyze_trial(t) for t in trials]
+    return assemble(outcomes, [RejectedInput("broken.mcap", "truncated MCAP")],
+                    actuator=ACTUATOR, controller=ControllerParams(), observer=ObserverParams(),
+                    settings=AnalysisSettings(),
+                    campaign=CampaignInfo("C", "dev", (), "logs", None, None, None))
+
+
+def test_region_fit_speeds_and_overall_minimum() -> None:
+    rng = np.random.default_rng(7)
+    slopes = {"abdomen": 0.030, "lower_legs": 0.020}  # [N/rpm]
+    trials = [make_trial(region, speed, rep, slope * speed + rng.normal(0, 3), seed=rep)
+              for region, slope in slopes.items()
+              for speed in (1000.0, 2000.0, 3000.0, 4000.0) for rep in (1, 2, 3)]
+    trials.append(make_trial("face", 1000.0, 1, 40.0))
+    analysis = _campaign(trials)
+    assert [r.key for r in analysis.regions] == ["face", "abdomen", "lower_legs"]  # table order
+    abdomen = analysis.region("abdomen")
+    rows = analysis.trials_of("abdomen")
+    assert [r.speed_rpm for r in rows] == sorted(r.speed_rpm for r in rows)
+    expected = regression.fit_both([r.speed_rpm for r in rows], [r.peak_force for r in rows],
+                                   limit=220.0, alpha=0.1)
+    assert abdomen.fits == expected  # the region's fits are the regression of its rows
+    chosen = abdomen.fit(abdomen.chosen_model)
+    assert abdomen.conservative_speed == chosen.conservative_speed
+    # Lower legs: 260 N limit at 0.020 N/rpm (~13 000 rpm) against abdomen's ~7300 rpm.
+    overall = analysis.overall
+    assert overall.limiting_region == "abdomen"
+    assert overall.motor_speed_rpm == abdomen.conservative_speed.speed_rpm
+    assert overall.load_speed_rpm == pytest.approx(overall.motor_speed_rpm / 222.0, rel=1e-12)
+    assert overall.contact_speed == pytest.approx(
+        overall.load_speed_rpm * 2 * math.pi / 60 * 0.145, rel=1e-12)
+    # Face has one speed: insufficient data, so it does not bound the maximum but is listed.
+    face = analysis.region("face")
+    assert face.conservative_speed.status == "insufficient data"
+    assert face.transient_contact_advised_against and "advises against" in face.verdict_reason
+    assert overall.regions_without_bound == ("face",)
+    assert set(overall.regions_not_assessed) == set(BODY_REGIONS) - {"face", "abdomen",
+                                                                       "lower_legs"}
+    assert overall.verdict == "PASS"
+
+
+def test_energy_model_uses_the_virtual_inertia_of_the_controller() -> None:
+    analysis = _campaign([make_trial("abdomen", s, 1, 0.03 * s) for s in (1e3, 2e3, 3e3)])
+    abdomen = analysis.region("abdomen")
+    # J_d = J_hat / 2 = 0.62225 kg m^2: m_R = J_d / l^2 = 29.60 kg; with J_hat 59.19 kg.
+    assert abdomen.energy_model.robot_mass == pytest.approx(0.62225 / 0.145**2, rel=1e-12)
+    assert abdomen.energy_model_reflected.robot_mass == pytest.approx(59.19, abs=0.01)
+    # DESIGN.md: with J_hat, v_max = 0.450 m/s = 6580 rpm at the motor.
+    assert abdomen.energy_model_reflected.contact_speed == pytest.approx(0.450, abs=5e-4)
+    # Smaller robot mass, smaller reduced mass, higher permitted speed.
+    assert abdomen.energy_model.contact_speed > abdomen.energy_model_reflected.contact_speed
+
+
+def test_observer_aggregates_count_the_impacts_they_stand_on() -> None:
+    trials = [make_trial("chest", s, r, 0.03 * s, starts=(0.6, 1.8), seed=r)
+              for s in (1e3, 2e3, 3e3) for r in (1, 2)]
+    analysis = _campaign(trials)
+    comparison = analysis.region("chest").observers
+    simple = next(a for a in comparison.aggregates if a.observer == "simple")
+    every = [m for t in analysis.trials for i in t.impacts for m in i.observers
+             if m.observer == "simple"]
+    assert simple.n_impacts == len(every) == 12  # 6 trials x 2 impacts
+    assert simple.mean_abs_nu == pytest.approx(np.mean([m.abs_nu for m in every]), rel=1e-12)
+    assert comparison.gamma.n_impacts <= 12
+    trace = comparison.trace
+    assert trace is not None and len(trace.time) <= 400
+    assert len(trace.time) == len(trace.measured_torque) == len(trace.hosm_estimate)
+
+
+@pytest.fixture(scope="module")
+def campaign_folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real campaign folder: ROS 2 MCAP files by the package's writer, one corrupt file."""
+    folder = tmp_path_factory.mktemp("campaign")
+    for speed in (1000.0, 2000.0, 3000.0):
+        for rep in (1, 2):
+            trial = make_trial("abdomen", speed, rep, 0.03 * speed + 2 * rep, seed=rep)
+            write_trial(trial, folder, f"abdomen_{int(speed)}_r{rep}")
+    data = (folder / "abdomen_1000_r1.mcap").read_bytes()
+    (folder / "zz_truncated.mcap").write_bytes(data[: len(data) // 3])
+    return folder
+
+
+def test_analyze_is_the_same_with_one_or_two_jobs_and_round_trips(campaign_folder: Path) -> None:
+    seen: list[tuple[int, int]] = []
+    one = analyze(campaign_folder, jobs=1, progress=lambda d, n: seen.append((d, n)))
+    two = analyze(campaign_folder, jobs=2)
+    assert one.to_json() == two.to_json()  # deterministic order and numbers whatever jobs
+    assert seen[-1] == (7, 7) and [d for d, _ in seen] == list(range(1, 8))
+    assert Analysis.from_json(one.to_json()) == one
+    assert [r.path for r in one.rejected] == ["zz_truncated.mcap"]
+    assert {f.path: f.status for f in one.inputs}["zz_truncated.mcap"] == "rejected"
+    assert len(one.trials) == 6
+    assert one.campaign.date == "2025-12-06"  # 1.765e18 ns after the epoch, from the logs
+    assert one.region("abdomen").verdict == "PASS"
+    assert json.loads(one.to_json())["overall"]["limiting_region"] == "abdomen"
+
+
+def test_alpha_argument_sets_the_band_level(campaign_folder: Path) -> None:
+    analysis = analyze(campaign_folder, alpha=0.05)
+    assert analysis.parameters.settings.alpha == 0.05
+    assert analysis.region("abdomen").fit("origin").alpha == 0.05
