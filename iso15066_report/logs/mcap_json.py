@@ -5,7 +5,9 @@ mcap ships no JSON decoder; :class:`JsonDecoderFactory` is ours (for
 ``json.loads`` over the joined messages. One flat object per message; field names come from
 ``[mapping.columns]``, units from ``[mapping.units]``; time from the ``columns.time`` field
 (``time_source = "header"``) or the MCAP log time (``"log"``). Our writer puts the time in
-seconds from the log's start, written with ``repr`` so floats round-trip exactly.
+seconds from the log's start, written with ``repr`` so floats round-trip exactly; a non-finite
+value is written as Python's ``NaN``/``Infinity`` token (and a ``null`` reads as NaN), so the
+validation, not the writer, rejects it.
 """
 
 from __future__ import annotations
@@ -67,7 +69,7 @@ def write_json_mcap(trial: Trial, mapping: Mapping) -> bytes:
     force_rows = list(zip(trial.force_t.tolist(), columns["force"].tolist()))
     control_ns = stamps_ns(trial.t, origin)
     force_ns = stamps_ns(trial.force_t, origin)
-    dumps = json.JSONEncoder(allow_nan=False, separators=(",", ":")).encode
+    dumps = json.JSONEncoder(allow_nan=True, separators=(",", ":")).encode
     force_keys = (names.force_time, names.force)
 
     def messages() -> Any:

@@ -1,0 +1,137 @@
+"""Bad trial files are rejected with a precise error: file, signal, first bad index or time."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+from logs_synth import synth_trial  # noqa: E402
+
+from iso15066_report.errors import AlignmentError, LogFormatError  # noqa: E402
+from iso15066_report.logs import CampaignConfig, Mapping, TrialEntry, Units, read_trial, write_trial  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def trial():
+    return synth_trial(duration=1.2)
+
+
+def _config(trial, **mapping):
+    return CampaignConfig(mapping=Mapping(**mapping), trials={"x.csv": TrialEntry.from_meta(trial.meta)})
+
+
+def _read(tmp_path, trial, fmt="csv", **mapping):
+    path = write_trial(trial, tmp_path, "x", fmt)[0]
+    return read_trial(path, _config(trial, **mapping))
+
+
+def _with(array, index, value):
+    out = np.array(array)
+    out[index] = value
+    return out
+
+
+@pytest.mark.parametrize("fmt", ["csv", "json-mcap", "ros2-mcap"])
+def test_nan_force_is_rejected_naming_signal_index_and_time(tmp_path, trial, fmt):
+    bad = trial.replace(force=_with(trial.force, 1000, np.nan))
+    with pytest.raises(LogFormatError, match=r"signal 'force' is nan at index 1000 \(t = 0\.500000 s\)") as caught:
+        _read(tmp_path, bad, fmt)
+    assert str(caught.value).startswith(str(tmp_path / "x."))
+
+
+def test_infinite_motor_torque_is_rejected(tmp_path, trial):
+    bad = trial.replace(motor_torque=_with(trial.motor_torque, 42, np.inf))
+    with pytest.raises(LogFormatError, match=r"signal 'motor_torque' is inf at index 42 \(t = 0\.042000 s\)"):
+        _read(tmp_path, bad)
+
+
+def test_partly_missing_optional_signal_is_rejected_not_dropped(tmp_path, trial):
+    # An optional signal that is NaN everywhere reads as absent; NaN at one sample is bad data.
+    bad = trial.replace(online_estimate=_with(trial.online_estimate, 7, np.nan))
+    with pytest.raises(LogFormatError, match=r"signal 'online_estimate' is nan at index 7"):
+        _read(tmp_path, bad, "ros2-mcap")
+
+
+@pytest.mark.parametrize("fmt", ["csv", "ros2-mcap"])
+def test_duplicated_control_timestamp_is_rejected(tmp_path, trial, fmt):
+    bad = trial.replace(t=_with(trial.t, 500, trial.t[499]))
+    with pytest.raises(LogFormatError, match=r"control clock 't' timestamps are duplicated at index 500 \(t = 0\.499000 s"):
+        _read(tmp_path, bad, fmt)
+
+
+def test_non_monotonic_device_timestamp_is_rejected(tmp_path, trial):
+    bad = trial.replace(force_t=_with(trial.force_t, 300, trial.force_t[298]))
+    with pytest.raises(LogFormatError, match=r"force clock 'force_t' timestamps are non-monotonic at index 300 \(t = 0\.149000 s after 0\.149500 s\)"):
+        _read(tmp_path, bad)
+
+
+def test_gap_in_the_control_clock_is_a_drifting_rate(tmp_path, trial):
+    # Samples 600.. shifted by 1 ms: one period of 2 ms against the median 1 ms (100 % > 50 %).
+    t = np.array(trial.t)
+    t[600:] += 0.001
+    with pytest.raises(LogFormatError, match=r"sample period drifts: 2 ms at index 600 .* median 1 ms \(tolerance 50%\)"):
+        _read(tmp_path, trial.replace(t=t))
+
+
+def test_wrong_time_unit_is_caught_by_the_sample_rate(tmp_path, trial):
+    # Times written in s but declared ms: a 1 ms period reads as 1 us, i.e. 1 MHz.
+    with pytest.raises(LogFormatError, match=r"sample rate 1e\+06 Hz is outside 10 to 100000 Hz \(check the time unit"):
+        _read(tmp_path, trial, units=Units(time="ms"))
+
+
+def test_force_in_newton_declared_as_kilonewton_is_out_of_range(tmp_path, trial):
+    # The synthetic peak is about 357 N; read as kN it is 357 kN, beyond the plausible 20 kN.
+    with pytest.raises(LogFormatError, match=r"signal 'force' is .* beyond the plausible 20000 N: units out of range"):
+        _read(tmp_path, trial, units=Units(force="kN"))
+
+
+def test_force_that_never_rises_above_its_noise_is_rejected(tmp_path, trial):
+    noise = 0.2 * np.random.default_rng(1).standard_normal(trial.force.size)
+    with pytest.raises(LogFormatError, match=r"signal 'force' never rises above its noise"):
+        _read(tmp_path, trial.replace(force=noise))
+
+
+def test_missing_csv_column_names_the_column_and_lists_the_others(tmp_path, trial):
+    with pytest.raises(LogFormatError, match=r"x\.csv: no column 'torque' \(columns: t, motor_position, motor_torque"):
+        _read(tmp_path, trial, columns={"motor_torque": "torque"})
+
+
+def test_non_numeric_csv_cell_names_column_and_row(tmp_path, trial):
+    path = write_trial(trial, tmp_path, "x", "csv")[1]
+    lines = path.read_text().splitlines()
+    lines[11] = lines[11].split(",")[0] + ",12.5N"
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(LogFormatError, match=r"x\.force\.csv: column 'force' row 11: '12\.5N' is not a number"):
+        read_trial(tmp_path / "x.csv", _config(trial))
+
+
+def test_missing_force_csv_is_named(tmp_path, trial):
+    write_trial(trial, tmp_path, "x", "csv")[1].unlink()
+    with pytest.raises(LogFormatError, match=r"x\.force\.csv: cannot read file"):
+        read_trial(tmp_path / "x.csv", _config(trial))
+
+
+def test_missing_topic_and_joint_are_named(tmp_path, trial):
+    with pytest.raises(LogFormatError, match=r"missing topic '/wrench' \(topics in the file: /force, /joint_states\)"):
+        _read(tmp_path, trial, "ros2-mcap", force_topic="/wrench")
+    with pytest.raises(LogFormatError, match=r"topic '/joint_states' has no joint 'wheel' \(joints: motor, load\)"):
+        _read(tmp_path, trial, "ros2-mcap", motor_joint="wheel")
+    with pytest.raises(LogFormatError, match=r"topic '/joint_states' has no field 'pos' \(fields: t, motor_position"):
+        _read(tmp_path, trial, "json-mcap", columns={"motor_position": "pos"})
+
+
+def test_unalignable_device_clock_is_an_alignment_error(tmp_path, trial):
+    # Device stamps 0.3 s earlier: the true offset is 0.335 s, outside a +-0.05 s search
+    # window, so the best candidate lies on the window's edge.
+    shifted = trial.replace(force_t=trial.force_t - 0.3)
+    config = _config(trial)
+    from dataclasses import replace
+
+    config = replace(config, validation=config.validation.model_copy(update={"max_clock_offset": 0.05}))
+    path = write_trial(shifted, tmp_path, "x", "csv")[0]
+    with pytest.raises(AlignmentError, match=r"cannot align the device clock"):
+        read_trial(path, config)
