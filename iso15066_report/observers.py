@@ -153,6 +153,16 @@ def _sign(x: float) -> float:
 
 
 @njit(cache=True)
+def _signed_sqrt(x: float) -> float:
+    """``|x|^(1/2) sign(x)`` (correctly rounded sqrt, identical in numba and Python)."""
+    if x > 0.0:
+        return math.sqrt(x)
+    if x < 0.0:
+        return -math.sqrt(-x)
+    return 0.0
+
+
+@njit(cache=True)
 def _signed_power(x: float, exponent: float) -> float:
     """``|x|^exponent sign(x)``."""
     if x > 0.0:
@@ -271,7 +281,7 @@ def _hosm_kernel(
         error = theta - z1  # output error theta_L - C z
         # Levant differentiator, Eq. 19 with the 1/2 exponent of erratum 2
         v1_dot = -k1 * _signed_power(v1 - error, 2.0 / 3.0) + v2
-        v2_dot = -k2 * _signed_power(v2 - v1_dot, 0.5) + v3
+        v2_dot = -k2 * _signed_sqrt(v2 - v1_dot) + v3
         v3_dot = -k3 * _sign(v3 - v2_dot)
         v1 += dt * v1_dot
         v2 += dt * v2_dot
@@ -381,6 +391,14 @@ def _py_sign(x: float) -> float:
     return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)
 
 
+def _py_signed_sqrt(x: float) -> float:
+    if x > 0.0:
+        return math.sqrt(x)
+    if x < 0.0:
+        return -math.sqrt(-x)
+    return 0.0
+
+
 def _py_signed_power(x: float, exponent: float) -> float:
     if x > 0.0:
         return x**exponent
@@ -472,7 +490,7 @@ class HosmObserver:
         theta = motor_position / self._i
         error = theta - self._z1
         v1_dot = -self._k1 * _py_signed_power(self._v1 - error, 2.0 / 3.0) + self._v2
-        v2_dot = -self._k2 * _py_signed_power(self._v2 - v1_dot, 0.5) + self._v3
+        v2_dot = -self._k2 * _py_signed_sqrt(self._v2 - v1_dot) + self._v3
         v3_dot = -self._k3 * _py_sign(self._v3 - v2_dot)
         self._v1 += dt * v1_dot
         self._v2 += dt * v2_dot
