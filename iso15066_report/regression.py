@@ -162,7 +162,10 @@ def residual_diagnostics(speed_rpm: np.ndarray, residuals: np.ndarray) -> tuple[
     x = np.asarray(speed_rpm, dtype=np.float64)
     r = np.asarray(residuals, dtype=np.float64)
     n = r.size
-    degenerate = not np.ptp(r) > 1e-12 * max(1.0, float(np.max(np.abs(r))))
+    scale = max(1.0, float(np.max(np.abs(r)))) if n else 1.0
+    degenerate = n == 0 or not np.ptp(r) > 1e-12 * scale
+    # Breusch-Pagan regresses the squared residuals; all equal leaves it 0/0.
+    flat_squares = n == 0 or not np.ptp(r * r) > 1e-12 * scale * scale
     out = []
     name = "Shapiro-Wilk normality"
     if n < MIN_N_NORMALITY:
@@ -178,8 +181,9 @@ def residual_diagnostics(speed_rpm: np.ndarray, residuals: np.ndarray) -> tuple[
     if n < MIN_N_HETEROSCEDASTICITY:
         out.append(Diagnostic(name, None, None, None,
                               f"not run: n = {n} < {MIN_N_HETEROSCEDASTICITY}"))
-    elif degenerate:
-        out.append(Diagnostic(name, None, None, None, "not run: residuals are all equal"))
+    elif flat_squares:
+        out.append(Diagnostic(name, None, None, None,
+                              "not run: squared residuals are all equal"))
     else:
         lm, p, _, _ = het_breuschpagan(r, sm.add_constant(x, has_constant="add"))
         out.append(Diagnostic(name, float(lm), float(p), bool(p >= DIAGNOSTIC_LEVEL),
@@ -248,7 +252,10 @@ def fit_force_speed(
     if model == "intercept":
         b0, b1 = float(params[0]), float(params[1])
         b0_se: float | None = float(bse[0])
-        b0_p: float | None = float(result.pvalues[0])
+        p_value = float(result.pvalues[0])
+        # A fit exact to round-off has no meaningful test of the intercept: None, not noise.
+        exact = math.sqrt(scale) <= 1e-10 * float(np.max(np.abs(y)))
+        b0_p: float | None = p_value if math.isfinite(p_value) and not exact else None
         b1_se = float(bse[1])
     else:
         b0, b1, b0_se, b0_p, b1_se = 0.0, float(params[0]), None, None, float(bse[0])
@@ -311,8 +318,11 @@ def choose_model(intercept_fit: ForceSpeedFit, origin_fit: ForceSpeedFit) -> tup
     intercept differs from zero at the fits' level alpha (two-sided t-test), in which case the
     data contradict proportionality and the intercept model is used.
     """
-    if intercept_fit.status != "fitted" or intercept_fit.intercept_p_value is None:
+    if intercept_fit.status != "fitted":
         return "origin", "through the origin (Eq. 27); too few distinct speeds to test an intercept"
+    if intercept_fit.intercept_p_value is None:
+        return "origin", ("through the origin (Eq. 27); the residuals are zero, so the intercept "
+                          "cannot be tested")
     p = intercept_fit.intercept_p_value
     alpha = intercept_fit.alpha
     if p < alpha:
