@@ -1,0 +1,514 @@
+"""Virtual twin of the single-joint test rig: one simulated collision test -> :class:`Trial`.
+
+The paper validated its analysis against a Simulink virtual twin (seed Section 5.1, 5.4); this is
+the package's own:
+
+- plant: the double-inertia model Eq. 4a-c with friction Eq. 6 and gravity Eq. 22, hitting a
+  contact pad with the body region's spring constant (:mod:`iso15066_report.twin_plant`);
+- controller: the impedance law Eq. 21 in its corrected form (DESIGN.md erratum 3) at 1 kHz,
+  fed by the online observer of the trial (simple DOB Eq. 18 or HOSM DOB Eq. 19-20, the
+  streaming objects of :mod:`iso15066_report.observers`);
+- reference: the LSPB move 180 deg -> 270 deg at the commanded motor speed
+  (:mod:`iso15066_report.twin_trajectory`), the pad inside its constant-speed part;
+- sensors: a motor encoder with a count per revolution, a current measurement with noise and a
+  reporting resolution, a force device at 2 kHz with noise, a resolution and its own clock,
+  offset from the controller's. All randomness comes from one ``numpy.random.Generator`` seeded
+  by the scenario.
+
+The controller, once per control period k (``dt`` = 1 ms):
+
+1. read the encoder, ``theta_L = theta_M / i``;
+2. ``e = theta_ref - theta_L``, ``e' = omega_ref - omega_hat`` with ``omega_hat`` the encoder
+   speed through the drive's low-pass (``TwinScenario.speed_cutoff``; or the observer's speed)
+   and the disturbance estimate ``tau_d_hat`` the observer returned at k - 1 (one sample of
+   delay: the streaming step takes the torque of its own sample);
+3. Eq. 21 corrected: ``tau_M = J_hat / (i J_d) (J_d theta_ref'' + C_d e' + K_d e - tau_d_hat)
+   + tau_f_hat + (tau_g_hat + tau_d_hat) / i`` with ``tau_f_hat`` Eq. 6 at ``i omega_hat`` (the
+   same smoothed sign as the plant) and ``tau_g_hat`` Eq. 22 at the encoder angle; saturated
+   at ``max_motor_torque``;
+4. the drive applies tau_M for the period; the current sensor reports it with noise; the observer
+   steps with (encoder, measured torque). So running the same observer offline on the logged
+   ``motor_position`` and ``motor_torque`` reproduces ``online_estimate`` (up to the rounding of
+   the logged estimate).
+
+Inserting step 3 into Eq. 16 with perfect knowledge gives Eq. 23,
+``J_d e'' + C_d e' + K_d e = tau_d``: the link feels the virtual inertia J_d.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .actuator import RPM, ActuatorParams, ControllerParams
+from .iso import body_region, region_key
+from .logs.trial import GroundTruth, Trial, TrialMeta
+from .observers import HosmObserver, ObserverName, ObserverParams, SimpleObserver
+from .twin_plant import NO_PAD, PlantParams, gearbox_damping, integrate_period
+from .twin_trajectory import LspbMove
+
+
+@dataclass(frozen=True)
+class TwinScenario:
+    """One simulated collision test: what is hit, how fast, and the rig's sensors.
+
+    Attributes
+    ----------
+    body_region : str
+        Body region (key, name or alias of :data:`iso15066_report.iso.BODY_REGIONS`); its spring
+        constant K is the pad's.
+    speed_rpm : float
+        [rpm] commanded MOTOR speed of the move (load speed ``speed_rpm / i``).
+    repetition : int
+        1-based repetition index.
+    online_observer : {"simple", "hosm"}
+        Observer that feeds the controller.
+    seed : int
+        Seed of the trial's random generator (noise, pad scatter, clock offset).
+    trial_id : str or None
+        Defaults to ``"<region>_<speed:05d>rpm_r<repetition>"``.
+    start_angle_deg, end_angle_deg, pad_angle_deg : float
+        [deg] the move (seed Section 5.3: 180 -> 270) and where the pad is touched.
+    blend_acceleration : float
+        [rad/s^2] load-side acceleration of the LSPB blends.
+    rest_before_move, record_after_contact : float
+        [s] log time before the move starts, and after the reference reaches the pad.
+    pad_damping : float
+        [s/m] Hunt-Crossley damping of the pad, ``F = K delta (1 + lambda delta')``
+        (:mod:`iso15066_report.twin_plant`); 0.5 s/m: restitution about 0.9 at 0.3 m/s.
+    pad_stiffness_scatter : float
+        [-] relative standard deviation of the pad spring from trial to trial (placement, pad
+        wear): repetitions scatter as real ones do.
+    gearbox_damping_ratio : float
+        [-] structural damping of the gearbox mode (see :mod:`iso15066_report.twin_plant`).
+    friction_smoothing_speed : float
+        [rad/s] motor speed scale of the smoothed sign of Eq. 6 (plant and controller).
+    speed_cutoff : float or None
+        [Hz] the controller's load speed (damping term of Eq. 21, friction model) is the
+        encoder's backward difference through a first-order low-pass at this cutoff (a drive's
+        speed filter). None: use the online observer's speed estimate instead (seed Fig. 4);
+        with the simple DOB's slow low-pass that delays the damping and makes re-impacts grow.
+    control_period : float
+        [s] controller and observer period (1 kHz, seed Section 5.1).
+    substeps : int
+        RK4 sub-steps per control period (10: 100 us).
+    encoder_counts_per_rev : int
+        Motor encoder counts per motor revolution (after quadrature).
+    current_noise : float
+        [A] standard deviation of the measured motor current (torque = current x k_t).
+    torque_decimals, estimate_decimals : int
+        The logged motor torque [N m] and online estimate [N m] are rounded to this many
+        decimals (the drive's reporting resolution; 5: 10 uN m, about 0.3 mA). The controller
+        and observer work with the rounded torque, so an offline re-run on the log reproduces
+        the online estimate up to its own rounding.
+    force_sample_rate : float
+        [Hz] force device rate (PRMS: 2 kHz).
+    force_noise : float
+        [N] standard deviation of the measured force.
+    force_decimals : int
+        The measured force is rounded to this many decimals (1: 0.1 N resolution).
+    clock_offset : float or None
+        [s] ``t_control = t_device + offset``; None draws it uniformly in
+        ``+-max_clock_offset``.
+    max_clock_offset : float
+        [s] range of the drawn clock offset.
+    start_time_ns : int or None
+        Wall-clock start of the log [ns since the Unix epoch] written into the metadata.
+    """
+
+    body_region: str
+    speed_rpm: float
+    repetition: int = 1
+    online_observer: ObserverName = "hosm"
+    seed: int = 0
+    trial_id: str | None = None
+    start_angle_deg: float = 180.0
+    end_angle_deg: float = 270.0
+    pad_angle_deg: float = 225.0
+    blend_acceleration: float = 30.0
+    rest_before_move: float = 0.1
+    record_after_contact: float = 0.8
+    pad_damping: float = 0.5
+    pad_stiffness_scatter: float = 0.03
+    gearbox_damping_ratio: float = 0.05
+    friction_smoothing_speed: float = 0.5
+    speed_cutoff: float | None = 50.0
+    control_period: float = 1.0e-3
+    substeps: int = 10
+    encoder_counts_per_rev: int = 16384
+    current_noise: float = 0.02
+    torque_decimals: int = 5
+    estimate_decimals: int = 4
+    force_sample_rate: float = 2000.0
+    force_noise: float = 0.5
+    force_decimals: int = 1
+    clock_offset: float | None = None
+    max_clock_offset: float = 0.15
+    start_time_ns: int | None = None
+
+    @property
+    def name(self) -> str:
+        """The trial id (and file stem)."""
+        if self.trial_id is not None:
+            return self.trial_id
+        return f"{region_key(self.body_region)}_{int(round(self.speed_rpm)):05d}rpm_r{self.repetition}"
+
+    def move(self, actuator: ActuatorParams) -> LspbMove:
+        """The reference move at the commanded speed (load speed = motor speed / i)."""
+        return LspbMove(
+            start=math.radians(self.start_angle_deg),
+            end=math.radians(self.end_angle_deg),
+            speed=self.speed_rpm * RPM / actuator.gear_ratio,
+            acceleration=self.blend_acceleration,
+            start_time=self.rest_before_move,
+        )
+
+
+@dataclass(frozen=True)
+class LoopResult:
+    """Raw signals of one closed-loop run, on the control clock (one value per period).
+
+    Attributes
+    ----------
+    t : ndarray
+        [s] control sample times ``k dt``.
+    motor_position : ndarray
+        [rad] encoder reading.
+    motor_torque : ndarray
+        [N m] measured motor torque (current sensor x k_t).
+    applied_torque : ndarray
+        [N m] torque the drive applied (after saturation).
+    online_estimate, online_velocity : ndarray
+        [N m], [rad/s] observer outputs at each sample.
+    load_position : ndarray
+        [rad] true load angle.
+    contact_force : ndarray
+        [N] true pad force.
+    fine_t, fine_force : ndarray
+        [s], [N] true pad force at every integration sub-step.
+    """
+
+    t: np.ndarray
+    motor_position: np.ndarray
+    motor_torque: np.ndarray
+    applied_torque: np.ndarray
+    online_estimate: np.ndarray
+    online_velocity: np.ndarray
+    load_position: np.ndarray
+    contact_force: np.ndarray
+    fine_t: np.ndarray = field(repr=False)
+    fine_force: np.ndarray = field(repr=False)
+
+
+def _smooth_sign(x: float, scale: float) -> float:
+    return math.tanh(x / scale)
+
+
+def run_closed_loop(
+    reference: tuple[np.ndarray, np.ndarray, np.ndarray],
+    initial_load_angle: float,
+    plant: PlantParams,
+    actuator: ActuatorParams,
+    controller: ControllerParams,
+    observer: ObserverParams,
+    online_observer: ObserverName,
+    *,
+    dt: float = 1.0e-3,
+    substeps: int = 10,
+    encoder_counts_per_rev: int = 16384,
+    current_noise: np.ndarray | None = None,
+    torque_decimals: int | None = None,
+    speed_cutoff: float | None = None,
+) -> LoopResult:
+    """Run the controller of Eq. 21 (corrected) with an online observer on the twin's plant.
+
+    Parameters
+    ----------
+    reference : (ndarray, ndarray, ndarray)
+        [rad], [rad/s], [rad/s^2] reference load angle, speed and acceleration, one value per
+        control period; their length is the number of periods.
+    initial_load_angle : float
+        [rad] the link starts at rest here, gearbox unloaded.
+    plant : PlantParams
+    actuator : ActuatorParams
+        The controller's and observer's model (J_hat, friction, gravity, k_t, saturation).
+    controller : ControllerParams
+        J_hat / J_d, C_d, K_d.
+    observer : ObserverParams
+    online_observer : {"simple", "hosm"}
+    dt : float
+        [s] control period.
+    substeps : int
+        RK4 sub-steps per period.
+    encoder_counts_per_rev : int
+        Motor encoder resolution (0: ideal encoder).
+    current_noise : ndarray or None
+        [A] noise added to the measured current, one value per period.
+    torque_decimals : int or None
+        The measured torque [N m] is rounded to this many decimals (None: no rounding).
+    speed_cutoff : float or None
+        [Hz] low-pass of the encoder speed the controller uses; None: the observer's speed.
+
+    Returns
+    -------
+    LoopResult
+    """
+    ref_angle, ref_speed, ref_accel = (np.asarray(r, dtype=np.float64) for r in reference)
+    n = ref_angle.shape[0]
+    i = actuator.gear_ratio
+    j_hat = actuator.reflected_inertia
+    j_d = controller.virtual_inertia(j_hat)
+    c_d, k_d = controller.damping, controller.stiffness
+    nu, tau_c, gravity = actuator.viscous_friction, actuator.coulomb_friction, actuator.gravity_torque
+    k_t, limit = actuator.torque_constant, actuator.max_motor_torque
+    smoothing = plant.friction_smoothing_speed
+    count = 2.0 * math.pi / encoder_counts_per_rev if encoder_counts_per_rev > 0 else 0.0
+    noise = np.zeros(n) if current_noise is None else np.asarray(current_noise, dtype=np.float64)
+
+    state = np.array([i * initial_load_angle, 0.0, initial_load_angle, 0.0])
+    p = plant.as_array()
+    fine_force = np.zeros(n * substeps)
+    out = {name: np.empty(n) for name in ("enc", "meas", "applied", "est", "vel", "angle")}
+
+    def read_encoder(motor_angle: float) -> float:
+        return count * math.floor(motor_angle / count) if count > 0.0 else motor_angle
+
+    obs_class = {"simple": SimpleObserver, "hosm": HosmObserver}[online_observer]
+    obs = obs_class(actuator, observer, dt, initial_motor_position=read_encoder(state[0]))
+    estimate = velocity = 0.0
+    gain = j_hat / (i * j_d)
+    previous_encoder = read_encoder(state[0])
+    speed_gain = 0.0 if speed_cutoff is None else 1.0 - math.exp(-2.0 * math.pi * speed_cutoff * dt)
+    encoder_speed = 0.0
+    for k in range(n):
+        encoder = read_encoder(state[0])
+        theta = encoder / i
+        if speed_cutoff is not None:
+            encoder_speed += speed_gain * ((encoder - previous_encoder) / (dt * i) - encoder_speed)
+            previous_encoder = encoder
+            velocity = encoder_speed
+        error = ref_angle[k] - theta
+        error_rate = ref_speed[k] - velocity
+        motor_speed = i * velocity
+        friction_hat = nu * motor_speed + tau_c * _smooth_sign(motor_speed, smoothing)  # Eq. 6
+        gravity_hat = gravity * math.sin(theta)  # Eq. 22
+        command = (
+            gain * (j_d * ref_accel[k] + c_d * error_rate + k_d * error - estimate)
+            + friction_hat
+            + (gravity_hat + estimate) / i
+        )  # Eq. 21, erratum 3
+        applied = min(max(command, -limit), limit)
+        measured = applied + k_t * noise[k]  # current sensor noise [A] x k_t
+        if torque_decimals is not None:
+            measured = round(measured, torque_decimals)
+        out["enc"][k], out["meas"][k], out["applied"][k] = encoder, measured, applied
+        out["angle"][k] = state[2]
+        estimate, observer_velocity = obs.step(encoder, measured)
+        if speed_cutoff is None:
+            velocity = observer_velocity
+        out["est"][k], out["vel"][k] = estimate, observer_velocity
+        integrate_period(
+            state, applied, substeps, dt / substeps, p, fine_force[k * substeps : (k + 1) * substeps]
+        )
+    t = np.arange(n) * dt
+    return LoopResult(
+        t=t,
+        motor_position=out["enc"],
+        motor_torque=out["meas"],
+        applied_torque=out["applied"],
+        online_estimate=out["est"],
+        online_velocity=out["vel"],
+        load_position=out["angle"],
+        contact_force=fine_force[::substeps].copy(),
+        fine_t=np.arange(n * substeps) * (dt / substeps),
+        fine_force=fine_force,
+    )
+
+
+def plant_params(
+    actuator: ActuatorParams,
+    *,
+    gearbox_damping_ratio: float = 0.05,
+    friction_smoothing_speed: float = 0.5,
+    pad_angle: float = NO_PAD,
+    pad_stiffness: float = 0.0,
+    pad_damping: float = 0.0,
+) -> PlantParams:
+    """The twin's plant for an actuator: J_M, J_L, K_s, friction and gravity as in the model."""
+    return PlantParams(
+        gear_ratio=actuator.gear_ratio,
+        motor_inertia=actuator.motor_inertia,
+        load_inertia=actuator.load_inertia,
+        gearbox_stiffness=actuator.gearbox_stiffness,
+        gearbox_damping=gearbox_damping(actuator, gearbox_damping_ratio),
+        viscous_friction=actuator.viscous_friction,
+        coulomb_friction=actuator.coulomb_friction,
+        friction_smoothing_speed=friction_smoothing_speed,
+        gravity_torque=actuator.gravity_torque,
+        lever_arm=actuator.lever_arm,
+        pad_angle=pad_angle,
+        pad_stiffness=pad_stiffness,
+        pad_damping=pad_damping,
+    )
+
+
+def simulate_trial(
+    scenario: TwinScenario,
+    actuator: ActuatorParams = ActuatorParams(),
+    controller: ControllerParams = ControllerParams(),
+    observer: ObserverParams = ObserverParams(),
+) -> Trial:
+    """Simulate one collision test and return it as a recording would be read, plus the truth.
+
+    Parameters
+    ----------
+    scenario : TwinScenario
+    actuator : ActuatorParams
+        Plant and controller model (the twin's model knowledge is perfect: the same numbers).
+    controller : ControllerParams
+    observer : ObserverParams
+
+    Returns
+    -------
+    Trial
+        ``t`` from 0 at 1 kHz, encoder ``motor_position``, measured ``motor_torque``, the online
+        observer's ``online_estimate``, the device's ``force_t`` (own clock, from 0) and
+        ``force``; ``clock_offset`` None (a reader aligns); ``truth`` holds the true contact
+        torque, the true load angle and the true clock offset.
+    """
+    region = body_region(scenario.body_region)
+    if scenario.online_observer not in ("simple", "hosm"):
+        raise ValueError(f"online observer must be 'simple' or 'hosm', got {scenario.online_observer!r}")
+    rng = np.random.default_rng(scenario.seed)
+    move = scenario.move(actuator)
+    pad_angle = math.radians(scenario.pad_angle_deg)
+    contact_time = move.time_at(pad_angle)  # raises when the pad is not in the cruise part
+    dt = scenario.control_period
+    n_log = int(math.ceil((contact_time + scenario.record_after_contact) / dt))
+
+    # One generator, fixed order of draws: pad scatter, clock offset, current noise, force noise.
+    stiffness = region.spring_constant * (1.0 + scenario.pad_stiffness_scatter * rng.standard_normal())
+    offset = scenario.clock_offset
+    if offset is None:
+        offset = float(rng.uniform(-scenario.max_clock_offset, scenario.max_clock_offset))
+    n_sim = n_log + int(math.ceil(max(offset, 0.0) / dt)) + 1  # the device may outlast the log
+    current_noise = scenario.current_noise * rng.standard_normal(n_sim)
+    n_force = int(round(n_log * dt * scenario.force_sample_rate))
+    force_noise = scenario.force_noise * rng.standard_normal(n_force)
+
+    plant = plant_params(
+        actuator,
+        gearbox_damping_ratio=scenario.gearbox_damping_ratio,
+        friction_smoothing_speed=scenario.friction_smoothing_speed,
+        pad_angle=pad_angle,
+        pad_stiffness=stiffness,
+        pad_damping=scenario.pad_damping,
+    )
+    loop = run_closed_loop(
+        move.sample(np.arange(n_sim) * dt),
+        move.start,
+        plant,
+        actuator,
+        controller,
+        observer,
+        scenario.online_observer,
+        dt=dt,
+        substeps=scenario.substeps,
+        encoder_counts_per_rev=scenario.encoder_counts_per_rev,
+        current_noise=current_noise,
+        torque_decimals=scenario.torque_decimals,
+        speed_cutoff=scenario.speed_cutoff,
+    )
+
+    force_t = np.arange(n_force) / scenario.force_sample_rate  # device clock
+    true_force = np.interp(force_t + offset, loop.fine_t, loop.fine_force, left=0.0, right=0.0)
+    force = np.round(true_force + force_noise, scenario.force_decimals)
+
+    log = slice(0, n_log)
+    meta = TrialMeta(
+        trial_id=scenario.name,
+        body_region=region.key,
+        speed_rpm=float(scenario.speed_rpm),
+        repetition=int(scenario.repetition),
+        online_observer=scenario.online_observer,
+        start_time_ns=scenario.start_time_ns,
+    )
+    truth = GroundTruth(
+        contact_torque=loop.contact_force[log] * actuator.lever_arm,
+        load_position=loop.load_position[log],
+        clock_offset=offset,
+    )
+    return Trial(
+        t=loop.t[log],
+        motor_position=loop.motor_position[log],
+        motor_torque=loop.motor_torque[log],
+        force_t=force_t,
+        force=force,
+        meta=meta,
+        actuator=actuator,
+        controller=controller,
+        online_estimate=np.round(loop.online_estimate[log], scenario.estimate_decimals),
+        truth=truth,
+    )
+
+
+@dataclass(frozen=True)
+class ReleaseResponse:
+    """The paper's open-loop test (seed Section 5.2): released at rest, no pad.
+
+    Attributes
+    ----------
+    t : ndarray
+        [s] control sample times.
+    load_position : ndarray
+        [rad] true load angle.
+    """
+
+    t: np.ndarray
+    load_position: np.ndarray
+
+    def period(self) -> float:
+        """[s] mean period from the upward zero crossings of the load angle (linear interp.)."""
+        angle = self.load_position
+        rising = np.flatnonzero((angle[:-1] < 0.0) & (angle[1:] >= 0.0))
+        if rising.size < 2:
+            raise ValueError("fewer than two upward zero crossings: no period to measure")
+        fraction = -angle[rising] / (angle[rising + 1] - angle[rising])
+        crossings = self.t[rising] + fraction * (self.t[rising + 1] - self.t[rising])
+        return float(np.mean(np.diff(crossings)))
+
+
+def simulate_release(
+    actuator: ActuatorParams = ActuatorParams(),
+    controller: ControllerParams = ControllerParams(inertia_ratio=1.0, damping=0.0, stiffness=3.2),
+    observer: ObserverParams = ObserverParams(),
+    *,
+    online_observer: ObserverName = "simple",
+    release_angle_deg: float = 90.0,
+    duration: float = 9.0,
+    dt: float = 1.0e-3,
+    substeps: int = 10,
+    speed_cutoff: float | None = 50.0,
+) -> ReleaseResponse:
+    """The open-loop test of seed Section 5.2: reference 0, link released at 90 deg at rest.
+
+    With friction and gravity compensated by Eq. 21 the link oscillates with the period of
+    Eq. 24, ``T = 2 pi sqrt(J_d / K_d)`` (3.92 s for J_d = J_hat, K_d = 3.2, C_d = 0).
+    """
+    n = int(math.ceil(duration / dt))
+    zeros = np.zeros(n)
+    loop = run_closed_loop(
+        (zeros, zeros, zeros),
+        math.radians(release_angle_deg),
+        plant_params(actuator),
+        actuator,
+        controller,
+        observer,
+        online_observer,
+        dt=dt,
+        substeps=substeps,
+        speed_cutoff=speed_cutoff,
+    )
+    return ReleaseResponse(t=loop.t, load_position=loop.load_position)
