@@ -114,7 +114,7 @@ def gearbox_damping(actuator: ActuatorParams, damping_ratio: float) -> float:
     inertia ``J_e = J_L i^2 J_M / (J_L + i^2 J_M)``, so ``c_s = 2 zeta sqrt(K_s J_e)``.
 
     >>> round(gearbox_damping(ActuatorParams(), 0.05), 2)
-    3.01
+    3.02
     """
     j_motor = actuator.gear_ratio**2 * actuator.motor_inertia
     j_modal = actuator.load_inertia * j_motor / (actuator.load_inertia + j_motor)

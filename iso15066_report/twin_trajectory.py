@@ -89,7 +89,7 @@ class LspbMove:
 
         >>> move = LspbMove(0.0, 1.0, 1.0, 2.0)
         >>> [float(v) for v in move.sample(np.array([0.5, 1.0, 1.5]))[0]]
-        [0.125, 0.5, 0.875]
+        [0.25, 0.75, 1.0]
         """
         tau = np.asarray(t, dtype=np.float64) - self.start_time
         v, a, big_t = self.cruise_speed, self.acceleration, self.duration
