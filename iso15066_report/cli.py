@@ -2,7 +2,8 @@
 
 Each subcommand is a ``_register_*`` function (adds its argparse sub-parser) and a ``_run_*``
 function (does the work, returns the exit code). Exit codes: 0 all pass, 1 any region fails,
-2 any input rejected or usage error. Errors print as one line; ``--debug`` shows the traceback.
+2 any input rejected or usage error, 3 internal error. Errors print as one line; ``--debug``
+shows the traceback.
 """
 
 from __future__ import annotations
@@ -29,19 +30,266 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     # Each subcommand module registers itself here (see _register_* below).
+    _register_analyze(sub)
+    _register_bandwidth(sub)
     return parser
 
 
+EXIT_INTERNAL = 3  # a bug, not bad input: rerun with --debug and report the traceback
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit code (0 pass, 1 fail, 2 input/usage, 3 internal)."""
+    argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as stop:  # usage errors (2), --help and --version (0)
+        return int(stop.code or 0) if isinstance(stop.code, int) or stop.code is None else 2
+    args.argv = argv
     try:
         return int(args.func(args))
-    except ReportError as error:
+    except KeyboardInterrupt:
+        print("iso15066-report: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:  # output piped into `head`: not an error of ours
+        sys.stderr.close()
+        return EXIT_OK
+    except (ReportError, OSError) as error:
         if args.debug:
             raise
-        print(f"iso15066-report: error: {error}", file=sys.stderr)
+        print(f"iso15066-report: error: {_one_line(error)}", file=sys.stderr)
         return EXIT_INPUT
+    except Exception as error:  # noqa: BLE001 - one line, not a traceback, unless --debug
+        if args.debug:
+            raise
+        print(f"iso15066-report: internal error: {type(error).__name__}: {_one_line(error)} "
+              "(rerun with --debug for the traceback)", file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+def _one_line(error: BaseException) -> str:
+    text = str(error) or type(error).__name__
+    return " ".join(text.split())
+
+
+# --------------------------------------------------------------------------- analyze
+
+_ANALYZE_EXAMPLES = """\
+examples:
+  iso15066-report analyze sample_logs -o report
+      HTML and PDF report, metrics.json, impacts.csv and regions.csv in report/
+  iso15066-report analyze logs/2026-01 -o out --format html --jobs 2 --force
+      HTML only, two processes, replace the report already in out/
+  iso15066-report analyze logs -o out --alpha 0.05 --observer-hosm-gain 80
+      95 % bands, HOSM gain N = 80 instead of the campaign's
+
+exit codes: 0 every assessed region passes, 1 a region fails, 2 an input file was
+rejected (the report is still written and lists it) or a usage error, 3 internal error.
+"""
+
+_OBSERVER_OPTIONS = (
+    # (option, ObserverParams field, unit/help)
+    ("--observer-cutoff", "lowpass_cutoff", "low-pass cutoff on current and speed [Hz]"),
+    ("--observer-l1", "luenberger_l1", "Luenberger gain l1 [1/s]"),
+    ("--observer-l2", "luenberger_l2", "Luenberger gain l2 [1/s^2]"),
+    ("--observer-hosm-gain", "hosm_gain", "HOSM gain N of Eq. 19 [-]"),
+    ("--observer-alpha1", "hosm_alpha1", "HOSM alpha_1 of Eq. 19 [-]"),
+    ("--observer-alpha2", "hosm_alpha2", "HOSM alpha_2 of Eq. 19 [-]"),
+    ("--observer-alpha3", "hosm_alpha3", "HOSM alpha_3 of Eq. 19 [-]"),
+)
+
+
+def _formats(text: str) -> tuple[str, ...]:
+    names = tuple(dict.fromkeys(p.strip().lower() for p in text.split(",") if p.strip()))
+    bad = [n for n in names if n not in ("html", "pdf")]
+    if bad or not names:
+        raise argparse.ArgumentTypeError(
+            f"invalid format list {text!r}: use html, pdf or html,pdf")
+    return names
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _alpha(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not 0.0 < value < 1.0:
+        raise argparse.ArgumentTypeError(f"alpha must be between 0 and 1, got {value}")
+    return value
+
+
+def _register_analyze(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
+    p = sub.add_parser(
+        "analyze",
+        help="analyse a campaign folder and write the compliance report",
+        description=(
+            "Read every trial of LOGDIR (campaign.toml plus *.mcap or NAME.csv/NAME.force.csv "
+            "files), re-run the simple and HOSM observers offline, fit peak force against "
+            "speed per body region and write report.html, report.pdf, metrics.json, "
+            "impacts.csv and regions.csv into OUTDIR. Files are written into a temporary "
+            "folder first and moved into place, so a failed run leaves no half report."
+        ),
+        epilog=_ANALYZE_EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("logdir", metavar="LOGDIR", help="campaign folder")
+    p.add_argument("-o", "--output", dest="outdir", metavar="OUTDIR", required=True,
+                   help="output folder (created; must be empty unless --force)")
+    p.add_argument("--format", dest="formats", type=_formats, default=("html", "pdf"),
+                   metavar="LIST", help="reports to write: html, pdf or html,pdf (default)")
+    p.add_argument("--jobs", "-j", type=_positive_int, default=1, metavar="N",
+                   help="trials analysed in N parallel processes (default 1)")
+    p.add_argument("--alpha", type=_alpha, default=None, metavar="A",
+                   help="band level: (1 - A) confidence and prediction bands "
+                        "(default: campaign.toml [analysis] alpha, else 0.1 = the paper's 90 %%)")
+    for option, field, text in _OBSERVER_OPTIONS:
+        p.add_argument(option, dest=f"observer_{field}", type=float, default=None,
+                       metavar="X", help=f"{text} (default: campaign.toml [observer])")
+    p.add_argument("--force", action="store_true",
+                   help="replace the report files in a non-empty OUTDIR")
+    p.add_argument("--quiet", "-q", action="store_true",
+                   help="no progress bar and no summary table")
+    p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                   help="show tracebacks on errors")
+    p.set_defaults(func=_run_analyze)
+
+
+def _run_analyze(args: argparse.Namespace) -> int:
+    import dataclasses
+    from pathlib import Path
+
+    from .errors import CampaignConfigError
+    from .report.outputs import check_output_dir, write_outputs
+    from .report.terminal import exit_code, summary_table
+
+    logdir, outdir = Path(args.logdir), Path(args.outdir)
+    if not logdir.is_dir():
+        raise CampaignConfigError(f"{logdir}: not a folder (expected a campaign folder)")
+    check_output_dir(outdir, force=args.force)  # fail before minutes of analysis, not after
+
+    observer, alpha = _analysis_parameters(args, logdir)
+    from .compliance import analyze  # heavy imports only once the arguments are good
+
+    bar = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(total=0, unit="trial", desc="analysing", file=sys.stderr, leave=False,
+                   disable=None, dynamic_ncols=True)
+
+    def progress(done: int, total: int) -> None:
+        if bar is not None:
+            if bar.total != total:
+                bar.total = total
+                bar.refresh()
+            bar.update(done - bar.n)
+
+    try:
+        analysis = analyze(logdir, jobs=args.jobs, observer=observer, alpha=alpha,
+                           progress=progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    analysis = dataclasses.replace(analysis, command=("iso15066-report", *args.argv))
+    written = write_outputs(analysis, outdir, formats=args.formats, force=args.force)
+    if not args.quiet:
+        print(summary_table(analysis))
+        print("")
+    print("wrote " + ", ".join(str(p) for p in written))
+    for rejected in analysis.rejected:
+        print(f"iso15066-report: rejected {rejected.path}: {rejected.reason}", file=sys.stderr)
+    return exit_code(analysis)
+
+
+def _analysis_parameters(args: argparse.Namespace, logdir: "Path") -> tuple[object, float]:
+    """The observer gains (campaign's, overridden by --observer-*) and alpha to analyse with."""
+    import dataclasses
+
+    from .logs.campaign import CAMPAIGN_FILE, load_campaign_config
+    from .observers import ObserverParams
+
+    overrides = {field: getattr(args, f"observer_{field}") for _, field, _ in _OBSERVER_OPTIONS
+                 if getattr(args, f"observer_{field}") is not None}
+    toml = logdir / CAMPAIGN_FILE
+    config = load_campaign_config(toml) if toml.is_file() else None
+    observer = None
+    if overrides:
+        base = config.observer if config is not None else ObserverParams()
+        observer = dataclasses.replace(base, **overrides)
+    alpha = args.alpha
+    if alpha is None:
+        alpha = config.analysis.alpha if config is not None else 0.1
+    return observer, float(alpha)
+
+
+# --------------------------------------------------------------------------- bandwidth
+
+_BANDWIDTH_EXAMPLES = """\
+examples:
+  iso15066-report bandwidth
+      the paper's actuator (Table 2): forward and backward drive bandwidths
+  iso15066-report bandwidth --campaign sample_logs/campaign.toml --plot bw.svg
+      the actuator of a campaign, and the Figure 3 chart as SVG
+  iso15066-report bandwidth --gear-ratio 100 --inertia-ratios 1,10,100
+"""
+
+
+def _float_list(text: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(p) for p in text.split(",") if p.strip())
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from None
+    if not values or any(v <= 0 for v in values):
+        raise argparse.ArgumentTypeError(f"expected positive numbers, got {text!r}")
+    return values
+
+
+def _register_bandwidth(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
+    p = sub.add_parser(
+        "bandwidth",
+        help="forward and backward drive bandwidth of the actuator (Eq. 12-15, Figure 3)",
+        description=(
+            "Print the forward drive F(s) and backward drive B(s) bandwidths of the actuator "
+            "(double-inertia model, Eq. 12-15) and the Figure 3 table: both bandwidths against "
+            "gear ratio for several inertia ratios alpha^2 = J_L / J_M."
+        ),
+        epilog=_BANDWIDTH_EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("--campaign", metavar="TOML", default=None,
+                   help="take the actuator from this campaign.toml (default: Table 2)")
+    p.add_argument("--gear-ratio", type=float, default=None, metavar="I",
+                   help="override the gear ratio i [-], keeping the motor and load inertias "
+                        "(J_hat becomes J_L + i^2 J_M)")
+    p.add_argument("--stiffness", type=float, default=None, metavar="K",
+                   help="override the gearbox stiffness K_s [N m/rad]")
+    p.add_argument("--inertia-ratios", type=_float_list, default=(1.0, 10.0, 100.0),
+                   metavar="LIST", help="alpha^2 values of the Figure 3 table (default 1,10,100)")
+    p.add_argument("--gear-ratios", type=_float_list,
+                   default=(10.0, 30.0, 100.0, 222.0, 300.0, 1000.0), metavar="LIST",
+                   help="gear ratios of the Figure 3 table")
+    p.add_argument("--plot", metavar="FILE", default=None,
+                   help="write the Figure 3 chart (.svg, .png or .pdf)")
+    p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                   help="show tracebacks on errors")
+    p.set_defaults(func=_run_bandwidth)
+
+
+def _run_bandwidth(args: argparse.Namespace) -> int:
+    from .report.bandwidth_cli import run_bandwidth
+
+    return run_bandwidth(args)
 
 
 if __name__ == "__main__":  # pragma: no cover

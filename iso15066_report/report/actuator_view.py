@@ -1,43 +1,54 @@
 """The report's actuator section: parameters, reflected inertia, sensitivities, bandwidths.
 
 The numbers here are closed-form functions of the actuator parameters the analysis used
-(``Analysis.parameters.actuator``), not of the recorded data, so printing them is presenting
-the parameters: they are evaluated by :mod:`iso15066_report.actuator` (the functions of issue 2),
-never re-derived here. Functions the actuator module does not provide are left out of the
-section rather than re-implemented.
+(``Analysis.parameters.actuator``), not of the recorded data: printing them presents the
+parameters. They are evaluated by :mod:`iso15066_report.actuator` (Eq. 12-17, issue 2), never
+re-derived here.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any, Callable
 
 from markupsafe import Markup
 
-from .. import actuator as actuator_module
+from .. import actuator as act
 from ..actuator import ActuatorParams, ControllerParams
 from . import figures
-from .view import NBSP, ActuatorView, Row, number, percent
+from .view import MISSING, NBSP, ActuatorView, Row, number, percent
 
 #: Inertia ratios alpha^2 = J_L / J_M of the Figure 3 curves and table.
-FIGURE3_INERTIA_RATIOS = (1.0, 10.0, 100.0)
+FIGURE3_INERTIA_RATIOS = (1.0, 10.0, 100.0, 1000.0)
 #: Gear ratios of the Figure 3 table (the chart uses a fine log grid).
 FIGURE3_GEAR_RATIOS = (10.0, 30.0, 100.0, 222.0, 300.0, 1000.0)
+#: Gear-ratio grid of the Figure 3 chart: 10 to 1000, log spaced.
+FIGURE3_GRID = tuple(10 ** (1 + 2 * k / 80) for k in range(81))
+KG_M2 = "kg m\u00b2"
 
 
-def _function(name: str) -> Callable[..., Any] | None:
-    candidate = getattr(actuator_module, name, None)
-    return candidate if callable(candidate) else None
+def bandwidths(load_inertia: float, motor_inertia: float, gear_ratio: float,
+               stiffness: float) -> tuple[float, float]:
+    """[rad/s] forward (Eq. 12a, 13) and backward (Eq. 12b, 15) drive bandwidths.
+
+    >>> f, b = bandwidths(0.0311, 2.462e-5, 222, 3.0e4)
+    >>> round(b)
+    1545
+    """
+    return (act.forward_bandwidth(load_inertia, motor_inertia, gear_ratio, stiffness),
+            act.backward_bandwidth(load_inertia, motor_inertia, gear_ratio, stiffness))
 
 
-def _call(name: str, *args: Any, **kwargs: Any) -> Any:
-    function = _function(name)
-    if function is None:
-        return None
-    try:
-        return function(*args, **kwargs)
-    except (TypeError, ValueError):
-        return None
+def figure3_curves(load_inertia: float, stiffness: float,
+                   inertia_ratios: tuple[float, ...] = FIGURE3_INERTIA_RATIOS,
+                   ) -> list[tuple[str, str, list[float]]]:
+    """The Figure 3 curves on :data:`FIGURE3_GRID` as (kind, label, bandwidth [rad/s])."""
+    table = act.bandwidth_table(list(FIGURE3_GRID), list(inertia_ratios), load_inertia, stiffness)
+    curves = []
+    for row, ratio in enumerate(table.inertia_ratios):
+        label = f"alpha\u00b2 = {ratio:g}"
+        curves.append(("forward", label, [float(v) for v in table.forward[row]]))
+        curves.append(("backward", label, [float(v) for v in table.backward[row]]))
+    return curves
 
 
 def parameter_rows(actuator: ActuatorParams, controller: ControllerParams) -> tuple[Row, ...]:
@@ -45,7 +56,7 @@ def parameter_rows(actuator: ActuatorParams, controller: ControllerParams) -> tu
     j_d = controller.virtual_inertia(actuator.reflected_inertia)
     return (
         ("Gear ratio i", f"{actuator.gear_ratio:g}"),
-        ("Reflected inertia J_hat", number(actuator.reflected_inertia, 4, "kg m\u00b2")),
+        ("Reflected inertia J_hat", number(actuator.reflected_inertia, 4, KG_M2)),
         ("Lever arm l (contact radius)", number(actuator.lever_arm, 3, "m")),
         ("Viscous friction (motor side)", f"{actuator.viscous_friction:.3g}{NBSP}N m s/rad"),
         ("Coulomb friction (motor side)", number(actuator.coulomb_friction, 4, "N m")),
@@ -55,9 +66,11 @@ def parameter_rows(actuator: ActuatorParams, controller: ControllerParams) -> tu
         ("Gearbox efficiency eta", percent(actuator.gearbox_efficiency, 0)),
         ("Motor torque limit", number(actuator.max_motor_torque, 2, "N m")),
         ("Controller J_hat / J_d", f"{controller.inertia_ratio:g}"),
-        ("Virtual inertia J_d", number(j_d, 4, "kg m\u00b2")),
+        ("Virtual inertia J_d", number(j_d, 4, KG_M2)),
         ("Virtual damping C_d", number(controller.damping, 2, "N m s/rad")),
         ("Virtual stiffness K_d", number(controller.stiffness, 2, "N m/rad")),
+        ("Open-loop period (Eq. 24)",
+         number(act.open_loop_period(j_d, controller.stiffness), 2, "s")),
     )
 
 
@@ -67,56 +80,43 @@ def actuator_view(actuator: ActuatorParams, controller: ControllerParams) -> Act
     j_l = actuator.load_inertia
     j_m = actuator.motor_inertia
     k_s = actuator.gearbox_stiffness
-    inertia_rows: list[Row] = [
-        ("Load inertia J_L", number(j_l, 4, "kg m\u00b2")),
-        ("Motor-side inertia J_M", f"{j_m:.4g}{NBSP}kg m\u00b2"),
-        ("Motor side reflected i\u00b2 J_M", number(i**2 * j_m, 4, "kg m\u00b2")),
-        ("Total J_L + i\u00b2 J_M (Eq. 17)", number(j_l + i**2 * j_m, 4, "kg m\u00b2")),
-    ]
-    sensitivity_rows: list[Row] = [("S_JL = J_L / J_hat", percent(j_l / actuator.reflected_inertia, 2))]
-    s_eta = _call("efficiency_sensitivity", j_l, j_m, i, actuator.gearbox_efficiency)
-    if isinstance(s_eta, float) and math.isfinite(s_eta):
-        sensitivity_rows.append(("S_eta (corrected, erratum 5)", f"{s_eta:.4f}"))
-
-    bandwidth_rows: list[Row] = []
-    forward = _call("forward_bandwidth", j_l, j_m, i, k_s)
-    backward = _call("backward_bandwidth", j_l, j_m, i, k_s)
-    for label, value in (("Forward drive F(s), Eq. 12a, 13", forward),
-                         ("Backward drive B(s), Eq. 12b, 14-15", backward)):
-        if isinstance(value, float) and math.isfinite(value):
-            bandwidth_rows.append((label, f"{number(value, 1, 'rad/s')} "
-                                          f"({number(value / (2 * math.pi), 2, 'Hz')})"))
-
-    header: tuple[str, ...] = ()
-    rows: tuple[tuple[str, ...], ...] = ()
-    svg = None
-    if _function("forward_bandwidth") and _function("backward_bandwidth"):
-        header = ("gear ratio i",) + tuple(
-            f"{kind} {NBSP}alpha\u00b2 = {a:g} [rad/s]"
-            for a in FIGURE3_INERTIA_RATIOS for kind in ("forward", "backward"))
-        table = []
-        for gear in FIGURE3_GEAR_RATIOS:
-            cells = [f"{gear:g}"]
-            for ratio in FIGURE3_INERTIA_RATIOS:
-                for name in ("forward_bandwidth", "backward_bandwidth"):
-                    value = _call(name, j_l, j_l / ratio, gear, k_s)
-                    cells.append(number(value, 1) if isinstance(value, float) else "\u2014")
-            table.append(tuple(cells))
-        rows = tuple(table)
-        grid = [10 ** (1 + 2 * k / 80) for k in range(81)]
-        curves = []
-        for ratio in FIGURE3_INERTIA_RATIOS:
-            for kind, name in (("forward", "forward_bandwidth"), ("backward", "backward_bandwidth")):
-                values = [_call(name, j_l, j_l / ratio, g, k_s) for g in grid]
-                curves.append((kind, f"alpha\u00b2 = {ratio:g}",
-                               [v if isinstance(v, float) else math.nan for v in values]))
-        svg = Markup(figures.bandwidth_svg(figure_id="bandwidth", gear_ratios=grid,
-                                           curves=curves, design_gear_ratio=i))
+    eta = actuator.gearbox_efficiency
+    inertia_rows: tuple[Row, ...] = (
+        ("Load side J_L (Eq. 5b)", number(j_l, 4, KG_M2)),
+        ("Motor side J_M (Eq. 5a)", f"{j_m:.4g}{NBSP}{KG_M2}"),
+        ("Motor reflected i\u00b2 J_M", number(i**2 * j_m, 4, KG_M2)),
+        ("J = J_L + i\u00b2 J_M (Eq. 17)", number(act.reflected_inertia(j_l, j_m, i), 4, KG_M2)),
+        (f"J with eta = {eta:g} (J_L / eta + i\u00b2 J_M)",
+         number(act.reflected_inertia(j_l, j_m, i, eta), 4, KG_M2)),
+    )
+    sensitivity_rows: tuple[Row, ...] = (
+        ("S_JL = J_L / J", percent(act.load_inertia_sensitivity(j_l, j_m, i), 2)),
+        ("S_eta (erratum 5)", percent(act.efficiency_sensitivity(j_l, j_m, i, eta), 2)),
+    )
+    forward, backward = bandwidths(j_l, j_m, i, k_s)
+    bandwidth_rows: tuple[Row, ...] = tuple(
+        (label, f"{number(value, 1, 'rad/s')} ({number(value / (2 * math.pi), 1, 'Hz')})")
+        for label, value in (("Forward drive F(s), Eq. 12a, 13", forward),
+                             ("Backward drive B(s), Eq. 12b, 15", backward))
+    )
+    table = act.bandwidth_table(list(FIGURE3_GEAR_RATIOS), list(FIGURE3_INERTIA_RATIOS), j_l, k_s)
+    header = ("gear ratio i",) + tuple(
+        f"{kind}, alpha\u00b2 = {ratio:g} [rad/s]"
+        for ratio in FIGURE3_INERTIA_RATIOS for kind in ("forward", "backward"))
+    rows = tuple(
+        (f"{gear:g}",) + tuple(
+            number(float(getattr(table, kind)[row, col]), 0)
+            if math.isfinite(float(getattr(table, kind)[row, col])) else MISSING
+            for row in range(len(FIGURE3_INERTIA_RATIOS)) for kind in ("forward", "backward"))
+        for col, gear in enumerate(FIGURE3_GEAR_RATIOS)
+    )
+    svg = Markup(figures.bandwidth_svg(figure_id="bandwidth", gear_ratios=FIGURE3_GRID,
+                                       curves=figure3_curves(j_l, k_s), design_gear_ratio=i))
     return ActuatorView(
         parameter_rows=parameter_rows(actuator, controller),
-        inertia_rows=tuple(inertia_rows),
-        sensitivity_rows=tuple(sensitivity_rows),
-        bandwidth_rows=tuple(bandwidth_rows),
+        inertia_rows=inertia_rows,
+        sensitivity_rows=sensitivity_rows,
+        bandwidth_rows=bandwidth_rows,
         figure3_header=header,
         figure3_rows=rows,
         bandwidth_svg=svg,

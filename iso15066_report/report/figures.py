@@ -210,14 +210,12 @@ def observer_comparison_svg(
     return _to_svg(figure, figure_id)
 
 
-@_styled
-def bandwidth_svg(
+def bandwidth_figure(
     *,
-    figure_id: str,
     gear_ratios: Sequence[float],
     curves: Sequence[tuple[str, str, Sequence[float]]],
     design_gear_ratio: float | None = None,
-) -> str:
+) -> Figure:
     """Forward and backward drive bandwidth against gear ratio (the paper's Figure 3).
 
     Parameters
@@ -229,6 +227,13 @@ def bandwidth_svg(
     design_gear_ratio : float, optional
         [-] the actuator's own gear ratio, marked by a vertical line.
     """
+    with matplotlib.rc_context(_RC):
+        return _bandwidth_figure(gear_ratios, curves, design_gear_ratio)
+
+
+def _bandwidth_figure(gear_ratios: Sequence[float],
+                      curves: Sequence[tuple[str, str, Sequence[float]]],
+                      design_gear_ratio: float | None) -> Figure:
     figure = _figure(3.0)
     axes = figure.add_subplot()
     styles = {"forward": "--", "backward": "-"}
@@ -250,4 +255,16 @@ def bandwidth_svg(
     axes.set_ylabel("bandwidth [rad/s]")
     axes.set_title("Forward and backward drive bandwidth (Eq. 12-15, Figure 3)")
     figure.legend(loc="outside lower center", ncols=3, frameon=False)
-    return _to_svg(figure, figure_id)
+    return figure
+
+
+def bandwidth_svg(
+    *,
+    figure_id: str,
+    gear_ratios: Sequence[float],
+    curves: Sequence[tuple[str, str, Sequence[float]]],
+    design_gear_ratio: float | None = None,
+) -> str:
+    """:func:`bandwidth_figure` as inline SVG text (``figure_id`` salts its ids)."""
+    return _to_svg(bandwidth_figure(gear_ratios=gear_ratios, curves=curves,
+                                    design_gear_ratio=design_gear_ratio), figure_id)
