@@ -7,7 +7,9 @@ Definitions (DESIGN.md "Metrics"; one place for each):
   Spans shorter than ``min_duration`` are noise spikes and dropped; the remaining spans closer
   than ``merge_gap`` are one impact (a bounce that dips below and re-crosses the threshold).
 - nu = (A_est - A_meas) / A_meas, signed (the report shows |nu|); the estimate's baseline (its
-  median before onset) is subtracted first.
+  median before onset) is subtracted first. For a re-impact whose pre-onset window overlaps the
+  previous impact's window (onset to end + tail) the baseline of the first impact of that
+  cluster is used, since the estimate has not yet settled.
 - t_peak: the estimate's width at half its peak (the paper's half-width).
 - gamma: Eq. 26 in the *positive* convention, see :func:`gamma`.
 - Eq. 25: integral of the absolute error over the integral of the measured torque.
@@ -333,6 +335,7 @@ def estimate_metrics(
     next_onset: int | None = None,
     baseline_window: float = BASELINE_WINDOW,
     tail: float = TAIL_WINDOW,
+    baseline_value: float | None = None,
 ) -> EstimateMetrics:
     """nu, peak lag, half-width and Eq. 25 of one estimate over one impact.
 
@@ -350,6 +353,9 @@ def estimate_metrics(
         Indices of neighbouring impacts; the window and the half-width search stay between them.
     baseline_window, tail : float
         [s] see :data:`BASELINE_WINDOW`, :data:`TAIL_WINDOW`.
+    baseline_value : float, optional
+        [N m] use this baseline instead of the median before onset (for a re-impact whose
+        pre-onset window still holds the previous impact's decaying estimate).
 
     >>> t = np.arange(0.0, 2.0, 0.001)
     >>> tau = np.where((t > 0.5) & (t < 0.8), 20 * np.sin(np.pi * (t - 0.5) / 0.3), 0.0)
@@ -362,7 +368,8 @@ def estimate_metrics(
     t = np.asarray(t, dtype=np.float64)
     measured_torque = np.asarray(measured_torque, dtype=np.float64)
     estimate = np.asarray(estimate, dtype=np.float64)
-    base = baseline(estimate, t, impact.onset_time, baseline_window)
+    base = (baseline(estimate, t, impact.onset_time, baseline_window)
+            if baseline_value is None else float(baseline_value))
     corrected = estimate - base
     start, stop = impact_window(t, impact, next_onset, tail)
     measured_peak_index = start + int(np.argmax(measured_torque[start:stop]))

@@ -146,6 +146,7 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
     impacts: list[ImpactResult] = []
     trace: Trace | None = None
     largest = -1.0
+    cluster_baseline: dict[str, float] = {}
     for position, (imp, ctl) in enumerate(zip(device_impacts, control)):
         qs = metrics.quasi_static_force(trial.force_t, trial.force, imp,
                                         settings.quasi_static_delay)
@@ -161,13 +162,19 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
             k = kept.index(position)
             previous_end = control[kept[k - 1]].end if k > 0 else None  # type: ignore[union-attr]
             next_onset = control[kept[k + 1]].onset if k + 1 < len(kept) else None  # type: ignore[union-attr]
+            previous = control[kept[k - 1]] if k > 0 else None
+            settled = previous is None or (previous.end_time + settings.tail_window
+                                           <= ctl.onset_time - settings.baseline_window)
             corrected: dict[str, np.ndarray] = {}
             for name in OBSERVERS:
                 m = metrics.estimate_metrics(
                     t, measured, estimates[name], ctl, previous_end=previous_end,
                     next_onset=next_onset, baseline_window=settings.baseline_window,
                     tail=settings.tail_window,
+                    baseline_value=None if settled else cluster_baseline[name],
                 )
+                if settled:
+                    cluster_baseline[name] = m.baseline
                 corrected[name] = estimates[name] - m.baseline
                 per_observer.append(ObserverImpactMetrics(
                     observer=name, baseline=m.baseline, measured_peak=m.measured_peak,

@@ -220,3 +220,16 @@ def test_alpha_argument_sets_the_band_level(campaign_folder: Path) -> None:
     analysis = analyze(campaign_folder, alpha=0.05)
     assert analysis.parameters.settings.alpha == 0.05
     assert analysis.region("abdomen").fit("origin").alpha == 0.05
+
+
+def test_reimpact_keeps_the_pre_contact_baseline() -> None:
+    # Second contact 0.15 s after the first ends: its pre-onset window lies in the first
+    # impact's decaying estimate, so the baseline before the first contact is used for both
+    # (a baseline from the tail would shrink the second peak).
+    trial = make_trial("abdomen", 3000.0, 1, 150.0, starts=(1.0, 1.45), noise=0.0)
+    row = analyze_trial(trial).result
+    assert len(row.impacts) == 2
+    for name in ("simple", "hosm"):
+        first, second = (next(m for m in i.observers if m.observer == name)
+                         for i in row.impacts)
+        assert second.baseline == first.baseline

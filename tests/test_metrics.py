@@ -177,3 +177,14 @@ def test_aggregate_and_paired_gamma_reproduce_the_papers_figures() -> None:
 def test_relative_peak_error_of_zero_measured_peak_is_an_error() -> None:
     with pytest.raises(ValueError, match="undefined"):
         metrics.relative_peak_error(1.0, 0.0)
+
+
+def test_baseline_override_replaces_the_pre_onset_median() -> None:
+    t = np.arange(0.0, 3.0, DT)
+    tau = _pulse(t, 1.0, 0.3, 30.0)
+    est = 2.0 + tau  # perfect estimate on a 2 N m offset
+    impact = metrics.segment_impacts(t, tau, noise_std=0.01)[0]
+    assert metrics.estimate_metrics(t, tau, est, impact).nu == pytest.approx(0.0, abs=1e-12)
+    # A 1 N m baseline given from outside leaves 1 N m of the offset in the peak: nu = 1/30.
+    m = metrics.estimate_metrics(t, tau, est, impact, baseline_value=1.0)
+    assert m.baseline == 1.0 and m.nu == pytest.approx(1.0 / 30.0, rel=1e-4)
