@@ -313,22 +313,41 @@ def run_simple(
     actuator: ActuatorParams,
     params: ObserverParams = ObserverParams(),
 ) -> ObserverOutput:
-    """Simple disturbance observer, Eq. 18, over a whole log (numba kernel).
+    """Simple disturbance observer, Eq. 18 (erratum 4), over a whole log (numba kernel).
+
+    Backward differences of the encoder, first-order low-pass at
+    ``params.lowpass_cutoff`` discretised exactly (zero-order hold); see the module notes.
 
     Parameters
     ----------
     motor_position : array_like
-        [rad] motor encoder angle, ``motor_position / i`` is the load angle (0 = link down).
+        [rad] motor encoder angle theta_M per sample; ``motor_position / i`` is the load angle
+        (0 = link pointing down). The log is assumed to start at rest.
     motor_torque : array_like
-        [N m] motor torque tau_M applied during each sample.
+        [N m] motor torque tau_M (current x torque constant) applied during each sample.
     dt : float
-        [s] sample period of the log.
+        [s] the log's sample period (1e-3 for the paper's 1 kHz loop).
     actuator : ActuatorParams
+        Model used by Eq. 18: i, J_hat, friction Eq. 6, gravity G of Eq. 22.
     params : ObserverParams
+        ``lowpass_cutoff`` [Hz].
 
     Returns
     -------
     ObserverOutput
+        ``estimate`` [N m] load-side tau_d_hat and ``load_velocity`` [rad/s] (the low-passed
+        encoder speed / i), one per sample.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from iso15066_report.actuator import ActuatorParams
+    >>> act = ActuatorParams()
+    >>> theta_m = np.full(3000, act.gear_ratio * 0.5)       # link held at 0.5 rad
+    >>> holding = np.full(3000, act.gravity_torque * np.sin(0.5) / act.gear_ratio)
+    >>> out = run_simple(theta_m, holding + 10.0 / act.gear_ratio, 1e-3, act)
+    >>> round(float(out.estimate[-1]), 6)   # an obstacle holds the link against 10 N m
+    10.0
     """
     position, torque = _check_inputs(motor_position, motor_torque, dt)
     estimate = np.empty_like(position)
@@ -349,9 +368,31 @@ def run_hosm(
     actuator: ActuatorParams,
     params: ObserverParams = ObserverParams(),
 ) -> ObserverOutput:
-    """HOSM disturbance observer, Eq. 16, 19, 20, over a whole log (numba kernel).
+    """HOSM disturbance observer, Eq. 16, 19 (erratum 2), 20, over a whole log (numba kernel).
 
-    Parameters as :func:`run_simple`.
+    Luenberger observer plus Levant's second-order differentiator, explicit (forward) Euler at
+    the log's sample period ``dt``; see the module notes for the sign of Eq. 20 and the choice
+    of N.
+
+    Parameters
+    ----------
+    motor_position : array_like
+        [rad] motor encoder angle theta_M per sample (load angle ``motor_position / i``).
+    motor_torque : array_like
+        [N m] motor torque tau_M applied during each sample.
+    dt : float
+        [s] the log's sample period.
+    actuator : ActuatorParams
+        Model of Eq. 16: i, J_hat, friction Eq. 6, gravity G of Eq. 22.
+    params : ObserverParams
+        ``luenberger_l1`` [1/s], ``luenberger_l2`` [1/s^2], ``hosm_gain`` N and
+        ``hosm_alpha1..3`` of Eq. 19.
+
+    Returns
+    -------
+    ObserverOutput
+        ``estimate`` [N m] load-side tau_d_hat of Eq. 20 and ``load_velocity`` [rad/s], the
+        corrected speed ``z2 + v2 + l1 v1``, one per sample.
     """
     position, torque = _check_inputs(motor_position, motor_torque, dt)
     estimate = np.empty_like(position)
@@ -408,7 +449,17 @@ def _py_signed_power(x: float, exponent: float) -> float:
 
 
 class SimpleObserver:
-    """Streaming simple DOB: the same equations as :func:`run_simple`, one sample per call."""
+    """Streaming simple DOB: the same equations as :func:`run_simple`, one sample per call.
+
+    Parameters
+    ----------
+    actuator : ActuatorParams
+    params : ObserverParams
+    dt : float
+        [s] control period.
+    initial_motor_position : float
+        [rad] encoder angle before the first sample (the link is assumed at rest there).
+    """
 
     def __init__(
         self,
@@ -459,7 +510,11 @@ class SimpleObserver:
 
 
 class HosmObserver:
-    """Streaming HOSM DOB: the same equations as :func:`run_hosm`, one sample per call."""
+    """Streaming HOSM DOB: the same equations as :func:`run_hosm`, one sample per call.
+
+    Parameters as :class:`SimpleObserver`; the Luenberger state starts at
+    ``initial_motor_position / i`` and zero speed, the differentiator at zero.
+    """
 
     def __init__(
         self,

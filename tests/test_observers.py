@@ -221,6 +221,24 @@ def test_hosm_recovers_step_after_transient(step_log: Log) -> None:
     assert np.abs(out.estimate[after] - 20.0).max() < hosm_tolerance(PARAMS.hosm_gain)
 
 
+def test_hosm_with_printed_eq19b_does_not_converge(
+    step_log: Log, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Erratum 2: Eq. 19b as printed, |v2 - v1'| sign(.) without the exponent 1/2, breaks the
+    homogeneity of Levant's differentiator; the step estimate is then still more than 2 N m off
+    1 s after the step (measured 4.2 N m), where the corrected form is within 0.54 N m."""
+    monkeypatch.setattr(observers, "_py_signed_sqrt", lambda x: x)  # the printed |x| sign(x)
+    obs = HosmObserver(ACTUATOR, PARAMS, DT, float(step_log.motor_position[0]))
+    printed = np.array(
+        [obs.step(float(p), float(u))[0]
+         for p, u in zip(step_log.motor_position, step_log.motor_torque)]
+    )
+    corrected = step_log.run("hosm").estimate
+    after = step_log.t >= 1.5 + 1.0
+    assert np.abs(printed[after] - 20.0).max() > 2.0
+    assert np.abs(corrected[after] - 20.0).max() < hosm_tolerance(PARAMS.hosm_gain)
+
+
 def test_hosm_default_gain_tracks_pulse_within_its_rate_bound() -> None:
     """N = 50 follows a pulse whose rate max|tau_d'| / J = 10 pi / 0.8 / 1.2445 = 32 rad/s^3 is
     below N (Levant's condition), within ``hosm_tolerance(50)`` once the speed ramp (0.5 s) is over."""
