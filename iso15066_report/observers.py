@@ -45,10 +45,12 @@ of Eq. 19 at the log's own sample period (the paper's timing study used backward
 Choice of N: Levant's differentiator of order 2 is exact when ``N >= sup |e1'''|``, and
 ``e1''' = -tau_d' / J - l1 e1'' - l2 e1'``, so N must exceed about ``max |tau_d'| / J`` (the
 disturbance's rate, not its amplitude). The paper's condition ``N > |C A D tau_d_max|`` bounds
-e1'' instead. With Table 2's N = 50 and J_hat = 1.2445 kg m^2 the HOSM follows impacts rising at
-up to roughly 60 N m/s (10 N m over 0.3 s); a 20 N m half-sine of 0.2 s (314 N m/s at onset)
-needs N of about 200 to 300, and N = 50 overshoots it by about 30 %. Larger N costs chattering
-of order ``J alpha_1 N dt`` per sample.
+e1'' instead. With Table 2's N = 50 and J_hat = 1.2445 kg m^2 the condition holds for contact
+torques rising at up to N J_hat = 62 N m/s. Measured on half-sine pulses of 0.3 s (rate
+pi A / 0.3 at onset): peak errors of 4 % and 7 % for A = 10 and 15 N m, 25 % and 37 % for
+A = 20 and 32 N m (the abdomen's 220 N at 0.145 m). A 20 N m half-sine of 0.2 s (314 N m/s)
+needs N of about 200 to 300, where N = 50 overshoots it by about 30 %. Larger N costs
+chattering of order ``J alpha_1 N dt`` per sample.
 
 Examples
 --------
@@ -102,7 +104,9 @@ class ObserverParams:
     luenberger_l1, luenberger_l2 : float
         [1/s], [1/s^2] Luenberger gains l1, l2 (Table 2: 10, 10).
     hosm_gain : float
-        [-] N of Eq. 19 (Table 2: 50).
+        [rad/s^3, load side] N of Eq. 19 (Table 2: 50). Levant's condition is
+        N >= sup |e1'''|, about max |tau_d'| / J_hat: N = 50 guarantees contact torques rising
+        at up to 62 N m/s; faster impacts need a larger N (module notes).
     hosm_alpha1, hosm_alpha2, hosm_alpha3 : float
         [-] alpha_1..3 of Eq. 19 (Table 2: 1.1, 1.5, 2).
     """
