@@ -15,6 +15,7 @@ import datetime as _dt
 import hashlib
 import importlib.metadata
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
@@ -54,9 +55,9 @@ from .compliance import (
     region_assessment,
     worst_check,
 )
-from .errors import CampaignConfigError, ReportError
+from .errors import CampaignConfigError, LogFormatError, ReportError
 from .iso import BODY_REGIONS, body_region
-from .logs import CAMPAIGN_FILE, CampaignConfig, iter_campaign, load_campaign_config
+from .logs import CAMPAIGN_FILE, CampaignConfig, load_campaign_config, read_trial
 from .logs.discover import discover_trial_files
 from .logs.trial import Trial
 from .observers import OBSERVERS, ObserverParams, run_observer
@@ -72,10 +73,13 @@ DEPENDENCIES = ("numpy", "scipy", "numba", "statsmodels", "pandas", "mcap", "mca
 
 @dataclass(frozen=True)
 class TrialOutcome:
-    """What :func:`analyze_trial` returns: the trial's row and its largest impact's trace."""
+    """What :func:`analyze_trial` returns: the trial's row, its largest impact's trace, and the
+    actuator and controller parameters it was analysed with."""
 
     result: TrialResult
     trace: Trace | None
+    actuator: ActuatorParams = ActuatorParams()
+    controller: ControllerParams = ControllerParams()
 
 
 def _median_rate(t: np.ndarray) -> float:
@@ -231,7 +235,28 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
         margin=limit - peak_force, margin_percent=100.0 * (limit - peak_force) / limit,
         verdict=verdict, impacts=tuple(impacts), warnings=tuple(warnings), note=note,
     )
-    return TrialOutcome(result=result, trace=trace)
+    return TrialOutcome(result=result, trace=trace, actuator=trial.actuator,
+                        controller=trial.controller)
+
+
+def process_file(path: Path, config: CampaignConfig, observer: ObserverParams,
+                 settings: AnalysisSettings) -> TrialOutcome | RejectedInput:
+    """Read one trial file and analyse it; a bad file becomes a :class:`RejectedInput`.
+
+    The same rule as :func:`iso15066_report.logs.iter_campaign` (a ``LogFormatError`` rejects
+    the file, with its message); an analysis that fails on bad numbers rejects it too. Paths in
+    reasons are relative to the campaign folder, so the output does not depend on where it is.
+    """
+    path = Path(path)
+    prefix = f"{path.parent}{os.sep}"
+    try:
+        trial = read_trial(path, config)
+    except LogFormatError as error:
+        return RejectedInput(path.name, str(error).replace(prefix, ""))
+    try:
+        return analyze_trial(trial, observer, settings)
+    except (ReportError, ValueError, FloatingPointError) as error:
+        return RejectedInput(path.name, f"{path.name}: analysis failed: {error}".replace(prefix, ""))
 
 
 # --------------------------------------------------------------------------- aggregation
@@ -386,59 +411,23 @@ def run_analysis(
     total = len(files)
     outcomes: list[TrialOutcome] = []
     rejected: list[RejectedInput] = []
-    done = 0
 
-    def tick() -> None:
-        nonlocal done
-        done += 1
+    def take(done: int, item: TrialOutcome | RejectedInput) -> None:
+        (rejected if isinstance(item, RejectedInput) else outcomes).append(item)  # type: ignore[arg-type]
         if progress is not None:
             progress(done, total)
 
-    used: dict[str, tuple[ActuatorParams, ControllerParams]] = {}
-
-    def take(trial: Trial, outcome_or_error: TrialOutcome | BaseException) -> None:
-        used[trial.meta.source_file] = (trial.actuator, trial.controller)
-        if isinstance(outcome_or_error, BaseException):
-            if not isinstance(outcome_or_error, (ReportError, ValueError, FloatingPointError)):
-                raise outcome_or_error
-            rejected.append(RejectedInput(_relative(trial.meta.source_file, folder),
-                                          f"analysis failed: {outcome_or_error}"))
-        else:
-            outcomes.append(outcome_or_error)
-        tick()
-
-    items = iter_campaign(folder, config)
-    if jobs == 1:
-        for item in items:
-            if not isinstance(item, Trial):
-                rejected.append(RejectedInput(_relative(item.path, folder), item.reason))
-                tick()
-                continue
-            try:
-                result: TrialOutcome | BaseException = analyze_trial(item, observer, settings)
-            except (ReportError, ValueError, FloatingPointError) as error:
-                result = error
-            take(item, result)
+    if jobs == 1 or total <= 1:
+        for done, path in enumerate(files, start=1):
+            take(done, process_file(path, config, observer, settings))
     else:
-        with cf.ProcessPoolExecutor(max_workers=jobs) as pool:
-            pending: dict[cf.Future[TrialOutcome], Trial] = {}
-
-            def drain(block_until: int) -> None:
-                while len(pending) > block_until:
-                    finished, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
-                    for future in finished:
-                        trial = pending.pop(future)
-                        error = future.exception()
-                        take(trial, error if error is not None else future.result())
-
-            for item in items:
-                if not isinstance(item, Trial):
-                    rejected.append(RejectedInput(_relative(item.path, folder), item.reason))
-                    tick()
-                    continue
-                pending[pool.submit(analyze_trial, item, observer, settings)] = item
-                drain(2 * jobs)  # bounded: at most 2 x jobs trials in flight
-            drain(0)
+        # Reading (decoding MCAP) is most of the work, so each worker reads and analyses whole
+        # files; results are put back in file order by assemble(), so jobs never changes them.
+        with cf.ProcessPoolExecutor(max_workers=min(jobs, total)) as pool:
+            futures = [pool.submit(process_file, path, config, observer, settings)
+                       for path in files]
+            for done, future in enumerate(cf.as_completed(futures), start=1):
+                take(done, future.result())
     rejected_paths = {r.path for r in rejected}
     inputs = []
     if toml.exists():
@@ -457,7 +446,7 @@ def run_analysis(
     # the file's own), taken from the first trial in table order; campaign.toml's otherwise.
     actuator, controller = config.actuator, config.controller
     if first is not None:
-        actuator, controller = used[first.result.source_file]
+        actuator, controller = first.actuator, first.controller
     return assemble(outcomes, rejected, actuator=actuator, controller=controller,
                     observer=observer, settings=settings,
                     campaign=_campaign_info(config, folder), inputs=inputs)
