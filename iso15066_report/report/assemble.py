@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import shlex
+from pathlib import PurePosixPath
 
 from markupsafe import Markup
 
@@ -380,12 +381,13 @@ def _observer_svg(region: RegionResult, index: int) -> Markup | None:
 
 def _appendix(analysis: Analysis) -> AppendixView:
     by_file = {t.source_file: t for t in analysis.trials}
+    by_name = {PurePosixPath(t.source_file).name: t for t in analysis.trials}
     files = []
     for f in analysis.inputs:
-        trial = by_file.get(f.path)
+        trial = by_file.get(f.path) or by_name.get(PurePosixPath(f.path).name)
         files.append(FileRow(
             file=f.path,
-            sha256=f.sha256 or MISSING,
+            sha256=f.sha256 or (trial.sha256 if trial else "") or MISSING,
             trial=trial.trial_id if trial else f"({f.status})",
             region=region_name(trial.body_region) if trial else MISSING,
         ))

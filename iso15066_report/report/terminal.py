@@ -50,8 +50,8 @@ def summary_table(analysis: Analysis) -> str:
     if overall.regions_not_assessed:
         lines.append("Not assessed: " + ", ".join(region_name(k)
                                                   for k in overall.regions_not_assessed))
-    for rejected in analysis.rejected:
-        lines.append(f"REJECTED {rejected.path}: {rejected.reason}")
+    if analysis.rejected:
+        lines.append(f"Rejected files: {len(analysis.rejected)} (listed on stderr and in the report)")
     return "\n".join(lines)
 
 
