@@ -17,6 +17,7 @@ import math
 import os
 import platform
 import time
+from typing import Callable
 
 import numpy as np
 
@@ -49,7 +50,8 @@ def synthetic_log(hours: float, actuator: ActuatorParams) -> tuple[np.ndarray, n
     return position, torque
 
 
-def best_of(repeats: int, func, *args) -> float:  # type: ignore[no-untyped-def]
+def best_of(repeats: int, func: Callable[..., object], *args: object) -> float:
+    """[s] the fastest of ``repeats`` wall-clock runs of ``func(*args)``."""
     best = math.inf
     for _ in range(repeats):
         start = time.perf_counter()
@@ -58,7 +60,14 @@ def best_of(repeats: int, func, *args) -> float:  # type: ignore[no-untyped-def]
     return best
 
 
-def python_loop(cls, position: np.ndarray, torque: np.ndarray, actuator, params) -> None:  # type: ignore[no-untyped-def]
+def python_loop(
+    cls: type[SimpleObserver] | type[HosmObserver],
+    position: np.ndarray,
+    torque: np.ndarray,
+    actuator: ActuatorParams,
+    params: ObserverParams,
+) -> None:
+    """The plain-Python baseline: one ``step`` call per sample."""
     obs = cls(actuator, params, DT, initial_motor_position=float(position[0]))
     step = obs.step
     for p, u in zip(position.tolist(), torque.tolist()):

@@ -123,7 +123,10 @@ def motor_side_inertia(motor: float, motor_flange: float = 0.0) -> float:
 
 
 def load_side_inertia(gearbox: float, load_flange: float = 0.0, robot: float = 0.0) -> float:
-    """[kg m^2] J_L of Eq. 5b: ``J_G + J_load-flange + J_robot`` (J_G from :func:`gearbox_inertia`)."""
+    """[kg m^2] J_L of Eq. 5b: ``J_G + J_load-flange + J_robot``.
+
+    J_G is the reflected gearbox inertia of :func:`gearbox_inertia`.
+    """
     return gearbox + load_flange + robot
 
 

@@ -176,7 +176,9 @@ def test_gearbox_inertia_is_eq8_sum_with_carrier_by_i_w_squared() -> None:
 
 @pytest.mark.parametrize("gear_ratio", [5.0, 30.0, 222.0, 1000.0])
 @pytest.mark.parametrize("inertia_ratio", [0.1, 1.0, 100.0])
-def test_eq15_equals_numerical_solution_of_eq13_for_b(gear_ratio: float, inertia_ratio: float) -> None:
+def test_eq15_equals_numerical_solution_of_eq13_for_b(
+    gear_ratio: float, inertia_ratio: float
+) -> None:
     """Erratum 6: Eq. 15 is exact for the undamped B(s); Brent's solve of Eq. 13 to 1e-12 rel."""
     j_m = J_L / inertia_ratio
     numeric = solve_bandwidth(backward_drive_transfer, J_L, j_m, gear_ratio, K_S)

@@ -1,4 +1,7 @@
-"""ISO/TS 15066 table and energy model against the source paper (Table 1, Eq. 1-3, 27, Section 5.5)."""
+"""ISO/TS 15066 table and energy model against the source paper.
+
+Seed Table 1, Eq. 1-3 and 27, and the numbers of Section 5.5 (DESIGN.md "Numbers from the paper").
+"""
 
 from __future__ import annotations
 

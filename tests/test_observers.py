@@ -22,7 +22,7 @@ from typing import Callable
 import numpy as np
 import pytest
 
-from iso15066_report import observers
+from iso15066_report import observer_kernels, observers
 from iso15066_report.actuator import ActuatorParams
 from iso15066_report.observers import (
     HosmObserver,
@@ -111,7 +111,9 @@ class Log:
         self.motor_position = np.floor(self.load_position * i / COUNT) * COUNT
 
     def run(self, name: str, params: ObserverParams = PARAMS) -> ObserverOutput:
-        return run_observer(name, self.motor_position, self.motor_torque, DT, ACTUATOR, params)  # type: ignore[arg-type]
+        return run_observer(
+            name, self.motor_position, self.motor_torque, DT, ACTUATOR, params  # type: ignore[arg-type]
+        )
 
 
 def lowpass(x: np.ndarray, cutoff: float) -> np.ndarray:
@@ -241,7 +243,8 @@ def test_hosm_with_printed_eq19b_does_not_converge(
 
 def test_hosm_default_gain_tracks_pulse_within_its_rate_bound() -> None:
     """N = 50 follows a pulse whose rate max|tau_d'| / J = 10 pi / 0.8 / 1.2445 = 32 rad/s^3 is
-    below N (Levant's condition), within ``hosm_tolerance(50)`` once the speed ramp (0.5 s) is over."""
+    below N (Levant's condition), within ``hosm_tolerance(50)`` once the speed ramp (0.5 s) is
+    over."""
     log = Log(half_sine(10.0, 1.0, 0.8))
     out = log.run("hosm")
     settled = log.t >= 0.8
@@ -324,12 +327,12 @@ def test_kernels_run_without_jit(pulse_log: Log, tmp_path: Path) -> None:
     np.save(tmp_path / "torque.npy", pulse_log.motor_torque)
     script = (
         "import json, sys, numpy as np\n"
-        "from iso15066_report import observers as o\n"
+        "from iso15066_report import observer_kernels, observers as o\n"
         "from iso15066_report.actuator import ActuatorParams\n"
         "p, u = np.load(sys.argv[1] + '/position.npy'), np.load(sys.argv[1] + '/torque.npy')\n"
         "out = {n: o.run_observer(n, p, u, 1e-3, ActuatorParams()).estimate.tolist()\n"
         "       for n in ('simple', 'hosm')}\n"
-        "out['jit'] = o._hosm_kernel.__class__.__name__\n"
+        "out['jit'] = observer_kernels.hosm_kernel.__class__.__name__\n"
         "print(json.dumps(out))\n"
     )
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
@@ -342,7 +345,7 @@ def test_kernels_run_without_jit(pulse_log: Log, tmp_path: Path) -> None:
     )
     plain = json.loads(result.stdout)
     assert plain["jit"] == "function"  # really the un-jitted Python function
-    assert observers._hosm_kernel.__class__.__name__ != "function"  # and here really jitted
+    assert observer_kernels.hosm_kernel.__class__.__name__ != "function"  # and here really jitted
     for name in ("simple", "hosm"):
         jitted = pulse_log.run(name).estimate
         np.testing.assert_allclose(np.array(plain[name]), jitted, rtol=0, atol=1e-12)
