@@ -31,6 +31,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     # Each subcommand module registers itself here (see _register_* below).
     _register_analyze(sub)
+    _register_simulate(sub)
     _register_bandwidth(sub)
     return parser
 
@@ -290,6 +291,128 @@ def _run_bandwidth(args: argparse.Namespace) -> int:
     from .report.bandwidth_cli import run_bandwidth
 
     return run_bandwidth(args)
+
+
+# --------------------------------------------------------------------------- simulate
+
+_SIMULATE_EXAMPLES = """\
+examples:
+  iso15066-report simulate twin_logs
+      abdomen at 1000..5000 rpm, 2 repetitions, HOSM online, ROS 2 MCAP files
+  iso15066-report simulate twin_logs --regions abdomen chest skull_and_forehead \\
+      --online-observer hosm simple --format csv --jobs 2 --force
+      three regions, the online observer alternating by region, CSV pairs, 2 processes
+  iso15066-report simulate twin_logs --campaign mine/campaign.toml --speeds 2000 4000 6000
+      the actuator, controller and observer of an existing campaign
+
+The same options and seed give byte-identical files (--jobs only changes the speed);
+campaign.toml starts with the command that regenerates the folder.
+"""
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not value > 0.0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
+    return value
+
+
+def _register_simulate(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
+    p = sub.add_parser(
+        "simulate",
+        help="run the virtual twin and write a simulated campaign folder",
+        description=(
+            "Simulate collision tests with the virtual twin (double-inertia actuator Eq. 4, "
+            "impedance controller Eq. 21 with the online observer, LSPB move 180 -> 270 deg "
+            "into a pad with the body region's spring constant) and write OUTDIR/campaign.toml "
+            "plus one trial file per body region, speed and repetition."
+        ),
+        epilog=_SIMULATE_EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("outdir", metavar="OUTDIR", help="campaign folder to write (created)")
+    p.add_argument("--regions", nargs="+", default=["abdomen"], metavar="REGION",
+                   help="body regions (ISO/TS 15066 keys or names; default abdomen)")
+    p.add_argument("--speeds", nargs="+", type=_positive_float,
+                   default=[1000.0, 2000.0, 3000.0, 4000.0, 5000.0], metavar="RPM",
+                   help="commanded MOTOR speeds [rpm] (default 1000 2000 3000 4000 5000)")
+    p.add_argument("--repetitions", type=_positive_int, default=2, metavar="N",
+                   help="repetitions per region and speed (default 2)")
+    p.add_argument("--online-observer", nargs="+", choices=("simple", "hosm"), default=["hosm"],
+                   dest="online_observers", metavar="NAME",
+                   help="observer feeding the controller, cycled over the regions "
+                        "(simple or hosm; default hosm)")
+    p.add_argument("--format", dest="fmt", choices=("ros2-mcap", "json-mcap", "csv"),
+                   default="ros2-mcap", help="trial file format (default ros2-mcap)")
+    p.add_argument("--seed", type=int, default=0, help="campaign seed (default 0)")
+    p.add_argument("--campaign", metavar="TOML", default=None,
+                   help="take [actuator], [controller] and [observer] from this campaign.toml "
+                        "(default: the paper's Table 2)")
+    p.add_argument("--jobs", "-j", type=_positive_int, default=1, metavar="N",
+                   help="trials simulated in N parallel processes (default 1)")
+    p.add_argument("--force", action="store_true",
+                   help="replace the campaign.toml and trial files already in OUTDIR")
+    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
+    p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                   help="show tracebacks on errors")
+    p.set_defaults(func=_run_simulate)
+
+
+def _simulate_command(args: argparse.Namespace) -> str:
+    """The canonical command line that regenerates what ``args`` writes (no --jobs/--force)."""
+    import shlex
+
+    def number(value: float) -> str:
+        return f"{value:g}"
+
+    parts = ["iso15066-report", "simulate", args.outdir, "--regions", *args.regions,
+             "--speeds", *map(number, args.speeds), "--repetitions", str(args.repetitions),
+             "--online-observer", *args.online_observers, "--format", args.fmt,
+             "--seed", str(args.seed)]
+    if args.campaign is not None:
+        parts += ["--campaign", args.campaign]
+    return shlex.join(parts)
+
+
+def _simulate_plan(args: argparse.Namespace) -> "object":
+    """The :class:`~iso15066_report.twin_campaign.CampaignPlan` the arguments describe."""
+    from pathlib import Path
+
+    from .twin_campaign import plan_campaign
+
+    parameters: dict[str, object] = {}
+    if args.campaign is not None:
+        from .logs.campaign import load_campaign_config
+
+        config = load_campaign_config(Path(args.campaign))
+        parameters = {"actuator": config.actuator, "controller": config.controller,
+                      "observer": config.observer}
+    try:
+        return plan_campaign(args.regions, args.speeds, args.repetitions,
+                             online_observers=args.online_observers, seed=args.seed,
+                             command=_simulate_command(args), **parameters)
+    except ValueError as error:
+        from .errors import CampaignConfigError
+
+        raise CampaignConfigError(f"simulate: {error}") from error
+
+
+def _run_simulate(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .twin_campaign import write_campaign
+
+    plan = _simulate_plan(args)
+    # FileExistsError (an OSError) when OUTDIR holds a campaign and --force is not given.
+    paths = write_campaign(plan, Path(args.outdir), args.fmt, jobs=args.jobs,  # type: ignore[arg-type]
+                           overwrite=args.force, progress=not args.quiet)
+    size = sum(p.stat().st_size for p in paths)
+    print(f"wrote campaign.toml and {len(plan.scenarios)} trials ({len(paths) - 1} files, "  # type: ignore[attr-defined]
+          f"{size / 1e6:.2f} MB) to {args.outdir}")
+    return EXIT_OK
 
 
 if __name__ == "__main__":  # pragma: no cover
