@@ -506,7 +506,9 @@ def paired_gamma(
 
     Uses the mean relative amplitude ``1 + nu`` (= A_hat / A_meas, which is the paper's
     ``1 - nu`` for an underestimate) and the mean half-width of each observer over the impacts
-    where both half-widths exist; None when there is no such impact.
+    where both half-widths exist; None when there is no such impact. As in the paper, a larger
+    estimated amplitude scores higher, so an observer that *overestimates* the peak gains
+    gamma: read gamma beside |nu|, never alone.
     """
     if len(hosm) != len(simple):
         raise ValueError(f"unpaired metrics: {len(hosm)} HOSM against {len(simple)} simple")

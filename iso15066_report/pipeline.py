@@ -31,7 +31,6 @@ from .analysis import (
     AnalysisParameters,
     AnalysisSettings,
     CampaignInfo,
-    Check,
     Gamma,
     ImpactResult,
     InputFile,
