@@ -150,7 +150,23 @@ class ObserverOutput:
 def _lowpass_gain(cutoff: float, dt: float) -> float:
     """Gain ``1 - exp(-2 pi f_c dt)`` of the first-order low-pass ``1 / (1 + s / (2 pi f_c))``
     discretised exactly for a piecewise-constant input (zero-order hold)."""
+    if not (cutoff > 0.0 and math.isfinite(cutoff)):
+        raise ValueError(f"low-pass cutoff must be positive and finite [Hz], got {cutoff}")
     return 1.0 - math.exp(-2.0 * math.pi * cutoff * dt)
+
+
+def _check_hosm_params(params: ObserverParams) -> None:
+    gains = {
+        "hosm_gain": params.hosm_gain,
+        "hosm_alpha1": params.hosm_alpha1,
+        "hosm_alpha2": params.hosm_alpha2,
+        "hosm_alpha3": params.hosm_alpha3,
+        "luenberger_l1": params.luenberger_l1,
+        "luenberger_l2": params.luenberger_l2,
+    }
+    bad = {name: value for name, value in gains.items() if not (value > 0 and math.isfinite(value))}
+    if bad:
+        raise ValueError(f"HOSM gains must be positive and finite, got {bad}")
 
 
 def _check_inputs(
@@ -262,6 +278,7 @@ def run_hosm(
         corrected speed ``z2 + v2 + l1 v1``, one per sample.
     """
     position, torque = _check_inputs(motor_position, motor_torque, dt)
+    _check_hosm_params(params)
     estimate = np.empty_like(position)
     velocity = np.empty_like(position)
     initial = float(position[0]) if position.size else 0.0
@@ -396,6 +413,7 @@ class HosmObserver:
         self._coulomb = float(actuator.coulomb_friction)
         self._gravity = float(actuator.gravity_torque)
         self._dt = float(dt)
+        _check_hosm_params(params)
         self._l1 = float(params.luenberger_l1)
         self._l2 = float(params.luenberger_l2)
         self._k1 = params.hosm_alpha3 * params.hosm_gain ** (1.0 / 3.0)

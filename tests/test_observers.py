@@ -26,6 +26,7 @@ from iso15066_report import observer_kernels, observers
 from iso15066_report.actuator import ActuatorParams
 from iso15066_report.observers import (
     HosmObserver,
+    ObserverName,
     ObserverOutput,
     ObserverParams,
     SimpleObserver,
@@ -110,10 +111,8 @@ class Log:
                 omega += h / 6 * (b1 + 2 * b2 + 2 * b3 + b4)
         self.motor_position = np.floor(self.load_position * i / COUNT) * COUNT
 
-    def run(self, name: str, params: ObserverParams = PARAMS) -> ObserverOutput:
-        return run_observer(
-            name, self.motor_position, self.motor_torque, DT, ACTUATOR, params  # type: ignore[arg-type]
-        )
+    def run(self, name: ObserverName, params: ObserverParams = PARAMS) -> ObserverOutput:
+        return run_observer(name, self.motor_position, self.motor_torque, DT, ACTUATOR, params)
 
 
 def lowpass(x: np.ndarray, cutoff: float) -> np.ndarray:
@@ -356,8 +355,12 @@ def test_run_observer_rejects_unknown_name_listing_known() -> None:
         run_observer("kalman", np.zeros(3), np.zeros(3), DT, ACTUATOR)  # type: ignore[arg-type]
 
 
-def test_runners_reject_mismatched_inputs() -> None:
+def test_runners_reject_bad_inputs_and_gains() -> None:
     with pytest.raises(ValueError, match="same length"):
         run_simple(np.zeros(3), np.zeros(4), DT, ACTUATOR)
     with pytest.raises(ValueError, match="sample period"):
         run_hosm(np.zeros(3), np.zeros(3), 0.0, ACTUATOR)
+    with pytest.raises(ValueError, match="cutoff"):
+        run_simple(np.zeros(3), np.zeros(3), DT, ACTUATOR, replace(PARAMS, lowpass_cutoff=0.0))
+    with pytest.raises(ValueError, match="hosm_gain"):
+        HosmObserver(ACTUATOR, replace(PARAMS, hosm_gain=-50.0), DT)
