@@ -7,6 +7,7 @@ clock, and the motor torque exactly the one that balances the contact torque (ta
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -233,3 +234,47 @@ def test_reimpact_keeps_the_pre_contact_baseline() -> None:
         first, second = (next(m for m in i.observers if m.observer == name)
                          for i in row.impacts)
         assert second.baseline == first.baseline
+
+
+def test_csv_campaign_lists_every_input_with_its_sha256(tmp_path: Path) -> None:
+    # A CSV pair carries no metadata: campaign.toml's [trials] table gives it, with a 2 cm^2
+    # pad, so the pressure checks run. Every file the numbers rest on is listed with its hash.
+    import hashlib
+
+    from iso15066_report.logs import CampaignConfig, TrialEntry, campaign_toml_text
+
+    entries = {}
+    for speed in (1000.0, 2000.0, 3000.0):
+        trial = make_trial("chest", speed, 1, 0.03 * speed)
+        trial = trial.replace(meta=dataclasses.replace(trial.meta, contact_area=2e-4))
+        name = f"chest_{int(speed)}"
+        write_trial(trial, tmp_path, name, fmt="csv")
+        entries[f"{name}.csv"] = TrialEntry.from_meta(trial.meta)
+    (tmp_path / "campaign.toml").write_text(campaign_toml_text(CampaignConfig(trials=entries)))
+    analysis = analyze(tmp_path)
+    listed = {f.path: f for f in analysis.inputs}
+    assert set(listed) == {"campaign.toml"} | {f"chest_{s}{ext}" for s in (1000, 2000, 3000)
+                                               for ext in (".csv", ".force.csv")}
+    for path, entry in listed.items():
+        assert entry.sha256 == hashlib.sha256((tmp_path / path).read_bytes()).hexdigest()
+    assert listed["campaign.toml"].status == "configuration"
+    row = analysis.trials_of("chest")[2]
+    # Pressure = 90 N / 2 cm^2 = 45 N/cm^2 against the chest's lowest transient limit,
+    # 2 x 120 N/cm^2 (sternum, Table A.2) = 2.4e6 Pa.
+    transient_pressure = row.pressures[0]
+    assert transient_pressure.value == pytest.approx(row.peak_force / 2e-4, rel=1e-12)
+    assert transient_pressure.limit == pytest.approx(2.4e6)
+    assert transient_pressure.verdict == "PASS"
+
+
+def test_measured_torque_follows_the_twins_true_contact_torque() -> None:
+    # The virtual twin knows the true contact torque; force x lever arm after the reader's
+    # alignment must reproduce its peak within 2 % (device noise 0.5 N class, 2 kHz sampling).
+    from iso15066_report.twin import TwinScenario, simulate_trial
+
+    trial = simulate_trial(TwinScenario("abdomen", 4000.0, 1, "hosm", seed=3))
+    assert trial.truth is not None and trial.truth.clock_offset is not None
+    row = analyze_trial(trial.replace(clock_offset=trial.truth.clock_offset)).result
+    true_peak = float(np.max(trial.truth.contact_torque))
+    measured = max(m.measured_peak for i in row.impacts for m in i.observers)
+    assert measured == pytest.approx(true_peak, rel=0.02)
