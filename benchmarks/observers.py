@@ -5,7 +5,8 @@ Run: ``python3 benchmarks/observers.py`` (options: ``--hours``, ``--python-secon
 The log is one hour at 1 kHz (3.6 million samples): the link swings +-0.5 rad at 0.2 Hz with
 a soft half-sine contact every 5 s, the encoder quantised to 16384 counts/rev on the motor,
 2 mN m of current noise. The kernels are timed on the whole log after a warm-up call (numba
-compile and cache load excluded, best of 3). The plain-Python baseline is the streaming step
+compile and cache load excluded, best of 3, rates from the thread's CPU time so that other
+processes on a shared machine do not count). The plain-Python baseline is the streaming step
 objects (:class:`~iso15066_report.observers.SimpleObserver`, ``HosmObserver``): they are timed
 on a shorter slice and their rate is extrapolated to the hour, which the output says.
 """
@@ -50,14 +51,19 @@ def synthetic_log(hours: float, actuator: ActuatorParams) -> tuple[np.ndarray, n
     return position, torque
 
 
-def best_of(repeats: int, func: Callable[..., object], *args: object) -> float:
-    """[s] the fastest of ``repeats`` wall-clock runs of ``func(*args)``."""
-    best = math.inf
+def best_of(repeats: int, func: Callable[..., object], *args: object) -> tuple[float, float]:
+    """[s] the fastest of ``repeats`` runs of ``func(*args)``: (CPU time of this thread, wall).
+
+    The rate per core is taken from the thread's CPU time, so other processes sharing the
+    machine do not count against it; the wall time is printed beside it.
+    """
+    cpu, wall = math.inf, math.inf
     for _ in range(repeats):
-        start = time.perf_counter()
+        start_cpu, start_wall = time.thread_time(), time.perf_counter()
         func(*args)
-        best = min(best, time.perf_counter() - start)
-    return best
+        cpu = min(cpu, time.thread_time() - start_cpu)
+        wall = min(wall, time.perf_counter() - start_wall)
+    return cpu, wall
 
 
 def python_loop(
@@ -90,16 +96,17 @@ def main() -> None:
           f"NUMBA_DISABLE_JIT={os.environ.get('NUMBA_DISABLE_JIT', '0')}, one core")
     print(f"log: {args.hours:g} h at 1 kHz = {n:,} samples; "
           f"plain-Python loop on the first {m:,} samples, extrapolated")
-    print(f"{'observer':8} {'kernel [Msamples/s]':>20} {'kernel time [s]':>16} "
-          f"{'python [Msamples/s]':>20} {'python, 1 h extrap. [s]':>24} {'ratio':>7}")
+    print(f"{'observer':8} {'kernel [Msamples/s]':>20} {'kernel CPU / wall [s]':>22} "
+          f"{'python [Msamples/s]':>20} {'python, whole log extrap. [s]':>30} {'ratio':>7}")
     for name, runner, cls in (("simple", run_simple, SimpleObserver),
                               ("hosm", run_hosm, HosmObserver)):
         runner(position[:1000], torque[:1000], DT, actuator, params)  # compile / load cache
-        kernel = best_of(3, runner, position, torque, DT, actuator, params)
-        loop = best_of(1, python_loop, cls, position[:m], torque[:m], actuator, params)
+        kernel, kernel_wall = best_of(3, runner, position, torque, DT, actuator, params)
+        loop, _ = best_of(1, python_loop, cls, position[:m], torque[:m], actuator, params)
         kernel_rate, loop_rate = n / kernel, m / loop
-        print(f"{name:8} {kernel_rate / 1e6:20.1f} {kernel:16.3f} {loop_rate / 1e6:20.3f} "
-              f"{n / loop_rate:24.1f} {kernel_rate / loop_rate:7.0f}x")
+        print(f"{name:8} {kernel_rate / 1e6:20.1f} {kernel:10.3f} / {kernel_wall:9.3f} "
+              f"{loop_rate / 1e6:20.3f} {n / loop_rate:30.1f} {kernel_rate / loop_rate:6.0f}x")
+    print("rates from thread CPU time; the plain-Python figure for the whole log is extrapolated")
     print("target (DESIGN.md): HOSM kernel >= 10 Msamples/s on one core")
 
 

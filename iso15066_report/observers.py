@@ -97,8 +97,9 @@ class ObserverParams:
         simple DOB (seed Section 5.3; the HOSM needs none, its differentiator filters). The
         paper gives no value. Default 2 Hz: a first-order lag at 2 Hz lowers the peak of a
         0.3 s half-sine impact by 20 %, which reproduces the simple DOB's mean peak error of
-        21.8 % on the paper's soft impacts (Section 5.3), so the offline comparison shows the
-        paper's result (HOSM 8.5 %). With a 16384 count/rev motor encoder the double
+        21.8 % on the paper's soft impacts (Section 5.3), so the offline comparison can show
+        the paper's result (HOSM 8.5 %; with N = 50 only for contacts rising slower than about
+        150 N m/s, see ``hosm_gain``). With a 16384 count/rev motor encoder the double
         differentiation then adds at most about 2 J g q / (i dt^2) = 0.05 N m of quantisation
         noise (g = 1 - exp(-2 pi f_c dt), q one count); at 20 Hz it would be 0.5 N m.
     luenberger_l1, luenberger_l2 : float
