@@ -1,0 +1,99 @@
+"""Simulated campaigns: deterministic bytes, parallel = serial, partial = whole, the CLI."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from iso15066_report.cli import main
+from iso15066_report.logs import load_campaign_config, read_trial
+from iso15066_report.twin import simulate_trial
+from iso15066_report.twin_campaign import plan_campaign, simulate_campaign, write_campaign
+
+REGIONS = ["abdomen", "hands_and_fingers"]
+SPEEDS = [3000.0, 5000.0]
+
+
+def file_bytes(paths: list[Path]) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in paths}
+
+
+def test_same_seed_gives_the_same_bytes_serial_or_parallel(tmp_path):
+    # ROS 2 MCAP, 4 trials; two worker processes must write exactly what one process writes.
+    serial = simulate_campaign(tmp_path / "a", REGIONS, SPEEDS, 1, "ros2-mcap", jobs=1, seed=9)
+    parallel = simulate_campaign(tmp_path / "b", REGIONS, SPEEDS, 1, "ros2-mcap", jobs=2, seed=9)
+    assert [p.name for p in serial] == [
+        "campaign.toml",
+        "abdomen_03000rpm_r1.mcap",
+        "abdomen_05000rpm_r1.mcap",
+        "hands_and_fingers_03000rpm_r1.mcap",
+        "hands_and_fingers_05000rpm_r1.mcap",
+    ]
+    assert file_bytes(serial) == file_bytes(parallel)
+    other = simulate_campaign(tmp_path / "c", REGIONS, SPEEDS, 1, "ros2-mcap", seed=10)
+    assert file_bytes(other)["abdomen_03000rpm_r1.mcap"] != file_bytes(serial)["abdomen_03000rpm_r1.mcap"]
+
+
+def test_a_partial_run_writes_the_same_trials_as_the_whole(tmp_path):
+    plan = plan_campaign(REGIONS, SPEEDS, 2, online_observers=["simple", "hosm"], seed=3)
+    whole = file_bytes(write_campaign(plan, tmp_path / "whole", "csv"))
+    part = file_bytes(write_campaign(plan, tmp_path / "part", "csv", only={"hands_and_fingers_05000rpm_r2"}))
+    assert sorted(part) == ["campaign.toml", "hands_and_fingers_05000rpm_r2.csv",
+                            "hands_and_fingers_05000rpm_r2.force.csv"]
+    assert all(part[name] == whole[name] for name in part)
+    with pytest.raises(ValueError, match="not in the campaign"):
+        write_campaign(plan, tmp_path / "x", "csv", only={"neck_01000rpm_r1"})
+
+
+def test_written_trials_read_back_as_simulated(tmp_path):
+    # json-mcap embeds the metadata; the reader's trial equals the twin's arrays bit for bit
+    # (times are integer nanoseconds, values float64) and the meta matches the plan.
+    plan = plan_campaign(["chest"], [4000.0], 1, online_observers=["simple"], seed=1)
+    paths = write_campaign(plan, tmp_path, "json-mcap")
+    scenario = plan.scenarios[0]
+    simulated = simulate_trial(scenario)
+    read = read_trial(paths[1])
+    assert read.meta.trial_id == "chest_04000rpm_r1" and read.meta.body_region == "chest"
+    assert read.meta.speed_rpm == 4000.0 and read.meta.online_observer == "simple"
+    assert read.meta.start_time_ns == scenario.start_time_ns
+    for name in ("t", "motor_position", "motor_torque", "online_estimate", "force_t", "force"):
+        assert (getattr(read, name) == getattr(simulated, name)).all(), name
+    config = load_campaign_config(paths[0])
+    assert config.actuator == plan.actuator and config.observer == plan.observer
+    assert config.trials["chest_04000rpm_r1.mcap"].online_observer == "simple"
+
+
+def test_online_observers_cycle_over_the_regions_and_seeds_depend_on_the_name():
+    plan = plan_campaign(["abdomen", "chest", "neck"], [2000.0], 2, online_observers=["hosm", "simple"])
+    observers = {s.body_region: s.online_observer for s in plan.scenarios}
+    assert observers == {"abdomen": "hosm", "chest": "simple", "neck": "hosm"}
+    seeds = [s.seed for s in plan.scenarios]
+    assert len(set(seeds)) == len(seeds)
+    again = plan_campaign(["neck"], [2000.0], 2, online_observers=["hosm"])
+    assert {s.name: s.seed for s in again.scenarios}.items() <= {s.name: s.seed for s in plan.scenarios}.items()
+    with pytest.raises(ValueError, match="given twice"):
+        plan_campaign(["abdomen", "belly"], [2000.0], 1)
+
+
+def test_cli_simulate_writes_a_campaign_and_refuses_to_overwrite_without_force(tmp_path, capsys):
+    out = tmp_path / "logs"
+    args = ["simulate", str(out), "--regions", "abdomen", "--speeds", "3000", "--repetitions", "1",
+            "--format", "csv", "--seed", "4", "--quiet"]
+    assert main(args) == 0
+    assert "1 trials (2 files" in capsys.readouterr().out
+    text = (out / "campaign.toml").read_text()
+    command = text.splitlines()[1].lstrip("# ")
+    assert command == (f"iso15066-report simulate {out} --regions abdomen --speeds 3000 "
+                       "--repetitions 1 --online-observer hosm --format csv --seed 4")
+    assert tomllib.loads(text)["trials"]["abdomen_03000rpm_r1.csv"]["speed_rpm"] == 3000.0
+    (out / "notes.txt").write_text("keep me")
+    stale = out / "stale_trial.csv"
+    stale.write_text("t,x\n")
+    assert main(args) == 2  # a campaign is there already
+    assert "use --force" in capsys.readouterr().err
+    assert main(args + ["--force"]) == 0
+    assert not stale.exists() and (out / "notes.txt").read_text() == "keep me"
+    assert main(["simulate", str(tmp_path / "bad"), "--regions", "elbow_of_the_moon"]) == 2
+    assert "unknown body region 'elbow_of_the_moon'" in capsys.readouterr().err
