@@ -1,0 +1,184 @@
+"""Golden-report tests: ``analyze`` on the committed ``sample_logs/`` against ``tests/golden/``.
+
+What is compared, and how:
+- ``metrics.json`` numbers with tolerances (``num_regression``): per trial, per impact and
+  observer, per region and overall. The analysis is deterministic on one machine (the same bytes
+  twice, see test_cli.py); the tolerance only absorbs last-bit differences of libm, BLAS and
+  numba across machines: 1e-6 relative (numbers are printed with at most 5 significant digits,
+  so a changed number that matters is far above it) and 1e-9 absolute for values near zero.
+- Verdicts, rejected files and statuses exactly (``data_regression``).
+- The HTML as a normalised golden (``file_regression``): the output path, the dependency versions
+  and the SVG drawing commands are normalised (the SVG keeps its text: titles, axis labels and
+  legends with the marked speeds), so the golden shows every printed number and word.
+- The PDF by page count and extracted text: every region name with its verdict, the page
+  numbers, the rejected files.
+
+Regenerate every golden in one command (after a deliberate change, review the diff)::
+
+    python3 -m pytest tests/test_report_golden.py --regen-all
+"""
+
+from __future__ import annotations
+
+import contextlib
+import html as html_lib
+import io
+import json
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from iso15066_report.cli import main
+
+REPO = Path(__file__).resolve().parent.parent
+SAMPLE = REPO / "sample_logs"
+GOLDEN = Path(__file__).resolve().parent / "golden"
+
+pytestmark = pytest.mark.skipif(not (SAMPLE / "campaign.toml").is_file(),
+                                reason="sample_logs/ not present")
+
+
+@pytest.fixture
+def original_datadir() -> Path:
+    """Goldens live in tests/golden/ (pytest-regressions' default would be per module)."""
+    return GOLDEN
+
+
+@pytest.fixture(scope="module")
+def sample_report(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    """Run the README's command once: ``iso15066-report analyze sample_logs -o OUT --force``."""
+    out = tmp_path_factory.mktemp("golden") / "report"
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with contextlib.chdir(REPO), contextlib.redirect_stdout(stdout), \
+            contextlib.redirect_stderr(stderr):
+        code = main(["analyze", "sample_logs", "-o", str(out), "--force", "--jobs", "2"])
+    return {"code": code, "out": out, "stdout": stdout.getvalue(), "stderr": stderr.getvalue(),
+            "metrics": json.loads((out / "metrics.json").read_text(encoding="utf-8"))}
+
+
+def _numbers(rows: list[dict[str, Any]], key: str) -> np.ndarray:
+    return np.array([np.nan if r.get(key) is None else float(r[key]) for r in rows])
+
+
+def _speed(bound: dict[str, Any]) -> float:
+    return np.nan if bound["speed_rpm"] is None else float(bound["speed_rpm"])
+
+
+def test_sample_metrics_numbers_match_the_golden(sample_report: dict[str, Any],
+                                                 num_regression: Any) -> None:
+    m = sample_report["metrics"]
+    trials = m["trials"]
+    impacts = [i for t in trials for i in t["impacts"]]
+    data: dict[str, np.ndarray] = {
+        "trial_speed_rpm": _numbers(trials, "speed_rpm"),
+        "trial_peak_force_N": _numbers(trials, "peak_force"),
+        "trial_margin_N": _numbers(trials, "margin"),
+        "trial_clock_offset_s": _numbers(trials, "clock_offset"),
+        "impact_peak_force_N": _numbers(impacts, "peak_force"),
+        "impact_duration_s": _numbers(impacts, "duration"),
+    }
+    for name in ("simple", "hosm"):
+        per = [next(o for o in i["observers"] if o["observer"] == name) for i in impacts]
+        for key in ("nu", "half_width", "peak_lag", "integral_error"):
+            data[f"impact_{name}_{key}"] = _numbers(per, key)
+    regions = m["regions"]
+    for model in ("intercept", "origin"):
+        fits = [next(f for f in r["fits"] if f["model"] == model) for r in regions]
+        data[f"region_{model}_slope_N_per_rpm"] = _numbers(fits, "slope")
+        data[f"region_{model}_intercept_N"] = _numbers(fits, "intercept")
+        data[f"region_{model}_residual_std_error_N"] = _numbers(fits, "residual_std_error")
+        data[f"region_{model}_allowed_rpm"] = np.array([_speed(f["allowed_speed"]) for f in fits])
+        data[f"region_{model}_conservative_rpm"] = np.array(
+            [_speed(f["conservative_speed"]) for f in fits])
+    data["region_energy_model_rpm"] = np.array(
+        [r["energy_model"]["motor_speed_rpm"] for r in regions])
+    data["region_gamma"] = np.array([np.nan if r["observers"]["gamma"]["value"] is None
+                                     else r["observers"]["gamma"]["value"] for r in regions])
+    overall = m["overall"]
+    data["overall_speeds"] = np.array([np.nan if overall[k] is None else overall[k] for k in (
+        "motor_speed_rpm", "load_speed_rpm", "contact_speed", "point_motor_speed_rpm")])
+    num_regression.check(data, basename="sample_metrics", default_tolerance={
+        "rtol": 1e-6, "atol": 1e-9})
+
+
+def test_sample_verdicts_match_the_golden_exactly(sample_report: dict[str, Any],
+                                                  data_regression: Any) -> None:
+    m = sample_report["metrics"]
+    data = {
+        "exit_code": sample_report["code"],
+        "overall": {k: m["overall"][k] for k in ("verdict", "status", "limiting_region",
+                                                  "regions_not_assessed")},
+        "regions": {r["key"]: {"verdict": r["verdict"], "n_trials": r["n_trials"],
+                               "chosen_model": r["chosen_model"],
+                               "allowed": r["allowed_speed"]["status"],
+                               "conservative": r["conservative_speed"]["status"]}
+                    for r in m["regions"]},
+        "trials": {t["trial_id"]: f'{t["verdict"]} {len(t["impacts"])} impact(s)'
+                   for t in m["trials"]},
+        "rejected": [r["path"] for r in m["rejected"]],
+        "inputs": {f["path"]: f["sha256"] for f in m["inputs"]},
+    }
+    data_regression.check(data, basename="sample_verdicts")
+
+
+def normalise_html(text: str, outdir: str) -> str:
+    """The report HTML with what legitimately varies between machines replaced.
+
+    - the output folder of this run (a temporary path) by ``OUTDIR``;
+    - the dependency versions in the Software table by ``VERSION`` (the package's own stays);
+    - each inline SVG by its text elements only (drawing commands depend on the matplotlib and
+      FreeType versions; the words and numbers in titles, axes and legends do not).
+    """
+    text = text.replace(outdir, "OUTDIR")
+
+    def svg_texts(match: re.Match[str]) -> str:
+        words = [html_lib.unescape(re.sub(r"<[^>]+>", "", t)).strip()
+                 for t in re.findall(r"<text\b[^>]*>(.*?)</text>", match.group(0), re.DOTALL)]
+        return "<svg>\n" + "\n".join(w for w in words if w) + "\n</svg>"
+
+    text = re.sub(r"<svg\b.*?</svg>", svg_texts, text, flags=re.DOTALL)
+    software = re.search(r"<h3>Software</h3>.*?</table>", text, re.DOTALL)
+    if software:
+        block = re.sub(r"(<tr><th scope=\"row\">(?!iso15066-report)[^<]+</th><td>)[^<]*(</td>)",
+                       r"\1VERSION\2", software.group(0))
+        text = text[:software.start()] + block + text[software.end():]
+    return text
+
+
+def test_sample_html_matches_the_normalised_golden(sample_report: dict[str, Any],
+                                                   file_regression: Any) -> None:
+    text = (sample_report["out"] / "report.html").read_text(encoding="utf-8")
+    file_regression.check(normalise_html(text, str(sample_report["out"])),
+                          basename="sample_report", extension=".html", encoding="utf-8")
+
+
+def test_sample_pdf_pages_and_text(sample_report: dict[str, Any], data_regression: Any) -> None:
+    from pypdf import PdfReader
+
+    reader = PdfReader(str(sample_report["out"] / "report.pdf"))
+    pages = [" ".join((p.extract_text() or "").replace("\u00a0", " ").split())
+             for p in reader.pages]
+    n = len(pages)
+    for k, page in enumerate(pages, start=1):
+        assert f"Page {k} of {n}" in page
+    text = " ".join(pages)
+    m = sample_report["metrics"]
+    for region in m["regions"]:
+        # The region's heading with its verdict word, and its row in the summary table.
+        assert f'{region["name"]} {region["verdict"]}' in text
+    for rejected in m["rejected"]:
+        assert rejected["path"] in text
+    assert m["overall"]["verdict"] in pages[0]
+    data_regression.check({"pages": n}, basename="sample_pdf")
+
+
+def test_terminal_summary_lists_every_region(sample_report: dict[str, Any]) -> None:
+    out = sample_report["stdout"]
+    for region in sample_report["metrics"]["regions"]:
+        line = next(l for l in out.splitlines() if l.startswith(region["name"] + " "))
+        assert line.split()[-1] == region["verdict"].split()[-1]
+        assert f'{region["n_trials"]} ' in line
+    assert f'Overall verdict: {sample_report["metrics"]["overall"]["verdict"]}' in out
