@@ -158,6 +158,26 @@ class TwinScenario:
     max_clock_offset: float = 0.15
     start_time_ns: int | None = None
 
+    def __post_init__(self) -> None:
+        problems = []
+        if not (self.speed_rpm > 0.0 and math.isfinite(self.speed_rpm)):
+            problems.append(f"speed_rpm must be a positive number, got {self.speed_rpm}")
+        if self.repetition < 1:
+            problems.append(f"repetition must be at least 1, got {self.repetition}")
+        if not self.end_angle_deg > self.start_angle_deg:
+            problems.append(
+                f"the move must run in the positive direction (the pad's side), got "
+                f"{self.start_angle_deg} -> {self.end_angle_deg} deg"
+            )
+        if self.online_observer not in ("simple", "hosm"):
+            problems.append(f"online_observer must be 'simple' or 'hosm', got {self.online_observer!r}")
+        if self.substeps < 1 or not self.control_period > 0.0:
+            problems.append("substeps must be >= 1 and control_period > 0")
+        if self.encoder_counts_per_rev < 0 or min(self.current_noise, self.force_noise) < 0.0:
+            problems.append("encoder counts and noise levels must not be negative")
+        if problems:
+            raise ValueError("invalid twin scenario: " + "; ".join(problems))
+
     @property
     def name(self) -> str:
         """The trial id (and file stem)."""
@@ -201,8 +221,6 @@ def simulate_trial(
         torque, the true load angle and the true clock offset.
     """
     region = body_region(scenario.body_region)
-    if scenario.online_observer not in ("simple", "hosm"):
-        raise ValueError(f"online observer must be 'simple' or 'hosm', got {scenario.online_observer!r}")
     rng = np.random.default_rng(scenario.seed)
     move = scenario.move(actuator)
     pad_angle = math.radians(scenario.pad_angle_deg)

@@ -197,6 +197,10 @@ def test_pad_outside_the_constant_speed_part_is_rejected():
         simulate_trial(TwinScenario("abdomen", 6000.0, pad_angle_deg=182.0))
     with pytest.raises(UnknownBodyRegionError, match="known regions"):
         simulate_trial(TwinScenario("elbow_of_the_moon", 1000.0))
+    with pytest.raises(ValueError, match="positive direction"):
+        TwinScenario("abdomen", 1000.0, start_angle_deg=270.0, end_angle_deg=180.0)
+    with pytest.raises(ValueError, match="speed_rpm must be a positive"):
+        TwinScenario("abdomen", -5.0)
 
 
 def test_lspb_reference_cruises_at_its_speed_and_ends_at_rest():
