@@ -271,9 +271,12 @@ def _region_view(analysis: Analysis, region: RegionResult, index: int) -> Region
             fit_label=MODEL_NAMES[region.chosen_model],
             confidence_level=1 - analysis.parameters.settings.alpha,
         ))
+    reason = region.chosen_model_reason.strip()
+    if reason and not reason.endswith("."):
+        reason += "."
     fit_caption = (
         f"Bands at {level} (the paper's level). Chosen model: "
-        f"{MODEL_NAMES[region.chosen_model]}; {region.chosen_model_reason} "
+        f"{MODEL_NAMES[region.chosen_model]}; {reason} "
         "Slope in N per rpm of motor speed; diagnostics at the 5 % level, flagged when they fail."
     )
     return RegionView(
@@ -354,12 +357,11 @@ def _observer_caption(comparison: ObserverComparison) -> str:
     parts = []
     trace = comparison.trace
     if trace is not None:
+        shown = ("every sample shown" if trace.decimation <= 1
+                 else f"1 in {trace.decimation} samples shown")
         parts.append(f"Representative impact: trial {trace.trial_id} ({trace.source_file}), "
-                     f"impact {trace.impact_index + 1}, every {trace.decimation}th sample shown.")
-    parts.append("nu = (A_est - A_meas) / A_meas, the relative peak error against the measured "
-                 "contact torque; t_peak is the estimate's width at half its peak; Eq. 25 is the "
-                 "integral error over the impact window.")
-    parts.append(f"gamma (Eq. 26): {comparison.gamma.convention}")
+                     f"impact {trace.impact_index + 1}, {shown}.")
+    parts.append("Definitions on the summary page.")
     return " ".join(parts)
 
 
@@ -409,6 +411,8 @@ def _appendix(analysis: Analysis) -> AppendixView:
         ("HOSM gain N", f"{observer.hosm_gain:g}"),
         ("HOSM alpha1, alpha2, alpha3",
          f"{observer.hosm_alpha1:g}, {observer.hosm_alpha2:g}, {observer.hosm_alpha3:g}"),
+        ("Sign convention of gamma (Eq. 26)", analysis.observers.gamma.convention),
+        ("Maximum permissible speed stands on", analysis.overall.basis),
     )
     versions = tuple((v.name, v.version) for v in analysis.versions)
     command = (shlex.join(analysis.command) if analysis.command

@@ -134,7 +134,7 @@ def force_speed_svg(
     confidence_level : float
         [-] e.g. 0.9, for the legend.
     """
-    figure = _figure(3.0)
+    figure = _figure(2.8)
     axes = figure.add_subplot()
     percent = f"{confidence_level * 100:.0f} %"
     grid = _finite(grid_rpm)
@@ -195,7 +195,7 @@ def observer_comparison_svg(
     estimates : dict of str to sequence of float
         [N m] observer name (``"simple"``, ``"hosm"``) to its load-side estimate.
     """
-    figure = _figure(2.4)
+    figure = _figure(2.2)
     axes = figure.add_subplot()
     axes.plot(_finite(t), _finite(measured), color=_MEASURED, label="measured (force x lever arm)")
     colours = {"simple": _SIMPLE, "hosm": _HOSM}
