@@ -251,7 +251,8 @@ def write_campaign(
         if progress:
             from tqdm import tqdm
 
-            bar = tqdm(total=len(scenarios), unit="trial", desc="simulate", leave=False)
+            bar = tqdm(total=len(scenarios), unit="trial", desc="simulating", leave=False,
+                       disable=None)  # None: off when stderr is not a terminal
         args = (plan.actuator, plan.controller, plan.observer, str(staging), fmt)
         if jobs <= 1:
             for scenario in scenarios:

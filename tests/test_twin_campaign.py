@@ -97,3 +97,17 @@ def test_cli_simulate_writes_a_campaign_and_refuses_to_overwrite_without_force(t
     assert not stale.exists() and (out / "notes.txt").read_text() == "keep me"
     assert main(["simulate", str(tmp_path / "bad"), "--regions", "elbow_of_the_moon"]) == 2
     assert "unknown body region 'elbow_of_the_moon'" in capsys.readouterr().err
+
+
+def test_cli_simulate_takes_the_parameters_of_an_existing_campaign(tmp_path):
+    # --campaign: the twin runs with that campaign's actuator, controller and observer, and the
+    # written campaign.toml carries them (here J_hat / J_d = 1.5 and a 5 Hz observer low-pass).
+    source = tmp_path / "mine.toml"
+    source.write_text("[controller]\ninertia_ratio = 1.5\n[observer]\nlowpass_cutoff = 5.0\n")
+    out = tmp_path / "logs"
+    assert main(["simulate", str(out), "--speeds", "4000", "--repetitions", "1", "--format",
+                 "json-mcap", "--campaign", str(source), "--quiet"]) == 0
+    config = load_campaign_config(out / "campaign.toml")
+    assert config.controller.inertia_ratio == 1.5 and config.observer.lowpass_cutoff == 5.0
+    trial = read_trial(out / "abdomen_04000rpm_r1.mcap")
+    assert trial.controller.inertia_ratio == 1.5
