@@ -24,6 +24,9 @@ from mcap.writer import CompressionType, IndexType, Writer
 
 from ..errors import LogFormatError
 
+CHUNK_SIZE = 256 * 1024
+"""[bytes] chunk size of the files we write (uncompressed chunks, CRC-checked)."""
+
 LIBRARY = "iso15066-report logs/1"
 """Fixed ``library`` string of every file we write (so the bytes are deterministic)."""
 
@@ -157,7 +160,8 @@ def write_mcap(
     metadata_name: str,
     channels: list[OutChannel],
     messages: Iterable[tuple[int, int, bytes]],
-    chunk_size: int = 256 * 1024,
+    chunk_size: int = CHUNK_SIZE,
+    enable_crcs: bool = True,
 ) -> bytes:
     """The bytes of an MCAP file (deterministic: fixed library string, no wall-clock time).
 
@@ -173,8 +177,8 @@ def write_mcap(
         use_chunking=True,
         use_statistics=True,
         use_summary_offsets=True,
-        enable_crcs=True,
-        enable_data_crcs=True,
+        enable_crcs=enable_crcs,
+        enable_data_crcs=enable_crcs,
     )
     writer.start(profile=profile, library=LIBRARY)
     writer.add_metadata(metadata_name, metadata)
@@ -194,10 +198,19 @@ def write_mcap(
     return out.getvalue()
 
 
-def merge_by_time(*streams: list[int]) -> list[tuple[int, int]]:
-    """``(stream index, position)`` of every element, ordered by time (stable: ties keep the
-    stream order), as a recorder would have interleaved them."""
-    order = sorted(
-        ((time, s, i) for s, times in enumerate(streams) for i, time in enumerate(times))
-    )
-    return [(s, i) for _, s, i in order]
+def merge_streams(first: list[int], second: list[int]) -> list[tuple[int, int]]:
+    """``(stream, position)`` pairs interleaving two timestamp streams as a recorder would:
+    the earlier head goes first (ties: the first stream), and each stream keeps its own order,
+    so out-of-order stamps inside a stream stay out of order in the file."""
+    order: list[tuple[int, int]] = []
+    i = j = 0
+    while i < len(first) and j < len(second):
+        if first[i] <= second[j]:
+            order.append((0, i))
+            i += 1
+        else:
+            order.append((1, j))
+            j += 1
+    order.extend((0, k) for k in range(i, len(first)))
+    order.extend((1, k) for k in range(j, len(second)))
+    return order

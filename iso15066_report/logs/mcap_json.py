@@ -22,7 +22,7 @@ from mcap.records import Schema
 from ..errors import LogFormatError
 from .decoded import optional_signal
 from .mapping import Mapping
-from .mcap_io import OutChannel, RawTopic, ScanResult, write_mcap
+from .mcap_io import CHUNK_SIZE, OutChannel, RawTopic, ScanResult, merge_streams, write_mcap
 from .metadata import METADATA_NAME, metadata_record
 from .trial import Trial
 from .units import NS_PER_UNIT, to_si
@@ -54,7 +54,9 @@ def _schema(title: str, fields: list[str]) -> bytes:
     return json.dumps(schema, sort_keys=True, separators=(",", ":")).encode()
 
 
-def write_json_mcap(trial: Trial, mapping: Mapping) -> bytes:
+def write_json_mcap(
+    trial: Trial, mapping: Mapping, *, chunk_size: int = CHUNK_SIZE, enable_crcs: bool = True
+) -> bytes:
     """The bytes of a JSON-encoded MCAP file holding ``trial`` (deterministic)."""
     if mapping.units.time != "s":
         raise ValueError("the JSON writer writes times in s; use a mapping with units.time = 's'")
@@ -73,22 +75,19 @@ def write_json_mcap(trial: Trial, mapping: Mapping) -> bytes:
     force_keys = (names.force_time, names.force)
 
     def messages() -> Any:
-        order = np.argsort(np.concatenate([control_ns, force_ns]), kind="stable").tolist()
-        n = control_ns.size
         control_list, force_list = control_ns.tolist(), force_ns.tolist()
-        for k in order:
-            if k < n:
+        for stream, k in merge_streams(control_list, force_list):
+            if stream == 0:
                 yield 0, control_list[k], dumps(dict(zip(keys, control_rows[k]))).encode()
             else:
-                j = k - n
-                yield 1, force_list[j], dumps(dict(zip(force_keys, force_rows[j]))).encode()
+                yield 1, force_list[k], dumps(dict(zip(force_keys, force_rows[k]))).encode()
 
     channels = [
         OutChannel(mapping.control_topic, "json", CONTROL_SCHEMA, "jsonschema", _schema(CONTROL_SCHEMA, keys)),
         OutChannel(mapping.force_topic, "json", FORCE_SCHEMA, "jsonschema", _schema(FORCE_SCHEMA, list(force_keys))),
     ]
     record = metadata_record(trial.meta, origin, trial.actuator, trial.controller)
-    return write_mcap("", record, METADATA_NAME, channels, messages())
+    return write_mcap("", record, METADATA_NAME, channels, messages(), chunk_size, enable_crcs)
 
 
 def _load_all(path: str, raw: RawTopic) -> list[dict[str, Any]]:

@@ -24,7 +24,7 @@ from ..errors import LogFormatError
 from .cdr import JOINT_STATE, MSGDEFS, WRENCH_STAMPED, decode_fixed, jointstate_layout, wrench_layout
 from .decoded import DecodedLog, optional_signal
 from .mapping import Mapping
-from .mcap_io import LIBRARY, RawTopic, ScanResult
+from .mcap_io import CHUNK_SIZE, LIBRARY, RawTopic, ScanResult, merge_streams
 from .metadata import METADATA_NAME, metadata_record
 from .trial import Trial
 from .units import from_si, to_si
@@ -36,13 +36,13 @@ Decoder = Literal["fast", "rosbags"]
 class _DeterministicRos2Writer(Ros2Writer):
     """mcap-ros2-support's writer with a fixed library string, uncompressed chunks, CRCs."""
 
-    def __init__(self, output: io.BytesIO, chunk_size: int = 256 * 1024) -> None:  # noqa: D107
+    def __init__(self, output: io.BytesIO, chunk_size: int, enable_crcs: bool) -> None:  # noqa: D107
         self._writer = McapWriter(
             output=output,
             chunk_size=chunk_size,
             compression=CompressionType.NONE,
-            enable_crcs=True,
-            enable_data_crcs=True,
+            enable_crcs=enable_crcs,
+            enable_data_crcs=enable_crcs,
         )
         self._encoders = {}
         self._channel_ids = {}
@@ -50,8 +50,14 @@ class _DeterministicRos2Writer(Ros2Writer):
         self._finished = False
 
 
-def write_ros2_mcap(trial: Trial, mapping: Mapping) -> bytes:
-    """The bytes of a ROS 2 MCAP file holding ``trial`` (deterministic)."""
+def write_ros2_mcap(
+    trial: Trial, mapping: Mapping, *, chunk_size: int = CHUNK_SIZE, enable_crcs: bool = True
+) -> bytes:
+    """The bytes of a ROS 2 MCAP file holding ``trial`` (deterministic).
+
+    ``chunk_size`` [bytes] and ``enable_crcs`` exist for the robustness tests (small chunks,
+    files without CRCs as some recorders write them).
+    """
     origin = time_origin(trial)
     control_ns = stamps_ns(trial.t, origin)
     force_ns = stamps_ns(trial.force_t, origin)
@@ -78,18 +84,16 @@ def write_ros2_mcap(trial: Trial, mapping: Mapping) -> bytes:
         target[:, names.index(mapping.estimate_joint)] = columns["online_estimate"]
     force = force_vector(columns["force"], mapping.force_axis)
     out = io.BytesIO()
-    writer = _DeterministicRos2Writer(out)
+    writer = _DeterministicRos2Writer(out, chunk_size, enable_crcs)
     writer.add_metadata(METADATA_NAME, metadata_record(trial.meta, origin, trial.actuator, trial.controller))
     joint_schema = writer.register_msgdef(JOINT_STATE, MSGDEFS[JOINT_STATE])
     wrench_schema = writer.register_msgdef(WRENCH_STAMPED, MSGDEFS[WRENCH_STAMPED])
     control_list = control_ns.tolist()
     force_list = force_ns.tolist()
-    order = np.argsort(np.concatenate([control_ns, force_ns]), kind="stable")
-    n_control = control_ns.size
     velocity_rows = velocity.tolist() if (has_velocity or mapping.estimate_field == "velocity") else None
     position_rows, effort_rows, force_rows = position.tolist(), effort.tolist(), force.tolist()
-    for k in order.tolist():
-        if k < n_control:
+    for stream, k in merge_streams(control_list, force_list):
+        if stream == 0:
             stamp = control_list[k]
             message: dict[str, Any] = {
                 "header": _header(stamp),
@@ -100,7 +104,7 @@ def write_ros2_mcap(trial: Trial, mapping: Mapping) -> bytes:
             }
             writer.write_message(mapping.control_topic, joint_schema, message, stamp, stamp, k)
         else:
-            j = k - n_control
+            j = k
             stamp = force_list[j]
             fx, fy, fz = force_rows[j]
             message = {
