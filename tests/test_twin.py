@@ -114,6 +114,22 @@ def test_fast_observer_makes_the_link_feel_the_virtual_inertia():
     assert first_impact_peak(trial) == pytest.approx(energy_model_force(4000.0, j_d, None), rel=0.10)
 
 
+def test_link_pressed_on_the_pad_settles_to_the_eq23_static_force():
+    # Eq. 23 at rest: tau_d = K_d e. The reference stops at 270 deg behind the pad at 225 deg;
+    # with an unbiased, fast observer (HOSM, N = 500: no Coulomb sign at rest, unlike the simple
+    # DOB's) the link settles on the soft pad and F l = K_d (theta_ref - theta_L), within 2 %
+    # (encoder quantisation and HOSM chattering). K_d e / l is about 26 N for e = 0.76 rad.
+    scenario = TwinScenario("abdomen", 6000.0, online_observer="hosm", record_after_contact=3.5)
+    trial = simulate_trial(scenario, observer=ObserverParams(hosm_gain=500.0))
+    last = slice(-500, None)  # the final 0.5 s
+    force = trial.truth.contact_torque[last] / ACTUATOR.lever_arm
+    assert force.std() < 0.05 * force.mean()  # at rest, not bouncing
+    error = math.radians(270.0) - trial.motor_position[last] / ACTUATOR.gear_ratio
+    expected = CONTROLLER.stiffness * error.mean() / ACTUATOR.lever_arm
+    assert expected == pytest.approx(26.4, abs=0.5)
+    assert force.mean() == pytest.approx(expected, rel=0.02)
+
+
 @pytest.mark.parametrize("region", ["abdomen", "skull_and_forehead"])
 def test_halving_the_integration_step_changes_the_peak_force_by_under_1_percent(region):
     # 10 RK4 sub-steps per 1 ms control period (100 us) against 20 (50 us), soft and stiff pad.
