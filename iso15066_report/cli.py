@@ -298,7 +298,7 @@ def _run_bandwidth(args: argparse.Namespace) -> int:
 _SIMULATE_EXAMPLES = """\
 examples:
   iso15066-report simulate twin_logs
-      abdomen at 1000..5000 rpm, 2 repetitions, HOSM online, ROS 2 MCAP files
+      abdomen at 2000..6000 rpm, 2 repetitions, HOSM online, ROS 2 MCAP files
   iso15066-report simulate twin_logs --regions abdomen chest skull_and_forehead \\
       --online-observer hosm simple --format csv --jobs 2 --force
       three regions, the online observer alternating by region, CSV pairs, 2 processes
@@ -337,8 +337,8 @@ def _register_simulate(sub: "argparse._SubParsersAction[argparse.ArgumentParser]
     p.add_argument("--regions", nargs="+", default=["abdomen"], metavar="REGION",
                    help="body regions (ISO/TS 15066 keys or names; default abdomen)")
     p.add_argument("--speeds", nargs="+", type=_positive_float,
-                   default=[1000.0, 2000.0, 3000.0, 4000.0, 5000.0], metavar="RPM",
-                   help="commanded MOTOR speeds [rpm] (default 1000 2000 3000 4000 5000)")
+                   default=[2000.0, 3000.0, 4000.0, 5000.0, 6000.0], metavar="RPM",
+                   help="commanded MOTOR speeds [rpm] (default 2000 3000 4000 5000 6000)")
     p.add_argument("--repetitions", type=_positive_int, default=2, metavar="N",
                    help="repetitions per region and speed (default 2)")
     p.add_argument("--online-observer", nargs="+", choices=("simple", "hosm"), default=["hosm"],
