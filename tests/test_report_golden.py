@@ -81,7 +81,8 @@ def test_sample_metrics_numbers_match_the_golden(sample_report: dict[str, Any],
         "impact_duration_s": _numbers(impacts, "duration"),
     }
     for name in ("simple", "hosm"):
-        per = [next(o for o in i["observers"] if o["observer"] == name) for i in impacts]
+        # An impact may have no observer metrics (a bounce too short to judge): NaN there.
+        per = [next((o for o in i["observers"] if o["observer"] == name), {}) for i in impacts]
         for key in ("nu", "half_width", "peak_lag", "integral_error"):
             data[f"impact_{name}_{key}"] = _numbers(per, key)
     regions = m["regions"]
