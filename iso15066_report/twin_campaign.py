@@ -9,6 +9,7 @@ bytes.
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import shutil
 import tempfile
@@ -119,6 +120,8 @@ def plan_campaign(
                 )
                 scenarios.append(base)
     scenarios.sort(key=lambda s: s.name)
+    for scenario in scenarios:  # fail here, not in a worker: the pad must be hit at cruise speed
+        scenario.move(actuator).time_at(math.radians(scenario.pad_angle_deg))
     final = tuple(
         dataclasses.replace(
             s,

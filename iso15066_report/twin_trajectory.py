@@ -77,6 +77,12 @@ class LspbMove:
         0.55
         """
         low, high = sorted(self.cruise_interval())
+        if self.cruise_speed < self.speed:
+            raise ValueError(
+                f"the move of {math.degrees(self.distance):.1f} deg is too short to reach "
+                f"{self.speed:.3f} rad/s at {self.acceleration:g} rad/s^2: it has no "
+                "constant-speed part"
+            )
         if not low <= angle <= high:
             raise ValueError(
                 f"angle {math.degrees(angle):.2f} deg is outside the constant-speed part "

@@ -97,6 +97,10 @@ def test_cli_simulate_writes_a_campaign_and_refuses_to_overwrite_without_force(t
     assert not stale.exists() and (out / "notes.txt").read_text() == "keep me"
     assert main(["simulate", str(tmp_path / "bad"), "--regions", "elbow_of_the_moon"]) == 2
     assert "unknown body region 'elbow_of_the_moon'" in capsys.readouterr().err
+    # 20000 rpm: 90 rpm at the load; the blends would take 170 deg of the 90 deg move
+    assert main(["simulate", str(tmp_path / "bad"), "--speeds", "20000"]) == 2
+    assert "no constant-speed part" in capsys.readouterr().err
+    assert not (tmp_path / "bad").exists()
 
 
 def test_cli_simulate_takes_the_parameters_of_an_existing_campaign(tmp_path):
