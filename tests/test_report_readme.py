@@ -1,0 +1,43 @@
+"""The README's examples run and say what they print (documentation that cannot rot)."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import re
+from pathlib import Path
+
+from iso15066_report.logs.campaign import load_campaign_config
+
+README = Path(__file__).resolve().parent.parent / "README.md"
+
+
+def _blocks(language: str) -> list[str]:
+    return re.findall(rf"```{language}\n(.*?)```", README.read_text(encoding="utf-8"), re.DOTALL)
+
+
+def test_readme_python_example_prints_its_comments() -> None:
+    (code,) = [b for b in _blocks("python") if "metrics.segment_impacts" in b]
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(code, "README.md", "exec"), {})  # noqa: S102 - our own README
+    # Hand values: the Gaussian pulse peaks at 0.5 s with 200 N; the estimate is 0.9 x the
+    # measured peak (nu = -0.1), 10 ms late, and a Gaussian exp(-(x/0.03)^2) is
+    # 2 x 0.03 x sqrt(ln 2) = 50 ms wide at half height; gamma from the paper's figures is 0.350.
+    assert out.getvalue().splitlines() == [
+        "0.500 s, 200.0 N",
+        "nu = -0.100, lag = 10 ms, t_peak = 50 ms",
+        "gamma = +0.350",
+    ]
+
+
+def test_readme_annotated_campaign_toml_is_valid(tmp_path: Path) -> None:
+    (toml,) = _blocks("toml")
+    path = tmp_path / "campaign.toml"
+    path.write_text(toml, encoding="utf-8")
+    config = load_campaign_config(path)
+    assert config.campaign.id == "LAB3-2026-01"
+    assert config.actuator.gear_ratio == 222.0 and config.actuator.lever_arm == 0.145
+    assert config.observer.lowpass_cutoff == 2.0 and config.analysis.alpha == 0.1
+    entry = config.trial_entry("chest_4000rpm_r2.csv")
+    assert entry is not None and entry.body_region == "chest" and entry.repetition == 2
