@@ -126,6 +126,9 @@ class TwinScenario:
         [s] range of the drawn clock offset.
     start_time_ns : int or None
         Wall-clock start of the log [ns since the Unix epoch] written into the metadata.
+    contact_area : float or None
+        [m^2] contact area of the pad, written into the metadata (enables the pressure check);
+        None: not given.
     """
 
     body_region: str
@@ -157,6 +160,7 @@ class TwinScenario:
     clock_offset: float | None = None
     max_clock_offset: float = 0.15
     start_time_ns: int | None = None
+    contact_area: float | None = None
 
     def __post_init__(self) -> None:
         problems = []
@@ -274,6 +278,7 @@ def simulate_trial(
         repetition=int(scenario.repetition),
         online_observer=scenario.online_observer,
         start_time_ns=scenario.start_time_ns,
+        contact_area=scenario.contact_area,
     )
     truth = GroundTruth(
         contact_torque=loop.contact_force[log] * actuator.lever_arm,

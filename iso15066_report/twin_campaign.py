@@ -162,6 +162,7 @@ def campaign_toml(plan: CampaignPlan, fmt: str) -> str:
                 repetition=s.repetition,
                 online_observer=s.online_observer,
                 start_time_ns=s.start_time_ns,
+                contact_area=s.contact_area,
             )
         )
         for s in plan.scenarios
