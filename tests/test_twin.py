@@ -59,21 +59,20 @@ def test_open_loop_release_oscillates_with_the_eq24_period():
 @pytest.mark.parametrize("online_observer", ["simple", "hosm"])
 def test_peak_force_grows_linearly_with_speed_for_the_abdomen(online_observer):
     # Eq. 27: peak force proportional to motor speed; the issue asks R^2 > 0.98 over 1000-6000
-    # rpm for the abdomen (the paper's Figure 8 experiment).
+    # rpm for the abdomen (the paper's Figure 8 experiment). Both for the first impact (at the
+    # commanded speed) and for the trial's largest force (what the analysis fits; a re-impact
+    # can be the larger one at low speed).
     speeds = np.arange(1000.0, 6001.0, 1000.0)
-    peaks = np.array(
-        [
-            first_impact_peak(
-                simulate_trial(TwinScenario("abdomen", s, online_observer=online_observer, seed=7))
-            )
-            for s in speeds
-        ]
-    )
-    slope, intercept = np.polyfit(speeds, peaks, 1)
-    residual = peaks - (slope * speeds + intercept)
-    r_squared = 1.0 - residual.var() / peaks.var()
-    assert r_squared > 0.98
-    assert np.all(np.diff(peaks) > 0.0)
+    trials = [
+        simulate_trial(TwinScenario("abdomen", s, online_observer=online_observer, seed=7))
+        for s in speeds
+    ]
+    for peaks in (np.array([first_impact_peak(t) for t in trials]),
+                  np.array([peak_force(t) for t in trials])):
+        slope, intercept = np.polyfit(speeds, peaks, 1)
+        residual = peaks - (slope * speeds + intercept)
+        assert 1.0 - residual.var() / peaks.var() > 0.98
+        assert np.all(np.diff(peaks) > 0.0)
 
 
 def energy_model_force(speed_rpm: float, inertia: float, human_mass: float | None) -> float:
