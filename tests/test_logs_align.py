@@ -1,8 +1,9 @@
 """Clock alignment: a known device-clock offset injected into a simulated trial is recovered.
 
-Tolerance 0.5 ms everywhere: half the 1 ms control period. The search steps one control
-period and refines with a parabola; the residual comes from the rigid-model reference (the
-twin's gearbox is elastic) and the force noise.
+Tolerances: 0.5 ms (half the 1 ms control period) on the rigid synthetic trial, whose model
+matches the reference exactly; 1 ms (one control period) on twin data, whose gearbox is elastic
+and pads soft: over 216 twin trials (12 regions, 1000/3000/7000 rpm, both observers, 3 seeds,
+offsets drawn in +-0.15 s) the largest error measured was 0.75 ms, RMS 0.13 ms.
 """
 
 from __future__ import annotations
@@ -21,7 +22,8 @@ from iso15066_report.logs import estimate_clock_offset, read_trial, write_trial 
 from iso15066_report.logs.align import model_contact_torque  # noqa: E402
 from iso15066_report.twin import TwinScenario, simulate_trial  # noqa: E402
 
-TOLERANCE = 0.5e-3  # [s] half a control period
+TOLERANCE = 0.5e-3  # [s] half a control period (rigid synthetic trial)
+TWIN_TOLERANCE = 1.0e-3  # [s] one control period (twin: elastic gearbox, soft pads)
 
 
 def _estimate(trial, **kwargs):
@@ -38,7 +40,12 @@ def test_injected_offset_is_recovered_on_the_rigid_synthetic_trial(offset):
 
 @pytest.mark.parametrize(
     ("region", "speed_rpm", "offset", "observer"),
-    [("chest", 3000.0, -0.069, "simple"), ("abdomen", 6000.0, 0.045, "hosm"), ("hands", 1500.0, 0.012, "hosm")],
+    [
+        ("chest", 3000.0, -0.069, "simple"),
+        ("abdomen", 6000.0, 0.045, "hosm"),
+        ("hands", 1500.0, 0.012, "hosm"),
+        ("face", 3000.0, 0.14, "simple"),  # re-impacts of similar shape: the pattern decides
+    ],
 )
 def test_injected_offset_is_recovered_on_twin_data(tmp_path, region, speed_rpm, offset, observer):
     # The virtual twin (elastic gearbox, Hunt-Crossley pad, current and force noise, online
@@ -47,7 +54,7 @@ def test_injected_offset_is_recovered_on_twin_data(tmp_path, region, speed_rpm, 
     trial = simulate_trial(scenario)
     path = write_trial(trial, tmp_path, "x", "ros2-mcap")[0]
     read = read_trial(path)
-    assert read.clock_offset == pytest.approx(offset, abs=TOLERANCE)
+    assert read.clock_offset == pytest.approx(offset, abs=TWIN_TOLERANCE)
     # Resampled onto the control clock, the force matches the true contact torque / lever arm.
     true_force = trial.truth.contact_torque / trial.actuator.lever_arm
     aligned = read.force_on_control_clock
@@ -80,7 +87,7 @@ def test_model_contact_torque_reproduces_the_pad_torque():
 
 def test_offset_beyond_the_search_bound_is_an_alignment_error():
     trial = synth_trial(duration=1.5, clock_offset=0.3)
-    with pytest.raises(AlignmentError, match=r"lies on the edge of the search window"):
+    with pytest.raises(AlignmentError, match=r"best offset -?100\.0 ms lies on the edge of the search window \+-100 ms"):
         _estimate(trial, max_offset=0.1)
 
 

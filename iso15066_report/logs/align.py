@@ -8,11 +8,16 @@ encoder and motor torque (no observer lag):
 
 with theta_L = motor_position / i and the accelerations from second differences. Both
 tau_ref and the device force pass through the same zero-phase low-pass (Butterworth,
-``filtfilt``), so filtering adds no relative delay. A coarse offset comes from the onsets
-(first crossing of 20 % of the peak), and is refined by maximising the normalised
-cross-correlation over a bounded window of candidate offsets (step = one control period,
-then a parabola through the three best). :class:`~iso15066_report.errors.AlignmentError` when
-the peak lies on the window's edge or the correlation is below the accepted minimum.
+``filtfilt``), so filtering adds no relative delay. The whole force record is slid along the
+reference over the bounded window ``+-max_offset`` in steps of one control period
+(:func:`correlation_by_offset`: normalised cross-correlation on the overlap of the two records);
+the best step is refined by a parabola through its neighbours.
+:class:`~iso15066_report.errors.AlignmentError` when the best step lies on the window's edge or
+the correlation is below the accepted minimum.
+
+Why not match onsets first: on twin data a start-of-move transient in tau_ref, soft pads (slow
+onsets) and re-impacts of similar shape made onset matching and single-impact templates pick
+the wrong bounce (errors up to 0.5 s); the whole record's pattern of impacts is unambiguous.
 """
 
 from __future__ import annotations
@@ -20,19 +25,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import butter, filtfilt
+from scipy.signal import butter, correlate, filtfilt
 
 from ..actuator import ActuatorParams
 from ..errors import AlignmentError
 
 SMOOTHING_CUTOFF = 40.0
 """[Hz] cutoff of the zero-phase low-pass applied to both signals."""
-
-ONSET_FRACTION = 0.2
-"""[-] onset = first sample above this fraction of the peak (above baseline)."""
-
-REFINE_HALF_WIDTH = 0.1
-"""[s] half-width of the cross-correlation search around the coarse (onset) offset."""
 
 
 @dataclass(frozen=True)
@@ -44,7 +43,7 @@ class Alignment:
     offset : float
         [s] ``t_control = t_device + offset``.
     coarse_offset : float
-        [s] the onset-based first guess.
+        [s] the best whole control-period step, before the parabolic refinement.
     correlation : float
         [-] normalised cross-correlation at ``offset``.
     """
@@ -84,14 +83,55 @@ def _smooth(values: np.ndarray, period: float) -> np.ndarray:
     return filtfilt(b, a, values)
 
 
-def _onset(t: np.ndarray, values: np.ndarray) -> float | None:
-    baseline = float(np.median(values))
-    rise = values - baseline
-    peak = float(rise.max())
-    if not peak > 0:
-        return None
-    index = int(np.argmax(rise >= ONSET_FRACTION * peak))
-    return float(t[index])
+def _sliding_sum(values: np.ndarray, length: int) -> np.ndarray:
+    """Sums of every ``length`` consecutive elements."""
+    sums = np.concatenate([[0.0], np.cumsum(values)])
+    return sums[length:] - sums[:-length]
+
+
+def correlation_by_offset(
+    t: np.ndarray,
+    reference: np.ndarray,
+    force_t: np.ndarray,
+    force: np.ndarray,
+    max_offset: float,
+    min_overlap: float = 0.5,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Normalised cross-correlation of ``force`` against ``reference`` for each candidate offset.
+
+    Offsets step one control period over ``+-max_offset``. Both records are compared on their
+    overlap only (means and norms per offset), so a device record that starts earlier or
+    outlasts the controller's costs nothing; offsets overlapping less than ``min_overlap`` of
+    the force record score 0. FFT-based, so a 60 s trial costs milliseconds.
+
+    Returns
+    -------
+    offsets, scores : ndarray
+        [s] candidate offsets and their correlation in [-1, 1].
+    """
+    period = float(np.median(np.diff(t)))
+    steps = int(round(max_offset / period))
+    length = int((force_t[-1] - force_t[0]) / period) + 1
+    grid = force_t[0] + period * np.arange(length)
+    template = np.interp(grid, force_t, force)
+    ref_times = grid[0] + period * np.arange(-steps, steps + length)
+    inside = ((ref_times >= t[0]) & (ref_times <= t[-1])).astype(np.float64)
+    ref = np.interp(ref_times, t, reference) * inside
+    n = _sliding_sum(inside, length)
+    s_t = correlate(inside, template, mode="valid", method="fft")
+    s_tt = correlate(inside, template**2, mode="valid", method="fft")
+    s_r = _sliding_sum(ref, length)
+    s_rr = _sliding_sum(ref**2, length)
+    s_tr = correlate(ref, template, mode="valid", method="fft")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cov = s_tr - s_t * s_r / n
+        var_t = s_tt - s_t**2 / n
+        var_r = s_rr - s_r**2 / n
+        scores = cov / np.sqrt(var_t * var_r)
+    valid = (n >= min_overlap * length) & (var_t > 0) & (var_r > 0) & np.isfinite(scores)
+    scores = np.where(valid, scores, 0.0)
+    offsets = period * (np.arange(scores.size) - steps)
+    return offsets, scores
 
 
 def estimate_clock_offset(
@@ -115,55 +155,33 @@ def estimate_clock_offset(
         [s] device clock, [N] contact force.
     max_offset : float
         [s] bound of the search: offsets beyond +-max_offset are not considered.
+    min_correlation : float
+        [-] smallest accepted normalised cross-correlation.
     """
     where = f"{path}: " if path else ""
     period = float(np.median(np.diff(t)))
     force_period = float(np.median(np.diff(force_t)))
     reference = model_contact_torque(t, motor_position, motor_torque, actuator)
     reference = _smooth(reference - np.median(reference), period)
-    extreme = int(np.argmax(np.abs(reference)))
-    if reference[extreme] < 0:  # motion in the negative direction: torque is negative
-        reference = -reference
     smoothed_force = _smooth(force - np.median(force), force_period)
-    onset_control = _onset(t, reference)
-    onset_device = _onset(force_t, smoothed_force)
-    if onset_control is None or onset_device is None:
-        raise AlignmentError(f"{where}cannot align the device clock: no impact onset found")
-    coarse = float(np.clip(onset_control - onset_device, -max_offset, max_offset))
-    low = max(coarse - REFINE_HALF_WIDTH, -max_offset)
-    high = min(coarse + REFINE_HALF_WIDTH, max_offset)
-    candidates = np.arange(np.floor(low / period), np.ceil(high / period) + 1) * period
-    candidates = candidates[(candidates >= low - 1e-12) & (candidates <= high + 1e-12)]
-    # Compare on the control samples around the impact (the force span, widened by the window).
-    span = (t >= force_t[0] + low - 0.2) & (t <= force_t[-1] + high + 0.2)
-    ts, ref = t[span], reference[span]
-    ref = ref - ref.mean()
-    ref_norm = float(np.sqrt(np.dot(ref, ref)))
-    if ref_norm == 0.0:
-        raise AlignmentError(f"{where}cannot align the device clock: flat controller reference")
-    scores = np.empty(candidates.size)
-    for k, offset in enumerate(candidates):
-        shifted = np.interp(ts, force_t + offset, smoothed_force, left=0.0, right=0.0)
-        shifted = shifted - shifted.mean()
-        norm = float(np.sqrt(np.dot(shifted, shifted)))
-        scores[k] = np.dot(ref, shifted) / (ref_norm * norm) if norm > 0 else -1.0
-    best = int(np.argmax(scores))
-    if scores.size >= 3 and (best == 0 or best == scores.size - 1):
-        edge = candidates[best]
-        if abs(abs(edge) - max_offset) < period or best in (0, scores.size - 1):
-            raise AlignmentError(
-                f"{where}cannot align the device clock: the best offset {edge * 1e3:.1f} ms lies "
-                f"on the edge of the search window [{low * 1e3:.1f}, {high * 1e3:.1f}] ms"
-            )
-    offset = float(candidates[best])
-    if 0 < best < scores.size - 1:  # parabola through the best three
-        y0, y1, y2 = scores[best - 1 : best + 2]
-        curvature = y0 - 2.0 * y1 + y2
-        if curvature < 0:
-            offset += 0.5 * (y0 - y2) / curvature * period
+    offsets, scores = correlation_by_offset(t, reference, force_t, smoothed_force, max_offset)
+    # The contact torque has the sign of the motion (the force is positive either way): a
+    # motion in the negative direction shows as a negative correlation.
+    best = int(np.argmax(np.abs(scores)))
+    if scores[best] < 0:
+        scores = -scores
+    if best == 0 or best == scores.size - 1:
+        raise AlignmentError(
+            f"{where}cannot align the device clock: the best offset {offsets[best] * 1e3:.1f} ms "
+            f"lies on the edge of the search window +-{max_offset * 1e3:.0f} ms"
+        )
     if scores[best] < min_correlation:
         raise AlignmentError(
             f"{where}cannot align the device clock: best correlation {scores[best]:.2f} of force "
             f"and motor-side contact torque is below {min_correlation:.2f}"
         )
-    return Alignment(offset=offset, coarse_offset=coarse, correlation=float(scores[best]))
+    y0, y1, y2 = scores[best - 1 : best + 2]
+    curvature = y0 - 2.0 * y1 + y2
+    shift = 0.5 * (y0 - y2) / curvature if curvature < 0 else 0.0
+    offset = float(offsets[best] + shift * period)
+    return Alignment(offset=offset, coarse_offset=float(offsets[best]), correlation=float(scores[best]))
