@@ -225,3 +225,58 @@ def test_explicit_actuator_section_wins_with_a_warning(tmp_path, trial):
     assert back.actuator.lever_arm == 0.2
     assert any("lever_arm 0.145 -> 0.2" in w for w in back.warnings)
     assert read_trial(path, CampaignConfig(actuator=other), align=False).actuator.lever_arm == 0.145
+
+
+def test_force_axis_sign_and_norm(tmp_path, trial):
+    # Written along -x (a device mounted the other way round): "-x" reads the force back
+    # exactly, "x" negated, "norm" its magnitude |F|.
+    path = write_trial(trial, tmp_path, "x", "ros2-mcap", Mapping(force_axis="-x"))[0]
+    read = {axis: read_trial(path, CampaignConfig(mapping=Mapping(force_axis=axis)), align=False).force
+            for axis in ("-x", "norm")}
+    np.testing.assert_array_equal(read["-x"], trial.force)
+    np.testing.assert_array_equal(read["norm"], np.abs(trial.force))
+    from iso15066_report.errors import LogFormatError
+
+    with pytest.raises(LogFormatError, match="never rises above its noise"):  # -F: no rise
+        read_trial(path, CampaignConfig(mapping=Mapping(force_axis="x")), align=False)
+
+
+def test_csv_with_wall_clock_nanosecond_times_gives_the_start_time(tmp_path, trial):
+    # A controller export with absolute integer ns stamps: t counts from the first control
+    # sample, exactly, and its stamp is the trial's wall-clock start.
+    start = 1_765_432_100_123_456_789
+    for path, times in zip(write_trial(trial, tmp_path, "ns", "csv"), (trial.t, trial.force_t)):
+        lines = path.read_text().splitlines()
+        stamps = start + np.rint(times * 1e9).astype(np.int64)
+        rows = [f"{s},{line.split(',', 1)[1]}" for s, line in zip(stamps.tolist(), lines[1:])]
+        path.write_text("\n".join([lines[0], *rows]) + "\n")
+    meta = dataclasses.replace(trial.meta, start_time_ns=None)
+    config = CampaignConfig(mapping=Mapping(units=Units(time="ns")), trials={"ns.csv": TrialEntry.from_meta(meta)})
+    back = read_trial(path.with_name("ns.csv"), config, align=False)
+    assert back.meta.start_time_ns == start
+    np.testing.assert_array_equal(back.t, trial.t)  # trial.t is integer ns / 1e9
+    np.testing.assert_array_equal(back.force_t, trial.force_t)
+
+
+def test_unknown_body_region_in_the_metadata_record_is_rejected_with_the_known_ones(tmp_path, trial):
+    from iso15066_report.errors import LogFormatError
+
+    bad = trial.replace(meta=dataclasses.replace(trial.meta, body_region="tail"))
+    path = write_trial(bad, tmp_path, "x", "json-mcap")[0]
+    with pytest.raises(LogFormatError, match=r"bad 'iso15066' metadata record: body_region: .*unknown body region 'tail'; known regions: skull_and_forehead"):
+        read_trial(path)
+    alias = trial.replace(meta=dataclasses.replace(trial.meta, body_region="Lower legs"))
+    path = write_trial(alias, tmp_path, "y", "json-mcap")[0]
+    assert read_trial(path, align=False).meta.body_region == "lower_legs"
+
+
+def test_trial_on_sample_times_survives_ros2_stamps_bit_for_bit(tmp_path, trial):
+    # A trial sampled as k * 1 ms (multiplication) differs from integer-ns times by one ulp in
+    # some samples; sample_times() gives the times every writer keeps exactly.
+    from iso15066_report.logs import sample_times
+
+    multiplied = np.arange(trial.t.size) * 1e-3
+    assert not np.array_equal(multiplied, sample_times(trial.t.size, 1000.0))
+    on_grid = trial.replace(t=sample_times(trial.t.size, 1000.0))
+    path = write_trial(on_grid, tmp_path, "x", "ros2-mcap")[0]
+    np.testing.assert_array_equal(read_trial(path, align=False).t, on_grid.t)

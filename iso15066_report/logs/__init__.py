@@ -21,6 +21,7 @@ from .mapping import Columns, Mapping, Units
 from .reader import decode_file, read_trial
 from .trial import GroundTruth, Trial, TrialMeta
 from .writer import FORMATS, TrialFormat, write_trial
+from .writer_common import sample_times
 
 __all__ = [
     "CAMPAIGN_FILE",
@@ -47,5 +48,6 @@ __all__ = [
     "iter_campaign",
     "load_campaign_config",
     "read_trial",
+    "sample_times",
     "write_trial",
 ]

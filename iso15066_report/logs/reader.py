@@ -23,7 +23,9 @@ import numpy as np
 from ..actuator import ActuatorParams, ControllerParams
 from ..errors import LogFormatError, ReportError
 from .align import estimate_clock_offset
-from .campaign import CampaignConfig
+from pydantic import ValidationError
+
+from .campaign import CampaignConfig, TrialEntry
 from .csv_format import FORCE_SUFFIX, decode_csv, force_csv_path
 from .decoded import DecodedLog
 from .mcap_io import describe_error, read_bytes, scan_mcap
@@ -168,9 +170,17 @@ def decode_file(
 def _meta(path: Path, record: dict[str, str] | None, config: CampaignConfig) -> TrialMeta:
     if record is not None:
         try:
-            return meta_from_record(record, _stem(path))
+            meta = meta_from_record(record, _stem(path))
         except (ValueError, TypeError) as error:
             raise LogFormatError(f"{path}: bad '{METADATA_NAME}' metadata record: {error}") from error
+        try:  # the same checks as a [trials] row: known body region, speed > 0, ...
+            entry = TrialEntry.from_meta(meta)
+        except ValidationError as error:
+            problems = "; ".join(
+                f"{'.'.join(str(p) for p in item['loc'])}: {item['msg']}" for item in error.errors()
+            )
+            raise LogFormatError(f"{path}: bad '{METADATA_NAME}' metadata record: {problems}") from error
+        return dataclasses.replace(meta, body_region=entry.body_region)
     entry = config.trial_entry(path.name)
     if entry is None:
         raise LogFormatError(

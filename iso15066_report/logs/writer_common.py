@@ -19,6 +19,21 @@ def time_origin(trial: Trial) -> int:
     return int(start) if start is not None else DEFAULT_ORIGIN_NS
 
 
+def sample_times(count: int, rate: float) -> np.ndarray:
+    """[s] ``count`` sample times at ``rate`` [Hz] from 0 that survive every writer exactly.
+
+    ``k * round(1e9 / rate) / 1e9``: integer nanoseconds over 1e9, which is what the readers
+    compute from MCAP stamps, so a trial sampled on these times reads back bit-identical.
+    ``np.arange(count) / rate`` is the same for integer rates in Hz (both are the correctly
+    rounded k / rate); ``np.arange(count) * period`` can differ by one ulp.
+
+    >>> sample_times(3, 1000.0)
+    array([0.   , 0.001, 0.002])
+    """
+    period_ns = int(round(1e9 / rate))
+    return np.arange(count, dtype=np.int64) * period_ns / 1e9
+
+
 def stamps_ns(t: np.ndarray, origin_ns: int) -> np.ndarray:
     """[ns] integer stamps ``origin + round(t * 1e9)``.
 
