@@ -278,3 +278,33 @@ def test_measured_torque_follows_the_twins_true_contact_torque() -> None:
     true_peak = float(np.max(trial.truth.contact_torque))
     measured = max(m.measured_peak for i in row.impacts for m in i.observers)
     assert measured == pytest.approx(true_peak, rel=0.02)
+
+
+SAMPLE_LOGS = Path(__file__).resolve().parent.parent / "sample_logs"
+
+
+@pytest.mark.skipif(not (SAMPLE_LOGS / "campaign.toml").exists(), reason="no sample_logs/")
+def test_sample_campaign_end_to_end() -> None:
+    analysis = analyze(SAMPLE_LOGS, jobs=2)
+    assert analysis.rejected == ()
+    assert len(analysis.trials) == 30  # 3 regions x 5 speeds x 2 repetitions (README)
+    assert [r.key for r in analysis.regions] == ["skull_and_forehead", "chest", "abdomen"]
+    for row in analysis.trials:
+        # The trial verdict is the transient check of its own peak (no clamping in the twin).
+        limit = body_region(row.body_region).transient_force_limit
+        assert row.verdict == ("PASS" if row.peak_force <= limit else "FAIL")
+    for region in analysis.regions:
+        # Eq. 27 with the PRMS pad rigidly mounted (mu = m_R = J_hat / l^2): F per rpm is
+        # (l / i) sqrt(m_R K) 2 pi / 60. The twin's impedance control mitigates a little, so
+        # the fitted proportional slope lies within 15 % below it.
+        m_r = ACTUATOR.reflected_inertia / ACTUATOR.lever_arm**2
+        eq27 = (ACTUATOR.lever_arm / ACTUATOR.gear_ratio * math.sqrt(m_r * region.spring_constant)
+                * 2 * math.pi / 60)
+        slope = region.fit("origin").slope
+        assert 0.85 * eq27 < slope <= eq27
+        assert region.conservative_speed.speed_rpm < region.allowed_speed.speed_rpm
+    overall = analysis.overall
+    # The skull's 260 N is reached first (stiffest pad, lowest limit).
+    assert overall.limiting_region == "skull_and_forehead"
+    assert overall.motor_speed_rpm == analysis.region("skull_and_forehead").conservative_speed.speed_rpm
+    assert Analysis.from_json(analysis.to_json()) == analysis
