@@ -54,7 +54,7 @@ from .compliance import (
     region_assessment,
     worst_check,
 )
-from .errors import CampaignConfigError, LogFormatError, ReportError
+from .errors import CampaignConfigError, ReportError
 from .iso import BODY_REGIONS, body_region
 from .logs import CAMPAIGN_FILE, CampaignConfig, load_campaign_config, read_trial
 from .logs.discover import discover_trial_files
@@ -242,15 +242,16 @@ def process_file(path: Path, config: CampaignConfig, observer: ObserverParams,
                  settings: AnalysisSettings) -> TrialOutcome | RejectedInput:
     """Read one trial file and analyse it; a bad file becomes a :class:`RejectedInput`.
 
-    The same rule as :func:`iso15066_report.logs.iter_campaign` (a ``LogFormatError`` rejects
-    the file, with its message); an analysis that fails on bad numbers rejects it too. Paths in
+    The rule of :func:`iso15066_report.logs.iter_campaign` (a ``LogFormatError`` rejects the
+    file, with its message), widened to any of the package's errors about that one file; an
+    analysis that fails on bad numbers rejects it too. Paths in
     reasons are relative to the campaign folder, so the output does not depend on where it is.
     """
     path = Path(path)
     prefix = f"{path.parent}{os.sep}"
     try:
         trial = read_trial(path, config)
-    except LogFormatError as error:
+    except ReportError as error:  # LogFormatError, and any per-file error of the package
         return RejectedInput(path.name, str(error).replace(prefix, ""))
     try:
         return analyze_trial(trial, observer, settings)

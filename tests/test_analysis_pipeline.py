@@ -308,3 +308,18 @@ def test_sample_campaign_end_to_end() -> None:
     assert overall.limiting_region == "skull_and_forehead"
     assert overall.motor_speed_rpm == analysis.region("skull_and_forehead").conservative_speed.speed_rpm
     assert Analysis.from_json(analysis.to_json()) == analysis
+
+
+def test_empty_campaign_assesses_nothing_and_passes_nothing(tmp_path: Path) -> None:
+    analysis = analyze(tmp_path)
+    assert analysis.trials == () and analysis.regions == ()
+    assert analysis.overall.verdict == "NOT ASSESSED"
+    assert analysis.overall.motor_speed_rpm is None
+    assert analysis.overall.regions_not_assessed == tuple(BODY_REGIONS)
+
+
+def test_missing_folder_is_a_clear_error(tmp_path: Path) -> None:
+    from iso15066_report.errors import CampaignConfigError
+
+    with pytest.raises(CampaignConfigError, match="not a campaign folder"):
+        analyze(tmp_path / "nope")
