@@ -15,9 +15,9 @@ from iso15066_report.errors import LogFormatError
 from iso15066_report.logs import Mapping, read_trial
 from iso15066_report.logs.mcap_io import read_bytes, scan_mcap
 
-EXTERNAL = Path(__file__).resolve().parents[2] / "shared" / "external"
-if not EXTERNAL.exists():
-    EXTERNAL = Path("/work/shared/external")
+# A copy of ../shared/external (SOURCE.md files inside give provenance and licences), kept in
+# the repository so CI reads the same files.
+EXTERNAL = Path(__file__).resolve().parent / "logs_external"
 CONFORMANCE = sorted((EXTERNAL / "mcap-conformance").rglob("*.mcap"))
 BAGS = sorted((EXTERNAL / "ros2-bags").rglob("*.mcap"))
 

@@ -25,7 +25,7 @@ from .mapping import Mapping
 from .mcap_io import CHUNK_SIZE, OutChannel, RawTopic, ScanResult, merge_streams, write_mcap
 from .metadata import METADATA_NAME, metadata_record
 from .trial import Trial
-from .units import NS_PER_UNIT, to_si
+from .units import to_si
 from .writer_common import signal_columns, stamps_ns, time_origin
 
 CONTROL_SCHEMA = "iso15066/ControlSample"
@@ -116,7 +116,7 @@ def _column(path: str, topic: str, objects: list[dict[str, Any]], key: str, requ
         index = next(i for i, obj in enumerate(objects) if key not in obj)
         raise LogFormatError(f"{path}: topic '{topic}' message {index} has no field '{key}'") from None
     try:
-        array = np.asarray(values, dtype=np.float64 if key else None)
+        array = np.asarray([np.nan if v is None else v for v in values], dtype=np.float64)
     except (TypeError, ValueError) as error:
         raise LogFormatError(f"{path}: topic '{topic}' field '{key}' is not numeric ({error})") from error
     if array.ndim != 1:
@@ -167,4 +167,4 @@ def decode_json(scan: ScanResult, mapping: Mapping, torque_constant: float) -> d
     return out
 
 
-__all__ = ["JsonDecoderFactory", "NS_PER_UNIT", "decode_json", "write_json_mcap"]
+__all__ = ["JsonDecoderFactory", "decode_json", "write_json_mcap"]

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import functools
 import io
+from struct import error as struct_error
 from typing import Any, Literal
 
 import numpy as np
@@ -22,12 +23,12 @@ from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 from ..errors import LogFormatError
 from .cdr import JOINT_STATE, MSGDEFS, WRENCH_STAMPED, decode_fixed, jointstate_layout, wrench_layout
-from .decoded import DecodedLog, optional_signal
+from .decoded import optional_signal
 from .mapping import Mapping
 from .mcap_io import CHUNK_SIZE, LIBRARY, RawTopic, ScanResult, merge_streams
 from .metadata import METADATA_NAME, metadata_record
 from .trial import Trial
-from .units import from_si, to_si
+from .units import to_si
 from .writer_common import force_vector, signal_columns, stamps_ns, time_origin
 
 Decoder = Literal["fast", "rosbags"]
@@ -50,6 +51,34 @@ class _DeterministicRos2Writer(Ros2Writer):
         self._finished = False
 
 
+def _joint_arrays(trial: Trial, mapping: Mapping) -> tuple[list[str], dict[str, np.ndarray | None]]:
+    """Joint names and ``(n, joints)`` position/velocity/effort arrays (NaN: not logged)."""
+    columns = signal_columns(trial, mapping)
+    names = [mapping.motor_joint]
+    wanted = [
+        (mapping.load_joint, "position", columns["load_position"]),
+        (mapping.estimate_joint, mapping.estimate_field, columns["online_estimate"]),
+    ]
+    for joint, _, values in wanted:
+        if values is not None and joint not in names:
+            names.append(joint)
+    shape = (trial.t.size, len(names))
+    arrays: dict[str, np.ndarray] = {k: np.full(shape, np.nan) for k in ("position", "velocity", "effort")}
+    arrays["position"][:, 0] = columns["motor_position"]
+    arrays["effort"][:, 0] = columns["motor_torque"]
+    has_velocity = columns["motor_velocity"] is not None
+    if has_velocity:
+        arrays["velocity"][:, 0] = columns["motor_velocity"]
+    for joint, field, values in wanted:
+        if values is not None:
+            arrays[field][:, names.index(joint)] = values
+            has_velocity = has_velocity or field == "velocity"
+    result: dict[str, np.ndarray | None] = dict(arrays)
+    if not has_velocity:  # JointState convention: an empty array when not logged
+        result["velocity"] = None
+    return names, result
+
+
 def write_ros2_mcap(
     trial: Trial, mapping: Mapping, *, chunk_size: int = CHUNK_SIZE, enable_crcs: bool = True
 ) -> bytes:
@@ -59,62 +88,36 @@ def write_ros2_mcap(
     files without CRCs as some recorders write them).
     """
     origin = time_origin(trial)
-    control_ns = stamps_ns(trial.t, origin)
-    force_ns = stamps_ns(trial.force_t, origin)
-    columns = signal_columns(trial, mapping)
-    names = [mapping.motor_joint]
-    extra = [(n, c) for n, c in (("load_position", mapping.load_joint),) if columns.get(n) is not None]
-    has_estimate = columns.get("online_estimate") is not None
-    for joint in [mapping.load_joint if extra else None, mapping.estimate_joint if has_estimate else None]:
-        if joint is not None and joint not in names:
-            names.append(joint)
-    n_joints = len(names)
-    position = np.full((trial.t.size, n_joints), np.nan)
-    effort = np.full((trial.t.size, n_joints), np.nan)
-    velocity = np.full((trial.t.size, n_joints), np.nan)
-    position[:, 0] = columns["motor_position"]
-    effort[:, 0] = columns["motor_torque"]
-    has_velocity = columns.get("motor_velocity") is not None
-    if has_velocity:
-        velocity[:, 0] = columns["motor_velocity"]
-    if extra:
-        position[:, names.index(mapping.load_joint)] = columns["load_position"]
-    if has_estimate:
-        target = {"position": position, "velocity": velocity, "effort": effort}[mapping.estimate_field]
-        target[:, names.index(mapping.estimate_joint)] = columns["online_estimate"]
-    force = force_vector(columns["force"], mapping.force_axis)
+    control_stamps = stamps_ns(trial.t, origin).tolist()
+    force_stamps = stamps_ns(trial.force_t, origin).tolist()
+    names, arrays = _joint_arrays(trial, mapping)
+    rows = {k: (v.tolist() if v is not None else None) for k, v in arrays.items()}
+    force_rows = force_vector(signal_columns(trial, mapping)["force"], mapping.force_axis).tolist()
     out = io.BytesIO()
     writer = _DeterministicRos2Writer(out, chunk_size, enable_crcs)
     writer.add_metadata(METADATA_NAME, metadata_record(trial.meta, origin, trial.actuator, trial.controller))
     joint_schema = writer.register_msgdef(JOINT_STATE, MSGDEFS[JOINT_STATE])
     wrench_schema = writer.register_msgdef(WRENCH_STAMPED, MSGDEFS[WRENCH_STAMPED])
-    control_list = control_ns.tolist()
-    force_list = force_ns.tolist()
-    velocity_rows = velocity.tolist() if (has_velocity or mapping.estimate_field == "velocity") else None
-    position_rows, effort_rows, force_rows = position.tolist(), effort.tolist(), force.tolist()
-    for stream, k in merge_streams(control_list, force_list):
+    no_velocity: list[float] = []
+    for stream, k in merge_streams(control_stamps, force_stamps):
         if stream == 0:
-            stamp = control_list[k]
+            stamp = control_stamps[k]
             message: dict[str, Any] = {
                 "header": _header(stamp),
                 "name": names,
-                "position": position_rows[k],
-                "velocity": velocity_rows[k] if velocity_rows is not None else [],
-                "effort": effort_rows[k],
+                "position": rows["position"][k],  # type: ignore[index]
+                "velocity": rows["velocity"][k] if rows["velocity"] is not None else no_velocity,
+                "effort": rows["effort"][k],  # type: ignore[index]
             }
             writer.write_message(mapping.control_topic, joint_schema, message, stamp, stamp, k)
         else:
-            j = k
-            stamp = force_list[j]
-            fx, fy, fz = force_rows[j]
+            stamp = force_stamps[k]
+            fx, fy, fz = force_rows[k]
             message = {
                 "header": _header(stamp),
-                "wrench": {
-                    "force": {"x": fx, "y": fy, "z": fz},
-                    "torque": {"x": 0.0, "y": 0.0, "z": 0.0},
-                },
+                "wrench": {"force": {"x": fx, "y": fy, "z": fz}, "torque": {"x": 0.0, "y": 0.0, "z": 0.0}},
             }
-            writer.write_message(mapping.force_topic, wrench_schema, message, stamp, stamp, j)
+            writer.write_message(mapping.force_topic, wrench_schema, message, stamp, stamp, k)
     writer.finish()
     return out.getvalue()
 
@@ -162,9 +165,6 @@ def decode_topic(
             if decoded is not None:
                 return decoded[0], layout.names, decoded[1]
     return _decode_with_rosbags(path, raw, schema_text)
-
-
-from struct import error as struct_error  # noqa: E402
 
 
 def _decode_with_rosbags(
@@ -280,4 +280,4 @@ def decode_ros2(
     }
 
 
-__all__ = ["DecodedLog", "decode_ros2", "decode_topic", "write_ros2_mcap", "from_si"]
+__all__ = ["Decoder", "decode_ros2", "decode_topic", "write_ros2_mcap"]

@@ -15,6 +15,7 @@ warning on ``Trial.warnings``; otherwise it is rejected naming the low-level err
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 from pathlib import Path
 from typing import Any
 
@@ -104,8 +105,6 @@ def decode_file(
         force_path = force_csv_path(path)
         data = read_bytes(path)
         force_data = read_bytes(force_path)
-        import hashlib
-
         sha = hashlib.sha256(data).hexdigest()
         actuator, controller, warnings = _choose_params(config, None, name)
         decoded = decode_csv(path, data, force_path, force_data, mapping, actuator.torque_constant)
