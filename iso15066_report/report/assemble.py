@@ -115,7 +115,8 @@ def _level(analysis: Analysis) -> str:
 def _campaign_rows(analysis: Analysis) -> tuple[Row, ...]:
     campaign = analysis.campaign
     rows: list[Row] = [("Device", campaign.device)]
-    rows += [(label[:1].upper() + label[1:], value) for label, value in campaign.fields]
+    rows += [("Date (campaign.toml)" if label.lower() == "date" else label[:1].upper() + label[1:],
+              value) for label, value in campaign.fields]
     rows.append(("Campaign folder", campaign.folder))
     rows.append(("Date of the campaign (from the logs)",
                  campaign.date or "not recorded in the logs"))
@@ -386,7 +387,9 @@ def _appendix(analysis: Analysis) -> AppendixView:
     by_name = {PurePosixPath(t.source_file).name: t for t in analysis.trials}
     files = []
     for f in analysis.inputs:
-        trial = by_file.get(f.path) or by_name.get(PurePosixPath(f.path).name)
+        name = PurePosixPath(f.path).name
+        trial = (by_file.get(f.path) or by_name.get(name)
+                 or by_name.get(name.replace(".force.csv", ".csv")))  # the device half of a pair
         files.append(FileRow(
             file=f.path,
             sha256=f.sha256 or (trial.sha256 if trial else "") or MISSING,

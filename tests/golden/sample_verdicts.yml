@@ -1,6 +1,6 @@
 exit_code: 1
 inputs:
-  campaign.toml: a9ac994ca70148f25291402898cde3da6cb1df60c8da2726eec9ec244fcf8178
+  campaign.toml: 7857545f9e94238e286fa8eb798ade5a77d76fc6f99a6a5a594ad98fb9c0f30e
   sample_logs/abdomen_02000rpm_r1.csv: ''
   sample_logs/abdomen_02000rpm_r2.csv: ''
   sample_logs/abdomen_03000rpm_r1.csv: ''
@@ -48,7 +48,7 @@ overall:
 regions:
   abdomen:
     allowed: bounded
-    chosen_model: origin
+    chosen_model: intercept
     conservative: bounded
     n_trials: 10
     verdict: FAIL
@@ -66,15 +66,15 @@ regions:
     verdict: FAIL
 rejected: []
 trials:
-  abdomen_02000rpm_r1: PASS 2 impact(s)
-  abdomen_02000rpm_r2: PASS 2 impact(s)
+  abdomen_02000rpm_r1: PASS 1 impact(s)
+  abdomen_02000rpm_r2: PASS 1 impact(s)
   abdomen_03000rpm_r1: PASS 2 impact(s)
-  abdomen_03000rpm_r2: PASS 2 impact(s)
+  abdomen_03000rpm_r2: PASS 1 impact(s)
   abdomen_04000rpm_r1: PASS 1 impact(s)
-  abdomen_04000rpm_r2: PASS 1 impact(s)
-  abdomen_05000rpm_r1: FAIL 1 impact(s)
-  abdomen_05000rpm_r2: FAIL 1 impact(s)
-  abdomen_06000rpm_r1: FAIL 1 impact(s)
+  abdomen_04000rpm_r2: PASS 2 impact(s)
+  abdomen_05000rpm_r1: PASS 2 impact(s)
+  abdomen_05000rpm_r2: PASS 2 impact(s)
+  abdomen_06000rpm_r1: FAIL 2 impact(s)
   abdomen_06000rpm_r2: FAIL 1 impact(s)
   chest_02000rpm_r1: PASS 2 impact(s)
   chest_02000rpm_r2: PASS 2 impact(s)
