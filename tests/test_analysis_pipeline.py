@@ -294,19 +294,20 @@ def test_sample_campaign_end_to_end() -> None:
         limit = body_region(row.body_region).transient_force_limit
         assert row.verdict == ("PASS" if row.peak_force <= limit else "FAIL")
     for region in analysis.regions:
-        # Eq. 27 with the PRMS pad rigidly mounted (mu = m_R = J_hat / l^2): F per rpm is
-        # (l / i) sqrt(m_R K) 2 pi / 60. The twin's impedance control mitigates a little, so
-        # the fitted proportional slope lies within 15 % below it.
-        m_r = ACTUATOR.reflected_inertia / ACTUATOR.lever_arm**2
-        eq27 = (ACTUATOR.lever_arm / ACTUATOR.gear_ratio * math.sqrt(m_r * region.spring_constant)
-                * 2 * math.pi / 60)
-        slope = region.fit("origin").slope
-        assert 0.85 * eq27 < slope <= eq27
+        # The region's proportional fit is the closed form sum(x F) / sum(x^2) of its rows
+        # (only twin-independent facts here: the twin's physics is tested by its own tests).
+        rows = analysis.trials_of(region.key)
+        x = np.array([r.speed_rpm for r in rows])
+        f = np.array([r.peak_force for r in rows])
+        assert region.fit("origin").slope == pytest.approx(float(x @ f / (x @ x)), rel=1e-10)
+        assert region.max_peak_force == max(f)
+        # Force rises with speed in every region, so all three speeds exist and are ordered.
         assert region.conservative_speed.speed_rpm < region.allowed_speed.speed_rpm
     overall = analysis.overall
-    # The skull's 260 N is reached first (stiffest pad, lowest limit).
+    # The skull's 260 N is reached first (stiffest pad, 150 N/mm, and the lowest limit).
     assert overall.limiting_region == "skull_and_forehead"
-    assert overall.motor_speed_rpm == analysis.region("skull_and_forehead").conservative_speed.speed_rpm
+    assert overall.motor_speed_rpm == min(r.conservative_speed.speed_rpm
+                                          for r in analysis.regions)
     assert Analysis.from_json(analysis.to_json()) == analysis
 
 
