@@ -280,3 +280,45 @@ def test_trial_on_sample_times_survives_ros2_stamps_bit_for_bit(tmp_path, trial)
     on_grid = trial.replace(t=sample_times(trial.t.size, 1000.0))
     path = write_trial(on_grid, tmp_path, "x", "ros2-mcap")[0]
     np.testing.assert_array_equal(read_trial(path, align=False).t, on_grid.t)
+
+
+def test_foreign_ros2_recording_reads_through_the_mapping_and_trials_table(tmp_path, trial):
+    # As `ros2 bag record` would write it: mcap-ros2-support's stock Writer (zstd chunks, its
+    # own library string), no iso15066 record, joints named by the robot, a sensor frame_id,
+    # log times = receive times 0.3 ms after the stamps. Metadata comes from [trials]; t = 0 is
+    # the first control stamp, which is also the wall-clock start.
+    from mcap_ros2.writer import Writer as StockWriter
+
+    from iso15066_report.logs.cdr import JOINT_STATE, MSGDEFS, WRENCH_STAMPED
+
+    start = 1_765_000_000_000_000_000
+    path = tmp_path / "rosbag.mcap"
+    with path.open("wb") as stream:
+        writer = StockWriter(stream)
+        joint = writer.register_msgdef(JOINT_STATE, MSGDEFS[JOINT_STATE])
+        wrench = writer.register_msgdef(WRENCH_STAMPED, MSGDEFS[WRENCH_STAMPED])
+        for k in range(trial.t.size):
+            stamp = start + round(trial.t[k] * 1e9)
+            header = {"stamp": {"sec": stamp // 10**9, "nanosec": stamp % 10**9}, "frame_id": "base_link"}
+            message = {"header": header, "name": ["joint_a1"], "position": [trial.motor_position[k]],
+                       "velocity": [], "effort": [trial.motor_torque[k]]}
+            writer.write_message("/arm/joint_states", joint, message, stamp + 300_000)
+        for k in range(trial.force_t.size):
+            stamp = start + round(trial.force_t[k] * 1e9)
+            header = {"stamp": {"sec": stamp // 10**9, "nanosec": stamp % 10**9}, "frame_id": "prms_sensor"}
+            message = {"header": header, "wrench": {"force": {"x": 0.0, "y": 0.0, "z": trial.force[k]},
+                                                    "torque": {"x": 0.0, "y": 0.0, "z": 0.0}}}
+            writer.write_message("/prms/wrench", wrench, message, stamp + 300_000)
+        writer.finish()
+    mapping = Mapping(control_topic="/arm/joint_states", force_topic="/prms/wrench", motor_joint="joint_a1")
+    meta = dataclasses.replace(trial.meta, start_time_ns=None)
+    config = CampaignConfig(mapping=mapping, trials={"rosbag.mcap": TrialEntry.from_meta(meta)})
+    back = read_trial(path, config)
+    assert back.meta.body_region == "chest" and back.meta.start_time_ns == start
+    np.testing.assert_array_equal(back.t, trial.t)
+    np.testing.assert_array_equal(back.motor_position, trial.motor_position)
+    np.testing.assert_array_equal(back.force, trial.force)
+    assert back.motor_velocity is None and back.online_estimate is None
+    assert back.clock_offset == pytest.approx(0.03, abs=0.5e-3)  # the fixture's device offset
+    by_log_time = read_trial(path, dataclasses.replace(config, mapping=mapping.model_copy(update={"time_source": "log"})), align=False)
+    np.testing.assert_allclose(by_log_time.t, trial.t, atol=1e-12)  # both shifted by 0.3 ms

@@ -212,11 +212,17 @@ def read_trial(
     """
     config = config or CampaignConfig()
     try:
-        log = decode_file(path, config, decoder)
-    except ReportError:
+        return _read_trial(Path(path), config, align, decoder)
+    except LogFormatError:
         raise
-    except Exception as error:  # noqa: BLE001 - last line of defence for corrupt input
-        raise LogFormatError(f"{path}: cannot decode ({describe_error(error)})") from error
+    except ReportError as error:
+        raise LogFormatError(f"{path}: {error}") from error
+    except Exception as error:  # noqa: BLE001 - last line of defence: corrupt input, never a traceback
+        raise LogFormatError(f"{path}: cannot read ({describe_error(error)})") from error
+
+
+def _read_trial(path: Path, config: CampaignConfig, align: bool, decoder: Decoder) -> Trial:
+    log = decode_file(path, config, decoder)
     settings = config.validation
     warnings = list(log.warnings)
     if log.error is not None:
