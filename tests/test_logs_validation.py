@@ -77,6 +77,16 @@ def test_gap_in_the_control_clock_is_a_drifting_rate(tmp_path, trial):
         _read(tmp_path, trial.replace(t=t))
 
 
+def test_slowly_drifting_device_clock_is_rejected(tmp_path, trial):
+    # The device period grows linearly by 4 % over the record: no single period is far off
+    # the median, but the last quarter runs about 3 % slower than the first (tolerance 1 %).
+    n = trial.force_t.size
+    periods = 0.0005 * (1.0 + 0.04 * np.arange(n - 1) / (n - 1))
+    drifting = np.concatenate([[0.0], np.cumsum(periods)])
+    with pytest.raises(LogFormatError, match=r"force clock 'force_t' sample rate drifts from 19\d\d\.\d+ Hz .* to 19\d\d\.\d+ Hz \(last quarter\), more than 1\.0%"):
+        _read(tmp_path, trial.replace(force_t=drifting))
+
+
 def test_wrong_time_unit_is_caught_by_the_sample_rate(tmp_path, trial):
     # Times written in s but declared ms: a 1 ms period reads as 1 us, i.e. 1 MHz.
     with pytest.raises(LogFormatError, match=r"sample rate 1e\+06 Hz is outside 10 to 100000 Hz \(check the time unit"):

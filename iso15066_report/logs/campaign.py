@@ -65,7 +65,10 @@ class ValidationSettings(_Strict):
     Attributes
     ----------
     max_period_deviation : float
-        [-] largest allowed |dt - median dt| / median dt of either clock (gaps, drift).
+        [-] largest allowed |dt - median dt| / median dt of either clock (gaps, bursts).
+    max_rate_drift : float
+        [-] largest allowed relative change of the mean sample rate between the first and the
+        last quarter of either record (a slowly drifting clock).
     min_rate, max_rate : float
         [Hz] plausible range of both sample rates (catches a wrong time unit).
     force_noise_multiple : float
@@ -83,6 +86,7 @@ class ValidationSettings(_Strict):
     """
 
     max_period_deviation: float = Field(0.5, gt=0.0)
+    max_rate_drift: float = Field(0.01, gt=0.0)
     min_rate: float = Field(10.0, gt=0.0)
     max_rate: float = Field(100_000.0, gt=0.0)
     force_noise_multiple: float = Field(10.0, gt=0.0)

@@ -22,8 +22,9 @@ _MAD_TO_SIGMA = 1.4826  # sigma of a normal distribution per median absolute dev
 def check_times(path: str, name: str, t: np.ndarray, settings: ValidationSettings) -> None:
     """Strictly increasing, finite, a plausible rate, no period more than the tolerance off.
 
-    The drift test: every sample period must lie within ``max_period_deviation`` (a fraction)
-    of the median period; gaps, bursts and a rate that drifts away all fail it.
+    Two tests of the rate: every sample period must lie within ``max_period_deviation`` (a
+    fraction) of the median period (gaps, bursts), and the mean rates of the first and the last
+    quarter of the record must agree within ``max_rate_drift`` (a slowly drifting clock).
     """
     if t.size < MIN_SAMPLES:
         raise LogFormatError(f"{path}: {name} has {t.size} samples; at least {MIN_SAMPLES} needed")
@@ -53,6 +54,16 @@ def check_times(path: str, name: str, t: np.ndarray, settings: ValidationSetting
             f"(t = {t[i]:.6f} s) against the median {period * 1e3:.4g} ms (tolerance "
             f"{settings.max_period_deviation:.0%})"
         )
+    quarter = dt.size // 4
+    if quarter >= MIN_SAMPLES:
+        early = quarter / float(t[quarter] - t[0])
+        late = quarter / float(t[-1] - t[-1 - quarter])
+        if abs(late - early) > settings.max_rate_drift * early:
+            raise LogFormatError(
+                f"{path}: {name} sample rate drifts from {early:.6g} Hz (first quarter, up to "
+                f"t = {t[quarter]:.3f} s) to {late:.6g} Hz (last quarter), more than "
+                f"{settings.max_rate_drift:.1%}"
+            )
 
 
 def _check_finite(path: str, name: str, values: np.ndarray, t: np.ndarray | None) -> None:
