@@ -177,6 +177,8 @@ def _run_analyze(args: argparse.Namespace) -> int:
     logdir, outdir = Path(args.logdir), Path(args.outdir)
     if not logdir.is_dir():
         raise CampaignConfigError(f"{logdir}: not a folder (expected a campaign folder)")
+    if outdir.resolve() == logdir.resolve():
+        raise CampaignConfigError(f"{outdir}: the output folder must not be the campaign folder")
     check_output_dir(outdir, force=args.force)  # fail before minutes of analysis, not after
 
     observer, alpha = _analysis_parameters(args, logdir)
@@ -202,6 +204,9 @@ def _run_analyze(args: argparse.Namespace) -> int:
     finally:
         if bar is not None:
             bar.close()
+    if not analysis.trials and not analysis.rejected:
+        raise CampaignConfigError(
+            f"{logdir}: no trial files found (expected *.mcap or NAME.csv with NAME.force.csv)")
     analysis = dataclasses.replace(analysis, command=("iso15066-report", *args.argv))
     written = write_outputs(analysis, outdir, formats=args.formats, force=args.force)
     if not args.quiet:
@@ -304,6 +309,8 @@ examples:
       three regions, the online observer alternating by region, CSV pairs, 2 processes
   iso15066-report simulate twin_logs --campaign mine/campaign.toml --speeds 2000 4000 6000
       the actuator, controller and observer of an existing campaign
+  iso15066-report simulate twin_logs --observer-hosm-gain 400
+      HOSM gain N = 400 instead of Table 2's 50, online and in campaign.toml [observer]
 
 The same options and seed give byte-identical files (--jobs only changes the speed);
 campaign.toml starts with the command that regenerates the folder.
@@ -351,6 +358,10 @@ def _register_simulate(sub: "argparse._SubParsersAction[argparse.ArgumentParser]
     p.add_argument("--campaign", metavar="TOML", default=None,
                    help="take [actuator], [controller] and [observer] from this campaign.toml "
                         "(default: the paper's Table 2)")
+    for option, field, text in _OBSERVER_OPTIONS:  # the same names as analyze's
+        p.add_argument(option, dest=f"observer_{field}", type=_positive_float, default=None,
+                       metavar="X", help=f"{text}, online and in campaign.toml [observer] "
+                                         "(default: --campaign's, else Table 2)")
     p.add_argument("--jobs", "-j", type=_positive_int, default=1, metavar="N",
                    help="trials simulated in N parallel processes (default 1)")
     p.add_argument("--force", action="store_true",
@@ -374,6 +385,10 @@ def _simulate_command(args: argparse.Namespace) -> str:
              "--seed", str(args.seed)]
     if args.campaign is not None:
         parts += ["--campaign", args.campaign]
+    for option, field, _ in _OBSERVER_OPTIONS:
+        value = getattr(args, f"observer_{field}", None)
+        if value is not None:
+            parts += [option, number(value)]
     return shlex.join(parts)
 
 
@@ -390,6 +405,15 @@ def _simulate_plan(args: argparse.Namespace) -> "object":
         config = load_campaign_config(Path(args.campaign))
         parameters = {"actuator": config.actuator, "controller": config.controller,
                       "observer": config.observer}
+    gains = {field: getattr(args, f"observer_{field}") for _, field, _ in _OBSERVER_OPTIONS
+             if getattr(args, f"observer_{field}", None) is not None}
+    if gains:  # --observer-*: over --campaign's [observer] (or Table 2)
+        import dataclasses
+
+        from .observers import ObserverParams
+
+        base = parameters.get("observer", ObserverParams())
+        parameters["observer"] = dataclasses.replace(base, **gains)  # type: ignore[arg-type]
     try:
         return plan_campaign(args.regions, args.speeds, args.repetitions,
                              online_observers=args.online_observers, seed=args.seed,

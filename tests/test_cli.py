@@ -211,3 +211,31 @@ def test_bandwidth_prints_eq15_for_the_table2_actuator(
     rows = [line.split()[0] for line in out.splitlines() if re.match(r"\s*\d+\s+\d", line)]
     assert rows == ["10", "30", "100", "222", "300", "1000"]
     assert plot.read_text(encoding="utf-8").startswith("<svg")
+
+
+def test_empty_folder_is_an_error_and_writes_nothing(tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    out = tmp_path / "out"
+    assert main(["analyze", str(logs), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"iso15066-report: error: {logs}: no trial files found")
+    assert err.count("\n") == 1 and not out.exists()
+    assert main(["analyze", str(logs), "-o", str(logs)]) == 2  # never write into the campaign
+    assert "must not be the campaign folder" in capsys.readouterr().err
+
+
+def test_campaign_with_only_bad_files_still_reports_not_assessed(
+        campaign: Path, tmp_path: Path) -> None:
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / "corrupt.mcap").write_bytes((campaign / "corrupt.mcap").read_bytes())
+    out = tmp_path / "out"
+    assert main(["analyze", str(logs), "-o", str(out), "--format", "html", "--quiet"]) == 2
+    metrics = json.loads((out / "metrics.json").read_text(encoding="utf-8"))
+    assert metrics["overall"]["verdict"] == "NOT ASSESSED" and metrics["regions"] == []
+    html = (out / "report.html").read_text(encoding="utf-8")
+    assert "No body region was assessed" in html and "corrupt.mcap" in html
+    # All 12 ISO regions appear in the summary as NOT ASSESSED, none as PASS.
+    assert html.count('verdict-na">NOT ASSESSED') >= 12 and 'verdict-pass">PASS' not in html

@@ -252,6 +252,9 @@ def _region_view(analysis: Analysis, region: RegionResult, index: int) -> Region
         for t in trials
     )
     chosen = region.fit(region.chosen_model)
+    others = [f for f in region.fits if f.model != region.chosen_model and f.band is not None]
+    other_fit = ((MODEL_NAMES[others[0].model], others[0].band.speed_rpm, others[0].band.mean)
+                 if others and others[0].band is not None else None)
     svg = None
     if trials:
         band = chosen.band
@@ -271,6 +274,7 @@ def _region_view(analysis: Analysis, region: RegionResult, index: int) -> Region
             energy_model_speed_rpm=energy.motor_speed_rpm,
             fit_label=MODEL_NAMES[region.chosen_model],
             confidence_level=1 - analysis.parameters.settings.alpha,
+            other_fit=other_fit,
         ))
     reason = region.chosen_model_reason.strip()
     if reason and not reason.endswith("."):

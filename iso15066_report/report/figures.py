@@ -108,6 +108,7 @@ def force_speed_svg(
     energy_model_speed_rpm: float | None,
     fit_label: str,
     confidence_level: float,
+    other_fit: tuple[str, Sequence[float], Sequence[float]] | None = None,
 ) -> str:
     """Peak force against commanded motor speed for one body region.
 
@@ -133,6 +134,8 @@ def force_speed_svg(
         Legend text of the fitted line (e.g. ``"OLS through origin"``).
     confidence_level : float
         [-] e.g. 0.9, for the legend.
+    other_fit : (label, grid [rpm], mean [N]), optional
+        The model that was not chosen, drawn thin and grey for comparison.
     """
     figure = _figure(2.8)
     axes = figure.add_subplot()
@@ -148,6 +151,9 @@ def force_speed_svg(
                           label=f"{percent} confidence band")
     if len(grid) and len(fit_mean):
         axes.plot(grid, _finite(fit_mean), color="#08519c", label=fit_label)
+    if other_fit is not None and len(other_fit[1]):
+        axes.plot(_finite(other_fit[1]), _finite(other_fit[2]), color="#7f7f7f",
+                  linestyle=(0, (4, 2)), linewidth=0.9, label=f"{other_fit[0]} (not chosen)")
     axes.axhline(transient_limit, color=VERDICT_COLOURS["FAIL"], linestyle="--", linewidth=1.0,
                  label=f"transient limit {transient_limit:.0f} N")
     for verdict in ("PASS", "FAIL"):

@@ -35,6 +35,8 @@ def summary_table(analysis: Analysis) -> str:
         lines.append("  ".join(cells).rstrip())
         if n == 0:
             lines.append("  ".join("-" * w for w in widths))
+    if not analysis.regions:
+        lines.append("(no body region assessed)")
     overall = analysis.overall
     lines.append("")
     lines.append(f"Overall verdict: {overall.verdict}")
