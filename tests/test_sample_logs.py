@@ -84,3 +84,44 @@ def test_sample_trials_read_back_with_impacts_above_noise_and_aligned_clocks(pla
         over_limit += item.force.max() > limit
     assert count == len(campaign.scenarios)
     assert over_limit >= 1
+
+
+def test_sample_online_hosm_ran_with_the_campaigns_gain_and_meets_levants_bound(plan):
+    # The [observer] table is what ran online: the offline HOSM with campaign.toml's gains
+    # reproduces the logged online estimate to its rounding (4 decimals: 5e-5 N m, plus 1e-9
+    # for float sums), and Table 2's N = 50 does not (it differs by newtons).
+    # Levant's condition (observers.py, "Choice of N"): N >= max |d tau_d / dt| / J_hat on the
+    # abdomen's first contacts at 2000 and 4000 rpm (the twin's true contact torque: about 160
+    # and 355 rad/s^3, benchmarks/hosm_gain_study.py), so the HOSM is exact there and its peak
+    # error is only its chattering (about 1.7 mN m x N = 0.7 N m standard deviation at N = 400,
+    # 2 sigma on an 11 N m peak: 15 %), while the simple DOB's 2 Hz low-pass lags by more (the
+    # paper's headline, Section 5.3: HOSM closer than simple).
+    from dataclasses import replace
+
+    from iso15066_report.logs import read_trial
+    from iso15066_report.observers import run_observer
+    from iso15066_report.pipeline import analyze_trial
+
+    campaign, _ = plan
+    config = load_campaign_config(SAMPLE / "campaign.toml")
+    assert config.observer == campaign.observer
+    by_name = {s.name: s for s in campaign.scenarios}
+    for name in ("abdomen_02000rpm_r1", "abdomen_04000rpm_r1"):
+        trial = read_trial(SAMPLE / f"{name}.csv", config)
+        assert trial.meta.online_observer == "hosm"
+        dt = float(np.median(np.diff(trial.t)))
+
+        def offline(observer):
+            return run_observer("hosm", trial.motor_position, trial.motor_torque, dt,
+                                trial.actuator, observer).estimate
+
+        assert np.abs(offline(config.observer) - trial.online_estimate).max() <= 5e-5 + 1e-9
+        table2 = replace(config.observer, hosm_gain=50.0)
+        assert np.abs(offline(table2) - trial.online_estimate).max() > 1.0
+        truth = simulate_trial(by_name[name], campaign.actuator, campaign.controller,
+                               campaign.observer).truth.contact_torque
+        rate = np.abs(np.diff(truth)).max() / dt  # [N m/s], over the whole log
+        assert config.observer.hosm_gain >= rate / campaign.actuator.reflected_inertia
+        first = analyze_trial(trial, config.observer).result.impacts[0]
+        nu = {m.observer: m.abs_nu for m in first.observers}
+        assert nu["hosm"] < 0.15 and nu["hosm"] < nu["simple"], (name, nu)
