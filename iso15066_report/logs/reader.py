@@ -10,6 +10,9 @@ differ), validate (:mod:`.validate`), salvage or reject a truncated MCAP, align 
 Salvage policy: a truncated or corrupt MCAP whose intact part holds both topics and a
 complete impact (the force falls back below the impact threshold after its peak) is read with a
 warning on ``Trial.warnings``; otherwise it is rejected naming the low-level error.
+
+``meta.sha256`` is the SHA-256 of the file read (for a CSV pair: of the control file
+``NAME.csv``, so it matches ``sha256sum NAME.csv``).
 """
 
 from __future__ import annotations
@@ -20,12 +23,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from pydantic import ValidationError
 
 from ..actuator import ActuatorParams, ControllerParams
 from ..errors import LogFormatError, ReportError
 from .align import estimate_clock_offset
-from pydantic import ValidationError
-
 from .campaign import CampaignConfig, TrialEntry
 from .csv_format import FORCE_SUFFIX, decode_csv, force_csv_path
 from .decoded import DecodedLog
@@ -144,7 +146,7 @@ def decode_file(
     origin = time_origin_from_record(record) if record else None
     t, force_t, start = _seconds(decoded, origin, mapping.units.time)
     meta = _meta(path, record, config)
-    if meta.start_time_ns is None and start is not None and record is None:
+    if meta.start_time_ns is None and start is not None:  # the log has a wall-clock start
         meta = dataclasses.replace(meta, start_time_ns=start)
     return DecodedLog(
         path=name,
