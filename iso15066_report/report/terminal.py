@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..analysis import Analysis
-from .assemble import region_name, speed
+from .region_view import region_name, speed
 from .view import NBSP, number
 
 _HEADER = ("Body region", "Trials", "Max force", "Limit", "Allowed speed", "Prediction bound",

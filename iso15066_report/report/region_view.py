@@ -1,0 +1,228 @@
+"""The report's section of one body region: limits, trials, fits, observer comparison.
+
+Formats what :class:`~iso15066_report.analysis.RegionResult` holds (see :mod:`.assemble` for the
+rest of the report); never fits or filters anything.
+"""
+
+from __future__ import annotations
+
+from markupsafe import Markup
+
+from .. import iso
+from ..analysis import Analysis, ForceSpeedFit, ObserverComparison, RegionResult, SpeedBound
+from . import figures
+from .view import MISSING, NBSP, FitRow, ObserverRow, RegionView, Row, TrialRow, number, percent
+
+MODEL_NAMES = {"intercept": "OLS with intercept", "origin": "OLS through origin (Eq. 27)"}
+OBSERVER_NAMES = {"simple": "Simple DOB (Eq. 18)", "hosm": "HOSM DOB (Eq. 19-20)"}
+ADVISED_AGAINST = (
+    "ISO/TS 15066 advises against any transient contact with the skull, forehead and face: "
+    "whatever the numbers below, the application must avoid transient contact with this region."
+)
+
+
+def region_name(key: str) -> str:
+    """Printed name of a region key (the key itself when the table does not know it).
+
+    >>> region_name("upper_arms_and_elbow_joints")
+    'Upper arms and elbow joints'
+    """
+    region = iso.BODY_REGIONS.get(key)
+    return region.name if region is not None else key
+
+
+def speed(bound: SpeedBound) -> str:
+    """A :class:`SpeedBound` as printed: ``"6286 rpm"`` or the reason there is no number.
+
+    >>> speed(SpeedBound("bounded", 6285.7)), speed(SpeedBound("not bounded", None))
+    ('6286\\xa0rpm', 'not bounded')
+    """
+    if bound.status == "exceeded at zero speed":
+        return f"0{NBSP}rpm (limit exceeded at 0 rpm)"
+    if bound.speed_rpm is None:
+        return bound.status
+    return number(bound.speed_rpm, 0, "rpm")
+
+
+def band_level(analysis: Analysis) -> str:
+    """The band level ``1 - alpha`` as printed (``"90 %"``)."""
+    return f"{100 * (1 - analysis.parameters.settings.alpha):.0f}{NBSP}%"
+
+
+def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionView:
+    level = band_level(analysis)
+    trials = analysis.trials_of(region.key)
+    notes: list[str] = []
+    if region.transient_contact_advised_against:
+        notes.append(ADVISED_AGAINST)
+    for bound in (region.allowed_speed, region.conservative_speed):
+        if bound.note and bound.note not in notes:
+            notes.append(bound.note)
+
+    limit_rows: tuple[Row, ...] = (
+        ("Quasi-static force limit", number(region.quasi_static_force_limit, 0, "N")),
+        ("Transient force limit", number(region.transient_force_limit, 0, "N")),
+        ("Effective spring constant K",
+         number(region.spring_constant / iso.N_PER_M_PER_N_PER_MM, 0, "N/mm")),
+        ("Effective human mass m_H", number(region.human_mass, 1, "kg")),
+    )
+    energy = region.energy_model
+    reflected = region.energy_model_reflected
+    tested = [t.speed_rpm for t in trials]
+    speed_rows: tuple[Row, ...] = (
+        (f"Fit reaches the limit ({MODEL_NAMES[region.chosen_model]})",
+         speed(region.allowed_speed)),
+        (f"Upper {level} confidence band reaches the limit", speed(region.confidence_speed)),
+        (f"Upper {level} prediction bound reaches the limit", speed(region.conservative_speed)),
+        (f"Energy model Eq. 1-3 with J_d (m_R {number(energy.robot_mass, 1, 'kg')})",
+         f"{number(energy.motor_speed_rpm, 0, 'rpm')}, {number(energy.contact_speed, 3, 'm/s')}"),
+        (f"Energy model Eq. 1-3 with J_hat (m_R {number(reflected.robot_mass, 1, 'kg')})",
+         f"{number(reflected.motor_speed_rpm, 0, 'rpm')}, "
+         f"{number(reflected.contact_speed, 3, 'm/s')}"),
+        ("Highest speed tested", number(max(tested), 0, "rpm") if tested else MISSING),
+    )
+    trial_rows = tuple(
+        TrialRow(
+            trial=t.trial_id,
+            file=t.source_file,
+            speed=number(t.speed_rpm, 0, "rpm"),
+            repetition=str(t.repetition),
+            peak_force=number(t.peak_force, 1, "N"),
+            quasi_static_force=(number(t.quasi_static_force, 1, "N")
+                                if t.quasi_static_force is not None else "none (< 0.5 s)"),
+            margin=number(t.margin, 1, "N"),
+            margin_percent=number(t.margin_percent, 1, "%"),
+            verdict=t.verdict,
+        )
+        for t in trials
+    )
+    chosen = region.fit(region.chosen_model)
+    others = [f for f in region.fits if f.model != region.chosen_model and f.band is not None]
+    other_fit = ((MODEL_NAMES[others[0].model], others[0].band.speed_rpm, others[0].band.mean)
+                 if others and others[0].band is not None else None)
+    svg = None
+    if trials:
+        band = chosen.band
+        svg = Markup(figures.force_speed_svg(
+            figure_id=f"force-speed-{index}",
+            region_name=region.name,
+            speeds_rpm=[t.speed_rpm for t in trials],
+            peak_forces=[t.peak_force for t in trials],
+            verdicts=[t.verdict for t in trials],
+            grid_rpm=band.speed_rpm if band else (),
+            fit_mean=band.mean if band else (),
+            confidence_band=(band.confidence_lower, band.confidence_upper) if band else None,
+            prediction_band=(band.prediction_lower, band.prediction_upper) if band else None,
+            transient_limit=region.transient_force_limit,
+            allowed_speed_rpm=region.allowed_speed.speed_rpm,
+            conservative_speed_rpm=region.conservative_speed.speed_rpm,
+            energy_model_speed_rpm=energy.motor_speed_rpm,
+            fit_label=MODEL_NAMES[region.chosen_model],
+            confidence_level=1 - analysis.parameters.settings.alpha,
+            other_fit=other_fit,
+        ))
+    reason = region.chosen_model_reason.strip()
+    if reason and not reason.endswith("."):
+        reason += "."
+    fit_caption = (
+        f"Bands at {level} (the paper's level). Chosen model: "
+        f"{MODEL_NAMES[region.chosen_model]}; {reason} "
+        "Slope in N per rpm of motor speed; diagnostics at the 5 % level, flagged when they fail."
+    )
+    return RegionView(
+        key=region.key,
+        name=region.name,
+        verdict=region.verdict,
+        reason=f"Verdict {region.verdict}: {region.verdict_reason}",
+        notes=tuple(notes),
+        limit_rows=limit_rows,
+        speed_rows=speed_rows,
+        trials=trial_rows,
+        fits=tuple(_fit_row(f, f.model == region.chosen_model) for f in region.fits),
+        fit_caption=fit_caption,
+        force_speed_svg=svg,
+        observers=_observer_rows(region.observers),
+        observer_caption=_observer_caption(region.observers),
+        observer_svg=_observer_svg(region, index),
+    )
+
+
+def _fit_row(fit: ForceSpeedFit, chosen: bool) -> FitRow:
+    if fit.status != "fitted":
+        return FitRow(MODEL_NAMES[fit.model], chosen, MISSING, MISSING, MISSING, MISSING,
+                      f"{fit.n} ({fit.distinct_speeds} speeds)", speed(fit.allowed_speed),
+                      speed(fit.conservative_speed), fit.status)
+    diagnostics = []
+    for d in fit.diagnostics:
+        if d.passed is None:
+            diagnostics.append(f"{d.name}: not run{(' (' + d.note + ')') if d.note else ''}")
+        else:
+            p = f"p{NBSP}={NBSP}{d.p_value:.3f}" if d.p_value is not None else ""
+            diagnostics.append(f"{d.name} {p}: {'ok' if d.passed else 'FLAGGED'}")
+    intercept = ("0 (fixed)" if fit.model == "origin" else number(fit.intercept, 1, "N"))
+    return FitRow(
+        model=MODEL_NAMES[fit.model],
+        chosen=chosen,
+        slope=number(fit.slope, 5, "N/rpm"),
+        intercept=intercept,
+        r_squared=number(fit.r_squared, 3),
+        residual_se=number(fit.residual_std_error, 2, "N"),
+        n=f"{fit.n} ({fit.distinct_speeds} speeds)",
+        allowed_speed=speed(fit.allowed_speed),
+        conservative_speed=speed(fit.conservative_speed),
+        diagnostics="; ".join(diagnostics) or MISSING,
+    )
+
+
+def _observer_rows(comparison: ObserverComparison) -> tuple[ObserverRow, ...]:
+    rows = []
+    gamma = comparison.gamma
+    for agg in comparison.aggregates:
+        if agg.mean_abs_nu is None:
+            abs_nu = MISSING
+        elif agg.std_abs_nu is None:
+            abs_nu = percent(agg.mean_abs_nu)
+        else:
+            abs_nu = f"{percent(agg.mean_abs_nu)} \u00b1 {percent(agg.std_abs_nu)}"
+        if agg.observer == "hosm":
+            gamma_text = (f"{100 * gamma.value:+.1f}{NBSP}% (n = {gamma.n_impacts})"
+                          if gamma.value is not None else f"not computable (n = {gamma.n_impacts})")
+        else:
+            gamma_text = "reference"
+        rows.append(ObserverRow(
+            observer=OBSERVER_NAMES.get(agg.observer, agg.observer),
+            abs_nu=abs_nu,
+            half_width=(number(1000 * agg.mean_half_width, 0, "ms")
+                        if agg.mean_half_width is not None else MISSING),
+            lag=(number(1000 * agg.mean_peak_lag, 1, "ms")
+                 if agg.mean_peak_lag is not None else MISSING),
+            integral_error=percent(agg.mean_integral_error),
+            gamma=gamma_text,
+            impacts=str(agg.n_impacts),
+        ))
+    return tuple(rows)
+
+
+def _observer_caption(comparison: ObserverComparison) -> str:
+    parts = []
+    trace = comparison.trace
+    if trace is not None:
+        shown = ("every sample shown" if trace.decimation <= 1
+                 else f"1 in {trace.decimation} samples shown")
+        parts.append(f"Representative impact: trial {trace.trial_id} ({trace.source_file}), "
+                     f"impact {trace.impact_index + 1}, {shown}.")
+    parts.append("Definitions on the summary page.")
+    return " ".join(parts)
+
+
+def _observer_svg(region: RegionResult, index: int) -> Markup | None:
+    trace = region.observers.trace
+    if trace is None or not trace.time:
+        return None
+    return Markup(figures.observer_comparison_svg(
+        figure_id=f"observers-{index}",
+        title=f"{region.name}: trial {trace.trial_id}, impact {trace.impact_index + 1}",
+        t=trace.time,
+        measured=trace.measured_torque,
+        estimates={"simple": trace.simple_estimate, "hosm": trace.hosm_estimate},
+    ))
