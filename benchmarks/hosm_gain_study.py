@@ -33,6 +33,14 @@ Part 2 simulates the whole sample campaign (30 trials, the documented command wi
 :func:`iso15066_report.compliance.analyze` on it: per region the report's mean |nu| of both
 observers over all impacts (re-impacts included), gamma (Eq. 26, positive: HOSM better), the
 allowed speed (point estimate) and the largest peak force.
+
+Result (what ``sample_logs/`` uses, ``--observer-hosm-gain 400``): Levant's bound of the
+sample's fastest impact (skull, 6000 rpm) is about 8000 rad/s^3, but the chattering grows as
+about 1.7 mN m x N (14 N m at N = 8000, more than the smallest impact torque, 11 N m), so no N
+satisfies it usefully. N = 400 has the smallest worst-region mean |nu| of the HOSM over the
+whole sample (0.17, against 0.24 at 300 and 0.20 at 600; the campaign-wide mean 0.146 is within
+0.01 of the grid's best, 0.138 at 600), satisfies the bound for the abdomen up to 4000 rpm, and
+every closed loop stays stable without saturation up to N = 20 000 (``--gains 20000``).
 """
 
 from __future__ import annotations
