@@ -82,6 +82,7 @@ def test_missing_sections_take_the_defaults(tmp_path):
         ("[trials.\"x.csv\"]\nbody_region = \"chest\"\n", r"'trials.x.csv.speed_rpm': Field required"),
         ("[trials.\"x.csv\"]\nbody_region = \"chest\"\nspeed_rpm = -5.0\n", r"speed_rpm"),
         ("[actuator\ngear_ratio = 2\n", r"not valid TOML"),
+        ("[mapping]\ndecimal = \",\"\n", r"decimal ',' must differ from delimiter ','"),
     ],
 )
 def test_bad_campaign_file_is_rejected_naming_the_key(tmp_path, text, message):

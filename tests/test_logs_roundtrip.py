@@ -204,6 +204,15 @@ def test_csv_with_semicolons_decimal_commas_and_millisecond_times(tmp_path, tria
     assert ";" in paths[0].read_text().splitlines()[1] and "," in paths[0].read_text().splitlines()[1]
 
 
+def test_csv_export_with_byte_order_mark_and_crlf_reads_the_same(tmp_path, trial):
+    # A spreadsheet export: UTF-8 byte-order mark before the header, Windows line ends.
+    paths = write_trial(trial, tmp_path, "x", "csv")
+    for path in paths:
+        path.write_bytes(b"\xef\xbb\xbf" + path.read_bytes().replace(b"\n", b"\r\n"))
+    back = read_trial(paths[0], _config_for(trial, "x.csv"), align=False)
+    assert _as_written(back, trial) == trial
+
+
 def test_log_time_source_uses_mcap_log_times(tmp_path, trial):
     path = write_trial(trial, tmp_path, "x", "ros2-mcap")[0]
     back = read_trial(path, CampaignConfig(mapping=Mapping(time_source="log")), align=False)

@@ -33,8 +33,6 @@ def force_csv_path(control_csv: Path) -> Path:
 
 
 def _text(header: list[str], columns: list[np.ndarray], mapping: Mapping) -> str:
-    if mapping.decimal == "," and mapping.delimiter == ",":
-        raise ValueError("a decimal comma needs another delimiter (';' or tab)")
     rows = zip(*[np.asarray(c, dtype=np.float64).tolist() for c in columns])
     lines = [mapping.delimiter.join(header)]
     for row in rows:
@@ -74,6 +72,7 @@ def _read_table(path: Path, data: bytes, mapping: Mapping) -> pd.DataFrame:
             io.BytesIO(data),
             sep=mapping.delimiter,
             decimal=mapping.decimal,
+            encoding="utf-8-sig",  # spreadsheet exports often start with a byte-order mark
             skipinitialspace=True,
         )
     except (ValueError, pd.errors.ParserError, UnicodeDecodeError) as error:

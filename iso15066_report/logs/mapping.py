@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, field_validator
+from pydantic import BaseModel, ConfigDict, field_validator, model_validator
 
 from .units import AngleUnit, ForceUnit, SpeedUnit, TimeUnit, TorqueUnit
 
@@ -75,6 +75,12 @@ class Mapping(_Strict):
     decimal: Literal[".", ","] = "."
     columns: Columns = Columns()
     units: Units = Units()
+
+    @model_validator(mode="after")
+    def _decimal_differs_from_delimiter(self) -> "Mapping":
+        if self.decimal == self.delimiter:
+            raise ValueError(f"decimal {self.decimal!r} must differ from delimiter {self.delimiter!r}")
+        return self
 
     @field_validator("control_topic", "force_topic", "motor_joint", "load_joint", "estimate_joint")
     @classmethod

@@ -3,8 +3,10 @@
 Writing uses mcap-ros2-support's ``Writer`` (the ROS 2 message definitions of
 :data:`.cdr.MSGDEFS` are embedded as ``ros2msg`` schemas) with a fixed ``library`` string.
 Reading takes the message definitions from the file: when they define the standard layouts the
-vectorised decoder of :mod:`.cdr` is used (measured in ``benchmarks/ingest.py``), otherwise
-rosbags' ``deserialize_cdr`` with the types registered from the file. The mapping of joints and
+vectorised decoder of :mod:`.cdr` is used, otherwise rosbags' ``deserialize_cdr`` with the
+types registered from the file. Measured by ``benchmarks/ingest.py`` on a 60 s trial (180 000
+messages): vectorised 0.16 us per message, rosbags 4.5 us, mcap-ros2-support 21 us; a bare
+``mcap`` iteration costs 8.7 us (``make_reader``) or 3.4 us (``NonSeekingReader``). The mapping of joints and
 fields to signals is described in :mod:`.mapping`.
 """
 
