@@ -1,5 +1,12 @@
 """Trial logs: one :class:`Trial` type, readers, writers, validation and clock alignment.
 
+Modules: :mod:`.trial` (the record), :mod:`.campaign` (``campaign.toml``), :mod:`.mapping` and
+:mod:`.units` (which field is which signal, conversion to SI), :mod:`.mcap_io` (one pass over
+an MCAP file), :mod:`.mcap_ros2` + :mod:`.cdr` (ROS 2 JointState/WrenchStamped),
+:mod:`.mcap_json`, :mod:`.csv_format`, :mod:`.metadata` (the ``iso15066`` record),
+:mod:`.validate`, :mod:`.align` (device clock offset), :mod:`.reader` (``read_trial``),
+:mod:`.writer` (``write_trial``), :mod:`.discover` (campaign folders).
+
 >>> from iso15066_report.logs import CampaignConfig, campaign_toml_text
 >>> campaign_toml_text(CampaignConfig()).splitlines()[0]
 '[campaign]'
