@@ -167,76 +167,9 @@ def _register_analyze(sub: "argparse._SubParsersAction[argparse.ArgumentParser]"
 
 
 def _run_analyze(args: argparse.Namespace) -> int:
-    import dataclasses
-    from pathlib import Path
+    from .report.analyze_cli import run_analyze
 
-    from .errors import CampaignConfigError
-    from .report.outputs import check_output_dir, write_outputs
-    from .report.terminal import exit_code, summary_table
-
-    logdir, outdir = Path(args.logdir), Path(args.outdir)
-    if not logdir.is_dir():
-        raise CampaignConfigError(f"{logdir}: not a folder (expected a campaign folder)")
-    if outdir.resolve() == logdir.resolve():
-        raise CampaignConfigError(f"{outdir}: the output folder must not be the campaign folder")
-    check_output_dir(outdir, force=args.force)  # fail before minutes of analysis, not after
-
-    observer, alpha = _analysis_parameters(args, logdir)
-    from .compliance import analyze  # heavy imports only once the arguments are good
-
-    bar = None
-    if not args.quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(total=0, unit="trial", desc="analysing", file=sys.stderr, leave=False,
-                   disable=None, dynamic_ncols=True)
-
-    def progress(done: int, total: int) -> None:
-        if bar is not None:
-            if bar.total != total:
-                bar.total = total
-                bar.refresh()
-            bar.update(done - bar.n)
-
-    try:
-        analysis = analyze(logdir, jobs=args.jobs, observer=observer, alpha=alpha,
-                           progress=progress)
-    finally:
-        if bar is not None:
-            bar.close()
-    if not analysis.trials and not analysis.rejected:
-        raise CampaignConfigError(
-            f"{logdir}: no trial files found (expected *.mcap or NAME.csv with NAME.force.csv)")
-    analysis = dataclasses.replace(analysis, command=("iso15066-report", *args.argv))
-    written = write_outputs(analysis, outdir, formats=args.formats, force=args.force)
-    if not args.quiet:
-        print(summary_table(analysis))
-        print("")
-    print("wrote " + ", ".join(str(p) for p in written))
-    for rejected in analysis.rejected:
-        print(f"iso15066-report: rejected {rejected.path}: {rejected.reason}", file=sys.stderr)
-    return exit_code(analysis)
-
-
-def _analysis_parameters(args: argparse.Namespace, logdir: "Path") -> tuple[object, float]:
-    """The observer gains (campaign's, overridden by --observer-*) and alpha to analyse with."""
-    import dataclasses
-
-    from .logs.campaign import CAMPAIGN_FILE, load_campaign_config
-    from .observers import ObserverParams
-
-    overrides = {field: getattr(args, f"observer_{field}") for _, field, _ in _OBSERVER_OPTIONS
-                 if getattr(args, f"observer_{field}") is not None}
-    toml = logdir / CAMPAIGN_FILE
-    config = load_campaign_config(toml) if toml.is_file() else None
-    observer = None
-    if overrides:
-        base = config.observer if config is not None else ObserverParams()
-        observer = dataclasses.replace(base, **overrides)
-    alpha = args.alpha
-    if alpha is None:
-        alpha = config.analysis.alpha if config is not None else 0.1
-    return observer, float(alpha)
+    return run_analyze(args, [field for _, field, _ in _OBSERVER_OPTIONS])
 
 
 # --------------------------------------------------------------------------- bandwidth
