@@ -369,3 +369,12 @@ def test_html_renders_in_headless_chromium_without_console_errors(
     histogram = image.histogram()
     non_white = sum(histogram[:200]) / (image.size[0] * image.size[1])
     assert non_white > 0.01
+
+
+def test_dollar_signs_from_logs_are_printed_not_parsed_as_mathtext() -> None:
+    # "$\\foo$" would make matplotlib's mathtext raise; a trial id is printed literally.
+    from iso15066_report.report import figures
+
+    svg = figures.observer_comparison_svg(figure_id="f", title=r"trial $\foo$ 1", t=[0.0, 1.0],
+                                          measured=[0.0, 1.0], estimates={"hosm": [0.0, 1.0]})
+    assert r"trial $\foo$ 1" in svg

@@ -86,6 +86,11 @@ def _styled(function: _F) -> _F:
     return wrapper  # type: ignore[return-value]
 
 
+def _literal(text: str) -> str:
+    """Text from a log printed as it is: a ``$`` would otherwise start matplotlib mathtext."""
+    return text.replace("$", r"\$")
+
+
 def _finite(values: Sequence[float | None]) -> list[float]:
     return [math.nan if v is None else float(v) for v in values]
 
@@ -174,7 +179,7 @@ def force_speed_svg(
                          label=f"{label}: {speed:.0f} rpm")
     axes.set_xlabel("commanded motor speed [rpm]")
     axes.set_ylabel("peak contact force [N]")
-    axes.set_title(f"{region_name}: peak force against speed")
+    axes.set_title(_literal(f"{region_name}: peak force against speed"))
     axes.set_xlim(left=0.0)
     axes.set_ylim(bottom=0.0)
     figure.legend(loc="outside lower center", ncols=3, frameon=False)
@@ -211,7 +216,7 @@ def observer_comparison_svg(
                   linestyle="--" if name == "simple" else "-", label=labels.get(name, name))
     axes.set_xlabel("time [s]")
     axes.set_ylabel("load-side torque [N m]")
-    axes.set_title(title)
+    axes.set_title(_literal(title))
     axes.legend(loc="upper right", frameon=True, framealpha=0.9)
     return _to_svg(figure, figure_id)
 
