@@ -91,12 +91,17 @@ class SpeedBound(_Serialisable):
     speed_rpm : float or None
         [rpm] motor speed at which the curve reaches the limit.
     note : str
-        One sentence for the report explaining the status.
+        One sentence for the report explaining the status (and the extrapolation, if any).
+    extrapolated : bool
+        True when ``speed_rpm`` lies outside the range of tested speeds: the number rests on
+        the straight-line model beyond the data, and ISO/TS 15066 verification still needs a
+        test at the speed finally used.
     """
 
     status: BoundStatus
     speed_rpm: float | None
     note: str = ""
+    extrapolated: bool = False
 
     @property
     def is_number(self) -> bool:

@@ -37,6 +37,7 @@ True
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from typing import Sequence
@@ -138,6 +139,28 @@ def point_speed(intercept: float, slope: float, limit: float) -> SpeedBound:
         return SpeedBound("exceeded at zero speed", 0.0,
                           f"the fit is {intercept:.1f} N at 0 rpm, above the {limit:g} N limit")
     return SpeedBound("bounded", float((limit - intercept) / slope))
+
+
+def mark_extrapolation(bound: SpeedBound, lowest_rpm: float, highest_rpm: float) -> SpeedBound:
+    """``bound`` flagged ``extrapolated`` (with a note) when its speed lies outside the tested
+    range [``lowest_rpm``, ``highest_rpm``].
+
+    >>> mark_extrapolation(SpeedBound("bounded", 7253.0), 1000.0, 4000.0).note
+    'extrapolated above the highest tested speed (4000 rpm): confirm by a test at this speed'
+    >>> mark_extrapolation(SpeedBound("bounded", 3000.0), 1000.0, 4000.0).extrapolated
+    False
+    """
+    if bound.status != "bounded" or bound.speed_rpm is None:
+        return bound
+    if bound.speed_rpm < lowest_rpm:
+        where = f"below the lowest tested speed ({lowest_rpm:g} rpm)"
+    elif bound.speed_rpm > highest_rpm:
+        where = f"above the highest tested speed ({highest_rpm:g} rpm)"
+    else:
+        return bound
+    note = f"extrapolated {where}: confirm by a test at this speed"
+    return dataclasses.replace(bound, extrapolated=True,
+                               note=f"{bound.note}; {note}" if bound.note else note)
 
 
 def _insufficient(model: ModelName, n: int, distinct: int, alpha: float) -> ForceSpeedFit:
@@ -259,9 +282,15 @@ def fit_force_speed(
         b1_se = float(bse[1])
     else:
         b0, b1, b0_se, b0_p, b1_se = 0.0, float(params[0]), None, None, float(bse[0])
-    allowed = point_speed(b0, b1, limit)
-    confidence = band_crossing_speed(b0, b1, cov, scale, t_q, limit, prediction=False)
-    conservative = band_crossing_speed(b0, b1, cov, scale, t_q, limit, prediction=True)
+    lowest, highest = float(x.min()), float(x.max())
+    allowed, confidence, conservative = (
+        mark_extrapolation(bound, lowest, highest)
+        for bound in (
+            point_speed(b0, b1, limit),
+            band_crossing_speed(b0, b1, cov, scale, t_q, limit, prediction=False),
+            band_crossing_speed(b0, b1, cov, scale, t_q, limit, prediction=True),
+        )
+    )
     grid = speed_grid(x, (allowed, confidence, conservative)) if grid_rpm is None else grid_rpm
     grid = np.asarray(grid, dtype=np.float64)
     grid_exog = sm.add_constant(grid, has_constant="add") if model == "intercept" else grid[:, None]

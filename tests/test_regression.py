@@ -226,3 +226,18 @@ def test_model_choice_follows_the_intercepts_significance() -> None:
     x, y = _data(18, intercept=60.0, slope=0.02, sigma=2.0)  # a clear 60 N offset
     model, reason = regression.choose_model(*regression.fit_both(x, y, limit=LIMIT))
     assert model == "intercept" and "differs from zero" in reason
+
+
+def test_speed_beyond_the_tested_range_is_flagged_extrapolated() -> None:
+    # Hand case of the module doctest: through the origin the fit reaches 220 N at 7253 rpm,
+    # above the highest tested 4000 rpm, so it rests on the line beyond the data.
+    fit = regression.fit_force_speed([1000, 2000, 3000, 4000], [31.0, 62.0, 89.0, 122.0],
+                                     model="origin",
+                          limit=220.0)
+    assert fit.allowed_speed.extrapolated and fit.conservative_speed.extrapolated
+    assert "above the highest tested speed (4000 rpm)" in fit.allowed_speed.note
+    # The same data with a 100 N limit: 100 / 0.030333 = 3297 rpm lies inside 1000-4000 rpm.
+    inside = regression.fit_force_speed([1000, 2000, 3000, 4000], [31.0, 62.0, 89.0, 122.0],
+                             model="origin", limit=100.0)
+    assert round(inside.allowed_speed.speed_rpm) == 3297
+    assert not inside.allowed_speed.extrapolated and inside.allowed_speed.note == ""
