@@ -1,6 +1,6 @@
 exit_code: 1
 inputs:
-  campaign.toml: 7857545f9e94238e286fa8eb798ade5a77d76fc6f99a6a5a594ad98fb9c0f30e
+  campaign.toml: 806bbe129e0f43ef9ea868ee4637f6cb9c32570c501afe733c1b655590f7bd64
   sample_logs/abdomen_02000rpm_r1.csv: ''
   sample_logs/abdomen_02000rpm_r2.csv: ''
   sample_logs/abdomen_03000rpm_r1.csv: ''
