@@ -163,7 +163,8 @@ def run_closed_loop(
         integrate_period(
             state, applied, substeps, dt / substeps, p, fine_force[k * substeps : (k + 1) * substeps]
         )
-    t = np.arange(n) * dt
+    # k / rate, correctly rounded: the same float as the integer-nanosecond stamps of MCAP.
+    t = np.arange(n) / (1.0 / dt)
     return LoopResult(
         t=t,
         motor_position=out["enc"],

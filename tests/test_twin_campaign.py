@@ -47,11 +47,13 @@ def test_a_partial_run_writes_the_same_trials_as_the_whole(tmp_path):
         write_campaign(plan, tmp_path / "x", "csv", only={"neck_01000rpm_r1"})
 
 
-def test_written_trials_read_back_as_simulated(tmp_path):
-    # json-mcap embeds the metadata; the reader's trial equals the twin's arrays bit for bit
-    # (times are integer nanoseconds, values float64) and the meta matches the plan.
+@pytest.mark.parametrize("fmt", ["json-mcap", "ros2-mcap"])
+def test_written_trials_read_back_as_simulated(tmp_path, fmt):
+    # MCAP embeds the metadata; the reader's trial equals the twin's arrays bit for bit (the
+    # twin's times are k / rate, the same floats as the integer-nanosecond stamps) and the meta
+    # matches the plan.
     plan = plan_campaign(["chest"], [4000.0], 1, online_observers=["simple"], seed=1)
-    paths = write_campaign(plan, tmp_path, "json-mcap")
+    paths = write_campaign(plan, tmp_path, fmt)
     scenario = plan.scenarios[0]
     simulated = simulate_trial(scenario)
     read = read_trial(paths[1])
