@@ -13,6 +13,8 @@ from ..analysis import Analysis, ForceSpeedFit, ObserverComparison, RegionResult
 from . import figures
 from .view import MISSING, NBSP, FitRow, ObserverRow, RegionView, Row, TrialRow, number, percent
 
+#: Appended to a speed that lies outside the tested speeds (explained under the summary table).
+EXTRAPOLATED_MARK = "*"
 MODEL_NAMES = {"intercept": "OLS with intercept", "origin": "OLS through origin (Eq. 27)"}
 OBSERVER_NAMES = {"simple": "Simple DOB (Eq. 18)", "hosm": "HOSM DOB (Eq. 19-20)"}
 ADVISED_AGAINST = (
@@ -34,6 +36,8 @@ def region_name(key: str) -> str:
 def speed(bound: SpeedBound) -> str:
     """A :class:`SpeedBound` as printed: ``"6286 rpm"`` or the reason there is no number.
 
+    A speed outside the tested range carries :data:`EXTRAPOLATED_MARK` (``"6286 rpm*"``).
+
     >>> speed(SpeedBound("bounded", 6285.7)), speed(SpeedBound("not bounded", None))
     ('6286\\xa0rpm', 'not bounded')
     """
@@ -41,7 +45,8 @@ def speed(bound: SpeedBound) -> str:
         return f"0{NBSP}rpm (limit exceeded at 0 rpm)"
     if bound.speed_rpm is None:
         return bound.status
-    return number(bound.speed_rpm, 0, "rpm")
+    mark = EXTRAPOLATED_MARK if bound.extrapolated else ""
+    return number(bound.speed_rpm, 0, "rpm") + mark
 
 
 def band_level(analysis: Analysis) -> str:
