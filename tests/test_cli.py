@@ -239,3 +239,17 @@ def test_campaign_with_only_bad_files_still_reports_not_assessed(
     assert "No body region was assessed" in html and "corrupt.mcap" in html
     # All 12 ISO regions appear in the summary as NOT ASSESSED, none as PASS.
     assert html.count('verdict-na">NOT ASSESSED') >= 12 and 'verdict-pass">PASS' not in html
+
+
+def test_bandwidth_gear_ratio_option_keeps_the_motor(capsys: pytest.CaptureFixture[str]) -> None:
+    # Same motor and load, i = 100: Eq. 15 with J_M = (J_hat - J_L) / 222^2 unchanged.
+    assert main(["bandwidth", "--gear-ratio", "100"]) == 0
+    out = capsys.readouterr().out
+    a = ActuatorParams()
+    j_m = (a.reflected_inertia - a.load_inertia) / 222.0**2
+    expected = math.sqrt((1 + math.sqrt(2)) * a.gearbox_stiffness
+                         * (1 / a.load_inertia + 1 / (100.0**2 * j_m)))
+    printed = float(re.search(r"backward drive B\(s\), Eq\. 12b/15: ([\d.]+) rad/s", out)[1])
+    assert printed == pytest.approx(expected, abs=0.05)
+    assert main(["bandwidth", "--gear-ratio", "0.5"]) == 2  # i < 1 is refused
+    assert "--gear-ratio must be at least 1" in capsys.readouterr().err
