@@ -1,11 +1,14 @@
 """The compliance report: view assembly, matplotlib figures, jinja2 HTML, WeasyPrint PDF, CSVs.
 
 ``render_html(analysis, path)`` and ``render_pdf(analysis, path)`` print what an
-:class:`~iso15066_report.compliance.Analysis` holds; they never recompute it.
+:class:`~iso15066_report.compliance.Analysis` holds; they never recompute it. ``write_outputs(analysis, folder)`` writes everything ``analyze``
+writes (metrics.json, impacts.csv, regions.csv, report.html, report.pdf) through a staging folder.
 """
 
 from __future__ import annotations
 
-from .render import render_html, render_pdf, templates_dir
+from .outputs import OUTPUT_FILES, write_outputs
+from .render import render_html, render_pdf, render_reports, templates_dir
 
-__all__ = ["render_html", "render_pdf", "templates_dir"]
+__all__ = ["OUTPUT_FILES", "render_html", "render_pdf", "render_reports", "templates_dir",
+           "write_outputs"]
