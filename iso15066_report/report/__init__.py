@@ -7,8 +7,18 @@ writes (metrics.json, impacts.csv, regions.csv, report.html, report.pdf) through
 
 from __future__ import annotations
 
-from .outputs import OUTPUT_FILES, write_outputs
+from typing import Any
+
 from .render import render_html, render_pdf, render_reports, templates_dir
 
 __all__ = ["OUTPUT_FILES", "render_html", "render_pdf", "render_reports", "templates_dir",
            "write_outputs"]
+
+
+def __getattr__(name: str) -> Any:
+    # outputs imports the Analysis (and through it numba); load it only when asked for.
+    if name in ("OUTPUT_FILES", "write_outputs"):
+        from . import outputs
+
+        return getattr(outputs, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
