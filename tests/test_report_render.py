@@ -378,3 +378,25 @@ def test_dollar_signs_from_logs_are_printed_not_parsed_as_mathtext() -> None:
     svg = figures.observer_comparison_svg(figure_id="f", title=r"trial $\foo$ 1", t=[0.0, 1.0],
                                           measured=[0.0, 1.0], estimates={"hosm": [0.0, 1.0]})
     assert r"trial $\foo$ 1" in svg
+
+
+def test_speeds_without_a_bound_print_the_reason_never_a_number(analysis: an.Analysis,
+                                                                 tmp_path: Path) -> None:
+    # DESIGN.md: when the band cannot bound the speed, say so, never print a number.
+    chest = analysis.region("chest")
+    none = an.SpeedBound("not bounded", None, "the prediction band widens faster than the fit")
+    short = an.SpeedBound("insufficient data", None, "2 distinct speeds")
+    fits = tuple(dataclasses.replace(f, status="insufficient data", slope=None, intercept=None,
+                                     r_squared=None, residual_std_error=None, band=None,
+                                     allowed_speed=short, confidence_speed=short,
+                                     conservative_speed=short) for f in chest.fits)
+    changed = dataclasses.replace(chest, fits=fits, allowed_speed=short, confidence_speed=none,
+                                  conservative_speed=none)
+    regions = tuple(changed if r.key == "chest" else r for r in analysis.regions)
+    path = tmp_path / "report.html"
+    render_html(dataclasses.replace(analysis, regions=regions), path)
+    text = _html_words(path.read_text(encoding="utf-8"))
+    # Summary row: allowed speed "insufficient data", prediction bound "not bounded".
+    assert "Chest 6 289.0 N 280 N insufficient data not bounded" in text
+    assert "the prediction band widens faster than the fit" in text  # the note, on the page
+    assert "7777" not in text and "7778" not in text  # the old numbers are gone everywhere
