@@ -283,7 +283,6 @@ def test_measured_torque_follows_the_twins_true_contact_torque() -> None:
 SAMPLE_LOGS = Path(__file__).resolve().parent.parent / "sample_logs"
 
 
-@pytest.mark.skipif(not (SAMPLE_LOGS / "campaign.toml").exists(), reason="no sample_logs/")
 def test_sample_campaign_end_to_end() -> None:
     analysis = analyze(SAMPLE_LOGS, jobs=2)
     assert analysis.rejected == ()

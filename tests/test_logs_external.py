@@ -21,7 +21,12 @@ EXTERNAL = Path(__file__).resolve().parent / "logs_external"
 CONFORMANCE = sorted((EXTERNAL / "mcap-conformance").rglob("*.mcap"))
 BAGS = sorted((EXTERNAL / "ros2-bags").rglob("*.mcap"))
 
-pytestmark = pytest.mark.skipif(not CONFORMANCE, reason="external MCAP files not present")
+
+
+def test_the_vendored_real_world_files_are_all_there() -> None:
+    # tests/logs_external/SOURCE.md: the conformance suite as copied (all five record
+    # families) and the two rosbag2 recordings; a lost copy must fail, not skip the tests.
+    assert len(CONFORMANCE) >= 300 and len(BAGS) == 2
 
 
 def _expected(json_path: Path) -> tuple[dict[str, list[tuple[int, bytes]]], int]:
