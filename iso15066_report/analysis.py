@@ -605,6 +605,14 @@ class OverallResult(_Serialisable):
     regions_without_bound : tuple of str
         Assessed regions whose speed is "not bounded" or "insufficient data": the maximum does
         not account for them.
+    extrapolated : bool
+        True when ``motor_speed_rpm`` comes from an extrapolated bound (outside the limiting
+        region's tested speeds, :attr:`SpeedBound.extrapolated`): a test at that speed must
+        confirm it.
+    note : str
+        The sentence the report prints beside the maximum when ``extrapolated``, e.g.
+        "extrapolated below the lowest tested speed of Skull and forehead (2000 rpm): confirm
+        by a test at this speed"; empty otherwise.
     """
 
     verdict: Verdict
@@ -618,6 +626,8 @@ class OverallResult(_Serialisable):
     point_limiting_region: str | None
     regions_not_assessed: tuple[str, ...]
     regions_without_bound: tuple[str, ...]
+    extrapolated: bool = False
+    note: str = ""
 
 
 # --------------------------------------------------------------------------- campaign, provenance

@@ -50,7 +50,7 @@ from .analysis import (
 )
 from .iso import BODY_REGIONS, RAD_PER_S_PER_RPM, BodyRegion, energy_model_speed
 from .observers import ObserverParams
-from .regression import choose_model, fit_both
+from .regression import choose_model, extrapolation_note, fit_both
 
 TRANSIENT_FORCE = "transient force"
 QUASI_STATIC_FORCE = "quasi-static force"
@@ -192,10 +192,14 @@ def _minimum(regions: Sequence[RegionResult], attribute: str
     return best
 
 
-def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams) -> OverallResult:
+def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
+                   trials: Sequence[TrialResult] = ()) -> OverallResult:
     """Campaign verdict and maximum permissible speed (minimum over assessed regions).
 
-    Load speed is motor speed / i; contact speed is ``l * load speed`` [m/s].
+    Load speed is motor speed / i; contact speed is ``l * load speed`` [m/s]. When the maximum
+    comes from an extrapolated bound, ``extrapolated`` is set and ``note`` says beyond which
+    tested speed of the limiting region (its assessed ``trials``, the regression's data; without
+    them, the bound's own note).
     """
     assessed = [r for r in regions if r.verdict != NOT_ASSESSED]
     present = {r.key for r in assessed}
@@ -211,6 +215,18 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams) ->
     else:
         status = "insufficient data"
     load = None if speed is None else speed / actuator.gear_ratio
+    extrapolated, note = False, ""
+    limiting_region = next((r for r in assessed if r.key == limiting), None)
+    if limiting_region is not None and limiting_region.conservative_speed.extrapolated:
+        extrapolated = True
+        bound = limiting_region.conservative_speed
+        tested = [t.speed_rpm for t in trials
+                  if t.body_region == limiting and t.verdict != NOT_ASSESSED]
+        if tested and bound.speed_rpm is not None:
+            note = extrapolation_note(bound.speed_rpm, min(tested), max(tested),
+                                      limiting_region.name)
+        note = note or next((part for part in bound.note.split("; ")
+                             if part.startswith("extrapolated")), bound.note)
     return OverallResult(
         verdict=combine([r.verdict for r in regions]),
         basis="conservative_speed",
@@ -223,6 +239,8 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams) ->
         point_limiting_region=point_region,
         regions_not_assessed=tuple(k for k in BODY_REGIONS if k not in present),
         regions_without_bound=without,
+        extrapolated=extrapolated,
+        note=note,
     )
 
 

@@ -334,7 +334,7 @@ def assemble(
         trials=trials,
         regions=tuple(regions),
         observers=observer_comparison(trials, None),
-        overall=overall_result(regions, actuator),
+        overall=overall_result(regions, actuator, trials),
         versions=package_versions(),
     )
 

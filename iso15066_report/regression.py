@@ -141,6 +141,26 @@ def point_speed(intercept: float, slope: float, limit: float) -> SpeedBound:
     return SpeedBound("bounded", float((limit - intercept) / slope))
 
 
+def extrapolation_note(speed_rpm: float, lowest_rpm: float, highest_rpm: float,
+                       region: str = "") -> str:
+    """The sentence for a speed outside the tested range [``lowest_rpm``, ``highest_rpm``]
+    (empty inside it); ``region`` names whose tested speeds they are.
+
+    >>> extrapolation_note(1500.0, 2000.0, 6000.0, "Skull and forehead")
+    'extrapolated below the lowest tested speed of Skull and forehead (2000 rpm): confirm by a test at this speed'
+    >>> extrapolation_note(3000.0, 2000.0, 6000.0)
+    ''
+    """
+    of = f" of {region}" if region else ""
+    if speed_rpm < lowest_rpm:
+        where = f"below the lowest tested speed{of} ({lowest_rpm:g} rpm)"
+    elif speed_rpm > highest_rpm:
+        where = f"above the highest tested speed{of} ({highest_rpm:g} rpm)"
+    else:
+        return ""
+    return f"extrapolated {where}: confirm by a test at this speed"
+
+
 def mark_extrapolation(bound: SpeedBound, lowest_rpm: float, highest_rpm: float) -> SpeedBound:
     """``bound`` flagged ``extrapolated`` (with a note) when its speed lies outside the tested
     range [``lowest_rpm``, ``highest_rpm``].
@@ -152,13 +172,9 @@ def mark_extrapolation(bound: SpeedBound, lowest_rpm: float, highest_rpm: float)
     """
     if bound.status != "bounded" or bound.speed_rpm is None:
         return bound
-    if bound.speed_rpm < lowest_rpm:
-        where = f"below the lowest tested speed ({lowest_rpm:g} rpm)"
-    elif bound.speed_rpm > highest_rpm:
-        where = f"above the highest tested speed ({highest_rpm:g} rpm)"
-    else:
+    note = extrapolation_note(bound.speed_rpm, lowest_rpm, highest_rpm)
+    if not note:
         return bound
-    note = f"extrapolated {where}: confirm by a test at this speed"
     return dataclasses.replace(bound, extrapolated=True,
                                note=f"{bound.note}; {note}" if bound.note else note)
 

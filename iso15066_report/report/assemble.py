@@ -16,7 +16,7 @@ from markupsafe import Markup
 from .. import iso
 from ..analysis import Analysis
 from .actuator_view import actuator_view
-from .region_view import band_level, region_name, region_view, speed
+from .region_view import EXTRAPOLATED_MARK, band_level, region_name, region_view, speed
 from .view import (
     MISSING,
     NBSP,
@@ -69,6 +69,7 @@ def build_view(analysis: Analysis) -> ReportView:
         actuator=actuator_view(analysis.parameters.actuator, analysis.parameters.controller),
         appendix=_appendix(analysis),
         warnings=_warnings(analysis),
+        max_speed_notes=max_speed_notes(analysis),
     )
 
 
@@ -110,7 +111,8 @@ def _max_speed_rows(analysis: Analysis, level: str) -> tuple[Row, ...]:
         rows.append(("Motor speed", f"no number ({overall.status})"))
     else:
         rows += [
-            ("Motor speed", number(overall.motor_speed_rpm, 0, "rpm")),
+            ("Motor speed", number(overall.motor_speed_rpm, 0, "rpm")
+             + (EXTRAPOLATED_MARK if overall.extrapolated else "")),
             ("Load (joint) speed", number(overall.load_speed_rpm, 2, "rpm")),
             ("Contact-point speed", number(overall.contact_speed, 3, "m/s")),
         ]
@@ -126,6 +128,18 @@ def _max_speed_rows(analysis: Analysis, level: str) -> tuple[Row, ...]:
         rows.append(("Not accounted for (no bound)",
                      ", ".join(region_name(k) for k in overall.regions_without_bound)))
     return tuple(rows)
+
+
+def max_speed_notes(analysis: Analysis) -> tuple[str, ...]:
+    """The sentence under the maximum permissible speed when it is extrapolated (marked *).
+
+    The same words on the title page and the terminal summary, from ``OverallResult.note``.
+    """
+    overall = analysis.overall
+    if not overall.extrapolated or overall.motor_speed_rpm is None:
+        return ()
+    note = overall.note or "extrapolated beyond the tested speeds: confirm by a test at this speed"
+    return (f"{EXTRAPOLATED_MARK} The maximum permissible speed is {note}.",)
 
 
 def _warnings(analysis: Analysis) -> tuple[str, ...]:

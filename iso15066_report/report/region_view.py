@@ -13,7 +13,8 @@ from ..analysis import Analysis, ForceSpeedFit, ObserverComparison, RegionResult
 from . import figures
 from .view import MISSING, NBSP, FitRow, ObserverRow, RegionView, Row, TrialRow, number, percent
 
-#: Appended to a speed that lies outside the tested speeds (explained under the summary table).
+#: Appended to a speed that lies outside the tested speeds; every table that can show it is
+#: followed by :func:`extrapolated_legend` (summary page, region pages, terminal summary).
 EXTRAPOLATED_MARK = "*"
 MODEL_NAMES = {"intercept": "OLS with intercept", "origin": "OLS through origin (Eq. 27)"}
 OBSERVER_NAMES = {"simple": "Simple DOB (Eq. 18)", "hosm": "HOSM DOB (Eq. 19-20)"}
@@ -47,6 +48,19 @@ def speed(bound: SpeedBound) -> str:
         return bound.status
     mark = EXTRAPOLATED_MARK if bound.extrapolated else ""
     return number(bound.speed_rpm, 0, "rpm") + mark
+
+
+def extrapolated_legend(tested_rpm: tuple[float, ...] = ()) -> str:
+    """The footnote explaining :data:`EXTRAPOLATED_MARK`, with the tested range when given.
+
+    >>> extrapolated_legend((2000.0, 8000.0, 5000.0))[:64]
+    '* The speed lies outside the tested speeds (2000 to 8000 rpm): it'
+    """
+    tested = (f" ({number(min(tested_rpm), 0)} to "
+              f"{number(max(tested_rpm), 0, 'rpm')})" if tested_rpm else "")
+    return (f"{EXTRAPOLATED_MARK} The speed lies outside the tested speeds{tested}: it rests on "
+            "the straight-line fit beyond the data and needs a confirming test at the speed "
+            "finally used.")
 
 
 def band_level(analysis: Analysis) -> str:
@@ -126,6 +140,13 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
             confidence_level=1 - analysis.parameters.settings.alpha,
             other_fit=other_fit,
         ))
+    tested_assessed = tuple(t.speed_rpm for t in trials if t.verdict != "NOT ASSESSED")
+    shown_bounds = [region.allowed_speed, region.confidence_speed, region.conservative_speed]
+    fit_bounds = [b for f in region.fits for b in (f.allowed_speed, f.conservative_speed)]
+    speed_legend = (extrapolated_legend(tested_assessed)
+                    if any(b.extrapolated for b in shown_bounds) else "")
+    fit_legend = (extrapolated_legend(tested_assessed)
+                  if any(b.extrapolated for b in fit_bounds) else "")
     reason = region.chosen_model_reason.strip()
     if reason and not reason.endswith("."):
         reason += "."
@@ -134,6 +155,8 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         f"{MODEL_NAMES[region.chosen_model]}; {reason} "
         "Slope in N per rpm of motor speed; diagnostics at the 5 % level, flagged when they fail."
     )
+    if fit_legend:
+        fit_caption += " " + fit_legend
     return RegionView(
         key=region.key,
         name=region.name,
@@ -149,6 +172,7 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         observers=_observer_rows(region.observers),
         observer_caption=_observer_caption(region.observers),
         observer_svg=_observer_svg(region, index),
+        speed_legend=speed_legend,
     )
 
 

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from ..analysis import Analysis
-from .region_view import region_name, speed
+from .assemble import max_speed_notes
+from .region_view import EXTRAPOLATED_MARK, extrapolated_legend, region_name, speed
 from .view import NBSP, number
 
 _HEADER = ("Body region", "Trials", "Max force", "Limit", "Allowed speed", "Prediction bound",
@@ -37,16 +38,21 @@ def summary_table(analysis: Analysis) -> str:
             lines.append("  ".join("-" * w for w in widths))
     if not analysis.regions:
         lines.append("(no body region assessed)")
+    if any(r.allowed_speed.extrapolated or r.conservative_speed.extrapolated
+           for r in analysis.regions):
+        lines.append(_plain(extrapolated_legend()))
     overall = analysis.overall
     lines.append("")
     lines.append(f"Overall verdict: {overall.verdict}")
     if overall.motor_speed_rpm is not None:
         limiting = region_name(overall.limiting_region) if overall.limiting_region else "?"
         lines.append(_plain(
-            f"Maximum permissible speed: {number(overall.motor_speed_rpm, 0, 'rpm')} motor, "
+            f"Maximum permissible speed: {number(overall.motor_speed_rpm, 0, 'rpm')}"
+            f"{EXTRAPOLATED_MARK if overall.extrapolated else ''} motor, "
             f"{number(overall.load_speed_rpm, 2, 'rpm')} load, "
             f"{number(overall.contact_speed, 3, 'm/s')} at the contact point "
             f"(limited by {limiting})"))
+        lines += [_plain(note) for note in max_speed_notes(analysis)]
     else:
         lines.append(f"Maximum permissible speed: none ({overall.status})")
     if overall.regions_not_assessed:

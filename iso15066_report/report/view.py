@@ -118,6 +118,7 @@ class RegionView:
     observers: tuple[ObserverRow, ...]
     observer_caption: str
     observer_svg: Markup | None
+    speed_legend: str = ""
 
 
 @dataclass(frozen=True)
@@ -163,3 +164,4 @@ class ReportView:
     actuator: ActuatorView | None
     appendix: AppendixView
     warnings: tuple[str, ...] = field(default=())
+    max_speed_notes: tuple[str, ...] = field(default=())
