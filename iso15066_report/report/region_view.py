@@ -53,7 +53,7 @@ def speed(bound: SpeedBound) -> str:
 def extrapolated_legend(tested_rpm: tuple[float, ...] = ()) -> str:
     """The footnote explaining :data:`EXTRAPOLATED_MARK`, with the tested range when given.
 
-    >>> extrapolated_legend((2000.0, 8000.0, 5000.0))[:62]
+    >>> extrapolated_legend((2000.0, 8000.0, 5000.0))[:61]
     '* The speed lies outside the tested speeds (2000 to 8000\\xa0rpm)'
     """
     tested = (f" ({number(min(tested_rpm), 0)} to "
