@@ -14,7 +14,8 @@ Everything the report prints lives here; renderers never recompute. The tree is:
     │   └── observers: ObserverComparison aggregates per observer, gamma, a representative trace
     ├── observers: ObserverComparison     the same aggregates over the whole campaign
     ├── overall: OverallResult            maximum permissible speed, limiting region
-    └── versions: PackageVersion...       package and dependency versions
+    ├── versions: PackageVersion...       package and dependency versions
+    └── actuator_design: ActuatorDesign   inertia breakdown, bandwidths, Figure 3 (BandwidthGrid)
 
 Conventions: SI units inside, ``_rpm`` suffix for motor speeds in rpm; a speed that cannot be
 given as a number is a :class:`SpeedBound` with a ``status`` other than ``"bounded"`` and
@@ -630,6 +631,92 @@ class OverallResult(_Serialisable):
     note: str = ""
 
 
+# --------------------------------------------------------------------------- actuator design
+
+
+@dataclass(frozen=True)
+class BandwidthGrid(_Serialisable):
+    """Figure 3: both drive bandwidths over gear ratios for several inertia ratios.
+
+    J_L and K_s are held fixed and J_M = J_L / alpha^2 (``actuator.bandwidth_table``).
+
+    Attributes
+    ----------
+    gear_ratios : tuple of float
+        [-] i, the columns.
+    inertia_ratios : tuple of float
+        [-] alpha^2 = J_L / J_M, the rows.
+    forward, backward : tuple of tuple of (float or None)
+        [rad/s] Eq. 12a/13 and Eq. 12b/15 bandwidths, ``[row][column]``; None where the model
+        gives no finite bandwidth.
+    load_inertia : float
+        [kg m^2] J_L.
+    stiffness : float
+        [N m/rad] K_s.
+    """
+
+    gear_ratios: tuple[float, ...]
+    inertia_ratios: tuple[float, ...]
+    forward: tuple[tuple[float | None, ...], ...]
+    backward: tuple[tuple[float | None, ...], ...]
+    load_inertia: float
+    stiffness: float
+
+
+@dataclass(frozen=True)
+class ActuatorDesign(_Serialisable):
+    """The actuator section's numbers, closed-form in the parameters (computed once, printed).
+
+    Attributes
+    ----------
+    gear_ratio : float
+        [-] i.
+    motor_inertia, load_inertia : float
+        [kg m^2] J_M (Eq. 5a) and J_L (Eq. 5b).
+    reflected_motor_inertia : float
+        [kg m^2] i^2 J_M.
+    reflected_inertia : float
+        [kg m^2] J_hat = J_L + i^2 J_M (Eq. 17).
+    gearbox_efficiency : float
+        [-] eta.
+    reflected_inertia_with_efficiency : float
+        [kg m^2] J_L / eta + i^2 J_M.
+    load_inertia_sensitivity : float
+        [-] S_JL = J_L / J_hat.
+    efficiency_sensitivity : float
+        [-] S_eta = -J_L / (J_L + eta i^2 J_M) (erratum 5).
+    stiffness : float
+        [N m/rad] gearbox stiffness K_s.
+    forward_bandwidth, backward_bandwidth : float or None
+        [rad/s] forward (Eq. 12a, 13) and backward (Eq. 12b, 15) drive bandwidths.
+    virtual_inertia : float
+        [kg m^2] J_d = J_hat / (J_hat / J_d) of the controller.
+    open_loop_period : float or None
+        [s] Eq. 24 with J_d and K_d; None when either is not positive.
+    figure3_table : BandwidthGrid
+        The printed Figure 3 table (a few gear ratios).
+    figure3_chart : BandwidthGrid
+        The Figure 3 chart's curves (a fine log grid of gear ratios).
+    """
+
+    gear_ratio: float
+    motor_inertia: float
+    load_inertia: float
+    reflected_motor_inertia: float
+    reflected_inertia: float
+    gearbox_efficiency: float
+    reflected_inertia_with_efficiency: float
+    load_inertia_sensitivity: float
+    efficiency_sensitivity: float
+    stiffness: float
+    forward_bandwidth: float | None
+    backward_bandwidth: float | None
+    virtual_inertia: float
+    open_loop_period: float | None
+    figure3_table: BandwidthGrid
+    figure3_chart: BandwidthGrid
+
+
 # --------------------------------------------------------------------------- campaign, provenance
 
 
@@ -765,6 +852,9 @@ class Analysis(_Serialisable):
         This package first, then its dependencies.
     command : tuple of str
         The command line that produced it (filled by the CLI; empty from Python).
+    actuator_design : ActuatorDesign or None
+        Inertia breakdown, sensitivities, bandwidths and Figure 3 of ``parameters.actuator``
+        (the report's actuator section); None leaves the section out.
     """
 
     schema_version: int
@@ -778,6 +868,7 @@ class Analysis(_Serialisable):
     overall: OverallResult
     versions: tuple[PackageVersion, ...]
     command: tuple[str, ...] = ()
+    actuator_design: ActuatorDesign | None = None
 
     def to_json(self, indent: int | None = 1) -> str:
         """JSON text; lossless (floats by shortest repr), keys in field order, no NaN."""

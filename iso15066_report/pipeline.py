@@ -24,6 +24,7 @@ import numpy as np
 
 from . import __version__, metrics
 from .actuator import ActuatorParams, ControllerParams
+from .actuator_design import actuator_design
 from .analysis import (
     NOT_ASSESSED,
     SCHEMA_VERSION,
@@ -336,6 +337,7 @@ def assemble(
         observers=observer_comparison(trials, None),
         overall=overall_result(regions, actuator, trials),
         versions=package_versions(),
+        actuator_design=actuator_design(actuator, controller),
     )
 
 

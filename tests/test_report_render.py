@@ -19,6 +19,7 @@ import pytest
 from iso15066_report import analysis as an
 from iso15066_report import iso
 from iso15066_report.actuator import ActuatorParams, ControllerParams
+from iso15066_report.actuator_design import actuator_design
 from iso15066_report.observers import ObserverParams
 from iso15066_report.report import render_html, render_pdf
 from iso15066_report.report.tables import IMPACT_COLUMNS, REGION_COLUMNS, impacts_csv, regions_csv
@@ -152,6 +153,7 @@ def example_analysis() -> an.Analysis:
         versions=(an.PackageVersion("iso15066-report", "0.1.0"),
                   an.PackageVersion("numpy", "2.4.6")),
         command=("iso15066-report", "analyze", "logs", "-o", "out"),
+        actuator_design=actuator_design(ActuatorParams(), ControllerParams()),
     )
 
 
@@ -214,9 +216,8 @@ def test_html_is_self_contained_without_network_references(html_text: str) -> No
     assert urls <= {"http://www.w3.org/2000/svg", "http://www.w3.org/1999/xlink"}
     assert not re.search(r"""\b(src|href)=["'](?!#)""", html_text)
     assert "@import" not in html_text
-    # One inline SVG per figure: 3 regions x (force-speed, observers) (+ Figure 3 when the
-    # actuator module tabulates it).
-    assert html_text.count("<svg ") in (6, 7)
+    # One inline SVG per figure: 3 regions x (force-speed, observers) + Figure 3.
+    assert html_text.count("<svg ") == 7
 
 
 def test_inline_svg_ids_are_unique_in_the_page(html_text: str) -> None:

@@ -66,7 +66,7 @@ def build_view(analysis: Analysis) -> ReportView:
         not_assessed=tuple(region_name(k) for k in overall.regions_not_assessed),
         summary=_summary(analysis),
         regions=tuple(region_view(analysis, r, i) for i, r in enumerate(analysis.regions)),
-        actuator=actuator_view(analysis.parameters.actuator, analysis.parameters.controller),
+        actuator=actuator_view(analysis),
         appendix=_appendix(analysis),
         warnings=_warnings(analysis),
         max_speed_notes=max_speed_notes(analysis),

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from ..actuator import ActuatorParams
 from ..errors import ReportError
-from .actuator_view import FIGURE3_GRID, bandwidths, figure3_curves
+from ..actuator_design import FIGURE3_GRID, bandwidth_grid, bandwidths, figure3_curves
 from .view import NBSP
 
 
@@ -80,7 +80,8 @@ def run_bandwidth(args: argparse.Namespace) -> int:
 def _plot(path: Path, actuator: ActuatorParams, ratios: tuple[float, ...]) -> None:
     from . import figures
 
-    curves = figure3_curves(actuator.load_inertia, actuator.gearbox_stiffness, ratios)
+    curves = figure3_curves(bandwidth_grid(FIGURE3_GRID, tuple(ratios), actuator.load_inertia,
+                                           actuator.gearbox_stiffness))
     suffix = path.suffix.lower()
     if suffix == ".svg":
         svg = figures.bandwidth_svg(figure_id="bandwidth", gear_ratios=FIGURE3_GRID,
