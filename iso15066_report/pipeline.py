@@ -11,6 +11,7 @@ observer aggregates, verdicts. The result does not depend on ``jobs``.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import dataclasses
 import datetime as _dt
 import hashlib
 import importlib.metadata
@@ -58,6 +59,7 @@ from .compliance import (
 from .errors import CampaignConfigError, ReportError
 from .iso import BODY_REGIONS, body_region
 from .logs import CAMPAIGN_FILE, CampaignConfig, load_campaign_config, read_trial
+from .logs.csv_format import force_csv_path
 from .logs.discover import discover_trial_files
 from .logs.trial import Trial
 from .observers import OBSERVERS, ObserverParams, run_observer
@@ -255,9 +257,14 @@ def process_file(path: Path, config: CampaignConfig, observer: ObserverParams,
     except ReportError as error:  # LogFormatError, and any per-file error of the package
         return RejectedInput(path.name, str(error).replace(prefix, ""))
     try:
-        return analyze_trial(trial, observer, settings)
+        outcome = analyze_trial(trial, observer, settings)
     except (ReportError, ValueError, FloatingPointError) as error:
         return RejectedInput(path.name, f"{path.name}: analysis failed: {error}".replace(prefix, ""))
+    warnings = tuple(w.replace(prefix, "") for w in outcome.result.warnings)
+    if warnings == outcome.result.warnings:
+        return outcome
+    return dataclasses.replace(outcome, result=dataclasses.replace(outcome.result,
+                                                                   warnings=warnings))
 
 
 # --------------------------------------------------------------------------- aggregation
@@ -363,9 +370,10 @@ def _sha256(path: Path) -> str:
 
 
 def _relative(path: str | Path, folder: Path) -> str:
+    """``path`` relative to the (absolute) campaign ``folder``, POSIX separators."""
     p = Path(path)
     try:
-        return p.relative_to(folder).as_posix() if p.is_absolute() else p.as_posix()
+        return p.relative_to(folder).as_posix()
     except ValueError:
         return p.name
 
@@ -400,13 +408,17 @@ def run_analysis(
     progress: Callable[[int, int], None] | None = None,
 ) -> Analysis:
     """See :func:`iso15066_report.compliance.analyze`."""
-    folder = Path(folder)
-    if not folder.is_dir():
-        raise CampaignConfigError(f"{folder}: not a campaign folder (no such directory)")
+    given = Path(folder)
+    if not given.is_dir():
+        raise CampaignConfigError(f"{given}: not a campaign folder (no such directory)")
     if jobs < 1:
         raise ValueError(f"jobs must be at least 1, got {jobs}")
+    # Every path in the Analysis is relative to the campaign folder, whatever the working
+    # directory and however the folder was given: work from its absolute form (not resolved,
+    # so a symlinked folder keeps its name), and strip it from messages (process_file).
+    folder = Path(os.path.abspath(given))
     toml = folder / CAMPAIGN_FILE
-    config = load_campaign_config(toml) if toml.exists() else CampaignConfig()
+    config = load_campaign_config(given / CAMPAIGN_FILE) if toml.exists() else CampaignConfig()
     observer = config.observer if observer is None else observer
     settings = _settings(config, alpha)
     files = [Path(p) for p in discover_trial_files(folder)]
@@ -440,7 +452,7 @@ def run_analysis(
         status = "rejected" if rel in rejected_paths else "analysed"
         inputs.append(InputFile(rel, sha_of.get(rel) or _sha256(folder / rel), status))
         if path.suffix == ".csv":
-            companion = folder / rel.replace(".csv", ".force.csv")
+            companion = force_csv_path(path)
             if companion.exists():
                 inputs.append(InputFile(_relative(companion, folder), _sha256(companion), status))
     first = min(outcomes, key=lambda o: _table_order(o.result), default=None)
