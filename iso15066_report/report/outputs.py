@@ -8,8 +8,8 @@ moved once all of them exist.
 from __future__ import annotations
 
 import os
+import secrets
 import shutil
-import tempfile
 from pathlib import Path
 from typing import Iterable
 
@@ -36,6 +36,18 @@ def check_output_dir(outdir: Path, *, force: bool) -> None:
         raise OutputDirectoryError(
             f"{outdir}: folder is not empty; pass --force to overwrite the report in it"
         )
+
+
+def _staging_dir(parent: Path, name: str) -> Path:
+    """A new hidden folder in ``parent`` with the mode any folder the user makes gets (0777
+    less the umask), not ``tempfile.mkdtemp``'s 0700: it becomes the output folder by rename."""
+    while True:
+        candidate = parent / f".{name}.tmp-{secrets.token_hex(4)}"
+        try:
+            candidate.mkdir()
+        except FileExistsError:
+            continue
+        return candidate
 
 
 def write_outputs(
@@ -65,7 +77,7 @@ def write_outputs(
     check_output_dir(outdir, force=force)
     parent = outdir.resolve().parent
     parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{outdir.name}.tmp-", dir=parent))
+    staging = _staging_dir(parent, outdir.name)
     try:
         (staging / "metrics.json").write_bytes((analysis.to_json() + "\n").encode("utf-8"))
         write_tables(analysis, staging)
