@@ -1,1 +1,1 @@
-pages: 12
+pages: 13
