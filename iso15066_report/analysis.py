@@ -614,6 +614,10 @@ class OverallResult(_Serialisable):
         The sentence the report prints beside the maximum when ``extrapolated``, e.g.
         "extrapolated below the lowest tested speed of Skull and forehead (2000 rpm): confirm
         by a test at this speed"; empty otherwise.
+    point_extrapolated : bool
+        The same for ``point_motor_speed_rpm`` (the point-estimate minimum).
+    point_note : str
+        The sentence for the point estimate when ``point_extrapolated``; empty otherwise.
     """
 
     verdict: Verdict
@@ -629,6 +633,8 @@ class OverallResult(_Serialisable):
     regions_without_bound: tuple[str, ...]
     extrapolated: bool = False
     note: str = ""
+    point_extrapolated: bool = False
+    point_note: str = ""
 
 
 # --------------------------------------------------------------------------- actuator design

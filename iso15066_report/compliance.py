@@ -192,6 +192,25 @@ def _minimum(regions: Sequence[RegionResult], attribute: str
     return best
 
 
+def _extrapolation(regions: Sequence[RegionResult], key: str | None, attribute: str,
+                   trials: Sequence[TrialResult]) -> tuple[bool, str]:
+    """Whether region ``key``'s speed ``attribute`` is extrapolated, and the sentence naming the
+    region and the tested speed it lies beyond (from the region's assessed ``trials``; without
+    them, from the bound's own note)."""
+    region = next((r for r in regions if r.key == key), None)
+    if region is None:
+        return False, ""
+    bound: SpeedBound = getattr(region, attribute)
+    if not bound.extrapolated:
+        return False, ""
+    tested = [t.speed_rpm for t in trials if t.body_region == key and t.verdict != NOT_ASSESSED]
+    note = ""
+    if tested and bound.speed_rpm is not None:
+        note = extrapolation_note(bound.speed_rpm, min(tested), max(tested), region.name)
+    return True, note or next((part for part in bound.note.split("; ")
+                               if part.startswith("extrapolated")), bound.note)
+
+
 def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
                    trials: Sequence[TrialResult] = ()) -> OverallResult:
     """Campaign verdict and maximum permissible speed (minimum over assessed regions).
@@ -215,18 +234,9 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
     else:
         status = "insufficient data"
     load = None if speed is None else speed / actuator.gear_ratio
-    extrapolated, note = False, ""
-    limiting_region = next((r for r in assessed if r.key == limiting), None)
-    if limiting_region is not None and limiting_region.conservative_speed.extrapolated:
-        extrapolated = True
-        bound = limiting_region.conservative_speed
-        tested = [t.speed_rpm for t in trials
-                  if t.body_region == limiting and t.verdict != NOT_ASSESSED]
-        if tested and bound.speed_rpm is not None:
-            note = extrapolation_note(bound.speed_rpm, min(tested), max(tested),
-                                      limiting_region.name)
-        note = note or next((part for part in bound.note.split("; ")
-                             if part.startswith("extrapolated")), bound.note)
+    extrapolated, note = _extrapolation(assessed, limiting, "conservative_speed", trials)
+    point_extrapolated, point_note = _extrapolation(assessed, point_region, "allowed_speed",
+                                                    trials)
     return OverallResult(
         verdict=combine([r.verdict for r in regions]),
         basis="conservative_speed",
@@ -241,6 +251,8 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
         regions_without_bound=without,
         extrapolated=extrapolated,
         note=note,
+        point_extrapolated=point_extrapolated,
+        point_note=point_note,
     )
 
 

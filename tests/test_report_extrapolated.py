@@ -66,6 +66,7 @@ def test_maximum_from_an_extrapolated_bound_is_flagged_with_the_tested_speed(ana
     assert region.chosen_model == "origin"
     assert overall.motor_speed_rpm == region.conservative_speed.speed_rpm < 2000.0
     assert overall.extrapolated and overall.note == SENTENCE
+    assert not overall.point_extrapolated and overall.point_note == ""  # 2080 rpm is inside
     # Inside the tested range nothing is flagged (same data shifted to lower forces).
     inside = pipeline.assemble(
         [pipeline.TrialOutcome(_row(s, 0.05 * s + d, r), None) for s in (2000.0, 4000.0, 6000.0)
@@ -74,6 +75,29 @@ def test_maximum_from_an_extrapolated_bound_is_flagged_with_the_tested_speed(ana
         settings=AnalysisSettings(), campaign=analysis.campaign)
     # 260 / 0.05 = 5200 rpm, inside [2000, 6000]: no flag, no sentence.
     assert not inside.overall.extrapolated and inside.overall.note == ""
+
+
+def test_point_estimate_beyond_the_tested_speeds_is_marked_and_explained_too() -> None:
+    from iso15066_report.report.assemble import build_view
+
+    # 0.14 N/rpm: the fit reaches 260 N at 260 / 0.14 = 1857 rpm, below the lowest test too.
+    rows = [_row(s, 0.14 * s + d, r) for s in (2000.0, 3000.0, 4000.0)
+            for r, d in ((1, -5.0), (2, 5.0))]
+    analysis = pipeline.assemble(
+        [pipeline.TrialOutcome(row, None) for row in rows], [],
+        actuator=ActuatorParams(), controller=ControllerParams(), observer=ObserverParams(),
+        settings=AnalysisSettings(), campaign=CampaignInfo("EXTRAP", "bench", (), "logs",
+                                                           None, None, None))
+    overall = analysis.overall
+    assert overall.point_motor_speed_rpm == pytest.approx(260 / 0.14, rel=1e-9)
+    assert overall.point_extrapolated and overall.point_note == SENTENCE
+    view = build_view(analysis)
+    rows_ = dict(view.max_speed_rows)
+    assert rows_["Point estimate (fit reaches the limit)"] == "1857\u00a0rpm* (Skull and forehead)"
+    assert view.max_speed_notes == (f"* The maximum permissible speed is {SENTENCE}.",
+                                    f"* The point estimate is {SENTENCE}.")
+    # The terminal prints no point estimate, so not its sentence either.
+    assert "point estimate" not in summary_table(analysis)
 
 
 def test_terminal_summary_marks_the_maximum_and_explains_the_mark(analysis) -> None:

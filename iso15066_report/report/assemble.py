@@ -122,24 +122,32 @@ def _max_speed_rows(analysis: Analysis, level: str) -> tuple[Row, ...]:
     if overall.point_motor_speed_rpm is not None:
         where = (f" ({region_name(overall.point_limiting_region)})"
                  if overall.point_limiting_region else "")
+        mark = EXTRAPOLATED_MARK if overall.point_extrapolated else ""
         rows.append(("Point estimate (fit reaches the limit)",
-                     number(overall.point_motor_speed_rpm, 0, "rpm") + where))
+                     number(overall.point_motor_speed_rpm, 0, "rpm") + mark + where))
     if overall.regions_without_bound:
         rows.append(("Not accounted for (no bound)",
                      ", ".join(region_name(k) for k in overall.regions_without_bound)))
     return tuple(rows)
 
 
-def max_speed_notes(analysis: Analysis) -> tuple[str, ...]:
-    """The sentence under the maximum permissible speed when it is extrapolated (marked *).
+def max_speed_notes(analysis: Analysis, *, point: bool = True) -> tuple[str, ...]:
+    """The sentences under the maximum permissible speed when it (or, with ``point``, the
+    point estimate printed beside it) is extrapolated and so marked *.
 
-    The same words on the title page and the terminal summary, from ``OverallResult.note``.
+    The same words on the title page and the terminal summary (which prints no point estimate:
+    ``point=False``), from ``OverallResult.note`` and ``point_note``.
     """
     overall = analysis.overall
-    if not overall.extrapolated or overall.motor_speed_rpm is None:
-        return ()
-    note = overall.note or "extrapolated beyond the tested speeds: confirm by a test at this speed"
-    return (f"{EXTRAPOLATED_MARK} The maximum permissible speed is {note}.",)
+    fallback = "extrapolated beyond the tested speeds: confirm by a test at this speed"
+    notes = []
+    if overall.extrapolated and overall.motor_speed_rpm is not None:
+        notes.append(f"{EXTRAPOLATED_MARK} The maximum permissible speed is "
+                     f"{overall.note or fallback}.")
+    if point and overall.point_extrapolated and overall.point_motor_speed_rpm is not None:
+        notes.append(f"{EXTRAPOLATED_MARK} The point estimate is "
+                     f"{overall.point_note or fallback}.")
+    return tuple(notes)
 
 
 def _warnings(analysis: Analysis) -> tuple[str, ...]:

@@ -52,7 +52,7 @@ def summary_table(analysis: Analysis) -> str:
             f"{number(overall.load_speed_rpm, 2, 'rpm')} load, "
             f"{number(overall.contact_speed, 3, 'm/s')} at the contact point "
             f"(limited by {limiting})"))
-        lines += [_plain(note) for note in max_speed_notes(analysis)]
+        lines += [_plain(note) for note in max_speed_notes(analysis, point=False)]
     else:
         lines.append(f"Maximum permissible speed: none ({overall.status})")
     if overall.regions_not_assessed:
