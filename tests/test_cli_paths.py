@@ -25,8 +25,6 @@ from iso15066_report.logs import load_campaign_config, read_trial
 from iso15066_report.logs.writer import write_trial
 
 SAMPLE = Path(__file__).resolve().parent.parent / "sample_logs"
-pytestmark = pytest.mark.skipif(not (SAMPLE / "campaign.toml").is_file(),
-                                reason="sample_logs/ not present")
 
 
 @pytest.fixture(scope="module")

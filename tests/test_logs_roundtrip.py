@@ -4,7 +4,6 @@ the vectorised CDR decoder equals the libraries; units and CSV dialects of the m
 from __future__ import annotations
 
 import dataclasses
-import io
 import sys
 from pathlib import Path
 

@@ -37,8 +37,6 @@ REPO = Path(__file__).resolve().parent.parent
 SAMPLE = REPO / "sample_logs"
 GOLDEN = Path(__file__).resolve().parent / "golden"
 
-pytestmark = pytest.mark.skipif(not (SAMPLE / "campaign.toml").is_file(),
-                                reason="sample_logs/ not present")
 
 
 @pytest.fixture

@@ -346,9 +346,10 @@ def _chromium(url: str, profile: Path, screenshot: Path) -> str:
     return result.stderr
 
 
-@pytest.mark.skipif(not CHROMIUM.exists(), reason="Debian chromium not installed (.ci/run)")
 def test_html_renders_in_headless_chromium_without_console_errors(
         analysis: an.Analysis, tmp_path: Path) -> None:
+    # A missing browser must fail, not skip: .ci/run installs Debian's chromium.
+    assert CHROMIUM.exists(), f"{CHROMIUM} not found: install Debian's chromium (.ci/run does)"
     from PIL import Image
 
     report = tmp_path / "report.html"

@@ -11,7 +11,6 @@ import datetime as _dt
 import shlex
 from pathlib import PurePosixPath
 
-from markupsafe import Markup
 
 from .. import iso
 from ..analysis import Analysis
