@@ -183,6 +183,14 @@ def test_exit_code_is_0_when_every_region_passes_and_1_when_one_fails(
     assert exit_code(passing) == 0
     assert exit_code(analysis) == 2  # rejected input wins over the verdicts
     assert exit_code(dataclasses.replace(clean, regions=())) == 2  # nothing assessed
+    # Regions with trials but no impact anywhere: NOT ASSESSED is never a pass (exit 0).
+    unassessed = dataclasses.replace(
+        clean, regions=tuple(dataclasses.replace(r, verdict="NOT ASSESSED")
+                             for r in clean.regions))
+    assert clean.regions and exit_code(unassessed) == 2
+    mixed = dataclasses.replace(unassessed, regions=(
+        dataclasses.replace(clean.regions[0], verdict="PASS"), *unassessed.regions[1:]))
+    assert exit_code(mixed) == 0
 
 
 def test_help_shows_examples_and_version_is_printed(capsys: pytest.CaptureFixture[str]) -> None:

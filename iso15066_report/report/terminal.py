@@ -67,9 +67,10 @@ def exit_code(analysis: Analysis) -> int:
     """0 every assessed region passes, 1 any region fails, 2 any input rejected or nothing assessed.
 
     Rejected input wins over a failing region: the assessment is incomplete, so the run must not
-    be read as a plain FAIL either.
+    be read as a plain FAIL either. Regions whose trials all lack an impact are NOT ASSESSED:
+    when no region is assessed at all the run proves nothing, so it is 2, never 0 (pass).
     """
-    if analysis.rejected or not analysis.regions:
+    if analysis.rejected or all(r.verdict == "NOT ASSESSED" for r in analysis.regions):
         return 2
     if any(r.verdict == "FAIL" for r in analysis.regions):
         return 1
