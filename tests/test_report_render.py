@@ -402,3 +402,26 @@ def test_speeds_without_a_bound_print_the_reason_never_a_number(analysis: an.Ana
     assert "Chest 6 289.0 N 280 N insufficient data not bounded" in text
     assert "the prediction band widens faster than the fit" in text  # the note, on the page
     assert "7777" not in text and "7778" not in text  # the old numbers are gone everywhere
+
+
+def test_not_assessed_region_and_trial_are_never_counted_or_printed_as_passing(
+        analysis: an.Analysis) -> None:
+    """A region whose trials have no impact is NOT ASSESSED: the title page must not count it
+    among the "assessed body regions [that] pass", and its trials print no margin (a positive
+    margin would read as a pass although no check was made)."""
+    from iso15066_report.report.assemble import build_view
+
+    face = next(r for r in analysis.regions if r.key == "face")
+    trials = tuple(dataclasses.replace(t, verdict=an.NOT_ASSESSED) if t.body_region == "face"
+                   else t for t in analysis.trials)
+    regions = tuple(dataclasses.replace(r, verdict=an.NOT_ASSESSED) if r is face
+                    else dataclasses.replace(r, verdict=an.PASS) for r in analysis.regions)
+    view = build_view(dataclasses.replace(analysis, trials=trials, regions=regions))
+    assert view.overall_statement == "All 2 assessed body regions pass."
+    face_rows = next(r for r in view.regions if r.key == "face").trials
+    assert face_rows and all(row.margin == row.margin_percent == "\u2014" for row in face_rows)
+    abdomen_rows = next(r for r in view.regions if r.key == "abdomen").trials
+    assert all(row.margin.endswith("\u00a0N") for row in abdomen_rows)
+    none_assessed = tuple(dataclasses.replace(r, verdict=an.NOT_ASSESSED) for r in regions)
+    view = build_view(dataclasses.replace(analysis, trials=trials, regions=none_assessed))
+    assert view.overall_statement == "No body region was assessed: no trial has an impact."

@@ -94,13 +94,17 @@ def _campaign_rows(analysis: Analysis) -> tuple[Row, ...]:
 
 def _overall_statement(analysis: Analysis) -> str:
     regions = analysis.regions
-    failing = [r.name for r in regions if r.verdict == "FAIL"]
+    # A region whose trials all lack an impact is NOT ASSESSED: never counted as assessed.
+    assessed = [r for r in regions if r.verdict != "NOT ASSESSED"]
+    failing = [r.name for r in assessed if r.verdict == "FAIL"]
     if not regions:
         return "No body region was assessed: the campaign holds no analysable trial."
+    if not assessed:
+        return "No body region was assessed: no trial has an impact."
     if failing:
-        return (f"{len(failing)} of {len(regions)} assessed body regions fail: "
+        return (f"{len(failing)} of {len(assessed)} assessed body regions fail: "
                 f"{', '.join(failing)}.")
-    return f"All {len(regions)} assessed body regions pass."
+    return f"All {len(assessed)} assessed body regions pass."
 
 
 def _max_speed_rows(analysis: Analysis, level: str) -> tuple[Row, ...]:

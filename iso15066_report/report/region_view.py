@@ -109,8 +109,10 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
             peak_force=number(t.peak_force, 1, "N"),
             quasi_static_force=(number(t.quasi_static_force, 1, "N")
                                 if t.quasi_static_force is not None else "none (< 0.5 s)"),
-            margin=number(t.margin, 1, "N"),
-            margin_percent=number(t.margin_percent, 1, "%"),
+            # No impact, no check: a margin would read as a pass (NOT ASSESSED is never one).
+            margin=MISSING if t.verdict == "NOT ASSESSED" else number(t.margin, 1, "N"),
+            margin_percent=(MISSING if t.verdict == "NOT ASSESSED"
+                            else number(t.margin_percent, 1, "%")),
             verdict=t.verdict,
         )
         for t in trials
