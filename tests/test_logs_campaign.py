@@ -103,6 +103,17 @@ def test_trials_table_is_found_by_file_name_or_stem():
     assert config.trial_entry("run1.csv") == entry and config.trial_entry("run2.csv") is None
 
 
+def test_trials_table_stem_keeps_the_dots_inside_a_trial_name():
+    # "abdomen.v1" and "abdomen.v2" are different trials: cutting the name at its first dot
+    # gave the file abdomen.v2.mcap the row of abdomen.v1.csv (wrong region and speed, silently).
+    v1 = TrialEntry(body_region="neck", speed_rpm=100.0)
+    v2 = TrialEntry(body_region="abdomen", speed_rpm=200.0)
+    config = CampaignConfig(trials={"abdomen.v1.csv": v1, "run_1.5ms.csv": v2})
+    assert config.trial_entry("abdomen.v2.mcap") is None
+    assert config.trial_entry("abdomen.v1.mcap") == v1
+    assert config.trial_entry("run_1.5ms.force.csv") == v2 and config.trial_entry("run_1.mcap") is None
+
+
 @pytest.fixture(scope="module")
 def campaign(tmp_path_factory):
     """A folder with a good ROS 2 trial, a good CSV trial, a CSV without table entry and junk."""

@@ -211,14 +211,32 @@ class CampaignConfig:
     explicit_sections: frozenset[str] = field(default=frozenset(), compare=False)
 
     def trial_entry(self, file_name: str) -> TrialEntry | None:
-        """The ``[trials]`` row of a file, looked up by file name, then by stem."""
+        """The ``[trials]`` row of a file, looked up by file name, then by stem
+        (:func:`trial_stem`: the name without ``.force.csv``, ``.csv`` or ``.mcap``)."""
         if file_name in self.trials:
             return self.trials[file_name]
-        stem = Path(file_name).name.split(".")[0]
+        stem = trial_stem(file_name)
         for key, entry in self.trials.items():
-            if Path(key).name.split(".")[0] == stem:
+            if trial_stem(key) == stem:
                 return entry
         return None
+
+
+TRIAL_SUFFIXES = (".force.csv", ".csv", ".mcap")
+"""File-name endings of trial files, longest first (what :func:`trial_stem` strips)."""
+
+
+def trial_stem(file_name: str) -> str:
+    """The trial's name: the file name without its trial suffix (other dots are kept).
+
+    >>> trial_stem("abdomen_v1.5.force.csv"), trial_stem("run.2.mcap"), trial_stem("run1")
+    ('abdomen_v1.5', 'run.2', 'run1')
+    """
+    name = Path(file_name).name
+    for suffix in TRIAL_SUFFIXES:
+        if name.endswith(suffix):
+            return name[: -len(suffix)]
+    return name
 
 
 _SECTIONS = (

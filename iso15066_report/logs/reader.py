@@ -28,7 +28,7 @@ from pydantic import ValidationError
 from ..actuator import ActuatorParams, ControllerParams
 from ..errors import LogFormatError, ReportError
 from .align import estimate_clock_offset
-from .campaign import CampaignConfig, TrialEntry
+from .campaign import CampaignConfig, TrialEntry, trial_stem
 from .csv_format import FORCE_SUFFIX, decode_csv, force_csv_path
 from .decoded import DecodedLog
 from .mcap_io import describe_error, read_bytes, scan_mcap
@@ -41,11 +41,7 @@ from .validate import check_decoded, impact_is_complete
 
 
 def _stem(path: Path) -> str:
-    name = path.name
-    for suffix in (FORCE_SUFFIX, ".csv", ".mcap"):
-        if name.endswith(suffix):
-            return name[: -len(suffix)]
-    return path.stem
+    return trial_stem(path.name)
 
 
 def _choose_params(
