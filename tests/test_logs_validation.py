@@ -145,3 +145,32 @@ def test_unalignable_device_clock_is_an_alignment_error(tmp_path, trial):
     path = write_trial(shifted, tmp_path, "x", "csv")[0]
     with pytest.raises(AlignmentError, match=r"cannot align the device clock"):
         read_trial(path, config)
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"reflected_inertia": -1.0}, r"'actuator.reflected_inertia': Input should be greater than 0"),
+        ({"gear_ratio": float("nan")}, r"'actuator.gear_ratio': Input should be a finite number"),
+        ({"load_inertia": 5.0}, r"'actuator.load_inertia' \(5.0\) must be below"),
+    ],
+)
+def test_parameters_embedded_in_a_file_pass_the_campaign_toml_checks(tmp_path, trial, change, message):
+    # Without an explicit [actuator] the file's own parameters drive the observers: a negative
+    # inertia or a NaN gear ratio was accepted and gave a report of garbage numbers.
+    from dataclasses import replace
+
+    bad = trial.replace(actuator=replace(trial.actuator, **change))
+    path = write_trial(bad, tmp_path, "x", "ros2-mcap")[0]
+    with pytest.raises(LogFormatError, match=r"x\.mcap: bad 'iso15066' metadata record: " + message):
+        read_trial(path, CampaignConfig(), align=False)
+    # An explicit [actuator] section replaces them: the file is read with the campaign's values.
+    explicit = CampaignConfig(explicit_sections=frozenset({"actuator"}))
+    assert read_trial(path, explicit, align=False).actuator == explicit.actuator
+
+
+def test_non_numeric_embedded_parameter_names_its_key(tmp_path, trial):
+    from iso15066_report.logs.metadata import params_from_record
+
+    with pytest.raises(ValueError, match=r"key 'actuator.gear_ratio': bad value 'fast'"):
+        params_from_record({"actuator.gear_ratio": "fast"}, "actuator", type(trial.actuator))

@@ -256,6 +256,37 @@ def _format_validation_error(path: Path | str, section: str, error: ValidationEr
     return f"{path}: " + "; ".join(problems)
 
 
+_PARAM_SECTIONS: dict[str, type[BaseModel]] = {
+    "actuator": _ActuatorSection, "controller": _ControllerSection, "observer": _ObserverSection,
+}
+
+
+def _params_in_range(section: str, params: Any, source: str) -> Any:
+    if section == "actuator" and not params.load_inertia < params.reflected_inertia:
+        raise CampaignConfigError(
+            f"{source}: 'actuator.load_inertia' ({params.load_inertia}) must be below "
+            f"'actuator.reflected_inertia' ({params.reflected_inertia})"
+        )
+    return params
+
+
+def check_params(section: str, params: Any, source: str) -> Any:
+    """``params`` (the ``[actuator]``, ``[controller]`` or ``[observer]`` dataclass) checked
+    against the same finite values and physical ranges as ``campaign.toml``, so parameters
+    embedded in a trial file pass the checks of the campaign file (returned unchanged).
+
+    Raises
+    ------
+    CampaignConfigError
+        ``source`` and the key: ``'actuator.gear_ratio': Input should be ...``.
+    """
+    try:
+        _PARAM_SECTIONS[section].model_validate(dataclasses.asdict(params))
+    except ValidationError as error:
+        raise CampaignConfigError(_format_validation_error(source, section, error)) from error
+    return _params_in_range(section, params, source)
+
+
 def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml") -> CampaignConfig:
     """Validate a parsed ``campaign.toml`` (a dict) into a :class:`CampaignConfig`."""
     unknown = [key for key in data if key not in _SECTIONS]
@@ -284,13 +315,7 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
         except ValidationError as error:
             raise CampaignConfigError(_format_validation_error(source, section, error)) from error
         if section in targets:
-            params = targets[section](**parsed.model_dump())
-            if section == "actuator" and not params.load_inertia < params.reflected_inertia:
-                raise CampaignConfigError(
-                    f"{source}: 'actuator.load_inertia' ({params.load_inertia}) must be below "
-                    f"'actuator.reflected_inertia' ({params.reflected_inertia})"
-                )
-            values[section] = params
+            values[section] = _params_in_range(section, targets[section](**parsed.model_dump()), source)
         else:
             values[section] = parsed
     trials_raw = data.get("trials", {})

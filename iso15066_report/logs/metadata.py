@@ -88,7 +88,12 @@ def params_from_record(record: dict[str, str], prefix: str, cls: type) -> Any | 
     values: dict[str, Any] = {}
     for name, text in keys.items():
         if name in known:  # keys of newer parameter versions are ignored
-            values[name] = _parse(known[name].type, text)
+            try:
+                values[name] = _parse(known[name].type, text)
+            except ValueError as error:
+                raise ValueError(
+                    f"'{METADATA_NAME}' metadata record: key '{prefix}.{name}': bad value {text!r}"
+                ) from error
     return cls(**values)
 
 

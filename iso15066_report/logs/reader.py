@@ -28,7 +28,7 @@ from pydantic import ValidationError
 from ..actuator import ActuatorParams, ControllerParams
 from ..errors import LogFormatError, ReportError
 from .align import estimate_clock_offset
-from .campaign import CampaignConfig, TrialEntry, trial_stem
+from .campaign import CampaignConfig, TrialEntry, check_params, trial_stem
 from .csv_format import FORCE_SUFFIX, decode_csv, force_csv_path
 from .decoded import DecodedLog
 from .mcap_io import describe_error, read_bytes, scan_mcap
@@ -51,7 +51,14 @@ def _choose_params(
     chosen: list[Any] = []
     for section, cls in (("actuator", ActuatorParams), ("controller", ControllerParams)):
         configured = getattr(config, section)
-        embedded = params_from_record(record, section, cls) if record else None
+        embedded = None
+        if record:
+            try:  # the file's own parameters pass the checks of campaign.toml's
+                embedded = params_from_record(record, section, cls)
+                if embedded is not None and section not in config.explicit_sections:
+                    check_params(section, embedded, f"'{METADATA_NAME}' metadata record")
+            except (ValueError, TypeError) as error:  # CampaignConfigError is a ValueError
+                raise LogFormatError(f"{path}: bad {error}") from error
         if section in config.explicit_sections or embedded is None:
             if embedded is not None and embedded != configured:
                 diffs = [
