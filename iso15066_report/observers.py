@@ -11,7 +11,9 @@ Each observer exists twice, with the same equations: a numba kernel behind the w
 :class:`SimpleObserver`, :class:`HosmObserver` (what a 1 kHz controller runs); a test holds them
 equal to 1e-12. Sample k of a log: theta_M,k is read at t_k and tau_M,k is applied from t_k to
 t_k+1. The estimate at sample k uses positions up to k and torques up to k - 1 (only sample 0
-also uses tau_M,0), so a controller may feed it back into tau_M,k.
+also uses tau_M,0). The streaming ``step`` takes tau_M,k together with theta_M,k, so a controller
+that steps once per period, after applying tau_M,k, feeds back the estimate of sample k - 1 (one
+sample of delay, as the twin's controller does).
 
 Simple DOB (Eq. 18, erratum 4: friction reflected as ``i tau_f_hat``)::
 
@@ -180,9 +182,13 @@ def _check_inputs(
             "motor_position and motor_torque must be 1-D arrays of the same length, got shapes "
             f"{position.shape} and {torque.shape}"
         )
+    _check_period(dt)
+    return position, torque
+
+
+def _check_period(dt: float) -> None:
     if not (dt > 0.0 and math.isfinite(dt)):
         raise ValueError(f"sample period dt must be positive and finite, got {dt}")
-    return position, torque
 
 
 # ---------------------------------------------------------------------------------------------
@@ -358,6 +364,7 @@ class SimpleObserver:
         self._viscous = float(actuator.viscous_friction)
         self._coulomb = float(actuator.coulomb_friction)
         self._gravity = float(actuator.gravity_torque)
+        _check_period(dt)
         self._dt = float(dt)
         self._gain = _lowpass_gain(params.lowpass_cutoff, dt)
         self._previous_position = float(initial_motor_position)
@@ -369,7 +376,8 @@ class SimpleObserver:
         """Take sample k; return (estimate [N m], load velocity [rad/s]) at sample k.
 
         The estimate uses positions up to k and torques up to k - 1 (sample 0 also uses
-        ``motor_torque``, to start the filters), so a controller may use it to choose tau_M,k.
+        ``motor_torque``, to start the filters); ``motor_torque`` is tau_M,k, so a controller
+        calling this once per period uses the returned estimate for tau_M,k+1.
         """
         i = self._i
         if not self._started:
@@ -413,6 +421,7 @@ class HosmObserver:
         self._viscous = float(actuator.viscous_friction)
         self._coulomb = float(actuator.coulomb_friction)
         self._gravity = float(actuator.gravity_torque)
+        _check_period(dt)
         self._dt = float(dt)
         _check_hosm_params(params)
         self._l1 = float(params.luenberger_l1)

@@ -364,3 +364,12 @@ def test_runners_reject_bad_inputs_and_gains() -> None:
         run_simple(np.zeros(3), np.zeros(3), DT, ACTUATOR, replace(PARAMS, lowpass_cutoff=0.0))
     with pytest.raises(ValueError, match="hosm_gain"):
         HosmObserver(ACTUATOR, replace(PARAMS, hosm_gain=-50.0), DT)
+
+
+@pytest.mark.parametrize("cls", [SimpleObserver, HosmObserver])
+@pytest.mark.parametrize("dt", [0.0, -1e-3, math.nan])
+def test_streaming_observers_reject_a_bad_sample_period(cls: type, dt: float) -> None:
+    # The runners checked dt, the streaming objects did not: dt = 0 failed later with
+    # ZeroDivisionError (simple) or returned zeros (HOSM), a negative dt ran backwards silently.
+    with pytest.raises(ValueError, match="sample period dt must be positive and finite"):
+        cls(ACTUATOR, PARAMS, dt)
