@@ -50,6 +50,22 @@ def test_transient_limit_is_twice_quasi_static_and_matches_seed_table1(name: str
         assert area.transient_pressure_limit == 2 * area.quasi_static_pressure_limit
 
 
+#: DESIGN.md body-region table (ISO/TS 15066 Table A.3): effective human mass m_H [kg].
+DESIGN_HUMAN_MASS = {
+    "Skull and forehead": 4.4, "Face": 4.4, "Neck": 1.2, "Back and shoulders": 40.0,
+    "Chest": 40.0, "Abdomen": 40.0, "Pelvis": 40.0, "Upper arms and elbow joints": 3.0,
+    "Lower arms and wrist joints": 2.0, "Hands and fingers": 0.6, "Thighs and knees": 75.0,
+    "Lower legs": 75.0,
+}
+
+
+@pytest.mark.parametrize("name", list(DESIGN_HUMAN_MASS))
+def test_human_mass_matches_the_design_table(name: str) -> None:
+    """m_H sets mu (Eq. 1) and so every energy-model speed (Eq. 3); only the abdomen's was
+    pinned (through the 0.450 m/s figure). Exact: the table's decimal literals."""
+    assert iso.body_region(name).human_mass == DESIGN_HUMAN_MASS[name]
+
+
 def test_abdomen_energy_model_numbers_of_design() -> None:
     """DESIGN.md "Numbers from the paper": J_hat = 1.2445 kg m^2, l = 0.145 m give
     m_R = J/l^2 = 59.19 kg, mu = (1/40 + 1/59.19)^-1 = 23.87 kg, v_max = 220 / sqrt(mu 10 N/mm)
