@@ -227,7 +227,9 @@ def write_campaign(
     jobs : int
         Worker processes (1: simulate in this process).
     only : collection of str, optional
-        Trial names to simulate (campaign.toml still lists all); for partial regeneration.
+        Trial names to simulate (campaign.toml still lists all); for partial regeneration:
+        with ``overwrite`` only these trials' files (and campaign.toml) are replaced, the
+        folder's other trial files stay.
     overwrite : bool
     progress : bool
         Show a tqdm progress bar on stderr.
@@ -273,8 +275,11 @@ def write_campaign(
         if bar is not None:
             bar.close()
         (staging / "campaign.toml").write_text(campaign_toml(plan, fmt), encoding="utf-8")
-        for old in existing:
-            old.unlink()
+        from .logs.campaign import trial_stem
+
+        for old in existing:  # a partial run replaces only its own trials' files
+            if only is None or old.name == "campaign.toml" or trial_stem(old.name) in only:
+                old.unlink()
         paths = [folder / "campaign.toml"]
         os.replace(staging / "campaign.toml", paths[0])
         for name in sorted(written):

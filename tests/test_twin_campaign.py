@@ -45,6 +45,12 @@ def test_a_partial_run_writes_the_same_trials_as_the_whole(tmp_path):
     assert all(part[name] == whole[name] for name in part)
     with pytest.raises(ValueError, match="not in the campaign"):
         write_campaign(plan, tmp_path / "x", "csv", only={"neck_01000rpm_r1"})
+    # Regenerating one trial of an existing campaign keeps the others (they were all deleted).
+    again = file_bytes(write_campaign(plan, tmp_path / "whole", "csv", overwrite=True,
+                                      only={"hands_and_fingers_05000rpm_r2"}))
+    assert sorted(again) == sorted(part)
+    kept = {p.name: p.read_bytes() for p in (tmp_path / "whole").iterdir()}
+    assert kept == whole
 
 
 @pytest.mark.parametrize("fmt", ["json-mcap", "ros2-mcap"])
