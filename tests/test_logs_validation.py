@@ -174,3 +174,30 @@ def test_non_numeric_embedded_parameter_names_its_key(tmp_path, trial):
 
     with pytest.raises(ValueError, match=r"key 'actuator.gear_ratio': bad value 'fast'"):
         params_from_record({"actuator.gear_ratio": "fast"}, "actuator", type(trial.actuator))
+
+
+def test_jointstate_with_fewer_values_than_joints_names_topic_field_and_joint(tmp_path, trial):
+    # Two joints but one position per message: the load joint's position does not exist. It
+    # failed as "cannot read (IndexError: index 1 is out of bounds ...)", naming no signal.
+    from mcap_ros2.writer import Writer as StockWriter
+
+    from iso15066_report.logs.cdr import JOINT_STATE, MSGDEFS, WRENCH_STAMPED
+
+    path = tmp_path / "short.mcap"
+    with path.open("wb") as stream:
+        writer = StockWriter(stream)
+        joint = writer.register_msgdef(JOINT_STATE, MSGDEFS[JOINT_STATE])
+        wrench = writer.register_msgdef(WRENCH_STAMPED, MSGDEFS[WRENCH_STAMPED])
+        for k in range(50):
+            header = {"stamp": {"sec": 1, "nanosec": k * 1_000_000}, "frame_id": ""}
+            message = {"header": header, "name": ["motor", "load"], "position": [0.1 * k],
+                       "velocity": [], "effort": [0.01, 1.0]}
+            writer.write_message("/joint_states", joint, message, 10**9 + k * 1_000_000)
+            wrench_msg = {"header": header, "wrench": {"force": {"x": 0.0, "y": 0.0, "z": 1.0},
+                                                       "torque": {"x": 0.0, "y": 0.0, "z": 0.0}}}
+            writer.write_message("/force", wrench, wrench_msg, 10**9 + k * 1_000_000)
+        writer.finish()
+    config = CampaignConfig(trials={"short.mcap": TrialEntry.from_meta(trial.meta)})
+    with pytest.raises(LogFormatError, match=r"short\.mcap: topic '/joint_states' has 1 position "
+                       r"values per message for 2 joints \(motor, load\): none for joint 'load'"):
+        read_trial(path, config, align=False)

@@ -256,7 +256,13 @@ def decode_ros2(
                     f"{path}: topic '{joint_raw.topic}' joint '{name}' has no {field} values"
                 )
             return None
-        return values[:, names.index(name)]
+        index = names.index(name)
+        if index >= values.shape[1]:
+            raise LogFormatError(
+                f"{path}: topic '{joint_raw.topic}' has {values.shape[1]} {field} values per "
+                f"message for {len(names)} joints ({', '.join(names)}): none for joint '{name}'"
+            )
+        return values[:, index]
 
     units = mapping.units
     motor_position = joint(mapping.motor_joint, "position", True)
