@@ -263,7 +263,8 @@ class TrialResult(_Serialisable):
     margin, margin_percent : float
         [N], [%] transient margin ``limit - peak_force`` (the report's margin column).
     verdict : str
-        FAIL if any check of the trial fails, else PASS.
+        FAIL if any check of the trial fails; PASS when every check of every impact was made
+        and passed; NOT ASSESSED otherwise (no impact, or a check that could not be made).
     impacts : tuple of ImpactResult
         Empty when no impact was found (``note`` says so).
     warnings : tuple of str
@@ -295,6 +296,12 @@ class TrialResult(_Serialisable):
     impacts: tuple[ImpactResult, ...]
     warnings: tuple[str, ...] = ()
     note: str = ""
+
+    @property
+    def peak_measured(self) -> bool:
+        """True when the transient check was made (the trial has an impact): its peak force is
+        a measurement and enters the region's force-against-speed fit, whatever the verdict."""
+        return self.transient.verdict != NOT_ASSESSED
 
 
 # --------------------------------------------------------------------------- regression

@@ -79,11 +79,13 @@ def not_assessed_check(name: str, limit: float | None, unit: str, note: str) -> 
 
 
 def pressure_checks(region: BodyRegion, peak_force: float, quasi_static_force: float | None,
-                    contact_area: float | None) -> tuple[Check, ...]:
+                    contact_area: float | None, *, quasi_static_note: str = "",
+                    quasi_static_measured: bool = True) -> tuple[Check, ...]:
     """Transient and quasi-static pressure checks, empty without a contact area.
 
     Pressure is force / area [Pa]; the limit is the lowest of the region's areas (Table A.2),
-    since the log does not say which area was hit.
+    since the log does not say which area was hit. ``quasi_static_measured`` False (the force
+    record ends in contact before 0.5 s) makes the quasi-static check NOT ASSESSED.
     """
     if contact_area is None or not region.areas:
         return ()
@@ -91,10 +93,13 @@ def pressure_checks(region: BodyRegion, peak_force: float, quasi_static_force: f
     quasi_limit = min(a.quasi_static_pressure_limit for a in region.areas)
     where = "lowest limit among the region's areas (Table A.2)"
     qs_value = None if quasi_static_force is None else quasi_static_force / contact_area
+    quasi = (not_assessed_check(QUASI_STATIC_PRESSURE, quasi_limit, "Pa", quasi_static_note)
+             if qs_value is None and not quasi_static_measured else
+             force_check(QUASI_STATIC_PRESSURE, qs_value, quasi_limit, "Pa",
+                         "no contact beyond 0.5 s" if qs_value is None else where))
     return (
         force_check(TRANSIENT_PRESSURE, peak_force / contact_area, transient_limit, "Pa", where),
-        force_check(QUASI_STATIC_PRESSURE, qs_value, quasi_limit, "Pa",
-                    "no contact beyond 0.5 s" if qs_value is None else where),
+        quasi,
     )
 
 
@@ -111,11 +116,37 @@ def combine(verdicts: Sequence[Verdict]) -> Verdict:
     return NOT_ASSESSED
 
 
+def combine_checks(verdicts: Sequence[Verdict]) -> Verdict:
+    """The verdict of one impact from its checks, or of one trial from its impacts: FAIL if any
+    FAIL, PASS only when every one is PASS, NOT ASSESSED otherwise (a check that could not be
+    made is never counted as a pass; compare :func:`combine`, for regions, where trials without
+    an impact are left out).
+
+    >>> combine_checks(["PASS", "NOT ASSESSED"]), combine_checks(["NOT ASSESSED", "FAIL"])
+    ('NOT ASSESSED', 'FAIL')
+    >>> combine_checks(["PASS", "PASS"]), combine_checks([])
+    ('PASS', 'NOT ASSESSED')
+    """
+    if FAIL in verdicts:
+        return FAIL
+    if verdicts and all(v == PASS for v in verdicts):
+        return PASS
+    return NOT_ASSESSED
+
+
 def worst_check(checks: Sequence[Check], name: str, limit: float | None, unit: str) -> Check:
-    """The check with the smallest margin (a FAIL first); a None-valued one when all are None."""
+    """The check with the smallest margin (a FAIL first), else a NOT ASSESSED one (a check that
+    could not be made is worse than any pass), else a None-valued one when all are None."""
     valued = [c for c in checks if c.value is not None]
-    if valued:
-        return min(valued, key=lambda c: c.margin if c.margin is not None else float("inf"))
+    worst = (min(valued, key=lambda c: c.margin if c.margin is not None else float("inf"))
+             if valued else None)
+    if worst is not None and worst.verdict == FAIL:
+        return worst
+    unmade = [c for c in checks if c.verdict == NOT_ASSESSED]
+    if unmade:
+        return unmade[0]
+    if worst is not None:
+        return worst
     if checks:
         return checks[0]
     return not_assessed_check(name, limit, unit, "no impact")
@@ -132,8 +163,9 @@ def region_assessment(
 ) -> RegionResult:
     """Fits, speeds, energy model and verdict of one body region from its trial rows."""
     assessed = [t for t in trials if t.verdict != NOT_ASSESSED]
-    speeds = [t.speed_rpm for t in assessed]
-    forces = [t.peak_force for t in assessed]
+    measured = [t for t in trials if t.peak_measured]  # the fit's data
+    speeds = [t.speed_rpm for t in measured]
+    forces = [t.peak_force for t in measured]
     fits: tuple[ForceSpeedFit, ForceSpeedFit] = fit_both(
         speeds, forces, limit=region.transient_force_limit, alpha=alpha
     )
@@ -146,10 +178,16 @@ def region_assessment(
                           f"(worst: {min(failing, key=lambda t: t.margin).trial_id})")
     elif verdict == PASS:
         verdict_reason = f"all {len(assessed)} assessed trials are within the limits"
-    else:
+    elif not measured:
         verdict_reason = "no trial of this region has an impact"
-    if len(assessed) < len(trials):
-        verdict_reason += f"; {len(trials) - len(assessed)} trials without an impact"
+    else:
+        verdict_reason = "no trial of this region could be fully assessed"
+    no_impact = len(trials) - len(measured)
+    unmeasured = len(measured) - len(assessed)
+    if verdict != NOT_ASSESSED and no_impact:
+        verdict_reason += f"; {no_impact} trials without an impact"
+    if verdict != NOT_ASSESSED and unmeasured:
+        verdict_reason += f"; {unmeasured} trials not assessed (a check could not be made)"
     if region.transient_contact_advised_against:
         verdict_reason += "; ISO/TS 15066 advises against transient contact with this region"
     j_hat = actuator.reflected_inertia
@@ -203,7 +241,7 @@ def _extrapolation(regions: Sequence[RegionResult], key: str | None, attribute: 
     bound: SpeedBound = getattr(region, attribute)
     if not bound.extrapolated:
         return False, ""
-    tested = [t.speed_rpm for t in trials if t.body_region == key and t.verdict != NOT_ASSESSED]
+    tested = [t.speed_rpm for t in trials if t.body_region == key and t.peak_measured]
     note = ""
     if tested and bound.speed_rpm is not None:
         note = extrapolation_note(bound.speed_rpm, min(tested), max(tested), region.name)

@@ -48,7 +48,7 @@ from .analysis import (
 from .compliance import (
     QUASI_STATIC_FORCE,
     TRANSIENT_FORCE,
-    combine,
+    combine_checks,
     force_check,
     not_assessed_check,
     overall_result,
@@ -157,9 +157,19 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
         qs = metrics.quasi_static_force(trial.force_t, trial.force, imp,
                                         settings.quasi_static_delay)
         transient = force_check(TRANSIENT_FORCE, imp.peak_force, region.transient_force_limit)
-        quasi = force_check(QUASI_STATIC_FORCE, qs, region.quasi_static_force_limit,
-                            note="contact ended within 0.5 s of onset")
-        pressures = pressure_checks(region, imp.peak_force, qs, trial.meta.contact_area)
+        # No force after 0.5 s passes only when the contact ended; a force record that ends
+        # while still in contact has not measured it (a salvaged truncated file).
+        measured_qs = qs is not None or imp.end < trial.force.size - 1
+        qs_note = ("contact ended within 0.5 s of onset" if measured_qs else
+                   f"the force record ends in contact {imp.duration:.3f} s after onset: the "
+                   "force after 0.5 s is not measured")
+        quasi = (force_check(QUASI_STATIC_FORCE, qs, region.quasi_static_force_limit,
+                             note="" if qs is not None else qs_note) if measured_qs else
+                 not_assessed_check(QUASI_STATIC_FORCE, region.quasi_static_force_limit, "N",
+                                    qs_note))
+        pressures = pressure_checks(region, imp.peak_force, qs, trial.meta.contact_area,
+                                    quasi_static_note=qs_note,
+                                    quasi_static_measured=measured_qs)
         per_observer: list[ObserverImpactMetrics] = []
         if ctl is None:
             warnings.append(f"impact {position} at {imp.onset_time:.3f} s (device clock) lies "
@@ -198,7 +208,7 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
             end_time=ctl.end_time if ctl else imp.end_time + offset, duration=imp.duration,
             threshold=imp.threshold, peak_force=imp.peak_force, quasi_static_force=qs,
             transient=transient, quasi_static=quasi, pressures=pressures,
-            verdict=combine([c.verdict for c in checks]), observers=tuple(per_observer),
+            verdict=combine_checks([c.verdict for c in checks]), observers=tuple(per_observer),
         ))
     note = ""
     if impacts:
@@ -209,8 +219,11 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
                                 region.transient_force_limit, "N")
         quasi = worst_check([i.quasi_static for i in impacts], QUASI_STATIC_FORCE,
                             region.quasi_static_force_limit, "N")
-        pressures = pressure_checks(region, peak_force, quasi_static, trial.meta.contact_area)
-        verdict = combine([i.verdict for i in impacts])
+        measured_qs = all(i.quasi_static.verdict != NOT_ASSESSED for i in impacts)
+        pressures = pressure_checks(region, peak_force, quasi_static, trial.meta.contact_area,
+                                    quasi_static_note=quasi.note,
+                                    quasi_static_measured=measured_qs)
+        verdict = combine_checks([i.verdict for i in impacts])
     else:
         peak_force = float(np.max(trial.force)) if trial.force.size else 0.0
         quasi_static = None

@@ -289,9 +289,17 @@ def test_sample_campaign_end_to_end() -> None:
     assert len(analysis.trials) == 30  # 3 regions x 5 speeds x 2 repetitions (README)
     assert [r.key for r in analysis.regions] == ["skull_and_forehead", "chest", "abdomen"]
     for row in analysis.trials:
-        # The trial verdict is the transient check of its own peak (no clamping in the twin).
+        # The trial verdict is the transient check of its own peak (no clamping in the twin),
+        # except that a pass whose force record ends in a new contact (a rebound still above
+        # the threshold at the record's end) is NOT ASSESSED: the force after 0.5 s is unknown.
         limit = body_region(row.body_region).transient_force_limit
-        assert row.verdict == ("PASS" if row.peak_force <= limit else "FAIL")
+        unmeasured = any(i.quasi_static.verdict == "NOT ASSESSED" for i in row.impacts)
+        expected = "PASS" if row.peak_force <= limit else "FAIL"
+        if expected == "PASS" and unmeasured:
+            expected = "NOT ASSESSED"
+        assert row.verdict == expected
+        assert row.peak_measured and row.transient.verdict == ("PASS" if row.peak_force <= limit
+                                                               else "FAIL")
     for region in analysis.regions:
         # The region's proportional fit is the closed form sum(x F) / sum(x^2) of its rows
         # (only twin-independent facts here: the twin's physics is tested by its own tests).
@@ -323,3 +331,27 @@ def test_missing_folder_is_a_clear_error(tmp_path: Path) -> None:
 
     with pytest.raises(CampaignConfigError, match="not a campaign folder"):
         analyze(tmp_path / "nope")
+
+
+def test_force_record_ending_in_contact_leaves_the_quasi_static_check_not_assessed() -> None:
+    """A force record that stops mid-contact (a salvaged truncated file) has not measured the
+    force 0.5 s after onset: the quasi-static check is NOT ASSESSED, never a silent PASS, and so
+    are the impact and the trial; the same trial recorded to its end passes."""
+    full = make_trial("abdomen", 3000.0, 1, 180.0, noise=0.0)
+    keep = full.force_t < 1.2  # the pulse runs from 1.0 s to 1.3 s
+    cut = full.replace(force_t=full.force_t[keep], force=full.force[keep])
+    row = analyze_trial(cut).result
+    assert len(row.impacts) == 1
+    impact = row.impacts[0]
+    assert impact.transient.verdict == "PASS"  # 180 N seen, below the 220 N abdomen limit
+    assert impact.quasi_static.verdict == "NOT ASSESSED"
+    assert "ends in contact" in impact.quasi_static.note
+    assert impact.verdict == "NOT ASSESSED" and row.verdict == "NOT ASSESSED"
+    assert row.quasi_static.verdict == "NOT ASSESSED"  # the trial's worst quasi-static check
+    assert analyze_trial(full).result.verdict == "PASS"
+    # In a region the not-assessed trial is named; its measured peak stays in the fit (n = 4).
+    others = [make_trial("abdomen", v, 1, 0.03 * v, noise=0.0, seed=k)
+              for k, v in enumerate((2000.0, 4000.0, 5000.0))]
+    region = _campaign([cut, *others]).regions[0]
+    assert region.verdict == "PASS" and region.fits[1].n == 4
+    assert "1 trials not assessed (a check could not be made)" in region.verdict_reason

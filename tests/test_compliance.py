@@ -19,6 +19,8 @@ def _row(region: str, speed: float, peak: float, *, verdict: str | None = None,
          rep: int = 1) -> TrialResult:
     limit = body_region(region).transient_force_limit
     check = compliance.force_check(compliance.TRANSIENT_FORCE, peak, limit)
+    if verdict == "NOT ASSESSED":  # a trial without contact: no check made (as the pipeline)
+        check = compliance.not_assessed_check(compliance.TRANSIENT_FORCE, limit, "N", "no impact")
     quasi = compliance.force_check(compliance.QUASI_STATIC_FORCE, None,
                                    body_region(region).quasi_static_force_limit)
     return TrialResult(

@@ -412,8 +412,11 @@ def test_not_assessed_region_and_trial_are_never_counted_or_printed_as_passing(
     from iso15066_report.report.assemble import build_view
 
     face = next(r for r in analysis.regions if r.key == "face")
-    trials = tuple(dataclasses.replace(t, verdict=an.NOT_ASSESSED) if t.body_region == "face"
-                   else t for t in analysis.trials)
+    no_check = an.Check("transient force", an.NOT_ASSESSED, None, 130.0, "N", None, None,
+                        "no impact detected")
+    trials = tuple(dataclasses.replace(t, verdict=an.NOT_ASSESSED, transient=no_check,
+                                       impacts=())
+                   if t.body_region == "face" else t for t in analysis.trials)
     regions = tuple(dataclasses.replace(r, verdict=an.NOT_ASSESSED) if r is face
                     else dataclasses.replace(r, verdict=an.PASS) for r in analysis.regions)
     view = build_view(dataclasses.replace(analysis, trials=trials, regions=regions))

@@ -9,7 +9,14 @@ from __future__ import annotations
 from markupsafe import Markup
 
 from .. import iso
-from ..analysis import Analysis, ForceSpeedFit, ObserverComparison, RegionResult, SpeedBound
+from ..analysis import (
+    Analysis,
+    ForceSpeedFit,
+    ObserverComparison,
+    RegionResult,
+    SpeedBound,
+    TrialResult,
+)
 from . import figures
 from .view import MISSING, NBSP, FitRow, ObserverRow, RegionView, Row, TrialRow, number, percent
 
@@ -107,12 +114,10 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
             speed=number(t.speed_rpm, 0, "rpm"),
             repetition=str(t.repetition),
             peak_force=number(t.peak_force, 1, "N"),
-            quasi_static_force=(number(t.quasi_static_force, 1, "N")
-                                if t.quasi_static_force is not None else "none (< 0.5 s)"),
+            quasi_static_force=_quasi_static_cell(t),
             # No impact, no check: a margin would read as a pass (NOT ASSESSED is never one).
-            margin=MISSING if t.verdict == "NOT ASSESSED" else number(t.margin, 1, "N"),
-            margin_percent=(MISSING if t.verdict == "NOT ASSESSED"
-                            else number(t.margin_percent, 1, "%")),
+            margin=number(t.margin, 1, "N") if t.peak_measured else MISSING,
+            margin_percent=number(t.margin_percent, 1, "%") if t.peak_measured else MISSING,
             verdict=t.verdict,
         )
         for t in trials
@@ -142,7 +147,7 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
             confidence_level=1 - analysis.parameters.settings.alpha,
             other_fit=other_fit,
         ))
-    tested_assessed = tuple(t.speed_rpm for t in trials if t.verdict != "NOT ASSESSED")
+    tested_assessed = tuple(t.speed_rpm for t in trials if t.peak_measured)  # the fit's data
     shown_bounds = [region.allowed_speed, region.confidence_speed, region.conservative_speed]
     fit_bounds = [b for f in region.fits for b in (f.allowed_speed, f.conservative_speed)]
     speed_legend = (extrapolated_legend(tested_assessed)
@@ -176,6 +181,21 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         observer_svg=_observer_svg(region, index),
         speed_legend=speed_legend,
     )
+
+
+def _quasi_static_cell(trial: TrialResult) -> str:
+    """The trial table's "force after 0.5 s": the value, "not measured" when a force record
+    ends in contact within 0.5 s of an onset (after the value of earlier contacts, if any),
+    "none (< 0.5 s)" when every contact ended sooner, an em dash without any impact."""
+    if trial.quasi_static.verdict == "NOT ASSESSED":
+        if not trial.peak_measured:
+            return MISSING
+        if trial.quasi_static_force is None:
+            return "not measured"
+        return f"{number(trial.quasi_static_force, 1, 'N')}, then not measured"
+    if trial.quasi_static_force is not None:
+        return number(trial.quasi_static_force, 1, "N")
+    return "none (< 0.5 s)"
 
 
 def _fit_row(fit: ForceSpeedFit, chosen: bool) -> FitRow:
