@@ -74,6 +74,8 @@ def test_missing_sections_take_the_defaults(tmp_path):
         ("[actuator]\ngear_ratio = 0.5\n", r"'actuator.gear_ratio': Input should be greater than or equal to 1"),
         ("[actuator]\nreflected_inertia = -1.0\n", r"'actuator.reflected_inertia': Input should be greater than 0"),
         ("[actuator]\nload_inertia = 2.0\n", r"'actuator.load_inertia' \(2.0\) must be below"),
+        # J_L = 0 was accepted and the analysis died in Eq. 12a/15 (ZeroDivisionError)
+        ("[actuator]\nload_inertia = 0.0\n", r"'actuator.load_inertia': Input should be greater than 0"),
         ("[actuator]\ngearbox_efficiency = 1.2\n", r"'actuator.gearbox_efficiency'"),
         ("[observer]\nhosm_gain = nan\n", r"'observer.hosm_gain'"),
         ("[mapping.units]\nmotor_position = \"grad\"\n", r"'mapping.units.motor_position'"),

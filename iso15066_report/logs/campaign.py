@@ -151,7 +151,7 @@ _RANGES: dict[str, tuple[float, bool]] = {
     "viscous_friction": (0.0, True),
     "coulomb_friction": (0.0, True),
     "torque_constant": (0.0, False),
-    "load_inertia": (0.0, True),
+    "load_inertia": (0.0, False),  # J_L of Eq. 5b holds J_G: > 0 (Eq. 12-15 divide by it)
     "gearbox_stiffness": (0.0, False),
     "gearbox_efficiency": (0.0, False),
     "max_motor_torque": (0.0, False),
