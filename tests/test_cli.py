@@ -261,3 +261,16 @@ def test_bandwidth_gear_ratio_option_keeps_the_motor(capsys: pytest.CaptureFixtu
     assert printed == pytest.approx(expected, abs=0.05)
     assert main(["bandwidth", "--gear-ratio", "0.5"]) == 2  # i < 1 is refused
     assert "--gear-ratio must be at least 1" in capsys.readouterr().err
+
+
+def test_summary_names_assessed_regions_without_a_bound(
+        first_run: tuple[int, Path, list[str], dict[str, bytes]]) -> None:
+    """A region with no speed bound is left out of the maximum permissible speed: the terminal
+    must say so, as the title page does ("Not accounted for (no bound)")."""
+    from iso15066_report.report.terminal import summary_table
+
+    analysis = Analysis.from_json(first_run[3]["metrics.json"].decode("utf-8"))
+    assert "no bound" not in summary_table(analysis)
+    unbounded = dataclasses.replace(analysis, overall=dataclasses.replace(
+        analysis.overall, regions_without_bound=("abdomen",)))
+    assert "Not accounted for (no bound): Abdomen" in summary_table(unbounded).splitlines()

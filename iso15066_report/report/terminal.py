@@ -55,6 +55,9 @@ def summary_table(analysis: Analysis) -> str:
         lines += [_plain(note) for note in max_speed_notes(analysis, point=False)]
     else:
         lines.append(f"Maximum permissible speed: none ({overall.status})")
+    if overall.regions_without_bound:  # assessed, but no speed: not in the maximum above
+        lines.append("Not accounted for (no bound): " + ", ".join(
+            region_name(k) for k in overall.regions_without_bound))
     if overall.regions_not_assessed:
         lines.append("Not assessed: " + ", ".join(region_name(k)
                                                   for k in overall.regions_not_assessed))
