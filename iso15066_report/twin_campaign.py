@@ -120,6 +120,13 @@ def plan_campaign(
                 )
                 scenarios.append(base)
     scenarios.sort(key=lambda s: s.name)
+    names = [s.name for s in scenarios]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:  # speeds equal after rounding to whole rpm would share a file and a seed
+        raise ValueError(
+            f"speeds {list(speeds_rpm)} give the same trial name twice ({', '.join(twice)}); "
+            "give each speed once, in whole rpm"
+        )
     for scenario in scenarios:  # fail here, not in a worker: the pad must be hit at cruise speed
         scenario.move(actuator).time_at(math.radians(scenario.pad_angle_deg))
     final = tuple(

@@ -123,3 +123,11 @@ def test_cli_simulate_takes_the_parameters_of_an_existing_campaign(tmp_path):
     assert config.controller.inertia_ratio == 1.5 and config.observer.lowpass_cutoff == 5.0
     trial = read_trial(out / "abdomen_04000rpm_r1.mcap")
     assert trial.controller.inertia_ratio == 1.5
+
+
+@pytest.mark.parametrize("speeds", [[3000, 3000], [3000.2, 2999.9]])
+def test_speeds_that_name_the_same_trial_are_rejected(speeds):
+    # Names carry the speed in whole rpm: both trials were written to one file with one seed,
+    # and campaign.toml listed the trial once.
+    with pytest.raises(ValueError, match=r"same trial name twice \(abdomen_03000rpm_r1"):
+        plan_campaign(["abdomen"], speeds, 1)
