@@ -181,3 +181,15 @@ def test_terminal_summary_lists_every_region(sample_report: dict[str, Any]) -> N
         assert line.split()[-1] == region["verdict"].split()[-1]
         assert f'{region["n_trials"]} ' in line
     assert f'Overall verdict: {sample_report["metrics"]["overall"]["verdict"]}' in out
+
+
+def test_not_measured_quasi_static_force_is_explained_under_the_trial_table() -> None:
+    """Every "not measured" cell of the golden report's trial tables has its explanation in
+    the note under the same table (a reader must not guess why a trial is NOT ASSESSED)."""
+    html_text = (GOLDEN / "sample_report.html").read_text(encoding="utf-8")
+    sections = html_text.split('<section class="region"')[1:]
+    with_cell = [s for s in sections if ">not measured<" in s or ", then not measured<" in s]
+    assert with_cell  # the sample has trials whose force record ends in a rebound contact
+    for section in with_cell:
+        assert '"not measured": the force record ends in contact within 0.5 s' in " ".join(
+            section.split())
