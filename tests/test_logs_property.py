@@ -158,3 +158,26 @@ def test_swapped_timestamps_are_rejected_at_the_first_bad_index(tmp_path_factory
 @given(pair=PAIRS)
 def test_swapped_header_stamps_in_ros2_are_rejected_at_the_first_bad_index(tmp_path_factory, pair):
     _swap_test(tmp_path_factory.mktemp("swap"), "ros2-mcap", pair)
+
+
+def test_salvage_uses_the_campaigns_impact_threshold(tmp_path):
+    # The salvage test ignored [analysis]: it always took 5 % of the peak. With a threshold of
+    # 60 % the impact is over sooner, so a cut on the falling edge is salvaged under that
+    # campaign and rejected under the default one.
+    data = FILES[("ros2", True)]
+    path = tmp_path / "cut.mcap"
+    high = CampaignConfig(analysis=CampaignConfig().analysis.model_copy(update={"force_threshold_fraction": 0.6}))
+    outcomes = []
+    for percent in range(26, 40):
+        path.write_bytes(data[: len(data) * percent // 100])
+        results = []
+        for config in (CampaignConfig(), high):
+            try:
+                read_trial(path, config)
+                results.append("salvaged")
+            except LogFormatError as error:
+                assert "does not hold a complete impact" in str(error)
+                results.append("rejected")
+        outcomes.append(tuple(results))
+    assert ("rejected", "salvaged") in outcomes
+    assert ("salvaged", "rejected") not in outcomes  # a higher threshold never rejects more

@@ -231,7 +231,10 @@ def _read_trial(path: Path, config: CampaignConfig, align: bool, decoder: Decode
     settings = config.validation
     warnings = list(log.warnings)
     if log.error is not None:
-        complete = log.force.size > 0 and impact_is_complete(log.force, settings)
+        analysis = config.analysis  # the impact threshold the metrics will use
+        complete = log.force.size > 0 and impact_is_complete(
+            log.force, analysis.force_threshold_fraction, analysis.noise_multiple
+        )
         if not complete:
             raise LogFormatError(
                 f"{path}: truncated or corrupt MCAP ({describe_error(log.error)}); the intact part "

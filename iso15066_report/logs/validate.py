@@ -133,17 +133,18 @@ def _check_range(path: str, name: str, values: np.ndarray, t: np.ndarray, limit:
         )
 
 
-def impact_is_complete(force: np.ndarray, settings: ValidationSettings, fraction: float = 0.05) -> bool:
+def impact_is_complete(force: np.ndarray, fraction: float = 0.05, noise_multiple: float = 3.0) -> bool:
     """True when the force falls back below the impact threshold after its peak.
 
-    The threshold is DESIGN.md's: ``fraction`` of the peak above baseline and at least the
-    noise multiple. A truncated file is salvaged only when this holds for its intact part.
+    The threshold is DESIGN.md's (the ``[analysis]`` settings the metrics use): ``fraction`` of
+    the peak above baseline and at least ``noise_multiple`` times the force noise. A truncated
+    file is salvaged only when this holds for its intact part.
     """
     if force.size < MIN_SAMPLES:
         return False
     baseline = float(np.median(force))
     peak_index = int(np.argmax(force))
     rise = float(force[peak_index]) - baseline
-    threshold = max(fraction * rise, 3.0 * force_noise(force))
+    threshold = max(fraction * rise, noise_multiple * force_noise(force))
     after = force[peak_index:] - baseline
     return bool(rise > 0 and np.any(after < threshold))
