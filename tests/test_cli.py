@@ -78,6 +78,9 @@ def test_bad_files_are_rejected_but_the_report_is_written_with_exit_code_2(
     assert "truncated or corrupt MCAP" in rejected[0]
     assert rejected[1].startswith("iso15066-report: rejected unknown_region.mcap: ")
     assert "unknown body region 'elbw'" in rejected[1]
+    # The file is named once, not "rejected corrupt.mcap: corrupt.mcap: ...".
+    assert rejected[0].count("corrupt.mcap") == 1, rejected[0]
+    assert rejected[1].count("unknown_region.mcap") == 1, rejected[1]
     metrics = json.loads(files["metrics.json"])
     assert [r["path"] for r in metrics["rejected"]] == ["corrupt.mcap", "unknown_region.mcap"]
     # The three good trials are still analysed.

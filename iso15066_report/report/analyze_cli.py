@@ -17,6 +17,7 @@ from typing import Sequence
 from ..errors import CampaignConfigError
 from ..logs.campaign import CAMPAIGN_FILE, load_campaign_config
 from ..observers import ObserverParams
+from .assemble import rejected_line
 from .outputs import check_output_dir, write_outputs
 from .terminal import exit_code, summary_table
 
@@ -76,5 +77,6 @@ def run_analyze(args: argparse.Namespace, observer_fields: Sequence[str]) -> int
         print("")
     print("wrote " + ", ".join(str(p) for p in written))
     for rejected in analysis.rejected:
-        print(f"iso15066-report: rejected {rejected.path}: {rejected.reason}", file=sys.stderr)
+        print(f"iso15066-report: rejected {rejected_line(rejected.path, rejected.reason)}",
+              file=sys.stderr)
     return exit_code(analysis)

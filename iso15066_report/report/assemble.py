@@ -153,9 +153,20 @@ def max_speed_notes(analysis: Analysis, *, point: bool = True) -> tuple[str, ...
     return tuple(notes)
 
 
+def rejected_line(path: str, reason: str) -> str:
+    """``path: reason`` for a rejected file, the path once (readers' reasons begin with it).
+
+    >>> rejected_line("x.mcap", "x.mcap: not a readable MCAP file")
+    'x.mcap: not a readable MCAP file'
+    >>> rejected_line("x.mcap", "truncated")
+    'x.mcap: truncated'
+    """
+    return reason if reason.startswith(f"{path}: ") else f"{path}: {reason}"
+
+
 def _warnings(analysis: Analysis) -> tuple[str, ...]:
     out = [f"{t.source_file}: {w}" for t in analysis.trials for w in t.warnings]
-    out += [f"{r.path}: rejected, {r.reason}" for r in analysis.rejected]
+    out += ["rejected " + rejected_line(r.path, r.reason) for r in analysis.rejected]
     return tuple(out)
 
 
