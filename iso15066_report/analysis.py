@@ -551,7 +551,8 @@ class RegionResult(_Serialisable):
     energy_model_reflected : EnergyModelSpeed
         Eq. 1-3 with the reflected inertia J_hat (for reference: no inertia shaping).
     verdict : str
-        PASS when every impact of every trial passes, FAIL otherwise.
+        FAIL when any trial fails; PASS when at least one trial is assessed and every assessed
+        trial passes; NOT ASSESSED otherwise (no trial could be assessed).
     verdict_reason : str
     observers : ObserverComparison
     """
@@ -609,7 +610,8 @@ class OverallResult(_Serialisable):
         [rpm] the same minimum over the fits' point estimates (the paper's kind of number).
     point_limiting_region : str or None
     regions_not_assessed : tuple of str
-        Keys of ISO regions without any trial: "not assessed", never "pass".
+        Keys of ISO regions without any trial, or whose trials could not be assessed (no
+        impact): "not assessed", never "pass".
     regions_without_bound : tuple of str
         Assessed regions whose speed is "not bounded" or "insufficient data": the maximum does
         not account for them.
