@@ -2,7 +2,7 @@
 
 Each subcommand is a ``_register_*`` function (adds its argparse sub-parser) and a ``_run_*``
 function (does the work, returns the exit code). Exit codes: 0 all pass, 1 any region fails,
-2 any input rejected or usage error, 3 internal error. Errors print as one line; ``--debug``
+2 any input rejected, no region assessed, or usage error, 3 internal error. Errors print as one line; ``--debug``
 shows the traceback.
 """
 
@@ -86,7 +86,8 @@ examples:
       95 % bands, HOSM gain N = 80 instead of the campaign's
 
 exit codes: 0 every assessed region passes, 1 a region fails, 2 an input file was
-rejected (the report is still written and lists it) or a usage error, 3 internal error.
+rejected (the report is still written and lists it), no region could be assessed, or a
+usage error, 3 internal error.
 """
 
 _OBSERVER_OPTIONS = (
