@@ -428,3 +428,11 @@ def test_not_assessed_region_and_trial_are_never_counted_or_printed_as_passing(
     none_assessed = tuple(dataclasses.replace(r, verdict=an.NOT_ASSESSED) for r in regions)
     view = build_view(dataclasses.replace(analysis, trials=trials, regions=none_assessed))
     assert view.overall_statement == "No body region was assessed: no trial has an impact."
+
+
+def test_appendix_says_in_words_what_the_maximum_speed_stands_on(html_text: str) -> None:
+    """The basis of the maximum permissible speed is printed as the band it is (with its level
+    from alpha = 0.1), not only as the field name ``conservative_speed``."""
+    words = _html_words(html_text)
+    assert ("Maximum permissible speed stands on upper 90 % prediction bound of one new test "
+            "(conservative_speed)") in words

@@ -236,7 +236,10 @@ def _appendix(analysis: Analysis) -> AppendixView:
         ("HOSM alpha1, alpha2, alpha3",
          f"{observer.hosm_alpha1:g}, {observer.hosm_alpha2:g}, {observer.hosm_alpha3:g}"),
         ("Sign convention of gamma (Eq. 26)", analysis.observers.gamma.convention),
-        ("Maximum permissible speed stands on", analysis.overall.basis),
+        ("Maximum permissible speed stands on",
+         f"upper {band_level(analysis)} prediction bound of one new test "
+         f"({analysis.overall.basis})" if analysis.overall.basis == "conservative_speed"
+         else analysis.overall.basis),
     )
     versions = tuple((v.name, v.version) for v in analysis.versions)
     command = (shlex.join(analysis.command) if analysis.command
