@@ -277,3 +277,17 @@ def test_summary_names_assessed_regions_without_a_bound(
     unbounded = dataclasses.replace(analysis, overall=dataclasses.replace(
         analysis.overall, regions_without_bound=("abdomen",)))
     assert "Not accounted for (no bound): Abdomen" in summary_table(unbounded).splitlines()
+
+
+def test_summary_names_the_trials_not_assessed(
+        first_run: tuple[int, Path, list[str], dict[str, bytes]]) -> None:
+    """A NOT ASSESSED trial is not part of any region's PASS: the terminal names it."""
+    from iso15066_report.report.terminal import summary_table
+
+    analysis = Analysis.from_json(first_run[3]["metrics.json"].decode("utf-8"))
+    assert "Trials not assessed" not in summary_table(analysis)
+    first = analysis.trials[0]
+    one = dataclasses.replace(analysis, trials=(
+        dataclasses.replace(first, verdict="NOT ASSESSED"), *analysis.trials[1:]))
+    assert (f"Trials not assessed: 1 ({first.trial_id}); the reasons are in the report"
+            in summary_table(one).splitlines())

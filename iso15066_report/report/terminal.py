@@ -41,6 +41,10 @@ def summary_table(analysis: Analysis) -> str:
     if any(r.allowed_speed.extrapolated or r.conservative_speed.extrapolated
            for r in analysis.regions):
         lines.append(_plain(extrapolated_legend()))
+    unassessed = [t.trial_id for t in analysis.trials if t.verdict == "NOT ASSESSED"]
+    if unassessed:  # never silently counted: the region verdicts stand on the others
+        lines.append(f"Trials not assessed: {len(unassessed)} ({', '.join(unassessed)}); "
+                     "the reasons are in the report")
     overall = analysis.overall
     lines.append("")
     lines.append(f"Overall verdict: {overall.verdict}")
