@@ -436,3 +436,19 @@ def test_appendix_says_in_words_what_the_maximum_speed_stands_on(html_text: str)
     words = _html_words(html_text)
     assert ("Maximum permissible speed stands on upper 90 % prediction bound of one new test "
             "(conservative_speed)") in words
+
+
+def test_force_speed_plot_draws_every_point_of_the_fit() -> None:
+    """A trial NOT ASSESSED because its force record ends in contact still has a measured peak
+    in the fit: the plot draws it (grey square, "impact, not assessed"), not only PASS/FAIL."""
+    from iso15066_report.report import figures
+
+    grid = [0.0, 1000.0, 2000.0, 3000.0]
+    svg = figures.force_speed_svg(
+        figure_id="t", region_name="Abdomen", speeds_rpm=[1000.0, 2000.0, 3000.0],
+        peak_forces=[30.0, 60.0, 90.0], verdicts=["PASS", "NOT ASSESSED", "PASS"],
+        grid_rpm=grid, fit_mean=[0.03 * x for x in grid], confidence_band=None,
+        prediction_band=None, transient_limit=220.0, allowed_speed_rpm=None,
+        conservative_speed_rpm=None, energy_model_speed_rpm=None, fit_label="fit",
+        confidence_level=0.9)
+    assert "impact, not assessed" in svg and "impact, pass" in svg

@@ -126,7 +126,8 @@ def force_speed_svg(
     speeds_rpm, peak_forces : sequence of float
         [rpm], [N] one point per impact.
     verdicts : sequence of str
-        ``"PASS"``/``"FAIL"`` per point (colours the markers).
+        ``"PASS"``/``"FAIL"``/``"NOT ASSESSED"`` per point (colours and shapes the markers;
+        a measured peak whose trial is NOT ASSESSED is in the fit, so it is drawn too).
     grid_rpm, fit_mean : sequence of float
         [rpm], [N] the chosen fit evaluated on the analysis' speed grid.
     confidence_band, prediction_band : (lower, upper) or None
@@ -161,12 +162,11 @@ def force_speed_svg(
                   linestyle=(0, (4, 2)), linewidth=0.9, label=f"{other_fit[0]} (not chosen)")
     axes.axhline(transient_limit, color=VERDICT_COLOURS["FAIL"], linestyle="--", linewidth=1.0,
                  label=f"transient limit {transient_limit:.0f} N")
-    for verdict in ("PASS", "FAIL"):
+    for verdict, marker in (("PASS", "o"), ("FAIL", "X"), ("NOT ASSESSED", "s")):
         xs = [s for s, v in zip(speeds_rpm, verdicts) if v == verdict]
         ys = [f for f, v in zip(peak_forces, verdicts) if v == verdict]
         if xs:
-            axes.scatter(xs, ys, s=16, marker="o" if verdict == "PASS" else "X",
-                         color=VERDICT_COLOURS[verdict], zorder=3,
+            axes.scatter(xs, ys, s=16, marker=marker, color=VERDICT_COLOURS[verdict], zorder=3,
                          label=f"impact, {verdict.lower()}")
     markers = (
         (allowed_speed_rpm, "-", "#08519c", "allowed (fit)"),

@@ -132,9 +132,10 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         svg = Markup(figures.force_speed_svg(
             figure_id=f"force-speed-{index}",
             region_name=region.name,
-            speeds_rpm=[t.speed_rpm for t in trials],
-            peak_forces=[t.peak_force for t in trials],
-            verdicts=[t.verdict for t in trials],
+            # The fit's data: every measured peak (a trial without impact has none).
+            speeds_rpm=[t.speed_rpm for t in trials if t.peak_measured],
+            peak_forces=[t.peak_force for t in trials if t.peak_measured],
+            verdicts=[t.verdict for t in trials if t.peak_measured],
             grid_rpm=band.speed_rpm if band else (),
             fit_mean=band.mean if band else (),
             confidence_band=(band.confidence_lower, band.confidence_upper) if band else None,
