@@ -84,7 +84,17 @@ class TwinScenario:
     blend_acceleration : float
         [rad/s^2] load-side acceleration of the LSPB blends.
     rest_before_move, record_after_contact : float
-        [s] log time before the move starts, and after the reference reaches the pad.
+        [s] log time before the move starts, and (at least) after the reference reaches the
+        pad.
+    max_record_after_contact : float or None
+        [s] the recording goes on after ``record_after_contact`` until the link is off the pad
+        at the end of both records (the control log, and the device's, which ends up to
+        ``|clock_offset|`` earlier or later on the control clock) with 50 ms to spare, as an
+        operator stops the logger once the arm is free, but at most this long after the
+        reference reaches the pad. A link clamped on the pad is recorded this
+        long: the quasi-static check (force more than 0.5 s after onset) needs the record to
+        outlast every contact by 0.5 s or to end free of contact. None (default):
+        ``record_after_contact + 1.2`` s.
     pad_damping : float
         [s/m] Hunt-Crossley damping of the pad, ``F = K delta (1 + lambda delta')``
         (:mod:`iso15066_report.twin_plant`); 0.5 s/m: restitution about 0.9 at 0.3 m/s.
@@ -143,6 +153,7 @@ class TwinScenario:
     blend_acceleration: float = 30.0
     rest_before_move: float = 0.1
     record_after_contact: float = 0.8
+    max_record_after_contact: float | None = None
     pad_damping: float = 0.5
     pad_stiffness_scatter: float = 0.03
     gearbox_damping_ratio: float = 0.05
@@ -177,10 +188,22 @@ class TwinScenario:
             problems.append(f"online_observer must be 'simple' or 'hosm', got {self.online_observer!r}")
         if self.substeps < 1 or not self.control_period > 0.0:
             problems.append("substeps must be >= 1 and control_period > 0")
+        if not self.longest_record_after_contact >= self.record_after_contact > 0.0:
+            problems.append(
+                "record_after_contact must be positive and at most max_record_after_contact, got "
+                f"{self.record_after_contact} and {self.max_record_after_contact} s"
+            )
         if self.encoder_counts_per_rev < 0 or min(self.current_noise, self.force_noise) < 0.0:
             problems.append("encoder counts and noise levels must not be negative")
         if problems:
             raise ValueError("invalid twin scenario: " + "; ".join(problems))
+
+    @property
+    def longest_record_after_contact(self) -> float:
+        """[s] ``max_record_after_contact``, or ``record_after_contact + 1.2`` when None."""
+        if self.max_record_after_contact is None:
+            return self.record_after_contact + 1.2
+        return self.max_record_after_contact
 
     @property
     def name(self) -> str:
@@ -198,6 +221,29 @@ class TwinScenario:
             acceleration=self.blend_acceleration,
             start_time=self.rest_before_move,
         )
+
+
+def _end_of_record(
+    contact_force: np.ndarray, n_min: int, n_max: int, free: int, lookahead: int = 0
+) -> int:
+    """Number of control samples to keep: the smallest ``n_min <= n <= n_max`` such that the
+    link is off the pad (zero true force) over samples ``n - free`` to ``n + lookahead - 1``
+    (the device, whose record ends up to ``lookahead`` samples later on the control clock, sees
+    that far), else ``n_max``.
+
+    >>> _end_of_record(np.array([0, 5, 5, 0, 0, 0, 5, 0, 0], dtype=float), 2, 9, 2)
+    5
+    >>> _end_of_record(np.array([0, 5, 5, 0, 0, 0, 5, 0, 0], dtype=float), 2, 9, 2, lookahead=2)
+    9
+    >>> _end_of_record(np.array([0, 5, 5, 5, 5, 5, 5], dtype=float), 2, 7, 2)
+    7
+    """
+    touching = np.concatenate(([0], np.cumsum(np.asarray(contact_force) > 0.0)))
+    for n in range(max(n_min, free), n_max + 1):
+        stop = min(n + lookahead, touching.size - 1)
+        if touching[stop] == touching[n - free]:
+            return n
+    return n_max
 
 
 def simulate_trial(
@@ -230,17 +276,18 @@ def simulate_trial(
     pad_angle = math.radians(scenario.pad_angle_deg)
     contact_time = move.time_at(pad_angle)  # raises when the pad is not in the cruise part
     dt = scenario.control_period
-    n_log = int(math.ceil((contact_time + scenario.record_after_contact) / dt))
+    n_min = int(math.ceil((contact_time + scenario.record_after_contact) / dt))
+    n_max = int(math.ceil((contact_time + scenario.longest_record_after_contact) / dt))
 
     # One generator, fixed order of draws: pad scatter, clock offset, current noise, force noise.
     stiffness = region.spring_constant * (1.0 + scenario.pad_stiffness_scatter * rng.standard_normal())
     offset = scenario.clock_offset
     if offset is None:
         offset = float(rng.uniform(-scenario.max_clock_offset, scenario.max_clock_offset))
-    n_sim = n_log + int(math.ceil(max(offset, 0.0) / dt)) + 1  # the device may outlast the log
+    n_sim = n_max + int(math.ceil(max(offset, 0.0) / dt)) + 1  # the device may outlast the log
     current_noise = scenario.current_noise * rng.standard_normal(n_sim)
-    n_force = int(round(n_log * dt * scenario.force_sample_rate))
-    force_noise = scenario.force_noise * rng.standard_normal(n_force)
+    n_force_max = int(round(n_max * dt * scenario.force_sample_rate))
+    force_noise = scenario.force_noise * rng.standard_normal(n_force_max)
 
     plant = plant_params(
         actuator,
@@ -266,9 +313,15 @@ def simulate_trial(
         speed_cutoff=scenario.speed_cutoff,
     )
 
+    n_log = _end_of_record(
+        loop.contact_force, n_min, n_max,
+        free=int(math.ceil((max(-offset, 0.0) + 0.05) / dt)),
+        lookahead=int(math.ceil(max(offset, 0.0) / dt)) + 1,
+    )
+    n_force = int(round(n_log * dt * scenario.force_sample_rate))
     force_t = np.arange(n_force) / scenario.force_sample_rate  # device clock
     true_force = np.interp(force_t + offset, loop.fine_t, loop.fine_force, left=0.0, right=0.0)
-    force = np.round(true_force + force_noise, scenario.force_decimals)
+    force = np.round(true_force + force_noise[:n_force], scenario.force_decimals)
 
     log = slice(0, n_log)
     meta = TrialMeta(

@@ -25,6 +25,7 @@ import html as html_lib
 import io
 import json
 import re
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -183,13 +184,37 @@ def test_terminal_summary_lists_every_region(sample_report: dict[str, Any]) -> N
     assert f'Overall verdict: {sample_report["metrics"]["overall"]["verdict"]}' in out
 
 
-def test_not_measured_quasi_static_force_is_explained_under_the_trial_table() -> None:
-    """Every "not measured" cell of the golden report's trial tables has its explanation in
-    the note under the same table (a reader must not guess why a trial is NOT ASSESSED)."""
-    html_text = (GOLDEN / "sample_report.html").read_text(encoding="utf-8")
+def _cut_csv(path: Path, last_time: float) -> None:
+    """Keep the header and the rows of a trial CSV up to ``last_time`` [s] (its own clock)."""
+    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    kept = [line for line in lines[1:] if float(line.split(",", 1)[0]) <= last_time]
+    path.write_text(lines[0] + "".join(kept), encoding="utf-8")
+
+
+def test_not_measured_quasi_static_force_is_explained_under_the_trial_table(
+        tmp_path: Path) -> None:
+    """Every "not measured" cell of a report's trial tables has its explanation in the note
+    under the same table (a reader must not guess why a trial is NOT ASSESSED).
+
+    The sample's records all end free of contact, so one is cut as a logger stopped too early
+    would: the device record 0.1 s after the first force above 50 N (inside the contact, well
+    within the 0.5 s the quasi-static check needs), the control record 0.2 s later.
+    """
+    campaign = tmp_path / "campaign"
+    shutil.copytree(SAMPLE, campaign)
+    stem = campaign / "abdomen_05000rpm_r1"
+    force_lines = (stem.with_suffix(".force.csv")).read_text(encoding="utf-8").splitlines()[1:]
+    onset = next(float(t) for t, f in (line.split(",") for line in force_lines) if float(f) > 50)
+    _cut_csv(stem.with_suffix(".force.csv"), onset + 0.1)
+    _cut_csv(stem.with_suffix(".csv"), onset + 0.3)
+    out = tmp_path / "out"
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        code = main(["analyze", str(campaign), "-o", str(out), "--format", "html"])
+    assert code == 1  # regions fail as in the golden; the cut trial is NOT ASSESSED, not rejected
+    html_text = (out / "report.html").read_text(encoding="utf-8")
     sections = html_text.split('<section class="region"')[1:]
     with_cell = [s for s in sections if ">not measured<" in s or ", then not measured<" in s]
-    assert with_cell  # the sample has trials whose force record ends in a rebound contact
+    assert with_cell  # the cut abdomen trial's force record ends inside a contact
     for section in with_cell:
         assert '"not measured": the force record ends in contact within 0.5 s' in " ".join(
             section.split())

@@ -275,3 +275,38 @@ def test_contact_force_is_spring_plus_damper_in_compression_only():
     assert contact_force(1.0, 1.0, p) == 0.0  # touch-down: no force jump (Hunt-Crossley)
     assert contact_force(0.99, 1.0, p) == 0.0  # not touching
     assert contact_force(1.01, -20.0, p) == 0.0  # leaving faster than the pad recovers: no pull
+
+
+@pytest.mark.parametrize(
+    ("region", "speed_rpm", "observer", "seed", "offset"),
+    [("chest", 2000.0, "simple", 4, -0.1), ("chest", 4000.0, "simple", 5, 0.12),
+     ("abdomen", 3000.0, "hosm", 4, 0.05), ("abdomen", 5000.0, "hosm", 2, 0.0)],
+)
+def test_the_record_ends_free_of_contact_or_outlasts_a_clamp_by_half_a_second(
+        region, speed_rpm, observer, seed, offset):
+    # The quasi-static check of ISO/TS 15066 needs the force more than 0.5 s after onset, so a
+    # trial must not end in the middle of a contact younger than that. The logger stops once
+    # the link is off the pad at the end of both records (the device's ends |offset| earlier
+    # or later on the control clock), with 50 ms to spare; a link that stays clamped on the pad
+    # (the reference runs on to 270 deg, past the pad at 225 deg) is recorded until
+    # max_record_after_contact (default: 1.2 s after the earliest stop) (the abdomen at 5000 rpm with
+    # seed 2 ends clamped; the other three end free).
+    scenario = TwinScenario(region, speed_rpm, online_observer=observer, seed=seed,
+                            clock_offset=offset)
+    trial = simulate_trial(scenario, observer=ObserverParams(hosm_gain=400.0))
+    contact_time = scenario.move(ACTUATOR).time_at(math.radians(scenario.pad_angle_deg))
+    duration = trial.t[-1] + 1e-3
+    assert contact_time + scenario.record_after_contact - 1e-3 <= duration
+    assert duration <= contact_time + scenario.record_after_contact + 1.2 + 1e-3
+    in_contact = trial.truth.contact_torque > 0.0
+    if in_contact[-1]:
+        # clamped: the last contact began more than 0.5 s before the end, at the maximum length
+        last_free = np.flatnonzero(~in_contact)[-1]
+        assert trial.t[-1] - trial.t[last_free] > 0.5
+        assert duration == pytest.approx(contact_time + scenario.record_after_contact + 1.2,
+                                         abs=2e-3)
+    else:
+        tail = int(round((max(-offset, 0.0) + 0.05) / 1e-3))
+        assert not in_contact[-tail:].any()
+        # the device's last 50 ms hold noise only (0.5 N rms): no contact on its clock either
+        assert np.abs(trial.force[-100:]).max() < 4 * scenario.force_noise
