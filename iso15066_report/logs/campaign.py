@@ -24,23 +24,19 @@ from pathlib import Path
 from typing import Any, Literal
 
 import tomli_w
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model, field_validator
+from pydantic import BaseModel, Field, ValidationError, create_model, field_validator
 
 from ..actuator import ActuatorParams, ControllerParams
 from ..errors import CampaignConfigError, UnknownBodyRegionError
 from ..iso import region_key
 from ..observers import ObserverParams
-from .mapping import DEFAULT_MAPPING, Mapping
+from .mapping import DEFAULT_MAPPING, Mapping, StrictModel
 from .trial import TrialMeta
 
 CAMPAIGN_FILE = "campaign.toml"
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class CampaignInfo(_Strict):
+class CampaignInfo(StrictModel):
     """Who ran the campaign, where, with which measurement device (free text)."""
 
     id: str = "campaign"
@@ -51,7 +47,7 @@ class CampaignInfo(_Strict):
     notes: str = ""
 
 
-class AnalysisSettings(_Strict):
+class AnalysisSettings(StrictModel):
     """Settings of the analysis (impact threshold of DESIGN.md "Metrics", band level)."""
 
     force_threshold_fraction: float = Field(0.05, gt=0.0, lt=1.0)
@@ -59,7 +55,7 @@ class AnalysisSettings(_Strict):
     alpha: float = Field(0.1, gt=0.0, lt=1.0)
 
 
-class ValidationSettings(_Strict):
+class ValidationSettings(StrictModel):
     """Limits used when a trial file is validated and aligned.
 
     Attributes
@@ -97,7 +93,7 @@ class ValidationSettings(_Strict):
     min_alignment_correlation: float = Field(0.5, ge=0.0, le=1.0)
 
 
-class TrialEntry(_Strict):
+class TrialEntry(StrictModel):
     """One row of the ``[trials]`` table: the metadata of one trial file."""
 
     body_region: str
@@ -183,7 +179,7 @@ def _section_model(cls: type) -> type[BaseModel]:
             if f.name in _UPPER:
                 constraints["le"] = _UPPER[f.name]
         fields[f.name] = (kind, Field(f.default, **constraints))
-    return create_model(f"{cls.__name__}Section", __base__=_Strict, **fields)
+    return create_model(f"{cls.__name__}Section", __base__=StrictModel, **fields)
 
 
 _ActuatorSection = _section_model(ActuatorParams)

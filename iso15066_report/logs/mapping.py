@@ -31,11 +31,13 @@ from pydantic import BaseModel, ConfigDict, field_validator, model_validator
 from .units import AngleUnit, ForceUnit, SpeedUnit, TimeUnit, TorqueUnit
 
 
-class _Strict(BaseModel):
+class StrictModel(BaseModel):
+    """A frozen pydantic model that rejects unknown keys (every campaign.toml section)."""
+
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-class Columns(_Strict):
+class Columns(StrictModel):
     """Field (JSON) or column (CSV) names of each signal."""
 
     time: str = "t"
@@ -48,7 +50,7 @@ class Columns(_Strict):
     force: str = "force"
 
 
-class Units(_Strict):
+class Units(StrictModel):
     """Unit of each logged signal (converted to SI by :func:`.units.to_si`)."""
 
     time: TimeUnit = "s"
@@ -60,7 +62,7 @@ class Units(_Strict):
     force: ForceUnit = "N"
 
 
-class Mapping(_Strict):
+class Mapping(StrictModel):
     """Topic, field and column mapping of a campaign (see the module docstring)."""
 
     control_topic: str = "/joint_states"
