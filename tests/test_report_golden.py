@@ -196,6 +196,18 @@ def test_sample_pdf_pages_and_text(sample_report: dict[str, Any], data_regressio
     data_regression.check({"pages": n}, basename="sample_pdf")
 
 
+def test_sample_speeds_are_established_not_provisional(sample_report: dict[str, Any]) -> None:
+    # Every listed trial is present and analysed and nothing blocks the PASS: no speed is
+    # provisional (tests/test_missing_trial_speed.py deletes one trial to see the mark).
+    m = sample_report["metrics"]
+    assert m["overall"]["verdict"] == "PASS" and m["missing_trials"] == []
+    assert not m["overall"]["provisional"] and m["overall"]["provisional_note"] == ""
+    for region in m["regions"]:
+        assert not region["permissible_speed"]["provisional"]
+        assert region["unanalysed_trials"] == [] and region["speed_without_unanalysed"] is None
+    assert "provisional" not in (sample_report["out"] / "report.html").read_text(encoding="utf-8")
+
+
 def test_sample_maximum_speed_is_bracketed_by_tested_speeds_in_every_region(
         sample_report: dict[str, Any]) -> None:
     """The sample is designed as a lab runs it (issue 11): in every region, the limiting one

@@ -19,7 +19,7 @@ from . import observer_evaluation as oe
 from .. import __version__
 from ..actuator.model import ActuatorParams, ControllerParams
 from ..logs.application import ApplicationSection
-from ..logs.discover import missing_trials
+from ..logs.discover import ListedTrial, missing_trials
 from ..observers.estimators import ObserverParams
 from ..record import (
     ActuatorAssessment, NOT_ASSESSED, SCHEMA_VERSION, Analysis, AnalysisParameters, AnalysisSettings,
@@ -33,6 +33,7 @@ from .overall import (missing_trial_blockers, overall_result, per_actuator_resul
 from .compliance import region_assessment
 from .limit_checks import guarded_speed_limit, speed_force_limit
 from .lab_rules import pressure_blockers, region_rules, with_coverage
+from . import provisional
 from .trial_analysis import TrialOutcome
 
 
@@ -80,6 +81,8 @@ class _RegionTask:
     operating_speed_rpm: float | None
     actuator: ActuatorParams = ActuatorParams()
     actuator_name: str | None = None
+    #: (file, speed [rpm]) of the region's listed trials not analysed (absent or rejected).
+    unanalysed: tuple[tuple[str, float], ...] = ()
 
 
 def _assess_region(task: _RegionTask, context: tuple[ObserverParams, AnalysisSettings,
@@ -97,7 +100,8 @@ def _assess_region(task: _RegionTask, context: tuple[ObserverParams, AnalysisSet
                                controller=controller, alpha=settings.alpha,
                                speed_limit=fit_limit, coverage=settings.coverage,
                                confidence=settings.confidence,
-                               operating_speed_rpm=task.operating_speed_rpm)
+                               operating_speed_rpm=task.operating_speed_rpm,
+                               unanalysed=task.unanalysed)
     if guard_note:
         result = dataclasses.replace(
             result, chosen_model_reason=f"{result.chosen_model_reason}; {guard_note}")
@@ -130,11 +134,15 @@ def assemble(
     application: ApplicationSection | None = None,
     region_map: Callable[..., Iterable[RegionResult]] = map,
     actuators: dict[str, ActuatorParams] | None = None,
+    listed: dict[str, ListedTrial | None] | None = None,
 ) -> Analysis:
     """The :class:`Analysis` from per-trial outcomes (any order in, one fixed order out).
 
     ``application`` (campaign.toml ``[application]``) gives each region's operating speed, the
     speed its verdict is about (issue 16); without it every region is characterised.
+    ``listed`` gives the campaign.toml ``[trials]`` row of each missing or rejected file (None:
+    not listed): such a trial might have failed, so its region's permissible speed is capped
+    below its speed and provisional (:mod:`.provisional`).
     ``region_map`` runs :func:`_assess_region` over the regions (``map``, or a process pool's
     ``map``: the regions are independent, their results come back in order).
     ``actuators`` (``[actuators.NAME]``) are assessed separately: a region per actuator and
@@ -148,6 +156,10 @@ def assemble(
                                        limits_file=table.file, limits_sha256=table.sha256)
     outcomes = sorted(outcomes, key=lambda o: _table_order(o.result))
     rejected = tuple(sorted(rejected, key=lambda r: r.path))
+    listed = listed or {}
+    unanalysed = provisional.unanalysed_by_region(
+        listed.get(name) for name in (*missing_trials, *(r.path for r in rejected)))
+    unlisted_rejected = [r.path for r in rejected if listed.get(r.path) is None]
     trials = tuple(o.result for o in outcomes)
     traces = {o.result.source_file: o.trace for o in outcomes}
     heat_maps = {o.result.source_file: o.heat_map for o in outcomes}
@@ -169,7 +181,8 @@ def assemble(
                 operating[region.key] = v_op
             tasks.append(_RegionTask(region, tuple(rows), representative_trace(rows, traces),
                                      {t.source_file: heat_maps.get(t.source_file) for t in rows},
-                                     v_op, params, name))
+                                     v_op, params, name,
+                                     unanalysed.get((name, region.key), ())))
         if application is not None:
             motor_rpms.add(application.motor_rpm(params.gear_ratio, params.lever_arm))
     context = (observer, settings, controller, device)
@@ -180,7 +193,8 @@ def assemble(
                       *plausibility.implausible_blockers(trials),
                       *force_filter.filter_blockers(trials))
     versions = package_versions()
-    regions: list[RegionResult] = list(pending)
+    regions: list[RegionResult] = provisional.mark_regions(list(pending), trials,
+                                                          unlisted_rejected)
     per_actuator = [ActuatorAssessment(
         name=name, parameters=params, design=actuator_design(params, controller),
         overall=with_coverage(mine, overall_result(
@@ -201,6 +215,10 @@ def assemble(
         overall = overall_result(regions, groups[0][1], trials, blockers=blockers)
     else:
         overall = per_actuator_result(regions, per_actuator, blockers)
+        # each actuator's maximum is printed beside the campaign's verdict
+        per_actuator = [dataclasses.replace(a, overall=provisional.label_maximum(
+            a.overall, [r for r in regions if r.actuator == a.name], overall.verdict))
+            for a in per_actuator]
     if actuators:  # the campaign's parameters: the first named actuator's (name order)
         actuator = groups[0][1]
     return Analysis(

@@ -46,7 +46,8 @@ from ..record import (
 from ..standard.iso import BodyRegion, energy_model_speed
 from .operating import operating_verdict
 from .regression import choose_model, fit_both
-from .speed_basis import cap_at_failing_trials, mark_unsupported, refuting_failure_speed
+from .speed_basis import (cap_at_failing_trials, cap_at_missing_trials, mark_unsupported,
+                          refuting_failure_speed)
 from .tolerance import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 
 # The public names of the split-off modules, importable from here as before.
@@ -75,6 +76,7 @@ def region_assessment(
     coverage: float = DEFAULT_COVERAGE,
     confidence: float = DEFAULT_CONFIDENCE,
     operating_speed_rpm: float | None = None,
+    unanalysed: Sequence[tuple[str, float]] = (),
 ) -> RegionResult:
     """Fits, speeds, energy model and verdict of one body region from its trial rows.
 
@@ -85,6 +87,10 @@ def region_assessment(
     checked against the limits in the trial verdicts. The permissible speed is the tolerance
     speed of :func:`~.speed_basis.choose_model`. The verdict is about ``operating_speed_rpm``
     [rpm] (:func:`~.operating.operating_verdict`, issue 16): CHARACTERISED without one.
+    ``unanalysed`` holds (file, speed [rpm]) of the region's trials listed in campaign.toml
+    ``[trials]`` but not analysed (absent or rejected): they might have failed, so the
+    permissible speed is capped below the lowest of their speeds and marked provisional
+    (:func:`~.speed_basis.cap_at_missing_trials`).
     """
     fit_limit = region.transient_force_limit if speed_limit is None else speed_limit
     assessed = [t for t in trials if t.verdict != NOT_ASSESSED]
@@ -101,6 +107,9 @@ def region_assessment(
     failing_rpm = refuting_failure_speed(permissible, assessed)
     # Never at or above a tested speed where a trial fails (re-impacts, quasi-static, pressure).
     permissible = cap_at_failing_trials(permissible, assessed)
+    # Nor at or above a listed speed whose trial was not analysed: it might have failed.
+    present = permissible
+    permissible = cap_at_missing_trials(present, assessed, unanalysed)
     # The fit's other speeds stay as fitted but say where the data refute them.
     fits = tuple(_mark_fit(f, failing_rpm, region.name) for f in fits)  # type: ignore[assignment]
     chosen_fit = fits[0] if chosen == "intercept" else fits[1]
@@ -122,8 +131,9 @@ def region_assessment(
     if verdict != NOT_ASSESSED and unmeasured:
         verdict_reason += f"; {unmeasured} trials not assessed (a check could not be made)"
     trials_verdict = verdict
-    verdict, verdict_reason, above = operating_verdict(trials, permissible, operating_speed_rpm,
-                                                       trials_verdict, verdict_reason)
+    verdict, verdict_reason, above = operating_verdict(
+        trials, permissible, operating_speed_rpm, trials_verdict, verdict_reason,
+        unanalysed=unanalysed, present=present)
     if region.transient_contact_advised_against:
         verdict_reason += "; ISO/TS 15066 advises against transient contact with this region"
     j_hat = actuator.reflected_inertia
@@ -151,6 +161,8 @@ def region_assessment(
         operating_speed_rpm=operating_speed_rpm,
         trials_verdict=trials_verdict,
         characterisation_trials=above,
+        unanalysed_trials=tuple(sorted(unanalysed)),
+        speed_without_unanalysed=present if unanalysed else None,
         energy_model=energy_model_speed(region, controller.virtual_inertia(j_hat),
                                         actuator.lever_arm, actuator.gear_ratio,
                                         force_limit=fit_limit),

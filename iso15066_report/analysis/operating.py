@@ -56,6 +56,9 @@ def operating_verdict(
     operating_speed_rpm: float | None,
     trials_verdict: Verdict,
     trials_reason: str,
+    *,
+    unanalysed: Sequence[tuple[str, float]] = (),
+    present: SpeedBound | None = None,
 ) -> tuple[RegionVerdict, str, tuple[str, ...]]:
     """The region verdict, its reason and the characterisation trials (above v_op).
 
@@ -69,6 +72,13 @@ def operating_verdict(
         [rpm] v_op, the application's operating motor speed for the region.
     trials_verdict, trials_reason : str
         The verdict of every trial at its own speed and its reason (the characterisation).
+    unanalysed : sequence of (str, float)
+        (file, speed [rpm]) of the region's trials listed in campaign.toml ``[trials]`` but
+        not analysed (absent or rejected); ``permissible`` is then capped below them
+        (provisional) and ``present`` is the speed the analysed trials give. An operating speed
+        above ``present`` FAILs as it would without them (the analysed data already put
+        it above the permissible speed); one between ``permissible`` and ``present`` cannot be
+        validated: CHARACTERISED, never PASS, until they are run.
     """
     if trials_verdict == NOT_ASSESSED:
         return NOT_ASSESSED, trials_reason, ()
@@ -89,9 +99,21 @@ def operating_verdict(
         return FAIL, (f"{len(failing)} of {len(confirming)} trials at or below the operating "
                       f"speed {_rpm(v_op)} exceed a limit (worst: {worst.trial_id} at "
                       f"{_rpm(worst.speed_rpm)}){marked}"), above
-    if permissible.speed_rpm is not None and v_op > permissible.speed_rpm:
+    established = present if unanalysed and present is not None else permissible
+    if established.speed_rpm is not None and v_op > established.speed_rpm:
+        given = " the analysed trials give" if unanalysed else ""
         return FAIL, (f"the operating speed {_rpm(v_op)} is above the maximum permissible "
-                      f"speed {_rpm(permissible.speed_rpm)}{marked}"), above
+                      f"speed{given} {_rpm(established.speed_rpm)}{marked}"), above
+    if unanalysed and (permissible.speed_rpm is None or v_op > permissible.speed_rpm):
+        names = sorted(name for name, _ in unanalysed)
+        capped = (f"the region is provisionally {up_to}, below the operating speed"
+                  if permissible.speed_rpm is not None else
+                  "no permissible speed is given for now")
+        return CHARACTERISED_REGION, (
+            f"the operating speed {_rpm(v_op)} cannot be validated: {', '.join(names)} "
+            f"{'is' if len(names) == 1 else 'are'} listed in campaign.toml [trials] but not "
+            f"analysed (absent or rejected) and might have failed, so {capped}; run the missing "
+            f"trials{marked}"), above
     if permissible.speed_rpm is None:
         return CHARACTERISED_REGION, (
             f"the operating speed {_rpm(v_op)} cannot be validated: {up_to}{marked}"), above

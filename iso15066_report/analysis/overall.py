@@ -15,6 +15,7 @@ from ..record import (
 )
 from ..standard.iso import BODY_REGIONS, RAD_PER_S_PER_RPM
 from .operating import CHARACTERISED_REGION, OPERATING_SPEED_NOT_CONFIRMED, permissible_words
+from .provisional import label_maximum
 from .regression import extrapolation_note
 
 
@@ -183,6 +184,8 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
     could otherwise raise the headline), those regions are named in
     ``regions_without_bound`` and each adds a ``speed_not_determined`` blocker (INCOMPLETE,
     exit code 4). Load speed is motor speed / i; contact speed is ``l * load speed`` [m/s].
+    The maximum is marked provisional when a region's speed is or the campaign is INCOMPLETE
+    (:func:`~.provisional.label_maximum`).
     When the maximum comes from an extrapolated bound, ``extrapolated`` is set and ``note``
     says beyond which tested speed of the limiting region (its assessed ``trials``, the
     regression's data; without them, the bound's own note). ``blockers`` are the reasons found
@@ -214,7 +217,7 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
         point_note = point_bound.note.split("; ")[-1]  # type: ignore[union-attr]
     blockers = (*blockers, *speed_not_determined_blockers(assessed),
                 *operating_speed_blockers(assessed))
-    return OverallResult(
+    return label_maximum(OverallResult(
         verdict=overall_verdict([r.verdict for r in regions], blockers),
         basis="tolerance_speed",
         status=status,  # type: ignore[arg-type]
@@ -232,7 +235,7 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
         point_unsupported=point_unsupported,
         point_note=point_note,
         blockers=tuple(blockers),
-    )
+    ), assessed)
 
 
 def per_actuator_result(regions: Sequence[RegionResult],

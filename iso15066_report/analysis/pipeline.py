@@ -25,7 +25,7 @@ from . import metrics
 from ..errors import CampaignConfigError
 from ..logs import CAMPAIGN_FILE, CampaignConfig, load_campaign_config
 from ..logs.csv_format import force_csv_path
-from ..logs.discover import discover_trial_files, missing_trials, skipped_files
+from ..logs.discover import discover_trial_files, listed_trial, missing_trials, skipped_files
 from ..logs.pressure_map import pressure_map_path
 from ..logs.settings_table import settings_rows
 from ..observers.estimators import ObserverParams
@@ -295,10 +295,13 @@ def run_analysis(
         actuator, controller = config.actuator, config.controller
         if first is not None:
             actuator, controller = first.actuator, first.controller
+        missing = missing_trials(config, files)
+        # whose region (and actuator) each trial not analysed concerns: its [trials] row
+        listed = {name: listed_trial(config, name) for name in (*missing, *rejected_paths)}
         return assemble(kept, out, actuator=actuator, controller=controller,
                         observer=observer, settings=settings,
                         campaign=_campaign_info(config, folder), inputs=inputs,
-                        skipped=side.skipped, missing_trials=missing_trials(config, files),
+                        skipped=side.skipped, missing_trials=missing, listed=listed,
                         limits=table, device=device,
                         application=getattr(config, "application", None),
                         region_map=region_map,

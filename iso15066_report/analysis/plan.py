@@ -22,6 +22,10 @@ A region whose trials fail at a tested speed at or below the fit's point estimat
 failing speed cannot raise it, so its plan is the midpoint between the cap and the failing speed
 and the confirmation, and the note says what must change to go higher.
 
+A region with trials listed in campaign.toml ``[trials]`` but not analysed (absent or rejected)
+runs them **first** (purpose "missing"): its permissible speed is provisional and capped below
+them until they are; the rest of its plan stands on the speed the analysed trials give.
+
 A region whose data give no rising fit gets a **starting design** instead: 0.7, 1.0 and 1.3 x a
 prior estimate of the crossing (the line through the origin of its data, else the energy model
 Eq. 1-3 with the lower of the two inertias), ``repetitions`` trials each.
@@ -44,6 +48,7 @@ import numpy as np
 
 from ..record import Analysis, NextTests, PlannedPoint, RegionPlan, RegionResult
 from .plan_command import simulate_command
+from .plan_missing import missing_first
 from .speed_basis import lowest_failing_speed
 from .tolerance import design_inverse, leverage
 from .plan_design import (
@@ -200,6 +205,12 @@ def _pass_probability(fit: LineFit, x: np.ndarray, speed: float, allowed: float,
 def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repetitions: int,
                 confirmation_repetitions: int) -> RegionPlan:
     """The next tests of one region (see the module docstring)."""
+    if region.unanalysed_trials:  # those first, then the plan of the analysed trials' speed
+        present = region.speed_without_unanalysed or region.permissible_speed
+        later = plan_region(analysis, dataclasses.replace(
+            region, permissible_speed=present, unanalysed_trials=()), budget=budget,
+            repetitions=repetitions, confirmation_repetitions=confirmation_repetitions)
+        return missing_first(analysis, region, later, confirmation_repetitions)
     alpha, coverage, confidence = levels(analysis)
     limit, limit_name = speed_limit(region)
     x, y = fit_points(analysis, region)

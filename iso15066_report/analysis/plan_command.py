@@ -63,6 +63,8 @@ def simulate_command(analysis: Analysis, regions: Sequence[RegionPlan], folder: 
         counts = {}
     for plan in regions:
         for p in plan.points:
+            if p.purpose == "missing" and words is not None and not planned_only:
+                continue  # the twin's own command already lists the trials missing here
             counts.setdefault(plan.key, Counter())[p.speed_rpm] += p.repetitions
     order = [k for k in dict.fromkeys([t.body_region for t in analysis.trials] + list(counts))
              if counts.get(k)]

@@ -120,18 +120,111 @@ def cap_at_failing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
     why = (f"trials fail at {lowest_fail:.0f} rpm (worst: {worst.trial_id}), below the fit's "
            f"bound of {permissible.speed_rpm:.0f} rpm (the fit takes first impacts; a re-impact, "
            "the quasi-static force or the pressure can fail below it)")
+    cap = highest_passing_speed_below(lowest_fail, trials)
+    if cap is None:
+        return SpeedBound("not determined", None,
+                          f"{why}; no lower tested speed where every trial passes: test lower")
+    return SpeedBound("bounded", cap,
+                      f"{why}; so it is capped at {cap:.0f} rpm, the highest tested speed below "
+                      "them where every trial passes (conservative)")
+
+
+def highest_passing_speed_below(speed_rpm: float, trials: Sequence[TrialResult]) -> float | None:
+    """[rpm] the highest tested speed strictly below ``speed_rpm`` at which every one of
+    ``trials`` (the assessed ones) passes, or None: where a permissible speed the data refute
+    (or cannot confirm) at ``speed_rpm`` is capped.
+
+    >>> from types import SimpleNamespace
+    >>> rows = [SimpleNamespace(speed_rpm=s, verdict=v) for s, v in
+    ...         ((300.0, "PASS"), (350.0, "FAIL"), (400.0, "PASS"), (500.0, "FAIL"))]
+    >>> highest_passing_speed_below(500.0, rows), highest_passing_speed_below(400.0, rows)
+    (400.0, 300.0)
+    >>> highest_passing_speed_below(300.0, rows) is None
+    True
+    """
     by_speed: dict[float, list[TrialResult]] = {}
     for t in trials:
         by_speed.setdefault(t.speed_rpm, []).append(t)
     passing = [s for s, rows in by_speed.items()
-               if s < lowest_fail and all(t.verdict == PASS for t in rows)]
-    if not passing:
+               if s < speed_rpm and all(t.verdict == PASS for t in rows)]
+    return float(max(passing)) if passing else None
+
+
+def _files_words(names: Sequence[str]) -> str:
+    shown = ", ".join(names[:5]) + (f" and {len(names) - 5} more" if len(names) > 5 else "")
+    return f"{shown} {'is' if len(names) == 1 else 'are'}"
+
+
+def cap_at_missing_trials(permissible: SpeedBound, trials: Sequence[TrialResult],
+                          missing: Sequence[tuple[str, float]]) -> SpeedBound:
+    """The permissible speed when trials listed in campaign.toml ``[trials]`` were not analysed
+    (the file absent or rejected): ``missing`` holds their (file, speed [rpm]).
+
+    A trial that was not analysed might have failed. It is treated as a failing trial is by
+    :func:`cap_at_failing_trials`: when the lowest missing speed v_m lies at or below the
+    speed, the speed is capped at the highest tested speed below v_m where every assessed
+    trial passes (at those speeds every listed trial is present), or "not determined" when
+    there is none. Below v_m the speed is not capped (a failure there would not refute it),
+    but the fit stands on fewer trials than listed. Either way the result is marked
+    :attr:`~SpeedBound.provisional`: the note names the files and says that running them may
+    raise the speed back (to the speed the trials present give, when they pass).
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> rows = [SimpleNamespace(speed_rpm=s, verdict="PASS") for s in (300.0, 400.0, 400.0)]
+    >>> capped = cap_at_missing_trials(SpeedBound("bounded", 400.0), rows, [("r2.mcap", 400.0)])
+    >>> capped.speed_rpm, capped.provisional
+    (300.0, True)
+    >>> cap_at_missing_trials(SpeedBound("bounded", 350.0), rows, [("r.mcap", 500.0)]).speed_rpm
+    350.0
+    >>> cap_at_missing_trials(SpeedBound("bounded", 400.0), rows, [("r.mcap", 300.0)]).status
+    'not determined'
+    >>> cap_at_missing_trials(SpeedBound("bounded", 400.0), rows, []).provisional
+    False
+    """
+    if not missing:
+        return permissible
+    names = sorted(name for name, _ in missing)
+    lowest = min(speed for _, speed in missing)
+    at_lowest = sorted(name for name, speed in missing if speed == lowest)
+    listed = (f"provisional: {_files_words(names)} listed in campaign.toml [trials] but not "
+              "analysed (absent or rejected), and might have failed")
+    present = _speed_words(permissible)
+    if permissible.speed_rpm is None or permissible.speed_rpm < lowest:
+        gives = (f"which give {present}" if permissible.speed_rpm is not None else
+                 f"which give no permissible speed ({permissible.status})")
+        why = (f"{listed}; the speed stands on the trials present, {gives}; running the "
+               "missing trials settles it (their forces may move the fit)")
+        return provisional(permissible, why)
+    why = (f"{listed}; the lowest at {lowest:.0f} rpm ({', '.join(at_lowest)}), at or below "
+           f"the {present} the trials present give")
+    if permissible.note:  # why the trials present give that speed (e.g. failing trials' cap)
+        why = f"{permissible.note}; {why}"
+    cap = highest_passing_speed_below(lowest, trials)
+    if cap is None:
         return SpeedBound("not determined", None,
-                          f"{why}; no lower tested speed where every trial passes: test lower")
-    cap = max(passing)
-    return SpeedBound("bounded", float(cap),
+                          f"{why}; no lower tested speed where every trial is present and "
+                          "passes, so no permissible speed is given; running the missing "
+                          f"trials may raise it back to {present}", provisional=True)
+    return SpeedBound("bounded", cap,
                       f"{why}; so it is capped at {cap:.0f} rpm, the highest tested speed below "
-                      "them where every trial passes (conservative)")
+                      f"{lowest:.0f} rpm where every trial is present and passes (conservative); "
+                      f"running the missing trials may raise it back to {present}",
+                      provisional=True)
+
+
+def provisional(bound: SpeedBound, why: str) -> SpeedBound:
+    """``bound`` marked :attr:`~SpeedBound.provisional`, ``why`` added to its note (once).
+
+    >>> b = provisional(SpeedBound("bounded", 3408.0), "provisional: pressure not assessed")
+    >>> b.provisional, b.speed_rpm, b.note
+    (True, 3408.0, 'provisional: pressure not assessed')
+    """
+    parts = [part for part in bound.note.split("; ") if part]
+    note = "; ".join(parts + [why]) if why not in bound.note else bound.note
+    return SpeedBound(bound.status, bound.speed_rpm, note, bound.extrapolated, bound.unsupported,
+                      True)
 
 
 def lowest_failing_speed(trials: Sequence[TrialResult]) -> float | None:

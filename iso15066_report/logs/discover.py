@@ -109,6 +109,31 @@ def skipped_files(folder: Path) -> list[SkippedFile]:
     return out
 
 
+@dataclass(frozen=True)
+class ListedTrial:
+    """What campaign.toml ``[trials]`` says of one trial file, for a trial that was not
+    analysed (absent or rejected): whose region and speed its missing data concern.
+
+    ``actuator`` is the named actuator (``[actuators.NAME]``) it was run with, None for the
+    campaign's single unnamed ``[actuator]``; ``speed_rpm`` [rpm] the commanded motor speed.
+    """
+
+    file: str
+    body_region: str
+    speed_rpm: float
+    actuator: str | None
+
+
+def listed_trial(config: CampaignConfig, file_name: str) -> ListedTrial | None:
+    """The ``[trials]`` row of ``file_name`` (by name, else by stem) as a :class:`ListedTrial`,
+    or None when the table does not list it (its region is then unknown)."""
+    entry = config.trial_entry(Path(file_name).name)
+    if entry is None:
+        return None
+    actuator, _ = config.actuator_for(entry.actuator, file_name)
+    return ListedTrial(file_name, entry.body_region, float(entry.speed_rpm), actuator)
+
+
 def missing_trials(config: CampaignConfig, files: list[Path]) -> list[str]:
     """Keys of ``[trials]`` whose file is not among ``files`` (by name, else by stem, the
     lookup of :meth:`CampaignConfig.trial_entry`), sorted."""

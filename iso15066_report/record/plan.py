@@ -20,9 +20,10 @@ class PlannedPoint(_Serialisable):
         [rpm] commanded motor speed.
     repetitions : int
         Trials at this speed.
-    purpose : {"bracket", "design", "confirmation"}
-        Bracketing the limit crossing, the design that shrinks the bound at the limit, or the
-        confirmation set at the chosen speed.
+    purpose : {"missing", "bracket", "design", "confirmation"}
+        A trial listed in campaign.toml ``[trials]`` but not analysed (absent or rejected),
+        to run first; bracketing the limit crossing, the design that shrinks the bound at the
+        limit, or the confirmation set at the chosen speed.
     predicted_force : float or None
         [N] today's fit at this speed (None without a fit).
     note : str
@@ -31,7 +32,7 @@ class PlannedPoint(_Serialisable):
 
     speed_rpm: float
     repetitions: int
-    purpose: Literal["bracket", "design", "confirmation"]
+    purpose: Literal["missing", "bracket", "design", "confirmation"]
     predicted_force: float | None
     note: str = ""
 

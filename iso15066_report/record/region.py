@@ -84,6 +84,15 @@ class RegionResult(_Serialisable):
         characterisation; ``verdict`` is about the operating speed (issue 16).
     characterisation_trials : tuple of str
         Trials above the operating speed: characterisation, shown but not failing the verdict.
+    unanalysed_trials : tuple of (str, float)
+        (file, commanded speed [rpm]) of the trials listed for this region (and actuator) in
+        campaign.toml ``[trials]`` that were not analysed: absent or rejected. Each might have
+        failed, so ``permissible_speed`` is capped below the lowest of their speeds and marked
+        provisional.
+    speed_without_unanalysed : SpeedBound or None
+        [rpm] the permissible speed the analysed trials alone give (before that cap): what
+        running the missing trials may raise it back to when they pass. None when no listed
+        trial of the region is missing.
     """
 
     key: str
@@ -124,6 +133,8 @@ class RegionResult(_Serialisable):
     #: permissible speed depends on it); ``name`` then ends with it ("Chest, actuator A").
     #: None for the campaign's single unnamed ``[actuator]``.
     actuator: str | None = None
+    unanalysed_trials: tuple[tuple[str, float], ...] = ()
+    speed_without_unanalysed: SpeedBound | None = None
 
     def fit(self, model: ModelName) -> ForceSpeedFit:
         """The fit of one model (``"intercept"`` or ``"origin"``)."""
@@ -208,6 +219,12 @@ class OverallResult(_Serialisable):
     force_verdict, pressure_verdict : str
         What the verdict covers (issue 10): the assessed regions' force verdicts combined, and
         their pressure verdicts (NOT ASSESSED when any assessed region's pressure was not).
+    provisional : bool
+        True when ``motor_speed_rpm`` is given but not established: an assessed region's
+        permissible speed is provisional (:attr:`SpeedBound.provisional`), or the campaign is
+        INCOMPLETE. Every output prints the maximum as provisional then.
+    provisional_note : str
+        Why, in one sentence (printed under the maximum); empty otherwise.
     """
 
     verdict: OverallVerdict
@@ -229,3 +246,5 @@ class OverallResult(_Serialisable):
     blockers: tuple[Blocker, ...] = ()
     force_verdict: Verdict = "NOT ASSESSED"
     pressure_verdict: Verdict = "NOT ASSESSED"
+    provisional: bool = False
+    provisional_note: str = ""

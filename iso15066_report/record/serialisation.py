@@ -19,7 +19,10 @@ from pydantic import TypeAdapter, ValidationError
 #: ``raw_peak_force`` of impacts and trials, ``TrialResult.force_filter_findings``) and the
 #: ``InputFile.status`` "limits". 4: named actuators (``TrialResult.actuator``,
 #: ``RegionResult.actuator``, ``Analysis.actuators``, ``OverallResult.status`` "per actuator").
-SCHEMA_VERSION = 4
+#: 5: speeds on incomplete data (``SpeedBound.provisional``, ``RegionResult.unanalysed_trials``
+#: and ``speed_without_unanalysed``, ``OverallResult.provisional`` and ``provisional_note``,
+#: ``PlannedPoint.purpose`` "missing").
+SCHEMA_VERSION = 5
 
 
 _T = TypeVar("_T", bound="_Serialisable")

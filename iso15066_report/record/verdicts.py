@@ -61,6 +61,14 @@ class SpeedBound(_Serialisable):
         the quasi-static force or the pressure fails below it). Never a speed to confirm by a
         test; ``note`` names the failing speed. The permissible speed itself is capped instead
         (:func:`~iso15066_report.analysis.speed_basis.cap_at_failing_trials`).
+    provisional : bool
+        True when the speed stands on data known to be incomplete for its region: a trial
+        listed in campaign.toml ``[trials]`` is absent or rejected (the speed is then capped
+        below the lowest such trial's speed, :func:`~iso15066_report.analysis.speed_basis.
+        cap_at_missing_trials`), or a blocker concerns the region's data (an implausible
+        measurement, a force-filter finding, the pressure not assessed, a model mismatch, a
+        rejected file of unknown region). Not an established speed: every output prints it
+        as provisional; ``note`` names what is missing and what settles it.
     """
 
     status: BoundStatus
@@ -68,6 +76,7 @@ class SpeedBound(_Serialisable):
     note: str = ""
     extrapolated: bool = False
     unsupported: bool = False
+    provisional: bool = False
 
     @property
     def is_number(self) -> bool:

@@ -21,6 +21,8 @@ from .method_view import coverage_line, device_rows, method_rows, rule_rows
 from .region_view import region_view
 from .speed_words import (
     EXTRAPOLATED_MARK,
+    PROVISIONAL_LEGEND,
+    PROVISIONAL_WORDS,
     UNSUPPORTED_LEGEND,
     UNSUPPORTED_MARK,
     band_level,
@@ -96,9 +98,12 @@ def build_view(analysis: Analysis) -> ReportView:
         coverage=coverage_line(analysis.overall.force_verdict, analysis.overall.pressure_verdict),
         device_rows=device_rows(analysis.parameters.device),
         method_rows=method_rows(analysis),
-        summary_legend=(UNSUPPORTED_LEGEND if any(
-            b.unsupported for r in analysis.regions
-            for b in (r.permissible_speed, r.allowed_speed, r.conservative_speed)) else ""),
+        summary_legend=" ".join(filter(None, (
+            UNSUPPORTED_LEGEND if any(
+                b.unsupported for r in analysis.regions
+                for b in (r.permissible_speed, r.allowed_speed, r.conservative_speed)) else "",
+            PROVISIONAL_LEGEND if any(r.permissible_speed.provisional
+                                      for r in analysis.regions) else ""))),
     )
 
 
@@ -250,7 +255,8 @@ def _speed_rows(analysis: Analysis, overall: OverallResult, actuator: str | None
     else:
         rows += [
             (f"{prefix}Motor speed", number(overall.motor_speed_rpm, 0, "rpm")
-             + (EXTRAPOLATED_MARK if overall.extrapolated else "")),
+             + (EXTRAPOLATED_MARK if overall.extrapolated else "")
+             + (PROVISIONAL_WORDS if overall.provisional else "")),
             (f"{prefix}Load (joint) speed", number(overall.load_speed_rpm, 2, "rpm")),
             (f"{prefix}Contact-point speed", number(overall.contact_speed, 3, "m/s")),
         ]
@@ -310,6 +316,8 @@ def max_speed_notes(analysis: Analysis, *, point: bool = True) -> tuple[str, ...
 def _notes(overall: OverallResult, point: bool) -> tuple[str, ...]:
     fallback = "extrapolated beyond the tested speeds: confirm by a test at this speed"
     notes = []
+    if overall.provisional and overall.motor_speed_rpm is not None:
+        notes.append(overall.provisional_note)
     if overall.extrapolated and overall.motor_speed_rpm is not None:
         notes.append(f"{EXTRAPOLATED_MARK} The maximum permissible speed is "
                      f"{overall.note or fallback}.")

@@ -131,6 +131,7 @@ def force_speed_svg(
     tolerance_upper: Sequence[float] = (),
     tolerance_speed_rpm: float | None = None,
     tolerance_label: str = "",
+    permissible_label: str = "permissible (tolerance bound)",
     reimpact_speeds_rpm: Sequence[float] = (),
     reimpact_forces: Sequence[float] = (),
     reimpact_verdicts: Sequence[str] = (),
@@ -169,6 +170,9 @@ def force_speed_svg(
         [rpm] where it reaches the limit: the region's permissible speed (None: not drawn).
     tolerance_label : str
         Its level in words, e.g. ``"95 % of contacts, 90 % confidence"``.
+    permissible_label : str
+        The legend's words for the line at ``tolerance_speed_rpm`` (the region's permissible
+        speed; "provisional" when it stands on incomplete data).
     reimpact_speeds_rpm, reimpact_forces, reimpact_verdicts : sequence
         [rpm], [N], verdict of each later impact (re-impacts): open triangles, not in the fit.
     operating_speed_rpm : float or None
@@ -211,7 +215,7 @@ def force_speed_svg(
                          edgecolors=VERDICT_COLOURS[verdict], linewidths=0.9, zorder=3,
                          label=f"re-impact (not fitted), {verdict.lower()}")
     markers = (
-        (tolerance_speed_rpm, "-", "#e31a1c", "permissible (tolerance bound)"),
+        (tolerance_speed_rpm, "-", "#e31a1c", permissible_label),
         (allowed_speed_rpm, "-", "#08519c", "fit reaches limit"),
         (conservative_speed_rpm, ":", "#6a3d9a", f"one-sided {one_sided} prediction bound"),
         (energy_model_speed_rpm, "-.", "#33a02c", "energy model Eq. 1-3"),

@@ -6,7 +6,8 @@ from __future__ import annotations
 from ..record import NextTests, PlannedPoint, RegionPlan
 from .view import MISSING, NBSP, PlanPointRow, PlanRegionRow, PlanView, number, percent
 
-PURPOSE_WORDS = {"bracket": "bracket", "design": "design", "confirmation": "confirmation"}
+PURPOSE_WORDS = {"missing": "missing: run first", "bracket": "bracket", "design": "design",
+                 "confirmation": "confirmation"}
 
 
 def _speed(value: float | None) -> str:

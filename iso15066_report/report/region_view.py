@@ -18,6 +18,8 @@ from .observer_view import observer_caption, observer_notes, observer_rows
 from .view import MISSING, NBSP, RegionView, Row, TrialRow, number
 from .text import cut, strip_controls
 from .speed_words import (
+    PROVISIONAL_LEGEND,
+    PROVISIONAL_WORDS,
     UNSUPPORTED_LEGEND,
     band_level,
     extrapolated_legend,
@@ -84,6 +86,7 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
     speed_rows: tuple[Row, ...] = (
         (f"Maximum permissible speed (one-sided tolerance bound, {tolerance_level(analysis)})",
          speed(region.permissible_speed)),
+        *_unanalysed_rows(region),
         ("Operating speed ([application])",
          number(region.operating_speed_rpm, 0, "rpm") if region.operating_speed_rpm is not None
          else "not given: characterised"),
@@ -142,6 +145,9 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
             tolerance_upper=band.tolerance_upper if band else (),
             tolerance_speed_rpm=region.permissible_speed.speed_rpm,
             tolerance_label=tolerance_level(analysis),
+            permissible_label="permissible" + (PROVISIONAL_WORDS
+                                               if region.permissible_speed.provisional else
+                                               " (tolerance bound)"),
             operating_speed_rpm=region.operating_speed_rpm,
             grid_rpm=band.speed_rpm if band else (),
             fit_mean=band.mean if band else (),
@@ -168,7 +174,8 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
     speed_legend = " ".join(filter(None, (
         extrapolated_legend(tested_assessed)
         if any(b.extrapolated and not b.unsupported for b in shown_bounds) else "",
-        UNSUPPORTED_LEGEND if any(b.unsupported for b in shown_bounds) else "")))
+        UNSUPPORTED_LEGEND if any(b.unsupported for b in shown_bounds) else "",
+        PROVISIONAL_LEGEND if region.permissible_speed.provisional else "")))
     fit_legend = " ".join(filter(None, (
         extrapolated_legend(tested_assessed)
         if any(b.extrapolated and not b.unsupported for b in fit_bounds) else "",
@@ -296,6 +303,22 @@ def _location_rows(trials: tuple[TrialResult, ...] | list[TrialResult]) -> tuple
         if limit is not None:
             rows.append((f"Quasi-static pressure limit ({number_})",
                          number(limit / 1e4, 0, "N/cm²")))
+    return tuple(rows)
+
+
+def _unanalysed_rows(region: RegionResult) -> tuple[Row, ...]:
+    """The region's trials listed in campaign.toml [trials] but not analysed, and the speed
+    the analysed trials alone give (what running them may raise the provisional one back to)."""
+    if not region.unanalysed_trials:
+        return ()
+    speeds = sorted({rpm for _, rpm in region.unanalysed_trials})
+    # the files are named in the speed's note above (a file name would not fit this column)
+    rows: list[Row] = [("Listed trials not analysed (absent or rejected)",
+                        f"{len(region.unanalysed_trials)}, at "
+                        + ", ".join(number(rpm, 0, "rpm") for rpm in speeds))]
+    if region.speed_without_unanalysed is not None:
+        rows.append(("Permissible speed of the analysed trials alone (not established)",
+                     speed(region.speed_without_unanalysed)))
     return tuple(rows)
 
 

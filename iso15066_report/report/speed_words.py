@@ -23,6 +23,17 @@ UNSUPPORTED_LEGEND = (
     "the permissible speed always lies below the failing speed.")
 
 
+#: Appended to a permissible speed that stands on incomplete data (:attr:`SpeedBound.provisional`):
+#: never printed in the words of an established speed; followed by :data:`PROVISIONAL_LEGEND`.
+PROVISIONAL_WORDS = " (provisional)"
+PROVISIONAL_LEGEND = (
+    "(provisional) The speed stands on incomplete data: a trial listed in campaign.toml "
+    "[trials] is missing or was rejected (the speed is then capped below the lowest such "
+    "trial's speed, which might have failed), or a reason listed with the verdict concerns the "
+    "region's data. It is not an established permissible speed; the region page names what is "
+    "missing, and running or resolving it may raise the speed back.")
+
+
 def region_name(key: str) -> str:
     """Printed name of a region key (the key itself when the table does not know it).
 
@@ -36,10 +47,13 @@ def region_name(key: str) -> str:
 def speed(bound: SpeedBound) -> str:
     """A :class:`SpeedBound` as printed: ``"6286 rpm"`` or the reason there is no number.
 
-    A speed outside the tested range carries :data:`EXTRAPOLATED_MARK` (``"6286 rpm*"``).
+    A speed outside the tested range carries :data:`EXTRAPOLATED_MARK` (``"6286 rpm*"``), one
+    on incomplete data :data:`PROVISIONAL_WORDS` (``"300 rpm (provisional)"``).
 
     >>> speed(SpeedBound("bounded", 6285.7)), speed(SpeedBound("not bounded", None))
     ('6286\\xa0rpm', 'not bounded')
+    >>> speed(SpeedBound("bounded", 300.0, provisional=True))
+    '300\\xa0rpm (provisional)'
     """
     if bound.status == "exceeded at zero speed":
         return f"0{NBSP}rpm (limit exceeded at 0 rpm)"
@@ -47,7 +61,8 @@ def speed(bound: SpeedBound) -> str:
         return bound.status
     mark = (UNSUPPORTED_MARK if bound.unsupported else
             EXTRAPOLATED_MARK if bound.extrapolated else "")
-    return number(bound.speed_rpm, 0, "rpm") + mark
+    return (number(bound.speed_rpm, 0, "rpm") + mark
+            + (PROVISIONAL_WORDS if bound.provisional else ""))
 
 
 def extrapolated_legend(tested_rpm: tuple[float, ...] = ()) -> str:

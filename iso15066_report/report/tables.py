@@ -54,7 +54,8 @@ REGION_COLUMNS: tuple[str, ...] = (
     "allowed_speed_rpm", "allowed_speed_status", "confidence_speed_rpm",
     "conservative_speed_rpm", "conservative_speed_status", "energy_model_speed_rpm",
     "energy_model_contact_speed_m_per_s", "transient_contact_advised_against",
-    "permissible_speed_rpm", "permissible_speed_status", "basis", "basis_reason",
+    "permissible_speed_rpm", "permissible_speed_status", "permissible_speed_provisional",
+    "permissible_speed_note", "unanalysed_trials", "basis", "basis_reason",
     "tolerance_coverage", "tolerance_confidence",
 ) + tuple(f"{model}_{column}" for model in ("intercept", "origin") for column in _MODEL_COLUMNS)
 
@@ -183,7 +184,8 @@ def _region_row(analysis: Analysis, r: RegionResult) -> list[Any]:
         r.energy_model.motor_speed_rpm, r.energy_model.contact_speed,
         r.transient_contact_advised_against,
         r.permissible_speed.speed_rpm, r.permissible_speed.status,
-        analysis.overall.basis, r.chosen_model_reason, settings.coverage,
+        r.permissible_speed.provisional, r.permissible_speed.note,
+        ";".join(name for name, _ in r.unanalysed_trials), analysis.overall.basis, r.chosen_model_reason, settings.coverage,
         settings.confidence,
         *_model_cells(_fit_of(r, "intercept")), *_model_cells(_fit_of(r, "origin")),
     ]

@@ -8,8 +8,8 @@ from ..exit_codes import (EXIT_CHARACTERISED, EXIT_FAIL, EXIT_INCOMPLETE, EXIT_I
                           EXIT_PASS)
 from .assemble import (application_rows, basis_words, judged_limit, max_speed_notes,
                        not_determined_words)
-from .speed_words import (EXTRAPOLATED_MARK, UNSUPPORTED_LEGEND, extrapolated_legend, region_name,
-                          speed)
+from .speed_words import (EXTRAPOLATED_MARK, PROVISIONAL_LEGEND, PROVISIONAL_WORDS,
+                          UNSUPPORTED_LEGEND, extrapolated_legend, region_name, speed)
 from .view import NBSP, number
 
 _HEADER = ("Body region", "Trials", "Max force", "Limit", "Permissible speed", "Fit at limit",
@@ -50,6 +50,8 @@ def summary_table(analysis: Analysis) -> str:
         lines.append(_plain(extrapolated_legend()))
     if any(b.unsupported for b in shown):
         lines.append(_plain(UNSUPPORTED_LEGEND))
+    if any(b.provisional for b in shown):
+        lines.append(_plain(PROVISIONAL_LEGEND))
     if any(r.characterisation_trials for r in analysis.regions):
         lines.append("Max force: over all trials, characterisation trials above the operating "
                      "speed included; the verdict is about the operating speed.")
@@ -69,7 +71,8 @@ def summary_table(analysis: Analysis) -> str:
             limiting = region_name(maximum.limiting_region) if maximum.limiting_region else "?"
             lines.append(_plain(
                 f"{head}{number(maximum.motor_speed_rpm, 0, 'rpm')}"
-                f"{EXTRAPOLATED_MARK if maximum.extrapolated else ''} motor, "
+                f"{EXTRAPOLATED_MARK if maximum.extrapolated else ''}"
+                f"{PROVISIONAL_WORDS if maximum.provisional else ''} motor, "
                 f"{number(maximum.load_speed_rpm, 2, 'rpm')} load, "
                 f"{number(maximum.contact_speed, 3, 'm/s')} at the contact point "
                 f"(limited by {limiting})"))

@@ -1,0 +1,278 @@
+"""A listed trial that was not analysed (absent or rejected) might have failed: its region's
+permissible speed is capped below it and provisional in every output, and a speed printed
+beside INCOMPLETE is never worded as an established one.
+
+The reproduction is the sample campaign with ``skull_and_forehead_00400rpm_r2.mcap`` deleted.
+By hand, from the sample's speeds (README "sample_logs"): the skull is tested at 300, 400 and
+500 rpm, three trials each; at 500 rpm the re-impacts fail (126 N + U = 5 N above the 130 N
+quasi-static limit), so with every trial present the permissible speed is capped at 400 rpm,
+the highest tested speed below 500 where every trial passes. With one 400 rpm trial missing,
+400 rpm is no longer a speed where every listed trial is known to pass: the cap moves strictly
+below 400 rpm, to the highest tested speed below it whose three trials are present and pass,
+300 rpm. Running the missing trial may raise it back to 400 rpm.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import html as html_lib
+import io
+import json
+import re
+import shutil
+import sys
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from campaign_subset import subset_campaign  # noqa: E402
+
+from iso15066_report.analysis.operating import operating_verdict  # noqa: E402
+from iso15066_report.analysis.provisional import data_concerns, label_maximum  # noqa: E402
+from iso15066_report.analysis.speed_basis import cap_at_missing_trials  # noqa: E402
+from iso15066_report.cli import main  # noqa: E402
+from iso15066_report.record import OverallResult, SpeedBound  # noqa: E402
+
+REPO = Path(__file__).resolve().parent.parent
+SAMPLE = REPO / "sample_logs"
+GOLDEN = REPO / "tests" / "golden"
+GONE = "skull_and_forehead_00400rpm_r2.mcap"
+
+
+def _run(folder: Path, out: Path) -> dict[str, Any]:
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+        code = main(["analyze", str(folder), "-o", str(out), "--jobs", "2", "--format", "html"])
+    html = (out / "report.html").read_text(encoding="utf-8")
+    text = html_lib.unescape(re.sub(r"<[^>]+>", " ", re.sub(r"<svg\b.*?</svg>", " ", html,
+                                                               flags=re.DOTALL)))
+    return {"code": code, "stdout": stdout.getvalue(), "out": out,
+            "text": " ".join(text.replace("\u00a0", " ").split()),
+            "metrics": json.loads((out / "metrics.json").read_text(encoding="utf-8")),
+            "regions_csv": list(csv.DictReader(io.StringIO(
+                (out / "regions.csv").read_text(encoding="utf-8"))))}
+
+
+@pytest.fixture(scope="module")
+def missing(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    """The brief's reproduction: the sample campaign without one skull trial at 400 rpm."""
+    root = tmp_path_factory.mktemp("missing")
+    folder = root / "campaign"
+    shutil.copytree(SAMPLE, folder)
+    (folder / GONE).unlink()
+    return _run(folder, root / "out")
+
+
+def _region(metrics: dict[str, Any], key: str) -> dict[str, Any]:
+    return next(r for r in metrics["regions"] if r["key"] == key)
+
+
+# --------------------------------------------------------------------------- the reproduction
+
+
+def test_skull_speed_is_capped_below_the_missing_trial_at_300_rpm(missing):
+    m = missing["metrics"]
+    skull = [t for t in m["trials"] if t["body_region"] == "skull_and_forehead"]
+    # The premises of the hand computation: every 300 and 400 rpm trial present passes, the
+    # 500 rpm ones fail; 8 trials analysed, the ninth is the missing one.
+    assert len(skull) == 8
+    assert all(t["verdict"] == "PASS" for t in skull if t["speed_rpm"] in (300.0, 400.0))
+    assert any(t["verdict"] == "FAIL" for t in skull if t["speed_rpm"] == 500.0)
+    region = _region(m, "skull_and_forehead")
+    bound = region["permissible_speed"]
+    assert (bound["status"], bound["speed_rpm"], bound["provisional"]) == ("bounded", 300.0, True)
+    assert region["unanalysed_trials"] == [[GONE, 400.0]]
+    # what the analysed trials alone give: the failing trials' cap, as in the full sample
+    assert region["speed_without_unanalysed"]["speed_rpm"] == 400.0
+    assert not region["speed_without_unanalysed"]["provisional"]
+    assert GONE in bound["note"] and "may raise it back to 400 rpm" in bound["note"]
+    assert "capped at 300 rpm" in bound["note"]
+
+
+def test_campaign_stays_incomplete_exit_2_and_its_maximum_is_provisional(missing):
+    m = missing["metrics"]
+    assert missing["code"] == 2  # a listed trial is missing: as before the change
+    overall = m["overall"]
+    assert overall["verdict"] == "INCOMPLETE"
+    # min over regions: the skull's 300 rpm lies below chest ~3408, abdomen ~5223, pelvis ~4753
+    assert overall["motor_speed_rpm"] == 300.0
+    assert overall["limiting_region"] == "skull_and_forehead"
+    assert overall["provisional"] and "INCOMPLETE" in overall["provisional_note"]
+    kinds = [b["kind"] for b in overall["blockers"]]
+    assert "missing_trial" in kinds
+    # The skull is not validated at its operating speed 400 rpm: a confirmation trial there
+    # is missing (before: PASS on the two trials left). Not FAIL either: the missing trial
+    # might pass, and nothing analysed fails at or below 400 rpm.
+    skull = _region(m, "skull_and_forehead")
+    assert skull["verdict"] == "CHARACTERISED"
+    assert "operating_speed_not_confirmed" in kinds
+    assert GONE in skull["verdict_reason"]
+
+
+def test_other_regions_keep_the_full_samples_speeds_and_are_not_provisional(missing):
+    golden = list(csv.DictReader((GOLDEN / "sample_metrics.csv").open(encoding="utf-8")))
+    full = [float(golden[k]["region_permissible_rpm"]) for k in range(4)]  # skull..pelvis
+    m = missing["metrics"]
+    assert [r["key"] for r in m["regions"]] == ["skull_and_forehead", "chest", "abdomen",
+                                                "pelvis"]
+    assert full[0] == 400.0  # the skull's speed with every trial present
+    for region, speed in zip(m["regions"][1:], full[1:]):
+        # their trials are the same files: the same fit, to the last digit
+        assert region["permissible_speed"]["speed_rpm"] == pytest.approx(speed, rel=1e-9)
+        assert not region["permissible_speed"]["provisional"]
+        assert region["unanalysed_trials"] == [] and region["speed_without_unanalysed"] is None
+        assert region["verdict"] == "PASS"
+
+
+def test_every_output_says_provisional(missing):
+    stdout = missing["stdout"]
+    assert "300 rpm (provisional)" in stdout
+    assert "Maximum permissible speed: 300 rpm (provisional) motor" in stdout
+    assert "Provisional: the permissible speed of Skull and forehead" in stdout
+    text = missing["text"]
+    # title page: the maximum and the note under it; summary and region page: the speed
+    assert "Motor speed 300 rpm (provisional)" in text
+    assert "Provisional: the permissible speed of Skull and forehead stands on incomplete data" \
+        in text
+    assert text.count("300 rpm (provisional)") >= 3  # title page, summary table, region page
+    assert "Listed trials not analysed (absent or rejected) 1, at 400 rpm" in text
+    assert f"provisional: {GONE} is listed in campaign.toml [trials]" in text  # its note
+    assert "Permissible speed of the analysed trials alone (not established) 400 rpm" in text
+    assert "running the missing trials may raise it back to 400 rpm" in text
+    # no 400 rpm printed as the skull's permissible speed
+    assert "Maximum permissible speed (one-sided tolerance bound, 95 % of contacts, 90 % " \
+           "confidence) 400 rpm" not in text
+    rows = {r["body_region"]: r for r in missing["regions_csv"]}
+    assert rows["skull_and_forehead"]["permissible_speed_rpm"] == "300.0"
+    assert rows["skull_and_forehead"]["permissible_speed_provisional"] == "true"
+    assert rows["skull_and_forehead"]["unanalysed_trials"] == GONE
+    assert rows["chest"]["permissible_speed_provisional"] == "false"
+
+
+def test_plan_runs_the_missing_trial_first(missing):
+    plan = next(r for r in missing["metrics"]["plan"]["regions"]
+                if r["key"] == "skull_and_forehead")
+    first = plan["points"][0]
+    assert (first["purpose"], first["speed_rpm"], first["repetitions"]) == ("missing", 400.0, 1)
+    assert GONE in first["note"]
+    # the missing trial completes the confirmation set at 400 rpm (2 present, passing + 1):
+    # no second set of 3 planned there
+    assert not any(p["purpose"] == "confirmation" and p["speed_rpm"] == 400.0
+                   for p in plan["points"])
+    # the rest stands on the analysed trials' 400 rpm (failing trials at 500 rpm cap it)
+    assert plan["bound_speed_rpm"] == 400.0 and plan["status"] == "capped"
+
+
+# --------------------------------------------------------------------------- a rejected trial
+
+
+@pytest.fixture(scope="module")
+def rejected(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    """The chest's nine trials, its 4550 rpm r1 file cut in half (rejected: listed in
+    [trials]), and a file [trials] does not list that is not MCAP (rejected, region unknown)."""
+    root = tmp_path_factory.mktemp("rejected")
+    folder = subset_campaign(SAMPLE, root / "chest", [
+        f"chest_{v:05d}rpm_r{r}" for v in (2450, 3500, 4550) for r in (1, 2, 3)])
+    cut = folder / "chest_04550rpm_r1.mcap"
+    cut.write_bytes(cut.read_bytes()[: cut.stat().st_size // 2])
+    (folder / "stray.mcap").write_bytes(b"not an MCAP file")
+    return _run(folder, root / "out")
+
+
+def test_rejected_trials_make_the_speed_provisional_without_a_cap_above_it(rejected):
+    m = rejected["metrics"]
+    assert rejected["code"] == 2 and m["overall"]["verdict"] == "INCOMPLETE"
+    assert sorted(r["path"] for r in m["rejected"]) == ["chest_04550rpm_r1.mcap", "stray.mcap"]
+    chest = _region(m, "chest")
+    bound = chest["permissible_speed"]
+    # The rejected trial was listed at 4550 rpm, above the chest's bound (about 3400 rpm):
+    # a failure there would not refute it (failing trials above the bound do not cap it
+    # either), so the number is the fit of the 8 analysed trials, provisional.
+    assert chest["unanalysed_trials"] == [["chest_04550rpm_r1.mcap", 4550.0]]
+    assert bound["status"] == "bounded" and bound["speed_rpm"] < 4550.0
+    assert bound["speed_rpm"] == chest["speed_without_unanalysed"]["speed_rpm"]
+    assert bound["provisional"]
+    assert "chest_04550rpm_r1.mcap" in bound["note"]
+    # the unlisted rejected file may be a trial of any region: named in the note too
+    assert "stray.mcap" in bound["note"] and "body region is not known" in bound["note"]
+    assert m["overall"]["provisional"]
+    assert "(provisional)" in rejected["stdout"]
+
+
+# --------------------------------------------------------------------------- the rules, unit
+
+
+def _row(speed: float, verdict: str = "PASS") -> SimpleNamespace:
+    return SimpleNamespace(speed_rpm=speed, verdict=verdict, margin=1.0,
+                           trial_id=f"t_{speed:g}")
+
+
+def test_cap_at_missing_trials_treats_a_missing_trial_as_a_possible_failure():
+    rows = [_row(s) for s in (2000.0, 2000.0, 3000.0, 3000.0, 4000.0)]
+    # missing at 3000 rpm, bound 3500: strictly below 3000, at 2000 (every trial passes)
+    capped = cap_at_missing_trials(SpeedBound("bounded", 3500.0), rows, [("x_r3.csv", 3000.0)])
+    assert (capped.speed_rpm, capped.provisional, capped.extrapolated) == (2000.0, True, False)
+    assert "may raise it back to 3500 rpm" in capped.note
+    # two missing: the lowest decides (4000 rpm would cap at 3000)
+    two = cap_at_missing_trials(SpeedBound("bounded", 3500.0), rows,
+                                [("y.csv", 4000.0), ("x.csv", 3000.0)])
+    assert two.speed_rpm == 2000.0 and "x.csv, y.csv are listed" in two.note
+    # a speed with a failing trial below the missing one is not a passing speed
+    failing = [_row(2000.0, "FAIL"), _row(3000.0)]
+    assert cap_at_missing_trials(SpeedBound("bounded", 3500.0), failing,
+                                 [("x.csv", 3000.0)]).status == "not determined"
+    # a missing trial above the bound does not cap it: same number, provisional
+    above = cap_at_missing_trials(SpeedBound("bounded", 3500.0), rows, [("z.csv", 5000.0)])
+    assert (above.speed_rpm, above.provisional) == (3500.0, True)
+    # "not determined" stays not determined, marked
+    nd = cap_at_missing_trials(SpeedBound("not determined", None, "lack of fit"), rows,
+                               [("z.csv", 5000.0)])
+    assert nd.speed_rpm is None and nd.provisional
+
+
+def test_operating_speed_between_the_provisional_cap_and_the_analysed_trials_speed():
+    rows = [_row(300.0), _row(400.0), _row(400.0), _row(500.0, "FAIL")]
+    present = SpeedBound("bounded", 400.0)
+    capped = cap_at_missing_trials(present, rows, [("s_r2.mcap", 400.0)])
+    args = dict(unanalysed=[("s_r2.mcap", 400.0)], present=present)
+    # v_op 400: not validated (its confirmation trial is missing), never PASS, not FAIL
+    verdict, reason, _ = operating_verdict(rows, capped, 400.0, "FAIL", "", **args)
+    assert verdict == "CHARACTERISED" and "s_r2.mcap" in reason
+    # v_op 450 is above what the analysed trials give (400): FAIL as without the missing one
+    assert operating_verdict(rows, capped, 450.0, "FAIL", "", **args)[0] == "FAIL"
+    # v_op 300, at the cap, below every missing speed: its confirmation trials are all there
+    assert operating_verdict(rows, capped, 300.0, "FAIL", "", **args)[0] == "PASS"
+
+
+def test_data_concerns_name_each_blocker_that_concerns_the_regions_data():
+    region = SimpleNamespace(verdict="PASS", pressure_verdict="NOT ASSESSED")
+    clean = SimpleNamespace(source_file="a.mcap", flags=(), force_filter_findings=(),
+                            free_motion=None)
+    flagged = SimpleNamespace(source_file="b.mcap", flags=("x",), force_filter_findings=("y",),
+                              free_motion=SimpleNamespace(flagged=True))
+    concerns = data_concerns(region, [clean, flagged], ["stray.mcap"])  # type: ignore[arg-type]
+    words = " | ".join(concerns)
+    assert len(concerns) == 5
+    for part in ("implausible measurement in b.mcap", "force filter fails its rules on b.mcap",
+                 "model mismatch in b.mcap", "pressure of this region is not assessed",
+                 "stray.mcap"):
+        assert part in words
+    assert "a.mcap" not in words
+    ok = SimpleNamespace(verdict="PASS", pressure_verdict="PASS")
+    assert data_concerns(ok, [clean]) == ()  # type: ignore[arg-type]
+
+
+def test_a_maximum_beside_incomplete_is_labelled_even_when_no_region_is_provisional():
+    overall = OverallResult("INCOMPLETE", "tolerance_speed", "bounded", 3408.0, 15.4, 0.23,
+                            "chest", 3508.0, "chest", (), ())
+    labelled = label_maximum(overall, [])
+    assert labelled.provisional and "INCOMPLETE" in labelled.provisional_note
+    assert not label_maximum(overall, [], "PASS").provisional  # a PASS's speed: established
+    nothing = OverallResult("INCOMPLETE", "tolerance_speed", "not determined", None, None,
+                            None, None, None, None, (), ("chest",))
+    assert not label_maximum(nothing, []).provisional  # no number printed, nothing to label
