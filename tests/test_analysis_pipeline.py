@@ -172,7 +172,17 @@ def test_region_fit_speeds_and_overall_minimum() -> None:
     assert abdomen.fits == expected  # the region's fits are the regression of its rows
     chosen = abdomen.fit(abdomen.chosen_model)
     assert abdomen.conservative_speed == chosen.conservative_speed
-    assert abdomen.permissible_speed == chosen.tolerance_speed
+    # The number is the tolerance speed's; it is provisional: broken.mcap was rejected and
+    # [trials] does not give its region (it may be an abdomen trial that failed), and no trial
+    # has a pressure input (a pressure failure below the speed could not be seen).
+    permissible = abdomen.permissible_speed
+    assert (permissible.status, permissible.speed_rpm, permissible.extrapolated) == (
+        chosen.tolerance_speed.status, chosen.tolerance_speed.speed_rpm,
+        chosen.tolerance_speed.extrapolated)
+    assert permissible.provisional and not chosen.tolerance_speed.provisional
+    assert permissible.note.startswith(chosen.tolerance_speed.note)
+    assert "broken.mcap" in permissible.note and "pressure of this region is not assessed" \
+        in permissible.note
     # Face has one speed: insufficient data, so the campaign's maximum is not determined
     # (issue 9 point 2: no region drops out of it), and the face is named.
     overall = analysis.overall
