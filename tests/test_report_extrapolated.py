@@ -99,8 +99,13 @@ def test_point_estimate_beyond_the_tested_speeds_is_marked_and_explained_too() -
     rows_ = dict(view.max_speed_rows)
     assert (rows_["Point estimate (fit reaches the limit; not a permissible speed)"]
             == "1857\u00a0rpm* (Skull and forehead)")
+    # The trials carry no pressure input: pressure not assessed, the campaign INCOMPLETE, so
+    # the maximum is provisional and says so between the two extrapolation sentences.
+    assert analysis.overall.verdict == "INCOMPLETE" and analysis.overall.provisional
     assert view.max_speed_notes == (f"* The maximum permissible speed is {SENTENCE}.",
+                                    analysis.overall.provisional_note,
                                     f"* The point estimate is {SENTENCE}.")
+    assert "the campaign is INCOMPLETE" in analysis.overall.provisional_note
     # The terminal prints no point estimate, so not its sentence either.
     assert "point estimate" not in summary_table(analysis)
 
@@ -108,7 +113,8 @@ def test_point_estimate_beyond_the_tested_speeds_is_marked_and_explained_too() -
 def test_terminal_summary_marks_the_maximum_and_explains_the_mark(analysis) -> None:
     text = summary_table(analysis)
     line = next(x for x in text.splitlines() if x.startswith("Maximum permissible speed"))
-    assert f"{analysis.overall.motor_speed_rpm:.0f} rpm* motor" in line
+    # marked extrapolated, and provisional: the campaign is INCOMPLETE (no pressure input)
+    assert f"{analysis.overall.motor_speed_rpm:.0f} rpm* (provisional) motor" in line
     assert f"* The maximum permissible speed is {SENTENCE}." in text
     # The region row shows the marked prediction bound; the legend follows the table.
     assert "rpm*" in next(x for x in text.splitlines() if x.startswith("Skull and forehead"))

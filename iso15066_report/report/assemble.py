@@ -316,11 +316,11 @@ def max_speed_notes(analysis: Analysis, *, point: bool = True) -> tuple[str, ...
 def _notes(overall: OverallResult, point: bool) -> tuple[str, ...]:
     fallback = "extrapolated beyond the tested speeds: confirm by a test at this speed"
     notes = []
-    if overall.provisional and overall.motor_speed_rpm is not None:
-        notes.append(overall.provisional_note)
     if overall.extrapolated and overall.motor_speed_rpm is not None:
         notes.append(f"{EXTRAPOLATED_MARK} The maximum permissible speed is "
                      f"{overall.note or fallback}.")
+    if overall.provisional and overall.motor_speed_rpm is not None:
+        notes.append(overall.provisional_note)
     if point and overall.point_unsupported and overall.point_motor_speed_rpm is not None:
         notes.append(f"{UNSUPPORTED_MARK} The point estimate: {overall.point_note}.")
     elif point and overall.point_extrapolated and overall.point_motor_speed_rpm is not None:
