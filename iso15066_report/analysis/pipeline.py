@@ -1,50 +1,37 @@
 """The campaign runner: :func:`analyze` (also ``iso15066_report.analyze``).
 
 Read campaign.toml and the settings, then every trial file (:func:`.trial_files.process_file`:
-one trial, pure, :func:`.trial_analysis.analyze_trial`; in this process or in ``jobs`` worker
-processes, in batches), list every input with its SHA-256, and put the outcomes together per
-region (:func:`.aggregate.assemble`: fits, speeds, energy model, observer aggregates, verdicts;
-each region independent of the others, so also in the workers, results in a fixed order),
-with the next tests (:mod:`.plan`). The result does not depend on ``jobs``.
+one trial, pure, :func:`.trial_analysis.analyze_trial`; in ``jobs`` processes,
+:mod:`.trial_pool`), list every input with its SHA-256, and put the outcomes together per
+region (:func:`.aggregate.assemble`: fits, speeds, energy model, observer aggregates,
+verdicts, in a fixed order), with the next tests (:mod:`.plan`). The result does not depend
+on ``jobs``.
 """
 
 from __future__ import annotations
 
-import concurrent.futures as cf
 import dataclasses
-import hashlib
 import os
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Iterable, Sequence
-
-import numpy as np
+from typing import Callable
 
 from . import force_filter
 from . import metrics
 from ..errors import CampaignConfigError
 from ..logs import CAMPAIGN_FILE, CampaignConfig, load_campaign_config
-from ..logs.csv_format import force_csv_path
 from ..logs.discover import discover_trial_files, listed_trial, missing_trials, skipped_files
-from ..logs.pressure_map import pressure_map_path
 from ..logs.settings_table import settings_rows
 from ..observers.estimators import ObserverParams
 from ..record import (
-    Analysis, AnalysisSettings, CampaignInfo, DeviceInfo, InputFile, RegionResult,
-    RejectedInput, SkippedInput, Trace,
+    Analysis, AnalysisSettings, CampaignInfo, DeviceInfo, InputFile,
+    RejectedInput, SkippedInput,
 )
 from ..standard.iso import LIMITS, LimitsTable, load_limits
 from .aggregate import _table_order, assemble
 from .tolerance import DEFAULT_COVERAGE
 from .trial_analysis import TrialOutcome
-from .trial_files import _relative, process_file, reject_duplicates
-
-
-def _sha256(path: Path) -> str:
-    try:
-        return hashlib.sha256(path.read_bytes()).hexdigest()
-    except OSError:
-        return ""
+from .trial_files import _relative, reject_duplicates
+from .trial_pool import Companions, process_files, sha256
 
 
 def _campaign_info(config: CampaignConfig, folder: Path) -> CampaignInfo:
@@ -104,67 +91,6 @@ def _force_filter_settings(section: object) -> dict[str, object]:
     }
 
 
-_WORKER_STATE: tuple[CampaignConfig, ObserverParams, AnalysisSettings, LimitsTable | None,
-                     DeviceInfo] | None = None
-"""A pool worker's campaign configuration, observer gains, settings, limits table and device
-(set once per worker)."""
-
-
-def _init_worker(config: CampaignConfig, observer: ObserverParams,
-                 settings: AnalysisSettings, limits: LimitsTable | None = None,
-                 device: DeviceInfo = DeviceInfo()) -> None:
-    """Pool initializer: keep what every trial of the campaign shares in the worker."""
-    global _WORKER_STATE
-    _WORKER_STATE = (config, observer, settings, limits, device)
-
-
-def _process_in_worker(path: Path) -> TrialOutcome | RejectedInput:
-    """:func:`process_file` in a pool worker, with the configuration :func:`_init_worker` kept."""
-    assert _WORKER_STATE is not None, "worker started without _init_worker"
-    return process_file(path, *_WORKER_STATE)
-
-
-@dataclass(frozen=True)
-class _PackedTrace:
-    """A :class:`Trace` on its way back from a worker: the four series as one float64 array
-    (pickled as bytes, not as 1,600 float objects); :meth:`unpack` gives the same Trace."""
-
-    trace: Trace  # with empty series
-    series: np.ndarray  # time, measured torque, simple and HOSM estimates, one row each
-
-    @staticmethod
-    def of(trace: Trace) -> "_PackedTrace":
-        series = np.array([trace.time, trace.measured_torque, trace.simple_estimate,
-                           trace.hosm_estimate], dtype=np.float64)
-        return _PackedTrace(dataclasses.replace(trace, time=(), measured_torque=(),
-                                                simple_estimate=(), hosm_estimate=()), series)
-
-    def unpack(self) -> Trace:
-        time, measured, simple, hosm = (tuple(row) for row in self.series.tolist())
-        return dataclasses.replace(self.trace, time=time, measured_torque=measured,
-                                   simple_estimate=simple, hosm_estimate=hosm)
-
-
-def _process_batch(paths: Sequence[Path]) -> list[TrialOutcome | RejectedInput]:
-    """:func:`_process_in_worker` over consecutive trial files, traces packed for the trip back
-    (fewer, larger messages: the pool's per-task cost is paid by the parent process, on the
-    cores the workers need)."""
-    out = []
-    for path in paths:
-        item = _process_in_worker(path)
-        if isinstance(item, TrialOutcome) and item.trace is not None:
-            item = dataclasses.replace(item, trace=_PackedTrace.of(item.trace))  # type: ignore[arg-type]
-        out.append(item)
-    return out
-
-
-def _batches(files: Sequence[Path], jobs: int) -> list[list[Path]]:
-    """``files`` in consecutive batches: about 32 per worker (a worker idles at most one
-    batch at the end), at most 8 files each."""
-    size = max(1, min(8, len(files) // (32 * jobs)))
-    return [list(files[k : k + size]) for k in range(0, len(files), size)]
-
-
 def device_info(config: CampaignConfig) -> DeviceInfo:
     """The :class:`DeviceInfo` of ``campaign.toml [device]`` (SI: N, Pa, N/m)."""
     d = config.device
@@ -193,23 +119,9 @@ def campaign_limits(config: CampaignConfig, folder: Path,
     return None
 
 
-@dataclass(frozen=True)
-class _SideInputs:
-    """What the inputs list needs besides the trials' outcomes: each trial file's companions
-    (device CSV, pressure map) as (relative path, SHA-256), and the files not read."""
-
-    companions: dict[Path, list[tuple[str, str]]]
-    skipped: list[SkippedInput]
-
-
-def _side_inputs(folder: Path, files: Sequence[Path]) -> _SideInputs:
-    companions: dict[Path, list[tuple[str, str]]] = {}
-    for path in files:
-        found = [force_csv_path(path)] if path.suffix == ".csv" else []
-        found.append(pressure_map_path(path))
-        companions[path] = [(_relative(c, folder), _sha256(c)) for c in found if c.exists()]
-    return _SideInputs(companions, [SkippedInput(f.path, f.reason)
-                                    for f in skipped_files(folder)])
+def _skipped(folder: Path) -> list[SkippedInput]:
+    """The files below ``folder`` that look like trials but are not read, with the reason."""
+    return [SkippedInput(f.path, f.reason) for f in skipped_files(folder)]
 
 
 def run_analysis(
@@ -268,18 +180,20 @@ def run_analysis(
     total = len(files)
     outcomes: list[TrialOutcome] = []
     rejected: list[RejectedInput] = []
+    companions: dict[Path, Companions] = {}  # each trial file's, as it is analysed
 
-    def take(done: int, item: TrialOutcome | RejectedInput) -> None:
+    def take(path: Path, item: TrialOutcome | RejectedInput, hashed: Companions) -> None:
         (rejected if isinstance(item, RejectedInput) else outcomes).append(item)  # type: ignore[arg-type]
+        companions[path] = hashed
         if progress is not None:
-            progress(done, total)
+            progress(len(companions), total)
 
-    def finish(side: _SideInputs, region_map: Callable[..., Iterable[RegionResult]]) -> Analysis:
+    def finish(skipped: list[SkippedInput]) -> Analysis:
         kept, out = reject_duplicates(outcomes, rejected)
         rejected_paths = {r.path for r in out}
         inputs = []
         if toml.exists():
-            inputs.append(InputFile(toml.name, _sha256(toml), "configuration"))
+            inputs.append(InputFile(toml.name, sha256(toml), "configuration"))
         if table is not None:  # a lab's limits table: an input the verdicts depend on
             inputs.append(InputFile(_relative(os.path.abspath(table.file), folder),
                                     table.sha256, "limits"))
@@ -287,8 +201,8 @@ def run_analysis(
         for path in files:
             rel = _relative(path, folder)
             status = "rejected" if rel in rejected_paths else "analysed"
-            inputs.append(InputFile(rel, sha_of.get(rel) or _sha256(folder / rel), status))
-            inputs.extend(InputFile(name, sha, status) for name, sha in side.companions[path])
+            inputs.append(InputFile(rel, sha_of.get(rel) or sha256(folder / rel), status))
+            inputs.extend(InputFile(name, sha, status) for name, sha in companions[path])
         first = min(kept, key=lambda o: _table_order(o.result), default=None)
         # The parameters the trials were analysed with (the reader resolves campaign.toml
         # against the file's own), from the first trial in table order; else campaign.toml's.
@@ -301,37 +215,16 @@ def run_analysis(
         return assemble(kept, out, actuator=actuator, controller=controller,
                         observer=observer, settings=settings,
                         campaign=_campaign_info(config, folder), inputs=inputs,
-                        skipped=side.skipped, missing_trials=missing, listed=listed,
+                        skipped=skipped, missing_trials=missing, listed=listed,
                         limits=table, device=device,
                         application=getattr(config, "application", None),
-                        region_map=region_map,
                         actuators=getattr(config, "actuators", None) or None)
 
-    if jobs == 1 or total <= 1:
-        for done, path in enumerate(files, start=1):
-            take(done, process_file(path, config, observer, settings, table, device))
-        analysis = finish(_side_inputs(folder, files), map)
-    else:
-        # Reading (decoding MCAP) is most of the work, so each worker reads and analyses whole
-        # files; results are put back in file order by assemble(), so jobs never changes them.
-        # The configuration (its [trials] table can be large) goes to each worker once, through
-        # the pool initializer; a task carries only paths: a batch of consecutive trial files
-        # (the pool's cost per task is paid by this process, on the cores the workers need).
-        # While they run, this process hashes the companion files and lists the files not
-        # read; then the regions are assessed in the workers too (they are independent).
-        with cf.ProcessPoolExecutor(max_workers=min(jobs, total), initializer=_init_worker,
-                                    initargs=(config, observer, settings, table,
-                                              device)) as pool:
-            futures = [pool.submit(_process_batch, batch) for batch in _batches(files, jobs)]
-            side = _side_inputs(folder, files)
-            done = 0
-            for future in cf.as_completed(futures):
-                for item in future.result():
-                    if isinstance(item, TrialOutcome) and isinstance(item.trace, _PackedTrace):
-                        item = dataclasses.replace(item, trace=item.trace.unpack())
-                    done += 1
-                    take(done, item)
-            analysis = finish(side, pool.map)
+    # This process and jobs - 1 workers read and analyse whole files (reading, decoding MCAP,
+    # is most of the work); assemble() puts the outcomes in table order, so jobs never
+    # changes the result (trial_pool: how the files are shared).
+    process_files(files, folder, (config, observer, settings, table, device), jobs, take)
+    analysis = finish(_skipped(folder))
     from .plan import plan_tests  # the report's "Next tests": the plan lives in the record
 
     return dataclasses.replace(analysis, plan=plan_tests(analysis, folder=folder,
