@@ -1,6 +1,6 @@
 """``--jobs 2`` against ``--jobs 1`` on the analysis part of a 480-trial campaign.
 
-Run: ``python3 benchmarks/jobs.py [--folder DIR] [--repetitions 32] [--repeat 3]``
+Run: ``python3 benchmarks/jobs.py [--folder DIR] [--repetitions 32] [--repeat 5]``
 
 The campaign is the sample's simulate command with ``--repetitions 32`` (3 regions x 5 speeds
 x 32 = 480 trials, CSV like the sample), simulated into ``--folder`` (kept, so a rerun reuses
@@ -9,10 +9,15 @@ jobs interleaved): ``pipeline.analyze`` with 1 and 2 jobs (reading, validating a
 every trial, then the per-region aggregation: the analysis part, no rendering), after one
 untimed warm-up (numba cache, imports).
 Prints both, the speedup (target >= 1.7 on 2 idle cores), whether the two results are equal
-(``to_json``), the CPU time of this process and of the workers (on a loaded machine the wall
-times mean little: with 2 workers the parallel part is the workers' CPU / 2 on 2 idle cores),
-and the machine's load average: on a shared machine the speedup is depressed by whatever else
-runs.
+(``to_json``), the CPU time of this process and of the worker (``jobs=2`` is this process and
+one worker), and the machine's load average: on a shared machine the speedup is depressed by
+whatever else runs.
+
+The machine's own ceiling, measured in the same run, interleaved with the runs above: the
+speedup of a plain CPU-bound loop (pure-Python float arithmetic, no I/O, no shared data), the
+same work in one process twice against two processes at once. On 2 idle cores it is near 2;
+on a virtual machine whose cores share a physical one, or under load, it is lower, and no
+``--jobs`` can beat it. The efficiency printed is the campaign's speedup over that ceiling.
 """
 
 from __future__ import annotations
@@ -40,11 +45,36 @@ def simulate(folder: Path, repetitions: int) -> None:
     subprocess.run([sys.executable, "-m", "iso15066_report.cli", *args], env=env, check=True)
 
 
+def _spin(n: int = 4_000_000) -> float:
+    """A plain CPU-bound loop (about 0.2 s): the ceiling's unit of work."""
+    total = 0.0
+    for i in range(n):
+        total += i * 0.5
+    return total
+
+
+def machine_ceiling() -> float:
+    """The speedup of two :func:`_spin` at once in two processes over two in one process."""
+    import multiprocessing as mp
+
+    start = time.perf_counter()
+    _spin()
+    _spin()
+    serial = time.perf_counter() - start
+    start = time.perf_counter()
+    processes = [mp.Process(target=_spin) for _ in range(2)]
+    for process in processes:
+        process.start()
+    for process in processes:
+        process.join()
+    return serial / (time.perf_counter() - start)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--folder", type=Path)
     parser.add_argument("--repetitions", type=int, default=32)
-    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
     sys.path.insert(0, str(REPO))
     from iso15066_report.analysis.pipeline import analyze
@@ -59,7 +89,9 @@ def main() -> None:
         analyze(folder, jobs=1)  # warm-up: imports, numba cache, page cache
         runs: dict[int, list[tuple[float, float, float]]] = {1: [], 2: []}
         results = {}
+        ceilings = []
         for _ in range(args.repeat):  # interleaved: the machine's load hits both alike
+            ceilings.append(machine_ceiling())
             for jobs in (1, 2):
                 start, cpu = time.perf_counter(), time.process_time()
                 children = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -75,8 +107,14 @@ def main() -> None:
             best = min(runs[jobs])
             print(f"analyze(jobs={jobs}) on {n} trials: {times[jobs]:.2f} s "
                   f"({times[jobs] / n * 1000:.1f} ms per trial), best of {args.repeat}; CPU of "
-                  f"this process {best[1]:.2f} s, of the workers {best[2]:.2f} s")
-        print(f"speedup 2 jobs / 1 job: {times[1] / times[2]:.2f}x (target >= 1.7 on 2 idle cores)")
+                  f"this process {best[1]:.2f} s, of the worker {best[2]:.2f} s")
+        speedup = times[1] / times[2]
+        ceiling = max(ceilings)
+        print(f"speedup 2 jobs / 1 job: {speedup:.2f}x (target >= 1.7 on 2 idle cores); "
+              f"ratios of the rounds: "
+              f"{', '.join(f'{a[0] / b[0]:.2f}' for a, b in zip(runs[1], runs[2]))}")
+        print(f"machine ceiling (plain CPU loop, 2 processes / 1): best {ceiling:.2f}x, rounds "
+              f"{', '.join(f'{c:.2f}' for c in ceilings)}; efficiency {speedup / ceiling:.0%}")
         print(f"results equal: {results[1].to_json() == results[2].to_json()}")
         print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} cores")
     finally:

@@ -173,7 +173,8 @@ def _register_analyze(sub: "argparse._SubParsersAction[argparse.ArgumentParser]"
     p.add_argument("--format", dest="formats", type=_formats, default=("html", "pdf"),
                    metavar="LIST", help="reports to write: html, pdf or html,pdf (default)")
     p.add_argument("--jobs", "-j", type=positive_int, default=1, metavar="N",
-                   help="trials analysed in N parallel processes (default 1)")
+                   help="trials analysed in N processes at once: this one and N - 1 "
+                        "workers (default 1)")
     p.add_argument("--alpha", type=_alpha, default=None, metavar="A",
                    help="band level: (1 - A) confidence and prediction bands "
                         "(default: campaign.toml [analysis] alpha, else 0.1 = the paper's 90 %%)")
@@ -331,7 +332,8 @@ def _register_plan(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -
                    help="the printed simulate command runs the planned points only (a new "
                         "campaign of the next tests), not the tested ones as well")
     p.add_argument("--jobs", "-j", type=positive_int, default=1, metavar="N",
-                   help="trials analysed in N parallel processes (default 1)")
+                   help="trials analysed in N processes at once: this one and N - 1 "
+                        "workers (default 1)")
     p.add_argument("--alpha", type=_alpha, default=None, metavar="A",
                    help="band level as for analyze (default: campaign.toml [analysis] alpha)")
     p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,

@@ -142,7 +142,8 @@ def run_analysis(
     folder : Path
         Campaign folder (``campaign.toml`` and trial files).
     jobs : int
-        Worker processes for the trials (1: in this process). The result does not depend on it.
+        Processes analysing the trial files: this one and ``jobs - 1`` workers (1: this one
+        alone; :mod:`.trial_pool`). The result does not depend on it.
     observer : ObserverParams, optional
         Observer gains; default the campaign's ``[observer]`` section.
     alpha : float, optional
