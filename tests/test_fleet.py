@@ -28,6 +28,8 @@ from campaign_subset import subset_campaign  # noqa: E402
 
 from iso15066_report.record import Analysis  # noqa: E402
 from iso15066_report.cli import main  # noqa: E402
+from iso15066_report.analysis.pipeline import analyze  # noqa: E402
+from iso15066_report.fleet.summary import fleet_rows  # noqa: E402
 from iso15066_report.fleet.runner import (  # noqa: E402
     CampaignOutcome,
     find_campaigns,
@@ -88,7 +90,9 @@ def test_local_cluster_fleet_equals_serial_analyze_and_reruns_skip(fleet_root, t
     for k, row in enumerate(rows[1:]):
         analysis = Analysis.from_json(fleet_files[k]["metrics.json"].decode())
         region = analysis.region("abdomen")
-        assert float(row["max_speed_rpm"]) == region.conservative_speed.speed_rpm
+        speed = float(row["max_speed_rpm"]) if row["max_speed_rpm"] else None
+        assert speed == region.permissible_speed.speed_rpm  # the number the report gives
+        assert row["max_speed_basis"].startswith(f"tolerance_speed ({region.permissible_speed.status}")
         assert row["region_verdict"] == region.verdict
         assert row["campaign_verdict"] == analysis.overall.verdict
     page = (out / "fleet.html").read_text(encoding="utf-8")
@@ -195,3 +199,23 @@ def test_fleet_exit_code_is_the_most_severe_campaign_code():
     assert fleet_exit_code([outcome(4), outcome(1)]) == 1
     assert fleet_exit_code([outcome(1), outcome(2), outcome(0)]) == 2
     assert fleet_exit_code([outcome(2), outcome(3)]) == 3
+
+
+def test_fleet_rows_give_the_reports_permissible_speed_not_the_prediction_bound(tmp_path):
+    # The sample's skull: its first-impact fit reaches the limit near 650 rpm (the prediction
+    # bound at 652 rpm), but trials fail at 500 rpm, so the report caps the permissible speed
+    # at 400 rpm, the highest tested speed below them where every trial passes. The fleet
+    # summary printed the prediction bound (652 rpm) until it read the permissible speed.
+    analysis = analyze(REPO / "sample_logs")
+    (tmp_path / "metrics.json").write_text(analysis.to_json(), encoding="utf-8")
+    outcome = CampaignOutcome("sample", "sample_logs", str(tmp_path), "analysed", 0)
+    rows = {row["region"]: row for row in fleet_rows([outcome])}
+    skull = rows["skull_and_forehead"]
+    assert analysis.region("skull_and_forehead").conservative_speed.speed_rpm > 650
+    assert float(skull["max_speed_rpm"]) == 400.0
+    assert "capped at 400 rpm" in skull["max_speed_note"]
+    assert skull["max_speed_basis"] == "tolerance_speed (bounded)"
+    for key, row in rows.items():  # every region: the number the report prints
+        assert float(row["max_speed_rpm"]) == analysis.region(key).permissible_speed.speed_rpm
+        assert float(row["campaign_max_speed_rpm"]) == analysis.overall.motor_speed_rpm == 400.0
+        assert row["actuator_name"] == ""  # the campaign's single [actuator]

@@ -271,3 +271,27 @@ def test_an_operating_contact_speed_is_converted_with_each_actuator(campaigns, t
     rows = dict(application_rows(analysis))
     assert rows["Operating speed, Chest, actuator A"].startswith("4386\u00a0rpm motor (0.300\u00a0m/s")
     assert rows["Operating speed, Chest, actuator B"].startswith("1976\u00a0rpm motor (0.300\u00a0m/s")
+
+
+def test_fleet_summary_gives_each_actuator_its_rows_and_its_maximum(campaigns, tmp_path):
+    # In the fleet summary a region row carries its own actuator (gear ratio, reflected
+    # inertia) and that actuator's maximum: a motor rpm behind 222:1 says nothing about one
+    # behind 100:1, and the two actuators are two series of re-validations, not one.
+    from iso15066_report.fleet.runner import CampaignOutcome
+    from iso15066_report.fleet.summary import fleet_rows, series
+
+    merged, _own = campaigns
+    analysis = run_analysis(merged)
+    (tmp_path / "metrics.json").write_text(analysis.to_json(), encoding="utf-8")
+    outcome = CampaignOutcome("both", "both", str(tmp_path), "analysed", 0)
+    rows = fleet_rows([outcome])
+    assert [(r["actuator_name"], r["region"]) for r in rows] == [("A", "chest"), ("B", "chest")]
+    for row, name, params in zip(rows, "AB", (A, B)):
+        mine = next(a for a in analysis.actuators if a.name == name)
+        assert row["actuator"].startswith(f"i={params.gear_ratio:g} J={params.reflected_inertia:g}")
+        assert float(row["campaign_max_speed_rpm"]) == mine.overall.motor_speed_rpm
+        region = next(r for r in analysis.regions if r.actuator == name)
+        assert float(row["max_speed_rpm"]) == region.permissible_speed.speed_rpm
+    assert rows[0]["campaign_max_speed_rpm"] != rows[1]["campaign_max_speed_rpm"]
+    analysis_date = analysis.campaign.date
+    assert analysis_date and len(series([outcome])) == 2  # one series per actuator

@@ -1,12 +1,16 @@
 """The fleet summary: ``fleet.csv`` and ``fleet.html`` from the campaigns' metrics.json.
 
 One row per campaign and body region (one row for a campaign that failed): device, date,
-actuator and controller, the region's verdict and maximum permissible speed [rpm] with its
-basis, the campaign's verdict and maximum, the regions not assessed, and the observer error
-(mean |nu| over the campaign's impacts, Eq. 26 basis, per observer). Campaigns of the same
-actuator and controller (equal parameters) form a series; ``fleet.html`` plots each series'
-maximum speed and observer error against the campaign date, so drift between re-validations
-shows. Nothing is recomputed: every number is read from a campaign's Analysis record.
+actuator and controller, the region's verdict and maximum permissible speed [rpm] (the speed
+the campaign's report gives: :attr:`RegionResult.permissible_speed`, the tolerance bound,
+capped at failing trials) with its basis and note, the campaign's verdict and maximum for the
+row's actuator, the regions not assessed, and the observer error (mean |nu| over the
+campaign's impacts, Eq. 26 basis, per observer). A campaign with named actuators
+(``[actuators.NAME]``) gives each region row its own actuator: motor speeds behind different
+gearboxes are not comparable. Campaigns of the same actuator and controller (equal
+parameters) form a series; ``fleet.html`` plots each series' maximum speed and observer error
+against the campaign date, so drift between re-validations shows. Nothing is recomputed:
+every number is read from a campaign's Analysis record.
 """
 
 from __future__ import annotations
@@ -19,16 +23,18 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..record import Analysis
+    from ..record import Analysis, SpeedBound
     from .runner import CampaignOutcome
 
 COLUMNS = (
-    "campaign_id", "status", "folder", "device", "date", "actuator", "controller", "region",
-    "region_verdict", "max_speed_rpm", "max_speed_basis", "campaign_verdict",
-    "campaign_max_speed_rpm", "regions_not_assessed", "hosm_mean_abs_nu", "simple_mean_abs_nu",
-    "exit_code", "error",
+    "campaign_id", "status", "folder", "device", "date", "actuator_name", "actuator", "controller",
+    "region", "region_verdict", "max_speed_rpm", "max_speed_basis", "max_speed_note",
+    "campaign_verdict", "campaign_max_speed_rpm", "regions_not_assessed", "hosm_mean_abs_nu",
+    "simple_mean_abs_nu", "exit_code", "error",
 )
-"""Columns of fleet.csv (speeds in rpm of the motor, |nu| dimensionless)."""
+"""Columns of fleet.csv (speeds in rpm of the motor, |nu| dimensionless). ``actuator_name``:
+the region's ``[actuators.NAME]`` (empty for the unnamed ``[actuator]``);
+``campaign_max_speed_rpm``: the campaign's maximum for that actuator."""
 
 
 def _load(outcome: "CampaignOutcome") -> "Analysis | None":
@@ -40,12 +46,38 @@ def _load(outcome: "CampaignOutcome") -> "Analysis | None":
     return Analysis.from_json(path.read_text(encoding="utf-8"))
 
 
-def actuator_label(analysis: "Analysis") -> tuple[str, str]:
-    """Short descriptions of the actuator and the controller the campaign was analysed with."""
-    a, c = analysis.parameters.actuator, analysis.parameters.controller
+def actuator_label(analysis: "Analysis", name: str | None = None) -> tuple[str, str]:
+    """Short descriptions of an actuator of the campaign (``name``: a named one, None: the
+    campaign's) and of the controller the campaign was analysed with."""
+    a, c = _actuator(analysis, name)[0], analysis.parameters.controller
     actuator = f"i={a.gear_ratio:g} J={a.reflected_inertia:g} kg m2 l={a.lever_arm:g} m"
     controller = f"inertia ratio {c.inertia_ratio:g}, D={c.damping:g}, K={c.stiffness:g}"
     return actuator, controller
+
+
+def _actuator(analysis: "Analysis", name: str | None):  # -> (ActuatorParams, OverallResult)
+    """The parameters and the overall result of the actuator ``name`` (None: the campaign's
+    single actuator, or the campaign's own when it has named ones)."""
+    for assessment in analysis.actuators:
+        if assessment.name == name:
+            return assessment.parameters, assessment.overall
+    return analysis.parameters.actuator, analysis.overall
+
+
+def _actuator_names(analysis: "Analysis") -> list[str | None]:
+    return [a.name for a in analysis.actuators] or [None]
+
+
+def speed_basis(overall_basis: str, bound: "SpeedBound") -> str:
+    """The basis column: which speed, its status and its marks.
+
+    >>> from iso15066_report.record import SpeedBound
+    >>> speed_basis("tolerance_speed", SpeedBound("bounded", 400.0, extrapolated=True))
+    'tolerance_speed (bounded, extrapolated)'
+    """
+    marks = [bound.status] + [word for word, on in (("extrapolated", bound.extrapolated),
+                                                    ("unsupported", bound.unsupported)) if on]
+    return f"{overall_basis} ({', '.join(marks)})"
 
 
 def _abs_nu(analysis: "Analysis") -> dict[str, float | None]:
@@ -67,24 +99,31 @@ def fleet_rows(outcomes: Sequence["CampaignOutcome"]) -> list[dict[str, str]]:
         if analysis is None:
             rows.append(base)
             continue
-        actuator, controller = actuator_label(analysis)
         overall = analysis.overall
         nu = _abs_nu(analysis)
         base.update(
             device=analysis.campaign.device, date=analysis.campaign.date or "",
-            actuator=actuator, controller=controller, campaign_verdict=overall.verdict,
-            campaign_max_speed_rpm=_number(overall.motor_speed_rpm),
+            campaign_verdict=overall.verdict,
             regions_not_assessed=" ".join(overall.regions_not_assessed),
             hosm_mean_abs_nu=_number(nu.get("hosm")), simple_mean_abs_nu=_number(nu.get("simple")),
         )
         if not analysis.regions:
-            rows.append(base)
+            for name in _actuator_names(analysis):
+                actuator, controller = actuator_label(analysis, name)
+                rows.append({**base, "actuator_name": name or "", "actuator": actuator,
+                             "controller": controller, "campaign_max_speed_rpm": _number(
+                                 _actuator(analysis, name)[1].motor_speed_rpm)})
         for region in analysis.regions:
-            bound = region.conservative_speed
-            basis = f"{overall.basis} ({bound.status}{', extrapolated' if bound.extrapolated else ''})"
-            rows.append({**base, "region": region.key, "region_verdict": region.verdict,
-                         "max_speed_rpm": _number(bound.speed_rpm if bound.status == "bounded" else None),
-                         "max_speed_basis": basis})
+            actuator, controller = actuator_label(analysis, region.actuator)
+            mine = _actuator(analysis, region.actuator)[1]
+            bound = region.permissible_speed
+            rows.append({**base, "actuator_name": region.actuator or "", "actuator": actuator,
+                         "controller": controller, "region": region.key,
+                         "region_verdict": region.verdict,
+                         "max_speed_rpm": _number(bound.speed_rpm if bound.is_number else None),
+                         "max_speed_basis": speed_basis(mine.basis, bound),
+                         "max_speed_note": bound.note,
+                         "campaign_max_speed_rpm": _number(mine.motor_speed_rpm)})
     return rows
 
 
@@ -105,9 +144,10 @@ def series(outcomes: Sequence["CampaignOutcome"]) -> dict[tuple[str, str], list[
         analysis = _load(outcome)
         if analysis is None or not analysis.campaign.date:
             continue
-        groups.setdefault(actuator_label(analysis), []).append(SeriesPoint(
-            analysis.campaign.date, outcome.campaign_id, analysis.overall.motor_speed_rpm,
-            _abs_nu(analysis)))
+        for name in _actuator_names(analysis):  # each named actuator its own series
+            groups.setdefault(actuator_label(analysis, name), []).append(SeriesPoint(
+                analysis.campaign.date, outcome.campaign_id,
+                _actuator(analysis, name)[1].motor_speed_rpm, _abs_nu(analysis)))
     return {k: sorted(v, key=lambda p: (p.date, p.campaign_id)) for k, v in groups.items()}
 
 
@@ -183,8 +223,10 @@ def fleet_html(outcomes: Sequence["CampaignOutcome"], rows: Sequence[dict[str, s
         "tr.failed td{background:#fbe3e3}tr.skipped td{color:#555}svg{max-width:760px;height:auto}</style></head><body>\n"
         f"<h1>Fleet summary</h1><p>{len(outcomes)} campaigns: {counts['analysed']} analysed, "
         f"{counts['skipped']} unchanged since their last report (skipped), {counts['failed']} "
-        "failed. Maximum speeds are the upper prediction bound of each region (conservative "
-        "basis); a failed campaign has no numbers.</p>\n"
+        "failed. Maximum speeds are each region's maximum permissible speed as its campaign's "
+        "report gives it (the one-sided upper tolerance bound of the conservatively chosen fit, "
+        "capped below a tested speed where trials fail; the note says when); a failed "
+        "campaign has no numbers.</p>\n"
         f"<table><thead><tr>{head}</tr></thead><tbody>\n" + "\n".join(body) + "\n</tbody></table>\n"
         "<h2>Trends between re-validations (same actuator and controller)</h2>\n"
         + ("\n".join(figures) or "<p>No campaign with a date.</p>") + "\n</body></html>\n"
