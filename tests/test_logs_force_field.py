@@ -378,7 +378,8 @@ def test_a_force_read_off_by_a_factor_is_not_a_pass(tmp_path, field, lever, valu
     of the force reads about 95 N. Eq. 16's model torque says 0.6 x: force_model_mismatch,
     NOT ASSESSED (a factor of 2 let both PASS)."""
     import campaign_fuzz as cf
-    from iso15066_report.analysis.pipeline import _settings, process_file
+    from iso15066_report.analysis.pipeline import _settings
+    from iso15066_report.analysis.trial_files import process_file
 
     sample = cf.sample_config()
     name = "abdomen_04000rpm_r1.csv"
