@@ -15,6 +15,7 @@ import dataclasses
 import io
 import json
 import os
+import shutil
 import socket
 import subprocess
 import sys
@@ -219,3 +220,19 @@ def test_fleet_rows_give_the_reports_permissible_speed_not_the_prediction_bound(
         assert float(row["max_speed_rpm"]) == analysis.region(key).permissible_speed.speed_rpm
         assert float(row["campaign_max_speed_rpm"]) == analysis.overall.motor_speed_rpm == 400.0
         assert row["actuator_name"] == ""  # the campaign's single [actuator]
+
+
+def test_a_provisional_speed_is_marked_in_the_fleet_summary(tmp_path):
+    # Without skull_and_forehead_00400rpm_r2 the report caps the skull below 400 rpm, at
+    # 300 rpm, and calls it provisional (the missing trial might have failed): the fleet row
+    # gives the same number and says provisional.
+    folder = tmp_path / "sample"
+    shutil.copytree(REPO / "sample_logs", folder)
+    (folder / "skull_and_forehead_00400rpm_r2.mcap").unlink()
+    analysis = analyze(folder)
+    (tmp_path / "metrics.json").write_text(analysis.to_json(), encoding="utf-8")
+    outcome = CampaignOutcome("sample", "sample", str(tmp_path), "analysed", 2)
+    skull = {r["region"]: r for r in fleet_rows([outcome])}["skull_and_forehead"]
+    assert float(skull["max_speed_rpm"]) == 300.0
+    assert skull["max_speed_basis"] == "tolerance_speed (bounded, provisional)"
+    assert "skull_and_forehead_00400rpm_r2" in skull["max_speed_note"]

@@ -72,11 +72,12 @@ def speed_basis(overall_basis: str, bound: "SpeedBound") -> str:
     """The basis column: which speed, its status and its marks.
 
     >>> from iso15066_report.record import SpeedBound
-    >>> speed_basis("tolerance_speed", SpeedBound("bounded", 400.0, extrapolated=True))
-    'tolerance_speed (bounded, extrapolated)'
+    >>> speed_basis("tolerance_speed", SpeedBound("bounded", 300.0, provisional=True))
+    'tolerance_speed (bounded, provisional)'
     """
     marks = [bound.status] + [word for word, on in (("extrapolated", bound.extrapolated),
-                                                    ("unsupported", bound.unsupported)) if on]
+                                                    ("unsupported", bound.unsupported),
+                                                    ("provisional", bound.provisional)) if on]
     return f"{overall_basis} ({', '.join(marks)})"
 
 
