@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import LogFormatError
+from ..numerics.chunked import Differences, first_index
+from ..numerics.dsp import median_step
 from .campaign_sections import ValidationSettings
 from .decoded import DecodedLog
 
@@ -29,32 +31,33 @@ def check_times(path: str, name: str, t: np.ndarray, settings: ValidationSetting
     if t.size < MIN_SAMPLES:
         raise LogFormatError(f"{path}: {name} has {t.size} samples; at least {MIN_SAMPLES} needed")
     _check_finite(path, name, t, None)
-    dt = np.diff(t)
-    bad = np.flatnonzero(dt <= 0.0)
-    if bad.size:
-        i = int(bad[0]) + 1
-        kind = "duplicated" if dt[i - 1] == 0.0 else "non-monotonic"
+    # Chunk by chunk (chunked.first_index): no record-length temporaries besides the one copy
+    # of the sample periods the median partitions.
+    bad = first_index(lambda d: d <= 0.0, Differences(t))
+    if bad is not None:
+        i = bad + 1
+        kind = "duplicated" if t[i] - t[i - 1] == 0.0 else "non-monotonic"
         raise LogFormatError(
             f"{path}: {name} timestamps are {kind} at index {i} (t = {t[i]:.6f} s after "
             f"{t[i - 1]:.6f} s)"
         )
-    period = float(np.median(dt))
+    period = median_step(t)
     rate = 1.0 / period
     if not settings.min_rate <= rate <= settings.max_rate:
         raise LogFormatError(
             f"{path}: {name} sample rate {rate:.4g} Hz is outside {settings.min_rate:g} to "
             f"{settings.max_rate:g} Hz (check the time unit of the mapping)"
         )
-    deviation = np.abs(dt - period) / period
-    worst = np.flatnonzero(deviation > settings.max_period_deviation)
-    if worst.size:
-        i = int(worst[0]) + 1
+    tolerance = settings.max_period_deviation
+    worst = first_index(lambda d: np.abs(d - period) / period > tolerance, Differences(t))
+    if worst is not None:
+        i = worst + 1
         raise LogFormatError(
-            f"{path}: {name} sample period drifts: {dt[i - 1] * 1e3:.4g} ms at index {i} "
+            f"{path}: {name} sample period drifts: {(t[i] - t[i - 1]) * 1e3:.4g} ms at index {i} "
             f"(t = {t[i]:.6f} s) against the median {period * 1e3:.4g} ms (tolerance "
             f"{settings.max_period_deviation:.0%})"
         )
-    quarter = dt.size // 4
+    quarter = (t.size - 1) // 4
     if quarter >= MIN_SAMPLES:
         early = quarter / float(t[quarter] - t[0])
         late = quarter / float(t[-1] - t[-1 - quarter])
@@ -67,9 +70,8 @@ def check_times(path: str, name: str, t: np.ndarray, settings: ValidationSetting
 
 
 def _check_finite(path: str, name: str, values: np.ndarray, t: np.ndarray | None) -> None:
-    bad = np.flatnonzero(~np.isfinite(values))
-    if bad.size:
-        i = int(bad[0])
+    i = first_index(lambda v: ~np.isfinite(v), values)
+    if i is not None:
         when = f" (t = {t[i]:.6f} s)" if t is not None and i < t.size else ""
         raise LogFormatError(f"{path}: signal '{name}' is {values[i]} at index {i}{when}")
 
@@ -80,8 +82,11 @@ def force_noise(force: np.ndarray) -> float:
     sigma = 1.4826 MAD(diff(force)) / sqrt(2): differencing removes the slow impact shape and
     doubles the variance of white noise.
     """
-    steps = np.diff(force)
-    return float(_MAD_TO_SIGMA * np.median(np.abs(steps - np.median(steps))) / np.sqrt(2.0))
+    steps = np.diff(force)  # each median partitions it in place: the median of the absolute
+    median = np.median(steps, overwrite_input=True)  # deviations does not depend on the order
+    np.subtract(steps, median, out=steps)
+    np.abs(steps, out=steps)
+    return float(_MAD_TO_SIGMA * np.median(steps, overwrite_input=True) / np.sqrt(2.0))
 
 
 def check_decoded(log: DecodedLog, settings: ValidationSettings) -> None:
@@ -125,9 +130,8 @@ def check_decoded(log: DecodedLog, settings: ValidationSettings) -> None:
 
 
 def _check_range(path: str, name: str, values: np.ndarray, t: np.ndarray, limit: float, unit: str) -> None:
-    bad = np.flatnonzero(np.abs(values) > limit)
-    if bad.size:
-        i = int(bad[0])
+    i = first_index(lambda v: np.abs(v) > limit, values)
+    if i is not None:
         raise LogFormatError(
             f"{path}: signal '{name}' is {values[i]:.4g} {unit} at index {i} (t = {t[i]:.6f} s), "
             f"beyond the plausible {limit:g} {unit}: units out of range (check the mapping)"

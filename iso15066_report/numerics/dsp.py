@@ -12,7 +12,9 @@ and imports scipy.stats); the analysis of a trial uses four of its functions:
 - :func:`filtfilt` = ``scipy.signal.filtfilt(b, a, x)`` (odd extension by 3 max(len(a),
   len(b)) samples, ``lfilter_zi`` steady state, forward and backward pass);
 - :func:`correlate_valid` = ``scipy.signal.correlate(x, y, mode="valid", method="fft")``
-  (real FFTs of the next 5-smooth length; numpy's and scipy's pocketfft give equal bits).
+  (real FFTs of the next 5-smooth length; numpy's and scipy's pocketfft give equal bits);
+  :func:`correlation_fft_size` and :func:`valid_part` are its two halves, for a caller that
+  reuses one spectrum in several correlations.
 """
 
 from __future__ import annotations
@@ -102,16 +104,27 @@ def _poly(roots: np.ndarray) -> np.ndarray:
     return a
 
 
-def filtfilt(b: np.ndarray, a: np.ndarray, x: np.ndarray) -> np.ndarray:
+def filtfilt(b: np.ndarray, a: np.ndarray, x: np.ndarray, offset: float | None = None
+             ) -> np.ndarray:
     """``scipy.signal.filtfilt(b, a, x)`` (``padtype="odd"``, ``method="pad"``) for 1-D
-    float64 ``x`` longer than 3 max(len(a), len(b)) samples. Both passes run in place on the
-    padded copy: one array of the input's length besides the input (scipy holds four)."""
+    float64 ``x`` longer than 3 max(len(a), len(b)) samples; with ``offset``,
+    ``filtfilt(b, a, x - offset)`` (the difference is written straight into the padded copy).
+    Both passes run in place on the padded copy: one array of the input's length besides the
+    input (scipy holds four)."""
     x = np.asarray(x, dtype=np.float64)
     edge = 3 * max(len(a), len(b))
-    if x.shape[0] <= edge:
+    n = x.shape[0]
+    if n <= edge:
         raise ValueError(f"The length of the input vector x must be greater than padlen, "
                          f"which is {edge}.")
-    y = np.concatenate((2 * x[0:1] - x[edge:0:-1], x, 2 * x[-1:] - x[-2:-(edge + 2):-1]))
+    y = np.empty(n + 2 * edge)
+    middle = y[edge : edge + n]
+    if offset is None:
+        middle[...] = x
+    else:
+        np.subtract(x, offset, out=middle)
+    y[:edge] = 2 * middle[0:1] - middle[edge:0:-1]  # odd extension at both ends
+    y[edge + n :] = 2 * middle[-1:] - middle[-2 : -(edge + 2) : -1]
     zi = _lfilter_zi(b, a)
     bz, az = _normalised(b, a)
     state = np.array(zi * y[0:1], dtype=np.float64).reshape(bz.size - 1)
@@ -171,9 +184,32 @@ def correlate_valid(in1: np.ndarray, in2: np.ndarray) -> np.ndarray:
         return np.asarray([])
     if in1.size == 1 or kernel2.size == 1:  # scipy drops length-1 axes: a plain product
         return in1 * kernel2
-    full = in1.shape[0] + kernel2.shape[0] - 1
-    size = next_fast_len_real(full)
-    ret = np.fft.irfft(np.fft.rfft(in1, size) * np.fft.rfft(kernel2, size), size)[:full]
-    valid = in1.shape[0] - kernel2.shape[0] + 1
+    size = correlation_fft_size(in1.shape[0], kernel2.shape[0])
+    product = np.fft.rfft(in1, size)
+    np.multiply(product, np.fft.rfft(kernel2, size), out=product)
+    return valid_part(product, in1.shape[0], kernel2.shape[0])
+
+
+def correlation_fft_size(n1: int, n2: int) -> int:
+    """The FFT length of :func:`correlate_valid` for inputs of ``n1 >= n2 >= 2`` samples."""
+    return next_fast_len_real(n1 + n2 - 1)
+
+
+def valid_part(product: np.ndarray, n1: int, n2: int, out: np.ndarray | None = None
+               ) -> np.ndarray:
+    """The ``n1 - n2 + 1`` valid lags of :func:`correlate_valid` from the product of the two
+    spectra (``rfft(in1, size) * rfft(in2[::-1], size)``, size
+    :func:`correlation_fft_size`); ``out``: a float64 buffer of ``size`` samples for the
+    inverse transform (a spectrum no longer needed, viewed as float64)."""
+    full = n1 + n2 - 1
+    size = correlation_fft_size(n1, n2)
+    ret = np.fft.irfft(product, size, out=None if out is None else out[:size])[:full]
+    valid = n1 - n2 + 1
     start = (full - valid) // 2
     return ret[start : start + valid].copy()
+
+
+def median_step(t: np.ndarray) -> float:
+    """``float(np.median(np.diff(t)))`` (e.g. the sample period [s] of sample times ``t``),
+    partitioning the differences in place: no copy of them for the median."""
+    return float(np.median(np.diff(t), overwrite_input=True))
