@@ -63,6 +63,16 @@ def test_filtfilt_and_lfilter_equal_scipy_bit_for_bit(path: str,
         assert np.array_equal(y, y_ref) and np.array_equal(z, z_ref), gain
 
 
+def test_filtfilt_of_an_offset_record_equals_scipy_on_the_difference() -> None:
+    # The alignment filters force - median(force) with the difference written into the
+    # padded copy (no third record-length array): scipy's filtfilt of the difference.
+    b, a = scipy.signal.butter(2, 0.04)
+    for n in (10, 11, 4000, 70001):
+        x = 300.0 * RNG.random(n) + RNG.normal()
+        offset = float(np.median(x))
+        assert np.array_equal(dsp.filtfilt(b, a, x, offset), scipy.signal.filtfilt(b, a, x - offset))
+
+
 def test_filtfilt_rejects_a_record_shorter_than_its_padding() -> None:
     b, a = scipy.signal.butter(2, 0.1)
     with pytest.raises(ValueError, match="padlen, which is 9"):
@@ -120,3 +130,25 @@ def test_kernels_run_as_python_until_the_budget_is_spent(monkeypatch: pytest.Mon
         kernel(array)
     assert calls == ["python", "python", "compiled", "compiled"]  # once paid, always compiled
     assert jit._spent == 25_000
+
+
+def test_correlation_from_shared_spectra_equals_scipy_bit_for_bit() -> None:
+    # The alignment takes each spectrum once into a buffer and reuses it: the valid lags of the
+    # product, inverted into another spectrum's buffer, are scipy's correlate(..., "fft").
+    for n1, n2 in [(2, 2), (7, 3), (5000, 4000), (70000, 69001)]:
+        x, y = RNG.normal(size=n1), RNG.normal(size=n2)
+        size = dsp.correlation_fft_size(n1, n2)
+        spectrum = np.fft.rfft(x, size)
+        kernel = np.fft.rfft(y[::-1], size)
+        np.multiply(spectrum, kernel, out=spectrum)
+        got = dsp.valid_part(spectrum, n1, n2, out=kernel.view(np.float64))
+        expected = scipy.signal.correlate(x, y, mode="valid", method="fft")
+        assert np.array_equal(got, expected), (n1, n2)
+
+
+def test_median_step_is_the_median_of_the_differences() -> None:
+    for n in (2, 3, 10, 1001, 1002):
+        t = np.cumsum(RNG.uniform(0.5, 1.5, n))
+        before = t.copy()
+        assert dsp.median_step(t) == float(np.median(np.diff(t)))
+        assert np.array_equal(t, before)  # the times themselves are not reordered

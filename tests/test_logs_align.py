@@ -19,7 +19,10 @@ from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.errors import AlignmentError  # noqa: E402
 from iso15066_report.logs import estimate_clock_offset, read_trial, write_trial  # noqa: E402
+from iso15066_report.logs import align  # noqa: E402
 from iso15066_report.logs.align import model_contact_torque  # noqa: E402
+from iso15066_report.actuator.model import ActuatorParams  # noqa: E402
+from iso15066_report.numerics.dsp import correlate_valid, correlation_fft_size  # noqa: E402
 from iso15066_report.twin.trial import TwinScenario, simulate_trial  # noqa: E402
 
 TOLERANCE = 0.5e-3  # [s] half a control period (rigid synthetic trial)
@@ -97,3 +100,88 @@ def test_force_unrelated_to_the_motion_is_an_alignment_error():
     bump = 200.0 * np.exp(-0.5 * ((trial.force_t - 0.7) / 0.15) ** 2) * np.sin(40 * trial.force_t) ** 2
     with pytest.raises(AlignmentError, match=r"cannot align the device clock"):
         _estimate(trial.replace(force=bump), min_correlation=0.9)
+
+
+def _scores_by_three_correlations(t, reference, force_t, force, max_offset, min_overlap=0.5):
+    """correlation_by_offset as first written: whole-array grids, three correlate_valid calls
+    (scipy.signal.correlate's bits, test_dsp.py), sliding sums of the whole running sum."""
+    def sliding(values, length):
+        sums = np.concatenate([[0.0], np.cumsum(values)])
+        return sums[length:] - sums[:-length]
+
+    period = float(np.median(np.diff(t)))
+    steps = int(round(max_offset / period))
+    length = int((force_t[-1] - force_t[0]) / period) + 1
+    grid = force_t[0] + period * np.arange(length)
+    template = np.interp(grid, force_t, force)
+    ref_times = grid[0] + period * np.arange(-steps, steps + length)
+    inside = ((ref_times >= t[0]) & (ref_times <= t[-1])).astype(np.float64)
+    ref = np.interp(ref_times, t, reference) * inside
+    n = sliding(inside, length)
+    s_t, s_tt = correlate_valid(inside, template), correlate_valid(inside, template**2)
+    s_r, s_rr = sliding(ref, length), sliding(ref**2, length)
+    s_tr = correlate_valid(ref, template)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cov = s_tr - s_t * s_r / n
+        var_t = s_tt - s_t**2 / n
+        var_r = s_rr - s_r**2 / n
+        scores = cov / np.sqrt(var_t * var_r)
+    valid = (n >= min_overlap * length) & (var_t > 0) & (var_r > 0) & np.isfinite(scores)
+    return period * (np.arange(scores.size) - steps), np.where(valid, scores, 0.0)
+
+
+def _impacts_record(duration, offset, seed):
+    """Hand-made record: a 1 kHz control clock with 1 % jitter, a reference of impacts from
+    0.6 s every 3 s (Gaussian bumps of 20-60 ms) and a 2 kHz device record of the same
+    impacts, its clock ``offset`` [s] behind, with 1 % noise."""
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(1e-3 * (1.0 + 0.01 * rng.uniform(-1.0, 1.0, int(duration * 1000))))
+    force_t = np.arange(int((duration - 0.3) * 2000)) * 5e-4 + 0.1
+    centres = np.arange(0.6, duration - 0.5, 3.0)
+    widths = rng.uniform(0.02, 0.06, centres.size)
+
+    def impacts(x):
+        out = np.zeros_like(x)
+        for c, w in zip(centres, widths):
+            near = np.abs(x - c) < 6 * w
+            out[near] += np.exp(-0.5 * ((x[near] - c) / w) ** 2)
+        return out
+
+    force = 250.0 * impacts(force_t + offset) + 2.5 * rng.normal(size=force_t.size)
+    return t, 40.0 * impacts(t), force_t, force
+
+
+@pytest.mark.parametrize("duration, offset", [(1.5, 0.035), (20.0, -0.2), (140.0, 0.0123)])
+def test_correlation_in_two_spectrum_buffers_has_the_bits_of_three_correlations(duration, offset):
+    # The memory-lean correlation (shared spectra, chunked grids and sums) against the whole-
+    # array formula: equal bits, so the offsets and correlations of every report are unchanged.
+    # 140 s: grids of several chunks, an FFT longer than TRIM_FFT_SIZE (the heap is released
+    # before the transforms); the device record starts 0.1 s after the control record and
+    # ends 0.2 s before it (the inside indicator cuts both ends at the large offsets).
+    t, reference, force_t, force = _impacts_record(duration, offset, seed=int(duration))
+    for max_offset in (0.5, 0.05):
+        got = align.correlation_by_offset(t, reference, force_t, force, max_offset)
+        expected = _scores_by_three_correlations(t, reference, force_t, force, max_offset)
+        assert np.array_equal(got[0], expected[0]) and np.array_equal(got[1], expected[1])
+        best = int(np.argmax(got[1]))
+        assert got[0][best] == pytest.approx(offset, abs=1e-3) or max_offset < abs(offset)
+    grid = align.OffsetGrid.of(t, force_t, 0.5)
+    size = correlation_fft_size(grid.length + 2 * grid.steps, grid.length)
+    assert (size >= align.TRIM_FFT_SIZE) == (duration > 100)
+
+
+def test_model_contact_torque_in_place_has_the_bits_of_the_whole_expression():
+    # Eq. 16 solved for tau_d term by term in place against the expression written at once,
+    # on 70,000 samples (two chunks of the derivatives) of a jittered clock.
+    rng = np.random.default_rng(7)
+    actuator = ActuatorParams()
+    t = np.cumsum(1e-3 * (1.0 + 0.01 * rng.uniform(-1.0, 1.0, 70_000)))
+    position = 50.0 * np.sin(0.3 * t) + 1e-3 * rng.normal(size=t.size)
+    torque = rng.normal(size=t.size)
+    i = actuator.gear_ratio
+    theta = position / i
+    omega = np.gradient(position, t)
+    friction = actuator.viscous_friction * omega + actuator.coulomb_friction * np.sign(omega)
+    expected = (i * torque - actuator.reflected_inertia * np.gradient(np.gradient(theta, t), t)
+                - actuator.gravity_torque * np.sin(theta) - i * friction)
+    assert np.array_equal(model_contact_torque(t, position, torque, actuator), expected)

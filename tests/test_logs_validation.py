@@ -13,6 +13,9 @@ from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.errors import AlignmentError, LogFormatError  # noqa: E402
 from iso15066_report.logs import CampaignConfig, Mapping, TrialEntry, Units, read_trial, write_trial  # noqa: E402
+from iso15066_report.logs.campaign_sections import ValidationSettings  # noqa: E402
+from iso15066_report.logs.validate import check_times, force_noise  # noqa: E402
+from iso15066_report.numerics.chunked import CHUNK  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -201,3 +204,37 @@ def test_jointstate_with_fewer_values_than_joints_names_topic_field_and_joint(tm
     with pytest.raises(LogFormatError, match=r"short\.mcap: topic '/joint_states' has 1 position "
                        r"values per message for 2 joints \(motor, load\): none for joint 'load'"):
         read_trial(path, config, align=False)
+
+
+@pytest.mark.parametrize("index, change, message", [
+    (CHUNK + 7, "duplicate", r"timestamps are duplicated at index 65543 \(t = 65\.542000 s after 65\.542000 s\)"),
+    (2 * CHUNK, "back", r"timestamps are non-monotonic at index 131072 \(t = 131\.070500 s after 131\.071000 s\)"),
+    (3 * CHUNK - 1, "gap", r"sample period drifts: 2 ms at index 196607 \(t = 196\.608000 s\) against the median 1 ms"),
+])
+def test_clock_checks_name_the_first_bad_sample_beyond_the_first_chunks(index, change, message):
+    # The checks run chunk by chunk on a long record (200,000 samples, 1 kHz): the first bad
+    # sample is named with its index and time as a whole-array check names it; the same fault
+    # again 10 samples before the end never wins. The faults sit in the second and third
+    # chunk, at the first sample of a chunk and at the last sample of one.
+    t = np.arange(200_000) * 1e-3
+    for i in (index, t.size - 10):
+        if change == "duplicate":
+            t[i] = t[i - 1]
+        elif change == "back":
+            t[i] = t[i - 1] - 0.0005
+        else:
+            t[i:] += 0.001
+    with pytest.raises(LogFormatError, match=message):
+        check_times("x.mcap", "control clock 't'", t, ValidationSettings())
+
+
+def test_force_noise_partitioning_in_place_equals_the_mad_of_the_differences():
+    # sigma = 1.4826 MAD(diff(force)) / sqrt(2), the medians now partition one array in place.
+    rng = np.random.default_rng(4)
+    for n in (10, 11, 1001, 150_000):
+        force = np.cumsum(rng.normal(size=n)) + rng.standard_t(3, size=n)
+        before = force.copy()
+        steps = np.diff(force)
+        expected = float(1.4826 * np.median(np.abs(steps - np.median(steps))) / np.sqrt(2.0))
+        assert force_noise(force) == expected
+        assert np.array_equal(force, before)

@@ -29,12 +29,18 @@ import numpy as np
 
 from ..actuator.model import ActuatorParams
 from ..numerics.chunked import CHUNK, gradient, interp_on_grid, sliding_sums
+from ..numerics.heap import release_free_heap
 from ..numerics.dsp import (butter_lowpass, correlate_valid, correlation_fft_size, filtfilt,
                             median_step, valid_part)
 from ..errors import AlignmentError
 
 SMOOTHING_CUTOFF = 40.0
 """[Hz] cutoff of the zero-phase low-pass applied to both signals."""
+
+
+TRIM_FFT_SIZE = 1 << 18
+"""[samples] from this FFT length on (spectra of 2 MB and more, records of about 2 min at
+1 kHz) freed heap memory is returned to the system before the transforms (:mod:`..numerics.heap`)."""
 
 
 @dataclass(frozen=True)
@@ -178,6 +184,8 @@ class OffsetGrid:
                                 sliding_sums(ref, n_template, np.square),
                                 correlate_valid(ref, template), n_template, min_overlap)
         size = correlation_fft_size(n_ref, n_template)
+        if size >= TRIM_FFT_SIZE:  # the resampling's freed memory, before the peak
+            release_free_heap()
         s_r = sliding_sums(ref, n_template)
         s_rr = sliding_sums(ref, n_template, np.square)
         # Two spectrum buffers, ``first`` and ``second``: each product goes into one of them and
