@@ -11,6 +11,14 @@ against the bytes of the decoded arrays (target: at most 1.5x), and the time. Wi
 ``--baseline-tree DIR`` (e.g. a checkout of the commit before the streaming reader) the same
 measurement runs on that tree's package, in the same run, and the time ratio is printed
 (target: no slower).
+
+``read_trial`` stays above 1.5x by design of its clock alignment, which must keep its bits: the
+three FFT cross-correlations over the whole record (``logs/align.py``, ``OffsetGrid.scores``)
+transform at about twice the control-record length, and each numpy ``rfft``/``irfft`` of that
+length holds its output, its plan and its work buffer (about two control-record lengths
+each) besides the one spectrum the product needs: about nine control-record lengths at the
+peak, 0.9x the decoded arrays of this file on top of them (1.9-2.0x measured). Below that only
+a correlation of other rounding (blockwise or direct sums) goes.
 """
 
 from __future__ import annotations
