@@ -295,3 +295,35 @@ def test_fleet_summary_gives_each_actuator_its_rows_and_its_maximum(campaigns, t
     assert rows[0]["campaign_max_speed_rpm"] != rows[1]["campaign_max_speed_rpm"]
     analysis_date = analysis.campaign.date
     assert analysis_date and len(series([outcome])) == 2  # one series per actuator
+
+
+def test_a_missing_trial_caps_only_its_own_actuators_region(campaigns, analyses, tmp_path):
+    # [trials] names each trial's actuator: the missing file is B's, so only B's chest is
+    # capped below its speed and provisional; A's keeps its speed, bit for bit.
+    merged, _ = campaigns
+    both, _ = analyses
+    folder = tmp_path / "both"
+    shutil.copytree(merged, folder)
+    gone = next(name for name, entry in load_campaign_config(folder / "campaign.toml")
+                .trials.items() if entry.actuator == "B" and entry.speed_rpm == 1500.0)
+    (folder / gone).unlink()
+    analysis = run_analysis(folder)
+    a, b = analysis.regions
+    assert (a.actuator, b.actuator) == ("A", "B")
+    assert a.permissible_speed == both.regions[0].permissible_speed
+    assert not a.permissible_speed.provisional and a.unanalysed_trials == ()
+    assert b.unanalysed_trials == ((gone, 1500.0),)
+    assert b.speed_without_unanalysed is not None and b.permissible_speed.provisional
+    # B is tested at 1000, 1500 and 2000 rpm; the five trials left give a bound above 1500 rpm
+    # (about 2900, extrapolated), so the missing 1500 rpm trial caps it: strictly below 1500,
+    # at the highest tested speed whose trials are all present and pass, 1000 rpm.
+    assert b.speed_without_unanalysed.speed_rpm > 1500.0
+    assert all(t.verdict == "PASS" for t in analysis.trials_in(b) if t.speed_rpm == 1000.0)
+    assert (b.permissible_speed.status, b.permissible_speed.speed_rpm) == ("bounded", 1000.0)
+    assert not b.permissible_speed.extrapolated  # a tested speed now
+    assert gone in b.permissible_speed.note
+    assert analysis.overall.verdict == "INCOMPLETE"
+    # each actuator's maximum is printed beside INCOMPLETE: provisional, B's from its cap
+    maxima = {x.name: x.overall for x in analysis.actuators}
+    assert maxima["B"].motor_speed_rpm == 1000.0 and maxima["B"].provisional
+    assert maxima["A"].provisional and "INCOMPLETE" in maxima["A"].provisional_note
