@@ -9,8 +9,9 @@ validation and clock alignment), and prints the RSS the read added (``VmHWM`` af
 ``VmRSS`` before, from /proc/self/status, after the imports and a warm-up read of a small file)
 against the bytes of the decoded arrays (target: at most 1.5x), and the time. With
 ``--baseline-tree DIR`` (e.g. a checkout of the commit before the streaming reader) the same
-measurement runs on that tree's package, in the same run, and the time ratio is printed
-(target: no slower).
+measurement runs on that tree's package, in the same run, twice per tree in the order this,
+baseline, baseline, this, and the ratio of each tree's fastest run is printed (target: no
+slower; the order keeps the first-run slowness of a shared machine off either tree).
 
 ``read_trial`` stays above 1.5x by design of its clock alignment, which must keep its bits: the
 three FFT cross-correlations over the whole record (``logs/align.py``, ``OffsetGrid.scores``)
@@ -108,15 +109,22 @@ def main() -> None:
     results: dict[tuple[str, str], dict] = {}
     print(f"{'tree':10s} {'reader':12s} {'time s':>7s} {'CPU s':>6s} {'RSS added MB':>13s} {'decoded MB':>11s} {'ratio':>6s}")
     for what in ("decode_file", "read_trial"):
-        for label, tree in trees:
+        # With a baseline: order this, baseline, baseline, this, and each tree's fastest run
+        # (the first of two back-to-back runs measured up to 1.3x slower on a shared machine,
+        # identical code on both sides): neither tree gains from its place in the order.
+        order = trees + trees[::-1] if len(trees) > 1 else trees
+        for label, tree in order:
             r = measure(tree, path, what)
-            results[(label, what)] = r
+            best = results.get((label, what))
+            if best is None or r["seconds"] < best["seconds"]:
+                results[(label, what)] = r
             print(f"{label:10s} {what:12s} {r['seconds']:7.2f} {r['cpu']:6.2f} {r['added'] / 1e6:13.1f} "
                   f"{r['decoded'] / 1e6:11.1f} {r['added'] / r['decoded']:6.2f}")
     if args.baseline_tree:
         for what in ("decode_file", "read_trial"):
             new, old = results[("this tree", what)], results[("baseline", what)]
-            print(f"{what}: time this/baseline = {new['seconds'] / old['seconds']:.2f}, CPU "
+            print(f"{what} (fastest of two each): time this/baseline = "
+                  f"{new['seconds'] / old['seconds']:.2f}, CPU "
                   f"{new['cpu'] / old['cpu']:.2f} (target <= 1); "
                   f"RSS added this/baseline = {new['added'] / old['added']:.2f}")
     print("target: decode_file RSS added <= 1.5x the decoded arrays")
