@@ -1,6 +1,6 @@
 """``--jobs 2`` against ``--jobs 1`` on the analysis part of a 480-trial campaign.
 
-Run: ``python3 benchmarks/jobs.py [--folder DIR] [--repetitions 32] [--repeat 5]``
+Run: ``python3 benchmarks/jobs.py [--folder DIR] [--repetitions 32] [--repeat 7]``
 
 The campaign is the sample's simulate command with ``--repetitions 32`` (3 regions x 5 speeds
 x 32 = 480 trials, CSV like the sample), simulated into ``--folder`` (kept, so a rerun reuses
@@ -8,10 +8,15 @@ it) or a temporary folder. Timed in this process, best of ``--repeat`` (the runs
 jobs interleaved): ``pipeline.analyze`` with 1 and 2 jobs (reading, validating and analysing
 every trial, then the per-region aggregation: the analysis part, no rendering), after one
 untimed warm-up (numba cache, imports).
-Prints both, the speedup (target >= 1.7 on 2 idle cores), whether the two results are equal
+Prints both (best of each), the speedup, whether the two results are equal
 (``to_json``), the CPU time of this process and of the worker (``jobs=2`` is this process and
 one worker), and the machine's load average: on a shared machine the speedup is depressed by
 whatever else runs.
+
+The speedup is judged on the median of the rounds' ratios (target >= 1.7 on 2 idle cores):
+a round runs 1 and 2 jobs back to back, so both meet the same machine, while the speed of this
+virtual machine drifts by 10-20 % between rounds (the best of each, also printed, may pair a
+fast round of one with a slow round of the other).
 
 The machine's own ceiling, measured in the same run, interleaved with the runs above: the
 speedup of a plain CPU-bound loop (pure-Python float arithmetic, no I/O, no shared data), the
@@ -26,6 +31,7 @@ import argparse
 import os
 import resource
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -45,8 +51,9 @@ def simulate(folder: Path, repetitions: int) -> None:
     subprocess.run([sys.executable, "-m", "iso15066_report.cli", *args], env=env, check=True)
 
 
-def _spin(n: int = 4_000_000) -> float:
-    """A plain CPU-bound loop (about 0.2 s): the ceiling's unit of work."""
+def _spin(n: int = 8_000_000) -> float:
+    """A plain CPU-bound loop (about 0.5 s, so that starting a process is a small part of it):
+    the ceiling's unit of work."""
     total = 0.0
     for i in range(n):
         total += i * 0.5
@@ -74,7 +81,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--folder", type=Path)
     parser.add_argument("--repetitions", type=int, default=32)
-    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args()
     sys.path.insert(0, str(REPO))
     from iso15066_report.analysis.pipeline import analyze
@@ -109,12 +116,15 @@ def main() -> None:
                   f"({times[jobs] / n * 1000:.1f} ms per trial), best of {args.repeat}; CPU of "
                   f"this process {best[1]:.2f} s, of the worker {best[2]:.2f} s")
         speedup = times[1] / times[2]
-        ceiling = max(ceilings)
-        print(f"speedup 2 jobs / 1 job: {speedup:.2f}x (target >= 1.7 on 2 idle cores); "
-              f"ratios of the rounds: "
-              f"{', '.join(f'{a[0] / b[0]:.2f}' for a, b in zip(runs[1], runs[2]))}")
-        print(f"machine ceiling (plain CPU loop, 2 processes / 1): best {ceiling:.2f}x, rounds "
-              f"{', '.join(f'{c:.2f}' for c in ceilings)}; efficiency {speedup / ceiling:.0%}")
+        paired = sorted(a[0] / b[0] for a, b in zip(runs[1], runs[2]))
+        ceiling = statistics.median(ceilings)
+        print(f"speedup 2 jobs / 1 job: median of the paired rounds "
+              f"{statistics.median(paired):.2f}x (target >= 1.7 on 2 idle cores), rounds "
+              f"{', '.join(f'{a[0] / b[0]:.2f}' for a, b in zip(runs[1], runs[2]))}; "
+              f"best of each: {speedup:.2f}x")
+        print(f"machine ceiling (plain CPU loop, 2 processes / 1): median {ceiling:.2f}x, rounds "
+              f"{', '.join(f'{c:.2f}' for c in ceilings)}; efficiency (median speedup / median "
+              f"ceiling) {statistics.median(paired) / ceiling:.0%}")
         print(f"results equal: {results[1].to_json() == results[2].to_json()}")
         print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} cores")
     finally:
