@@ -46,7 +46,7 @@ def _cli(args: list[str]) -> float:
     result = subprocess.run([sys.executable, "-m", "iso15066_report.cli", *args], cwd=REPO,
                             env=env, capture_output=True, text=True, check=False)
     elapsed = time.perf_counter() - start
-    if result.returncode not in (0, 1, 2):  # 1 and 2 are verdicts, not failures
+    if result.returncode == 3 or "Traceback" in result.stderr:  # 1, 2, 4, 5: verdicts
         raise RuntimeError(f"{' '.join(args)} failed ({result.returncode}): {result.stderr}")
     return elapsed
 
