@@ -128,6 +128,16 @@ def test_report_outputs_name_the_actuator(analyses, tmp_path):
     assert both.plan is not None
     commands = both.plan.simulate_command.splitlines()
     assert len(commands) == 2 and commands[0].endswith("--actuator-name A")
+    # plan.csv: each planned test names the actuator it runs on (the two chest regions'
+    # tests differ: 222:1 against 100:1, SPEEDS["A"] against SPEEDS["B"]).
+    from iso15066_report.report.tables import plan_csv
+
+    plan = plan_csv(both.plan).splitlines()
+    assert plan[0].endswith(",actuator")
+    by_actuator = {name: [line for line in plan[1:] if line.endswith("," + name)]
+                   for name in "AB"}
+    assert all(by_actuator.values()) and len(by_actuator["A"]) + len(by_actuator["B"]) == len(plan) - 1
+    assert [r.actuator for r in both.plan.regions] == ["A", "B"]
 
 
 def test_metrics_json_round_trips_the_actuators(analyses):

@@ -220,7 +220,8 @@ def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repeti
     u = force_uncertainty(analysis, limit)
     target = region.operating_speed_rpm  # [application], this region's (and actuator's)
     common = dict(key=region.key, name=region.name, limit=limit, limit_name=limit_name,
-                  n_trials=int(x.size), tested_speeds_rpm=tested, force_uncertainty=u)
+                  n_trials=int(x.size), tested_speeds_rpm=tested, force_uncertainty=u,
+                  actuator=region.actuator)
     point = region.allowed_speed.speed_rpm
     bound = bound_speed(analysis, region)
     if chosen is None or point is None or bound is None:

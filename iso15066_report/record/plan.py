@@ -81,6 +81,9 @@ class RegionPlan(_Serialisable):
     points : tuple of PlannedPoint
         In the order to run them: bracket, design, confirmation.
     note : str
+    actuator : str or None
+        The named actuator (``[actuators.NAME]``) whose region this is; None for the
+        campaign's single unnamed ``[actuator]``. Its tests run on that actuator only.
     """
 
     key: str
@@ -102,6 +105,7 @@ class RegionPlan(_Serialisable):
     confirmation_pass_probability: float | None
     points: tuple[PlannedPoint, ...]
     note: str = ""
+    actuator: str | None = None
 
 
 @dataclass(frozen=True)

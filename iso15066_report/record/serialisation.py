@@ -21,7 +21,7 @@ from pydantic import TypeAdapter, ValidationError
 #: ``RegionResult.actuator``, ``Analysis.actuators``, ``OverallResult.status`` "per actuator").
 #: 5: speeds on incomplete data (``SpeedBound.provisional``, ``RegionResult.unanalysed_trials``
 #: and ``speed_without_unanalysed``, ``OverallResult.provisional`` and ``provisional_note``,
-#: ``PlannedPoint.purpose`` "missing").
+#: ``PlannedPoint.purpose`` "missing", ``RegionPlan.actuator``).
 SCHEMA_VERSION = 5
 
 

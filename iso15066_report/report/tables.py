@@ -192,8 +192,10 @@ def _region_row(analysis: Analysis, r: RegionResult) -> list[Any]:
 
 
 def plan_csv(plan: NextTests) -> str:
-    """One row per planned point (bracket, design, confirmation) of every region."""
-    rows = []
+    """One row per planned point (bracket, design, confirmation) of every region, with a last
+    ``actuator`` column when the campaign names its actuators (the tests of one actuator's
+    region run on that actuator only)."""
+    rows, names = [], []
     for r in plan.regions:
         for p in r.points:
             rows.append([
@@ -202,7 +204,10 @@ def plan_csv(plan: NextTests) -> str:
                 r.expected_bound_speed_rpm, r.bracketed,
                 r.confirmation_pass_probability if p.purpose == "confirmation" else None, p.note,
             ])
-    return _csv_text(PLAN_COLUMNS, rows)
+            names.append(r.actuator)
+    if not any(r.actuator is not None for r in plan.regions):
+        return _csv_text(PLAN_COLUMNS, rows)
+    return _csv_text((*PLAN_COLUMNS, "actuator"), [row + [n] for row, n in zip(rows, names)])
 
 
 def _fit_of(region: RegionResult, model: ModelName) -> ForceSpeedFit | None:
