@@ -220,6 +220,7 @@ def test_fleet_rows_give_the_reports_permissible_speed_not_the_prediction_bound(
         assert float(row["max_speed_rpm"]) == analysis.region(key).permissible_speed.speed_rpm
         assert float(row["campaign_max_speed_rpm"]) == analysis.overall.motor_speed_rpm == 400.0
         assert row["actuator_name"] == ""  # the campaign's single [actuator]
+        assert row["campaign_max_speed_provisional"] == "false"  # a complete PASS campaign
 
 
 def test_a_provisional_speed_is_marked_in_the_fleet_summary(tmp_path):
@@ -236,3 +237,6 @@ def test_a_provisional_speed_is_marked_in_the_fleet_summary(tmp_path):
     assert float(skull["max_speed_rpm"]) == 300.0
     assert skull["max_speed_basis"] == "tolerance_speed (bounded, provisional)"
     assert "skull_and_forehead_00400rpm_r2" in skull["max_speed_note"]
+    # The campaign's maximum (INCOMPLETE: a listed trial missing) is provisional too.
+    assert skull["campaign_max_speed_rpm"] == "300.0"
+    assert skull["campaign_max_speed_provisional"] == "true"

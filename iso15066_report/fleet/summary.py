@@ -23,18 +23,21 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..record import Analysis, SpeedBound
+    from ..record import Analysis, OverallResult, SpeedBound
     from .runner import CampaignOutcome
 
 COLUMNS = (
     "campaign_id", "status", "folder", "device", "date", "actuator_name", "actuator", "controller",
     "region", "region_verdict", "max_speed_rpm", "max_speed_basis", "max_speed_note",
-    "campaign_verdict", "campaign_max_speed_rpm", "regions_not_assessed", "hosm_mean_abs_nu",
+    "campaign_verdict", "campaign_max_speed_rpm", "campaign_max_speed_provisional",
+    "regions_not_assessed", "hosm_mean_abs_nu",
     "simple_mean_abs_nu", "exit_code", "error",
 )
 """Columns of fleet.csv (speeds in rpm of the motor, |nu| dimensionless). ``actuator_name``:
 the region's ``[actuators.NAME]`` (empty for the unnamed ``[actuator]``);
-``campaign_max_speed_rpm``: the campaign's maximum for that actuator."""
+``campaign_max_speed_rpm``: the campaign's maximum for that actuator;
+``campaign_max_speed_provisional``: "true" when that maximum stands on incomplete data (a
+region's speed provisional, or the campaign INCOMPLETE: :attr:`OverallResult.provisional`)."""
 
 
 def _load(outcome: "CampaignOutcome") -> "Analysis | None":
@@ -89,6 +92,14 @@ def _number(value: float | None) -> str:
     return "" if value is None else repr(float(value))
 
 
+def _maximum(overall: "OverallResult") -> dict[str, str]:
+    """The campaign maximum's cells: the speed [rpm] and whether it is provisional."""
+    speed = overall.motor_speed_rpm
+    return {"campaign_max_speed_rpm": _number(speed),
+            "campaign_max_speed_provisional": "" if speed is None else
+            ("true" if overall.provisional else "false")}
+
+
 def fleet_rows(outcomes: Sequence["CampaignOutcome"]) -> list[dict[str, str]]:
     """The rows of fleet.csv, in campaign order then the report's region order."""
     rows = []
@@ -112,8 +123,8 @@ def fleet_rows(outcomes: Sequence["CampaignOutcome"]) -> list[dict[str, str]]:
             for name in _actuator_names(analysis):
                 actuator, controller = actuator_label(analysis, name)
                 rows.append({**base, "actuator_name": name or "", "actuator": actuator,
-                             "controller": controller, "campaign_max_speed_rpm": _number(
-                                 _actuator(analysis, name)[1].motor_speed_rpm)})
+                             "controller": controller,
+                             **_maximum(_actuator(analysis, name)[1])})
         for region in analysis.regions:
             actuator, controller = actuator_label(analysis, region.actuator)
             mine = _actuator(analysis, region.actuator)[1]
@@ -123,8 +134,7 @@ def fleet_rows(outcomes: Sequence["CampaignOutcome"]) -> list[dict[str, str]]:
                          "region_verdict": region.verdict,
                          "max_speed_rpm": _number(bound.speed_rpm if bound.is_number else None),
                          "max_speed_basis": speed_basis(mine.basis, bound),
-                         "max_speed_note": bound.note,
-                         "campaign_max_speed_rpm": _number(mine.motor_speed_rpm)})
+                         "max_speed_note": bound.note, **_maximum(mine)})
     return rows
 
 
