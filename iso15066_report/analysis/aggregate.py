@@ -10,7 +10,7 @@ import dataclasses
 import datetime as _dt
 import importlib.metadata
 from dataclasses import dataclass
-from typing import Callable, Iterable, Sequence
+from typing import Iterable, Sequence
 
 import numpy as np
 
@@ -19,7 +19,7 @@ from . import observer_evaluation as oe
 from .. import __version__
 from ..actuator.model import ActuatorParams, ControllerParams
 from ..logs.application import ApplicationSection
-from ..logs.discover import ListedTrial, missing_trials
+from ..logs.discover import ListedTrial
 from ..observers.estimators import ObserverParams
 from ..record import (
     ActuatorAssessment, NOT_ASSESSED, SCHEMA_VERSION, Analysis, AnalysisParameters, AnalysisSettings,
@@ -132,7 +132,6 @@ def assemble(
     limits: LimitsTable | None = None,
     device: DeviceInfo = DeviceInfo(),
     application: ApplicationSection | None = None,
-    region_map: Callable[..., Iterable[RegionResult]] = map,
     actuators: dict[str, ActuatorParams] | None = None,
     listed: dict[str, ListedTrial | None] | None = None,
 ) -> Analysis:
@@ -143,8 +142,6 @@ def assemble(
     ``listed`` gives the campaign.toml ``[trials]`` row of each missing or rejected file (None:
     not listed): such a trial might have failed, so its region's permissible speed is capped
     below its speed and provisional (:mod:`.provisional`).
-    ``region_map`` runs :func:`_assess_region` over the regions (``map``, or a process pool's
-    ``map``: the regions are independent, their results come back in order).
     ``actuators`` (``[actuators.NAME]``) are assessed separately: a region per actuator and
     body region, a maximum permissible speed per actuator (``Analysis.actuators``); with
     several, the campaign's ``overall`` has the verdict and every blocker and says "per
@@ -186,14 +183,13 @@ def assemble(
         if application is not None:
             motor_rpms.add(application.motor_rpm(params.gear_ratio, params.lever_arm))
     context = (observer, settings, controller, device)
-    pending = region_map(_assess_region, tasks, [context] * len(tasks))
-    # What does not depend on the regions, computed while a pool's workers assess them.
+    assessed = [_assess_region(task, context) for task in tasks]  # independent regions
     observers = oe.observer_comparison(trials, None, observer)
     trial_blockers = (*oe.model_mismatch_blockers(trials),
                       *plausibility.implausible_blockers(trials),
                       *force_filter.filter_blockers(trials))
     versions = package_versions()
-    regions: list[RegionResult] = provisional.mark_regions(list(pending), trials,
+    regions: list[RegionResult] = provisional.mark_regions(assessed, trials,
                                                           unlisted_rejected)
     per_actuator = [ActuatorAssessment(
         name=name, parameters=params, design=actuator_design(params, controller),
