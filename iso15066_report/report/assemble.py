@@ -1,8 +1,9 @@
 """Turn an :class:`~iso15066_report.record.Analysis` into the report's :class:`ReportView`.
 
-This module and its two section modules (:mod:`.region_view`, :mod:`.actuator_view`) are the only
-places that decide how a number is printed (digits, unit, wording of a missing value). They select
-and format; they never fit, filter or integrate.
+This module and its section modules (:mod:`.region_view`, :mod:`.actuator_view`,
+:mod:`.max_speed_view`, ...) are the only places that decide how a number is printed (digits,
+unit, wording of a missing value). They select and format; they never fit, filter or
+integrate.
 """
 
 from __future__ import annotations
@@ -14,17 +15,15 @@ from pathlib import PurePosixPath
 
 from ..standard import iso
 from ..actuator import ActuatorParams
-from ..record import Analysis, OverallResult, RegionResult
+from ..record import Analysis, RegionResult
 from .actuator_view import actuator_views
 from .plan_view import plan_view
+from .max_speed_view import basis_words, max_speed_notes, max_speed_rows
 from .method_view import coverage_line, device_rows, method_rows, rule_rows
 from .region_view import region_view
 from .speed_words import (
-    EXTRAPOLATED_MARK,
     PROVISIONAL_LEGEND,
-    PROVISIONAL_WORDS,
     UNSUPPORTED_LEGEND,
-    UNSUPPORTED_MARK,
     band_level,
     prediction_words,
     region_name,
@@ -82,7 +81,7 @@ def build_view(analysis: Analysis) -> ReportView:
         overall_verdict=overall.verdict,
         overall_statement=_overall_statement(analysis),
         overall_blockers=tuple(b.message for b in overall.blockers),
-        max_speed_rows=_max_speed_rows(analysis, level),
+        max_speed_rows=max_speed_rows(analysis, level),
         limiting_region=limiting_words(analysis),
         not_assessed=tuple(region_name(k) for k in overall.regions_not_assessed),
         summary=_summary(analysis),
@@ -202,131 +201,9 @@ def _overall_statement(analysis: Analysis) -> str:
         return (f"No assessed body region fails, but the campaign is incomplete, so it cannot "
                 f"pass ({len(analysis.overall.blockers)} reasons below).")
     if verdict == "CHARACTERISED":
-        return (f"No assessed body region fails: the campaign characterises the permissible "
+        return ("No assessed body region fails: the campaign characterises the permissible "
                 "speeds; give the application's operating speed for a verdict.")
     return f"All {len(assessed)} assessed body regions pass."
-
-
-def basis_words(analysis: Analysis) -> str:
-    """What the maximum permissible speed stands on, in words (title page, appendix)."""
-    if analysis.overall.basis == "tolerance_speed":
-        words = (f"{tolerance_words(analysis)} of each region's first-impact peak force "
-                 "reaching the limit its speeds are derived against; per region the lower of "
-                 "the two straight-line models that pass the lack-of-fit test (conservative), "
-                 "never at or above a tested speed where a trial fails; the minimum over the "
-                 "assessed regions")
-        if analysis.overall.status == "per actuator":
-            words += (" of each actuator, one maximum per actuator (its gear ratio, reflected "
-                      "inertia and lever arm set its speeds; no fit pools two actuators)")
-        limiting = next((r for r in analysis.regions
-                         if r.key == analysis.overall.limiting_region), None)
-
-        if limiting is not None and limiting.permissible_speed.speed_rpm is not None and (
-                limiting.tolerance_speed.speed_rpm != limiting.permissible_speed.speed_rpm):
-            words += f". {limiting.name}: {limiting.permissible_speed.note}"
-        return words
-    return analysis.overall.basis
-
-
-def not_determined_words(analysis: Analysis, overall: OverallResult | None = None,
-                         actuator: str | None = None) -> str:
-    """Why the campaign (or one actuator: ``overall`` of ``actuator``) has no maximum
-    permissible speed, naming the regions (never blank)."""
-    overall = analysis.overall if overall is None else overall
-    regions = [r for r in analysis.regions if actuator is None or r.actuator == actuator]
-    if not regions or overall.status == "insufficient data" and not any(
-            r.verdict != "NOT ASSESSED" for r in regions):
-        return "not determined: no body region was assessed"
-    names = [r.name for key in overall.regions_without_bound for r in regions if r.key == key
-             and (actuator is not None or r.actuator is None or len(analysis.actuators) == 1)]
-    if names:
-        return (f"not determined: no permissible speed for {', '.join(names)}; every "
-                "assessed region must have one (the reasons are listed with the verdict)")
-    return f"not determined ({overall.status})"
-
-
-def _speed_rows(analysis: Analysis, overall: OverallResult, actuator: str | None,
-                prefix: str = "") -> list[Row]:
-    """Motor, load and contact speed of one maximum, its point estimate and the regions
-    without a permissible speed (``prefix`` names the actuator)."""
-    rows: list[Row] = []
-    if overall.motor_speed_rpm is None:
-        rows.append((f"{prefix}Motor speed", not_determined_words(analysis, overall, actuator)))
-    else:
-        rows += [
-            (f"{prefix}Motor speed", number(overall.motor_speed_rpm, 0, "rpm")
-             + (EXTRAPOLATED_MARK if overall.extrapolated else "")
-             + (PROVISIONAL_WORDS if overall.provisional else "")),
-            (f"{prefix}Load (joint) speed", number(overall.load_speed_rpm, 2, "rpm")),
-            (f"{prefix}Contact-point speed", number(overall.contact_speed, 3, "m/s")),
-        ]
-    return rows
-
-
-def _point_rows(analysis: Analysis, overall: OverallResult, actuator: str | None,
-                prefix: str = "") -> list[Row]:
-    rows: list[Row] = []
-    if overall.point_motor_speed_rpm is not None:
-        where = (f" ({region_name(overall.point_limiting_region)})"
-                 if overall.point_limiting_region else "")
-        mark = (UNSUPPORTED_MARK if overall.point_unsupported else
-                EXTRAPOLATED_MARK if overall.point_extrapolated else "")
-        rows.append((f"{prefix}Point estimate (fit reaches the limit; not a permissible speed)",
-                     number(overall.point_motor_speed_rpm, 0, "rpm") + mark + where))
-    for key in overall.regions_without_bound:
-        region = next((r for r in analysis.regions if r.key == key
-                       and (actuator is None or r.actuator == actuator)), None)
-        if region is not None:
-            bound = region.permissible_speed
-            rows.append((f"{region.name}: no permissible speed",
-                         f"{bound.status}" + (f": {bound.note}" if bound.note else "")))
-    return rows
-
-
-def _max_speed_rows(analysis: Analysis, level: str) -> tuple[Row, ...]:
-    overall = analysis.overall
-    if analysis.actuators:  # one maximum per (named) actuator, never pooled
-        rows: list[Row] = []
-        for a in analysis.actuators:
-            rows += _speed_rows(analysis, a.overall, a.name, f"Actuator {a.name}: ")
-        rows.append(("Basis", basis_words(analysis)))
-        for a in analysis.actuators:
-            rows += _point_rows(analysis, a.overall, a.name, f"Actuator {a.name}: ")
-        return tuple(rows)
-    rows = _speed_rows(analysis, overall, None)
-    rows.append(("Basis", basis_words(analysis)))
-    rows += _point_rows(analysis, overall, None)
-    return tuple(rows)
-
-
-def max_speed_notes(analysis: Analysis, *, point: bool = True) -> tuple[str, ...]:
-    """The sentences under the maximum permissible speed when it (or, with ``point``, the
-    point estimate printed beside it) is extrapolated and so marked *.
-
-    The same words on the title page and the terminal summary (which prints no point estimate:
-    ``point=False``), from ``OverallResult.note`` and ``point_note`` (of each actuator's
-    maximum when the campaign has several).
-    """
-    if analysis.actuators:
-        return tuple(f"Actuator {a.name}: {note}" for a in analysis.actuators
-                     for note in _notes(a.overall, point))
-    return _notes(analysis.overall, point)
-
-
-def _notes(overall: OverallResult, point: bool) -> tuple[str, ...]:
-    fallback = "extrapolated beyond the tested speeds: confirm by a test at this speed"
-    notes = []
-    if overall.extrapolated and overall.motor_speed_rpm is not None:
-        notes.append(f"{EXTRAPOLATED_MARK} The maximum permissible speed is "
-                     f"{overall.note or fallback}.")
-    if overall.provisional and overall.motor_speed_rpm is not None:
-        notes.append(overall.provisional_note)
-    if point and overall.point_unsupported and overall.point_motor_speed_rpm is not None:
-        notes.append(f"{UNSUPPORTED_MARK} The point estimate: {overall.point_note}.")
-    elif point and overall.point_extrapolated and overall.point_motor_speed_rpm is not None:
-        notes.append(f"{EXTRAPOLATED_MARK} The point estimate is "
-                     f"{overall.point_note or fallback}.")
-    return tuple(notes)
 
 
 def rejected_line(path: str, reason: str) -> str:

@@ -6,8 +6,8 @@ from ..record import Analysis
 from ..analysis.overall import INPUT_BLOCKERS
 from ..exit_codes import (EXIT_CHARACTERISED, EXIT_FAIL, EXIT_INCOMPLETE, EXIT_INPUT,
                           EXIT_PASS)
-from .assemble import (application_rows, basis_words, judged_limit, max_speed_notes,
-                       not_determined_words)
+from .assemble import application_rows, judged_limit
+from .max_speed_view import basis_words, max_speed_notes, not_determined_words
 from .speed_words import (EXTRAPOLATED_MARK, PROVISIONAL_LEGEND, PROVISIONAL_WORDS,
                           UNSUPPORTED_LEGEND, extrapolated_legend, region_name, speed)
 from .view import NBSP, number
