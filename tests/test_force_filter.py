@@ -123,6 +123,30 @@ def test_an_over_aggressive_cut_off_is_flagged_and_keeps_the_campaign_from_a_pas
     assert compliance.overall_verdict(["PASS"], blockers) == "INCOMPLETE"
 
 
+def test_a_filter_that_alone_brings_a_peak_under_the_limit_keeps_the_campaign_from_a_pass(
+) -> None:
+    """A 219.8 N half-sine on the abdomen (transient limit 220 N) with 0.3 N device noise:
+    the recorded peak exceeds 220 N by the noise's excursion, the filtered one (order 2 at
+    100 Hz) does not, lowered by well under 2 %, so no other rule is broken. Under simple
+    acceptance the trial passes on the filtered peak; the measured samples exceed the limit,
+    so the finding keeps the campaign INCOMPLETE (exit 4), never PASS."""
+    trial = make_trial("abdomen", 3000.0, 1, 219.8, noise=0.3, seed=3)
+    simple = dataclasses.replace(_butterworth(100.0), decision_rule="simple acceptance")
+    row = analyze_trial(trial, settings=simple).result
+    assert row.raw_peak_force > 220.0 >= row.peak_force  # the filter alone crosses the limit
+    assert (row.raw_peak_force - row.peak_force) / row.raw_peak_force < 0.02
+    assert row.verdict == "PASS"  # the trial's own check, on the filtered peak
+    assert [f.kind for f in row.force_filter_findings] == [force_filter.HIDES_EXCEEDANCE]
+    assert "exceeds the 220 N limit" in row.force_filter_findings[0].message
+    blockers = force_filter.filter_blockers([row])
+    assert [b.kind for b in blockers] == [force_filter.HIDES_EXCEEDANCE]
+    assert compliance.overall_verdict(["PASS"], blockers) == "INCOMPLETE"
+    # Without the filter the same samples exceed the limit: the trial fails.
+    plain = dataclasses.replace(simple, force_filter="none", force_filter_order=None,
+                                force_filter_cutoff=None)
+    assert analyze_trial(trial, settings=plain).result.verdict == "FAIL"
+
+
 def test_an_impact_too_short_for_the_devices_rate_has_no_admissible_cut_off() -> None:
     """A half-width of 3 ms at 2 kHz needs f_c >= 4 / 3 ms = 1333 Hz, above the 1 kHz Nyquist
     frequency: no low-pass keeps that peak on this device, whatever the cut-off."""

@@ -19,7 +19,7 @@ A low-pass lowers a transient peak, which is the non-conservative side of a PASS
 filter is checked on every impact a trial's verdict and fit stand on (:func:`trial_findings`:
 the first impact, which is fitted, and the highest, which sets the transient check; the other
 impacts are lower and judged against the same limit), and a finding keeps the campaign from a
-PASS (blocker kinds :data:`LOWERS_PEAK` and :data:`CUTOFF_TOO_LOW`):
+PASS (blocker kinds :data:`LOWERS_PEAK`, :data:`CUTOFF_TOO_LOW` and :data:`HIDES_EXCEEDANCE`):
 
 - **cut-off against the impact's duration**: a half-sine contact of full width at half maximum
   w keeps its peak within 0.7 % through a zero-phase Butterworth of any order 1 to 8 when
@@ -34,6 +34,14 @@ PASS (blocker kinds :data:`LOWERS_PEAK` and :data:`CUTOFF_TOO_LOW`):
   2 % of any peak near a limit, the lowest of which is 65 N); a larger reduction is the filter
   cutting a spike or ringing that the measured peak is made of, and the standard's limits are
   about the peak load.
+
+- **the limit itself**: a verdict-setting impact whose recorded peak exceeds the limit it is
+  judged against while its filtered peak does not (:data:`HIDES_EXCEEDANCE`). Within the 2 %
+  the filter may well have removed only noise, but the measured samples exceed the limit, and
+  which of the two the contact did is the question the test exists to answer: the campaign
+  cannot PASS on the filter's word (conservative; under guarded acceptance the device's
+  uncertainty usually makes such a trial "not proven" anyway, under simple acceptance it
+  would PASS).
 
 A cut-off at or above the Nyquist frequency of a trial's force device (half its sampling rate)
 does not describe a low-pass at all: the trial is rejected with a one-line error naming
@@ -68,6 +76,8 @@ HALF_WIDTH_CYCLES = 4.0
 #: Blocker kinds of a chosen filter that lowers a peak too much / has a cut-off too low.
 LOWERS_PEAK = "force_filter_lowers_peak"
 CUTOFF_TOO_LOW = "force_filter_cutoff_too_low"
+#: Blocker kind of a chosen filter that brings a recorded peak above the limit under it.
+HIDES_EXCEEDANCE = "force_filter_hides_exceedance"
 
 
 def describe(kind: str, order: int | None, cutoff: float | None) -> str:
@@ -156,16 +166,25 @@ def recorded_half_width(force: np.ndarray, sample_rate: float, onset: int, end: 
 
 
 def impact_findings(raw_peak: float, filtered_peak: float, width: float, cutoff: float,
-                    sample_rate: float, label: str) -> tuple[FilterFinding, ...]:
+                    sample_rate: float, label: str, limit: float | None = None
+                    ) -> tuple[FilterFinding, ...]:
     """A :class:`FilterFinding` (blocker kind, sentence) for each rule a chosen filter breaks
-    on one impact (see the module docstring); empty when it breaks none.
+    on one impact (see the module docstring; ``limit`` [N]: the force limit the impact is
+    judged against, None: not checked); empty when it breaks none.
 
-    >>> impact_findings(200.0, 199.0, 0.02, 300.0, 2000.0, "impact 0")
+    >>> impact_findings(200.0, 199.0, 0.02, 300.0, 2000.0, "impact 0", 220.0)
     ()
     >>> [f.kind for f in impact_findings(200.0, 180.0, 0.02, 100.0, 2000.0, "impact 0")]
     ['force_filter_lowers_peak', 'force_filter_cutoff_too_low']
+    >>> [f.kind for f in impact_findings(221.0, 219.0, 0.02, 300.0, 2000.0, "impact 0", 220.0)]
+    ['force_filter_hides_exceedance']
     """
     findings: list[FilterFinding] = []
+    if limit is not None and raw_peak > limit >= filtered_peak:
+        findings.append(FilterFinding(HIDES_EXCEEDANCE, (
+            f"{label}: the recorded peak {raw_peak:.1f} N exceeds the {limit:g} N limit, the "
+            f"filtered peak {filtered_peak:.1f} N does not: the filter alone brings it under "
+            "the limit, which the measured samples do not show")))
     reduction = (raw_peak - filtered_peak) / raw_peak if raw_peak > 0 else 0.0
     if reduction > MAX_PEAK_REDUCTION:
         findings.append(FilterFinding(LOWERS_PEAK, (
@@ -206,12 +225,14 @@ def verdict_impacts(peaks: list[tuple[float, float]] | tuple[tuple[float, float]
 
 
 def trial_findings(peaks: list[tuple[float, float]], widths: list[float], labels: list[str],
-                   cutoff: float, sample_rate: float) -> tuple[FilterFinding, ...]:
+                   cutoff: float, sample_rate: float, limit: float | None = None
+                   ) -> tuple[FilterFinding, ...]:
     """:func:`impact_findings` over the impacts of :func:`verdict_impacts` (``peaks``: (raw,
-    filtered) [N], ``widths``: half-widths [s], ``labels``: the impacts' names)."""
+    filtered) [N], ``widths``: half-widths [s], ``labels``: the impacts' names, ``limit``:
+    [N] the transient limit the peaks are judged against)."""
     return tuple(f for k in verdict_impacts(peaks)
                  for f in impact_findings(peaks[k][0], peaks[k][1], widths[k], cutoff,
-                                          sample_rate, labels[k]))
+                                          sample_rate, labels[k], limit))
 
 
 def filter_blockers(trials: list[TrialResult] | tuple[TrialResult, ...]) -> tuple[Blocker, ...]:
@@ -219,7 +240,8 @@ def filter_blockers(trials: list[TrialResult] | tuple[TrialResult, ...]) -> tupl
     verdicts stand on filtered peaks the chosen filter may have lowered."""
     out = []
     for kind, what in ((LOWERS_PEAK, f"lowers peaks by more than {100 * MAX_PEAK_REDUCTION:g} %"),
-                       (CUTOFF_TOO_LOW, "has a cut-off below what the impacts' duration needs")):
+                       (CUTOFF_TOO_LOW, "has a cut-off below what the impacts' duration needs"),
+                       (HIDES_EXCEEDANCE, "brings a recorded peak above the limit under it")):
         files = [t.source_file for t in trials
                  if any(f.kind == kind for f in t.force_filter_findings)]
         if files:

@@ -246,7 +246,8 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
              for d in device_impacts],
             [f"impact {i.index} at {d.onset_time:.3f} s (device clock)"
              for i, d in zip(impacts, device_impacts)],
-            float(settings.force_filter_cutoff or 0.0), device_rate))
+            float(settings.force_filter_cutoff or 0.0), device_rate,
+            area.transient_force_limit))
     warnings.extend(f.message for f in findings)
     note = ""
     first_force = impacts[0].peak_force if impacts else None

@@ -100,7 +100,8 @@ class FilterFinding(_Serialisable):
     Attributes
     ----------
     kind : str
-        ``"force_filter_lowers_peak"`` or ``"force_filter_cutoff_too_low"`` (the blocker kind).
+        ``"force_filter_lowers_peak"``, ``"force_filter_cutoff_too_low"`` or
+        ``"force_filter_hides_exceedance"`` (the blocker kind).
     message : str
         One sentence naming the impact, the figures and the rule.
     """

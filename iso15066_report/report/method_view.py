@@ -108,7 +108,8 @@ def filter_text(settings: AnalysisSettings) -> str:
             "zero phase keeps the lag figures); raw and filtered peaks printed per trial; "
             f"a peak lowered by more than {100 * MAX_PEAK_REDUCTION:g} %, or a cut-off below "
             f"{HALF_WIDTH_CYCLES:g} / half-width of an impact (or no cut-off below the "
-            "Nyquist frequency meeting it), keeps the campaign from a PASS")
+            "Nyquist frequency meeting it), or a recorded peak above the limit filtered to one "
+            "at or under it, keeps the campaign from a PASS")
 
 
 def filter_source(settings: AnalysisSettings) -> str:

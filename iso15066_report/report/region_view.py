@@ -236,8 +236,9 @@ def _force_filter_note(analysis: Analysis) -> str:
             "Peaks, margins, the force after 0.5 s and the fit stand on the filtered force; "
             "Change: the filtered highest peak against the raw one. Filter rules (Method "
             f"section): a verdict-setting peak lowered by at most {100 * MAX_PEAK_REDUCTION:g} "
-            f"%, a cut-off at least {HALF_WIDTH_CYCLES:g} / the impact's half-width; a rule "
-            "not met (region flags) keeps the campaign from a PASS.")
+            f"%, a cut-off at least {HALF_WIDTH_CYCLES:g} / the impact's half-width, never the "
+            "filter alone bringing a recorded peak above the limit under it; a rule not met "
+            "(region flags) keeps the campaign from a PASS.")
 
 
 def _pressure_svg(region: RegionResult, trials: list[TrialResult] | tuple[TrialResult, ...],
