@@ -122,3 +122,23 @@ def test_tolerance_speed_states_when_there_is_no_number() -> None:
     # Falling steeply with little noise: the bound never rises to the limit.
     falling = tolerance_bound_speed(150.0, -0.01, inverse, 1.0, 13, LIMIT)
     assert (falling.status, falling.speed_rpm) == ("not bounded", None)
+
+
+def test_one_sample_factor_is_the_noncentral_t_quantile_over_root_n() -> None:
+    # k = t'(1 - alpha; n - 1, z_p sqrt(n)) / sqrt(n), computed here independently with
+    # scipy.stats.nct; n = 3, 95 %/90 %: 5.311 (issue 22). NIST/SEMATECH 7.2.6.3 tabulates
+    # n = 10, 95 %/90 %: 2.568.
+    from iso15066_report.analysis.tolerance import (one_sample_tolerance_bound,
+                                                    one_sample_tolerance_factor)
+    z = stats.norm.ppf(0.95)
+    for n in (2, 3, 5, 10, 45):
+        expected = stats.nct.ppf(0.90, n - 1, z * math.sqrt(n)) / math.sqrt(n)
+        assert one_sample_tolerance_factor(n) == pytest.approx(expected, rel=1e-12)
+    assert one_sample_tolerance_factor(3) == pytest.approx(5.311, abs=5e-4)
+    assert one_sample_tolerance_factor(10) == pytest.approx(2.568, abs=5e-4)
+    # 119.5 / 121 / 118 N: mean 119.5, s = 1.5 (hand), bound 119.5 + 5.3115 * 1.5 = 127.47 N.
+    assert one_sample_tolerance_bound([119.5, 121.0, 118.0]) == pytest.approx(
+        119.5 + 1.5 * stats.nct.ppf(0.90, 2, z * math.sqrt(3)) / math.sqrt(3), rel=1e-12)
+    assert one_sample_tolerance_bound([119.5, 121.0, 118.0]) == pytest.approx(127.47, abs=0.01)
+    with pytest.raises(ValueError, match="at least 2"):
+        one_sample_tolerance_factor(1)

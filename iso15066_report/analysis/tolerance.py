@@ -122,6 +122,49 @@ def _factor(h: np.ndarray, df: float, coverage: float, confidence: float) -> flo
     return float(k) if k.ndim == 0 else k
 
 
+def one_sample_tolerance_factor(n: int, coverage: float = DEFAULT_COVERAGE,
+                                confidence: float = DEFAULT_CONFIDENCE) -> float:
+    """[-] k of the one-sided upper (p, 1 - alpha) tolerance bound ``mean + k s`` of n values.
+
+    ``k = t'(1 - alpha; n - 1, z_p sqrt(n)) / sqrt(n)`` (noncentral t; NIST/SEMATECH
+    e-Handbook 7.2.6.3; Krishnamoorthy and Mathew (2009), ch. 1): :func:`tolerance_factor` of a
+    regression on a constant alone (h0 = 1/n, df = n - 1). Used where a speed stands on the
+    repetitions at one tested speed (a cap speed, a validation) rather than on a fitted line.
+
+    Parameters
+    ----------
+    n : int
+        Number of values (>= 2: s needs one degree of freedom).
+    coverage, confidence : float
+        p and 1 - alpha.
+
+    Three repetitions, 95 % of contacts, 90 % confidence:
+
+    >>> round(one_sample_tolerance_factor(3), 3)
+    5.311
+    """
+    if int(n) != n or n < 2:
+        raise ValueError(f"a one-sample tolerance bound needs at least 2 values, got {n}")
+    return float(tolerance_factor(1.0 / n, n - 1, coverage, confidence))
+
+
+def one_sample_tolerance_bound(values: Sequence[float] | np.ndarray,
+                               coverage: float = DEFAULT_COVERAGE,
+                               confidence: float = DEFAULT_CONFIDENCE) -> float:
+    """[N] the one-sided upper (p, 1 - alpha) tolerance bound ``mean + k s`` of ``values`` [N]
+    (s the sample standard deviation, n - 1 degrees of freedom; k from
+    :func:`one_sample_tolerance_factor`).
+
+    119.5, 121 and 118 N: mean 119.5 N, s = 1.5 N, bound 119.5 + 5.311 * 1.5 = 127.5 N:
+
+    >>> round(one_sample_tolerance_bound([119.5, 121.0, 118.0]), 1)
+    127.5
+    """
+    x = np.asarray(values, dtype=np.float64)
+    k = one_sample_tolerance_factor(x.size, coverage, confidence)
+    return float(x.mean() + k * x.std(ddof=1))
+
+
 def design_inverse(speed_rpm: Sequence[float] | np.ndarray, model: ModelName) -> np.ndarray:
     """[-] (X'X)^-1 of the tested speeds [rpm]: 2x2 for ``"intercept"`` (columns 1, x), 1x1
     for ``"origin"`` (column x). The planner evaluates designs not yet run with it.
