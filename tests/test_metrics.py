@@ -174,6 +174,25 @@ def test_aggregate_and_paired_gamma_reproduce_the_papers_figures() -> None:
         observer_metrics.paired_gamma(hosm[:2], simple)
 
 
+def test_gamma_on_one_minus_abs_nu_does_not_reward_an_overestimate() -> None:
+    def make(nu: float, hw: float) -> observer_metrics.EstimateMetrics:
+        return observer_metrics.EstimateMetrics(0.0, 10.0, 10.0 * (1 + nu), nu, abs(nu), 0.0, hw,
+                                                0.1, (0, 1))
+
+    # The paper's impacts are underestimates (nu 8.5 % and 21.8 % low): both forms agree, 0.350.
+    hosm, simple = [make(-0.085, 0.26)], [make(-0.218, 0.30)]
+    signed = observer_metrics.paired_gamma(hosm, simple)[0]
+    absolute = observer_metrics.paired_gamma(hosm, simple, absolute=True)[0]
+    assert absolute == pytest.approx(signed, rel=1e-12)
+    assert absolute == pytest.approx(0.3501, abs=1e-4)
+    # A HOSM 25 % high against a simple DOB 20 % low, equal widths: the signed form reads
+    # 1.25 / 0.80 - 1 = +56.25 % "better", the accuracy form 0.75 / 0.80 - 1 = -6.25 %.
+    hosm, simple = [make(0.25, 0.2)], [make(-0.20, 0.2)]
+    assert observer_metrics.paired_gamma(hosm, simple)[0] == pytest.approx(0.5625, rel=1e-12)
+    assert observer_metrics.paired_gamma(hosm, simple, absolute=True)[0] == pytest.approx(
+        -0.0625, rel=1e-12)
+
+
 def test_relative_peak_error_of_zero_measured_peak_is_an_error() -> None:
     with pytest.raises(ValueError, match="undefined"):
         metrics.relative_peak_error(1.0, 0.0)

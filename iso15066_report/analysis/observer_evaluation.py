@@ -221,8 +221,9 @@ def _mode(impacts: Sequence[ImpactResult], mode: str, filtering: str) -> Observe
             mean_integral_error=a.mean_integral_error,
         ))
     value, n = om.paired_gamma(by_name["hosm"], by_name["simple"])
+    absolute, _ = om.paired_gamma(by_name["hosm"], by_name["simple"], absolute=True)
     return ObserverMode(filtering, tuple(aggregates),
-                        Gamma(value, n, GAMMA_CONVENTION))
+                        Gamma(value, n, GAMMA_CONVENTION, absolute))
 
 
 def observer_comparison(trials: Sequence[TrialResult], trace: Trace | None,

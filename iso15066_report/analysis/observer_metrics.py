@@ -359,15 +359,25 @@ def aggregate(metrics: Sequence[ImpactEstimate]) -> Aggregate:
 
 
 def paired_gamma(
-    hosm: Sequence[ImpactEstimate], simple: Sequence[ImpactEstimate]
+    hosm: Sequence[ImpactEstimate], simple: Sequence[ImpactEstimate], *,
+    absolute: bool = False,
 ) -> tuple[float | None, int]:
     """gamma over paired impacts (same impacts, both observers), and how many it stands on.
 
-    Uses the mean relative amplitude ``1 + nu`` (= A_hat / A_meas, which is the paper's
-    ``1 - nu`` for an underestimate) and the mean half-width of each observer over the impacts
-    where both half-widths exist; None when there is no such impact. As in the paper, a larger
-    estimated amplitude scores higher, so an observer that *overestimates* the peak gains
-    gamma: read gamma beside |nu|, never alone.
+    Uses the mean relative amplitude of each observer and its mean half-width over the
+    impacts where both half-widths exist; None when there is no such impact.
+
+    - ``absolute=False`` (the paper's form): the amplitude is ``1 + nu`` (= A_hat / A_meas,
+      the paper's ``1 - nu`` for an underestimate). A larger estimated amplitude scores
+      higher, so an observer that *overestimates* the peak gains gamma.
+    - ``absolute=True``: the amplitude is ``1 - |nu|``, the accuracy of the peak, so an
+      overestimate costs what an underestimate of the same size costs. For underestimates
+      (the paper's impacts: nu 8.5 % and 21.8 % low) both forms agree.
+
+    >>> from types import SimpleNamespace as S
+    >>> h, s = [S(nu=0.25, half_width=0.2)], [S(nu=-0.2, half_width=0.2)]
+    >>> round(paired_gamma(h, s)[0], 4), round(paired_gamma(h, s, absolute=True)[0], 4)
+    (0.5625, -0.0625)
     """
     if len(hosm) != len(simple):
         raise ValueError(f"unpaired metrics: {len(hosm)} HOSM against {len(simple)} simple")
@@ -375,8 +385,12 @@ def paired_gamma(
              if h.half_width is not None and s.half_width is not None]
     if not pairs:
         return None, 0
-    amp_h = float(np.mean([1.0 + h.nu for h, _ in pairs]))
-    amp_s = float(np.mean([1.0 + s.nu for _, s in pairs]))
+
+    def amplitude(m: ImpactEstimate) -> float:
+        return 1.0 - abs(m.nu) if absolute else 1.0 + m.nu
+
+    amp_h = float(np.mean([amplitude(h) for h, _ in pairs]))
+    amp_s = float(np.mean([amplitude(s) for _, s in pairs]))
     hw_h = float(np.mean([h.half_width for h, _ in pairs]))  # type: ignore[misc]
     hw_s = float(np.mean([s.half_width for _, s in pairs]))  # type: ignore[misc]
     if amp_s <= 0 or hw_h <= 0 or hw_s <= 0:

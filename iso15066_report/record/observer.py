@@ -56,11 +56,17 @@ class Gamma(_Serialisable):
         Paired impacts it stands on.
     convention : str
         The sign convention in words (Eq. 26 as printed is the negative of ``value``).
+    absolute_value : float or None
+        [-] the same ratio with the amplitude ``1 - |nu|`` instead of ``1 + nu``: an
+        overestimated peak costs as much as an underestimated one (the signed ``value``
+        rewards overestimation). The report's headline; equal to ``value`` when every peak
+        is underestimated.
     """
 
     value: float | None
     n_impacts: int
     convention: str
+    absolute_value: float | None = None
 
 
 @dataclass(frozen=True)

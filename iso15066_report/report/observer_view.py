@@ -25,9 +25,14 @@ def _abs_nu(agg: ObserverAggregate) -> str:
 
 
 def _gamma_text(gamma: Gamma) -> str:
+    """gamma on 1 - |nu| (the headline), the paper's signed form beside it."""
     if gamma.value is None:
         return f"not computable (n = {gamma.n_impacts})"
-    return f"{100 * gamma.value:+.1f}{NBSP}% (n = {gamma.n_impacts})"
+    signed = f"{100 * gamma.value:+.1f}{NBSP}%"
+    if gamma.absolute_value is None:
+        return f"{signed} signed (n = {gamma.n_impacts})"
+    return (f"{100 * gamma.absolute_value:+.1f}{NBSP}% on 1\u2212|\u03bd|; {signed} signed "
+            f"(n = {gamma.n_impacts})")
 
 
 def _row(agg: ObserverAggregate, filtering: str, gamma: str) -> ObserverRow:
