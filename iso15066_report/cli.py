@@ -274,8 +274,8 @@ def _run_bandwidth(args: argparse.Namespace) -> int:
 _PLAN_EXAMPLES = """\
 examples:
   iso15066-report plan sample_logs
-      the next tests per body region, plan.csv, and the simulate command that rehearses them
-  iso15066-report plan logs --budget 9 --csv next.csv --simulate-into rehearsal
+      the next tests per body region, plan/plan.csv, and the simulate command that rehearses them
+  iso15066-report plan logs -o out --budget 9 --simulate-into rehearsal
       9 design trials per region (3 points of 3), the table in next.csv, the twin's folder
 
 exit codes: 0 a plan was made, 2 an input file was rejected (the plan stands on the others),
@@ -324,8 +324,12 @@ def _register_plan(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -
                    help="trials per bracket and design point (default 3, what labs do)")
     p.add_argument("--confirmation-repetitions", type=_at_least_three, default=3, metavar="N",
                    help="trials of the confirmation set (default and minimum 3)")
-    p.add_argument("--csv", default="plan.csv", metavar="FILE",
-                   help="where to write the plan table (default plan.csv)")
+    p.add_argument("-o", "--output", default="plan", metavar="DIR",
+                   help="folder the plan table plan.csv is written into (default plan/)")
+    p.add_argument("--csv", default=None, metavar="FILE",
+                   help="write the plan table to FILE instead of DIR/plan.csv")
+    p.add_argument("--force", action="store_true",
+                   help="replace an existing plan table (otherwise refused, like analyze)")
     p.add_argument("--simulate-into", default=None, metavar="DIR",
                    help="the folder the printed simulate command writes (default LOGDIR_next)")
     p.add_argument("--planned-only", action="store_true",

@@ -205,8 +205,9 @@ def test_region_fit_speeds_and_overall_minimum() -> None:
     # and the face adds the speed it lacks (issue 9).
     kinds = [b.kind for b in overall.blockers]
     assert kinds[:1] == ["rejected_input"] and "broken.mcap" in overall.blockers[0].message
-    assert sorted(kinds[1:]) == ["no_operating_speed", "pressure_not_assessed",
-                                 "speed_not_determined"]
+    # no [device] U under guarded acceptance: no guard band, never a PASS (issue 21)
+    assert sorted(kinds[1:]) == ["measurement_uncertainty_not_stated", "no_operating_speed",
+                                 "pressure_not_assessed", "speed_not_determined"]
     pressure = next(b for b in overall.blockers if b.kind == "pressure_not_assessed")
     assert "Face, Abdomen, Lower legs" in pressure.message
     speed_blocker = next(b for b in overall.blockers if b.kind == "speed_not_determined")

@@ -99,9 +99,9 @@ def test_the_head_is_judged_at_the_quasi_static_limit_unless_asked() -> None:
         compliance.speed_force_limit(skull, "half")
 
 
-def _passing_campaign(peak_pressure: float | None):
+def _passing_campaign(peak_pressure: float | None, device=None):
     from iso15066_report.actuator.model import ActuatorParams, ControllerParams
-    from iso15066_report.record import AnalysisSettings, CampaignInfo
+    from iso15066_report.record import AnalysisSettings, CampaignInfo, DeviceInfo
     from iso15066_report.observers.estimators import ObserverParams
     from iso15066_report.analysis.aggregate import assemble
 
@@ -114,7 +114,11 @@ def _passing_campaign(peak_pressure: float | None):
     return assemble([analyze_trial(t) for t in trials], [], actuator=ActuatorParams(),
                     controller=ControllerParams(), observer=ObserverParams(),
                     settings=AnalysisSettings(),
-                    campaign=CampaignInfo("C", "dev", (), "logs", None, None, None))
+                    campaign=CampaignInfo("C", "dev", (), "logs", None, None, None),
+                    # hand-made forces are exact: U = 0 stated (issue 21: never silently 0)
+                    device=device if device is not None else DeviceInfo(
+                        force_uncertainty=0.0,
+                        force_uncertainty_reason="hand-made trials, exact forces"))
 
 
 def test_a_campaign_without_pressure_is_never_pass() -> None:
@@ -143,7 +147,9 @@ def test_the_report_states_coverage_rule_edition_device_and_method(tmp_path: Pat
     from iso15066_report.standard.limits import default_limits
     from iso15066_report.report import render_html
 
-    analysis = _passing_campaign(None)
+    from iso15066_report.record import DeviceInfo
+
+    analysis = _passing_campaign(None, device=DeviceInfo())  # no [device] U given
     path = tmp_path / "report.html"
     render_html(analysis, path)
     html = path.read_text(encoding="utf-8")
@@ -152,7 +158,9 @@ def test_the_report_states_coverage_rule_edition_device_and_method(tmp_path: Pat
     assert f"ISO/TS 15066:2016 (iso_ts_15066_2016.toml, SHA-256 {default_limits().sha256})" in html
     assert '<section class="method" id="method">' in html
     assert "ISO/PAS 5672:2023" in html and "Abdominal muscle" in html
-    assert "not given: U = 0" in html  # no [device] uncertainty: said so
+    # no [device] uncertainty: said so on the device page and as the title page's guard band
+    assert "Expanded uncertainty of force</th><td>not stated" in html
+    assert "measurement uncertainty not stated: no guard band, the campaign cannot pass" in html
     assert "fewer than 3 repetitions" not in html  # 3 per speed here
     measured = _passing_campaign(100.0e4)
     render_html(measured, path)

@@ -17,7 +17,7 @@ import pytest
 
 from iso15066_report.analysis import aggregate, compliance, trial_analysis
 from iso15066_report.actuator.model import ActuatorParams, ControllerParams
-from iso15066_report.record import AnalysisSettings, CampaignInfo, TrialResult
+from iso15066_report.record import AnalysisSettings, CampaignInfo, DeviceInfo, TrialResult
 from iso15066_report.standard.iso import body_region
 from iso15066_report.observers.estimators import ObserverParams
 from iso15066_report.report import render_html, render_pdf
@@ -53,7 +53,9 @@ def analysis():
         [trial_analysis.TrialOutcome(row, None) for row in rows], [],
         actuator=ActuatorParams(), controller=ControllerParams(), observer=ObserverParams(),
         settings=AnalysisSettings(head_transient_limit="transient"), campaign=CampaignInfo("EXTRAP", "bench", (), "logs",
-                                                           None, None, None))
+                                                           None, None, None),
+        # hand-made forces are exact: U = 0 stated (issue 21: never silently 0)
+        device=DeviceInfo(force_uncertainty=0.0, force_uncertainty_reason="hand-made rows"))
 
 
 def test_maximum_from_an_extrapolated_bound_is_flagged_with_the_tested_speed(analysis) -> None:

@@ -35,6 +35,7 @@ from .limit_checks import guarded_speed_limit, speed_force_limit
 from .lab_rules import pressure_blockers, region_rules, with_coverage
 from . import provisional
 from .trial_analysis import TrialOutcome
+from .uncertainty import uncertainty_blockers
 
 
 #: Dependencies whose versions the report lists.
@@ -206,7 +207,8 @@ def assemble(
     blockers = (*rejected_input_blockers(rejected),
                 *missing_trial_blockers(sorted(missing_trials)),
                 *trial_blockers,
-                *pressure_blockers(regions))
+                *pressure_blockers(regions),
+                *uncertainty_blockers(settings, device))
     if len(groups) == 1:
         overall = overall_result(regions, groups[0][1], trials, blockers=blockers)
     else:

@@ -99,6 +99,7 @@ def device_info(config: CampaignConfig) -> DeviceInfo:
         calibration_date=d.calibration_date, certificate=d.certificate,
         force_uncertainty=d.force_uncertainty_N,
         force_uncertainty_percent=d.force_uncertainty_percent,
+        force_uncertainty_reason=d.force_uncertainty_reason or "",
         pressure_uncertainty=(None if d.pressure_uncertainty_N_per_cm2 is None
                               else d.pressure_uncertainty_N_per_cm2 * 1.0e4),
         pressure_uncertainty_percent=d.pressure_uncertainty_percent,

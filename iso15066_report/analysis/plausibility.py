@@ -45,6 +45,8 @@ SATURATION_RUN = 3
 #: axis carrying 60 % of the force (k = 0.6), a torque divided by a lever arm 1.6 x too long
 #: (k = 0.63), a trial of the paper's 222:1 actuator listed under a 100:1 one (k = 1.96).
 MAX_MODEL_FACTOR = 1.5
+#: Flag kind: the ``[trials]`` row and the file's own record disagree (issue 21).
+RECORD_CONFLICT = "record_conflict"
 #: [-] the force before contact must be within this fraction of the impact's peak of zero
 #: (a tare offset shifts every force the limits are checked against) ...
 MAX_TARE_FRACTION = 0.05
@@ -301,6 +303,15 @@ def actuator_flag(trial: Trial) -> PlausibilityFlag | None:
     return PlausibilityFlag("actuator_mismatch", trial.actuator_mismatch, None, None)
 
 
+def record_conflict_flag(trial: Trial) -> PlausibilityFlag | None:
+    """The campaign's ``[trials]`` row contradicts the file's own record
+    (:attr:`.logs.trial.Trial.record_conflict`, both values named): the region, speed or
+    repetition the trial stands for is in doubt."""
+    if not trial.record_conflict:
+        return None
+    return PlausibilityFlag(RECORD_CONFLICT, trial.record_conflict, None, None)
+
+
 def trial_flags(trial: Trial, device_impacts: Sequence[metrics.Impact],
                 control_impacts: Sequence[metrics.Impact | None],
                 recorded_force: np.ndarray | None = None,
@@ -319,7 +330,7 @@ def trial_flags(trial: Trial, device_impacts: Sequence[metrics.Impact],
     earlier, so a device too slow for the contact shows enough samples on the filtered rise).
     """
     recorded = trial.force if recorded_force is None else recorded_force
-    flags: list[PlausibilityFlag | None] = [actuator_flag(trial),
+    flags: list[PlausibilityFlag | None] = [record_conflict_flag(trial), actuator_flag(trial),
                                             saturation_flag(trial.force_t, recorded),
                                             correlation_flag(trial.alignment_correlation),
                                             coverage_flag(trial)]
@@ -396,8 +407,15 @@ def apply_flags(result: TrialResult, flags: Sequence[PlausibilityFlag]) -> Trial
 
 def implausible_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...]:
     """One ``implausible_measurement`` blocker per flagged trial, naming the file and every
-    flag: the campaign is INCOMPLETE (never PASS) until the measurement is explained."""
-    return tuple(Blocker("implausible_measurement",
-                         f"implausible measurement in {t.source_file}: "
-                         + "; ".join(f.message for f in t.flags))
-                 for t in trials if t.flags)
+    flag: the campaign is INCOMPLETE (never PASS) until the measurement is explained; a
+    ``[trials]`` row contradicting the file's record is its own ``record_conflict`` blocker."""
+    out = []
+    for t in trials:
+        conflicts = [f.message for f in t.flags if f.kind == RECORD_CONFLICT]
+        others = [f.message for f in t.flags if f.kind != RECORD_CONFLICT]
+        out += [Blocker(RECORD_CONFLICT, f"{t.source_file}: {m}") for m in conflicts]
+        if others:
+            out.append(Blocker("implausible_measurement",
+                               f"implausible measurement in {t.source_file}: "
+                               + "; ".join(others)))
+    return tuple(out)

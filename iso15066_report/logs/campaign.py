@@ -32,6 +32,7 @@ The sections' models are :mod:`.campaign_sections`; this module holds the whole 
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -164,13 +165,40 @@ _SECTIONS = (
 )
 
 
-def _format_validation_error(path: Path | str, section: str, error: ValidationError) -> str:
+def _known_keys(model: type[BaseModel] | None, loc: tuple[Any, ...]) -> list[str]:
+    """The keys a table at ``loc`` (the unknown key's location within ``model``, its last
+    part the unknown key) accepts: the fields of the (nested) model it belongs to."""
+    for part in loc[:-1]:
+        if model is None:
+            return []
+        info = model.model_fields.get(str(part))
+        kind = None if info is None else info.annotation
+        model = kind if isinstance(kind, type) and issubclass(kind, BaseModel) else None
+    return [] if model is None else list(model.model_fields)
+
+
+def unknown_key_message(key: str, unknown: str, known: list[str]) -> str:
+    """``unknown key 'mapping.laod_joint' (did you mean 'load_joint'?; known keys: ...)``.
+
+    >>> unknown_key_message("mapping.laod_joint", "laod_joint", ["load_joint", "motor_joint"])
+    "unknown key 'mapping.laod_joint' (did you mean 'load_joint'?; known keys: load_joint, motor_joint)"
+    """
+    if not known:
+        return f"unknown key '{key}'"
+    close = difflib.get_close_matches(unknown, known, n=1, cutoff=0.6)
+    hint = f"did you mean '{close[0]}'?; " if close else ""
+    return f"unknown key '{key}' ({hint}known keys: {', '.join(known)})"
+
+
+def _format_validation_error(path: Path | str, section: str, error: ValidationError,
+                             model: type[BaseModel] | None = None) -> str:
     problems = []
     for item in error.errors():
         where = ".".join(str(part) for part in item["loc"])
         key = f"{section}.{where}" if where else section
         if item["type"] == "extra_forbidden":
-            problems.append(f"unknown key '{key}'")
+            problems.append(unknown_key_message(key, str(item["loc"][-1]),
+                                                _known_keys(model, tuple(item["loc"]))))
         else:
             got = item.get("input")
             shown = repr(got) if len(repr(got)) <= 80 else repr(got)[:77] + "..."
@@ -213,7 +241,8 @@ def check_params(section: str, params: Any, source: str) -> Any:
     try:
         _PARAM_SECTIONS[section].model_validate(dataclasses.asdict(params))
     except ValidationError as error:
-        raise CampaignConfigError(_format_validation_error(source, section, error)) from error
+        raise CampaignConfigError(_format_validation_error(source, section, error,
+                                                         _PARAM_SECTIONS[section])) from error
     return _params_in_range(section, params, source)
 
 
@@ -244,7 +273,8 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
         try:
             parsed = model.model_validate(raw)
         except ValidationError as error:
-            raise CampaignConfigError(_format_validation_error(source, section, error)) from error
+            raise CampaignConfigError(
+                _format_validation_error(source, section, error, model)) from error
         if section in targets:
             values[section] = _params_in_range(section, targets[section](**parsed.model_dump()), source)
         else:
@@ -274,7 +304,8 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
         try:
             values["contact"] = ContactGeometry.model_validate(data["contact"])
         except ValidationError as error:
-            raise CampaignConfigError(_format_validation_error(source, "contact", error)) from error
+            raise CampaignConfigError(
+                _format_validation_error(source, "contact", error, ContactGeometry)) from error
     if "application" in data:
         if not isinstance(data["application"], dict):
             raise CampaignConfigError(f"{source}: [application] must be a table")
@@ -282,7 +313,7 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
             values["application"] = ApplicationSection.model_validate(data["application"])
         except ValidationError as error:
             raise CampaignConfigError(
-                _format_validation_error(source, "application", error)) from error
+                _format_validation_error(source, "application", error, ApplicationSection)) from error
     trials_raw = data.get("trials", {})
     if not isinstance(trials_raw, dict):
         raise CampaignConfigError(f"{source}: [trials] must be a table of file names")
@@ -294,7 +325,7 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
             trials[name] = TrialEntry.model_validate(row)
         except ValidationError as error:
             raise CampaignConfigError(
-                _format_validation_error(source, f"trials.{name}", error)
+                _format_validation_error(source, f"trials.{name}", error, TrialEntry)
             ) from error
     config = CampaignConfig(
         **values, trials=trials, explicit_sections=frozenset(k for k in data if k != "trials"),
@@ -326,7 +357,8 @@ def _named_actuators(data: dict[str, Any], source: str) -> dict[str, ActuatorPar
             parsed = _ActuatorSection.model_validate(table)
         except ValidationError as error:
             raise CampaignConfigError(
-                _format_validation_error(source, f"actuators.{name}", error)) from error
+                _format_validation_error(source, f"actuators.{name}", error,
+                                         _ActuatorSection)) from error
         out[name] = _params_in_range("actuator", ActuatorParams(**parsed.model_dump()),
                                      f"{source}: [actuators.{name}]")
     return out

@@ -75,6 +75,9 @@ class DeviceSection(StrictModel):
     certificate: str = ""
     force_uncertainty_N: float | None = Field(None, ge=0.0, allow_inf_nan=False)
     force_uncertainty_percent: float | None = Field(None, ge=0.0, lt=100.0, allow_inf_nan=False)
+    #: Why the lab states U = 0 (required with, and only with, a force uncertainty of 0):
+    #: guarded acceptance without a stated U is never a PASS.
+    force_uncertainty_reason: str | None = Field(None, min_length=1, max_length=MAX_TEXT_CHARS)
     pressure_uncertainty_N_per_cm2: float | None = Field(None, ge=0.0, allow_inf_nan=False)
     pressure_uncertainty_percent: float | None = Field(None, ge=0.0, lt=100.0,
                                                        allow_inf_nan=False)
@@ -104,6 +107,13 @@ class DeviceSection(StrictModel):
                     getattr(self, f"{quantity}_uncertainty_percent") is not None:
                 raise ValueError(f"give the {quantity} uncertainty either as '{absolute}' or "
                                  f"as '{quantity}_uncertainty_percent', not both")
+        stated = (self.force_uncertainty_N if self.force_uncertainty_N is not None
+                  else self.force_uncertainty_percent)
+        if self.force_uncertainty_reason is not None and stated != 0.0:
+            raise ValueError(
+                "'force_uncertainty_reason' explains a stated U = 0 and is given only with "
+                "force_uncertainty_N = 0 (or force_uncertainty_percent = 0); the device's U is "
+                + ("not stated" if stated is None else f"{stated:g}"))
         return self
 
 

@@ -38,6 +38,8 @@ class DecodedLog:
     """Where the force was read and which mapping key selects another (for messages)."""
     actuator_mismatch: str = ""
     """The file's record names another actuator than the one it is analysed with."""
+    record_conflict: str = ""
+    """The campaign's ``[trials]`` row contradicts the file's record (both values named)."""
 
 
 def optional_signal(values: np.ndarray | None) -> np.ndarray | None:

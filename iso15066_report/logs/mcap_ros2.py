@@ -13,6 +13,7 @@ fields to signals is described in :mod:`.mapping`.
 
 from __future__ import annotations
 
+import difflib
 import io
 from typing import Any
 
@@ -200,12 +201,18 @@ def decode_ros2(
     else:
         stamps, force_stamps = joints.stamps(), forces.stamps()
 
-    def joint(name: str, field: str, required: bool) -> np.ndarray | None:
+    def joint(name: str, field: str, required: bool, key: str = "") -> np.ndarray | None:
+        # An optional joint may be absent, unless the mapping names another joint than the
+        # default: then a misspelt name would silently drop the signal.
+        chosen = bool(key) and name != Mapping.model_fields[key].default
         if name not in names:
-            if required:
+            if required or chosen:
+                close = difflib.get_close_matches(name, names, n=1)
+                hint = f"; did you mean '{close[0]}'?" if close else ""
                 raise LogFormatError(
-                    f"{path}: topic '{joint_raw.topic}' has no joint '{name}' "
-                    f"(joints: {', '.join(names) or 'none'})"
+                    f"{path}: topic '{joint_raw.topic}' has no joint '{name}'"
+                    f"{f' ([mapping] {key})' if key else ''} "
+                    f"(joints: {', '.join(names) or 'none'}){hint}"
                 )
             return None
         count = joints.counts[field]
@@ -224,11 +231,11 @@ def decode_ros2(
         return joints.column(field, index)
 
     units = mapping.units
-    motor_position = joint(mapping.motor_joint, "position", True)
-    motor_torque = joint(mapping.motor_joint, "effort", True)
+    motor_position = joint(mapping.motor_joint, "position", True, "motor_joint")
+    motor_torque = joint(mapping.motor_joint, "effort", True, "motor_joint")
     motor_velocity = joint(mapping.motor_joint, "velocity", False)
-    load_position = joint(mapping.load_joint, "position", False)
-    estimate = joint(mapping.estimate_joint, mapping.estimate_field, False)
+    load_position = joint(mapping.load_joint, "position", False, "load_joint")
+    estimate = joint(mapping.estimate_joint, mapping.estimate_field, False, "estimate_joint")
     force = force_from_fields(forces.column, mapping)
     return {
         "control_ns": stamps,

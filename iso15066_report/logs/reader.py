@@ -271,6 +271,7 @@ def decode_file(
     origin = time_origin_from_record(record) if record else None
     t, force_t, start = _seconds(decoded, origin, mapping.units.time)
     meta = _meta(path, record, config)
+    conflict = row_conflicts(meta, config.trial_entry(path.name)) if record else ""
     meta = dataclasses.replace(meta, actuator=actuator_name)  # the one it is analysed with
     if meta.start_time_ns is None and start is not None:  # the log has a wall-clock start
         meta = dataclasses.replace(meta, start_time_ns=start)
@@ -293,7 +294,31 @@ def decode_file(
         warnings=warnings,
         force_source=source,
         actuator_mismatch=mismatch,
+        record_conflict=conflict,
     )
+
+
+#: The ``[trials]`` fields a file's ``iso15066`` record also holds, compared when both give
+#: them (``actuator`` assigns a trial to an actuator and is compared by :func:`_choose_params`).
+_COMPARED = ("body_region", "speed_rpm", "repetition", "online_observer", "trial_id",
+             "start_time_ns", "contact_area", "location", "peak_pressure", "pressure_map")
+
+
+def row_conflicts(recorded: TrialMeta, row: TrialEntry | None) -> str:
+    """The sentence naming every field a file's ``[trials]`` row sets to another value than
+    the file's own record (empty when they agree or there is no row): the trial is flagged,
+    never PASS, because which of the two is right is the lab's to say (issue 21)."""
+    if row is None:
+        return ""
+    listed = row.to_meta(recorded.trial_id)
+    differ = [f"{name.replace('_', ' ')}: [trials] row {getattr(listed, name)!r}, the file's "
+              f"record {getattr(recorded, name)!r}"
+              for name in _COMPARED if name in row.model_fields_set or name in ("body_region", "speed_rpm")
+              if getattr(listed, name) != getattr(recorded, name)]
+    if not differ:
+        return ""
+    return ("the campaign.toml [trials] row contradicts the file's own record ("
+            + "; ".join(differ) + "): which one describes the trial?")
 
 
 def _meta(path: Path, record: dict[str, str] | None, config: CampaignConfig) -> TrialMeta:
@@ -397,4 +422,5 @@ def _read_trial(path: Path, config: CampaignConfig, align: bool, decoder: Decode
         warnings=tuple(warnings),
         alignment_correlation=correlation,
         actuator_mismatch=log.actuator_mismatch,
+        record_conflict=log.record_conflict,
     )

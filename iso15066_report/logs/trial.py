@@ -136,6 +136,9 @@ class Trial:
         Empty, or the sentence saying that the file's own record names another actuator
         (name or parameters) than ``actuator``, the one the trial is analysed with (the
         trial is then flagged, never PASS).
+    record_conflict : str
+        Empty, or the sentence naming each value where the campaign's ``[trials]`` row
+        contradicts the file's own record (the trial is then flagged, never PASS).
     """
 
     t: np.ndarray
@@ -154,6 +157,7 @@ class Trial:
     truth: GroundTruth | None = None
     alignment_correlation: float | None = None
     actuator_mismatch: str = ""
+    record_conflict: str = ""
 
     def __post_init__(self) -> None:
         for name in _ARRAY_FIELDS:
@@ -181,7 +185,7 @@ class Trial:
         if not isinstance(other, Trial):
             return NotImplemented
         scalars = ("meta", "actuator", "controller", "clock_offset", "warnings", "truth",
-                   "alignment_correlation", "actuator_mismatch")
+                   "alignment_correlation", "actuator_mismatch", "record_conflict")
         return all(getattr(self, n) == getattr(other, n) for n in scalars) and _arrays_equal(
             self, other
         )

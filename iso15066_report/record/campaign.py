@@ -128,6 +128,9 @@ class DeviceInfo(_Serialisable):
         [N] expanded uncertainty U (k = 2) of force, absolute.
     force_uncertainty_percent : float or None
         [%] the same as a percentage of the reading (when given so instead).
+    force_uncertainty_reason : str
+        Why the lab states a force U of 0 (empty otherwise): guarded acceptance without a
+        stated U, or with U = 0 and no reason, is never a PASS (:mod:`.analysis.uncertainty`).
     pressure_uncertainty : float or None
         [Pa] expanded uncertainty U (k = 2) of pressure, absolute.
     pressure_uncertainty_percent : float or None
@@ -144,6 +147,7 @@ class DeviceInfo(_Serialisable):
     certificate: str = ""
     force_uncertainty: float | None = None
     force_uncertainty_percent: float | None = None
+    force_uncertainty_reason: str = ""
     pressure_uncertainty: float | None = None
     pressure_uncertainty_percent: float | None = None
     spring_rates: tuple[tuple[str, float], ...] = ()

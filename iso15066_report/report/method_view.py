@@ -9,6 +9,7 @@ Formats what :class:`~iso15066_report.record.Analysis` holds; decides nothing.
 from __future__ import annotations
 
 from ..analysis.force_filter import HALF_WIDTH_CYCLES, MAX_PEAK_REDUCTION, describe
+from ..analysis.uncertainty import guard_band_words
 from ..record import Analysis, AnalysisSettings, DeviceInfo
 from .view import MISSING, NBSP, Row, number
 
@@ -48,7 +49,7 @@ def _uncertainty(absolute: float | None, percent: float | None, unit_scale: floa
         return f"U = {number(absolute / unit_scale, 3 if absolute < unit_scale else 1, unit)} (k = 2)"
     if percent is not None:
         return f"U = {percent:g}{NBSP}% of reading (k = 2)"
-    return "not given: U = 0 (the decision rule has no guard band)"
+    return "not stated"
 
 
 def rule_rows(analysis: Analysis) -> tuple[Row, ...]:
@@ -60,6 +61,7 @@ def rule_rows(analysis: Analysis) -> tuple[Row, ...]:
     return (
         ("Verdict covers", coverage_line(overall.force_verdict, overall.pressure_verdict)),
         ("Decision rule", RULES.get(settings.decision_rule, settings.decision_rule)),
+        ("Guard band", guard_band_words(settings, analysis.parameters.device)),
         ("Limits", f"{edition} ({settings.limits_file or 'built in'}"
                    f"{', SHA-256 ' + sha if sha else ''})"),
         ("Head regions judged at", f"the {settings.head_transient_limit} limit "
@@ -75,7 +77,9 @@ def device_rows(device: DeviceInfo) -> tuple[Row, ...]:
         ("Calibration date", device.calibration_date or MISSING),
         ("Calibration certificate", device.certificate or MISSING),
         ("Expanded uncertainty of force",
-         _uncertainty(device.force_uncertainty, device.force_uncertainty_percent, 1.0, "N")),
+         _uncertainty(device.force_uncertainty, device.force_uncertainty_percent, 1.0, "N")
+         + (f" (stated by the lab: {device.force_uncertainty_reason})"
+            if device.force_uncertainty_reason else "")),
         ("Expanded uncertainty of pressure",
          _uncertainty(device.pressure_uncertainty, device.pressure_uncertainty_percent, 1.0e4,
                       "N/cm\u00b2")),

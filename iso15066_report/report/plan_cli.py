@@ -9,8 +9,29 @@ from pathlib import Path
 from ..errors import CampaignConfigError
 from ..exit_codes import EXIT_INPUT, EXIT_PASS
 from .assemble import rejected_line
+from .outputs import OutputDirectoryError
 from .plan_view import plan_table
 from .tables import plan_csv
+
+
+def plan_path(args: argparse.Namespace) -> Path:
+    """Where the plan table goes: ``--csv FILE``, else ``plan.csv`` in the output folder
+    (``-o``, default ``plan/``); an existing table is replaced only with ``--force``.
+
+    Raises
+    ------
+    OutputDirectoryError
+        The table exists and ``--force`` is not given, or the output folder is a file.
+    """
+    out = Path(getattr(args, "output", None) or "plan")
+    if args.csv is None and out.exists() and not out.is_dir():
+        raise OutputDirectoryError(f"{out}: exists and is not a folder")
+    path = Path(args.csv) if args.csv is not None else out / "plan.csv"
+    if path.exists() and not getattr(args, "force", False):
+        raise OutputDirectoryError(
+            f"{path}: a plan table is already there; pass --force to replace it, or choose "
+            "another output folder (-o)")
+    return path
 
 
 def run_plan(args: argparse.Namespace) -> int:
@@ -22,6 +43,8 @@ def run_plan(args: argparse.Namespace) -> int:
     from ..analysis.pipeline import analyze
     from ..analysis.plan import DEFAULT_BUDGET, plan_tests
 
+    csv_path = plan_path(args)
+
     analysis = analyze(logdir, jobs=args.jobs, alpha=args.alpha)
     if not analysis.trials:
         raise CampaignConfigError(
@@ -32,7 +55,7 @@ def run_plan(args: argparse.Namespace) -> int:
                       repetitions=args.repetitions,
                       confirmation_repetitions=args.confirmation_repetitions,
                       simulate_into=args.simulate_into, planned_only=args.planned_only)
-    csv_path = Path(args.csv)
+    csv_path.parent.mkdir(parents=True, exist_ok=True)
     csv_path.write_bytes(plan_csv(plan).encode("utf-8"))
     print(plan_table(plan))
     print("")
