@@ -35,6 +35,7 @@ import numpy as np
 from ..logs import CampaignConfig
 from ..logs.csv_format import force_csv_path
 from ..logs.pressure_map import pressure_map_path
+from ..logs.rosbag2_bag import bag_sha256
 from ..observers.estimators import ObserverParams
 from ..record import AnalysisSettings, DeviceInfo, RejectedInput, Trace
 from ..standard.iso import LimitsTable
@@ -57,7 +58,10 @@ this process, on a core that analyses trials too)."""
 
 
 def sha256(path: Path) -> str:
-    """The SHA-256 of a file's bytes, hex ("" when it cannot be read)."""
+    """The SHA-256 of a file's bytes, hex ("" when it cannot be read); of a rosbag2 bag
+    folder, its files' (:func:`~iso15066_report.logs.rosbag2_bag.bag_sha256`)."""
+    if path.is_dir():
+        return bag_sha256(path)
     try:
         return hashlib.sha256(path.read_bytes()).hexdigest()
     except OSError:

@@ -132,12 +132,17 @@ class CampaignConfig:
 
     def trial_entry(self, file_name: str) -> TrialEntry | None:
         """The ``[trials]`` row of a file, looked up by file name, then by stem
-        (:func:`trial_stem`: the name without ``.force.csv``, ``.csv`` or ``.mcap``)."""
+        (:func:`trial_stem`: the name without ``.force.csv``, ``.csv`` or ``.mcap``); a
+        rosbag2 bag's row may also be keyed by its storage file's relative path
+        (``NAME/NAME_0.mcap`` or ``.db3``: the part before the first ``/`` is the bag)."""
         if file_name in self.trials:
             return self.trials[file_name]
         stem = trial_stem(file_name)
         for key, entry in self.trials.items():
             if trial_stem(key) == stem:
+                return entry
+        for key, entry in self.trials.items():
+            if "/" in key and key.split("/", 1)[0] == file_name:
                 return entry
         return None
 

@@ -10,6 +10,7 @@ from ..errors import LogFormatError
 from .campaign import CAMPAIGN_FILE, CampaignConfig, load_campaign_config, trial_stem
 from .csv_format import FORCE_SUFFIX
 from .reader import read_trial
+from .rosbag2_bag import is_bag_folder, looks_like_unclosed_bag
 from .trial import Trial
 
 
@@ -32,7 +33,7 @@ class SkippedFile:
 
 #: At most this many skipped files are listed (a folder of backups could hold thousands).
 MAX_SKIPPED_LISTED = 200
-_LOOK_ALIKE = (".mcap", ".csv")
+_LOOK_ALIKE = (".mcap", ".csv", ".db3")
 
 
 #: A trial's pressure map beside it (:mod:`iso15066_report.logs.pressure_map`): read with the trial.
@@ -47,17 +48,35 @@ def _is_trial_name(name: str) -> bool:
 def discover_trial_files(folder: Path) -> list[Path]:
     """Trial files of a campaign folder, sorted by name: ``*.mcap`` and ``NAME.csv``
     (not ``NAME.force.csv``, the device half of a CSV pair, nor ``NAME.pressure.csv``, a
-    trial's pressure map). Hidden files are skipped
+    trial's pressure map), and rosbag2 bag folders (:func:`.rosbag2_bag.is_bag_folder`: one
+    trial each, named by the folder). Hidden files are skipped
     (and named by :func:`skipped_files`, with every other look-alike that is not read)."""
     folder = Path(folder)
     found = []
     for path in folder.iterdir():
         name = path.name
+        if is_bag_folder(path):
+            found.append(path)
+            continue
         if name.startswith(".") or not path.is_file():
             continue
         if _is_trial_name(name):
             found.append(path)
     return sorted(found, key=lambda p: p.name)
+
+
+def _subfolder_reason(folder: Path, path: Path) -> str | None:
+    """Why a look-alike below the campaign folder is not read (None: it is part of a bag,
+    read as the bag's trial)."""
+    top = folder / path.relative_to(folder).parts[0]
+    if is_bag_folder(top) and len(path.relative_to(folder).parts) == 2:
+        return None  # a bag's storage file: the bag is the trial
+    if looks_like_unclosed_bag(path.parent):
+        return ("in a folder with rosbag2 storage files but no metadata.yaml (a recording "
+                "that was not closed): 'ros2 bag reindex' on the folder writes it")
+    return ("in a subfolder: only the campaign folder's own files and rosbag2 bag folders "
+            "(a folder with metadata.yaml, directly in the campaign folder) are read; move "
+            "the trial files into the campaign folder")
 
 
 def skipped_files(folder: Path) -> list[SkippedFile]:
@@ -81,7 +100,9 @@ def skipped_files(folder: Path) -> list[SkippedFile]:
             continue
         rel = path.relative_to(folder).as_posix()
         if len(path.relative_to(folder).parts) > 1:
-            reason = "in a subfolder: only the files of the campaign folder itself are read"
+            reason = _subfolder_reason(folder, path)
+            if reason is None:
+                continue
         elif name.startswith("."):
             reason = "a hidden file (its name starts with '.')"
         elif not path.is_file():
@@ -95,9 +116,10 @@ def skipped_files(folder: Path) -> list[SkippedFile]:
             reason = (f"a device file without its control file "
                       f"'{name[: -len(FORCE_SUFFIX)]}.csv'")
         elif name.endswith(PRESSURE_SUFFIX) and not any(path.with_name(
-                name[: -len(PRESSURE_SUFFIX)] + ext).is_file() for ext in (".csv", ".mcap")):
+                name[: -len(PRESSURE_SUFFIX)] + ext).is_file() for ext in (".csv", ".mcap")) \
+                and not is_bag_folder(path.with_name(name[: -len(PRESSURE_SUFFIX)])):
             reason = (f"a pressure map without its trial "
-                      f"'{name[: -len(PRESSURE_SUFFIX)]}.csv' or '.mcap'")
+                      f"'{name[: -len(PRESSURE_SUFFIX)]}.csv', '.mcap' or bag folder")
         else:
             continue
         out.append(SkippedFile(rel, reason))
@@ -139,8 +161,10 @@ def missing_trials(config: CampaignConfig, files: list[Path]) -> list[str]:
     lookup of :meth:`CampaignConfig.trial_entry`), sorted."""
     names = {p.name for p in files}
     stems = {trial_stem(p.name) for p in files}
+    bags = {p.name for p in files if p.is_dir()}
     return sorted(key for key in config.trials
-                  if key not in names and trial_stem(key) not in stems)
+                  if key not in names and trial_stem(key) not in stems
+                  and key.split("/", 1)[0] not in bags)
 
 
 def campaign_config(folder: Path) -> CampaignConfig:

@@ -40,6 +40,7 @@ from .mcap_io import (ChannelInfo, ScanResult, SinkFactory, TopicSink, describe_
                       scan_mcap)
 from .mcap_json import decode_json, json_sink
 from .mcap_ros2 import Decoder, decode_ros2, ros2_sink
+from .rosbag2_bag import scan_bag
 from .metadata import METADATA_NAME, meta_from_record, params_from_record, time_origin_from_record
 from .trial import Trial, TrialMeta
 from .units import NS_PER_UNIT, WALL_CLOCK_MIN_NS, time_to_seconds
@@ -229,7 +230,8 @@ def decode_file(
         decoded = decode_csv(path, data, force_path, force_data, mapping, actuator.torque_constant)
     else:
         wanted = (mapping.control_topic, mapping.force_topic)
-        scan = scan_mcap(path, wanted, _sink_factory(name, mapping, decoder))
+        scan = (scan_bag if path.is_dir() else scan_mcap)(
+            path, wanted, _sink_factory(name, mapping, decoder))
         sha = scan.sha256
         scan_error = scan.error
         check_scan_integrity(path, scan, wanted)
