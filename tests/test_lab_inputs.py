@@ -123,8 +123,8 @@ def test_a_joint_name_not_in_the_recording_rejects_the_file_naming_the_joints(tm
     folder = _chest(tmp_path / "c", lambda d: d["mapping"].update(load_joint="lod"))
     analysis = analyze(folder)
     assert not analysis.trials and len(analysis.rejected) == 3
-    assert "has no joint 'lod' ([mapping] load_joint) (joints: motor, load); did you mean " \
-           "'load'?" in analysis.rejected[0].reason
+    assert "has no joint 'lod' (joints: motor, load), named by [mapping] load_joint; did " \
+           "you mean 'load'?" in analysis.rejected[0].reason
 
 
 # --------------------------------------------------------------------------- contradiction

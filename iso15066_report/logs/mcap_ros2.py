@@ -210,9 +210,9 @@ def decode_ros2(
                 close = difflib.get_close_matches(name, names, n=1)
                 hint = f"; did you mean '{close[0]}'?" if close else ""
                 raise LogFormatError(
-                    f"{path}: topic '{joint_raw.topic}' has no joint '{name}'"
-                    f"{f' ([mapping] {key})' if key else ''} "
-                    f"(joints: {', '.join(names) or 'none'}){hint}"
+                    f"{path}: topic '{joint_raw.topic}' has no joint '{name}' "
+                    f"(joints: {', '.join(names) or 'none'})"
+                    f"{f', named by [mapping] {key}' if key else ''}{hint}"
                 )
             return None
         count = joints.counts[field]
