@@ -14,6 +14,7 @@ The layers, lowest first (each folder's docstring says what it may import; a tes
 - :mod:`.observers`: the disturbance observers (simple DOB, HOSM DOB);
 - :mod:`.record`: the ``Analysis`` record and its JSON (``metrics.json``, its schema);
 - :mod:`.logs`: trial logs, pressure maps and ``campaign.toml`` (read, validate, write);
+- :mod:`.docs`: documentation generated from the code (the ``campaign.toml`` reference);
 - :mod:`.twin`: the virtual twin that simulates campaigns;
 - :mod:`.analysis`: metrics, regression, compliance rules, planner, tuner, campaign runner;
 - :mod:`.report`: views, figures, HTML/PDF/CSV outputs, the subcommands' printing;
