@@ -8,6 +8,7 @@ once per module (``pdf_file`` fixture).
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import io
 import math
 import re
@@ -50,7 +51,7 @@ def _trial(region: iso.BodyRegion, speed: float, rep: int, force: float, *, tid:
                              (), transient.verdict, metrics)
     margin = region.transient_force_limit - force
     return an.TrialResult(
-        trial_id=tid, source_file=f"{tid}.mcap", sha256=f"{abs(hash(tid)) % 16**8:08x}" * 8,
+        trial_id=tid, source_file=f"{tid}.mcap", sha256=hashlib.sha256(tid.encode()).hexdigest(),
         body_region=region.key, speed_rpm=speed, repetition=rep, online_observer="hosm",
         start_time_ns=1_765_000_000_000_000_000, clock_offset=0.0021, sample_rate=1000.0,
         device_sample_rate=2000.0, noise_std=0.3, peak_force=force, quasi_static_force=None,
