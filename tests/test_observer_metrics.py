@@ -17,7 +17,7 @@ from iso15066_report.actuator.model import ActuatorParams
 from iso15066_report.analysis.overall import overall_verdict
 from iso15066_report.logs import Trial, TrialMeta, load_campaign_config, read_trial
 from iso15066_report.analysis.metrics import segment_impacts
-from iso15066_report.observers.estimators import ObserverParams, lowpass, run_simple
+from iso15066_report.observers.estimators import ObserverParams, lowpass, run_hosm, run_simple
 from iso15066_report.analysis.trial_analysis import analyze_trial
 
 DT = 0.001
@@ -115,19 +115,35 @@ def test_levant_condition_is_checked_against_the_half_sines_rate() -> None:
     assert high.satisfied
 
 
-def test_identical_filtering_passes_the_hosm_through_the_simple_dobs_own_lowpass() -> None:
-    # Held link: the simple DOB is exactly LP[i (tau_M,k-1 + tau_M,k-2) / 2] (observers.py
-    # module notes), so lowpass() of that input must reproduce it to rounding.
+def test_identical_filtering_feeds_both_observers_the_same_lowpassed_inputs() -> None:
+    # Seed Sections 5.3 and 5.4: the same low-pass on current and speed (torque and position)
+    # for both observers; the filter acts on the observers' inputs, not on their outputs.
     t = np.arange(0.0, 2.0, DT)
-    torque = _half_sine(t, 0.5, 0.2, 30.0) * ACTUATOR.lever_arm / ACTUATOR.gear_ratio
-    simple = run_simple(np.zeros_like(t), torque, DT, ACTUATOR, ObserverParams()).estimate
-    stencil = np.r_[torque[0], torque[0], torque[:-2]]
-    previous = np.r_[torque[0], torque[:-1]]
-    drive = ACTUATOR.gear_ratio * 0.5 * (previous + stencil)
-    np.testing.assert_allclose(lowpass(drive, 2.0, DT), simple, rtol=0, atol=1e-12)
-    filtered = oe.identically_filtered({"simple": simple, "hosm": drive}, ObserverParams(), DT)
-    assert filtered["simple"] is simple
-    np.testing.assert_allclose(filtered["hosm"], simple, rtol=0, atol=1e-12)
+    count = 2 * np.pi / 16384  # a quantised encoder, a link moving back and forth
+    load = 0.3 * np.sin(2 * np.pi * 0.7 * t) + 0.1 * t
+    position = count * np.floor(ACTUATOR.gear_ratio * load / count)
+    torque = _half_sine(t, 0.5, 0.2, 30.0) * ACTUATOR.lever_arm / ACTUATOR.gear_ratio + 0.01
+    params = ObserverParams(hosm_gain=400.0)
+    simple = run_simple(position, torque, DT, ACTUATOR, params)
+    # The HOSM's filtered angle has exactly the simple DOB's low-passed speed as its rate (a
+    # linear filter started at rest commutes with the backward difference).
+    filtered_angle = lowpass(position, params.lowpass_cutoff, DT)
+    motor_speed = ACTUATOR.gear_ratio * simple.load_velocity
+    np.testing.assert_allclose(np.diff(filtered_angle) / DT, motor_speed[1:], rtol=0,
+                               atol=1e-7 * float(np.abs(motor_speed).max()))
+    meta = TrialMeta(trial_id="moving", body_region="abdomen", speed_rpm=3000.0, repetition=1)
+    trial = Trial(t=t, motor_position=position, motor_torque=torque, force_t=t,
+                  force=np.zeros_like(t), meta=meta, actuator=ACTUATOR, clock_offset=0.0)
+    estimates = oe.observer_estimates(trial, params)
+    identical = oe.identically_filtered(trial, estimates, params)
+    assert identical["simple"] is estimates["simple"]  # its inputs are already low-passed
+    expected = run_hosm(filtered_angle, lowpass(torque, params.lowpass_cutoff, DT), DT,
+                        ACTUATOR, params).estimate
+    # (numba and plain Python differ in the last bits: libm's cbrt against x ** (2/3))
+    np.testing.assert_allclose(identical["hosm"], expected, rtol=0, atol=1e-9)
+    # The estimate is not what low-passing the unfiltered HOSM's output gives.
+    output_filtered = lowpass(estimates["hosm"], params.lowpass_cutoff, DT)
+    assert float(np.abs(identical["hosm"] - output_filtered).max()) > 0.1
 
 
 def test_identical_filtering_mode_is_recorded_beside_the_configured_one() -> None:
@@ -139,14 +155,15 @@ def test_identical_filtering_mode_is_recorded_beside_the_configured_one() -> Non
     identical = {m.observer: m for m in impact.identical_filtering}
     assert identical["simple"] == configured["simple"]  # already low-passed
     # A 2 Hz first-order lag lowers a 0.3 s half-sine's peak by about 20 % (observers.py,
-    # ObserverParams.lowpass_cutoff): the simple DOB is LP[tau_d] here, the identically filtered
-    # HOSM LP[HOSM], so they differ only by the HOSM's own error: its 9 % overshoot on this
-    # contact, and a little more since its estimate also leads (measured: 10.8 %).
+    # ObserverParams.lowpass_cutoff): the simple DOB is LP[tau_d] here.
     assert abs(configured["simple"].nu + 0.2) < 0.01
     assert abs(configured["hosm"].nu) < 0.10
-    assert identical["hosm"].estimated_peak == pytest.approx(configured["simple"].estimated_peak,
-                                                             rel=0.12)
-    assert identical["hosm"].nu < -0.10
+    # Fed the same low-passed torque, the HOSM sees the simple DOB's lowered, lagged input and
+    # adds its own overshoot on it (its sliding-mode dynamics, N = 400): its peak lies above
+    # the simple DOB's and below the unfiltered HOSM's.
+    assert (configured["simple"].estimated_peak < identical["hosm"].estimated_peak
+            < configured["hosm"].estimated_peak)
+    assert identical["hosm"].nu < 0.0
 
 
 def _sample_trial(name: str) -> tuple[Trial, ObserverParams]:
@@ -209,3 +226,34 @@ def test_a_campaign_analysed_with_the_wrong_gear_ratio_cannot_pass(tmp_path: Pat
     assert "6 of 6 trials" in message and "probably do not match the hardware" in message
     assert wrong.region("abdomen").observers.free_motion.flagged == tuple(  # type: ignore[union-attr]
         t.trial_id for t in wrong.trials)
+
+
+def test_each_observer_gain_says_where_it_comes_from(tmp_path: Path) -> None:
+    from iso15066_report.analysis.observer_sources import observer_sources
+    from iso15066_report.logs.campaign import CampaignConfig, campaign_toml_text
+
+    toml = tmp_path / "campaign.toml"
+    toml.write_text("[observer]\nhosm_gain = 400.0\nluenberger_l1 = 10.0\n", encoding="utf-8")
+    config = load_campaign_config(toml)
+    sources = {s.key: s for s in observer_sources(config.observer, config)}
+    # Stated by the campaign: N = 400 (not Table 2's 50), l1 = 10 (Table 2's).
+    assert (sources["hosm_gain"].source, sources["hosm_gain"].equals_table_2) == ("campaign", False)
+    assert (sources["luenberger_l1"].source, sources["luenberger_l1"].equals_table_2) == (
+        "campaign", True)
+    # Not stated: Table 2's gains; the cut-off is not in the paper, so the package's default.
+    assert (sources["hosm_alpha1"].source, sources["hosm_alpha1"].equals_table_2) == (
+        "table_2", True)
+    assert (sources["lowpass_cutoff"].source, sources["lowpass_cutoff"].equals_table_2) == (
+        "package_default", None)
+    # --observer-hosm-gain 800 on the command line overrides the campaign's 400.
+    used = dataclasses.replace(config.observer, hosm_gain=800.0)
+    assert {s.key: s.source for s in observer_sources(used, config)}["hosm_gain"] == "command_line"
+    # Gains pasted from tune's observer.toml carry from_tune = true: their source is tune, and
+    # the flag survives a round trip through campaign.toml.
+    toml.write_text("[observer]\nlowpass_cutoff = 46.59\nfrom_tune = true\n", encoding="utf-8")
+    config = load_campaign_config(toml)
+    assert {s.key: s.source for s in observer_sources(config.observer, config)}[
+        "lowpass_cutoff"] == "tune"
+    toml.write_text(campaign_toml_text(config), encoding="utf-8")
+    assert load_campaign_config(toml).observer_from_tune
+    assert "from_tune" not in campaign_toml_text(CampaignConfig())  # not written when false

@@ -5,8 +5,9 @@ What :func:`~iso15066_report.analysis.trial_analysis.analyze_trial` and
 
 - :func:`observer_estimates`: the two estimates of a trial [N m] (also what a plausibility check
   that needs the observers' view of a trial calls);
-- :func:`identically_filtered`: the same estimates seen through one low-pass (the paper's
-  condition, :func:`iso15066_report.observers.estimators.lowpass`);
+- :func:`identically_filtered`: both estimates with the same low-passed current and speed fed
+  to both observers (the paper's condition, :func:`iso15066_report.observers.estimators.lowpass`
+  on the inputs, never on an output);
 - :func:`impact_bases`, :func:`score_estimates`: window, kind (transient or rest), smoothing and
   the metrics of :mod:`iso15066_report.analysis.observer_metrics` for every impact, with the baseline of
   a re-impact taken from its cluster's first impact (:mod:`iso15066_report.analysis.metrics`);
@@ -48,13 +49,16 @@ AS_CONFIGURED, IDENTICAL = "as_configured", "identical_filtering"
 
 
 def filtering_text(mode: str, observer: ObserverParams) -> str:
-    """How the estimates of a comparison mode are filtered, in the report's words."""
+    """Which signals each observer takes in a comparison, in the report's words."""
     cutoff = f"{observer.lowpass_cutoff:g} Hz"
     if mode == IDENTICAL:
-        return (f"identical filtering (the paper's condition, Section 5.3): both estimates "
-                f"through the same first-order low-pass at {cutoff}, the HOSM's after Eq. 20")
-    return (f"as configured: the simple DOB low-passed at {cutoff} on torque and speed "
-            "(Eq. 18), the HOSM estimate unfiltered")
+        return (f"identical filtering (the paper's condition, Sections 5.3 and 5.4): the same "
+                f"first-order low-pass at {cutoff} on the current and the speed measurement "
+                "fed to both observers (the simple DOB differentiates the low-passed encoder "
+                "speed, Eq. 18; the HOSM takes the low-passed encoder angle, whose rate is that "
+                "speed, and the low-passed current, Eq. 16, 19, 20); no estimate filtered")
+    return (f"as configured: the simple DOB on current and encoder speed low-passed at "
+            f"{cutoff} (Eq. 18), the HOSM on the unfiltered current and encoder angle")
 
 
 SMOOTHING_TEXT = (
@@ -81,12 +85,25 @@ def observer_estimates(trial: Trial, observer: ObserverParams = ObserverParams()
                                trial.actuator, observer).estimate for name in names}
 
 
-def identically_filtered(estimates: Mapping[str, np.ndarray], observer: ObserverParams,
-                         dt: float) -> dict[str, np.ndarray]:
-    """The estimates with identical filtering: the simple DOB's as it is (already low-passed at
-    ``lowpass_cutoff``), every other one through :func:`~iso15066_report.observers.estimators.lowpass`."""
-    return {name: (est if name == "simple" else lowpass(est, observer.lowpass_cutoff, dt))
-            for name, est in estimates.items()}
+def identically_filtered(trial: Trial, estimates: Mapping[str, np.ndarray],
+                         observer: ObserverParams) -> dict[str, np.ndarray]:
+    """Both estimates under *identical filtering* (seed Sections 5.3, 5.4): the same
+    first-order low-pass on the current and the speed measurement fed to both observers.
+
+    The simple DOB already takes the low-passed torque and the low-passed encoder speed
+    (Eq. 18, ``lowpass_cutoff``): its estimate is the one given. The HOSM takes the encoder
+    angle, not a speed: it is re-run on the low-passed angle (whose backward difference is
+    exactly the simple DOB's low-passed speed: the filter is linear and starts at rest) and
+    the low-passed torque, with the same cut-off. Nothing filters an observer's output.
+    """
+    dt = sample_period(trial)
+    cutoff = observer.lowpass_cutoff
+    out = dict(estimates)
+    if "hosm" in estimates:
+        out["hosm"] = run_observer("hosm", lowpass(trial.motor_position, cutoff, dt),
+                                   lowpass(trial.motor_torque, cutoff, dt), dt,
+                                   trial.actuator, observer).estimate
+    return out
 
 
 def impact_bases(t: np.ndarray, measured: np.ndarray, control: Sequence[Impact | None],

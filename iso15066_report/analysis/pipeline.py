@@ -229,9 +229,13 @@ def run_analysis(
     analysis = finish(_skipped(folder))
     from .plan import plan_tests  # the report's "Next tests": the plan lives in the record
 
+    from .observer_sources import observer_sources
+
+    parameters = dataclasses.replace(analysis.parameters,
+                                     observer_sources=observer_sources(observer, config))
     return dataclasses.replace(analysis, plan=plan_tests(analysis, folder=folder,
                                                          name=folder.name),
-                               settings=settings_rows(config))
+                               settings=settings_rows(config), parameters=parameters)
 
 
 #: The public name of the campaign runner (``iso15066_report.analysis.pipeline.analyze``; the rules in

@@ -70,7 +70,12 @@ def _section_model(cls: type, section: str) -> type[BaseModel]:
 
 _ActuatorSection = _section_model(ActuatorParams, "actuator")
 _ControllerSection = _section_model(ControllerParams, "controller")
-_ObserverSection = _section_model(ObserverParams, "observer")
+#: campaign.toml ``[observer] from_tune = true``: the gains were pasted from ``tune``'s
+#: observer.toml (the report then names tune as their source). Not an observer parameter.
+FROM_TUNE = "from_tune"
+_ObserverSection = create_model("ObserverParamsSection",
+                                __base__=_section_model(ObserverParams, "observer"),
+                                **{FROM_TUNE: (bool, False)})
 
 
 @dataclass(frozen=True)
@@ -100,6 +105,9 @@ class CampaignConfig:
     trials: dict[str, TrialEntry] = field(default_factory=dict)
     explicit_sections: frozenset[str] = field(default=frozenset(), compare=False)
     actuators: dict[str, ActuatorParams] = field(default_factory=dict)
+    #: the ``[observer]`` keys the file gave, and whether it says they come from ``tune``
+    observer_keys: frozenset[str] = field(default=frozenset(), compare=False)
+    observer_from_tune: bool = False
 
     def actuator_for(self, name: str | None, trial: str) -> tuple[str | None, ActuatorParams]:
         """The actuator a trial named ``name`` (None: it names none) is analysed with, and its
@@ -281,7 +289,11 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
             raise CampaignConfigError(
                 _format_validation_error(source, section, error, model)) from error
         if section in targets:
-            values[section] = _params_in_range(section, targets[section](**parsed.model_dump()), source)
+            dumped = parsed.model_dump()
+            if section == "observer":
+                values["observer_from_tune"] = bool(dumped.pop(FROM_TUNE))
+                values["observer_keys"] = frozenset(parsed.model_fields_set - {FROM_TUNE})
+            values[section] = _params_in_range(section, targets[section](**dumped), source)
         else:
             values[section] = parsed
     actuators = _named_actuators(data, source)
@@ -417,7 +429,8 @@ def campaign_toml_text(config: CampaignConfig) -> str:
                           for name, params in config.actuators.items()}}
            if config.actuators else {"actuator": dataclasses.asdict(config.actuator)}),
         "controller": dataclasses.asdict(config.controller),
-        "observer": dataclasses.asdict(config.observer),
+        "observer": {**dataclasses.asdict(config.observer),
+                     **({FROM_TUNE: True} if config.observer_from_tune else {})},
         # Unset, the force filter stays the package's default (the report names the source).
         "analysis": config.analysis.model_dump(
             exclude=({"force_filter"} if "force_filter" not in config.analysis.model_fields_set

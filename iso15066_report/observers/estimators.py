@@ -99,8 +99,9 @@ class ObserverParams:
     ----------
     lowpass_cutoff : float
         [Hz] cutoff f_c of the first-order low-pass on current (torque) and speed of the
-        simple DOB (seed Section 5.3; the HOSM needs none, its differentiator filters). The
-        paper gives no value. Default 2 Hz: a first-order lag at 2 Hz lowers the peak of a
+        simple DOB (seed Section 5.3; the HOSM as configured takes unfiltered signals, its
+        differentiator filters; with identical filtering it takes the same low-passed
+        signals). The paper gives no value. Default 2 Hz: a first-order lag at 2 Hz lowers the peak of a
         0.3 s half-sine impact by 20 %, which reproduces the simple DOB's mean peak error of
         21.8 % on the paper's soft impacts (Section 5.3), so the offline comparison can show
         the paper's result (HOSM 8.5 %; with N = 50 only for contacts rising slower than about
@@ -326,9 +327,11 @@ def lowpass(signal: np.ndarray, cutoff: float, dt: float) -> np.ndarray:
     Discretised exactly like the simple DOB's (zero-order hold,
     ``y_k = y_k-1 + (1 - exp(-2 pi f_c dt)) (x_k - y_k-1)``), starting at rest on the first
     sample. For the comparison with *identical filtering* (seed Section 5.3: the low-pass
-    constants are identical in both experiments) the HOSM estimate passes through it: the
-    simple DOB's estimate is ``LP[tau_d]`` for a rigid inertia (module notes), so both are then
-    seen through the same filter.
+    constants for current and motor speed are identical in both experiments; Section 5.4:
+    identical low-pass filters on torque and position) the HOSM is fed the low-passed motor
+    torque and encoder angle: the backward difference of ``lowpass(theta_M)`` is exactly the
+    simple DOB's low-passed speed (a linear filter started at rest commutes with the
+    difference), so both observers see the same filtered measurements.
 
     Parameters
     ----------

@@ -51,6 +51,7 @@ from .campaign import (
     AnalysisSettings,
     DeviceInfo,
     AnalysisParameters,
+    ObserverSetting,
     InputFile,
     RejectedInput,
     SettingRow,
@@ -69,7 +70,7 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "ObserverAggregate", "Gamma", "Trace", "ObserverMode", "RestSegment",
            "LevantSummary", "FreeMotionSummary", "ObserverComparison", "RegionResult",
            "Blocker", "OverallResult", "BandwidthGrid", "ActuatorDesign", "CampaignInfo",
-           "AnalysisSettings", "DeviceInfo", "AnalysisParameters", "InputFile", "RejectedInput",
+           "AnalysisSettings", "DeviceInfo", "AnalysisParameters", "ObserverSetting", "InputFile", "RejectedInput",
            "SettingRow", "SkippedInput", "PlannedPoint", "RegionPlan", "NextTests",
            "PackageVersion", "ApplicationInfo", "Analysis", "SCHEMA_FILE", "write_json_schema",
            "json_schema"]

@@ -175,14 +175,40 @@ class DeviceInfo(_Serialisable):
 
 
 @dataclass(frozen=True)
+class ObserverSetting(_Serialisable):
+    """One observer gain or cut-off as the analysis used it, and where it comes from.
+
+    Attributes
+    ----------
+    key : str
+        The ``ObserverParams`` field (campaign.toml ``[observer]`` key).
+    value : float
+    source : str
+        ``"table_2"`` (the paper's Table 2, not stated by the campaign), ``"campaign"``
+        (campaign.toml ``[observer]``), ``"tune"`` (campaign.toml, pasted from ``tune``),
+        ``"command_line"`` (``--observer-*``) or ``"package_default"`` (the cut-off, which the
+        paper does not give).
+    equals_table_2 : bool or None
+        Whether the value is Table 2's; None for the cut-off (not in Table 2).
+    """
+
+    key: str
+    value: float
+    source: str
+    equals_table_2: bool | None
+
+
+@dataclass(frozen=True)
 class AnalysisParameters(_Serialisable):
-    """Every parameter the numbers depend on."""
+    """Every parameter the numbers depend on; ``observer_sources`` says where each observer
+    gain and cut-off comes from."""
 
     actuator: ActuatorParams
     controller: ControllerParams
     observer: ObserverParams
     settings: AnalysisSettings
     device: DeviceInfo = DeviceInfo()
+    observer_sources: tuple[ObserverSetting, ...] = ()
 
 
 @dataclass(frozen=True)

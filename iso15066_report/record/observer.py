@@ -195,7 +195,8 @@ class ObserverComparison(_Serialisable):
     Attributes
     ----------
     aggregates : tuple of ObserverAggregate
-        As configured (``filtering``): the simple DOB low-passed, the HOSM unfiltered.
+        As configured (``filtering``): the simple DOB on low-passed inputs, the HOSM on
+        unfiltered ones.
     gamma : Gamma
         Eq. 26 on the same basis as ``aggregates``.
     trace : Trace or None
@@ -203,7 +204,8 @@ class ObserverComparison(_Serialisable):
     filtering : str
         How the estimates of ``aggregates`` were filtered, in words.
     identical_filtering : ObserverMode or None
-        The same impacts with both estimates through the same low-pass (the paper's condition).
+        The same impacts with both observers fed the same low-passed current and speed
+        (the paper's condition; the HOSM re-run on the low-passed inputs).
     smoothing : str
         How the peaks were taken (the moving average), in words.
     rest_segments : tuple of RestSegment

@@ -19,6 +19,7 @@ from ..record import Analysis, RegionResult
 from .actuator_view import actuator_views
 from .plan_view import plan_view
 from .max_speed_view import basis_words, max_speed_notes, max_speed_rows
+from .observer_view import observer_setting_rows
 from .method_view import coverage_line, device_rows, method_rows, rule_rows
 from .region_view import region_view
 from .speed_words import (
@@ -292,12 +293,7 @@ def _appendix(analysis: Analysis) -> AppendixView:
         ("Estimate baseline window", number(settings.baseline_window, 3, "s")),
         ("Impact window tail", number(settings.tail_window, 3, "s")),
         ("Observer discretisation", settings.observer_discretisation),
-        ("Low-pass cutoff (both observers)", number(observer.lowpass_cutoff, 1, "Hz")),
-        ("Luenberger gains l1, l2", f"{observer.luenberger_l1:g}{NBSP}1/s, "
-                                    f"{observer.luenberger_l2:g}{NBSP}1/s\u00b2"),
-        ("HOSM gain N", f"{observer.hosm_gain:g}"),
-        ("HOSM alpha1, alpha2, alpha3",
-         f"{observer.hosm_alpha1:g}, {observer.hosm_alpha2:g}, {observer.hosm_alpha3:g}"),
+        *observer_setting_rows(observer, analysis.parameters.observer_sources),
         ("Sign convention of gamma (Eq. 26)", analysis.observers.gamma.convention),
         ("Maximum permissible speed stands on",
          f"{basis_words(analysis)} ({analysis.overall.basis})"),

@@ -8,8 +8,9 @@ Never recomputes a metric.
 
 from __future__ import annotations
 
-from ..record import Gamma, ObserverAggregate, ObserverComparison
-from .view import MISSING, NBSP, ObserverRow, number, percent
+from ..observers.estimators import ObserverParams
+from ..record import Gamma, ObserverAggregate, ObserverComparison, ObserverSetting
+from .view import MISSING, NBSP, ObserverRow, Row, number, percent
 
 OBSERVER_NAMES = {"simple": "Simple DOB (Eq. 18)", "hosm": "HOSM DOB (Eq. 19-20)"}
 #: How many Levant violations a note names before "...".
@@ -52,23 +53,66 @@ def _row(agg: ObserverAggregate, filtering: str, gamma: str) -> ObserverRow:
 
 def observer_rows(comparison: ObserverComparison,
                   lowpass_cutoff: float | None = None) -> tuple[ObserverRow, ...]:
-    """Simple DOB (the same in both modes), the HOSM as configured, the HOSM identically
-    filtered; gamma of each HOSM row in its own mode against the simple DOB."""
+    """Simple DOB (the same in both comparisons), the HOSM as configured, the HOSM with
+    identical filtering (the same low-passed inputs as the simple DOB); gamma of each HOSM
+    row in its own comparison against the simple DOB."""
     cutoff = f"{lowpass_cutoff:g}{NBSP}Hz" if lowpass_cutoff is not None else "f_c"
     configured = {a.observer: a for a in comparison.aggregates}
     rows = []
     if "simple" in configured:
-        rows.append(_row(configured["simple"], f"low-pass {cutoff} (both modes)", "reference"))
+        rows.append(_row(configured["simple"], f"current and encoder speed low-passed at "
+                                               f"{cutoff} (both comparisons)", "reference"))
     if "hosm" in configured:
-        rows.append(_row(configured["hosm"], "unfiltered (as configured)",
-                         _gamma_text(comparison.gamma)))
+        rows.append(_row(configured["hosm"], "unfiltered current and encoder angle (as "
+                                             "configured)", _gamma_text(comparison.gamma)))
     identical = comparison.identical_filtering
     if identical is not None:
         for agg in identical.aggregates:
             if agg.observer == "hosm":
-                rows.append(_row(agg, f"low-pass {cutoff} (identical filtering, the paper's "
-                                      "condition)", _gamma_text(identical.gamma)))
+                rows.append(_row(agg, f"current and encoder angle low-passed at {cutoff}, "
+                                      "the simple DOB's inputs (identical filtering, the "
+                                      "paper's condition)", _gamma_text(identical.gamma)))
     return tuple(rows)
+
+
+#: Where an observer setting comes from, in the report's words.
+SOURCE_WORDS = {
+    "table_2": "the paper's Table 2",
+    "campaign": "the campaign file",
+    "tune": "the campaign file, as recommended by the tuning run",
+    "command_line": "the command line of this run",
+    "package_default": "this software's default (the paper gives no value)",
+}
+#: The report's name of each observer setting.
+SETTING_NAMES = {
+    "lowpass_cutoff": "Low-pass cut-off on current and speed (both observers)",
+    "luenberger_l1": "Luenberger gain l1 [1/s]",
+    "luenberger_l2": "Luenberger gain l2 [1/s\u00b2]",
+    "hosm_gain": "HOSM gain N",
+    "hosm_alpha1": "HOSM alpha1",
+    "hosm_alpha2": "HOSM alpha2",
+    "hosm_alpha3": "HOSM alpha3",
+}
+
+
+def _setting_text(setting: ObserverSetting) -> str:
+    value = (number(setting.value, 1, "Hz") if setting.key == "lowpass_cutoff"
+             else f"{setting.value:g}")
+    words = SOURCE_WORDS.get(setting.source, setting.source)
+    if setting.equals_table_2 is False:
+        words += f"; Table 2 gives {getattr(ObserverParams(), setting.key):g}"
+    elif setting.equals_table_2 and setting.source != "table_2":
+        words += ", equal to Table 2"
+    return f"{value} \u2014 from {words}"
+
+
+def observer_setting_rows(observer: ObserverParams,
+                          sources: tuple[ObserverSetting, ...]) -> tuple[Row, ...]:
+    """The observer gains and the cut-off used, each with where it comes from (without
+    ``sources``, from an analysis made in Python: the values only)."""
+    if not sources:
+        return tuple((SETTING_NAMES[key], f"{getattr(observer, key):g}") for key in SETTING_NAMES)
+    return tuple((SETTING_NAMES.get(s.key, s.key), _setting_text(s)) for s in sources)
 
 
 def observer_notes(comparison: ObserverComparison) -> tuple[str, ...]:
@@ -121,10 +165,12 @@ def observer_caption(comparison: ObserverComparison) -> str:
         shown = ("every sample shown" if trace.decimation <= 1
                  else f"1 in {trace.decimation} samples shown")
         parts.append(f"Representative impact: trial {trace.trial_id} ({trace.source_file}), "
-                     f"impact {trace.impact_index + 1}, {shown}; the estimates are drawn raw "
-                     "(as configured).")
-    parts.append("Both filtering modes are shown: as configured, and identical filtering (the "
-                 "paper's condition, Section 5.3). Transient impacts only.")
+                     f"impact {trace.impact_index + 1}, {shown}; the figure shows the "
+                     "comparison as configured, the estimates drawn raw.")
+    parts.append("The table shows both comparisons: as configured (the HOSM on the unfiltered "
+                 "signals), and identical filtering (the paper's condition, Sections 5.3 and "
+                 "5.4: both observers fed the same low-passed current and encoder signals; no "
+                 "estimate is filtered afterwards). Transient impacts only.")
     if comparison.smoothing:
         parts.append(comparison.smoothing[0].upper() + comparison.smoothing[1:] + ".")
     parts.append("Definitions on the summary page.")
