@@ -94,3 +94,51 @@ def test_tune_command_prints_held_out_figures_and_leaves_the_campaign_alone(
     data = tomllib.loads((out / "observer.toml").read_text(encoding="utf-8"))
     assert data["observer"]["hosm_gain"] > 0
     assert (out / "tune.svg").read_text(encoding="utf-8").startswith("<?xml")
+
+
+def test_decision_keeps_the_configured_gains_when_the_tuned_ones_are_worse_held_out() -> None:
+    from iso15066_report.analysis.tune_decision import NU_WORSE, WITHIN_SPREAD, decide
+    from iso15066_report.analysis.tune_scoring import Figures
+
+    def f(objective: float, nu: float, levant: int = 0) -> Figures:
+        return Figures(73, nu, 0.005, objective, 0.5, levant)
+
+    # The review's sample figures: tuned HOSM 8.3 % against the configured 7.5 % held out,
+    # although its objective (|nu| + lag / width) is 2.9 points lower: keep the configured.
+    folds = [(f(0.20, 0.07), f(0.17, 0.08)), (f(0.21, 0.08), f(0.19, 0.09)),
+             (f(0.19, 0.07), f(0.15, 0.08))]
+    decision = decide(f(0.20, 0.075, 54), f(0.171, 0.083, 62), folds, levant=True)
+    assert not decision.recommend and decision.reason == NU_WORSE
+    # Better on average, but by less than the folds scatter (improvements 0.05, -0.03, 0.04:
+    # mean 0.02, s.d. 0.044): keep.
+    folds = [(f(0.30, 0.2), f(0.25, 0.19)), (f(0.30, 0.2), f(0.33, 0.19)),
+             (f(0.30, 0.2), f(0.26, 0.19))]
+    decision = decide(f(0.30, 0.2), f(0.28, 0.19), folds)
+    assert not decision.recommend and decision.reason == WITHIN_SPREAD
+    assert decision.spread == pytest.approx(float(np.std([0.05, -0.03, 0.04], ddof=1)))
+
+
+def test_tune_on_the_sample_never_recommends_gains_worse_held_out() -> None:
+    # The committed sample (HOSM N = 400, simple DOB at 2 Hz), the grid around the N the
+    # chattering limit allows (200 to 400, the default grid's choice is N = 200, alpha x 1.6,
+    # l = 40): whatever is recommended is better held out than the configured gains.
+    from iso15066_report.analysis.tune import tune_campaign
+
+    sample = Path(__file__).resolve().parent.parent / "sample_logs"
+    grid = TuneGrid(hosm_gains=(200.0, 300.0, 400.0), alpha_scales=(1.0, 1.6),
+                    luenberger=(10.0, 40.0), cutoffs=(2.0, 20.0))
+    result = tune_campaign(sample, grid=grid)
+    for decision, configured, held in (
+            (result.hosm_decision, result.configured_hosm, result.held_out_hosm),
+            (result.simple_decision, result.configured_simple, result.held_out_simple)):
+        assert held.n_impacts == configured.n_impacts  # the same impacts
+        if decision.recommend:
+            assert held.mean_abs_nu <= configured.mean_abs_nu
+            assert configured.objective - held.objective > decision.spread
+    # The HOSM's tuned gains miss the peak by more held out than N = 400: kept.
+    assert result.held_out_hosm.mean_abs_nu > result.configured_hosm.mean_abs_nu
+    assert not result.hosm_decision.recommend
+    assert result.recommended.hosm_gain == 400.0 and result.recommended.hosm_alpha1 == 1.1
+    # The simple DOB at about 46 Hz against 2 Hz: 40 % -> about 1 % held out, recommended.
+    assert result.simple_decision.recommend
+    assert result.recommended.lowpass_cutoff == result.tuned.lowpass_cutoff > 20.0

@@ -27,8 +27,11 @@ Constraints:
 
 Held out: k-fold by trial (trials of each body region dealt round-robin to the folds in a
 seeded order). Gains are chosen on k - 1 folds and judged on the remaining one; the held-out
-figures pool every fold's held-out impacts. The recommended gains are then chosen on all
-trials (their in-sample figures are not the estimate of their accuracy; the held-out ones are).
+figures pool every fold's held-out impacts. The tuned gains are then chosen on all trials
+(their in-sample figures are not the estimate of their accuracy; the held-out ones are).
+
+Never worse: an observer's tuned gains are recommended only where they beat the configured
+ones held out by more than the fold-to-fold spread (:mod:`.tune_decision`).
 Each trial is run once per candidate gain set and the metrics cached, so the folds only
 regroup numbers (the count of runs and the time are reported).
 
@@ -52,6 +55,7 @@ from ..logs.discover import discover_trial_files
 from ..logs.trial import Trial
 from ..observers.estimators import ObserverParams
 from ..record import AnalysisSettings
+from .tune_decision import Decision, decide
 from .tune_scoring import CHATTER_LIMIT, Figures, _Prepared, _Score, _figures, _score, prepare
 
 
@@ -112,10 +116,15 @@ class TuneResult:
         Pooled over every fold's held-out impacts, tuned gains.
     configured_hosm, configured_simple : Figures
         The campaign's gains on the same impacts (nothing tuned, so all are held out).
-    recommended : ObserverParams
+    tuned : ObserverParams
         Chosen on all trials.
-    recommended_hosm, recommended_simple : Figures
+    tuned_hosm, tuned_simple : Figures
         Its in-sample figures.
+    hosm_decision, simple_decision : Decision
+        Whether the tuned HOSM gains and the tuned cut-off are recommended (:func:`decide`).
+    recommended : ObserverParams
+        The configured gains with the recommended parts of ``tuned`` in place: the
+        configured ones where a decision says keep them.
     levant_bound : float
         [rad/s^3] N the reachable impacts need (all trials).
     chatter_max_gain : float or None
@@ -144,9 +153,12 @@ class TuneResult:
     configured: ObserverParams
     configured_hosm: Figures
     configured_simple: Figures
+    tuned: ObserverParams
+    tuned_hosm: Figures
+    tuned_simple: Figures
+    hosm_decision: Decision
+    simple_decision: Decision
     recommended: ObserverParams
-    recommended_hosm: Figures
-    recommended_simple: Figures
     levant_bound: float
     chatter_max_gain: float | None
     chatter_limit: float
@@ -276,6 +288,8 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
     held_simple: list[_Score] = []
     held_required: list[np.ndarray] = []
     held_gains: list[float] = []
+    per_fold_hosm: list[tuple[Figures, Figures]] = []
+    per_fold_simple: list[tuple[Figures, Figures]] = []
     curve: dict[int, list[_Score]] = {k: [] for k in range(len(grid.hosm_gains))}
     per_gain = len(grid.alpha_scales) * len(grid.luenberger)
     for k in range(folds):
@@ -294,6 +308,10 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
             hosm=dataclasses.replace(candidates[best], lowpass_cutoff=cutoff), cutoff=cutoff,
             hosm_figures=_figures(hosm_scores, required, gain),
             simple_figures=_figures(simple_scores)))
+        per_fold_hosm.append((_figures([configured_hosm_scores[i] for i in test]),
+                              fold_results[-1].hosm_figures))
+        per_fold_simple.append((_figures([configured_simple_scores[i] for i in test]),
+                                fold_results[-1].simple_figures))
         held_hosm += hosm_scores
         held_simple += simple_scores
         held_required.append(required)
@@ -307,7 +325,7 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
     held_out_hosm = dataclasses.replace(_figures(held_hosm), levant_violations=violations)
     best, bound, n_max = _choose_hosm(candidates, table, everyone, prepared, chatter_limit)
     cutoff = _choose_cutoff(prepared, everyone, configured, grid, settings, chatter_limit, runs)
-    recommended = dataclasses.replace(candidates[best], lowpass_cutoff=cutoff)
+    tuned = dataclasses.replace(candidates[best], lowpass_cutoff=cutoff)
     required_every = np.concatenate([p.required_gains for p in prepared])
     curve_cutoffs = []
     for f_c in grid.cutoffs:
@@ -315,17 +333,27 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
         curve_cutoffs.append(_figures([_score(p, "simple", params, settings)
                                        for p in prepared]).mean_abs_nu)
         runs[0] += n
-    simple_final = [_score(p, "simple", recommended, settings) for p in prepared]
+    simple_final = [_score(p, "simple", tuned, settings) for p in prepared]
     runs[0] += n
+    configured_hosm = _figures(configured_hosm_scores, required_every, configured.hosm_gain)
+    configured_simple = _figures(configured_simple_scores)
+    held_out_simple = _figures(held_simple)
+    hosm_decision = decide(configured_hosm, held_out_hosm, per_fold_hosm, levant=True)
+    simple_decision = decide(configured_simple, held_out_simple, per_fold_simple)
+    recommended = configured
+    if hosm_decision.recommend:
+        recommended = dataclasses.replace(tuned, lowpass_cutoff=configured.lowpass_cutoff)
+    if simple_decision.recommend:
+        recommended = dataclasses.replace(recommended, lowpass_cutoff=tuned.lowpass_cutoff)
     return TuneResult(
         trials=tuple(t.meta.trial_id for t in trials), rejected=tuple(rejected),
         folds=tuple(fold_results), held_out_hosm=held_out_hosm,
-        held_out_simple=_figures(held_simple), configured=configured,
-        configured_hosm=_figures(configured_hosm_scores, required_every, configured.hosm_gain),
-        configured_simple=_figures(configured_simple_scores), recommended=recommended,
-        recommended_hosm=_figures(table[best], required_every, recommended.hosm_gain),
-        recommended_simple=_figures(simple_final), levant_bound=bound, chatter_max_gain=n_max,
-        chatter_limit=chatter_limit,
+        held_out_simple=held_out_simple, configured=configured,
+        configured_hosm=configured_hosm, configured_simple=configured_simple, tuned=tuned,
+        tuned_hosm=_figures(table[best], required_every, tuned.hosm_gain),
+        tuned_simple=_figures(simple_final), hosm_decision=hosm_decision,
+        simple_decision=simple_decision, recommended=recommended, levant_bound=bound,
+        chatter_max_gain=n_max, chatter_limit=chatter_limit,
         beyond_reach=int(np.count_nonzero(required_every > (n_max or 0.0))),
         curve_gains=tuple(float(g) for g in grid.hosm_gains),
         curve_hosm=tuple(_figures(curve[g]).mean_abs_nu for g in range(len(grid.hosm_gains))),
@@ -361,9 +389,10 @@ def tune_campaign(folder: Path | str, *, folds: int = FOLDS, seed: int = 0,
     return dataclasses.replace(result, read_seconds=result.read_seconds + reading)
 
 
-def observer_toml(params: ObserverParams, comment: str = "") -> str:
+def observer_toml(params: ObserverParams, comment: str = "", from_tune: bool = False) -> str:
     """The ``[observer]`` section to paste into campaign.toml (every field, campaign.toml
-    names).
+    names; ``from_tune = true`` last when it carries tuned gains, so the report names tune as
+    their source).
 
     >>> print(observer_toml(ObserverParams()).splitlines()[0])
     [observer]
@@ -372,4 +401,6 @@ def observer_toml(params: ObserverParams, comment: str = "") -> str:
     lines.append("[observer]")
     for field in dataclasses.fields(params):
         lines.append(f"{field.name} = {float(getattr(params, field.name))!r}")
+    if from_tune:
+        lines.append("from_tune = true")
     return "\n".join(lines) + "\n"

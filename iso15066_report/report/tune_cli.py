@@ -12,6 +12,8 @@ from ..errors import ReportError
 from ..observers.estimators import ObserverParams
 from ..analysis.tune_scoring import Figures
 from ..analysis.tune import TuneGrid, TuneResult, observer_toml, tune_campaign
+from ..analysis.tune_decision import (BETTER, LEVANT_WORSE, NOT_BETTER, NU_WORSE, WITHIN_SPREAD,
+                                      Decision)
 
 #: Files ``tune`` writes into its output folder (nothing else is touched).
 OUTPUT_FILES = ("tune.csv", "tune.svg", "observer.toml")
@@ -49,14 +51,14 @@ def table_rows(result: TuneResult) -> list[list[str]]:
             result.configured_hosm, True),
         row("HOSM", "tuned per fold (held out)", f"N={span(fold_gains)}",
             result.held_out_hosm, True),
-        row("HOSM", "recommended (in-sample)", _hosm_gains(result.recommended),
-            result.recommended_hosm, True),
+        row("HOSM", "tuned on all trials (in-sample)", _hosm_gains(result.tuned),
+            result.tuned_hosm, True),
         row("Simple", "configured (held out)", f"f_c={result.configured.lowpass_cutoff:g} Hz",
             result.configured_simple, False),
         row("Simple", "tuned per fold (held out)", f"f_c={span(fold_cutoffs)} Hz",
             result.held_out_simple, False),
-        row("Simple", "recommended (in-sample)", f"f_c={result.recommended.lowpass_cutoff:g} Hz",
-            result.recommended_simple, False),
+        row("Simple", "tuned on all trials (in-sample)", f"f_c={result.tuned.lowpass_cutoff:g} Hz",
+            result.tuned_simple, False),
     ]
 
 
@@ -80,10 +82,10 @@ def tune_csv(result: TuneResult) -> str:
                      "chattering_Nm", "levant_violations", "impacts"])
     summary = [("HOSM", "configured", result.configured, result.configured_hosm),
                ("HOSM", "held_out", None, result.held_out_hosm),
-               ("HOSM", "recommended", result.recommended, result.recommended_hosm),
+               ("HOSM", "tuned", result.tuned, result.tuned_hosm),
                ("simple", "configured", result.configured, result.configured_simple),
                ("simple", "held_out", None, result.held_out_simple),
-               ("simple", "recommended", result.recommended, result.recommended_simple)]
+               ("simple", "tuned", result.tuned, result.tuned_simple)]
     for observer, what, params, f in summary:
         values = "" if params is None else (_hosm_gains(params) if observer == "HOSM"
                                             else f"f_c={params.lowpass_cutoff:g} Hz")
@@ -129,8 +131,8 @@ def tune_svg(result: TuneResult) -> str:
     errors = [100 * v for v in result.curve_simple if v is not None]
     right.plot(cutoffs, errors, "s-", color="tab:orange", label="simple DOB, all impacts")
     right.axvline(result.configured.lowpass_cutoff, color="0.3", ls=":", label="configured f_c")
-    right.axvline(result.recommended.lowpass_cutoff, color="tab:green", ls="--",
-                  label="recommended f_c")
+    right.axvline(result.tuned.lowpass_cutoff, color="tab:green", ls="--",
+                  label="tuned f_c (all trials)")
     right.set_xscale("log")
     right.set_xlabel("low-pass cutoff f_c [Hz]")
     right.set_ylabel("mean |nu| [%]")
@@ -144,18 +146,55 @@ def tune_svg(result: TuneResult) -> str:
     return buffer.getvalue()
 
 
+def decision_line(observer: str, decision: Decision, configured: Figures,
+                  held_out: Figures) -> str:
+    """What tune recommends for one observer, and why, in one line."""
+    figures = (f"held out, mean |nu| {_pct(held_out.mean_abs_nu)} tuned against "
+               f"{_pct(configured.mean_abs_nu)} configured")
+    if decision.improvement is not None:
+        spread = ("a single fold" if decision.spread is None
+                  else f"{100 * decision.spread:.1f} points")
+        figures += (f"; objective {100 * decision.improvement:+.1f} points better tuned, "
+                    f"fold-to-fold spread {spread}")
+    why = {
+        BETTER: "use the tuned gains",
+        NOT_BETTER: "keep the configured gains: the tuned ones are not better held out",
+        WITHIN_SPREAD: "keep the configured gains: the gain held out is within the "
+                       "fold-to-fold spread",
+        NU_WORSE: "keep the configured gains: the tuned ones miss the peak by more held out",
+        LEVANT_WORSE: "keep the configured gains: the tuned ones violate Levant's bound on "
+                      f"more held-out impacts ({held_out.levant_violations} against "
+                      f"{configured.levant_violations})",
+    }[decision.reason]
+    return f"{observer}: {why} ({figures})"
+
+
+def decision_lines(result: TuneResult) -> list[str]:
+    return [decision_line("HOSM", result.hosm_decision, result.configured_hosm,
+                          result.held_out_hosm),
+            decision_line("simple DOB", result.simple_decision, result.configured_simple,
+                          result.held_out_simple)]
+
+
 def snippet(result: TuneResult) -> str:
     held = result.held_out_hosm
-    return observer_toml(result.recommended, comment=(
-        "iso15066-report tune: gains chosen on all trials of the campaign; held-out estimate "
-        f"({len(result.folds)}-fold by trial): HOSM mean |nu| {_pct(held.mean_abs_nu)}, "
-        f"simple DOB {_pct(result.held_out_simple.mean_abs_nu)}.\n"
-        "Paste into campaign.toml in place of its [observer] section (tune never edits it)."))
+    changed = result.hosm_decision.recommend or result.simple_decision.recommend
+    head = ("iso15066-report tune: the recommended gains (tuned where they beat the configured "
+            "ones held out by more than the fold-to-fold spread, configured elsewhere); "
+            if changed else "iso15066-report tune: keep the configured gains (the tuned ones "
+            "are not better held out by more than the fold-to-fold spread); ")
+    return observer_toml(result.recommended, from_tune=changed, comment=(
+        head + f"held-out estimate ({len(result.folds)}-fold by trial) of the tuned gains: "
+        f"HOSM mean |nu| {_pct(held.mean_abs_nu)}, simple DOB "
+        f"{_pct(result.held_out_simple.mean_abs_nu)}.\n"
+        + "\n".join(decision_lines(result)) + "\n"
+        + ("Paste into campaign.toml in place of its [observer] section (tune never edits it)."
+           if changed else "Nothing to paste: campaign.toml's [observer] stays as it is.")))
 
 
 def edge_notes(result: TuneResult, grid: TuneGrid) -> list[str]:
     """A recommended value at the end of its search range: the optimum may lie beyond it."""
-    rec = result.recommended
+    rec = result.tuned
     notes = []
     lo, hi = grid.cutoff_bounds
     if rec.lowpass_cutoff >= 0.98 * hi or rec.lowpass_cutoff <= 1.02 * lo:
@@ -193,6 +232,8 @@ def run_tune(args: argparse.Namespace) -> int:
     print(f"Levant: the {reach}; the reachable impacts need N >= {result.levant_bound:.0f}; "
           f"{result.beyond_reach} impacts need more than the chattering limit allows and stay "
           "violated (beyond reach).")
+    for line in decision_lines(result):
+        print(f"recommendation: {line}")
     for note in edge_notes(result, TuneGrid()):
         print(f"note: {note}")
     print(f"evaluations: {result.runs} observer runs over a whole trial "
