@@ -38,6 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
     _register_tune(sub)
     _register_fleet(sub)
     _register_plan(sub)
+    _register_calibrate(sub)
     return parser
 
 
@@ -332,6 +333,9 @@ def _register_plan(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -
                    help="replace an existing plan table (otherwise refused, like analyze)")
     p.add_argument("--simulate-into", default=None, metavar="DIR",
                    help="the folder the printed simulate command writes (default LOGDIR_next)")
+    p.add_argument("--twin", default=None, metavar="FILE",
+                   help="rehearse on the twin calibrated in FILE (the [twin] block of "
+                        "iso15066-report calibrate): the printed simulate command uses it")
     p.add_argument("--planned-only", action="store_true",
                    help="the printed simulate command runs the planned points only (a new "
                         "campaign of the next tests), not the tested ones as well")
@@ -356,6 +360,15 @@ def _run_plan(args: argparse.Namespace) -> int:
 
 def _register_tune(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
     from .report.tune_cli import register
+
+    register(sub)
+
+
+# --------------------------------------------------------------------------- calibrate
+
+
+def _register_calibrate(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
+    from .report.calibrate_cli import register
 
     register(sub)
 

@@ -361,6 +361,7 @@ def plan_tests(
     confirmation_repetitions: int = MIN_CONFIRMATION,
     simulate_into: str | None = None,
     planned_only: bool = False,
+    twin: str | None = None,
 ) -> NextTests:
     """The next tests of every region of ``analysis`` and the twin command that runs them.
 
@@ -382,6 +383,8 @@ def plan_tests(
     planned_only : bool
         The command simulates the planned points only (a new campaign of the next tests), not
         the tested ones as well.
+    twin : str, optional
+        A calibrated twin's file (``calibrate``'s twin.toml): the command rehearses on it.
     """
     if budget < 0 or repetitions < 1:
         raise ValueError(f"budget must be >= 0 and repetitions >= 1, got {budget}, {repetitions}")
@@ -405,15 +408,16 @@ def plan_tests(
                 trials=tuple(t for t in analysis.trials if t.actuator == actuator.name))
             commands.append(simulate_command(
                 sub, plans, base, where, f"{simulate_into or where + '_next'}_{actuator.name}",
-                planned_only=planned_only, actuator_name=actuator.name))
+                planned_only=planned_only, actuator_name=actuator.name, twin=twin))
         command = "\n".join(commands)
     else:
         command = (simulate_command(analysis, regions, base, where,
-                                    simulate_into or f"{where}_next", planned_only=planned_only)
+                                    simulate_into or f"{where}_next", planned_only=planned_only,
+                                    twin=twin)
                    if any(r.points for r in regions) else "")
     alpha, coverage, confidence = levels(analysis)
     return NextTests(budget=budget, repetitions=repetitions,
                     confirmation_repetitions=confirmation_repetitions,
                     basis=basis_words(alpha, BASIS, coverage, confidence),
                     criterion=criterion_words(alpha, BASIS, coverage, confidence), regions=regions,
-                    simulate_command=command)
+                    simulate_command=command, twin_file=twin or "")

@@ -129,6 +129,9 @@ class NextTests(_Serialisable):
     simulate_command : str
         The ``iso15066-report simulate`` command that runs the campaign with the plan on the
         virtual twin (the tested points plus the planned ones).
+    twin_file : str
+        The calibrated twin's file the command rehearses on (``--twin``); empty: the twin at
+        the campaign's parameters, not calibrated to the rig.
     """
 
     budget: int
@@ -138,3 +141,4 @@ class NextTests(_Serialisable):
     criterion: str
     regions: tuple[RegionPlan, ...]
     simulate_command: str
+    twin_file: str = ""

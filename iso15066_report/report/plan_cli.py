@@ -44,6 +44,10 @@ def run_plan(args: argparse.Namespace) -> int:
     from ..analysis.plan import DEFAULT_BUDGET, plan_tests
 
     csv_path = plan_path(args)
+    if getattr(args, "twin", None) is not None:
+        from ..twin.calibrated import load_twin
+
+        load_twin(args.twin)  # a bad twin file fails now, naming the key, before the analysis
 
     analysis = analyze(logdir, jobs=args.jobs, alpha=args.alpha)
     if not analysis.trials:
@@ -54,7 +58,8 @@ def run_plan(args: argparse.Namespace) -> int:
                       budget=DEFAULT_BUDGET if args.budget is None else args.budget,
                       repetitions=args.repetitions,
                       confirmation_repetitions=args.confirmation_repetitions,
-                      simulate_into=args.simulate_into, planned_only=args.planned_only)
+                      simulate_into=args.simulate_into, planned_only=args.planned_only,
+                      twin=getattr(args, "twin", None))
     csv_path.parent.mkdir(parents=True, exist_ok=True)
     csv_path.write_bytes(plan_csv(plan).encode("utf-8"))
     print(plan_table(plan))

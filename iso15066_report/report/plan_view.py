@@ -102,6 +102,20 @@ def _table(header: tuple[str, ...], rows: list[tuple[str, ...]], right: set[int]
     return lines
 
 
+def rehearsal_line(plan: NextTests) -> str:
+    """Which twin the plan rehearses on."""
+    if not plan.twin_file:
+        return ("Rehearsed on: the twin at the campaign's parameters (pads of Table A.3, not "
+                "calibrated to this rig; iso15066-report calibrate fits one).")
+    from ..twin.calibrated import load_twin
+
+    try:
+        described = load_twin(plan.twin_file).describe()
+    except ValueError:
+        described = "a calibrated twin"
+    return f"Rehearsed on: {described}, from {plan.twin_file}."
+
+
 def plan_table(plan: NextTests) -> str:
     """The plan on the terminal: points, then per region the estimates, then the command."""
     view = plan_view(plan)
@@ -119,5 +133,5 @@ def plan_table(plan: NextTests) -> str:
     lines += [_plain(f"Confirmation, {r.region}: {r.confirmation}") for r in view.regions]
     lines += [_plain(n) for n in view.notes]
     lines += ["", "Run the plan on the virtual twin (from the folder that holds the campaign):",
-              f"  {plan.simulate_command}"]
+              f"  {plan.simulate_command}", rehearsal_line(plan)]
     return "\n".join(lines)

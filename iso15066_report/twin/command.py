@@ -118,6 +118,10 @@ def register(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None
                         "trial's record names it (with --campaign: take that campaign's "
                         "[actuators.NAME]); folders of several such campaigns make one "
                         "campaign of several actuators")
+    p.add_argument("--twin", default=None, metavar="FILE",
+                   help="the twin calibrated to a rig (the [twin] block iso15066-report "
+                        "calibrate writes): its pads per body region and the rig's inertia "
+                        "(default: Table A.3's springs and the campaign's model)")
     for option, field, text in OBSERVER_OPTIONS:  # the same names as analyze's
         p.add_argument(option, dest=f"observer_{field}", type=positive_float, default=None,
                        metavar="X", help=f"{text}, online and in campaign.toml [observer] "
@@ -157,6 +161,8 @@ def simulate_command(args: argparse.Namespace) -> str:
         parts += ["--campaign", args.campaign]
     if getattr(args, "actuator_name", None) is not None:
         parts += ["--actuator-name", args.actuator_name]
+    if getattr(args, "twin", None) is not None:
+        parts += ["--twin", args.twin]
     for option, field, _ in OBSERVER_OPTIONS:
         value = getattr(args, f"observer_{field}", None)
         if value is not None:
@@ -244,11 +250,30 @@ def simulate_plan(args: argparse.Namespace) -> "object":
                 raise ValueError(f"--actuator-name {name[:60]!r} must be 1 to "
                                  f"{MAX_ACTUATOR_NAME} printable characters")
             plan = dataclasses.replace(plan, actuator_name=name)
+        if getattr(args, "twin", None) is not None:
+            plan = _with_twin(plan, args.twin)
         return plan
     except ValueError as error:
         from ..errors import CampaignConfigError
 
         raise CampaignConfigError(f"simulate: {error}") from error
+
+
+def _with_twin(plan: "object", path: str) -> "object":
+    """``plan`` on the calibrated twin of ``path``: each trial's pad and the rig's inertia (and
+    the controller's reaction when the calibration fitted it)."""
+    import dataclasses
+
+    from .calibrated import load_twin
+
+    twin = load_twin(path)
+    scenarios = tuple(dataclasses.replace(s, **twin.scenario_options(s.body_region))
+                      for s in plan.scenarios)  # type: ignore[attr-defined]
+    plan = dataclasses.replace(plan, scenarios=scenarios)  # type: ignore[type-var]
+    if twin.reaction is not None:
+        plan = dataclasses.replace(plan, controller=dataclasses.replace(  # type: ignore[type-var]
+            plan.controller, inertia_ratio=twin.reaction))  # type: ignore[attr-defined]
+    return plan
 
 
 def run_simulate(args: argparse.Namespace) -> int:

@@ -183,19 +183,25 @@ def run_closed_loop(
 def plant_params(
     actuator: ActuatorParams,
     *,
+    inertia_scale: float = 1.0,
     gearbox_damping_ratio: float = 0.05,
     friction_smoothing_speed: float = 0.5,
     pad_angle: float = NO_PAD,
     pad_stiffness: float = 0.0,
     pad_damping: float = 0.0,
 ) -> PlantParams:
-    """The twin's plant for an actuator: J_M, J_L, K_s, friction and gravity as in the model."""
+    """The twin's plant for an actuator: J_M, J_L, K_s, friction and gravity as in the model;
+    ``inertia_scale`` multiplies J_M and J_L (a rig heavier or lighter than the model; the
+    gearbox damping keeps its ratio)."""
+    if not (inertia_scale > 0.0 and math.isfinite(inertia_scale)):
+        raise ValueError(f"inertia_scale must be positive and finite, got {inertia_scale}")
+    damping = gearbox_damping(actuator, gearbox_damping_ratio) * math.sqrt(inertia_scale)
     return PlantParams(
         gear_ratio=actuator.gear_ratio,
-        motor_inertia=actuator.motor_inertia,
-        load_inertia=actuator.load_inertia,
+        motor_inertia=actuator.motor_inertia * inertia_scale,
+        load_inertia=actuator.load_inertia * inertia_scale,
         gearbox_stiffness=actuator.gearbox_stiffness,
-        gearbox_damping=gearbox_damping(actuator, gearbox_damping_ratio),
+        gearbox_damping=damping,
         viscous_friction=actuator.viscous_friction,
         coulomb_friction=actuator.coulomb_friction,
         friction_smoothing_speed=friction_smoothing_speed,

@@ -101,6 +101,13 @@ class TwinScenario:
     pad_stiffness_scatter : float
         [-] relative standard deviation of the pad spring from trial to trial (placement, pad
         wear): repetitions scatter as real ones do.
+    pad_stiffness : float or None
+        [N/m] the pad's spring before the scatter; None: the body region's K (Table A.3). A
+        calibrated twin (``iso15066-report calibrate``) sets the rig's own, which is softer
+        where a pad sits in series with the device's spring.
+    plant_inertia_scale : float
+        [-] the plant's motor and load inertias J_M, J_L times this (the controller and the
+        observers keep the campaign's J_hat): a calibrated rig's effective inertia.
     gearbox_damping_ratio : float
         [-] structural damping of the gearbox mode (see :mod:`iso15066_report.twin.plant`).
     friction_smoothing_speed : float
@@ -156,6 +163,8 @@ class TwinScenario:
     max_record_after_contact: float | None = None
     pad_damping: float = 0.5
     pad_stiffness_scatter: float = 0.03
+    pad_stiffness: float | None = None
+    plant_inertia_scale: float = 1.0
     gearbox_damping_ratio: float = 0.05
     friction_smoothing_speed: float = 0.5
     speed_cutoff: float | None = 50.0
@@ -280,7 +289,8 @@ def simulate_trial(
     n_max = int(math.ceil((contact_time + scenario.longest_record_after_contact) / dt))
 
     # One generator, fixed order of draws: pad scatter, clock offset, current noise, force noise.
-    stiffness = region.spring_constant * (1.0 + scenario.pad_stiffness_scatter * rng.standard_normal())
+    nominal = region.spring_constant if scenario.pad_stiffness is None else scenario.pad_stiffness
+    stiffness = nominal * (1.0 + scenario.pad_stiffness_scatter * rng.standard_normal())
     offset = scenario.clock_offset
     if offset is None:
         offset = float(rng.uniform(-scenario.max_clock_offset, scenario.max_clock_offset))
@@ -291,6 +301,7 @@ def simulate_trial(
 
     plant = plant_params(
         actuator,
+        inertia_scale=scenario.plant_inertia_scale,
         gearbox_damping_ratio=scenario.gearbox_damping_ratio,
         friction_smoothing_speed=scenario.friction_smoothing_speed,
         pad_angle=pad_angle,
