@@ -170,8 +170,18 @@ def main(argv: list[str] | None = None) -> int:
     width = {rig: observer_figures([trials[(FIGURE_7_RPM, 1, rig)]], TABLE_2)
              for rig, _ in RIGS}
     period = simulate_release().period()
-    slope, intercept, crossing = rig_fit[table]
 
+    _print_summary(table2, near, rig_fit, period, table, closest)
+    _print_gaps(by_gain, by_cutoff, rig_fit, width, sample)
+    if args.figures is not None:
+        _figures(args.figures, by_gain, by_cutoff, rig_fit, trials)
+    print(f"\n{len(jobs)} twin trials, {time.perf_counter() - started:.1f} s")
+    return 0
+
+
+def _print_summary(table2, near, rig_fit, period: float, table: str, closest: str) -> None:
+    """The side-by-side table: the paper, the twin at Table 2, the closest rig."""
+    slope, intercept, crossing = rig_fit[table]
     print("# The paper at Table 2 on the twin (abdomen, K = 10 N/mm, HOSM online)\n")
     print("Deviations from Table 2 and choices the paper leaves open: Figure 7's speed is not "
           f"stated ({FIGURE_7_RPM:g} rpm here); f_c is not in the paper (the package's "
@@ -214,6 +224,10 @@ def main(argv: list[str] | None = None) -> int:
                f"{rig_fit[closest][2]:.0f} rpm"))
     print(_row("Eq. 24 open-loop period (J_d = J_hat, K_d = 3.2)", "3.92 s (measured 4.00 s)",
                f"{period:.3f} s", "(no pad: the same)"))
+
+
+def _print_gaps(by_gain, by_cutoff, rig_fit, width, sample) -> None:
+    """The sweeps: which parameter closes each gap, and by how much."""
     print("\n## What closes each gap\n")
     print("HOSM gain N (offline on the same impacts; Table 2: 50):\n")
     print("| N | nu HOSM conf. | t_peak HOSM | nu HOSM ident. | gamma conf. signed / 1-\\|nu\\| "
@@ -247,11 +261,6 @@ def main(argv: list[str] | None = None) -> int:
           f"rpm; paper 0.0314, 7000 rpm). The sample's N = 400 offline on these impacts: "
           f"nu_HOSM {_pct(sample['conf_nu_hosm'])}, gamma {_pct(sample['conf_gamma_abs'])} on "
           "1 - |nu|.")
-    if args.figures is not None:
-        _figures(args.figures, by_gain, by_cutoff, rig_fit, trials)
-    print(f"\n{len(jobs)} twin trials, {time.perf_counter() - started:.1f} s")
-    return 0
-
 
 def _figures(folder: Path, by_gain, by_cutoff, rig_fit, trials) -> None:
     """The study's two figures (SVG, reproducible: fixed hash salt, no date)."""
