@@ -103,6 +103,8 @@ def _setting_text(setting: ObserverSetting) -> str:
         words += f"; Table 2 gives {getattr(ObserverParams(), setting.key):g}"
     elif setting.equals_table_2 and setting.source != "table_2":
         words += ", equal to Table 2"
+    elif setting.equals_table_2 is None and setting.source != "package_default":
+        words += " (the paper gives no value)"
     return f"{value} \u2014 from {words}"
 
 
