@@ -135,7 +135,7 @@ def test_identical_filtering_feeds_both_observers_the_same_lowpassed_inputs() ->
     trial = Trial(t=t, motor_position=position, motor_torque=torque, force_t=t,
                   force=np.zeros_like(t), meta=meta, actuator=ACTUATOR, clock_offset=0.0)
     estimates = oe.observer_estimates(trial, params)
-    identical = oe.identically_filtered(trial, estimates, params)
+    identical = oe.identically_filtered(estimates, params, DT)
     assert identical["simple"] is estimates["simple"]  # its inputs are already low-passed
     expected = run_hosm(filtered_angle, lowpass(torque, params.lowpass_cutoff, DT), DT,
                         ACTUATOR, params).estimate

@@ -73,37 +73,45 @@ def sample_period(trial: Trial) -> float:
     return float(np.median(np.diff(trial.t)))
 
 
+class Estimates(dict):
+    """[N m] a trial's estimates by observer name, and (``identical``) the same observers fed
+    the low-passed inputs of the identical-filtering comparison (:func:`identically_filtered`)."""
+
+    identical: dict[str, np.ndarray]
+
+
 def observer_estimates(trial: Trial, observer: ObserverParams = ObserverParams(),
-                       names: Sequence[str] = OBSERVERS) -> dict[str, np.ndarray]:
+                       names: Sequence[str] = OBSERVERS) -> Estimates:
     """[N m] load-side disturbance estimates of ``trial``, one per control sample, by observer.
 
     Both observers run offline on the recorded motor position and torque with the trial's
-    actuator parameters (no baseline removed, no smoothing).
+    actuator parameters (no baseline removed, no smoothing). ``.identical`` holds them under
+    identical filtering (seed Sections 5.3, 5.4): the same first-order low-pass on the current
+    and the speed measurement fed to both observers. The simple DOB already takes the
+    low-passed torque and the low-passed encoder speed (Eq. 18, ``lowpass_cutoff``): its
+    estimate is the same. The HOSM takes the encoder angle, not a speed: it is re-run on the
+    low-passed angle (whose backward difference is exactly the simple DOB's low-passed speed:
+    the filter is linear and starts at rest) and the low-passed torque, with the same cut-off.
+    Nothing filters an observer's output.
     """
     dt = sample_period(trial)
-    return {name: run_observer(name, trial.motor_position, trial.motor_torque, dt,  # type: ignore[arg-type]
-                               trial.actuator, observer).estimate for name in names}
-
-
-def identically_filtered(trial: Trial, estimates: Mapping[str, np.ndarray],
-                         observer: ObserverParams) -> dict[str, np.ndarray]:
-    """Both estimates under *identical filtering* (seed Sections 5.3, 5.4): the same
-    first-order low-pass on the current and the speed measurement fed to both observers.
-
-    The simple DOB already takes the low-passed torque and the low-passed encoder speed
-    (Eq. 18, ``lowpass_cutoff``): its estimate is the one given. The HOSM takes the encoder
-    angle, not a speed: it is re-run on the low-passed angle (whose backward difference is
-    exactly the simple DOB's low-passed speed: the filter is linear and starts at rest) and
-    the low-passed torque, with the same cut-off. Nothing filters an observer's output.
-    """
-    dt = sample_period(trial)
-    cutoff = observer.lowpass_cutoff
-    out = dict(estimates)
-    if "hosm" in estimates:
-        out["hosm"] = run_observer("hosm", lowpass(trial.motor_position, cutoff, dt),
-                                   lowpass(trial.motor_torque, cutoff, dt), dt,
-                                   trial.actuator, observer).estimate
+    out = Estimates({name: run_observer(name, trial.motor_position, trial.motor_torque, dt,  # type: ignore[arg-type]
+                                        trial.actuator, observer).estimate for name in names})
+    out.identical = dict(out)
+    if "hosm" in out:
+        cutoff = observer.lowpass_cutoff
+        out.identical["hosm"] = run_observer(
+            "hosm", lowpass(trial.motor_position, cutoff, dt),
+            lowpass(trial.motor_torque, cutoff, dt), dt, trial.actuator, observer).estimate
     return out
+
+
+def identically_filtered(estimates: Estimates, observer: ObserverParams,
+                         dt: float) -> dict[str, np.ndarray]:
+    """Both estimates under *identical filtering* (:func:`observer_estimates`: the same
+    low-passed current and speed fed to both observers; ``observer`` and ``dt`` are those the
+    estimates were made with)."""
+    return dict(estimates.identical)
 
 
 def impact_bases(t: np.ndarray, measured: np.ndarray, control: Sequence[Impact | None],

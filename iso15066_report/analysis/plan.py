@@ -408,13 +408,16 @@ def plan_tests(
                 trials=tuple(t for t in analysis.trials if t.actuator == actuator.name))
             commands.append(simulate_command(
                 sub, plans, base, where, f"{simulate_into or where + '_next'}_{actuator.name}",
-                planned_only=planned_only, actuator_name=actuator.name, twin=twin))
+                planned_only=planned_only, actuator_name=actuator.name))
         command = "\n".join(commands)
     else:
         command = (simulate_command(analysis, regions, base, where,
-                                    simulate_into or f"{where}_next", planned_only=planned_only,
-                                    twin=twin)
+                                    simulate_into or f"{where}_next", planned_only=planned_only)
                    if any(r.points for r in regions) else "")
+    if twin is not None and command:  # the last --twin wins over one the campaign's command had
+        import shlex
+
+        command = "\n".join(f"{line} --twin {shlex.quote(twin)}" for line in command.splitlines())
     alpha, coverage, confidence = levels(analysis)
     return NextTests(budget=budget, repetitions=repetitions,
                     confirmation_repetitions=confirmation_repetitions,

@@ -33,15 +33,14 @@ def regeneration_command(folder: Path) -> list[str] | None:
 
 def simulate_command(analysis: Analysis, regions: Sequence[RegionPlan], folder: Path | None,
                      name: str, outdir: str, *, planned_only: bool = False,
-                     actuator_name: str | None = None, twin: str | None = None) -> str:
+                     actuator_name: str | None = None) -> str:
     """The command that simulates the tested points plus the planned ones into ``outdir``
     (only the planned ones with ``planned_only``; ``actuator_name``: with that actuator of the
     campaign, ``--actuator-name``).
 
     ``folder`` is where the campaign is (its campaign.toml is read for the command the twin
     wrote there; None: not read), ``name`` how the command names it (``--campaign
-    NAME/campaign.toml`` for a campaign the twin did not make); ``twin``: a calibrated twin's
-    file, ``--twin`` (it replaces one the campaign's own command named).
+    NAME/campaign.toml`` for a campaign the twin did not make).
     """
     from ..twin.command import parse_simulate, simulate_plan
     from ..twin.command import simulate_command as twin_command
@@ -81,6 +80,4 @@ def simulate_command(analysis: Analysis, regions: Sequence[RegionPlan], folder: 
     args.regions = args.speeds = args.repetitions = None
     if actuator_name is not None:
         args.actuator_name = actuator_name
-    if twin is not None:
-        args.twin = twin
     return twin_command(args)

@@ -168,7 +168,7 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
     scored = {
         oe.AS_CONFIGURED: oe.score_estimates(t, measured, estimates, control, bases, settings),
         oe.IDENTICAL: oe.score_estimates(t, measured,
-                                         oe.identically_filtered(trial, estimates, observer),
+                                         oe.identically_filtered(estimates, observer, dt),
                                          control, bases, settings),
     }
     warnings: list[str] = list(trial.warnings)
