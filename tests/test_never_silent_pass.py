@@ -91,22 +91,24 @@ def test_look_alike_files_are_named_as_not_read(tmp_path, config, capsys):
     (folder / "RUN.MCAP").write_bytes(b"\x89MCAP0\r\n")
     analysis = analyze(folder)
     reasons = dict((f.path, f.reason) for f in analysis.skipped)
-    # ABDOMEN_X.force.csv and its pressure map lost their trial to the rename: named too
-    assert set(reasons) == {"ABDOMEN_X.CSV", "ABDOMEN_X.force.csv", "ABDOMEN_X.pressure.csv",
-                            f"old/{BASE_TRIALS[3]}", "lonely.force.csv", "RUN.MCAP"}
-    assert "a pressure map without its trial" in reasons["ABDOMEN_X.pressure.csv"]
+    assert set(reasons) == {"ABDOMEN_X.CSV", f"old/{BASE_TRIALS[3]}", "RUN.MCAP"}
     assert "'.CSV' is not '.csv'" in reasons["ABDOMEN_X.CSV"]
     assert "subfolder" in reasons[f"old/{BASE_TRIALS[3]}"]
-    assert "without its control file 'lonely.csv'" in reasons["lonely.force.csv"]
-    # the renamed trial is listed in [trials] and its file is absent: not a PASS
-    assert analysis.missing_trials == ("ABDOMEN_X.csv",)
+    # A device file alone is a device-only trial (issue 21): read, never dropped. The one
+    # without a [trials] row is rejected for it (not a PASS); ABDOMEN_X.force.csv, whose
+    # control file lost its name, is judged on its force (and its pressure map).
+    rejected = {r.path: r.reason for r in analysis.rejected}
+    assert "no trial metadata" in rejected["lonely.force.csv"]
+    device_only = next(t for t in analysis.trials if t.source_file == "ABDOMEN_X.force.csv")
+    assert not device_only.motor_signals and device_only.pressure_verdict == "PASS"
     assert analysis.overall.verdict == "INCOMPLETE"
-    assert "Files not read: 6" in summary_table(analysis)
+    assert "Files not read: 3" in summary_table(analysis)
     code = main(["analyze", str(folder), "-o", str(tmp_path / "out"), "--format", "html"])
     err = capsys.readouterr().err
     assert code == 2
     for path in reasons:
         assert f"not read {path}: " in err
+    assert "rejected lonely.force.csv: " in err
     html = (tmp_path / "out" / "report.html").read_text(encoding="utf-8")
     assert "Files not read" in html and "lonely.force.csv" in html
 

@@ -166,3 +166,26 @@ def test_speed_sweep_of_mcap_bag_folders_gives_its_verdict(tmp_path, capsys) -> 
     (reference / "campaign.toml").write_text(tomli_w.dumps(data), encoding="utf-8")
     expected = analyze(reference).region("chest").permissible_speed.speed_rpm
     assert chest.permissible_speed.speed_rpm == pytest.approx(expected, rel=1e-9)
+
+
+VALIDATION = stems("chest", (2450,)) + stems("abdomen", (4000,)) + stems("pelvis", (3850,))
+
+
+@pytest.mark.parametrize("motor", [True, False], ids=["motor and force", "force only"])
+def test_validation_campaign_of_sqlite3_bags_passes_each_contact_point(tmp_path, motor,
+                                                                       capsys) -> None:
+    """Chest, abdomen and pelvis, each 3 repetitions at its operating speed (2450, 4000 and
+    3850 rpm; sample peaks 209.8-215.6 N of 280 N, 151.5-153.5 N of 220 N, 246.1-254.0 N of
+    360 N, U = 5 N), bag folders in SQLITE3 storage; again with the force topic only. Every
+    repetition passes: PASS, exit 0, each region a validation with its tolerance bound."""
+    folder = bag_campaign(tmp_path / "c", VALIDATION, "sqlite3", motor=motor)
+    out = tmp_path / "out"
+    assert main(["analyze", str(folder), "-o", str(out), "--format", "html", "--quiet"]) == 0
+    analysis = analyze(folder)
+    assert analysis.overall.verdict == "PASS" and not analysis.rejected
+    for key in ("chest", "abdomen", "pelvis"):
+        region = analysis.region(key)
+        assert region.campaign_kind == "validation" and region.verdict == "PASS"
+        assert region.validation.repetitions == 3 and region.validation.bound is not None
+        assert region.validation.margin > 0  # the bound is under L - U
+    assert all(t.motor_signals is motor for t in analysis.trials)

@@ -36,6 +36,7 @@ from .lab_rules import pressure_blockers, region_rules, with_coverage
 from . import provisional
 from .trial_analysis import TrialOutcome
 from .uncertainty import uncertainty_blockers
+from .validation import validate_region, validation_blockers
 
 
 #: Dependencies whose versions the report lists.
@@ -112,6 +113,9 @@ def _assess_region(task: _RegionTask, context: tuple[ObserverParams, AnalysisSet
     lab["flags"] = lab["flags"] + tuple(f"{t.trial_id}: {f.message}" for t in rows
                                         for f in t.force_filter_findings)
     result = dataclasses.replace(result, **lab)
+    # Every trial at the operating speed: the repetitions decide, no fit (issue 21).
+    result = validate_region(result, rows, fit_limit, rule=settings.validation_rule,
+                             coverage=settings.coverage, confidence=settings.confidence)
     if task.actuator_name is not None:
         result = dataclasses.replace(result, actuator=task.actuator_name,
                                      name=result.name + actuator_label(task.actuator_name))
@@ -208,6 +212,7 @@ def assemble(
                 *missing_trial_blockers(sorted(missing_trials)),
                 *trial_blockers,
                 *pressure_blockers(regions),
+                *validation_blockers(regions),
                 *uncertainty_blockers(settings, device))
     if len(groups) == 1:
         overall = overall_result(regions, groups[0][1], trials, blockers=blockers)

@@ -116,7 +116,7 @@ def overall_verdict(region_verdicts: Sequence[Verdict],
     if FAIL in assessed:
         return FAIL
     kinds = {b.kind for b in blockers}
-    if kinds - {NO_OPERATING_SPEED}:
+    if kinds - {NO_OPERATING_SPEED} or INCOMPLETE in assessed:
         return INCOMPLETE
     if kinds:
         return CHARACTERISED
@@ -140,7 +140,8 @@ def speed_not_determined_blockers(regions: Sequence[RegionResult]) -> tuple[Bloc
     out = []
     for region in regions:
         bound = region.permissible_speed
-        if region.verdict == NOT_ASSESSED or bound.speed_rpm is not None:
+        if region.verdict == NOT_ASSESSED or bound.speed_rpm is not None \
+                or region.campaign_kind == "validation":  # no sweep, no speed needed
             continue
         if bound.status == "not determined":
             why = bound.note or bound.status
@@ -192,8 +193,11 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
     elsewhere (readers, plausibility checks) that the campaign cannot be a plain PASS;
     :func:`overall_verdict` combines them with the region verdicts.
     """
-    assessed = [r for r in regions if r.verdict != NOT_ASSESSED]
-    present = {r.key for r in assessed}
+    every = [r for r in regions if r.verdict != NOT_ASSESSED]
+    present = {r.key for r in every}
+    # A validated contact point (repetitions at its operating speed) has no permissible
+    # speed: the maximum is over the characterised ones (a speed sweep) alone.
+    assessed = [r for r in every if r.campaign_kind != "validation"]
     without = tuple(r.key for r in assessed if r.permissible_speed.speed_rpm is None)
     speed, limiting = _minimum(assessed, "permissible_speed")
     point, point_region = _minimum(assessed, "allowed_speed")
@@ -203,7 +207,7 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
         status = "bounded"
     elif assessed and all(r.permissible_speed.status == "insufficient data" for r in assessed):
         status = "insufficient data"
-    elif assessed:
+    elif assessed or every:
         status = "not determined"
     else:
         status = "insufficient data"
@@ -217,6 +221,7 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
         point_note = point_bound.note.split("; ")[-1]  # type: ignore[union-attr]
     blockers = (*blockers, *speed_not_determined_blockers(assessed),
                 *operating_speed_blockers(assessed))
+    assessed = every  # the verdict and the coverage are over every assessed region
     return label_maximum(OverallResult(
         verdict=overall_verdict([r.verdict for r in regions], blockers),
         basis="tolerance_speed",

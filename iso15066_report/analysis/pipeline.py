@@ -70,6 +70,7 @@ def _settings(config: CampaignConfig, alpha: float | None,
         limits_sha256=table.sha256,
         coverage=float(coverage if coverage is not None else DEFAULT_COVERAGE),
         confidence=float(confidence if confidence is not None else 1.0 - alpha),
+        validation_rule=str(getattr(section, "validation_rule", "each repetition")),
         **_force_filter_settings(section),
     )
 

@@ -50,6 +50,7 @@ from ..record import Analysis, NextTests, PlannedPoint, RegionPlan, RegionResult
 from .plan_command import simulate_command
 from .plan_missing import missing_first
 from .speed_basis import lowest_failing_speed
+from .plan_validation import validation_plan
 from .tolerance import design_inverse, leverage
 from .plan_design import (
     BasisName,
@@ -211,6 +212,8 @@ def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repeti
             region, permissible_speed=present, unanalysed_trials=()), budget=budget,
             repetitions=repetitions, confirmation_repetitions=confirmation_repetitions)
         return missing_first(analysis, region, later, confirmation_repetitions)
+    if region.validation is not None:
+        return validation_plan(analysis, region)
     alpha, coverage, confidence = levels(analysis)
     limit, limit_name = speed_limit(region)
     x, y = fit_points(analysis, region)

@@ -162,15 +162,20 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
         merge_gap=settings.merge_gap, min_duration=settings.min_impact_duration,
     ) if filtered else device_impacts)
     measured = trial.force_on_control_clock * actuator.lever_arm
-    estimates = oe.observer_estimates(trial, observer)
-    control = [_to_control(t, measured, imp, offset) for imp in device_impacts]
-    bases = oe.impact_bases(t, measured, control, settings)
-    scored = {
-        oe.AS_CONFIGURED: oe.score_estimates(t, measured, estimates, control, bases, settings),
-        oe.IDENTICAL: oe.score_estimates(t, measured,
-                                         oe.identically_filtered(estimates, observer, dt),
-                                         control, bases, settings),
-    }
+    if trial.motor_signals:
+        estimates = oe.observer_estimates(trial, observer)
+        control = [_to_control(t, measured, imp, offset) for imp in device_impacts]
+        bases = oe.impact_bases(t, measured, control, settings)
+        scored = {
+            oe.AS_CONFIGURED: oe.score_estimates(t, measured, estimates, control, bases,
+                                                 settings),
+            oe.IDENTICAL: oe.score_estimates(t, measured,
+                                             oe.identically_filtered(estimates, observer, dt),
+                                             control, bases, settings),
+        }
+    else:  # device-only: the verdict from the force; no observers, no control clock
+        estimates, scored = {}, {oe.AS_CONFIGURED: {}, oe.IDENTICAL: {}}
+        control, bases = [None] * len(device_impacts), [None] * len(device_impacts)
     warnings: list[str] = list(trial.warnings)
     impacts: list[ImpactResult] = []
     trace: Trace | None = None
@@ -209,7 +214,9 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
         per_mode: dict[str, tuple[ObserverImpactMetrics, ...]] = {mode: () for mode in scored}
         basis = bases[position]
         levant = None
-        if ctl is None or basis is None:
+        if not trial.motor_signals:
+            pass  # said once for the campaign: "not assessed: no motor signals"
+        elif ctl is None or basis is None:
             warnings.append(f"impact {position} at {imp.onset_time:.3f} s (device clock) lies "
                             "outside the control record: no observer metrics")
         else:
@@ -330,6 +337,7 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
                         max((i.raw_peak_force or 0.0 for i in impacts),
                             default=float(np.max(raw_force)) if raw_force.size else 0.0)),
         force_filter_findings=tuple(findings),
+        motor_signals=trial.motor_signals,
     )
     result = plausibility.apply_flags(
         dataclasses.replace(result, alignment_correlation=trial.alignment_correlation),

@@ -432,9 +432,10 @@ def campaign_toml_text(config: CampaignConfig) -> str:
         "observer": {**dataclasses.asdict(config.observer),
                      **({FROM_TUNE: True} if config.observer_from_tune else {})},
         # Unset, the force filter stays the package's default (the report names the source).
+        # (the validation rule likewise: the sample's campaign.toml stays byte for byte)
         "analysis": config.analysis.model_dump(
-            exclude=({"force_filter"} if "force_filter" not in config.analysis.model_fields_set
-                     else None)),
+            exclude={name for name in ("force_filter", "validation_rule")
+                     if name not in config.analysis.model_fields_set} or None),
         "validation": config.validation.model_dump(),
         **({"device": config.device.model_dump()} if config.device != DeviceSection() else {}),
         **({"contact": config.contact.model_dump()} if config.contact is not None else {}),

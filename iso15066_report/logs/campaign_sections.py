@@ -60,6 +60,10 @@ class AnalysisSettings(StrictModel):
     force_filter: Literal["none", "butterworth"] = "none"
     force_filter_order: int | None = _bounded("analysis", "force_filter_order", None)
     force_filter_cutoff_hz: float | None = _bounded("analysis", "force_filter_cutoff_hz", None)
+    #: What decides a validation (every trial at the operating speed, >= 3 repetitions):
+    #: every repetition under the decision rule (default, the measuring labs' practice), or
+    #: the one-sided tolerance bound of the repetitions' highest peaks as well.
+    validation_rule: Literal["each repetition", "tolerance bound"] = "each repetition"
 
 
 class DeviceSection(StrictModel):

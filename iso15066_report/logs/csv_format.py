@@ -126,6 +126,23 @@ def _column(path: Path, table: pd.DataFrame, name: str, required: bool) -> np.nd
     return numeric.to_numpy(dtype=np.float64)
 
 
+def decode_force_csv(force_path: Path, force_data: bytes, mapping: Mapping) -> dict[str, Any]:
+    """Signals (SI) and raw times of a device-only trial: ``NAME.force.csv`` without its
+    control file (the device's clock is the trial's only clock; no motor signals)."""
+    c, u = mapping.columns, mapping.units
+    force = _read_table(force_path, force_data, mapping)
+    time = _column(force_path, force, c.force_time, True)
+    return {"control_time": time, "force_time": time,
+            "force": to_si(_column(force_path, force, c.force, True), u.force),
+            **device_only_placeholders(time.size)}
+
+
+def device_only_placeholders(n: int) -> dict[str, Any]:
+    """The motor signals of a device-only trial: zeros nothing reads (``motor_signals``)."""
+    return {"motor_position": np.zeros(n), "motor_torque": np.zeros(n),
+            **{key: None for key in _OPTIONAL}}
+
+
 def decode_csv(
     control_path: Path, control_data: bytes, force_path: Path, force_data: bytes,
     mapping: Mapping, torque_constant: float,

@@ -39,6 +39,9 @@ class DecodedLog:
     actuator_mismatch: str = ""
     """The file's record names another actuator than the one it is analysed with."""
     record_conflict: str = ""
+    motor_signals: bool = True
+    """False for a device-only trial (force, and pressure, but no control log): ``t`` is the
+    device clock and the motor arrays are placeholders that nothing reads (issue 21)."""
     """The campaign's ``[trials]`` row contradicts the file's record (both values named)."""
 
 

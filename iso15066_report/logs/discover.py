@@ -45,10 +45,17 @@ def _is_trial_name(name: str) -> bool:
                                       and not name.endswith(PRESSURE_SUFFIX))
 
 
+def _is_device_only(path: Path) -> bool:
+    """``NAME.force.csv`` without ``NAME.csv``: a device-only trial (force, no motor signals)."""
+    name = path.name
+    return name.endswith(FORCE_SUFFIX) and not path.with_name(
+        name[: -len(FORCE_SUFFIX)] + ".csv").exists()
+
+
 def discover_trial_files(folder: Path) -> list[Path]:
     """Trial files of a campaign folder, sorted by name: ``*.mcap`` and ``NAME.csv``
-    (not ``NAME.force.csv``, the device half of a CSV pair, nor ``NAME.pressure.csv``, a
-    trial's pressure map), and rosbag2 bag folders (:func:`.rosbag2_bag.is_bag_folder`: one
+    (not ``NAME.force.csv``, the device half of a CSV pair, unless it stands alone: then a
+    device-only trial; nor ``NAME.pressure.csv``, a trial's pressure map), and rosbag2 bag folders (:func:`.rosbag2_bag.is_bag_folder`: one
     trial each, named by the folder). Hidden files are skipped
     (and named by :func:`skipped_files`, with every other look-alike that is not read)."""
     folder = Path(folder)
@@ -60,7 +67,7 @@ def discover_trial_files(folder: Path) -> list[Path]:
             continue
         if name.startswith(".") or not path.is_file():
             continue
-        if _is_trial_name(name):
+        if _is_trial_name(name) or _is_device_only(path):
             found.append(path)
     return sorted(found, key=lambda p: p.name)
 
@@ -86,7 +93,6 @@ def skipped_files(folder: Path) -> list[SkippedFile]:
     - the suffix in other letters (``RUN.MCAP``, ``run.Csv``): rename to read it;
     - in a subfolder: only the campaign folder's own files are read;
     - hidden (``.run.mcap``) or not a regular file;
-    - a device file ``NAME.force.csv`` without its control file ``NAME.csv``;
     - a pressure map ``NAME.pressure.csv`` without its trial.
 
     (The reverse, ``NAME.csv`` without ``NAME.force.csv``, is read and rejected naming the
@@ -111,12 +117,9 @@ def skipped_files(folder: Path) -> list[SkippedFile]:
             wanted = ".mcap" if name.lower().endswith(".mcap") else ".csv"
             reason = (f"the suffix {name[-len(wanted):]!r} is not {wanted!r}: rename the file "
                       "to have it read")
-        elif name.endswith(FORCE_SUFFIX) and not path.with_name(
-                name[: -len(FORCE_SUFFIX)] + ".csv").is_file():
-            reason = (f"a device file without its control file "
-                      f"'{name[: -len(FORCE_SUFFIX)]}.csv'")
         elif name.endswith(PRESSURE_SUFFIX) and not any(path.with_name(
-                name[: -len(PRESSURE_SUFFIX)] + ext).is_file() for ext in (".csv", ".mcap")) \
+                name[: -len(PRESSURE_SUFFIX)] + ext).is_file()
+                for ext in (".csv", ".mcap", FORCE_SUFFIX)) \
                 and not is_bag_folder(path.with_name(name[: -len(PRESSURE_SUFFIX)])):
             reason = (f"a pressure map without its trial "
                       f"'{name[: -len(PRESSURE_SUFFIX)]}.csv', '.mcap' or bag folder")

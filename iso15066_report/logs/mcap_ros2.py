@@ -25,6 +25,7 @@ from ..errors import LogFormatError
 from .cdr import JOINT_STATE, MSGDEFS, WRENCH_STAMPED
 from .cdr_field import FieldColumns
 from .cdr_stream import CdrColumns, Decoder, _typestore  # noqa: F401 - _typestore: tests, benchmarks
+from .csv_format import device_only_placeholders
 from .decoded import optional_signal
 from .mapping import Mapping, force_from_fields
 from .mcap_io import (CHUNK_SIZE, COMPRESSION_TYPES, LIBRARY, ChannelInfo, Compression, RawTopic,
@@ -173,6 +174,21 @@ def decode_topic(
     sink.result()
     fields = {name: sink.field(name) for name in sink.counts}
     return sink.stamps(), sink.names, fields
+
+
+def decode_ros2_force(scan: ScanResult, mapping: Mapping) -> dict[str, Any]:
+    """A device-only ROS 2 recording (the force topic, no control topic): the force and its
+    stamps, the device's clock as the trial's only one (:func:`device_only_placeholders`)."""
+    force_raw = scan.topics[mapping.force_topic]
+    if force_raw.message_encoding != "cdr":
+        raise LogFormatError(
+            f"{scan.path}: topic '{force_raw.topic}' holds {force_raw.message_encoding}-encoded "
+            "messages; a device-only recording is read from cdr (ROS 2) messages")
+    forces = force_raw.result()  # type: ignore[attr-defined]
+    stamps = forces.log_times() if mapping.time_source == "log" else forces.stamps()
+    return {"control_ns": stamps.copy(), "force_ns": stamps,
+            "force": force_from_fields(forces.column, mapping),
+            **device_only_placeholders(stamps.size)}
 
 
 def decode_ros2(

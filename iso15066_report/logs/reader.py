@@ -33,13 +33,13 @@ from ..errors import LogFormatError, ReportError
 from .align import estimate_clock_offset
 from .campaign import CampaignConfig, check_params, trial_stem
 from .campaign_sections import TrialEntry
-from .csv_format import FORCE_SUFFIX, decode_csv, force_csv_path
+from .csv_format import FORCE_SUFFIX, decode_csv, decode_force_csv, force_csv_path
 from .decoded import DecodedLog
 from .mapping import Mapping
 from .mcap_io import (ChannelInfo, ScanResult, SinkFactory, TopicSink, describe_error, read_bytes,
                       scan_mcap)
 from .mcap_json import decode_json, json_sink
-from .mcap_ros2 import Decoder, decode_ros2, ros2_sink
+from .mcap_ros2 import Decoder, decode_ros2, decode_ros2_force, ros2_sink
 from .rosbag2_bag import scan_bag
 from .metadata import METADATA_NAME, meta_from_record, params_from_record, time_origin_from_record
 from .trial import Trial, TrialMeta
@@ -218,9 +218,19 @@ def decode_file(
     record: dict[str, str] | None = None
     scan_error: Exception | None = None
     name = str(path)
-    if path.name.endswith(".csv"):
-        if path.name.endswith(FORCE_SUFFIX):
-            raise LogFormatError(f"{path}: a device file; read its control file NAME.csv instead")
+    motor_signals = True
+    if path.name.endswith(FORCE_SUFFIX):  # NAME.force.csv alone: a device-only trial
+        control_path = path.with_name(path.name[: -len(FORCE_SUFFIX)] + ".csv")
+        if control_path.exists():
+            raise LogFormatError(f"{path}: a device file; read its control file "
+                                 f"{control_path.name} instead")
+        data = read_bytes(path)
+        sha = hashlib.sha256(data).hexdigest()
+        actuator_name, actuator, controller, warnings, mismatch = _choose_params(
+            config, None, name, _named_actuator(path, None, config))
+        decoded = decode_force_csv(path, data, mapping)
+        motor_signals = False
+    elif path.name.endswith(".csv"):
         force_path = force_csv_path(path)
         data = read_bytes(path)
         force_data = read_bytes(force_path)
@@ -236,7 +246,10 @@ def decode_file(
         scan_error = scan.error
         check_scan_integrity(path, scan, wanted)
         missing = [topic for topic in wanted if topic not in scan.topics]
-        if missing:
+        # The device's force without any control topic: a device-only trial (an intact file:
+        # a truncated one might have lost the control topic's first chunk).
+        motor_signals = not (missing == [mapping.control_topic] and scan_error is None)
+        if missing and motor_signals:
             present = ", ".join(sorted(scan.message_counts)) or "none"
             cut = f"; the file is truncated ({describe_error(scan_error)})" if scan_error else ""
             raise LogFormatError(
@@ -246,9 +259,12 @@ def decode_file(
         record = scan.metadata.get(METADATA_NAME)
         actuator_name, actuator, controller, warnings, mismatch = _choose_params(
             config, record, name, _named_actuator(path, record, config))
-        encoding = scan.topics[mapping.control_topic].message_encoding
+        encoding = scan.topics[mapping.force_topic if not motor_signals
+                               else mapping.control_topic].message_encoding
         try:
-            if encoding == "cdr":
+            if not motor_signals:
+                decoded = decode_ros2_force(scan, mapping)
+            elif encoding == "cdr":
                 decoded = decode_ros2(scan, mapping, actuator.torque_constant)
             elif encoding == "json":
                 decoded = decode_json(scan, mapping, actuator.torque_constant)
@@ -297,6 +313,7 @@ def decode_file(
         force_source=source,
         actuator_mismatch=mismatch,
         record_conflict=conflict,
+        motor_signals=motor_signals,
     )
 
 
@@ -400,7 +417,7 @@ def _read_trial(path: Path, config: CampaignConfig, align: bool, decoder: Decode
     check_decoded(log, settings)
     assert log.meta is not None and log.actuator is not None and log.controller is not None
     offset = correlation = None
-    if align:
+    if align and log.motor_signals:  # a device-only trial has one clock: nothing to align
         alignment = estimate_clock_offset(
             log.t, log.motor_position, log.motor_torque, log.force_t, log.force, log.actuator,
             max_offset=settings.max_clock_offset,
@@ -425,4 +442,5 @@ def _read_trial(path: Path, config: CampaignConfig, align: bool, decoder: Decode
         alignment_correlation=correlation,
         actuator_mismatch=log.actuator_mismatch,
         record_conflict=log.record_conflict,
+        motor_signals=log.motor_signals,
     )

@@ -139,6 +139,11 @@ class Trial:
     record_conflict : str
         Empty, or the sentence naming each value where the campaign's ``[trials]`` row
         contradicts the file's own record (the trial is then flagged, never PASS).
+    motor_signals : bool
+        False for a device-only trial (the measuring device's force, and pressure, without a
+        control log): ``t`` is then the device clock ``force_t`` and ``motor_position`` /
+        ``motor_torque`` are zeros that nothing reads; the verdict stands on the force, the
+        observers, the free-motion check and the clock alignment are not assessed.
     """
 
     t: np.ndarray
@@ -158,6 +163,7 @@ class Trial:
     alignment_correlation: float | None = None
     actuator_mismatch: str = ""
     record_conflict: str = ""
+    motor_signals: bool = True
 
     def __post_init__(self) -> None:
         for name in _ARRAY_FIELDS:
@@ -185,7 +191,8 @@ class Trial:
         if not isinstance(other, Trial):
             return NotImplemented
         scalars = ("meta", "actuator", "controller", "clock_offset", "warnings", "truth",
-                   "alignment_correlation", "actuator_mismatch", "record_conflict")
+                   "alignment_correlation", "actuator_mismatch", "record_conflict",
+                   "motor_signals")
         return all(getattr(self, n) == getattr(other, n) for n in scalars) and _arrays_equal(
             self, other
         )

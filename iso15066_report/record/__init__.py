@@ -44,6 +44,7 @@ from .observer import (
     FreeMotionSummary,
     ObserverComparison,
 )
+from .validation import CampaignKind, ValidationResult, ValidationRule
 from .region import RegionResult, Blocker, OverallResult
 from .design import BandwidthGrid, ActuatorDesign
 from .campaign import (
@@ -69,6 +70,7 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "FilterFinding", "TrialResult", "Band", "Diagnostic", "LackOfFit", "ForceSpeedFit",
            "ObserverAggregate", "Gamma", "Trace", "ObserverMode", "RestSegment",
            "LevantSummary", "FreeMotionSummary", "ObserverComparison", "RegionResult",
+           "CampaignKind", "ValidationResult", "ValidationRule",
            "Blocker", "OverallResult", "BandwidthGrid", "ActuatorDesign", "CampaignInfo",
            "AnalysisSettings", "DeviceInfo", "AnalysisParameters", "ObserverSetting", "InputFile", "RejectedInput",
            "SettingRow", "SkippedInput", "PlannedPoint", "RegionPlan", "NextTests",

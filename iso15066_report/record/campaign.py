@@ -114,6 +114,9 @@ class AnalysisSettings(_Serialisable):
     force_filter_order: int | None = None
     force_filter_cutoff: float | None = None
     force_filter_source: str = "package default"
+    #: What decides a validation at the operating speed (issue 21): "each repetition" passes
+    #: the decision rule (the measuring labs' practice), or "tolerance bound" of their peaks.
+    validation_rule: Literal["each repetition", "tolerance bound"] = "each repetition"
 
 
 @dataclass(frozen=True)

@@ -45,11 +45,13 @@ class RegionPlan(_Serialisable):
     ----------
     key, name : str
         Body region.
-    status : {"planned", "starting design", "capped"}
+    status : {"planned", "starting design", "capped", "validation"}
         "starting design" when the data give no usable fit yet (the speeds then come from the
         prior estimate, ``note`` says which); "capped" when trials fail at a tested speed at
         or below the fit's point estimate, so the permissible speed is capped below it and the
-        only useful new test lies between the cap and the failing speed.
+        only useful new test lies between the cap and the failing speed; "validation" for a
+        contact point validated at its operating speed (no sweep: more repetitions there only
+        when it has too few or a small margin).
     limit : float
         [N] the force limit the permissible speed is derived against.
     limit_name : str
@@ -88,7 +90,7 @@ class RegionPlan(_Serialisable):
 
     key: str
     name: str
-    status: Literal["planned", "starting design", "capped"]
+    status: Literal["planned", "starting design", "capped", "validation"]
     limit: float
     limit_name: str
     n_trials: int

@@ -11,6 +11,7 @@ from .fit import ForceSpeedFit
 from .observer import ObserverComparison
 from .serialisation import _Serialisable
 from .measurement import PressureHeatMap
+from .validation import CampaignKind, ValidationResult
 from .verdicts import BoundStatus, ModelName, OverallVerdict, RegionVerdict, SpeedBound, Verdict
 
 
@@ -135,6 +136,11 @@ class RegionResult(_Serialisable):
     actuator: str | None = None
     unanalysed_trials: tuple[tuple[str, float], ...] = ()
     speed_without_unanalysed: SpeedBound | None = None
+    #: "validation" (every trial at the operating speed: the repetitions decide, no fit) or
+    #: "characterisation" (a speed sweep), and why (issue 21).
+    campaign_kind: CampaignKind = "characterisation"
+    campaign_kind_reason: str = ""
+    validation: ValidationResult | None = None
 
     def fit(self, model: ModelName) -> ForceSpeedFit:
         """The fit of one model (``"intercept"`` or ``"origin"``)."""

@@ -21,8 +21,11 @@ from pydantic import TypeAdapter, ValidationError
 #: ``RegionResult.actuator``, ``Analysis.actuators``, ``OverallResult.status`` "per actuator").
 #: 5: speeds on incomplete data (``SpeedBound.provisional``, ``RegionResult.unanalysed_trials``
 #: and ``speed_without_unanalysed``, ``OverallResult.provisional`` and ``provisional_note``,
-#: ``PlannedPoint.purpose`` "missing", ``RegionPlan.actuator``).
-SCHEMA_VERSION = 5
+#: ``PlannedPoint.purpose`` "missing", ``RegionPlan.actuator``). 6: lab workflow (issue 21):
+#: ``DeviceInfo.force_uncertainty_reason``, ``RegionResult.campaign_kind``,
+#: ``campaign_kind_reason`` and ``validation`` (:class:`ValidationResult`), the region verdict
+#: "INCOMPLETE", ``AnalysisSettings.validation_rule``.
+SCHEMA_VERSION = 6
 
 
 _T = TypeVar("_T", bound="_Serialisable")

@@ -306,6 +306,9 @@ class TrialResult(_Serialisable):
     reimpact_force: float | None = None
     raw_peak_force: float | None = None
     force_filter_findings: tuple[FilterFinding, ...] = ()
+    #: False for a device-only trial (force and pressure, no control log): the observers,
+    #: the free-motion check and the clock alignment are not assessed (issue 21).
+    motor_signals: bool = True
     #: Name of the actuator (``[actuators.NAME]``) the trial was analysed with; None for the
     #: campaign's single unnamed ``[actuator]``.
     actuator: str | None = None

@@ -24,7 +24,8 @@ OverallVerdict = Literal["PASS", "FAIL", "INCOMPLETE", "CHARACTERISED", "NOT ASS
 #: A body region's verdict (issue 16): PASS / FAIL about the application's operating speed,
 #: CHARACTERISED when there is none to validate (or no permissible speed to compare it with):
 #: "permissible up to X rpm", neither PASS nor FAIL; NOT ASSESSED without any measured trial.
-RegionVerdict = Literal["PASS", "FAIL", "CHARACTERISED", "NOT ASSESSED"]
+#: INCOMPLETE (issue 21): a validation with fewer than 3 repetitions at the operating speed.
+RegionVerdict = Literal["PASS", "FAIL", "CHARACTERISED", "INCOMPLETE", "NOT ASSESSED"]
 INCOMPLETE: OverallVerdict = "INCOMPLETE"
 CHARACTERISED: OverallVerdict = "CHARACTERISED"
 

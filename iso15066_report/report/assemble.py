@@ -182,7 +182,32 @@ def application_rows(analysis: Analysis) -> tuple[Row, ...]:
     if unset:
         rows.append(("Operating speed not given for", ", ".join(unset)
                      + " (characterised, not validated)"))
-    return tuple(rows)
+    return tuple(rows) + campaign_kind_rows(analysis) + motor_signal_rows(analysis)
+
+
+def motor_signal_rows(analysis: Analysis) -> tuple[Row, ...]:
+    """Said once (issue 21): device-only trials (the measuring device's force and pressure,
+    no control log) have their verdict, but no observer comparison, free-motion check or
+    clock alignment."""
+    device_only = [t for t in analysis.trials if not t.motor_signals]
+    if not device_only:
+        return ()
+    share = ("every trial records" if len(device_only) == len(analysis.trials) else
+             f"{len(device_only)} of {len(analysis.trials)} trials record")
+    return (("Observer comparison, free-motion check, clock alignment",
+             f"not assessed: no motor signals ({share} only the measuring device's "
+             "force and pressure; the verdict stands on them)"),)
+
+
+def campaign_kind_rows(analysis: Analysis) -> tuple[Row, ...]:
+    """Each validated region's result with its statistical margin (issue 21); in a mixed
+    campaign also why each other region is a characterisation."""
+    assessed = [r for r in analysis.regions if r.verdict != "NOT ASSESSED"]
+    if not any(r.validation is not None for r in assessed):
+        return ()
+    return tuple((f"Validation, {r.name}", r.validation.reason) if r.validation is not None
+                 else (f"Characterisation, {r.name}", r.campaign_kind_reason)
+                 for r in assessed)
 
 
 def _overall_statement(analysis: Analysis) -> str:

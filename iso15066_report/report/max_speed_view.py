@@ -52,6 +52,11 @@ def not_determined_words(analysis: Analysis, overall: OverallResult | None = Non
     if names:
         return (f"not determined: no permissible speed for {', '.join(names)}; every "
                 "assessed region must have one (the reasons are listed with the verdict)")
+    validated = [r.name for r in regions if r.verdict != "NOT ASSESSED"
+                 and r.campaign_kind == "validation"]
+    if validated:
+        return (f"not determined: {', '.join(validated)} validated at the operating speed "
+                "(repetitions there, no speed sweep); a permissible speed needs a speed sweep")
     return f"not determined ({overall.status})"
 
 

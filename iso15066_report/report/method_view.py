@@ -29,6 +29,23 @@ RULES = {
 }
 
 
+#: How a contact point measured at its operating speed only is decided (issue 21).
+VALIDATION_RULES = {
+    "each repetition": (
+        "a contact point whose trials were all run at its operating speed is validated by at "
+        "least 3 repetitions there: PASS when every impact of every repetition and the "
+        "pressure pass the decision rule (the practice of the measuring labs); the one-sided "
+        "tolerance bound of the repetitions' highest peaks is shown as the statistical "
+        "margin, a bound above the limit flagged \"small margin: run more repetitions\""),
+    "tolerance bound": (
+        "a contact point whose trials were all run at its operating speed is validated by at "
+        "least 3 repetitions there: PASS when every repetition passes the decision rule and "
+        "the one-sided tolerance bound of their highest peaks is at or under the limit (less "
+        "U under guarded acceptance); a bound above it is not shown to conform, counted as "
+        "FAIL"),
+}
+
+
 def verdict_words(verdict: str) -> str:
     """``"PASS"`` -> ``"PASS"``, ``"NOT ASSESSED"`` -> ``"not assessed"`` (a sentence part)."""
     return "not assessed" if verdict == "NOT ASSESSED" else verdict
@@ -162,6 +179,8 @@ def method_rows(analysis: Analysis) -> tuple[tuple[str, str, str], ...]:
                           "conservative (lowest pressure limit)", f"{STANDARD} Table A.2; "
                                                                    f"{PACKAGE}"),
         ("Decision rule", RULES.get(settings.decision_rule, settings.decision_rule), ILAC),
+        ("Validation", VALIDATION_RULES.get(settings.validation_rule, settings.validation_rule),
+         "the practice of the measuring labs (each repetition); [analysis] validation_rule"),
         ("Head regions", f"permissible speed against the {settings.head_transient_limit} "
                          "limit", f"{STANDARD} (transient contact with skull, forehead and face "
                                   "is advised against); [analysis] head_transient_limit"),

@@ -29,9 +29,12 @@ def summary_table(analysis: Analysis) -> str:
     """
     rows = [_HEADER]
     for r in analysis.regions:
+        # a validation has no sweep, so no speeds: say so instead of "insufficient data"
+        speeds = (("validation",) * 3 if r.campaign_kind == "validation" else
+                  (speed(r.permissible_speed), speed(r.allowed_speed),
+                   speed(r.conservative_speed)))
         rows.append((r.name, str(r.n_trials), number(r.max_peak_force, 1, "N"),
-                     number(judged_limit(r), 0, "N"), speed(r.permissible_speed),
-                     speed(r.allowed_speed), speed(r.conservative_speed), r.verdict))
+                     number(judged_limit(r), 0, "N"), *speeds, r.verdict))
     rows = [tuple(_plain(c) for c in row) for row in rows]
     widths = [max(len(row[k]) for row in rows) for k in range(len(_HEADER))]
     right = {1, 2, 3, 4, 5, 6}

@@ -1,0 +1,37 @@
+"""The next tests of a contact point validated at its operating speed (issue 21): no speed
+sweep, only the repetitions it lacks (:func:`validation_plan`, called by :mod:`.plan`)."""
+
+from __future__ import annotations
+
+from ..record import Analysis, PlannedPoint, RegionPlan, RegionResult
+from .validation import MIN_VALIDATION_REPETITIONS
+
+
+def validation_plan(analysis: Analysis, region: RegionResult) -> RegionPlan:
+    """A validated contact point's next tests: none when it passes with margin; the missing
+    repetitions at the operating speed when it has fewer than 3; 3 more there when the
+    tolerance bound of its peaks is above the limit (a small margin). Never a speed sweep:
+    the application runs at its operating speed."""
+    from . import plan  # the limit and U the other regions' plans use
+
+    found = region.validation
+    assert found is not None
+    limit, limit_name = plan.speed_limit(region)
+    needed = max(0, MIN_VALIDATION_REPETITIONS - found.repetitions)
+    if not needed and found.small_margin and found.verdict == "PASS":
+        needed = MIN_VALIDATION_REPETITIONS
+    why = ("to reach 3 repetitions at the operating speed" if found.repetitions < 3 else
+           "small margin: more repetitions narrow the tolerance bound")
+    points = (PlannedPoint(found.speed_rpm, needed, "confirmation", None, why),) if needed \
+        else ()
+    return RegionPlan(
+        key=region.key, name=region.name, status="validation", limit=limit,
+        limit_name=limit_name, n_trials=found.repetitions,
+        tested_speeds_rpm=(found.speed_rpm,), point_speed_rpm=None, bound_speed_rpm=None,
+        bracketed=False, bracket_note="validated at the operating speed: no speed sweep",
+        expected_bound_speed_rpm=None, window_rpm=(), confirmation_speed_rpm=found.speed_rpm,
+        confirmation_basis="the application's operating speed",
+        force_uncertainty=plan.force_uncertainty(analysis, limit),
+        confirmation_pass_probability=None, points=points,
+        note=("nothing to add: every repetition passes with margin" if not needed else why),
+        actuator=region.actuator)

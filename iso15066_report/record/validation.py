@@ -1,0 +1,68 @@
+"""A contact point validated at its operating speed: :class:`ValidationResult` (issue 21)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from .serialisation import _Serialisable
+from .verdicts import RegionVerdict
+
+#: Which result decides a validation: every repetition under the decision rule (the measuring
+#: labs' practice, the default), or the tolerance bound of the repetitions' highest peaks.
+ValidationRule = Literal["each repetition", "tolerance bound"]
+#: Why a region's verdict is what it is: a speed sweep (the permissible speed from the fit, the
+#: operating speed validated against it) or repetitions at the operating speed alone.
+CampaignKind = Literal["characterisation", "validation"]
+
+
+@dataclass(frozen=True)
+class ValidationResult(_Serialisable):
+    """Repetitions of one contact at its operating speed, and the statistical margin.
+
+    Attributes
+    ----------
+    rule : str
+        The validation rule that decided the verdict (``[analysis] validation_rule``).
+    speed_rpm : float
+        [rpm] the operating speed, where every repetition was made.
+    repetitions : int
+        Assessed repetitions there (at least 3 for a verdict).
+    trial_ids : tuple of str
+        The repetitions.
+    highest_peaks : tuple of float
+        [N] each repetition's highest peak force over all its impacts (re-impacts included).
+    limit : float
+        [N] the force the peaks are compared with: the limit, less U under guarded acceptance.
+    coverage, confidence : float
+        p and 1 - alpha of the tolerance bound.
+    factor : float or None
+        [-] k of the one-sided one-sample tolerance bound (noncentral t; n = 3, 95 % / 90 %:
+        5.311); None with fewer than 2 repetitions.
+    bound : float or None
+        [N] mean + k s of ``highest_peaks``.
+    margin : float or None
+        [N] ``limit - bound``: negative when the bound is above the limit.
+    small_margin : bool
+        The bound is above the limit: the repetitions pass, but do not show with the stated
+        confidence that 95 % of contacts would ("run more repetitions").
+    verdict : str
+        PASS, FAIL or INCOMPLETE (fewer than 3 repetitions).
+    reason : str
+        The sentence saying why.
+    """
+
+    rule: ValidationRule
+    speed_rpm: float
+    repetitions: int
+    trial_ids: tuple[str, ...]
+    highest_peaks: tuple[float, ...]
+    limit: float
+    coverage: float
+    confidence: float
+    factor: float | None
+    bound: float | None
+    margin: float | None
+    small_margin: bool
+    verdict: RegionVerdict
+    reason: str
