@@ -85,6 +85,8 @@ class _RegionTask:
     actuator_name: str | None = None
     #: (file, speed [rpm]) of the region's listed trials not analysed (absent or rejected).
     unanalysed: tuple[tuple[str, float], ...] = ()
+    #: The application's contact point (None: the implicit one of actuator and region).
+    contact_point: str | None = None
 
 
 def _assess_region(task: _RegionTask, context: tuple[ObserverParams, AnalysisSettings,
@@ -116,10 +118,35 @@ def _assess_region(task: _RegionTask, context: tuple[ObserverParams, AnalysisSet
     # Every trial at the operating speed: the repetitions decide, no fit (issue 21).
     result = validate_region(result, rows, fit_limit, rule=settings.validation_rule,
                              coverage=settings.coverage, confidence=settings.confidence)
+    if task.contact_point is not None:  # one verdict per contact point
+        result = dataclasses.replace(result, contact_point=task.contact_point,
+                                     name=f"{result.name}, contact point {task.contact_point}")
     if task.actuator_name is not None:
         result = dataclasses.replace(result, actuator=task.actuator_name,
                                      name=result.name + actuator_label(task.actuator_name))
     return result
+
+
+def _by_contact_point(rows: list[TrialResult], application: ApplicationSection | None,
+                      key: str) -> list[tuple[str | None, list[TrialResult]]]:
+    """A region's trials per contact point (its declared ones in the file's order, then the
+    trials naming none), or all of them as its implicit contact point."""
+    if not rows:
+        return []
+    points = [] if application is None else application.points_of(key)
+    out = [(point, [t for t in rows if t.contact_point == point]) for point in points]
+    rest = [t for t in rows if t.contact_point is None or t.contact_point not in points]
+    return [(p, r) for p, r in out if r] + ([(None, rest)] if rest else [])
+
+
+def _operating_rpm(application: ApplicationSection | None, point: str | None, key: str,
+                   params: ActuatorParams) -> float | None:
+    """[rpm] the operating motor speed of a contact point (None: characterised)."""
+    if application is None:
+        return None
+    if point is not None:
+        return application.point_motor_rpm(point, key, params.gear_ratio, params.lever_arm)
+    return application.region_motor_rpm(key, params.gear_ratio, params.lever_arm)
 
 
 def assemble(
@@ -174,17 +201,15 @@ def assemble(
     for name, params in groups:
         group_trials = [t for t in trials if t.actuator == name]
         for region in table.regions:
-            rows = [t for t in group_trials if t.body_region == region.key]
-            if not rows:
-                continue
-            v_op = (None if application is None else
-                    application.region_motor_rpm(region.key, params.gear_ratio, params.lever_arm))
-            if v_op is not None and len(groups) == 1:
-                operating[region.key] = v_op
-            tasks.append(_RegionTask(region, tuple(rows), representative_trace(rows, traces),
-                                     {t.source_file: heat_maps.get(t.source_file) for t in rows},
-                                     v_op, params, name,
-                                     unanalysed.get((name, region.key), ())))
+            region_rows = [t for t in group_trials if t.body_region == region.key]
+            for point, rows in _by_contact_point(region_rows, application, region.key):
+                v_op = _operating_rpm(application, point, region.key, params)
+                if v_op is not None and len(groups) == 1 and point is None:
+                    operating[region.key] = v_op
+                tasks.append(_RegionTask(
+                    region, tuple(rows), representative_trace(rows, traces),
+                    {t.source_file: heat_maps.get(t.source_file) for t in rows}, v_op, params,
+                    name, unanalysed.get((name, region.key), ()), point))
         if application is not None:
             motor_rpms.add(application.motor_rpm(params.gear_ratio, params.lever_arm))
     context = (observer, settings, controller, device)

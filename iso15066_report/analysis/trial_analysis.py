@@ -338,6 +338,7 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
                             default=float(np.max(raw_force)) if raw_force.size else 0.0)),
         force_filter_findings=tuple(findings),
         motor_signals=trial.motor_signals,
+        contact_point=trial.meta.contact_point,
     )
     result = plausibility.apply_flags(
         dataclasses.replace(result, alignment_correlation=trial.alignment_correlation),

@@ -56,11 +56,79 @@ class OperatingSpeed(StrictModel):
         return None
 
 
+#: Longest contact point name and free text.
+MAX_CONTACT_NAME = 80
+MAX_CONTACT_TEXT = 500
+
+
+class ContactPoint(OperatingSpeed):
+    """``[application.contact_points.NAME]``: where the robot can touch whom (issue 21).
+
+    ``body_region`` (key, name or alias), ``location`` (its ISO/TS 15066 Table A.2 number),
+    the operating speed (motor rpm, contact speed in m/s, or ``operating_contact_speed_mm_s``
+    in mm/s), an optional ``direction`` and ``description``. Each contact point is one verdict.
+    """
+
+    body_region: str
+    location: int | None = Field(None, ge=1, le=29)
+    operating_contact_speed_mm_s: float | None = Field(None, gt=0.0, le=1e5,
+                                                       allow_inf_nan=False)
+    direction: str = Field("", max_length=MAX_CONTACT_TEXT)
+    description: str = Field("", max_length=MAX_CONTACT_TEXT)
+
+    @field_validator("body_region")
+    @classmethod
+    def _known_region(cls, value: str) -> str:
+        try:
+            return region_key(value)
+        except UnknownBodyRegionError as error:
+            raise ValueError(str(error)) from None
+
+    @model_validator(mode="after")
+    def _one_speed(self) -> "ContactPoint":
+        given = [self.operating_speed_rpm, self.operating_contact_speed,
+                 self.operating_contact_speed_mm_s]
+        if sum(v is not None for v in given) > 1:
+            raise ValueError("give a contact point's operating speed once: operating_speed_rpm, "
+                             "operating_contact_speed [m/s] or operating_contact_speed_mm_s")
+        return self
+
+    def motor_rpm(self, gear_ratio: float, lever_arm: float) -> float | None:
+        """[rpm] the operating motor speed (a contact speed in mm/s converted as in m/s)."""
+        if self.operating_contact_speed_mm_s is not None:
+            return OperatingSpeed(
+                operating_contact_speed=self.operating_contact_speed_mm_s / 1000.0
+            ).motor_rpm(gear_ratio, lever_arm)
+        return super().motor_rpm(gear_ratio, lever_arm)
+
+
 class ApplicationSection(OperatingSpeed):
-    """``[application]``: the description, the operating speed and per-region speeds."""
+    """``[application]``: the description, the operating speed, per-region speeds and the
+    contact points."""
 
     description: str = Field("", max_length=MAX_DESCRIPTION_CHARS)
     regions: dict[str, OperatingSpeed] = Field(default_factory=dict)
+    contact_points: dict[str, ContactPoint] = Field(default_factory=dict)
+
+    @field_validator("contact_points")
+    @classmethod
+    def _names(cls, value: dict[str, ContactPoint]) -> dict[str, ContactPoint]:
+        for name in value:
+            if not name.strip() or len(name) > MAX_CONTACT_NAME or not name.isprintable():
+                raise ValueError(f"contact point name {name[:60]!r} must be 1 to "
+                                 f"{MAX_CONTACT_NAME} printable characters")
+        return value
+
+    def points_of(self, key: str) -> list[str]:
+        """The names of the contact points on body region ``key``, in the file's order."""
+        return [name for name, point in self.contact_points.items() if point.body_region == key]
+
+    def point_motor_rpm(self, name: str, key: str, gear_ratio: float,
+                        lever_arm: float) -> float | None:
+        """[rpm] the operating motor speed of contact point ``name`` (its own, else the
+        region's, else the application's)."""
+        own = self.contact_points[name].motor_rpm(gear_ratio, lever_arm)
+        return own if own is not None else self.region_motor_rpm(key, gear_ratio, lever_arm)
 
     @field_validator("regions")
     @classmethod

@@ -350,7 +350,25 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
     )
     for name, entry in trials.items():  # every listed trial names a known actuator
         config.actuator_for(entry.actuator, f"{source}: [trials.{name!r}]")
+        _known_contact_point(config, name, entry, source)
     return config
+
+
+def _known_contact_point(config: CampaignConfig, name: str, entry: TrialEntry,
+                         source: str) -> None:
+    """A ``[trials]`` row's contact point is one of ``[application.contact_points]``, on the
+    row's body region."""
+    if entry.contact_point is None:
+        return
+    points = {} if config.application is None else config.application.contact_points
+    on_region = ", ".join(n for n, p in points.items() if p.body_region == entry.body_region)
+    point = points.get(entry.contact_point)
+    if point is None or point.body_region != entry.body_region:
+        where = "not in [application.contact_points]" if point is None else \
+            f"on {point.body_region}"
+        raise CampaignConfigError(
+            f"{source}: [trials.{name!r}] contact_point {entry.contact_point!r} is {where} "
+            f"(contact points on {entry.body_region}: {on_region or 'none'})")
 
 
 def _named_actuators(data: dict[str, Any], source: str) -> dict[str, ActuatorParams]:

@@ -195,6 +195,8 @@ class TrialEntry(StrictModel):
     pressure_map: str | None = None
     #: Name of the ``[actuators.NAME]`` the trial was run with (required with several).
     actuator: str | None = Field(None, max_length=MAX_ACTUATOR_NAME)
+    #: Name of the ``[application.contact_points.NAME]`` the trial tests.
+    contact_point: str | None = Field(None, max_length=80)
 
     @field_validator("body_region")
     @classmethod
@@ -219,6 +221,7 @@ class TrialEntry(StrictModel):
             peak_pressure=None if meta.peak_pressure is None else meta.peak_pressure / 1.0e4,
             pressure_map=meta.pressure_map,
             actuator=meta.actuator,
+            contact_point=meta.contact_point,
         )
 
     def to_meta(self, default_trial_id: str) -> TrialMeta:
@@ -235,4 +238,5 @@ class TrialEntry(StrictModel):
             peak_pressure=None if self.peak_pressure is None else self.peak_pressure * 1.0e4,
             pressure_map=self.pressure_map,
             actuator=self.actuator,
+            contact_point=self.contact_point,
         )

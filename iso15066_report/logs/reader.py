@@ -290,6 +290,7 @@ def decode_file(
     t, force_t, start = _seconds(decoded, origin, mapping.units.time)
     meta = _meta(path, record, config)
     conflict = row_conflicts(meta, config.trial_entry(path.name)) if record else ""
+    meta = assign_contact_point(path, meta, config)
     meta = dataclasses.replace(meta, actuator=actuator_name)  # the one it is analysed with
     if meta.start_time_ns is None and start is not None:  # the log has a wall-clock start
         meta = dataclasses.replace(meta, start_time_ns=start)
@@ -320,12 +321,14 @@ def decode_file(
 #: The ``[trials]`` fields a file's ``iso15066`` record also holds, compared when both give
 #: them (``actuator`` assigns a trial to an actuator and is compared by :func:`_choose_params`).
 _COMPARED = ("body_region", "speed_rpm", "repetition", "online_observer", "trial_id",
-             "start_time_ns", "contact_area", "location", "peak_pressure", "pressure_map")
+             "start_time_ns", "contact_area", "location", "peak_pressure", "pressure_map",
+             "contact_point")
 
 
 def row_conflicts(recorded: TrialMeta, row: TrialEntry | None) -> str:
     """The sentence naming every field a file's ``[trials]`` row sets to another value than
-    the file's own record (empty when they agree or there is no row): the trial is flagged,
+    the file's own record states (empty when they agree, the record states none, or there is
+    no row): the trial is flagged,
     never PASS, because which of the two is right is the lab's to say (issue 21)."""
     if row is None:
         return ""
@@ -333,11 +336,52 @@ def row_conflicts(recorded: TrialMeta, row: TrialEntry | None) -> str:
     differ = [f"{name.replace('_', ' ')}: [trials] row {getattr(listed, name)!r}, the file's "
               f"record {getattr(recorded, name)!r}"
               for name in _COMPARED if name in row.model_fields_set or name in ("body_region", "speed_rpm")
-              if getattr(listed, name) != getattr(recorded, name)]
+              # a value the record does not state, the row assigns (a contact point, ...)
+              if getattr(recorded, name) is not None
+              and getattr(listed, name) != getattr(recorded, name)]
     if not differ:
         return ""
     return ("the campaign.toml [trials] row contradicts the file's own record ("
             + "; ".join(differ) + "): which one describes the trial?")
+
+
+def assign_contact_point(path: Path, meta: TrialMeta, config: CampaignConfig) -> TrialMeta:
+    """``meta`` with its contact point (the ``[trials]`` row's, else the file record's, else
+    the region's only one) and the contact point's Table A.2 location when the trial names
+    none.
+
+    Raises
+    ------
+    LogFormatError
+        An unknown contact point, one on another body region, or a trial of a region with
+        several contact points that names none (naming the known ones).
+    """
+    application = config.application
+    points = {} if application is None else application.contact_points
+    if not points:
+        return meta
+    row = config.trial_entry(path.name)
+    name = row.contact_point if row is not None and row.contact_point else meta.contact_point
+    on_region = [n for n, p in points.items() if p.body_region == meta.body_region]
+    known = ", ".join(on_region) or "none"
+    if name is None:
+        if not on_region:
+            return meta  # a region without contact points: its implicit one
+        if len(on_region) > 1:
+            raise LogFormatError(
+                f"{path}: names no contact point, and its body region {meta.body_region} has "
+                f"several ({known}): give [trials.\"{path.name}\"] contact_point = \"NAME\"")
+        name = on_region[0]
+    if name not in points:
+        raise LogFormatError(f"{path}: names contact point {name!r}, not in campaign.toml "
+                             f"[application.contact_points] (on {meta.body_region}: {known})")
+    point = points[name]
+    if point.body_region != meta.body_region:
+        raise LogFormatError(
+            f"{path}: a {meta.body_region} trial names contact point {name!r}, which is on "
+            f"{point.body_region} (on {meta.body_region}: {known})")
+    location = meta.location if meta.location is not None else point.location
+    return dataclasses.replace(meta, contact_point=name, location=location)
 
 
 def _meta(path: Path, record: dict[str, str] | None, config: CampaignConfig) -> TrialMeta:

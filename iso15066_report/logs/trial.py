@@ -41,6 +41,9 @@ class TrialMeta:
         [Pa] peak pressure measured for the trial, when given without a map.
     pressure_map : str or None
         Pressure-map file of the trial (relative to the campaign folder), when named.
+    contact_point : str or None
+        Name of the application's contact point (``[application.contact_points.NAME]``)
+        the trial tests; None: its (actuator, body region) is the implicit contact point.
     actuator : str or None
         Name of the actuator (``[actuators.NAME]``): in a file's record the one it was
         recorded with; on a trial the reader returns, the one it is analysed with (None: the
@@ -60,6 +63,7 @@ class TrialMeta:
     peak_pressure: float | None = None
     pressure_map: str | None = None
     actuator: str | None = None
+    contact_point: str | None = None
 
 
 @dataclass(frozen=True, eq=False)

@@ -141,6 +141,9 @@ class RegionResult(_Serialisable):
     campaign_kind: CampaignKind = "characterisation"
     campaign_kind_reason: str = ""
     validation: ValidationResult | None = None
+    #: The application's contact point this result is about (``[application.contact_points]``;
+    #: ``name`` then ends with it); None: the implicit one of (actuator, body region).
+    contact_point: str | None = None
 
     def fit(self, model: ModelName) -> ForceSpeedFit:
         """The fit of one model (``"intercept"`` or ``"origin"``)."""

@@ -309,6 +309,9 @@ class TrialResult(_Serialisable):
     #: False for a device-only trial (force and pressure, no control log): the observers,
     #: the free-motion check and the clock alignment are not assessed (issue 21).
     motor_signals: bool = True
+    #: The application's contact point the trial tests (None: the implicit one of its
+    #: actuator and body region), issue 21.
+    contact_point: str | None = None
     #: Name of the actuator (``[actuators.NAME]``) the trial was analysed with; None for the
     #: campaign's single unnamed ``[actuator]``.
     actuator: str | None = None

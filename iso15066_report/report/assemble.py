@@ -21,6 +21,7 @@ from .plan_view import plan_view
 from .max_speed_view import basis_words, max_speed_notes, max_speed_rows
 from .observer_view import observer_setting_rows
 from .method_view import coverage_line, device_rows, method_rows, rule_rows
+from .workflow_view import workflow_rows
 from .region_view import region_view
 from .speed_words import (
     PROVISIONAL_LEGEND,
@@ -182,32 +183,7 @@ def application_rows(analysis: Analysis) -> tuple[Row, ...]:
     if unset:
         rows.append(("Operating speed not given for", ", ".join(unset)
                      + " (characterised, not validated)"))
-    return tuple(rows) + campaign_kind_rows(analysis) + motor_signal_rows(analysis)
-
-
-def motor_signal_rows(analysis: Analysis) -> tuple[Row, ...]:
-    """Said once (issue 21): device-only trials (the measuring device's force and pressure,
-    no control log) have their verdict, but no observer comparison, free-motion check or
-    clock alignment."""
-    device_only = [t for t in analysis.trials if not t.motor_signals]
-    if not device_only:
-        return ()
-    share = ("every trial records" if len(device_only) == len(analysis.trials) else
-             f"{len(device_only)} of {len(analysis.trials)} trials record")
-    return (("Observer comparison, free-motion check, clock alignment",
-             f"not assessed: no motor signals ({share} only the measuring device's "
-             "force and pressure; the verdict stands on them)"),)
-
-
-def campaign_kind_rows(analysis: Analysis) -> tuple[Row, ...]:
-    """Each validated region's result with its statistical margin (issue 21); in a mixed
-    campaign also why each other region is a characterisation."""
-    assessed = [r for r in analysis.regions if r.verdict != "NOT ASSESSED"]
-    if not any(r.validation is not None for r in assessed):
-        return ()
-    return tuple((f"Validation, {r.name}", r.validation.reason) if r.validation is not None
-                 else (f"Characterisation, {r.name}", r.campaign_kind_reason)
-                 for r in assessed)
+    return tuple(rows) + workflow_rows(analysis)
 
 
 def _overall_statement(analysis: Analysis) -> str:

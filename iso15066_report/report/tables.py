@@ -95,16 +95,31 @@ def _with_actuator(analysis: Analysis, columns: Sequence[str], rows: list[list[A
     return _csv_text((*columns, "actuator"), [row + [name] for row, name in zip(rows, names)])
 
 
+def _with_contact_point(analysis: Analysis, columns: Sequence[str], rows: list[list[Any]],
+                        names: Sequence[str | None], points: Sequence[str | None]) -> str:
+    """:func:`_with_actuator`'s CSV text, then a last ``contact_point`` column when the
+    application names contact points (issue 21: every table speaks of them)."""
+    if not any(r.contact_point for r in analysis.regions):
+        return _with_actuator(analysis, columns, rows, names)
+    rows = [row + [point] for row, point in zip(rows, points)]
+    if not analysis.actuators:
+        return _csv_text((*columns, "contact_point"), rows)
+    return _csv_text((*columns, "contact_point", "actuator"),
+                     [row + [name] for row, name in zip(rows, names)])
+
+
 def impacts_csv(analysis: Analysis) -> str:
     """One row per impact of every analysed trial (trials without impact get one empty row)."""
     rows = []
     names: list[str | None] = []
+    points: list[str | None] = []
     for trial in analysis.trials:
         head = [trial.trial_id, trial.source_file, trial.body_region, trial.speed_rpm,
                 trial.repetition]
         if not trial.impacts:
             rows.append(head + [None] * (len(IMPACT_COLUMNS) - len(head)))
             names.append(trial.actuator)
+            points.append(trial.contact_point)
             continue
         for impact in trial.impacts:
             metrics = {m.observer: m for m in impact.observers}
@@ -135,7 +150,8 @@ def impacts_csv(analysis: Analysis) -> str:
             row.append(impact.raw_peak_force)
             rows.append(row)
             names.append(trial.actuator)
-    return _with_actuator(analysis, IMPACT_COLUMNS, rows, names)
+            points.append(trial.contact_point)
+    return _with_contact_point(analysis, IMPACT_COLUMNS, rows, names, points)
 
 
 def _model_cells(fit: ForceSpeedFit | None) -> list[Any]:
@@ -158,6 +174,7 @@ def regions_csv(analysis: Analysis) -> str:
     settings = analysis.parameters.settings
     rows: list[list[Any]] = []
     names: list[str | None] = []
+    points: list[str | None] = []
     for key, table in iso.BODY_REGIONS.items():
         of_key = [r for r in analysis.regions if r.key == key]  # one per actuator
         if not of_key:
@@ -166,11 +183,13 @@ def regions_csv(analysis: Analysis) -> str:
                         + [table.transient_contact_advised_against]
                         + [None] * (len(REGION_COLUMNS) - 18))
             names.append(None)
+            points.append(None)
             continue
         for r in of_key:
             rows.append(_region_row(analysis, r))
             names.append(r.actuator)
-    return _with_actuator(analysis, REGION_COLUMNS, rows, names)
+            points.append(r.contact_point)
+    return _with_contact_point(analysis, REGION_COLUMNS, rows, names, points)
 
 
 def _region_row(analysis: Analysis, r: RegionResult) -> list[Any]:
