@@ -24,7 +24,9 @@ from pydantic import TypeAdapter, ValidationError
 #: ``PlannedPoint.purpose`` "missing", ``RegionPlan.actuator``). 6: lab workflow (issue 21):
 #: ``DeviceInfo.force_uncertainty_reason``, ``RegionResult.campaign_kind``,
 #: ``campaign_kind_reason`` and ``validation`` (:class:`ValidationResult`), the region verdict
-#: "INCOMPLETE", ``AnalysisSettings.validation_rule``.
+#: "INCOMPLETE", ``AnalysisSettings.validation_rule``, ``TrialResult.motor_signals``, the
+#: ``contact_point`` of ``RegionResult`` and ``TrialResult``, ``RegionPlan.status``
+#: "validation".
 SCHEMA_VERSION = 6
 
 
