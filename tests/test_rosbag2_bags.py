@@ -189,3 +189,16 @@ def test_validation_campaign_of_sqlite3_bags_passes_each_contact_point(tmp_path,
         assert region.validation.repetitions == 3 and region.validation.bound is not None
         assert region.validation.margin > 0  # the bound is under L - U
     assert all(t.motor_signals is motor for t in analysis.trials)
+
+
+def test_fleet_inputs_hash_covers_the_bags_files(tmp_path) -> None:
+    """A fleet reruns a campaign whose bag changed (a stale verdict otherwise)."""
+    from iso15066_report.fleet.runner import inputs_sha256
+
+    folder = bag_campaign(tmp_path / "c", stems("chest", (2450,))[:1], "mcap")
+    before = inputs_sha256(folder, {})
+    storage = folder / "chest_02450rpm_r1" / "chest_02450rpm_r1.mcap"
+    data = bytearray(storage.read_bytes())
+    data[len(data) // 2] ^= 0x01  # one bit of the recording
+    storage.write_bytes(bytes(data))
+    assert inputs_sha256(folder, {}) != before

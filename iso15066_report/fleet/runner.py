@@ -32,6 +32,7 @@ from typing import Callable, Sequence
 
 from .. import __version__
 from ..errors import CampaignConfigError, ReportError
+from ..logs.rosbag2_bag import bag_sha256, is_bag_folder
 
 STATE_FILE = "fleet-inputs.json"
 """In each campaign's output folder: the SHA-256 of its inputs when its report was written."""
@@ -105,7 +106,8 @@ def campaign_id(folder: Path) -> str:
 
 
 def inputs_sha256(folder: Path, options: dict[str, object]) -> str:
-    """SHA-256 over every file of the campaign folder (name and content, not subfolders),
+    """SHA-256 over every file of the campaign folder (name and content, not subfolders
+    other than rosbag2 bags, hashed as :func:`~iso15066_report.logs.rosbag2_bag.bag_sha256`),
     the analysis ``options`` and the package version: what decides whether a rerun is needed."""
     digest = hashlib.sha256()
     digest.update(json.dumps({"options": options, "version": __version__}, sort_keys=True).encode())
@@ -115,6 +117,8 @@ def inputs_sha256(folder: Path, options: dict[str, object]) -> str:
             while block := stream.read(1 << 20):
                 file_hash.update(block)
         digest.update(f"{path.name}\0{file_hash.hexdigest()}\n".encode())
+    for bag in sorted(p for p in Path(folder).iterdir() if is_bag_folder(p)):  # a trial each
+        digest.update(f"{bag.name}/\0{bag_sha256(bag)}\n".encode())
     return digest.hexdigest()
 
 
