@@ -213,7 +213,8 @@ def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repeti
             repetitions=repetitions, confirmation_repetitions=confirmation_repetitions)
         return missing_first(analysis, region, later, confirmation_repetitions)
     if region.validation is not None:
-        return validation_plan(analysis, region)
+        limit, limit_name = speed_limit(region)
+        return validation_plan(region, limit, limit_name, force_uncertainty(analysis, limit))
     alpha, coverage, confidence = levels(analysis)
     limit, limit_name = speed_limit(region)
     x, y = fit_points(analysis, region)

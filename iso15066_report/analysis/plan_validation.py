@@ -3,20 +3,19 @@ sweep, only the repetitions it lacks (:func:`validation_plan`, called by :mod:`.
 
 from __future__ import annotations
 
-from ..record import Analysis, PlannedPoint, RegionPlan, RegionResult
+from ..record import PlannedPoint, RegionPlan, RegionResult
 from .validation import MIN_VALIDATION_REPETITIONS
 
 
-def validation_plan(analysis: Analysis, region: RegionResult) -> RegionPlan:
+def validation_plan(region: RegionResult, limit: float, limit_name: str,
+                    force_uncertainty: float) -> RegionPlan:
     """A validated contact point's next tests: none when it passes with margin; the missing
     repetitions at the operating speed when it has fewer than 3; 3 more there when the
     tolerance bound of its peaks is above the limit (a small margin). Never a speed sweep:
-    the application runs at its operating speed."""
-    from . import plan  # the limit and U the other regions' plans use
-
+    the application runs at its operating speed. ``limit`` [N], its name and the device's
+    ``force_uncertainty`` U [N] are the ones the other regions' plans use (:mod:`.plan`)."""
     found = region.validation
     assert found is not None
-    limit, limit_name = plan.speed_limit(region)
     needed = max(0, MIN_VALIDATION_REPETITIONS - found.repetitions)
     if not needed and found.small_margin and found.verdict == "PASS":
         needed = MIN_VALIDATION_REPETITIONS
@@ -31,7 +30,7 @@ def validation_plan(analysis: Analysis, region: RegionResult) -> RegionPlan:
         bracketed=False, bracket_note="validated at the operating speed: no speed sweep",
         expected_bound_speed_rpm=None, window_rpm=(), confirmation_speed_rpm=found.speed_rpm,
         confirmation_basis="the application's operating speed",
-        force_uncertainty=plan.force_uncertainty(analysis, limit),
+        force_uncertainty=force_uncertainty,
         confirmation_pass_probability=None, points=points,
         note=("nothing to add: every repetition passes with margin" if not needed else why),
         actuator=region.actuator)
