@@ -55,8 +55,9 @@ def not_determined_words(analysis: Analysis, overall: OverallResult | None = Non
     validated = [r.name for r in regions if r.verdict != "NOT ASSESSED"
                  and r.campaign_kind == "validation"]
     if validated:
-        return (f"not determined: {', '.join(validated)} validated at the operating speed "
-                "(repetitions there, no speed sweep); a permissible speed needs a speed sweep")
+        return (f"not determined: {', '.join(validated)} measured at the operating speed only "
+                "(a validation by repetitions there, no speed sweep); a permissible speed "
+                "needs a speed sweep")
     return f"not determined ({overall.status})"
 
 
