@@ -37,8 +37,9 @@ def metadata_record(
     controller: ControllerParams | None = None,
 ) -> dict[str, str]:
     """The ``iso15066`` metadata of a trial (sorted keys, so the bytes are deterministic)."""
+    # an unnamed actuator, an implicit contact point: no key (older files stay byte-equal)
     record = {name: _to_text(getattr(meta, name)) for name in _META_FIELDS
-              if name != "actuator" or meta.actuator is not None}  # an unnamed one: no key
+              if name not in ("actuator", "contact_point") or getattr(meta, name) is not None}
     record["time_origin_ns"] = str(int(time_origin_ns))
     record["format_version"] = FORMAT_VERSION
     for prefix, params in (("actuator", actuator), ("controller", controller)):
