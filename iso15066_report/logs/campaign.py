@@ -457,7 +457,8 @@ def campaign_toml_text(config: CampaignConfig) -> str:
         "validation": config.validation.model_dump(),
         **({"device": config.device.model_dump()} if config.device != DeviceSection() else {}),
         **({"contact": config.contact.model_dump()} if config.contact is not None else {}),
-        **({"application": config.application.model_dump()}
+        **({"application": config.application.model_dump(
+            exclude=None if config.application.contact_points else {"contact_points"})}
            if config.application is not None else {}),
         # force_field replaces force_axis (giving both is an error)
         "mapping": config.mapping.model_dump(
