@@ -133,6 +133,7 @@ def speed_not_determined_blockers(regions: Sequence[RegionResult]) -> tuple[Bloc
 
     >>> from iso15066_report.record import SpeedBound
     >>> region = type("R", (), {"name": "Chest", "verdict": "PASS",
+    ...     "campaign_kind": "characterisation",
     ...     "permissible_speed": SpeedBound("insufficient data", None, "2 distinct speeds")})
     >>> speed_not_determined_blockers([region])[0].message
     'maximum permissible speed not determined for Chest: insufficient data (2 distinct speeds)'
