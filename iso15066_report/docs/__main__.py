@@ -1,9 +1,13 @@
-"""``python3 -m iso15066_report.docs``: regenerate ``docs/campaign-toml.md`` from the code."""
+"""``python3 -m iso15066_report.docs``: regenerate ``docs/campaign-toml.md`` and
+``docs/metrics-json.md`` from the code."""
 
 from pathlib import Path
 
+from .metrics_page import metrics_markdown
 from .reference import reference_markdown
 
-target = Path(__file__).resolve().parents[2] / "docs" / "campaign-toml.md"
-target.write_text(reference_markdown() + "\n", encoding="utf-8")
-print(target)
+docs = Path(__file__).resolve().parents[2] / "docs"
+for name, text in (("campaign-toml.md", reference_markdown()),
+                   ("metrics-json.md", metrics_markdown())):
+    (docs / name).write_text(text + "\n", encoding="utf-8")
+    print(docs / name)

@@ -38,11 +38,35 @@ class KeyDoc:
     default: str
     allowed: str
     meaning: str
+    #: The unit the key's description states (``[N]``), its name (``_N``), or "".
+    stated_unit: str = ""
+    #: The unit of its physical range in :mod:`..logs.ranges`, or "".
+    range_unit: str = ""
 
 
-def _attribute_comments(cls: type) -> dict[str, str]:
-    """``#:`` comments directly above each ``name: type`` line of ``cls`` and its bases."""
-    out: dict[str, str] = {}
+#: Units a key's name ends with (``force_uncertainty_N``, ``cell_size_mm``, ...).
+NAME_UNITS = {"_N_per_cm2": "N/cm^2", "_N_per_mm": "N/mm", "_percent": "%", "_N": "N",
+              "_hz": "Hz", "_mm": "mm", "_cm2": "cm^2", "_rpm": "rpm", "_ns": "ns"}
+
+#: The quantity each unit measures: the reference lists, per quantity, which keys use which
+#: unit (where campaign.toml mixes units, a reader sees it in one table).
+QUANTITIES = {
+    "N": "force", "N/cm^2": "pressure", "m^2": "area", "cm^2": "area", "m": "length",
+    "mm": "length", "rpm": "speed (motor)", "m/s": "speed (contact point)",
+    "mm/s": "speed (contact point)", "Hz": "frequency", "s": "duration", "ns": "point in time",
+    "kg m^2": "moment of inertia", "N m": "torque", "N m/A": "torque constant",
+    "N m s/rad": "rotational damping", "N m/rad": "rotational stiffness",
+    "N/mm": "spring rate", "1/s": "Luenberger gain l1", "1/s^2": "Luenberger gain l2",
+    "rad/s^3": "HOSM gain", "%": "fraction of the reading", "kg": "mass",
+}
+
+
+def _attribute_comments(cls: type) -> tuple[dict[str, str], dict[str, str]]:
+    """``#:`` comments of ``cls`` and its bases: (directly above a ``name: type`` line, and
+    shared: a comment above a block of fields, consecutive lines without a blank one between,
+    also describes the block's later fields, e.g. ``tested_by``, ``tested_date``, ...)."""
+    direct: dict[str, str] = {}
+    shared: dict[str, str] = {}
     for klass in reversed(cls.__mro__):
         if klass.__module__ in ("builtins", "pydantic.main") or klass is BaseModel:
             continue
@@ -51,6 +75,7 @@ def _attribute_comments(cls: type) -> dict[str, str]:
         except (OSError, TypeError):
             continue
         pending: list[str] = []
+        group = ""
         for line in lines:
             text = line.strip()
             if text.startswith("#:"):
@@ -58,29 +83,41 @@ def _attribute_comments(cls: type) -> dict[str, str]:
                 continue
             match = re.match(r"^([A-Za-z_][A-Za-z0-9_]*)\s*:", text)
             if match and pending:
-                out[match.group(1)] = " ".join(pending)
+                group = direct[match.group(1)] = " ".join(pending)
+            elif match and group:
+                shared[match.group(1)] = group
+            elif not text:
+                group = ""
             pending = []
-    return out
+    return direct, shared
 
 
 def _docstring_attributes(cls: type) -> dict[str, str]:
-    """The numpy-style ``Attributes`` section of ``cls``'s docstring: name -> text."""
+    """The numpy-style ``Attributes`` section of ``cls``'s docstring: name -> text.
+
+    An entry of several names (``l1, l2 : float``) whose text starts with one bracketed unit
+    per name (``[1/s], [1/s^2] gains``) gives each name its own unit.
+    """
     doc = inspect.getdoc(cls) or ""
     if "Attributes\n" not in doc:
         return {}
     body = doc.split("Attributes\n", 1)[1].split("\n", 1)[1]  # skip the ---- line
-    out: dict[str, str] = {}
-    names: list[str] = []
+    entries: list[tuple[list[str], str]] = []
     for line in body.splitlines():
         if line and not line.startswith(" "):
             if re.match(r"^[A-Z][a-z]+\n?$", line) or line.startswith("---"):
                 break
-            names = [n.strip() for n in line.split(":", 1)[0].split(",")]
-            for name in names:
-                out[name] = ""
-        elif line.strip() and names:
-            for name in names:
-                out[name] = (out[name] + " " + line.strip()).strip()
+            entries.append(([n.strip() for n in line.split(":", 1)[0].split(",")], ""))
+        elif line.strip() and entries:
+            names, text = entries[-1]
+            entries[-1] = (names, (text + " " + line.strip()).strip())
+    out: dict[str, str] = {}
+    for names, text in entries:
+        units = re.match(r"^((?:\[[^\]]+\],\s*)+\[[^\]]+\])\s*", text)
+        found = re.findall(r"\[([^\]]+)\]", units.group(1)) if units else []
+        for index, name in enumerate(names):
+            out[name] = f"[{found[index]}] {text[units.end():]}" \
+                if units and len(found) == len(names) else text
     return out
 
 
@@ -145,31 +182,115 @@ def _fields(cls: type) -> list[tuple[str, Any, Any, list[Any]]]:
     return [(f.name, hints[f.name], f.default, []) for f in dataclasses.fields(cls)]
 
 
-def section_keys(section: str, cls: type) -> list[KeyDoc]:
-    """Every key of ``[section]`` validated by ``cls``, documented."""
-    comments = {**_docstring_attributes(cls), **_attribute_comments(cls)}
+def _stated_unit(name: str, text: str) -> tuple[str, str]:
+    """(unit, meaning) from a description ``[unit] text`` or, failing that, the key's name.
+    ``[rad/s^3, load side] text``: the unit, then a qualifier kept in the meaning."""
+    found = _UNIT.match(text)
+    if found:
+        unit, meaning = found.group(1), text[found.end():]
+        if ", " in unit:
+            unit, qualifier = unit.split(", ", 1)
+            meaning = f"({qualifier}) {meaning}"
+        return ("" if unit == "-" else unit), meaning
+    for suffix, unit in NAME_UNITS.items():
+        if name.endswith(suffix):
+            return unit, text
+    return "", text
+
+
+def _loader_key_comments() -> dict[str, str]:
+    """Keys the loader accepts beyond a parameter dataclass's fields, documented where
+    :mod:`..logs.campaign` names them: a ``#:`` comment above ``NAME = "key"``."""
+    from ..logs import campaign as loader
+
+    out: dict[str, str] = {}
+    pending: list[str] = []
+    for line in inspect.getsource(loader).splitlines():
+        if line.startswith("#:"):
+            pending.append(line[2:].strip())
+            continue
+        match = re.match(r'^[A-Z_]+ = "([a-z_]+)"$', line)
+        if match and pending:
+            out[match.group(1)] = " ".join(pending)
+        pending = []
+    return out
+
+
+def param_section(section: str, params: type) -> type:
+    """The model the loader validates ``[section]`` with (``actuator``, ``controller``,
+    ``observer``: built from ``params``, possibly with keys of its own), else ``params``."""
+    from ..logs import campaign as loader
+
+    return getattr(loader, "_PARAM_SECTIONS", {}).get(section, params)
+
+
+def _params_of(section: str, cls: type) -> type | None:
+    """The parameter dataclass a loader model of ``[section]`` is built from (None: ``cls``
+    is documented by itself)."""
+    from ..actuator.model import ActuatorParams, ControllerParams
+    from ..observers.estimators import ObserverParams
+
+    params = {"actuator": ActuatorParams, "controller": ControllerParams,
+              "observer": ObserverParams}.get(section.split(".")[0])
+    return params if params is not None and params is not cls else None
+
+
+def section_keys(section: str, cls: type, described_by: type | None = None) -> list[KeyDoc]:
+    """Every key of ``[section]`` validated by ``cls``, documented (by ``cls`` and
+    ``described_by``, the dataclass a loader model is built from). The unit column is the
+    range's unit where :mod:`..logs.ranges` bounds the key (what the loader enforces), else
+    the one the description or the name states."""
+    described_by = described_by or _params_of(section, cls)
+    documented: dict[str, str] = {}
+    classes = [*reversed(cls.__mro__), *((described_by,) if described_by else ())]
+    for klass in classes:  # a base's Attributes, then the class's own
+        if klass.__module__ not in ("builtins", "pydantic.main") and klass is not BaseModel:
+            documented.update({k: v for k, v in _docstring_attributes(klass).items() if v})
+    direct, shared = _attribute_comments(described_by or cls)
+    comments = {**_loader_key_comments(), **shared, **documented, **direct}
     range_section = section.split(".")[0].replace("actuators", "actuator")
     out = []
     for name, annotation, default, metadata in _fields(cls):
         if name.startswith("_"):
             continue
-        meaning = comments.get(name, "")
-        unit = ""
-        found = _UNIT.match(meaning)
-        if found:
-            unit, meaning = found.group(1), meaning[found.end():]
+        stated, meaning = _stated_unit(name, comments.get(name, ""))
         allowed = _constraint_text(metadata)
         limit = RANGES.get(f"{range_section}.{name}")
+        range_unit = ""
         if limit is not None:
             allowed = limit.text()
-            unit = unit or ("" if limit.unit == "-" else limit.unit)
+            range_unit = "" if limit.unit == "-" else limit.unit
             meaning = f"{meaning} Range: {limit.reason}." if meaning else f"Range: {limit.reason}."
-        if unit == "-":
-            unit = ""
         default_text = default if default == "(required)" else _default_text(default)
-        out.append(KeyDoc(name, _kind(annotation), unit, default_text, allowed,
-                          meaning.strip()))
+        out.append(KeyDoc(name, _kind(annotation), range_unit or stated, default_text, allowed,
+                          meaning.strip(), stated, range_unit))
     return out
+
+
+def units_by_quantity() -> dict[str, dict[str, list[str]]]:
+    """quantity -> unit -> the keys (``[section] key``) given in it, over the whole file."""
+    out: dict[str, dict[str, list[str]]] = {}
+    for header, cls, _ in _sections():
+        for key in section_keys(header, cls):
+            if key.unit:
+                quantity = QUANTITIES.get(key.unit, f"unclassified unit {key.unit}")
+                out.setdefault(quantity, {}).setdefault(key.unit, []).append(
+                    f"[{header}] {key.key}")
+    return dict(sorted(out.items()))
+
+
+def _units_table() -> list[str]:
+    lines = ["## Units", "",
+             "The unit of every quantity in this file, and the keys given in it. Where a "
+             "quantity has more than one unit, the key's name or its row above says which "
+             "(the file mixes them today; the keys are kept so existing campaigns still load).",
+             "", "| quantity | unit | keys |", "|---|---|---|"]
+    for quantity, units in units_by_quantity().items():
+        mixed = " (mixed)" if len(units) > 1 else ""
+        for unit, keys in units.items():
+            lines.append(f"| {quantity}{mixed} | {unit} | " + ", ".join(
+                f"`{k}`" for k in keys) + " |")
+    return lines + [""]
 
 
 def _sections() -> list[tuple[str, type, str]]:
@@ -189,11 +310,11 @@ def _sections() -> list[tuple[str, type, str]]:
     nested = _nested_models(application.ApplicationSection, "application")
     out += nested
     out += [
-        ("actuator", ActuatorParams, "One actuator's parameters, SI units (defaults: the "
+        ("actuator", param_section("actuator", ActuatorParams), "One actuator's parameters, SI units (defaults: the "
          "source paper's Table 2). With several actuators, one `[actuators.NAME]` table each, "
          "the same keys."),
-        ("controller", ControllerParams, "The impedance controller (source paper Eq. 21)."),
-        ("observer", ObserverParams, "The two observers' gains and low-pass, re-run offline."),
+        ("controller", param_section("controller", ControllerParams), "The impedance controller (source paper Eq. 21)."),
+        ("observer", param_section("observer", ObserverParams), "The two observers' gains and low-pass, re-run offline."),
         ("analysis", cs.AnalysisSettings, "Settings of the analysis and of the verdict."),
         ("validation", cs.ValidationSettings, "Limits used when a trial file is validated and "
          "its two clocks aligned."),
@@ -205,6 +326,23 @@ def _sections() -> list[tuple[str, type, str]]:
     out += _nested_models(mapping.Mapping, "mapping")
     out.append(('trials."FILE"', cs.TrialEntry, "One table per trial file (or bag folder) "
                 "that carries no metadata record of its own."))
+    return out + _other_sections({h.split(".")[0].split('"')[0] for h, _, _ in out})
+
+
+def _other_sections(listed: set[str]) -> list[tuple[str, type, str]]:
+    """Sections :class:`~..logs.campaign.CampaignConfig` holds that the list above does not
+    name yet (a section added to the loader is documented at once), with their sub-tables."""
+    from ..logs.campaign import CampaignConfig
+
+    out: list[tuple[str, type, str]] = []
+    for name, hint in typing.get_type_hints(CampaignConfig).items():
+        model = next((a for a in (hint, *typing.get_args(hint)) if isinstance(a, type)
+                      and issubclass(a, BaseModel)), None)
+        if name in listed or model is None:
+            continue
+        purpose = (inspect.getdoc(model) or "").split("\n\n")[0].replace("\n", " ")
+        out.append((name, model, purpose))
+        out += _nested_models(model, name)
     return out
 
 
@@ -225,6 +363,9 @@ def _nested_models(cls: type[BaseModel], section: str) -> list[tuple[str, type, 
 
 
 def _cell(text: str) -> str:
+    """``text`` in one Markdown table cell: Sphinx roles and ````literals```` as code."""
+    text = re.sub(r":[a-z]+:`~?\.*([^`]+)`", r"`\1`", text)
+    text = re.sub(r"``([^`]+)``", r"`\1`", text)
     return text.replace("|", "\\|").replace("\n", " ")
 
 
@@ -236,9 +377,10 @@ def reference_markdown() -> str:
         "Generated from the code by `python3 -m iso15066_report.docs`; do not edit by hand "
         "(a test fails when this page is stale). Every section is optional; an unknown key "
         "is an error naming the key. Numbers must be finite TOML numbers inside the range "
-        "shown (a bracket includes the bound, a parenthesis excludes it). Units: SI inside "
-        "the analysis; a key whose unit is not SI says it in its name (`speed_rpm`, "
-        "`force_uncertainty_N`, `cell_size_mm`).",
+        "shown (a bracket includes the bound, a parenthesis excludes it). Each key's unit is "
+        "in its row; the [Units](#units) table at the end lists every quantity with its unit "
+        "and shows where the file mixes units (pressure in N/cm^2 but `contact_area` in m^2, "
+        "`[contact]` areas in cm^2).",
         "",
     ]
     for header, cls, purpose in _sections():
@@ -250,4 +392,5 @@ def reference_markdown() -> str:
                 f"`{key.key}`", key.kind, key.unit, key.default, key.allowed,
                 key.meaning)) + " |")
         lines.append("")
-    return "\n".join(lines)
+    lines += _units_table()
+    return "\n".join(lines).rstrip("\n")

@@ -29,7 +29,16 @@ MAX_DESCRIPTION_CHARS = 2000
 
 
 class OperatingSpeed(StrictModel):
-    """One operating speed: motor rpm or contact-point m/s (not both)."""
+    """One operating speed: motor rpm or contact-point m/s (not both).
+
+    Attributes
+    ----------
+    operating_speed_rpm : float
+        [rpm] the motor speed at which the application runs, the speed the verdict validates.
+    operating_contact_speed : float
+        [m/s] the speed of the contact point instead (converted to motor rpm with the
+        actuator's gear ratio and lever arm).
+    """
 
     operating_speed_rpm: float | None = Field(None, gt=0.0, le=1e6, allow_inf_nan=False)
     operating_contact_speed: float | None = Field(None, gt=0.0, le=100.0, allow_inf_nan=False)
@@ -106,7 +115,11 @@ class ApplicationSection(OperatingSpeed):
     """``[application]``: the description, the operating speed, per-region speeds and the
     contact points."""
 
+    #: The application in words (the cell, the task, who can be touched where), printed on
+    #: the title page.
     description: str = Field("", max_length=MAX_DESCRIPTION_CHARS)
+    #: ``[application.regions.NAME]``: an operating speed per body region where it differs
+    #: from the section's.
     regions: dict[str, OperatingSpeed] = Field(default_factory=dict)
     contact_points: dict[str, ContactPoint] = Field(default_factory=dict)
 

@@ -26,7 +26,25 @@ def _bounded(section: str, key: str, default: Any) -> Any:
 
 class CampaignInfo(StrictModel):
     """Who ran the campaign, where, with which measurement device (free text, bounded length:
-    a 10,000-character word made the PDF layout take minutes)."""
+    a 10,000-character word made the PDF layout take minutes).
+
+    Attributes
+    ----------
+    id : str
+        The campaign's identifier, printed on the title page; ``fleet`` names the campaign's
+        report folder after it.
+    device : str
+        The measuring device in words (its serial and calibration belong in ``[device]``).
+    operator : str
+        Who ran the tests.
+    site : str
+        Where: the lab, the cell, the rig.
+    date : str
+        The date as the lab writes it, printed as given beside the date read from the
+        recordings (the report never takes the date from the computer's clock).
+    notes : str
+        Free text printed with the campaign's details.
+    """
 
     id: str = Field("campaign", max_length=MAX_TEXT_CHARS)
     device: str = Field("", max_length=MAX_TEXT_CHARS)
@@ -38,7 +56,24 @@ class CampaignInfo(StrictModel):
 
 class AnalysisSettings(StrictModel):
     """Settings of the analysis (impact threshold of DESIGN.md "Metrics", band level), each
-    bounded where a value would change what the check means (:mod:`.ranges`)."""
+    bounded where a value would change what the check means (:mod:`.ranges`).
+
+    Attributes
+    ----------
+    force_threshold_fraction : float
+        [-] an impact begins and ends where the force crosses this fraction of the trial's
+        peak force.
+    noise_multiple : float
+        [-] ... and that threshold is at least this many standard deviations of the device's
+        noise before contact.
+    alpha : float
+        [-] 1 - alpha is the level of the two-sided confidence and prediction bands and of the
+        lack-of-fit test (0.1: 90 %, the source paper's).
+    force_filter_order : int
+        [-] order of the Butterworth force filter (default 2 when a filter is chosen).
+    force_filter_cutoff_hz : float
+        [Hz] its cut-off frequency (-6 dB, forward and backward).
+    """
 
     force_threshold_fraction: float = _bounded("analysis", "force_threshold_fraction", 0.05)
     noise_multiple: float = _bounded("analysis", "noise_multiple", 3.0)
@@ -71,6 +106,31 @@ class DeviceSection(StrictModel):
 
     Expanded uncertainties U (k = 2) are given either absolute or as a percentage of the
     reading, not both; spring rates [N/mm] and pads are per body region (keys or aliases).
+
+    Attributes
+    ----------
+    name : str
+        The measuring device's make and model.
+    serial : str
+        Its serial number.
+    calibration_date : str
+        The date of its last calibration.
+    certificate : str
+        The calibration certificate's number or reference.
+    force_uncertainty_N : float
+        [N] expanded uncertainty U (k = 2) of a force reading: the guard band of guarded
+        acceptance (a force passes when value + U <= limit).
+    force_uncertainty_percent : float
+        [%] the same U as a percentage of each force reading (instead of the value in N).
+    pressure_uncertainty_N_per_cm2 : float
+        [N/cm^2] expanded uncertainty U (k = 2) of a pressure reading.
+    pressure_uncertainty_percent : float
+        [%] the same as a percentage of each pressure reading.
+    spring_rate_N_per_mm : dict
+        [N/mm] the device's spring rate per body region (``chest = 25.0``), compared with the
+        region's spring constant K of ISO/TS 15066 Table A.3: more than 10 % off is flagged.
+    pad : dict
+        The damping pad (material, Shore hardness) used per body region, printed in the report.
     """
 
     name: str = ""
@@ -178,7 +238,29 @@ class ValidationSettings(StrictModel):
 
 
 class TrialEntry(StrictModel):
-    """One row of the ``[trials]`` table: the metadata of one trial file."""
+    """One row of the ``[trials]`` table: the metadata of one trial file.
+
+    Attributes
+    ----------
+    body_region : str
+        The ISO/TS 15066 body region the trial tested: its key (``chest``), printed name or
+        alias.
+    speed_rpm : float
+        [rpm] the commanded motor speed of the trial.
+    repetition : int
+        [-] which repetition at this region and speed (1, 2, 3, ...).
+    online_observer : str
+        The observer that ran in the robot's controller during the trial (the report compares
+        both offline either way).
+    trial_id : str
+        The trial's name in the report (default: the file name without its ending).
+    start_time_ns : int
+        [ns] when the recording started, nanoseconds since 1970-01-01 UTC: the report's
+        campaign date comes from these.
+    contact_area : float
+        [m^2] contact area of the impactor: pressure = peak force / area when the trial has
+        neither a pressure map nor a ``peak_pressure``.
+    """
 
     body_region: str
     speed_rpm: float = Field(**RANGES["trials.speed_rpm"].constraints())

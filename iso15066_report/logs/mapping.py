@@ -51,7 +51,27 @@ class StrictModel(BaseModel):
 
 
 class Columns(StrictModel):
-    """Field (JSON) or column (CSV) names of each signal."""
+    """Field (JSON) or column (CSV) names of each signal.
+
+    Attributes
+    ----------
+    time : str
+        Time of the control loop's samples.
+    motor_position : str
+        The motor encoder angle.
+    motor_torque : str
+        The motor torque (or the motor current, with ``[mapping.units] motor_torque = "A"``).
+    motor_velocity : str
+        The motor speed (optional: differentiated from the angle when absent).
+    load_position : str
+        The load-side angle (optional).
+    online_estimate : str
+        The estimate of the observer that ran in the controller, load side (optional).
+    force_time : str
+        Time of the force device's samples (its own clock, in ``NAME.force.csv``).
+    force : str
+        The measured contact force.
+    """
 
     time: str = "t"
     motor_position: str = "motor_position"
@@ -64,7 +84,25 @@ class Columns(StrictModel):
 
 
 class Units(StrictModel):
-    """Unit of each logged signal (converted to SI by :func:`.units.to_si`)."""
+    """Unit of each logged signal (converted to SI by :func:`.units.to_si`).
+
+    Attributes
+    ----------
+    time : str
+        Unit of both time columns (control loop and force device).
+    motor_position : str
+        Unit of the motor angle.
+    motor_velocity : str
+        Unit of the motor speed.
+    motor_torque : str
+        Unit of the motor torque; ``"A"``: a current, times ``[actuator] torque_constant``.
+    load_position : str
+        Unit of the load angle.
+    online_estimate : str
+        Unit of the online observer's estimate (load-side torque).
+    force : str
+        Unit of the contact force (not with a torque field, which is read in N m).
+    """
 
     time: TimeUnit = "s"
     motor_position: AngleUnit = "rad"
@@ -76,7 +114,39 @@ class Units(StrictModel):
 
 
 class Mapping(StrictModel):
-    """Topic, field and column mapping of a campaign (see the module docstring)."""
+    """Topic, field and column mapping of a campaign (see the module docstring).
+
+    Attributes
+    ----------
+    control_topic : str
+        The ROS 2 topic (or MCAP channel) of the control loop: ``sensor_msgs/msg/JointState``.
+    force_topic : str
+        The topic of the force device: ``geometry_msgs/msg/WrenchStamped`` by default.
+    time_source : str
+        The stamp a ROS 2 message is timed by: ``"header"`` (``header.stamp``) or ``"log"``
+        (the recorder's log time; for messages without a header).
+    motor_joint : str
+        The JointState name whose position, velocity and effort are the motor's angle, speed
+        and torque.
+    load_joint : str
+        The JointState name of the load angle (optional signal).
+    estimate_joint : str
+        The JointState name that carries the online observer's estimate ...
+    estimate_field : str
+        ... in this field of it.
+    force_axis : str
+        Which component of ``wrench.force`` is the contact force, compression positive:
+        ``x``, ``y``, ``z``, the same with ``-`` (sign flipped), or ``norm`` (the length of the
+        force vector).
+    delimiter : str
+        CSV field separator.
+    decimal : str
+        CSV decimal mark (must differ from the delimiter).
+    columns : Columns
+        ``[mapping.columns]``: field and column names.
+    units : Units
+        ``[mapping.units]``: the unit of each logged signal.
+    """
 
     control_topic: str = "/joint_states"
     force_topic: str = "/force"
