@@ -40,7 +40,8 @@ def test_there_are_snippets_to_check() -> None:
     # the pages that show campaign.toml snippets (a page renamed or a fence mistyped would
     # otherwise leave them unchecked)
     shown = {page for page, _, _ in TOML_BLOCKS}
-    assert {"campaign-folder.md", "record-on-ros2.md", "characterise-a-speed.md"} <= shown
+    assert {"campaign-folder.md", "record-on-ros2.md", "characterise-a-speed.md",
+            "validate-an-application.md", "device-only.md"} <= shown
 
 
 def test_every_link_points_to_something_that_exists() -> None:
@@ -60,7 +61,8 @@ def test_every_link_points_to_something_that_exists() -> None:
 
 #: The pages a lab needs (issue 26): one per task, the verdict's rules, the limitations, the
 #: generated reference; the index links each (other pages may be added by anyone).
-REQUIRED_PAGES = ("record-on-ros2.md", "characterise-a-speed.md", "plan-next-tests.md",
+REQUIRED_PAGES = ("record-on-ros2.md", "device-only.md", "validate-an-application.md",
+                  "characterise-a-speed.md", "plan-next-tests.md",
                   "tune-and-calibrate.md", "fleet.md", "metrics-json.md", "verdict.md",
                   "limitations.md", "benchmarks.md", "campaign-toml.md", "campaign-folder.md",
                   "command-line.md", "report.md", "python-api.md", "development.md")
