@@ -1,83 +1,87 @@
-"""The README's examples run and say what they print (documentation that cannot rot)."""
+"""The README: short, its sections, its commands and examples executed or checked against the
+code (documentation that cannot rot). Its former Python and annotated campaign.toml examples
+live in docs/ now, tested by tests/test_docs_examples.py with the same assertions."""
 
 from __future__ import annotations
 
-import contextlib
-import io
 import re
+import sys
 from pathlib import Path
 
-from iso15066_report.logs.campaign import load_campaign_config
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-README = Path(__file__).resolve().parent.parent / "README.md"
+from doc_blocks import DOCS, README, blocks  # noqa: E402
+
+from iso15066_report import exit_codes  # noqa: E402
+
+TEXT = README.read_text(encoding="utf-8")
 
 
-def _blocks(language: str) -> list[str]:
-    return re.findall(rf"```{language}\n(.*?)```", README.read_text(encoding="utf-8"), re.DOTALL)
+def test_readme_is_short_and_has_the_sections_a_lab_needs() -> None:
+    assert len(TEXT.splitlines()) <= 150
+    headings = re.findall(r"^## (.*)$", TEXT, re.MULTILINE)
+    assert headings == ["Set-up", "Your own campaign: a validation in three recordings",
+                        "How to read the verdict", "Limitations", "Source paper",
+                        "Documentation"]
+    # what it is, in two sentences, before the first section
+    intro = " ".join(TEXT.split("\n## ", 1)[0].splitlines()[1:]).strip()
+    assert len(re.findall(r"[.!?](?:\s|$)", intro)) == 2
+    assert "not a certification by itself" in " ".join(TEXT.split())
+    assert "![" in TEXT and "(docs/report-title-page.png)" in TEXT
 
 
-def test_readme_python_example_prints_its_comments() -> None:
-    (code,) = [b for b in _blocks("python") if "metrics.segment_impacts" in b]
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        exec(compile(code, "README.md", "exec"), {})  # noqa: S102 - our own README
-    # Hand values: the Gaussian pulse peaks at 0.5 s with 200 N; the estimate is 0.9 x the
-    # measured peak (nu = -0.1), 10 ms late, and a Gaussian exp(-(x/0.03)^2) is
-    # 2 x 0.03 x sqrt(ln 2) = 50 ms wide at half height; gamma from the paper's figures is 0.350.
-    # The measured pulse is 2 x 0.02 x sqrt(ln 2) = 33 ms wide at half height: a tenth of it is
-    # 3.3 ms, the 3-sample moving average (observer_metrics). It lowers the narrower measured
-    # peak more: (1 + 2 exp(-(1/20)^2)) / 3 = 0.99834 against (1 + 2 exp(-(1/30)^2)) / 3 =
-    # 0.99926 for the estimate, so nu = 0.9 x 0.99926 / 0.99834 - 1 = -0.0992.
-    assert out.getvalue().splitlines() == [
-        "0.500 s, 200.0 N",
-        "transient, moving average 3 samples",
-        "nu = -0.099, lag = 10 ms, t_peak = 50 ms",
-        "gamma = +0.350",
+def test_readme_set_up_commands_come_first() -> None:
+    setup = TEXT.split("## Set-up", 1)[1].split("\n## ", 1)[0]
+    commands = [line for b in blocks(README, "bash") for line in b.splitlines()]
+    assert commands[:4] == [
+        "python3 -m venv .venv && . .venv/bin/activate",
+        "sudo apt-get install libpango-1.0-0 libpangoft2-1.0-0 fonts-dejavu-core",
+        "python3 -m pip install -e . && iso15066-report analyze sample_logs -o report --force",
+        "python3 -m pip install -e '.[test]' && python3 -m pytest",  # what CI runs (.ci/run)
     ]
+    assert all(c in setup for c in commands[:4])
+    ci = (README.parent / ".ci" / "run").read_text(encoding="utf-8")
+    # the Debian packages the README names are the ones CI installs
+    for package in ("libpango-1.0-0", "libpangoft2-1.0-0", "fonts-dejavu-core",
+                    "poppler-utils", "chromium"):
+        assert package in setup and package in ci, package
+    assert "python3 -m pytest" in ci
 
 
-def test_readme_annotated_campaign_toml_is_valid(tmp_path: Path) -> None:
-    (toml,) = _blocks("toml")
-    path = tmp_path / "campaign.toml"
-    path.write_text(toml, encoding="utf-8")
-    config = load_campaign_config(path)
-    assert config.campaign.id == "LAB3-2026-01"
-    assert config.actuator.gear_ratio == 222.0 and config.actuator.lever_arm == 0.145
-    assert config.observer.lowpass_cutoff == 2.0 and config.analysis.alpha == 0.1
-    entry = config.trial_entry("chest_4000rpm_r2.csv")
-    assert entry is not None and entry.body_region == "chest" and entry.repetition == 2
+def test_readme_validation_example_is_the_one_the_suite_runs() -> None:
+    # tests/test_docs_validation_example.py builds the three bag folders, writes this
+    # campaign.toml, runs this command and checks PASS, exit 0: the README shows the same.
+    from test_docs_validation_example import PAGE, example_command, example_toml
+
+    assert example_toml(README) == example_toml(PAGE)
+    assert example_command(README) == example_command(PAGE)
+    assert len(example_toml(README).strip().splitlines()) <= 10
 
 
-def test_readme_observer_example_prints_its_comments() -> None:
-    (code,) = [b for b in _blocks("python") if "run_observer" in b]
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        exec(compile(code, "README.md", "exec"), {})  # noqa: S102 - our own README
-    printed = out.getvalue().splitlines()
-    # The comments under the loop are what it prints (without their explanations).
-    expected = [line[2:].split("   (")[0] for line in code.splitlines()
-                if line.startswith("# simple:") or line.startswith("# hosm:")]
-    assert printed == expected
-    # The simple DOB's first-order 2 Hz low-pass lowers a 0.3 s half-sine's peak by about 20 %
-    # (ObserverParams.lowpass_cutoff's docstring); the HOSM tracks it within a few percent.
-    simple, hosm = (float(line.split()[2]) for line in printed)
-    assert abs(simple / 5.0 - 0.8) < 0.02 and abs(hosm / 5.0 - 1.0) < 0.05
+def test_readme_exit_codes_are_the_ones_the_command_line_returns() -> None:
+    table = TEXT.split("## How to read the verdict", 1)[1].split("\n## ", 1)[0]
+    rows = re.findall(r"^\| (\d) \|\s*([A-Z ]*?)\s*\| (.*) \|$", table, re.MULTILINE)
+    codes = {value for name, value in vars(exit_codes).items()
+             if name.startswith("EXIT_") and isinstance(value, int)}
+    # one row per exit code exit_codes.py defines, in order
+    assert [int(code) for code, _, _ in rows] == sorted(codes)
+    assert (exit_codes.EXIT_PASS, exit_codes.EXIT_FAIL, exit_codes.EXIT_INCOMPLETE,
+            exit_codes.EXIT_CHARACTERISED) == (0, 1, 4, 5)
+    # `analyze --help` gives each verdict word the README names under the same code
+    entries = re.split(r"\n  (?=\d  )", exit_codes.EXIT_CODES_HELP)
+    help_by_code = {int(e.strip()[0]): " ".join(e.split()) for e in entries[1:]}
+    for code, verdict, meaning in rows:
+        for word in filter(None, (w.strip() for w in verdict.split(" or "))):
+            assert f"{word}:" in help_by_code[int(code)], (code, word)
+        # and the row's first words are the help's (the README may shorten the rest)
+        first = " ".join(meaning.replace("`", "").split()[:4])
+        assert first in help_by_code[int(code)], (code, first)
 
 
-def test_readme_documents_every_mapping_key() -> None:
-    from iso15066_report.logs.mapping import Columns, Mapping, Units
-
-    (toml,) = _blocks("toml")
-    sections = {"mapping": Mapping, "mapping.columns": Columns, "mapping.units": Units}
-    # force_field excludes force_axis (and force_lever_arm goes with a torque field only), so
-    # the loadable example shows them as commented-out lines.
-    alternatives = {"force_field", "force_lever_arm"}
-    for section, model in sections.items():
-        body = toml.split(f"[{section}]", 1)[1].split("\n[", 1)[0]
-        written = {line.split("=")[0].strip() for line in body.splitlines()
-                   if "=" in line and not line.lstrip().startswith("#")}
-        commented = {line.lstrip()[1:].split("=")[0].strip() for line in body.splitlines()
-                     if line.lstrip().startswith("# ") and "=" in line}
-        keys = set(model.model_fields) - {"columns", "units"}  # the nested tables: own sections
-        assert keys - alternatives <= written, (section, sorted(keys - written))
-        assert keys & alternatives <= commented, (section, sorted(keys & alternatives - commented))
+def test_readme_links_every_task_page() -> None:
+    for page in ("record-on-ros2.md", "device-only.md", "validate-an-application.md",
+                 "characterise-a-speed.md", "plan-next-tests.md", "tune-and-calibrate.md",
+                 "fleet.md", "metrics-json.md", "verdict.md", "limitations.md",
+                 "campaign-toml.md", "benchmarks.md", "index.md"):
+        assert f"(docs/{page}" in TEXT, page
+        assert (DOCS / page).is_file()
