@@ -183,8 +183,9 @@ def test_sample_pdf_pages_and_text(sample_report: dict[str, Any], data_regressio
     for rejected in m["rejected"]:
         assert rejected["path"] in text
     assert m["overall"]["verdict"] in pages[0]
-    # The README's screenshots are the pages its caption names, showing what it says they show.
-    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    # The screenshots of docs/report.md are the pages its caption names, showing what it says
+    # they show (the README shows page 1).
+    readme = (REPO / "docs" / "report.md").read_text(encoding="utf-8")
     caption = re.search(r"\(Pages 1 and (\d+) of the sample report: (.*?)\)\n", readme, re.DOTALL)
     assert caption is not None
     region_page = pages[int(caption.group(1)) - 1]
