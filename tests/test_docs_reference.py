@@ -45,6 +45,15 @@ def test_every_model_key_has_a_row_and_every_range_is_shown():
                              actuator), name
 
 
+def test_every_key_says_what_it_means():
+    # A reader of docs/campaign-toml.md must not need the code: each key has a meaning (its
+    # `#:` comment or its entry in the model's docstring "Attributes"; a range's reason counts).
+    empty = [f"[{header}] {key.key}" for header, model, _ in _sections()
+             for key in section_keys(header, model) if not key.meaning]
+    assert empty == [], ("add a `#:` comment above each of these fields (or an Attributes "
+                         f"entry in the model's docstring): {empty}")
+
+
 def test_one_unit_per_key_and_every_unit_a_known_quantity():
     from iso15066_report.docs.reference import QUANTITIES, units_by_quantity
 

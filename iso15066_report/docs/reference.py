@@ -45,7 +45,8 @@ class KeyDoc:
 
 
 #: Units a key's name ends with (``force_uncertainty_N``, ``cell_size_mm``, ...).
-NAME_UNITS = {"_N_per_cm2": "N/cm^2", "_N_per_mm": "N/mm", "_percent": "%", "_N": "N",
+NAME_UNITS = {"_N_per_cm2": "N/cm^2", "_N_per_mm": "N/mm", "_mm_s": "mm/s", "_percent": "%",
+              "_N": "N",
               "_hz": "Hz", "_mm": "mm", "_cm2": "cm^2", "_rpm": "rpm", "_ns": "ns"}
 
 #: The quantity each unit measures: the reference lists, per quantity, which keys use which

@@ -76,6 +76,20 @@ class ContactPoint(OperatingSpeed):
     ``body_region`` (key, name or alias), ``location`` (its ISO/TS 15066 Table A.2 number),
     the operating speed (motor rpm, contact speed in m/s, or ``operating_contact_speed_mm_s``
     in mm/s), an optional ``direction`` and ``description``. Each contact point is one verdict.
+
+    Attributes
+    ----------
+    body_region : str
+        The ISO/TS 15066 body region the robot can touch there (key, printed name or alias).
+    location : int
+        Its ISO/TS 15066 Table A.2 location number (1 to 29): the pressure limits it is judged
+        at, also for its trials that name no location.
+    operating_contact_speed_mm_s : float
+        [mm/s] the speed of the contact point in mm/s (instead of motor rpm or m/s).
+    direction : str
+        The direction of the robot's motion at the contact, in words.
+    description : str
+        What touches what, in words (printed in the report).
     """
 
     body_region: str
@@ -121,6 +135,8 @@ class ApplicationSection(OperatingSpeed):
     #: ``[application.regions.NAME]``: an operating speed per body region where it differs
     #: from the section's.
     regions: dict[str, OperatingSpeed] = Field(default_factory=dict)
+    #: ``[application.contact_points.NAME]``: the application's contact points, one verdict
+    #: each (without them, each body region is one).
     contact_points: dict[str, ContactPoint] = Field(default_factory=dict)
 
     @field_validator("contact_points")
