@@ -19,7 +19,7 @@ LAYERS = ["numerics", "standard", "actuator", "observers", "record", "logs", "do
           "fleet", "cli"]
 ALLOWED = {layer: set(LAYERS[:i]) for i, layer in enumerate(LAYERS)}
 #: Top-level modules every layer may import; they import nothing of the package.
-COMMON = {"errors", "exit_codes", "arguments", ""}
+COMMON = {"errors", "exit_codes", "arguments", "input_files", ""}
 
 
 def _module_name(path: Path) -> str:

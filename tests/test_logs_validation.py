@@ -118,7 +118,7 @@ def test_non_numeric_csv_cell_names_column_and_row(tmp_path, trial):
     lines = path.read_text().splitlines()
     lines[11] = lines[11].split(",")[0] + ",12.5N"
     path.write_text("\n".join(lines) + "\n")
-    with pytest.raises(LogFormatError, match=r"x\.force\.csv: column 'force' row 11: '12\.5N' is not a number"):
+    with pytest.raises(LogFormatError, match=r"x\.force\.csv: column 'force' row 11: not a number"):
         read_trial(tmp_path / "x.csv", _config(trial))
 
 

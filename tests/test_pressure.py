@@ -67,7 +67,7 @@ def test_kpa_maps_and_the_window_for_other_cell_sizes(tmp_path: Path) -> None:
     ("# unit = N/cm^2; cell_size_mm = 1\n0,1\n2\n", "line 3: 1 cells, the first row has 2"),
     ("# unit = N/cm^2; cell_size_mm = 1\n0,-1\n", "line 2: pressures must be finite"),
     ("# unit = N/cm^2; cell_size_mm = 1\n0,x\n", "line 2: expected comma-separated"),
-    ("# unit = psi; cell_size_mm = 1\n0\n", "got 'psi'"),
+    ("# unit = psi; cell_size_mm = 1\n0\n", "must name the unit"),
 ])
 def test_a_bad_map_is_a_one_line_error_naming_the_file(tmp_path: Path, text: str,
                                                        message: str) -> None:

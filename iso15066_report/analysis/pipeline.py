@@ -26,7 +26,9 @@ from ..record import (
     Analysis, AnalysisSettings, CampaignInfo, DeviceInfo, InputFile,
     RejectedInput, SkippedInput,
 )
+from ..input_files import inside_folder
 from ..standard.iso import LIMITS, LimitsTable, load_limits
+from ..standard.limits import LimitsFileError
 from .aggregate import _table_order, assemble
 from .tolerance import DEFAULT_COVERAGE
 from .trial_analysis import TrialOutcome
@@ -112,12 +114,20 @@ def device_info(config: CampaignConfig) -> DeviceInfo:
 def campaign_limits(config: CampaignConfig, folder: Path,
                     limits: Path | str | None = None) -> LimitsTable | None:
     """The limits table of a run: ``limits`` (``--limits``), else ``[analysis] limits``
-    (relative to the campaign folder), else None (the package's table)."""
+    (relative to the campaign folder and inside it), else None (the package's table).
+
+    Raises
+    ------
+    LimitsFileError
+        ``[analysis] limits`` lies outside the campaign folder (symlinks resolved), or the
+        table is bad (:func:`load_limits`).
+    """
     if limits is not None:
-        return load_limits(limits)
+        return load_limits(limits)  # given on the command line: the user's own choice
     named = getattr(config.analysis, "limits", None)
     if named:
-        return load_limits(folder / named)
+        return load_limits(inside_folder(Path(folder) / named, folder, "the limits table "
+                                         "([analysis] limits)", LimitsFileError))
     return None
 
 

@@ -12,7 +12,8 @@ from typing import Sequence
 
 from ..errors import CampaignConfigError, ReportError
 from ..logs import CampaignConfig, read_trial
-from ..logs.pressure_map import pressure_map_path, read_pressure_map
+from ..input_files import inside_folder
+from ..logs.pressure_map import PressureMapError, pressure_map_path, read_pressure_map
 from ..observers.estimators import ObserverParams
 from ..record import AnalysisSettings, DeviceInfo, RejectedInput
 from ..standard.iso import LimitsTable
@@ -20,12 +21,22 @@ from .trial_analysis import TrialOutcome, analyze_trial
 
 
 def trial_pressure_map(path: Path, meta_map: str | None) -> Path | None:
-    """The pressure map of the trial file ``path``: the one ``[trials] pressure_map`` names
-    (relative to the campaign folder), else ``NAME.pressure.csv`` beside it if present."""
+    """The pressure map of the trial file ``path``: the one ``[trials] pressure_map`` (or the
+    file's own record) names, relative to the campaign folder, else ``NAME.pressure.csv``
+    beside it if present (a symlink counts as present).
+
+    Raises
+    ------
+    PressureMapError
+        The map lies outside the campaign folder, symlinks resolved (:func:`inside_folder`).
+    """
     if meta_map is not None:
-        return path.parent / meta_map
-    beside = pressure_map_path(path)
-    return beside if beside.exists() else None
+        chosen = path.parent / meta_map
+    else:
+        chosen = pressure_map_path(path)
+        if not (chosen.exists() or chosen.is_symlink()):
+            return None
+    return inside_folder(chosen, path.parent, "the pressure map", PressureMapError)
 
 
 def process_file(path: Path, config: CampaignConfig, observer: ObserverParams,
@@ -60,13 +71,13 @@ def _process_file(path: Path, config: CampaignConfig, observer: ObserverParams,
         trial = read_trial(path, config)
     except ReportError as error:  # LogFormatError, and any per-file error of the package
         return RejectedInput(path.name, str(error).replace(prefix, ""))
-    map_path = trial_pressure_map(path, trial.meta.pressure_map)
     pressure_map = None
-    if map_path is not None:
-        try:
+    try:
+        map_path = trial_pressure_map(path, trial.meta.pressure_map)
+        if map_path is not None:
             pressure_map = read_pressure_map(map_path, _relative(map_path, path.parent))
-        except ReportError as error:
-            return RejectedInput(path.name, f"{path.name}: {error}".replace(prefix, ""))
+    except ReportError as error:
+        return RejectedInput(path.name, f"{path.name}: {error}".replace(prefix, ""))
     try:
         outcome = analyze_trial(trial, observer, settings, limits, device, pressure_map)
     except CampaignConfigError as error:  # a setting this file's data cannot take

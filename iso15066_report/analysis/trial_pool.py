@@ -32,6 +32,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from ..input_files import open_regular
 from ..logs import CampaignConfig
 from ..logs.csv_format import force_csv_path
 from ..logs.pressure_map import pressure_map_path
@@ -62,10 +63,14 @@ def sha256(path: Path) -> str:
     folder, its files' (:func:`~iso15066_report.logs.rosbag2_bag.bag_sha256`)."""
     if path.is_dir():
         return bag_sha256(path)
+    digest = hashlib.sha256()
     try:
-        return hashlib.sha256(path.read_bytes()).hexdigest()
+        with open_regular(path, "file", OSError) as stream:  # never a device or a FIFO
+            while block := stream.read(1 << 20):
+                digest.update(block)
     except OSError:
         return ""
+    return digest.hexdigest()
 
 
 def companions(path: Path, folder: Path) -> Companions:

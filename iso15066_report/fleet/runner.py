@@ -32,12 +32,16 @@ from typing import Callable, Sequence
 
 from .. import __version__
 from ..errors import CampaignConfigError, ReportError
-from ..logs.rosbag2_bag import bag_sha256, is_bag_folder
+from ..input_files import MAX_TEXT_FILE, open_regular, read_regular
 
 STATE_FILE = "fleet-inputs.json"
 """In each campaign's output folder: the SHA-256 of its inputs when its report was written."""
 
 CAMPAIGN_FILE = "campaign.toml"
+
+SUMMARY_NAMES = ("fleet.csv", "fleet.html", STATE_FILE)
+"""Files the fleet writes in its output folder beside the campaigns' folders: no campaign id
+may take one of these names (compared case-folded: a case-insensitive file system)."""
 
 # Worst first: the fleet's exit code is its campaigns' most severe one (exit_codes.py: 3 a bug,
 # 2 an input problem, 1 FAIL, 4 INCOMPLETE, 5 CHARACTERISED, 0 PASS).
@@ -97,28 +101,60 @@ def campaign_id(folder: Path) -> str:
     folder name (anything but letters, digits, ``.``, ``_`` and ``-`` becomes ``_``)."""
     name = folder.resolve().name
     try:
-        config = tomllib.loads((folder / CAMPAIGN_FILE).read_text(encoding="utf-8"))
+        raw = read_regular(folder / CAMPAIGN_FILE, "campaign file", MAX_TEXT_FILE, OSError)
+        config = tomllib.loads(raw.decode("utf-8"))
         name = str(config.get("campaign", {}).get("id") or name)
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, AttributeError):
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, AttributeError, RecursionError):
         pass  # the worker reports the broken file
     safe = re.sub(r"[^A-Za-z0-9._-]", "_", name).strip(".")
     return safe or "campaign"
 
 
-def inputs_sha256(folder: Path, options: dict[str, object]) -> str:
-    """SHA-256 over every file of the campaign folder (name and content, not subfolders
-    other than rosbag2 bags, hashed as :func:`~iso15066_report.logs.rosbag2_bag.bag_sha256`),
-    the analysis ``options`` and the package version: what decides whether a rerun is needed."""
+def _file_sha256(path: Path) -> str:
+    """SHA-256 of a regular file's bytes; a device, FIFO or unreadable file is hashed as
+    what it is (never read: /dev/zero has no end, a FIFO no writer)."""
+    digest = hashlib.sha256()
+    try:
+        with open_regular(path, "file", OSError) as stream:
+            while block := stream.read(1 << 20):
+                digest.update(block)
+    except OSError as error:
+        return f"unreadable: {error}"
+    return digest.hexdigest()
+
+
+def _named_inputs(folder: Path) -> list[str]:
+    """The paths campaign.toml names (``[analysis] limits``, ``[trials] pressure_map``), as
+    written: outside the folder an analysis refuses them, and that refusal is re-checked when
+    they change."""
+    try:
+        raw = read_regular(folder / CAMPAIGN_FILE, "campaign file", MAX_TEXT_FILE, OSError)
+        data = tomllib.loads(raw.decode("utf-8"))
+        named = [data.get("analysis", {}).get("limits")]
+        named += [row.get("pressure_map") for row in data.get("trials", {}).values()]
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, AttributeError, RecursionError):
+        return []
+    return sorted({n for n in named if isinstance(n, str) and n})
+
+
+def inputs_sha256(folder: Path, options: dict[str, object], exclude: Path | None = None) -> str:
+    """SHA-256 over every input an analysis of the campaign may read: every file below the
+    folder (path and content, hidden files and subfolders included: a limits table or a
+    pressure map in a subfolder, a trial look-alike), the files campaign.toml names wherever
+    they are, the analysis ``options`` and the package version: what decides whether a rerun
+    is needed. ``exclude``: a folder not hashed (the campaign's own output folder)."""
+    folder = Path(folder)
+    skip = None if exclude is None else Path(exclude).resolve()
     digest = hashlib.sha256()
     digest.update(json.dumps({"options": options, "version": __version__}, sort_keys=True).encode())
-    for path in sorted(p for p in Path(folder).iterdir() if p.is_file() and not p.name.startswith(".")):
-        file_hash = hashlib.sha256()
-        with path.open("rb") as stream:
-            while block := stream.read(1 << 20):
-                file_hash.update(block)
-        digest.update(f"{path.name}\0{file_hash.hexdigest()}\n".encode())
-    for bag in sorted(p for p in Path(folder).iterdir() if is_bag_folder(p)):  # a trial each
-        digest.update(f"{bag.name}/\0{bag_sha256(bag)}\n".encode())
+    files = []
+    for here, subfolders, names in os.walk(folder):
+        subfolders[:] = [d for d in subfolders if skip is None or (Path(here) / d).resolve() != skip]
+        files += [Path(here) / name for name in names]
+    for path in sorted(files):
+        digest.update(f"{path.relative_to(folder).as_posix()}\0{_file_sha256(path)}\n".encode())
+    for named in _named_inputs(folder):
+        digest.update(f"named {named}\0{_file_sha256(folder / named)}\n".encode())
     return digest.hexdigest()
 
 
@@ -138,7 +174,7 @@ def run_campaign(task: CampaignTask) -> CampaignOutcome:
     base = dict(campaign_id=task.campaign_id, folder=task.folder, outdir=task.outdir)
     try:
         options = {"formats": list(task.formats), "alpha": task.alpha}
-        digest = inputs_sha256(Path(task.folder), options)
+        digest = inputs_sha256(Path(task.folder), options, exclude=outdir)
         state = outdir / STATE_FILE
         if not task.force and state.is_file() and (outdir / "metrics.json").is_file():
             recorded = json.loads(state.read_text(encoding="utf-8"))
@@ -191,6 +227,13 @@ def plan_tasks(root: Path, outdir: Path, *, formats: Sequence[str], alpha: float
     for folder in find_campaigns(root, exclude=outdir):
         folder_text = os.path.abspath(folder)
         cid = campaign_id(folder)
+        if cid.lower() in SUMMARY_NAMES:
+            clashes.append(CampaignOutcome(
+                cid, folder_text, "", "failed", 2,
+                error=f"{folder}: campaign id {cid!r} is the name of a file of the fleet "
+                      f"summary ({', '.join(SUMMARY_NAMES)}); give the campaign another "
+                      "[campaign] id"))
+            continue
         if cid in owner:
             clashes.append(CampaignOutcome(
                 cid, folder_text, "", "failed", 2,

@@ -22,6 +22,8 @@ import io
 from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
 
+from ..report.text import csv_cell
+
 if TYPE_CHECKING:  # pragma: no cover
     from ..record import Analysis, OverallResult, SpeedBound
     from .runner import CampaignOutcome
@@ -191,12 +193,22 @@ def trend_svg(points: Sequence[SeriesPoint], title: str, figure_id: str) -> str:
     return _to_svg(figure, figure_id)
 
 
+def _csv_safe(cell: str) -> str:
+    """A number as it is; any text as impacts.csv writes it (a device named "=cmd()" is shown
+    as text by a spreadsheet, never run as a formula)."""
+    try:
+        float(cell)
+        return cell
+    except ValueError:
+        return csv_cell(cell)
+
+
 def write_csv(rows: Sequence[dict[str, str]], path: Path) -> None:
     """``fleet.csv``: the header row then one row per campaign and region."""
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=COLUMNS, lineterminator="\n")
     writer.writeheader()
-    writer.writerows(rows)
+    writer.writerows({k: _csv_safe(v) for k, v in row.items()} for row in rows)
     path.write_text(buffer.getvalue(), encoding="utf-8")
 
 

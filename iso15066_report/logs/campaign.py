@@ -44,6 +44,7 @@ from pydantic import BaseModel, ValidationError, create_model
 
 from ..actuator.model import ActuatorParams, ControllerParams
 from ..errors import CampaignConfigError
+from ..input_files import MAX_TEXT_FILE, read_regular
 from ..observers.estimators import ObserverParams
 from .application import ApplicationSection
 # all public names of the split-off module: importable from here too
@@ -52,7 +53,7 @@ from .campaign_sections import (
     ValidationSettings, _bounded,
 )
 from .mapping import DEFAULT_MAPPING, Mapping, StrictModel
-from .ranges import MAX_ACTUATOR_NAME, reason_suffix
+from .ranges import MAX_ACTUATOR_NAME, MAX_TRIALS, reason_suffix
 
 
 CAMPAIGN_FILE = "campaign.toml"
@@ -334,6 +335,9 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
     trials_raw = data.get("trials", {})
     if not isinstance(trials_raw, dict):
         raise CampaignConfigError(f"{source}: [trials] must be a table of file names")
+    if len(trials_raw) > MAX_TRIALS:
+        raise CampaignConfigError(f"{source}: [trials] has {len(trials_raw)} rows, more than "
+                                  f"the {MAX_TRIALS} a campaign may list")
     trials: dict[str, TrialEntry] = {}
     for name, row in trials_raw.items():
         if not isinstance(row, dict):
@@ -410,15 +414,17 @@ def load_campaign_config(path_to_toml: Path) -> CampaignConfig:
         list of known ones, ...).
     """
     path = Path(path_to_toml)
+    raw = read_regular(path, "campaign file", MAX_TEXT_FILE, CampaignConfigError)
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
+        data = tomllib.loads(raw.decode("utf-8"))
+        return campaign_config_from_dict(data, str(path))
+    except UnicodeDecodeError as error:
         raise CampaignConfigError(f"{path}: cannot read campaign file ({error})") from error
-    try:
-        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise CampaignConfigError(f"{path}: not valid TOML ({error})") from error
-    return campaign_config_from_dict(data, str(path))
+    except RecursionError as error:  # tomllib and pydantic recurse per level of nesting
+        raise CampaignConfigError(f"{path}: a value is nested too deeply (arrays or tables "
+                                  "inside each other hundreds of levels deep)") from error
 
 
 def _finite_or_none(value: Any) -> Any:

@@ -7,7 +7,7 @@ number finite and inside its physical range, :mod:`.ranges`): ``[campaign]``, ``
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, field_validator, model_validator
 
@@ -133,10 +133,10 @@ class DeviceSection(StrictModel):
         The damping pad (material, Shore hardness) used per body region, printed in the report.
     """
 
-    name: str = ""
-    serial: str = ""
-    calibration_date: str = ""
-    certificate: str = ""
+    name: str = Field("", max_length=MAX_TEXT_CHARS)  # bounded as [campaign] is
+    serial: str = Field("", max_length=MAX_TEXT_CHARS)
+    calibration_date: str = Field("", max_length=MAX_TEXT_CHARS)
+    certificate: str = Field("", max_length=MAX_TEXT_CHARS)
     force_uncertainty_N: float | None = Field(None, ge=0.0, allow_inf_nan=False)
     force_uncertainty_percent: float | None = Field(None, ge=0.0, lt=100.0, allow_inf_nan=False)
     #: Why the lab states U = 0 (required with, and only with, a force uncertainty of 0):
@@ -146,7 +146,7 @@ class DeviceSection(StrictModel):
     pressure_uncertainty_percent: float | None = Field(None, ge=0.0, lt=100.0,
                                                        allow_inf_nan=False)
     spring_rate_N_per_mm: dict[str, float] = Field(default_factory=dict)
-    pad: dict[str, str] = Field(default_factory=dict)
+    pad: dict[str, Annotated[str, Field(max_length=MAX_TEXT_CHARS)]] = Field(default_factory=dict)
 
     @field_validator("spring_rate_N_per_mm", "pad")
     @classmethod
@@ -274,7 +274,7 @@ class TrialEntry(StrictModel):
     #: [N/cm^2] peak pressure measured for the trial (when no pressure map is given).
     peak_pressure: float | None = Field(None, gt=0.0, allow_inf_nan=False)
     #: Pressure-map CSV of the trial (default: ``NAME.pressure.csv`` beside it, if present).
-    pressure_map: str | None = None
+    pressure_map: str | None = Field(None, max_length=MAX_TEXT_CHARS)
     #: Name of the ``[actuators.NAME]`` the trial was run with (required with several).
     actuator: str | None = Field(None, max_length=MAX_ACTUATOR_NAME)
     #: Name of the ``[application.contact_points.NAME]`` the trial tests.

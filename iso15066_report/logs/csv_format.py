@@ -75,10 +75,8 @@ def _check_complete(path: Path, data: bytes) -> None:
     if not data.strip():
         raise LogFormatError(f"{path}: empty file")
     if not data.endswith((b"\n", b"\r")):
-        last = data.rsplit(b"\n", 1)[-1].decode("utf-8", "replace")
-        shown = last if len(last) <= 40 else last[:37] + "..."
         raise LogFormatError(
-            f"{path}: the last row {shown!r} has no line end: the file is cut inside a row "
+            f"{path}: the last row has no line end: the file is cut inside a row "
             "(truncated); a complete CSV ends every row with a line end"
         )
 
@@ -100,8 +98,37 @@ def _read_table(path: Path, data: bytes, mapping: Mapping) -> pd.DataFrame:
     except (ValueError, pd.errors.ParserError, UnicodeDecodeError, Warning) as error:
         detail = " ".join(str(error).split())  # pandas' messages span lines: one line here
         raise LogFormatError(f"{path}: not a readable CSV table ({detail})") from error
+    _unique_header(path, data, mapping)
     table.columns = [str(name).strip() for name in table.columns]
     return table
+
+
+def _unique_header(path: Path, data: bytes, mapping: Mapping) -> None:
+    """Each column name once: pandas renames a second ``force`` to ``force.1`` and the first
+    is read, whichever of the two the device meant."""
+    import csv
+
+    first = data.split(b"\n", 1)[0].decode("utf-8-sig", "replace").rstrip("\r")
+    names = [name.strip() for name in next(csv.reader([first], delimiter=mapping.delimiter))]
+    known = set(mapping.columns.model_dump().values())  # campaign.toml's names, not the file's
+    seen: dict[str, int] = {}
+    for number, name in enumerate(names, start=1):
+        if name in seen:
+            which = f"'{name}'" if name in known else "a name"
+            raise LogFormatError(f"{path}: column {number} repeats {which} of column "
+                                 f"{seen[name]} (duplicate column name): each column needs its "
+                                 "own name, or the wrong one may be read")
+        seen[name] = number
+
+
+def _header_words(columns: Any) -> str:
+    """The header for a message: names that are plain words (at most 12), the rest counted;
+    a message never repeats arbitrary file content (a header row may be anything)."""
+    names = [str(c) for c in columns]
+    plain = [c for c in names if c.isidentifier() and len(c) <= 40][:12]
+    rest = len(names) - len(plain)
+    shown = ", ".join(plain) or "none"
+    return f"columns: {shown}" + (f" and {rest} other" if rest else "")
 
 
 def _column(path: Path, table: pd.DataFrame, name: str, required: bool) -> np.ndarray | None:
@@ -109,9 +136,7 @@ def _column(path: Path, table: pd.DataFrame, name: str, required: bool) -> np.nd
 
     if name not in table.columns:
         if required:
-            raise LogFormatError(
-                f"{path}: no column '{name}' (columns: {', '.join(table.columns) or 'none'})"
-            )
+            raise LogFormatError(f"{path}: no column '{name}' ({_header_words(table.columns)})")
         return None
     series = table[name]
     numeric = pd.to_numeric(series, errors="coerce")
@@ -119,7 +144,7 @@ def _column(path: Path, table: pd.DataFrame, name: str, required: bool) -> np.nd
     if bool(bad.any()):
         row = int(np.flatnonzero(bad.to_numpy())[0])
         raise LogFormatError(
-            f"{path}: column '{name}' row {row + 1}: {series.iloc[row]!r} is not a number"
+            f"{path}: column '{name}' row {row + 1}: not a number"
         )
     if series.dtype.kind in "iu":
         return series.to_numpy(dtype=np.int64)

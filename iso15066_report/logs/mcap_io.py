@@ -31,6 +31,7 @@ from mcap.stream_reader import CRCValidationError, StreamReader
 from mcap.writer import CompressionType, IndexType, Writer
 
 from ..errors import LogFormatError
+from ..input_files import MAX_CSV_TABLE, open_regular, read_regular
 
 CHUNK_SIZE = 256 * 1024
 """[bytes] default chunk size of the low-level writers (uncompressed chunks, CRC-checked)."""
@@ -132,10 +133,7 @@ class ScanResult:
 
 def read_bytes(path: Path) -> bytes:
     """The whole file (CSV only; MCAP files are streamed); ``LogFormatError`` naming it."""
-    try:
-        return Path(path).read_bytes()
-    except OSError as error:
-        raise LogFormatError(f"{path}: cannot read file ({error.strerror or error})") from error
+    return read_regular(path, "file", MAX_CSV_TABLE, LogFormatError)
 
 
 class _HashingRaw(io.RawIOBase):
@@ -205,10 +203,7 @@ def scan_mcap(
     LogFormatError
         The file cannot be read or is not an MCAP file (bad magic, unreadable header).
     """
-    try:
-        stream = Path(path).open("rb")
-    except OSError as error:
-        raise LogFormatError(f"{path}: cannot read file ({error.strerror or error})") from error
+    stream = open_regular(path, "file", LogFormatError)
     with stream:
         size = os.fstat(stream.fileno()).st_size
         expected = _summary_counts(stream, size)

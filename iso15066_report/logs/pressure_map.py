@@ -42,6 +42,7 @@ import numpy as np
 
 from ..record import PressureHeatMap, PressureMapResult
 from ..errors import LogFormatError
+from ..input_files import MAX_PRESSURE_MAP, read_regular
 from ..standard.limits import PA_PER_N_PER_CM2
 
 #: File-name ending of a trial's pressure map beside it (``NAME.pressure.csv``).
@@ -50,6 +51,12 @@ PRESSURE_SUFFIX = ".pressure.csv"
 SMOOTHING_AREA = 1.0e-4
 #: Units a map may be given in, with their factor to Pa.
 UNITS = {"N/cm^2": PA_PER_N_PER_CM2, "N/cm2": PA_PER_N_PER_CM2, "kPa": 1.0e3}
+#: [mm] the cell sizes a map may have: 0.05 mm is a pressure film scanned at 500 dpi, 50 mm
+#: a coarse sensor matrix (cells of 1 cm^2 and more give a smoothing window of one cell); a
+#: cell of 0.0008 mm made a 1 cm^2 window 12,500 cells a side (2 GB from a 5 KB file).
+CELL_SIZE_RANGE_MM = (0.05, 50.0)
+#: Cells a map may hold at most (a 0.1 mm scan of 20 cm x 20 cm is 2000 x 2000).
+MAX_CELLS = 2048 * 2048
 #: Cells per side a heat map keeps at most (block maxima beyond; JSON size).
 HEAT_MAP_CELLS = 48
 
@@ -104,13 +111,15 @@ def read_pressure_map(path: Path | str, name: str | None = None) -> PressureMap:
     """
     path = Path(path)
     label = name or path.name
+    raw = read_regular(path, "the pressure map", MAX_PRESSURE_MAP, PressureMapError)
     try:
-        raw = path.read_bytes()
         text = raw.decode("utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        raise PressureMapError(f"{label}: cannot read pressure map ({error})") from error
+    except UnicodeDecodeError as error:
+        raise PressureMapError(f"{label}: cannot read pressure map (not UTF-8 text at byte "
+                               f"{error.start})") from error
     header: dict[str, str] = {}
     rows: list[list[float]] = []
+    cells = 0
     for number, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
         if not stripped:
@@ -122,7 +131,7 @@ def read_pressure_map(path: Path | str, name: str | None = None) -> PressureMap:
             row = [float(cell) for cell in stripped.split(",")]
         except ValueError:
             raise PressureMapError(f"{label}: line {number}: expected comma-separated "
-                                   f"pressures, got {stripped[:40]!r}") from None
+                                   "pressures (numbers)") from None
         if not all(math.isfinite(v) and v >= 0 for v in row):
             raise PressureMapError(f"{label}: line {number}: pressures must be finite and not "
                                    "negative")
@@ -130,17 +139,26 @@ def read_pressure_map(path: Path | str, name: str | None = None) -> PressureMap:
             raise PressureMapError(f"{label}: line {number}: {len(row)} cells, the first row "
                                    f"has {len(rows[0])}")
         rows.append(row)
+        cells += len(row)
+        if cells > MAX_CELLS:
+            raise PressureMapError(f"{label}: more than {MAX_CELLS} cells (2048 x 2048), the "
+                                   "most a pressure map may have")
     unit = header.get("unit")
     if unit not in UNITS:
         raise PressureMapError(f"{label}: the header must name the unit (# unit = N/cm^2; "
-                               f"known: {', '.join(UNITS)}), got {unit!r}")
+                               f"known: {', '.join(UNITS)})")
     try:
         cell_mm = float(header.get("cell_size_mm", "nan"))
     except ValueError:
         cell_mm = math.nan
     if not (math.isfinite(cell_mm) and cell_mm > 0):
-        raise PressureMapError(f"{label}: the header must give the cell size "
-                               f"(# cell_size_mm = 1.0), got {header.get('cell_size_mm')!r}")
+        raise PressureMapError(f"{label}: the header must give the cell size as a positive "
+                               "number (# cell_size_mm = 1.0)")
+    low, high = CELL_SIZE_RANGE_MM
+    if not low <= cell_mm <= high:
+        raise PressureMapError(f"{label}: cell_size_mm = {cell_mm:g} is outside {low:g} to "
+                               f"{high:g} mm, the cell sizes of pressure films and sensor "
+                               "matrices")
     if not rows:
         raise PressureMapError(f"{label}: no pressure rows")
     values = np.asarray(rows, dtype=np.float64) * UNITS[unit]

@@ -152,6 +152,10 @@ RANGES: dict[str, Range] = {
 #: Longest text of a campaign.toml text field (the notes), and of every other one [characters].
 MAX_NOTES_CHARS = 4_000
 MAX_TEXT_CHARS = 200
+#: Most rows of the ``[trials]`` table: 29 body locations x 5 speeds x 3 repetitions is 435
+#: trials, 10,000 is twenty such campaigns in one folder (a million rows took 2 GB and wrote
+#: 510 MB of reports).
+MAX_TRIALS = 10_000
 #: Longest actuator name (``[actuators.NAME]``) [characters]: printed in titles and tables.
 MAX_ACTUATOR_NAME = 40
 

@@ -33,6 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ReportError, UnknownBodyRegionError
+from ..input_files import MAX_TEXT_FILE, read_regular
 
 #: Pa per N/cm^2
 PA_PER_N_PER_CM2 = 1.0e4
@@ -362,15 +363,29 @@ def load_limits(path: Path | str) -> LimitsTable:
         The file cannot be read, is not TOML, or a row is bad (named in the message).
     """
     path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as error:
-        raise LimitsFileError(f"{path}: cannot read limits file ({error.strerror})") from error
+    raw = read_regular(path, "limits file", MAX_TEXT_FILE, LimitsFileError)
     try:
         data = tomllib.loads(raw.decode("utf-8"))
+        table = limits_from_dict(data, file=str(path), sha256=hashlib.sha256(raw).hexdigest())
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
         raise LimitsFileError(f"{path}: not a TOML limits file ({error})") from error
-    return limits_from_dict(data, file=str(path), sha256=hashlib.sha256(raw).hexdigest())
+    except RecursionError as error:  # tomllib recurses per level of nesting
+        raise LimitsFileError(f"{path}: a value is nested too deeply (arrays or tables "
+                              "inside each other hundreds of levels deep)") from error
+    _every_location_of_the_standard(table, str(path))
+    return table
+
+
+def _every_location_of_the_standard(table: LimitsTable, path: str) -> None:
+    """Every body location of ISO/TS 15066 Table A.2 has its row, in its region: a table
+    without the sternum row would judge the chest by the pectoral muscle's pressure alone."""
+    given = {(r.key, a.number) for r in table.regions for a in r.areas}
+    missing = [f"{a.number} ({a.name}, {r.name})" for r in default_limits().regions
+               for a in r.areas if (r.key, a.number) not in given]
+    if missing:
+        raise LimitsFileError(
+            f"{path}: no [[location]] row for location {', '.join(missing)}: every body "
+            "location of ISO/TS 15066 Table A.2 is needed, with its number, in its region")
 
 
 @lru_cache(maxsize=1)

@@ -1,0 +1,412 @@
+"""Issue 27 (points 7, 10, 12-18): the files a campaign reads are bounded, regular, inside it,
+and never echoed; the fleet hashes all of them and keeps its own file names.
+
+Each test builds its campaign in ``tmp_path`` from the committed sample files (three chest
+trials of ``sample_logs`` at 2450 rpm, or CSV pairs of ``tests/csv_campaign``). A case that
+could exhaust memory runs under an address-space cap (:func:`memory_cap`), one that could
+hang under an alarm (:func:`deadline`), so a regression fails the test instead of taking the
+machine.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import resource
+import signal
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+import tomli_w
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from campaign_fuzz import copy_trial, sample_config  # noqa: E402
+from campaign_subset import subset_campaign  # noqa: E402
+
+from iso15066_report.analysis.pipeline import analyze  # noqa: E402
+from iso15066_report.cli import main  # noqa: E402
+from iso15066_report.errors import CampaignConfigError  # noqa: E402
+from iso15066_report.logs import load_campaign_config  # noqa: E402
+from iso15066_report.logs.campaign import campaign_config_from_dict  # noqa: E402
+from iso15066_report.standard.limits import LimitsFileError, load_limits  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+SAMPLE = REPO / "sample_logs"
+LIMITS = REPO / "iso15066_report" / "standard" / "data" / "iso_ts_15066_2016.toml"
+CHEST = [f"chest_02450rpm_r{k}" for k in (1, 2, 3)]
+SECRET = "SECRET-TOKEN-27-do-not-echo"
+
+
+@contextlib.contextmanager
+def memory_cap(extra_bytes: int = 1536 * 2**20):
+    """The process's address space capped at what it maps now plus ``extra_bytes``: a reader
+    that allocates gigabytes from a small file raises MemoryError instead of swapping."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    with open("/proc/self/status", encoding="ascii") as status:
+        mapped = next(int(line.split()[1]) * 1024 for line in status if line.startswith("VmSize"))
+    resource.setrlimit(resource.RLIMIT_AS, (mapped + extra_bytes, hard))
+    try:
+        yield
+    finally:
+        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
+
+
+@contextlib.contextmanager
+def deadline(seconds: int = 20):
+    """A ``TimeoutError`` after ``seconds`` (SIGALRM interrupts a blocking open of a FIFO)."""
+    def expire(signum, frame):  # noqa: ARG001
+        raise TimeoutError(f"still reading after {seconds} s")
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def chest_campaign(folder: Path) -> Path:
+    """Three passing chest trials of sample_logs (peaks below the 140 N limit)."""
+    return subset_campaign(SAMPLE, folder, CHEST)
+
+
+def _edit_toml(path: Path, change) -> None:
+    data = tomllib.loads(path.read_text(encoding="utf-8"))
+    change(data)
+    path.write_text(tomli_w.dumps(data), encoding="utf-8")
+
+
+def _rejection(analysis, stem: str) -> str:
+    return next(r.reason for r in analysis.rejected if r.path.startswith(stem))
+
+
+def _deep(levels: int = 500) -> str:
+    return "[" * levels + "]" * levels
+
+
+# --------------------------------------------------------------------------- point 7
+
+def test_a_force_csv_with_a_duplicate_column_name_is_rejected_naming_file_and_column(tmp_path):
+    # `t,force,force`: pandas would read the first as `force` and rename the second
+    # `force.1`; which one the device meant cannot be known, so the file is refused.
+    folder = tmp_path / "dup"
+    folder.mkdir()
+    name = copy_trial(folder, "abdomen_02000rpm_r1.csv", sample_config())
+    force = folder / name.replace(".csv", ".force.csv")
+    lines = force.read_text(encoding="utf-8").splitlines()
+    rows = [lines[0] + ",force"] + [f"{row},{float(row.split(',')[1]) * 0.8!r}"
+                                    for row in lines[1:]]
+    force.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    analysis = analyze(folder)
+    assert not analysis.trials
+    reason = _rejection(analysis, "abdomen_02000rpm_r1")
+    assert "abdomen_02000rpm_r1.force.csv: column 3 repeats 'force' of column 2" in reason
+    assert "duplicate column name" in reason
+
+
+# --------------------------------------------------------------------------- point 10
+
+def _lab_table(path: Path, chest_force_n: float) -> None:
+    """The package's table under a lab's name, the chest's force limit set to a value."""
+    data = tomllib.loads(LIMITS.read_text(encoding="utf-8"))
+    data["edition"]["name"] = "ACME lab rule 27"
+    for row in data["location"]:
+        if row["region"] == "chest":
+            row["quasi_static_force_N"] = chest_force_n
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(tomli_w.dumps(data), encoding="utf-8")
+
+
+def test_fleet_reanalyses_a_campaign_whose_limits_table_in_a_subfolder_changed(tmp_path):
+    from iso15066_report.fleet.runner import CampaignTask, run_campaign
+
+    folder = chest_campaign(tmp_path / "c")
+    _lab_table(folder / "lab" / "limits.toml", 140.0)  # the standard's chest value
+    _edit_toml(folder / "campaign.toml", lambda d: d["analysis"].update(limits="lab/limits.toml"))
+    task = CampaignTask(str(folder), str(tmp_path / "out"), "c", ("html",))
+    first = run_campaign(task)
+    assert first.status == "analysed", first.error
+    assert run_campaign(task).status == "skipped"  # nothing changed
+    # Stricter: 10 N for the chest, under every peak of the three trials: they now FAIL.
+    _lab_table(folder / "lab" / "limits.toml", 10.0)
+    again = run_campaign(task)
+    assert again.status == "analysed" and again.exit_code == 1  # FAIL, not a stale result
+    assert again.inputs_sha256 != first.inputs_sha256
+
+
+def test_fleet_rechecks_a_limits_table_outside_the_campaign_when_it_changes(tmp_path):
+    from iso15066_report.fleet.runner import CampaignTask, inputs_sha256, run_campaign
+
+    folder = chest_campaign(tmp_path / "c")
+    _lab_table(tmp_path / "shared" / "limits.toml", 140.0)
+    _edit_toml(folder / "campaign.toml",
+               lambda d: d["analysis"].update(limits="../shared/limits.toml"))
+    task = CampaignTask(str(folder), str(tmp_path / "out"), "c", ("html",))
+    outcome = run_campaign(task)
+    # Outside the folder: refused (point 17), and the table is still part of the hash.
+    assert outcome.status == "failed" and outcome.exit_code == 2
+    assert "outside the campaign folder" in outcome.error
+    before = inputs_sha256(folder, {})
+    _lab_table(tmp_path / "shared" / "limits.toml", 10.0)
+    assert inputs_sha256(folder, {}) != before
+
+
+# --------------------------------------------------------------------------- point 12
+
+def test_dev_zero_and_fifos_are_refused_at_once_wherever_a_campaign_reads_a_file(tmp_path):
+    folder = chest_campaign(tmp_path / "c")
+    fifo = folder / "pipe.csv"
+    os.mkfifo(fifo)
+    (folder / "chest_02450rpm_r1.pressure.csv").unlink()
+    (folder / "chest_02450rpm_r1.pressure.csv").symlink_to("/dev/zero")  # beside the trial
+    (folder / "chest_02450rpm_r2.pressure.csv").unlink()
+    os.mkfifo(folder / "chest_02450rpm_r2.pressure.csv")  # a FIFO beside the trial
+    with deadline(60), memory_cap():
+        analysis = analyze(folder)
+        # A symlink to /dev/zero leaves the folder (point 17): refused before it is opened.
+        assert "chest_02450rpm_r1.pressure.csv: the pressure map lies outside the campaign " \
+               "folder" in _rejection(analysis, "chest_02450rpm_r1")
+        assert "r2.pressure.csv: the pressure map is a FIFO (named pipe)" in _rejection(
+            analysis, "chest_02450rpm_r2")
+        assert [t.source_file for t in analysis.trials] == ["chest_02450rpm_r3.mcap"]
+        with pytest.raises(LimitsFileError, match="/dev/zero: limits file is a device"):
+            load_limits("/dev/zero")
+        with pytest.raises(LimitsFileError, match="pipe.csv: limits file is a FIFO"):
+            load_limits(fifo)
+        os.mkfifo(tmp_path / "campaign.toml")
+        with pytest.raises(CampaignConfigError, match="campaign file is a FIFO"):
+            load_campaign_config(tmp_path / "campaign.toml")
+        (folder / "campaign.toml").unlink()
+        (folder / "campaign.toml").symlink_to("/dev/zero")
+        with pytest.raises(CampaignConfigError, match="campaign file is a device"):
+            load_campaign_config(folder / "campaign.toml")
+
+
+def test_a_pressure_map_named_in_trials_that_is_a_fifo_is_rejected(tmp_path):
+    folder = tmp_path / "csv"
+    folder.mkdir()
+    os.mkfifo(folder / "pipe.csv")
+    copy_trial(folder, "abdomen_02000rpm_r1.csv", sample_config(), pressure_map="pipe.csv")
+    with deadline(60):
+        analysis = analyze(folder)
+    assert "pipe.csv: the pressure map is a FIFO (named pipe); only a regular file is read" \
+        in _rejection(analysis, "abdomen_02000rpm_r1")
+
+
+def test_a_force_csv_that_is_a_fifo_or_dev_zero_is_rejected(tmp_path):
+    folder = tmp_path / "csv"
+    folder.mkdir()
+    config = sample_config()
+    for name, special in (("abdomen_02000rpm_r1.csv", "fifo"), ("abdomen_02000rpm_r2.csv", "zero")):
+        copy_trial(folder, name, config)
+        force = folder / name.replace(".csv", ".force.csv")
+        force.unlink()
+        if special == "fifo":
+            os.mkfifo(force)
+        else:
+            force.symlink_to("/dev/zero")
+    with deadline(60), memory_cap():
+        analysis = analyze(folder)
+    assert not analysis.trials
+    assert "a FIFO (named pipe); only a regular file is read" in _rejection(
+        analysis, "abdomen_02000rpm_r1")
+    assert "is a device; only a regular file is read" in _rejection(analysis,
+                                                                     "abdomen_02000rpm_r2")
+
+
+# --------------------------------------------------------------------------- point 13
+
+@pytest.mark.parametrize("cell_size", ["0.0008", "1e-6", "1e300", "60"])
+def test_a_pressure_map_cell_size_outside_the_range_of_real_maps_is_rejected(tmp_path,
+                                                                             cell_size):
+    # 0.0008 mm made the 1 cm^2 window 12,500 cells a side (2 GB from a 5 KB file); 1e-6 and
+    # 1e300 ended in MemoryError and OverflowError.
+    folder = chest_campaign(tmp_path / "c")
+    path = folder / "chest_02450rpm_r1.pressure.csv"
+    text = path.read_text(encoding="utf-8").replace("cell_size_mm = 1;",
+                                                    f"cell_size_mm = {cell_size};")
+    path.write_text(text, encoding="utf-8")
+    with memory_cap():
+        analysis = analyze(folder)
+    reason = _rejection(analysis, "chest_02450rpm_r1")
+    assert f"cell_size_mm = {float(cell_size):g} is outside 0.05 to 50 mm" in reason
+    assert len(analysis.trials) == 2
+
+
+# --------------------------------------------------------------------------- point 14
+
+def test_deep_nesting_is_a_clean_error_in_campaign_toml_limits_and_simulate(tmp_path, capsys):
+    folder = chest_campaign(tmp_path / "c")
+    toml = folder / "campaign.toml"
+    toml.write_text(toml.read_text(encoding="utf-8").replace(
+        "[campaign]\n", f"[campaign]\nx = {_deep()}\n", 1), encoding="utf-8")
+    with pytest.raises(CampaignConfigError, match="nested too deeply"):
+        load_campaign_config(toml)
+    assert main(["analyze", str(folder), "-o", str(tmp_path / "out"), "--format", "html"]) == 2
+    assert "nested too deeply" in capsys.readouterr().err
+    deep_limits = tmp_path / "limits.toml"
+    deep_limits.write_text(LIMITS.read_text(encoding="utf-8").replace(
+        "[edition]\n", f"[edition]\nx = {_deep()}\n", 1), encoding="utf-8")
+    with pytest.raises(LimitsFileError, match="nested too deeply"):
+        load_limits(deep_limits)
+    assert main(["simulate", str(tmp_path / "twin"), "--campaign", str(toml), "--quiet"]) == 2
+    assert "nested too deeply" in capsys.readouterr().err
+
+
+def test_a_deeply_nested_campaign_fails_alone_in_a_fleet(tmp_path):
+    from iso15066_report.fleet.runner import plan_tasks, run_campaign
+
+    chest_campaign(tmp_path / "root" / "good")
+    bad = chest_campaign(tmp_path / "root" / "bad")
+    (bad / "campaign.toml").write_text(f"x = {_deep()}\n", encoding="utf-8")
+    tasks, clashes = plan_tasks(tmp_path / "root", tmp_path / "out", formats=("html",),
+                                alpha=None, force=False)
+    assert not clashes and sorted(t.campaign_id for t in tasks) == ["bad", "twin-seed-15066"]
+    outcomes = {t.campaign_id: run_campaign(t) for t in tasks}
+    assert outcomes["bad"].status == "failed" and outcomes["bad"].exit_code == 2
+    assert "nested too deeply" in outcomes["bad"].error
+    assert outcomes["twin-seed-15066"].status == "analysed"
+
+
+# --------------------------------------------------------------------------- point 15
+
+@pytest.mark.parametrize("key", ["name", "serial", "calibration_date", "certificate"])
+def test_device_text_fields_are_bounded_like_the_campaign_fields(tmp_path, key):
+    folder = chest_campaign(tmp_path / "c")
+    _edit_toml(folder / "campaign.toml", lambda d: d["device"].update({key: "x" * 10_000}))
+    with pytest.raises(CampaignConfigError, match=rf"'device\.{key}': String should have at "
+                                                  r"most 200 characters"):
+        load_campaign_config(folder / "campaign.toml")
+
+
+def test_a_device_pad_text_is_bounded_too(tmp_path):
+    folder = chest_campaign(tmp_path / "c")
+    _edit_toml(folder / "campaign.toml", lambda d: d["device"]["pad"].update(chest="p" * 10_000))
+    with pytest.raises(CampaignConfigError, match=r"'device\.pad\.chest': String should have"):
+        load_campaign_config(folder / "campaign.toml")
+
+
+# --------------------------------------------------------------------------- point 16
+
+def test_a_trials_table_is_bounded(tmp_path):
+    data = tomllib.loads((SAMPLE / "campaign.toml").read_text(encoding="utf-8"))
+    row = data["trials"]["chest_02450rpm_r1.mcap"]
+    data["trials"] = {f"t{k}.mcap": row for k in range(10_001)}
+    with pytest.raises(CampaignConfigError, match="10001 rows, more than the 10000"):
+        campaign_config_from_dict(data, "campaign.toml")
+
+
+def test_a_limits_table_without_the_sternum_row_is_refused(tmp_path):
+    data = tomllib.loads(LIMITS.read_text(encoding="utf-8"))
+    data["location"] = [row for row in data["location"] if row["name"] != "Sternum"]
+    path = tmp_path / "limits.toml"
+    path.write_text(tomli_w.dumps(data), encoding="utf-8")
+    # The chest keeps its pectoral row, so the region itself is there; the sternum's 120
+    # N/cm^2 (stricter than the pectoral muscle's 170) would silently be lost.
+    with pytest.raises(LimitsFileError, match=r"no \[\[location\]\] row for location 8 "
+                                              r"\(Sternum, Chest\)"):
+        load_limits(path)
+
+
+# --------------------------------------------------------------------------- point 17
+
+def test_pressure_maps_outside_the_campaign_are_refused_and_never_echoed(tmp_path):
+    outside = tmp_path / "outside.csv"
+    outside.write_text(f"{SECRET}:x:0:0\n", encoding="utf-8")
+    folder = tmp_path / "csv"
+    folder.mkdir()
+    config = sample_config()
+    names = ["abdomen_02000rpm_r1.csv", "abdomen_02000rpm_r2.csv", "abdomen_03000rpm_r1.csv"]
+    copy_trial(folder, names[0], config)
+    (folder / "abdomen_02000rpm_r1.pressure.csv").unlink(missing_ok=True)
+    (folder / "abdomen_02000rpm_r1.pressure.csv").symlink_to(outside)  # a symlink out
+    copy_trial(folder, names[1], config, pressure_map=str(outside))  # absolute
+    copy_trial(folder, names[2], config, pressure_map="../outside.csv")  # up and out
+    out = tmp_path / "out"
+    code = main(["analyze", str(folder), "-o", str(out), "--format", "html"])
+    assert code == 2  # no trial left
+    analysis = analyze(folder)
+    for name in names:
+        reason = _rejection(analysis, name[:-4])
+        assert "the pressure map lies outside the campaign folder" in reason
+        assert SECRET not in reason
+    for name in ("report.html", "metrics.json"):
+        assert SECRET not in (out / name).read_text(encoding="utf-8")
+
+
+def test_a_rejected_pressure_map_inside_the_folder_is_not_quoted(tmp_path, capsys):
+    folder = chest_campaign(tmp_path / "c")
+    path = folder / "chest_02450rpm_r1.pressure.csv"
+    path.write_text(f"# unit = {SECRET}; cell_size_mm = 1\n{SECRET},1\n", encoding="utf-8")
+    out = tmp_path / "out"
+    main(["analyze", str(folder), "-o", str(out), "--format", "html"])
+    reason = _rejection(analyze(folder), "chest_02450rpm_r1")
+    assert "line 2: expected comma-separated pressures" in reason
+    assert SECRET not in reason and SECRET not in capsys.readouterr().err
+    for name in ("report.html", "metrics.json"):
+        assert SECRET not in (out / name).read_text(encoding="utf-8")
+
+
+def test_a_pressure_map_named_by_the_files_own_record_stays_inside_the_folder(tmp_path):
+    import dataclasses
+
+    from iso15066_report.logs import read_trial, write_trial
+
+    folder = chest_campaign(tmp_path / "c")
+    config = load_campaign_config(folder / "campaign.toml")
+    trial = read_trial(folder / "chest_02450rpm_r1.mcap", config, align=False)
+    trial = dataclasses.replace(trial, meta=dataclasses.replace(trial.meta,
+                                                                pressure_map="/etc/passwd"))
+    (folder / "chest_02450rpm_r1.mcap").unlink()
+    write_trial(trial, folder, "chest_02450rpm_r1", "ros2-mcap")
+    reason = _rejection(analyze(folder), "chest_02450rpm_r1")
+    assert "/etc/passwd: the pressure map lies outside the campaign folder" in reason
+    assert "root:" not in reason
+
+
+def test_an_analysis_limits_table_outside_the_folder_is_refused_unless_on_the_command_line(
+        tmp_path, capsys):
+    folder = chest_campaign(tmp_path / "c")
+    _lab_table(tmp_path / "lab.toml", 140.0)
+    _edit_toml(folder / "campaign.toml", lambda d: d["analysis"].update(limits="../lab.toml"))
+    assert main(["analyze", str(folder), "-o", str(tmp_path / "o1"), "--format", "html"]) == 2
+    assert "the limits table ([analysis] limits) lies outside the campaign folder" in \
+        capsys.readouterr().err
+    _edit_toml(folder / "campaign.toml", lambda d: d["analysis"].pop("limits"))
+    # The same table given on the command line is the user's own choice: read.
+    code = main(["analyze", str(folder), "-o", str(tmp_path / "o2"), "--format", "html",
+                 "--limits", str(tmp_path / "lab.toml")])
+    assert code in (0, 4, 5)  # not an input error
+
+
+# --------------------------------------------------------------------------- point 18
+
+def test_fleet_csv_escapes_formula_cells_and_keeps_numbers(tmp_path):
+    from iso15066_report.fleet.summary import COLUMNS, write_csv
+
+    row = {c: "" for c in COLUMNS}
+    row.update(campaign_id="c", device='=HYPERLINK("http://x")', max_speed_rpm="-1.5",
+               error="+cmd|' /C calc'!A0")
+    write_csv([row], tmp_path / "fleet.csv")
+    import csv
+
+    got = next(csv.DictReader((tmp_path / "fleet.csv").open(encoding="utf-8")))
+    assert got["device"] == "'=HYPERLINK(\"http://x\")"  # as impacts.csv writes it
+    assert got["error"].startswith("'+cmd")
+    assert got["max_speed_rpm"] == "-1.5"  # a number stays a number
+
+
+@pytest.mark.parametrize("cid", ["fleet.html", "fleet.csv", "FLEET.HTML"])
+def test_a_campaign_id_that_is_a_summary_file_name_is_refused(tmp_path, cid):
+    from iso15066_report.fleet.runner import plan_tasks
+
+    folder = chest_campaign(tmp_path / "root" / "c")
+    _edit_toml(folder / "campaign.toml", lambda d: d["campaign"].update(id=cid))
+    tasks, failed = plan_tasks(tmp_path / "root", tmp_path / "out", formats=("html",),
+                               alpha=None, force=False)
+    assert not tasks and len(failed) == 1 and failed[0].exit_code == 2
+    assert "is the name of a file of the fleet summary" in failed[0].error
