@@ -155,6 +155,36 @@ def test_fleet_rechecks_a_limits_table_outside_the_campaign_when_it_changes(tmp_
     assert inputs_sha256(folder, {}) != before
 
 
+# --------------------------------------------------------------------------- point 11
+
+def test_mcap_chunks_that_declare_or_inflate_beyond_the_cap_are_refused(tmp_path):
+    from mcap_bombs import with_extra_chunk
+
+    from iso15066_report.logs.mcap_limits import MAX_CHUNK_BYTES
+
+    folder = chest_campaign(tmp_path / "c")
+    plain = tmp_path / "plain.mcap"
+    (folder / "chest_02450rpm_r1.mcap").rename(plain)
+    # An honest extra chunk (900 zero bytes: 100 empty records of an unknown opcode, which
+    # a reader skips) keeps the trial readable: the cap does not refuse a normal chunk.
+    with_extra_chunk(plain, folder / "chest_02450rpm_r1.mcap", actual=900)
+    # zstd: declares 1000 bytes, inflates to 200 MiB (more than the 64 MiB cap).
+    with_extra_chunk(plain, folder / "chest_02450rpm_r2.mcap", actual=200 * 2**20,
+                     declared=1000)
+    # lz4: declares 3 GiB (the bomb) around a small frame.
+    with_extra_chunk(plain, folder / "chest_02450rpm_r3.mcap", compression="lz4",
+                     actual=900, declared=3 * 2**30)
+    assert (folder / "chest_02450rpm_r2.mcap").stat().st_size < 2**20  # a small file
+    with memory_cap(1024 * 2**20):  # 1 GiB over what the process maps: the bomb is 3
+        analysis = analyze(folder)
+    assert [t.source_file for t in analysis.trials] == ["chest_02450rpm_r1.mcap"]
+    assert MAX_CHUNK_BYTES == 64 * 2**20
+    assert "chest_02450rpm_r2.mcap: chunk 1 inflates to more than 64 MiB" in _rejection(
+        analysis, "chest_02450rpm_r2")
+    assert "chest_02450rpm_r3.mcap: chunk 1 declares 3072.0 MiB uncompressed, more than the " \
+           "64 MiB" in _rejection(analysis, "chest_02450rpm_r3")
+
+
 # --------------------------------------------------------------------------- point 12
 
 def test_dev_zero_and_fifos_are_refused_at_once_wherever_a_campaign_reads_a_file(tmp_path):

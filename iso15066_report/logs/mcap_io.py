@@ -1,7 +1,8 @@
 """One streaming pass over an MCAP file's records, shared by the JSON and ROS 2 readers, and the writer.
 
 :func:`scan_mcap` reads the file record by record (chunk by chunk) with the mcap library's
-``StreamReader`` (CRCs checked, zstd and lz4 chunks decompressed one at a time), hashing the
+``StreamReader`` (CRCs checked, zstd and lz4 chunks decompressed one at a time, each under
+the cap of :mod:`.mcap_limits`), hashing the
 bytes as they pass, and hands every message of a wanted topic to that topic's
 :class:`TopicSink`: the readers' sinks decode in batches into growing column arrays
 (:mod:`.columns`), so the file is never held in memory as bytes or as one Python object per
@@ -32,6 +33,7 @@ from mcap.writer import CompressionType, IndexType, Writer
 
 from ..errors import LogFormatError
 from ..input_files import MAX_CSV_TABLE, open_regular, read_regular
+from .mcap_limits import ChunkTooLargeError, bounded_records
 
 CHUNK_SIZE = 256 * 1024
 """[bytes] default chunk size of the low-level writers (uncompressed chunks, CRC-checked)."""
@@ -223,8 +225,9 @@ def _scan(
     expected: dict[str, int] | None,
 ) -> ScanResult:
     wanted = None if topics is None else set(topics)
-    reader = StreamReader(hashing, validate_crcs=True, record_size_limit=size + 1)  # type: ignore[arg-type]
-    records = reader.records
+    reader = StreamReader(hashing, validate_crcs=True, record_size_limit=size + 1,  # type: ignore[arg-type]
+                          emit_chunks=True)
+    records = bounded_records(path, reader.records)  # each chunk inflated under a cap
     try:
         header = next(records)
     except Exception as error:  # noqa: BLE001 - any failure here means "not an MCAP file"
@@ -274,6 +277,8 @@ def _scan(
                 by_channel[record.id] = sink
             elif kind is Metadata:
                 metadata.setdefault(record.name, dict(record.metadata))
+    except ChunkTooLargeError:
+        raise  # a bomb is refused, never salvaged as a cut file
     except Exception as error:  # noqa: BLE001 - mcap raises McapError, struct.error, ValueError...
         result.error = error
         result.error_offset = hashing.position
