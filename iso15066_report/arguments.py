@@ -5,6 +5,7 @@ nothing of the package."""
 from __future__ import annotations
 
 import argparse
+from typing import Callable
 
 #: The observer options of ``analyze`` and ``simulate``: (option, ObserverParams field, help).
 OBSERVER_OPTIONS = (
@@ -17,6 +18,27 @@ OBSERVER_OPTIONS = (
     ("--observer-alpha2", "hosm_alpha2", "HOSM alpha_2 of Eq. 19 [-]"),
     ("--observer-alpha3", "hosm_alpha3", "HOSM alpha_3 of Eq. 19 [-]"),
 )
+
+
+def bounded_int(low: int, high: int, why: str = "") -> "Callable[[str], int]":
+    """An argparse type: a whole number from ``low`` to ``high`` (``why`` says the bound's
+    reason in the error).
+
+    >>> bounded_int(2, 50)("5"), bounded_int(2, 50).__name__
+    (5, 'whole number from 2 to 50')
+    """
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text[:40]!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(
+                f"must be from {low} to {high}{f' ({why})' if why else ''}, got {value}")
+        return value
+
+    parse.__name__ = f"whole number from {low} to {high}"
+    return parse
 
 
 def positive_int(text: str) -> int:

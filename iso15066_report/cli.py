@@ -15,7 +15,7 @@ import sys
 from typing import Sequence
 
 from . import __version__
-from .arguments import OBSERVER_OPTIONS, positive_int
+from .arguments import OBSERVER_OPTIONS, bounded_int, positive_int
 from .errors import ReportError
 from .exit_codes import EXIT_CODES_HELP, EXIT_FAIL, EXIT_INPUT, EXIT_INTERNAL
 from .exit_codes import EXIT_PASS as EXIT_OK
@@ -294,8 +294,14 @@ def _non_negative_int(text: str) -> int:
     return value
 
 
+#: Most trials ``plan`` designs per region and per point: a region's campaign is tens of
+#: trials, 200 is days of a lab's work (--budget 100000000 searched for hours; 200 takes as
+#: long as the default 6, 1000 four times as long).
+MAX_PLANNED = 200
+
+
 def _at_least_three(text: str) -> int:
-    value = positive_int(text)
+    value = bounded_int(1, MAX_PLANNED, "trials a lab can run")(text)
     if value < 3:
         raise argparse.ArgumentTypeError(f"a confirmation set needs at least 3 trials, got {value}")
     return value
@@ -319,9 +325,11 @@ def _register_plan(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("logdir", metavar="LOGDIR", help="campaign folder")
-    p.add_argument("--budget", type=_non_negative_int, default=None, metavar="N",
+    p.add_argument("--budget", type=bounded_int(0, MAX_PLANNED, "trials a lab can run"),
+                   default=None, metavar="N",
                    help="design trials per region beyond bracket and confirmation (default 6)")
-    p.add_argument("--repetitions", type=positive_int, default=3, metavar="N",
+    p.add_argument("--repetitions", type=bounded_int(1, MAX_PLANNED, "trials a lab can run"),
+                   default=3, metavar="N",
                    help="trials per bracket and design point (default 3, what labs do)")
     p.add_argument("--confirmation-repetitions", type=_at_least_three, default=3, metavar="N",
                    help="trials of the confirmation set (default and minimum 3)")

@@ -342,6 +342,61 @@ def test_a_limits_table_without_the_sternum_row_is_refused(tmp_path):
         load_limits(path)
 
 
+@pytest.mark.parametrize("words", [
+    ["plan", "{c}", "--budget", "100000000"],  # searched for hours
+    ["plan", "{c}", "--repetitions", "100000000"],
+    ["tune", "{c}", "--folds", "1"],  # exit 3: no fold to fit on
+    ["tune", "{c}", "--seed", "-1"],  # exit 3: numpy's seed must not be negative
+    ["tune", "{c}", "--chatter-limit", "nan"],
+])
+def test_out_of_range_plan_and_tune_options_are_usage_errors(tmp_path, capsys, words):
+    folder = chest_campaign(tmp_path / "c")
+    with deadline(60):
+        assert main([w.format(c=folder) for w in words]) == 2
+    assert f"argument {words[2]}:" in capsys.readouterr().err
+
+
+def test_tune_does_not_overwrite_a_previous_tuning_without_force(tmp_path, capsys):
+    folder = chest_campaign(tmp_path / "c")
+    out = tmp_path / "tune"
+    out.mkdir()
+    (out / "observer.toml").write_text("[observer]\nhosm_gain = 400.0\n", encoding="utf-8")
+    assert main(["tune", str(folder), "-o", str(out)]) == 2
+    assert "already holds observer.toml" in capsys.readouterr().err
+    assert (out / "observer.toml").read_text(encoding="utf-8") == "[observer]\nhosm_gain = 400.0\n"
+
+
+def test_a_log_time_past_2_to_the_63_ns_is_a_clear_rejection(tmp_path):
+    from mcap.reader import make_reader
+    from mcap.writer import Writer
+
+    folder = chest_campaign(tmp_path / "c")
+    path = folder / "chest_02450rpm_r1.mcap"
+    copy = tmp_path / "copy.mcap"
+    with path.open("rb") as source, copy.open("wb") as target:
+        reader, writer = make_reader(source), Writer(target)
+        writer.start(profile=reader.get_header().profile, library="test")
+        summary = reader.get_summary()
+        for schema in summary.schemas.values():
+            writer.register_schema(schema.name, schema.encoding, schema.data)
+        for channel in summary.channels.values():
+            writer.register_channel(channel.topic, channel.message_encoding, channel.schema_id,
+                                    channel.metadata)
+        for record in reader.iter_metadata():
+            writer.add_metadata(record.name, record.metadata)
+        for k, (_, channel, message) in enumerate(reader.iter_messages(log_time_order=False)):
+            log_time = 2**63 + 5 if k == 49 else message.log_time  # the 50th message
+            writer.add_message(channel.id, log_time, message.data, message.publish_time,
+                               message.sequence)
+        writer.finish()
+    copy.replace(path)
+    for source in ("header", "log"):  # whichever clock the analysis uses
+        _edit_toml(folder / "campaign.toml", lambda d: d["mapping"].update(time_source=source))
+        analysis = analyze(folder)
+        assert "chest_02450rpm_r1.mcap: message 50: log time at or after 2^63 ns" in \
+            _rejection(analysis, "chest_02450rpm_r1")
+
+
 # --------------------------------------------------------------------------- point 17
 
 def test_pressure_maps_outside_the_campaign_are_refused_and_never_echoed(tmp_path):

@@ -33,7 +33,7 @@ from mcap.writer import CompressionType, IndexType, Writer
 
 from ..errors import LogFormatError
 from ..input_files import MAX_CSV_TABLE, open_regular, read_regular
-from .mcap_limits import ChunkTooLargeError, bounded_records
+from .mcap_limits import bounded_records
 
 CHUNK_SIZE = 256 * 1024
 """[bytes] default chunk size of the low-level writers (uncompressed chunks, CRC-checked)."""
@@ -41,6 +41,9 @@ CHUNK_SIZE = 256 * 1024
 ROSBAG2_CHUNK_SIZE = 768 * 1024
 """[bytes] chunk size of ``ros2 bag record -s mcap`` (mcap C++ ``DefaultChunkSize``, the
 McapWriterOptions default rosbag2_storage_mcap uses), with zstd-compressed chunks."""
+
+LAST_LOG_TIME_NS = 2**63
+"""[ns] the first MCAP log time (a uint64) that the int64 time columns cannot hold."""
 
 Compression = Literal["none", "zstd", "lz4"]
 """Chunk compression of a written MCAP file (the mcap library's zstandard / lz4 frame)."""
@@ -245,6 +248,11 @@ def _scan(
         for record in records:
             kind = type(record)
             if kind is Message:
+                if record.log_time >= LAST_LOG_TIME_NS:
+                    raise LogFormatError(
+                        f"{path}: message {sum(counts.values()) + 1}: log time at or after "
+                        "2^63 ns (the year 2262), past any clock a recorder keeps: a corrupt "
+                        "or forged time stamp")
                 sink = by_channel.get(record.channel_id, False)
                 if sink is False:
                     raise ValueError(f"message on channel {record.channel_id} before its channel")
@@ -277,8 +285,8 @@ def _scan(
                 by_channel[record.id] = sink
             elif kind is Metadata:
                 metadata.setdefault(record.name, dict(record.metadata))
-    except ChunkTooLargeError:
-        raise  # a bomb is refused, never salvaged as a cut file
+    except LogFormatError:
+        raise  # a bomb or an impossible time is refused, never salvaged as a cut file
     except Exception as error:  # noqa: BLE001 - mcap raises McapError, struct.error, ValueError...
         result.error = error
         result.error_offset = hashing.position

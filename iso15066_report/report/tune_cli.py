@@ -8,6 +8,7 @@ import csv
 import io
 from pathlib import Path
 
+from ..arguments import bounded_int, positive_float
 from ..errors import ReportError
 from ..observers.estimators import ObserverParams
 from ..analysis.tune_scoring import Figures
@@ -213,6 +214,10 @@ def run_tune(args: argparse.Namespace) -> int:
     out = Path(args.output)
     if out.resolve() == Path(args.logdir).resolve():
         raise ReportError(f"{out}: the output folder must not be the campaign folder")
+    present = [name for name in OUTPUT_FILES if (out / name).exists()]
+    if present and not getattr(args, "force", False):
+        raise ReportError(f"{out}: already holds {', '.join(present)} (a previous tuning); "
+                          "give --force to replace them, or another -o folder")
     result = tune_campaign(args.logdir, folds=args.folds, seed=args.seed,
                            chatter_limit=args.chatter_limit)
     for reason in result.rejected:
@@ -250,6 +255,14 @@ def run_tune(args: argparse.Namespace) -> int:
     return 0
 
 
+def _fraction(text: str) -> float:
+    """A fraction above 0 and at most 1 (argparse type of --chatter-limit)."""
+    value = positive_float(text)
+    if value > 1.0:
+        raise argparse.ArgumentTypeError(f"must be at most 1 (a fraction of the peak), got {text!r}")
+    return value
+
+
 def register(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
     """Add the ``tune`` sub-parser."""
     from ..analysis.tune_scoring import CHATTER_LIMIT
@@ -267,9 +280,15 @@ def register(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None
     p.add_argument("logdir", metavar="LOGDIR", help="campaign folder (as for analyze)")
     p.add_argument("-o", "--output", default="tune",
                    help="folder for tune.csv, tune.svg and observer.toml (default: ./tune)")
-    p.add_argument("--folds", type=int, default=FOLDS, help=f"folds (default {FOLDS})")
-    p.add_argument("--seed", type=int, default=0, help="seed of the split (default 0)")
-    p.add_argument("--chatter-limit", type=float, default=CHATTER_LIMIT,
+    p.add_argument("--folds", type=bounded_int(2, 100, "cross-validation needs a fold to "
+                                                   "hold out and one to fit on"),
+                   default=FOLDS, help=f"folds, 2 to 100 (default {FOLDS})")
+    p.add_argument("--seed", type=bounded_int(0, 2**32 - 1, "the split's random generator"),
+                   default=0, help="seed of the split, 0 to 2^32 - 1 (default 0)")
+    p.add_argument("--force", action="store_true",
+                   help="replace tune.csv, tune.svg and observer.toml already in the output "
+                        "folder")
+    p.add_argument("--chatter-limit", type=_fraction, default=CHATTER_LIMIT,
                    help="chattering RMS at most this fraction of the smallest impact peak "
                         f"(default {CHATTER_LIMIT:g})")
     p.set_defaults(func=run_tune)
