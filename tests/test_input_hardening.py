@@ -88,6 +88,37 @@ def _deep(levels: int = 500) -> str:
     return "[" * levels + "]" * levels
 
 
+# --------------------------------------------------------------------------- point 1
+
+@pytest.mark.parametrize("comment", [
+    "#   iso15066-report simulate x --help",  # argparse's SystemExit(0): exit 0, no report
+    "#   iso15066-report simulate x --application 'unclosed",  # shlex ValueError: exit 3
+    "#   iso15066-report simulate x --points chest:2450:1000000000",  # 23.5 GB
+    "#   iso15066-report simulate x --no-such-option",  # argparse usage text, exit 2
+])
+def test_a_campaign_toml_comment_is_never_parsed_as_a_command(tmp_path, capsys, comment):
+    folder = subset_campaign(SAMPLE, tmp_path / "c", CHEST + [f"chest_04550rpm_r{k}"
+                                                             for k in (1, 2, 3)])
+    toml = folder / "campaign.toml"
+    text = toml.read_text(encoding="utf-8")
+    assert "[simulation]" in text  # the twin's settings, as data
+    clean_code = main(["analyze", str(folder), "-o", str(tmp_path / "clean"), "--format", "html"])
+    toml.write_text("# Simulated campaign: regenerate it byte for byte with\n" + comment + "\n"
+                    + text, encoding="utf-8")
+    capsys.readouterr()
+    with memory_cap(), deadline(120):
+        code = main(["analyze", str(folder), "-o", str(tmp_path / "out"), "--format", "html"])
+        assert code == clean_code != 0  # the campaign's own verdict: a chest trial fails
+        assert (tmp_path / "out" / "report.html").is_file()
+        assert main(["plan", str(folder), "--csv", str(tmp_path / "plan.csv")]) == 0
+    printed = capsys.readouterr().out
+    command = next(line.strip() for line in printed.splitlines()
+                   if line.strip().startswith("iso15066-report simulate"))
+    # From [simulation] and the trials, not from the comment: the sample's seed and start.
+    assert "--seed 15066 --start-angle 210" in command and "1000000000" not in command
+    assert "--help" not in command and "unclosed" not in command
+
+
 # --------------------------------------------------------------------------- point 7
 
 def test_a_force_csv_with_a_duplicate_column_name_is_rejected_naming_file_and_column(tmp_path):

@@ -47,6 +47,7 @@ from ..errors import CampaignConfigError
 from ..input_files import MAX_TEXT_FILE, read_regular
 from ..observers.estimators import ObserverParams
 from .application import ApplicationSection
+from .simulation import SimulationSection
 # all public names of the split-off module: importable from here too
 from .campaign_sections import (
     AnalysisSettings, CampaignInfo, ContactGeometry, DeviceSection, TrialEntry,
@@ -103,6 +104,7 @@ class CampaignConfig:
     device: DeviceSection = DeviceSection()
     contact: ContactGeometry | None = None
     application: ApplicationSection | None = None
+    simulation: SimulationSection | None = None
     trials: dict[str, TrialEntry] = field(default_factory=dict)
     explicit_sections: frozenset[str] = field(default=frozenset(), compare=False)
     actuators: dict[str, ActuatorParams] = field(default_factory=dict)
@@ -175,7 +177,7 @@ def trial_stem(file_name: str) -> str:
 
 _SECTIONS = (
     "campaign", "actuator", "actuators", "controller", "observer", "mapping", "analysis", "validation",
-    "device", "contact", "application", "trials"
+    "device", "contact", "application", "simulation", "trials"
 )
 
 
@@ -316,22 +318,17 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
             f"{source}: 'analysis.force_filter_order' / 'analysis.force_filter_cutoff_hz' "
             "given but 'analysis.force_filter' is 'none': set force_filter = 'butterworth' to "
             "filter the force, or remove them")
-    if "contact" in data:
-        if not isinstance(data["contact"], dict):
-            raise CampaignConfigError(f"{source}: [contact] must be a table")
+    for section, optional in (("contact", ContactGeometry), ("application", ApplicationSection),
+                              ("simulation", SimulationSection)):
+        if section not in data:
+            continue
+        if not isinstance(data[section], dict):
+            raise CampaignConfigError(f"{source}: [{section}] must be a table")
         try:
-            values["contact"] = ContactGeometry.model_validate(data["contact"])
+            values[section] = optional.model_validate(data[section])
         except ValidationError as error:
             raise CampaignConfigError(
-                _format_validation_error(source, "contact", error, ContactGeometry)) from error
-    if "application" in data:
-        if not isinstance(data["application"], dict):
-            raise CampaignConfigError(f"{source}: [application] must be a table")
-        try:
-            values["application"] = ApplicationSection.model_validate(data["application"])
-        except ValidationError as error:
-            raise CampaignConfigError(
-                _format_validation_error(source, "application", error, ApplicationSection)) from error
+                _format_validation_error(source, section, error, optional)) from error
     trials_raw = data.get("trials", {})
     if not isinstance(trials_raw, dict):
         raise CampaignConfigError(f"{source}: [trials] must be a table of file names")
@@ -466,6 +463,8 @@ def campaign_toml_text(config: CampaignConfig) -> str:
         **({"application": config.application.model_dump(
             exclude=None if config.application.contact_points else {"contact_points"})}
            if config.application is not None else {}),
+        **({"simulation": config.simulation.model_dump()}
+           if config.simulation is not None else {}),
         # force_field replaces force_axis (giving both is an error)
         "mapping": config.mapping.model_dump(
             exclude={"force_axis"} if config.mapping.force_field is not None else None),

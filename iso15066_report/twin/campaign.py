@@ -215,6 +215,7 @@ def campaign_toml(plan: CampaignPlan, fmt: str) -> str:
     """The text of ``campaign.toml`` for a plan (deterministic), the command as a comment."""
     from ..logs import CampaignConfig, CampaignInfo, TrialEntry, campaign_toml_text
     from ..logs.campaign_sections import DeviceSection
+    from ..logs.simulation import SimulationSection
     from ..logs.trial import TrialMeta
 
     regions = []
@@ -262,8 +263,11 @@ def campaign_toml(plan: CampaignPlan, fmt: str) -> str:
             for r, _ in regions}),
         contact=plan.contact,
         application=plan.application,
+        simulation=SimulationSection(seed=plan.seed, format=fmt,  # type: ignore[arg-type]
+                                     start_angle_deg=first.start_angle_deg),
         trials=trials,
     )
+    # For a reader only: the planner reads [simulation], never this comment (issue 27).
     header = "# Simulated campaign: regenerate it byte for byte with\n"
     if plan.command:
         header += f"#   {plan.command}\n"
