@@ -11,12 +11,21 @@ than PASS), answered exactly as expected (the named flag or a rejection), silent
 of them must still PASS without a flag (false alarms of the plausibility checks). Then
 ``toml`` mutated campaign.toml files: clean errors against accepted values, and any other
 exception (must be 0).
+
+Then (``--issue27 N``, default 2000) the families of issue 27 (``benchmarks/fuzz_families.py``,
+one per numbered point), about N variants spread evenly over them, each in its own forked
+process under a time and memory cap (``--seconds 120``, ``--memory-gb 2``; ``--jobs 2`` at a
+time): printed per family are the variants, the answers as expected, silent PASSes, exit 3,
+runs over a cap, other wrong answers and file content echoed; first the clean bases and the
+whole sample (false alarms: must all give their own verdict without a flag). ``--seeds 0
+--toml 0`` runs the issue 27 families alone.
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
+import os
 import random
 import shutil
 import sys
@@ -24,6 +33,10 @@ import tempfile
 import time
 from pathlib import Path
 
+# One thread per process: the issue 27 part forks children of this process (a BLAS thread
+# pool does not survive a fork), and two runs share the machine's cores anyway.
+for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(ROOT))
@@ -46,7 +59,18 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=400, help="variants per mutation")
     parser.add_argument("--toml", type=int, default=2000, help="mutated campaign.toml files")
+    parser.add_argument("--issue27", type=int, default=2000, metavar="N",
+                        help="variants of the issue 27 families in all (0: none)")
+    parser.add_argument("--families", nargs="+", default=None, help="only these families")
+    parser.add_argument("--jobs", type=int, default=2, help="variants run at a time")
+    parser.add_argument("--seconds", type=float, default=120.0, help="time cap per run [s]")
+    parser.add_argument("--memory-gb", type=float, default=2.0, help="RSS cap per run [GB]")
+    parser.add_argument("--seed", type=int, default=27, help="seed of the issue 27 variants")
     args = parser.parse_args()
+    if args.seeds == 0 and args.toml == 0:
+        from fuzz27 import run_issue27
+
+        return run_issue27(args)
     root = Path(tempfile.mkdtemp(prefix="iso15066-fuzz-"))
     silent = 0
     try:
@@ -105,7 +129,12 @@ def main() -> int:
         crashes = sum(v for k, v in tally.items() if k.startswith("crash") or k.startswith("multi"))
     finally:
         shutil.rmtree(root, ignore_errors=True)
-    return 1 if silent or crashes or clean_flags else 0
+    failed27 = 0
+    if args.issue27:
+        from fuzz27 import run_issue27
+
+        failed27 = run_issue27(args)
+    return 1 if silent or crashes or clean_flags or failed27 else 0
 
 
 if __name__ == "__main__":
