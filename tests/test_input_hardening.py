@@ -298,6 +298,19 @@ def test_a_pressure_map_cell_size_outside_the_range_of_real_maps_is_rejected(tmp
     assert len(analysis.trials) == 2
 
 
+def test_a_pressure_map_with_more_cells_than_a_sensor_has_is_rejected_before_it_is_parsed(
+        tmp_path):
+    # 5 million cells on one line (10 MB): parsed into floats they took 160 MB; refused at
+    # the count of its commas, under a cap that the floats alone would come near.
+    folder = chest_campaign(tmp_path / "c")
+    path = folder / "chest_02450rpm_r1.pressure.csv"
+    path.write_text("# unit = N/cm^2; cell_size_mm = 1\n" + ",".join(["0"] * 5_000_000) + "\n",
+                    encoding="utf-8")
+    with memory_cap(512 * 2**20):
+        reason = _rejection(analyze(folder), "chest_02450rpm_r1")
+    assert "more than 4194304 cells (2048 x 2048)" in reason
+
+
 # --------------------------------------------------------------------------- point 14
 
 def test_deep_nesting_is_a_clean_error_in_campaign_toml_limits_and_simulate(tmp_path, capsys):

@@ -127,6 +127,9 @@ def read_pressure_map(path: Path | str, name: str | None = None) -> PressureMap:
         if stripped.startswith("#"):
             header.update((k.lower(), v.strip()) for k, v in _HEADER.findall(stripped))
             continue
+        if cells + stripped.count(",") + 1 > MAX_CELLS:  # before a huge row becomes floats
+            raise PressureMapError(f"{label}: more than {MAX_CELLS} cells (2048 x 2048), the "
+                                   "most a pressure map may have")
         try:
             row = [float(cell) for cell in stripped.split(",")]
         except ValueError:
@@ -140,9 +143,6 @@ def read_pressure_map(path: Path | str, name: str | None = None) -> PressureMap:
                                    f"has {len(rows[0])}")
         rows.append(row)
         cells += len(row)
-        if cells > MAX_CELLS:
-            raise PressureMapError(f"{label}: more than {MAX_CELLS} cells (2048 x 2048), the "
-                                   "most a pressure map may have")
     unit = header.get("unit")
     if unit not in UNITS:
         raise PressureMapError(f"{label}: the header must name the unit (# unit = N/cm^2; "
