@@ -18,12 +18,15 @@ while its records are parsed, well inside a 2 GB budget.
 from __future__ import annotations
 
 import io
+import os
+from pathlib import Path
 from typing import Iterator
 
 from mcap.records import Chunk, McapRecord
 from mcap.stream_reader import breakup_chunk
 
 from ..errors import LogFormatError
+from ..input_files import open_regular
 
 #: [bytes] the largest uncompressed chunk read (see the module docstring).
 MAX_CHUNK_BYTES = 64 * 1024 * 1024
@@ -99,3 +102,32 @@ def bounded_records(path: object, records: Iterator[McapRecord],
             yield from chunk_records(path, record, number, limit)
         else:
             yield record
+
+
+def check_chunks(path: Path | str, limit: int = MAX_CHUNK_BYTES) -> None:
+    """Every chunk of the MCAP file ``path`` inflated under ``limit`` and discarded: the check
+    for a file another library reads afterwards (a rosbag2 bag's storage file, which rosbags
+    inflates whole).
+
+    Raises
+    ------
+    ChunkTooLargeError
+        A chunk that declares or inflates beyond ``limit`` (:func:`chunk_records`).
+    LogFormatError
+        Not a regular file (:func:`~iso15066_report.input_files.open_regular`).
+    """
+    from mcap.stream_reader import StreamReader
+
+    with open_regular(path, "the MCAP file", LogFormatError) as stream:
+        size = os.fstat(stream.fileno()).st_size
+        reader = StreamReader(stream, emit_chunks=True, record_size_limit=size + 1)
+        number = 0
+        try:
+            for record in reader.records:
+                if isinstance(record, Chunk):
+                    number += 1
+                    chunk_records(path, record, number, limit)  # records discarded
+        except LogFormatError:
+            raise
+        except Exception:  # noqa: BLE001 - a corrupt file is the reader's to name afterwards
+            return
