@@ -174,7 +174,8 @@ def run_campaign(task: CampaignTask) -> CampaignOutcome:
     base = dict(campaign_id=task.campaign_id, folder=task.folder, outdir=task.outdir)
     try:
         options = {"formats": list(task.formats), "alpha": task.alpha}
-        digest = inputs_sha256(Path(task.folder), options, exclude=outdir)
+        # The fleet's output folder (other campaigns' reports, the summary) is no input.
+        digest = inputs_sha256(Path(task.folder), options, exclude=outdir.parent)
         state = outdir / STATE_FILE
         if not task.force and state.is_file() and (outdir / "metrics.json").is_file():
             recorded = json.loads(state.read_text(encoding="utf-8"))
