@@ -186,6 +186,19 @@ def test_fleet_rechecks_a_limits_table_outside_the_campaign_when_it_changes(tmp_
     assert inputs_sha256(folder, {}) != before
 
 
+def test_a_fleet_written_inside_the_campaign_folder_is_no_input_of_it(tmp_path):
+    from iso15066_report.fleet.runner import CampaignTask, run_campaign
+
+    folder = chest_campaign(tmp_path / "c")
+    task = CampaignTask(str(folder), str(folder / "fleet-out" / "c"), "c", ("html",))
+    assert run_campaign(task).status == "analysed"
+    (folder / "fleet-out" / "fleet.html").write_text("<p>summary</p>", encoding="utf-8")
+    assert run_campaign(task).status == "skipped"  # its own reports and the summary: no input
+    (folder / "notes").mkdir()
+    (folder / "notes" / "extra.txt").write_text("a file below the campaign", encoding="utf-8")
+    assert run_campaign(task).status == "analysed"  # any other file below it is
+
+
 # --------------------------------------------------------------------------- point 11
 
 def test_mcap_chunks_that_declare_or_inflate_beyond_the_cap_are_refused(tmp_path):
