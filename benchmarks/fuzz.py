@@ -66,6 +66,8 @@ def main() -> int:
     parser.add_argument("--seconds", type=float, default=120.0, help="time cap per run [s]")
     parser.add_argument("--memory-gb", type=float, default=2.0, help="RSS cap per run [GB]")
     parser.add_argument("--seed", type=int, default=27, help="seed of the issue 27 variants")
+    parser.add_argument("--max-minutes", type=float, default=float("inf"),
+                        help="no new issue 27 variants after this many minutes")
     args = parser.parse_args()
     if args.seeds == 0 and args.toml == 0:
         from fuzz27 import run_issue27

@@ -7,6 +7,7 @@ import collections
 import os
 import random
 import shutil
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -81,6 +82,7 @@ def run_issue27(args) -> int:
         bases = build_bases(root / "bases")
         _warm_up(bases)
         alarms = _clean_runs(bases, args)
+        sys.stdout.flush()
         names = [n for n in FAMILIES if args.families is None or n in args.families]
         per_family = max(1, round(args.issue27 / len(names)))
         rng = random.Random(args.seed)
@@ -91,9 +93,14 @@ def run_issue27(args) -> int:
         slowest: dict[str, float] = collections.defaultdict(float)
         work = root / "variants"
         work.mkdir()
+        start = time.perf_counter()
 
         def variants():
             for k in range(per_family):
+                if time.perf_counter() - start > 60 * args.max_minutes:
+                    print(f"... --max-minutes {args.max_minutes:g} reached: no new variants",
+                          flush=True)
+                    return
                 for name in names:
                     folder = work / f"{name}-{k}"
                     yield FAMILIES[name](rng, bases, folder)
@@ -101,6 +108,11 @@ def run_issue27(args) -> int:
         def seen(variant: Variant, result: dict) -> None:
             outcome = judge(variant, result, CLEAN)
             counts[variant.family][outcome] += 1
+            done = sum(sum(c.values()) for c in counts.values())
+            if done % 100 == 0:
+                so_far = sum((c for c in counts.values()), collections.Counter())
+                print(f"... {done} variants, {time.perf_counter() - start:.0f} s: "
+                      + ", ".join(f"{k} {v}" for k, v in sorted(so_far.items())), flush=True)
             if outcome != "ok":
                 detail = result.get("over") or result.get("error") or f"exit {result['code']}"
                 notes[variant.family][f"{outcome}: {variant.note} -> {detail}"[:160]] += 1
@@ -113,7 +125,6 @@ def run_issue27(args) -> int:
                 else:
                     path.unlink(missing_ok=True)
 
-        start = time.perf_counter()
         _run_all(variants(), args, seen)
         elapsed = time.perf_counter() - start
         print(f"\n{'family':<24} {'runs':>5} " + " ".join(f"{o:>12}" for o in OUTCOMES)
