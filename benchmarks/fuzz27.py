@@ -16,6 +16,9 @@ from fuzz_families import FAMILIES, SAMPLE, Variant, build_bases
 from fuzz_run import Running, judge
 
 OUTCOMES = ("ok", "silent PASS", "exit 3", "over limits", "wrong answer", "leak")
+#: Share of the variants per family (1 when not listed): the fleet families analyse and
+#: render a campaign twice (4 s CPU a variant against 0.1-1 s), so fewer of them.
+WEIGHTS = {"p10_fleet_hash": 0.3, "p18_fleet_csv": 0.3}
 #: What each clean base must give (exit code): the false-alarm check.
 CLEAN = {"pass": 0, "fail": 1, "skull": 0, "csv": 0, "sample_logs": 0}
 
@@ -84,7 +87,9 @@ def run_issue27(args) -> int:
         alarms = _clean_runs(bases, args)
         sys.stdout.flush()
         names = [n for n in FAMILIES if args.families is None or n in args.families]
-        per_family = max(1, round(args.issue27 / len(names)))
+        weights = {n: WEIGHTS.get(n, 1.0) for n in names}
+        per_family = {n: max(1, round(args.issue27 * w / sum(weights.values())))
+                      for n, w in weights.items()}
         rng = random.Random(args.seed)
         counts: dict[str, collections.Counter[str]] = {n: collections.Counter() for n in names}
         notes: dict[str, collections.Counter[str]] = {n: collections.Counter() for n in names}
@@ -96,12 +101,12 @@ def run_issue27(args) -> int:
         start = time.perf_counter()
 
         def variants():
-            for k in range(per_family):
+            for k in range(max(per_family.values())):
                 if time.perf_counter() - start > 60 * args.max_minutes:
                     print(f"... --max-minutes {args.max_minutes:g} reached: no new variants",
                           flush=True)
                     return
-                for name in names:
+                for name in (n for n in names if k < per_family[n]):
                     folder = work / f"{name}-{k}"
                     yield FAMILIES[name](rng, bases, folder)
 
