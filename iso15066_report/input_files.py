@@ -97,7 +97,7 @@ def read_regular(path: Path | str, what: str, limit: int,
 
 
 def inside_folder(path: Path | str, folder: Path | str, what: str,
-                  error: type[Exception]) -> Path:
+                  error: type[Exception], where: str = "the campaign folder") -> Path:
     """``path`` unchanged when it lies inside ``folder`` once every symlink on the way is
     resolved; a campaign names only its own files (an absolute path, ``../`` or a symlink out
     of the folder would let a campaign read, and a rejection repeat, any file of the machine).
@@ -105,7 +105,7 @@ def inside_folder(path: Path | str, folder: Path | str, what: str,
     Raises
     ------
     error
-        ``{path}: {what} lies outside the campaign folder ...``.
+        ``{path}: {what} lies outside {where} ...`` (``where``: the campaign folder).
     """
     root = Path(folder).resolve()
     try:
@@ -113,6 +113,6 @@ def inside_folder(path: Path | str, folder: Path | str, what: str,
     except (OSError, RuntimeError) as cause:  # a symlink loop
         raise error(f"{str(path)[:200]}: cannot resolve {what} ({cause})") from cause
     if resolved != root and root not in resolved.parents:
-        raise error(f"{str(path)[:200]}: {what} lies outside the campaign folder (after "
-                    "following symlinks); a campaign may only name files inside its folder")
+        raise error(f"{str(path)[:200]}: {what} lies outside {where} (after following "
+                    "symlinks); a campaign may only name files inside its folder")
     return Path(path)

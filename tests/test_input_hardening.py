@@ -13,6 +13,7 @@ from __future__ import annotations
 import contextlib
 import os
 import resource
+import shutil
 import signal
 import sys
 import tomllib
@@ -227,6 +228,42 @@ def test_mcap_chunks_that_declare_or_inflate_beyond_the_cap_are_refused(tmp_path
         analysis, "chest_02450rpm_r2")
     assert "chest_02450rpm_r3.mcap: chunk 1 declares 3072.0 MiB uncompressed, more than the " \
            "64 MiB" in _rejection(analysis, "chest_02450rpm_r3")
+
+
+def test_rosbag2_bags_with_a_bomb_a_fifo_or_a_storage_path_out_of_the_bag_are_refused(
+        tmp_path):
+    # rosbags inflates MCAP chunks and opens what metadata.yaml names without a bound: the
+    # bag folder is checked first (logs/bag_limits.py).
+    from bag_writer import write_bag
+    from mcap_bombs import with_extra_chunk
+
+    from iso15066_report.logs import read_trial
+
+    folder = chest_campaign(tmp_path / "c")
+    config = load_campaign_config(folder / "campaign.toml")
+    for stem in CHEST:
+        trial = read_trial(folder / f"{stem}.mcap", config, align=False)
+        (folder / f"{stem}.mcap").unlink()
+        write_bag(folder / stem, trial)
+    bomb = next((folder / CHEST[0]).glob("*.mcap"))
+    plain = tmp_path / "plain.mcap"
+    bomb.rename(plain)
+    with_extra_chunk(plain, bomb, actual=200 * 2**20, declared=1000)
+    storage = next((folder / CHEST[1]).glob("*.mcap"))
+    metadata = folder / CHEST[1] / "metadata.yaml"
+    metadata.write_text(metadata.read_text(encoding="utf-8").replace(
+        storage.name, f"../../{storage.name}"), encoding="utf-8")  # out of the bag
+    shutil.copy(storage, tmp_path / storage.name)
+    fifo = next((folder / CHEST[2]).glob("*.mcap"))
+    fifo.unlink()
+    os.mkfifo(fifo)
+    with deadline(60), memory_cap():
+        analysis = analyze(folder)
+    assert not analysis.trials
+    assert "chunk 1 inflates to more than 64 MiB" in _rejection(analysis, CHEST[0])
+    assert "a storage file of the bag lies outside the bag folder" in _rejection(
+        analysis, CHEST[1])
+    assert "a storage file of the bag is a FIFO (named pipe)" in _rejection(analysis, CHEST[2])
 
 
 # --------------------------------------------------------------------------- point 12

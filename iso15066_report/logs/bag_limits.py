@@ -52,7 +52,8 @@ def check_bag_folder(folder: Path | str) -> None:
             "cannot be bounded); convert the bag without it (ros2 bag convert), MCAP storage "
             "compresses inside its chunks")
     for name in files:
-        path = inside_folder(folder / name, folder, "a storage file of the bag", LogFormatError)
+        path = inside_folder(folder / name, folder, "a storage file of the bag", LogFormatError,
+                             "the bag folder")
         open_regular(path, "a storage file of the bag", LogFormatError).close()
         if path.name.endswith(".mcap"):
             check_chunks(path)

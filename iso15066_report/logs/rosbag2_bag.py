@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Iterable
 
 from ..errors import LogFormatError
+from .bag_limits import check_bag_folder
 from .mcap_io import ChannelInfo, ScanResult, SinkFactory, TopicSink, describe_error
 
 BAG_METADATA = "metadata.yaml"
@@ -91,6 +92,7 @@ def scan_bag(path: Path | str, topics: Iterable[str], sink_for: SinkFactory) -> 
     from rosbags.typesys import Stores, get_typestore
 
     path = Path(path)
+    check_bag_folder(path)  # regular files inside the bag, chunks under the cap (issue 27)
     wanted = set(topics)
     typestore = get_typestore(Stores.ROS2_HUMBLE)
     found: dict[str, TopicSink] = {}
