@@ -22,7 +22,6 @@ import dataclasses
 import os
 import random
 import shutil
-import struct
 import sys
 import tomllib
 from pathlib import Path
@@ -146,6 +145,20 @@ def map_trial(folder: Path, stem: str, change: Callable) -> None:
     trial = read_trial(folder / f"{stem}.mcap", config, align=False)
     (folder / f"{stem}.mcap").unlink()
     write_trial(change(trial), folder, stem, "ros2-mcap")
+
+
+def as_bag(folder: Path, stem: str) -> Path:
+    """``stem``.mcap of ``folder`` replaced by a rosbag2 bag folder ``stem`` (rosbags' writer,
+    MCAP storage) of the same recording; its [trials] row is found by the bag's name."""
+    from bag_writer import write_bag
+
+    from iso15066_report.logs import load_campaign_config, read_trial
+
+    config = load_campaign_config(folder / "campaign.toml")
+    trial = read_trial(folder / f"{stem}.mcap", config, align=False)
+    (folder / f"{stem}.mcap").unlink()
+    write_bag(folder / stem, trial, origin_ns=trial.meta.start_time_ns or 0)
+    return next((folder / stem).glob("*.mcap"))
 
 
 def lab_table(path: Path, name: str, region: str, factor: float) -> None:
@@ -352,7 +365,8 @@ def p10_fleet_hash(rng, bases, folder):
 def p11_bomb(rng, bases, folder):
     copy_base(bases, "pass", folder)
     stem = rng.choice(stems("pelvis"))
-    path = folder / f"{stem}.mcap"
+    bag = rng.random() < 0.25  # the bomb in a rosbag2 bag's storage file
+    path = as_bag(folder, stem) if bag else folder / f"{stem}.mcap"
     plain = folder.parent / f"{folder.name}.plain"
     path.rename(plain)
     compression = rng.choice(["zstd", "lz4"])
@@ -362,13 +376,15 @@ def p11_bomb(rng, bases, folder):
         actual, declared = rng.choice([65 * 2**20, 100 * 2**20, 300 * 2**20]), rng.randrange(9, 2**20)
     with_extra_chunk(plain, path, compression=compression, actual=actual, declared=declared)
     plain.unlink()
-    return Variant("p11_bomb", folder, ("analyze",), f"reject:{stem}.mcap",
-                   f"{compression} {actual >> 20} MiB / {declared >> 20} MiB")
+    return Variant("p11_bomb", folder, ("analyze",), f"reject:{stem}{'' if bag else '.mcap'}",
+                   f"{'bag ' if bag else ''}{compression} {actual >> 20} MiB / "
+                   f"{declared >> 20} MiB")
 
 
 def p12_special_files(rng, bases, folder):
     where = rng.choice(["pressure beside", "pressure fifo", "campaign fifo", "campaign zero",
-                        "limits fifo", "limits zero", "force fifo", "force zero"])
+                        "limits fifo", "limits zero", "force fifo", "force zero", "bag fifo",
+                        "bag zero", "bag metadata fifo"])
     copy_base(bases, "csv" if where.startswith("force") else "pass", folder)
     stem = rng.choice(stems("pelvis"))
     expect = "usage"
@@ -385,6 +401,12 @@ def p12_special_files(rng, bases, folder):
         path = folder / "lab.toml"
         path.symlink_to("/dev/zero") if where == "limits zero" else os.mkfifo(path)
         edit_toml(folder / "campaign.toml", lambda d: d["analysis"].update(limits="lab.toml"))
+    elif where.startswith("bag"):
+        storage = as_bag(folder, stem)
+        path = storage.parent / "metadata.yaml" if where == "bag metadata fifo" else storage
+        path.unlink()
+        path.symlink_to("/dev/zero") if where == "bag zero" else os.mkfifo(path)
+        expect = f"reject:{stem}"
     else:
         path = folder / f"{stem}.force.csv"
         path.unlink()
