@@ -15,7 +15,7 @@ from pathlib import Path
 from fuzz_families import FAMILIES, SAMPLE, Variant, build_bases
 from fuzz_run import Running, judge
 
-OUTCOMES = ("ok", "silent PASS", "exit 3", "over limits", "wrong answer", "leak")
+OUTCOMES = ("ok", "silent PASS", "exit 3", "over limits", "wrong answer", "leak", "fuzz error")
 #: Share of the variants per family (1 when not listed): the fleet families analyse and
 #: render a campaign twice (4 s CPU a variant against 0.1-1 s), so fewer of them.
 WEIGHTS = {"p10_fleet_hash": 0.3, "p18_fleet_csv": 0.3}
@@ -31,22 +31,24 @@ def _run_all(variants, args, on_result) -> None:
     exhausted = False
     while running or not exhausted:
         while not exhausted and len(running) < args.jobs:
-            variant = next(pending, None)
-            if variant is None:
+            spec = next(pending, None)
+            if spec is None:
                 exhausted = True
                 break
-            running.append(Running(variant))
+            running.append(Running(*spec))
         time.sleep(0.02)
         for job in list(running):
             result = job.poll(args.seconds, cap)
             if result is not None:
                 running.remove(job)
-                on_result(job.variant, result)
+                on_result(Variant(job.family, job.folder, (), result.get("expect", ""),
+                                  result.get("note", "")), result)
 
 
 def _clean_runs(bases: dict[str, Path], args) -> int:
-    variants = [Variant("clean", folder, ("analyze",), f"same:{CLEAN[name]}", name)
-                for name, folder in {**bases, "sample_logs": SAMPLE}.items()]
+    variants = [("clean", folder, (lambda folder=folder, name=name: Variant(
+        "clean", folder, ("analyze",), f"same:{CLEAN[name]}", name)))
+        for name, folder in {**bases, "sample_logs": SAMPLE}.items()]
     alarms = 0
 
     def seen(variant: Variant, result: dict) -> None:
@@ -90,7 +92,6 @@ def run_issue27(args) -> int:
         weights = {n: WEIGHTS.get(n, 1.0) for n in names}
         per_family = {n: max(1, round(args.issue27 * w / sum(weights.values())))
                       for n, w in weights.items()}
-        rng = random.Random(args.seed)
         counts: dict[str, collections.Counter[str]] = {n: collections.Counter() for n in names}
         notes: dict[str, collections.Counter[str]] = {n: collections.Counter() for n in names}
         peaks: dict[str, float] = collections.defaultdict(float)
@@ -108,7 +109,9 @@ def run_issue27(args) -> int:
                     return
                 for name in (n for n in names if k < per_family[n]):
                     folder = work / f"{name}-{k}"
-                    yield FAMILIES[name](rng, bases, folder)
+                    rng = random.Random(f"{args.seed}/{name}/{k}")
+                    yield name, folder, (lambda name=name, rng=rng, folder=folder:
+                                         FAMILIES[name](rng, bases, folder))
 
         def seen(variant: Variant, result: dict) -> None:
             outcome = judge(variant, result, CLEAN)
@@ -119,12 +122,17 @@ def run_issue27(args) -> int:
                 print(f"... {done} variants, {time.perf_counter() - start:.0f} s: "
                       + ", ".join(f"{k} {v}" for k, v in sorted(so_far.items())), flush=True)
             if outcome != "ok":
-                detail = result.get("over") or result.get("error") or f"exit {result['code']}"
+                detail = (result.get("over") or result.get("build_error") or result.get("error")
+                          or f"exit {result['code']}")
                 notes[variant.family][f"{outcome}: {variant.note} -> {detail}"[:160]] += 1
             peaks[variant.family] = max(peaks[variant.family], result["peak_rss"])
             slowest[variant.family] = max(slowest[variant.family], result["seconds"])
             cpu[variant.family] += result["cpu"]
-            for path in variant.folder.parent.glob(f"{variant.folder.name}*"):
+            name = variant.folder.name  # the folder and its own siblings only (not -10 of -1)
+            for path in [variant.folder, *variant.folder.parent.glob(f"{name}-*"),
+                         *variant.folder.parent.glob(f"{name}.*")]:
+                if not path.exists() and not path.is_symlink():
+                    continue
                 if path.is_dir() and not path.is_symlink():
                     shutil.rmtree(path, ignore_errors=True)
                 else:

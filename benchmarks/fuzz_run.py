@@ -21,7 +21,7 @@ import select
 import signal
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from fuzz_families import SECRET, Variant, lab_table
 
@@ -118,12 +118,17 @@ def _child(variant: Variant, log: Path) -> dict[str, Any]:
     return _fleet18(variant.folder, *rest)
 
 
-def _run_child(variant: Variant, write: int) -> None:
-    log = variant.folder.parent / f"{variant.folder.name}.log"
+def _run_child(folder: Path, build: Callable[[], Variant], write: int) -> None:
+    log = folder.parent / f"{folder.name}.log"
     try:
         fd = os.open(log, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
         os.dup2(fd, 1)
         os.dup2(fd, 2)
+        try:
+            variant = build()  # in the child: the two jobs build their variants in parallel
+        except Exception as error:  # noqa: BLE001 - a bug of the fuzz, not of the product
+            os.write(write, json.dumps({"code": None, "build_error": repr(error)[:300]}).encode())
+            return
         try:
             result = _child(variant, log)
         except SystemExit as stop:
@@ -135,6 +140,7 @@ def _run_child(variant: Variant, write: int) -> None:
             result = {"code": code, "error": f"{type(error).__name__}: {str(error)[:300]}"}
             if code == 2:
                 result["leak"] = SECRET in str(error)
+        result.update(expect=variant.expect, note=variant.note)
         os.write(write, json.dumps(result).encode())
     finally:
         os._exit(0)
@@ -165,13 +171,13 @@ def _ignore_sigchld():
 class Running:
     """One child at work: its pid, the pipe it answers on, when it started."""
 
-    def __init__(self, variant: Variant) -> None:
-        self.variant = variant
+    def __init__(self, family: str, folder: Path, build: Callable[[], Variant]) -> None:
+        self.family, self.folder = family, folder
         read, write = os.pipe()
         pid = os.fork()
         if pid == 0:
             os.close(read)
-            _run_child(variant, write)
+            _run_child(folder, build, write)
         os.close(write)
         self.pid, self.pipe, self.start, self.chunks = pid, read, time.perf_counter(), []
         self.peak = 0
@@ -209,6 +215,8 @@ class Running:
             result = {}
         if self.killed or "code" not in result:
             result = {"code": None, "over": self.killed or f"died (status {status})"}
+        elif "build_error" in result:
+            result["code"] = None
         result["seconds"] = elapsed
         result["cpu"] = usage.ru_utime + usage.ru_stime
         result["peak_rss"] = peak
@@ -220,7 +228,10 @@ class Running:
 
 
 def judge(variant: Variant, result: dict[str, Any], clean_codes: dict[str, int]) -> str:
-    """``ok``, ``silent PASS``, ``exit 3``, ``over limits``, ``leak`` or ``wrong answer``."""
+    """``ok``, ``silent PASS``, ``exit 3``, ``over limits``, ``leak``, ``wrong answer`` or
+    ``fuzz error`` (the variant could not be built: a bug of the fuzz, counted apart)."""
+    if result.get("build_error"):
+        return "fuzz error"
     if result.get("over"):
         return "over limits"
     code = result["code"]
