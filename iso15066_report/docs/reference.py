@@ -58,7 +58,7 @@ QUANTITIES = {
     "kg m^2": "moment of inertia", "N m": "torque", "N m/A": "torque constant",
     "N m s/rad": "rotational damping", "N m/rad": "rotational stiffness",
     "N/mm": "spring rate", "1/s": "Luenberger gain l1", "1/s^2": "Luenberger gain l2",
-    "rad/s^3": "HOSM gain", "%": "fraction of the reading", "kg": "mass",
+    "rad/s^3": "HOSM gain", "%": "fraction of the reading", "kg": "mass", "deg": "angle",
 }
 
 

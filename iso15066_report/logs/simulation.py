@@ -27,7 +27,9 @@ from .mapping import StrictModel
 class SimulationSection(StrictModel):
     """The twin's own settings of a simulated campaign (see the module docstring)."""
 
+    #: The campaign seed the twin ran with (each trial's seed derives from it and its name).
     seed: int = Field(0, ge=-(2**63), lt=2**63)
+    #: The trial file format the twin wrote (ROS 2 MCAP, JSON MCAP or CSV pairs).
     format: Literal["ros2-mcap", "json-mcap", "csv"] = "ros2-mcap"
     #: [deg] where the LSPB move starts (the pad is at 225 deg); None: the twin's 180.
     start_angle_deg: float | None = Field(None, ge=-360.0, le=360.0, allow_inf_nan=False)
