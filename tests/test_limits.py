@@ -126,11 +126,14 @@ def _lab_table(tmp_path: Path, edit: str, replacement: str) -> Path:
 
 
 def test_a_lab_table_in_the_same_format_loads_with_its_own_values(tmp_path: Path) -> None:
-    """A stricter company rule: sternum 100 N/cm^2 instead of 120; everything else equal."""
+    """A stricter company rule: sternum 100 N/cm^2 instead of 120; everything else equal. It
+    goes under its own name (under the standard's it is refused: test_lab_limits_named.py)."""
     path = _lab_table(tmp_path, 'name = "Sternum"\nquasi_static_force_N = 140\n'
                       'quasi_static_pressure_N_per_cm2 = 120',
                       'name = "Sternum"\nquasi_static_force_N = 140\n'
                       'quasi_static_pressure_N_per_cm2 = 100')
+    path.write_text(path.read_text(encoding="utf-8").replace(
+        'name = "ISO/TS 15066:2016"', 'name = "Company rule 2026"', 1), encoding="utf-8")
     table = load_limits(path)
     assert table.region("chest").area(8).quasi_static_pressure_limit == 100 * 1.0e4
     assert table.file == str(path) and table.sha256 != default_limits().sha256

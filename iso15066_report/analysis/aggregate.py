@@ -14,7 +14,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from . import force_filter, plausibility
+from . import completeness, force_filter, plausibility
 from . import observer_evaluation as oe
 from .. import __version__
 from ..actuator.model import ActuatorParams, ControllerParams
@@ -238,7 +238,11 @@ def assemble(
                 *trial_blockers,
                 *pressure_blockers(regions),
                 *validation_blockers(regions),
-                *uncertainty_blockers(settings, device))
+                *uncertainty_blockers(settings, device),
+                *completeness.untested_application_regions(
+                    () if application is None else application.regions, regions),
+                *completeness.unread_look_alike_blockers(skipped),
+                *completeness.few_repetitions_blockers(regions, trials))
     if len(groups) == 1:
         overall = overall_result(regions, groups[0][1], trials, blockers=blockers)
     else:

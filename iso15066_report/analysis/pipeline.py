@@ -29,6 +29,7 @@ from ..record import (
 from ..input_files import inside_folder
 from ..standard.iso import LIMITS, LimitsTable, load_limits
 from ..standard.limits import LimitsFileError
+from ..standard.limits_compare import laxer_values
 from .aggregate import _table_order, assemble
 from .tolerance import DEFAULT_COVERAGE
 from .trial_analysis import TrialOutcome
@@ -70,6 +71,7 @@ def _settings(config: CampaignConfig, alpha: float | None,
         limits_edition=table.edition,
         limits_file=Path(table.file).name,
         limits_sha256=table.sha256,
+        limits_laxer=laxer_values(table) if limits is not None else (),
         coverage=float(coverage if coverage is not None else DEFAULT_COVERAGE),
         confidence=float(confidence if confidence is not None else 1.0 - alpha),
         validation_rule=str(getattr(section, "validation_rule", "each repetition")),

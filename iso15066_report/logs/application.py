@@ -162,12 +162,17 @@ class ApplicationSection(OperatingSpeed):
     @field_validator("regions")
     @classmethod
     def _known_regions(cls, value: dict[str, OperatingSpeed]) -> dict[str, OperatingSpeed]:
-        out = {}
+        out: dict[str, OperatingSpeed] = {}
+        given: dict[str, str] = {}
         for name, speed in value.items():
             try:
-                out[region_key(name)] = speed
+                key = region_key(name)
             except UnknownBodyRegionError as error:
                 raise ValueError(str(error)) from None
+            if key in out:  # "Chest" and "chest": which speed holds would depend on the order
+                raise ValueError(f"body region {key!r} given twice ({given[key]!r} and "
+                                 f"{name!r}): give each region's operating speed once")
+            out[key], given[key] = speed, name
         return out
 
     def region_motor_rpm(self, key: str, gear_ratio: float, lever_arm: float) -> float | None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import hashlib
+import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator
@@ -86,6 +88,32 @@ def _subfolder_reason(folder: Path, path: Path) -> str | None:
             "the trial files into the campaign folder")
 
 
+#: The manifest this package writes beside its outputs (:mod:`iso15066_report.report.outputs`)
+#: and the tables it writes there, the only files :func:`is_own_output` can leave out.
+OUTPUT_MANIFEST = "manifest.json"
+OUTPUT_TABLES = ("impacts.csv", "regions.csv", "plan.csv", "tune.csv", "fleet.csv")
+
+
+def is_own_output(path: Path) -> bool:
+    """True when ``path`` is a file this package wrote (``impacts.csv`` of a report folder
+    inside the campaign folder): listed with its SHA-256 in the ``manifest.json`` beside it
+    that says ``"written_by": "iso15066-report"``. A manifest cannot hide a trial: only one of
+    :data:`OUTPUT_TABLES` whose bytes match the listed SHA-256 is left out of the look-alikes."""
+    manifest = path.parent / OUTPUT_MANIFEST
+    if path.name not in OUTPUT_TABLES or not manifest.is_file() or not path.is_file() or manifest.stat().st_size > 1 << 20:
+        return False
+    try:
+        record = json.loads(manifest.read_text(encoding="utf-8"))
+        listed = {f["path"]: f["sha256"] for f in record.get("files", ())}
+    except (OSError, ValueError, TypeError, KeyError, AttributeError):
+        return False
+    if record.get("written_by") != "iso15066-report" or path.name not in listed:
+        return False
+    if path.stat().st_size > 1 << 28:
+        return False
+    return hashlib.sha256(path.read_bytes()).hexdigest() == listed[path.name]
+
+
 def skipped_files(folder: Path) -> list[SkippedFile]:
     """Files that look like trials (``.mcap``/``.csv`` in any letter case, anywhere below
     ``folder``) but are not read, sorted by path, each with the reason:
@@ -95,6 +123,10 @@ def skipped_files(folder: Path) -> list[SkippedFile]:
     - hidden (``.run.mcap``) or not a regular file;
     - a pressure map ``NAME.pressure.csv`` without its trial.
 
+    Every one of them keeps the campaign from a PASS (a trial moved out of sight might have
+    failed). Files this package wrote (:func:`is_own_output`) are not look-alikes. This is the
+    one place that decides what a look-alike is.
+
     (The reverse, ``NAME.csv`` without ``NAME.force.csv``, is read and rejected naming the
     missing file.) Paths are relative to ``folder`` with ``/``.
     """
@@ -102,7 +134,7 @@ def skipped_files(folder: Path) -> list[SkippedFile]:
     out: list[SkippedFile] = []
     for path in sorted(folder.rglob("*")):
         name = path.name
-        if not name.lower().endswith(_LOOK_ALIKE):
+        if not name.lower().endswith(_LOOK_ALIKE) or is_own_output(path):
             continue
         rel = path.relative_to(folder).as_posix()
         if len(path.relative_to(folder).parts) > 1:

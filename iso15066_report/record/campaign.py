@@ -10,6 +10,7 @@ from typing import Literal
 
 from ..actuator.model import ActuatorParams, ControllerParams
 from ..observers.estimators import ObserverParams
+from ..standard.limits_compare import LimitDeviation
 from .serialisation import _Serialisable
 
 
@@ -117,6 +118,9 @@ class AnalysisSettings(_Serialisable):
     #: What decides a validation at the operating speed (issue 21): "each repetition" passes
     #: the decision rule (the measuring labs' practice), or "tolerance bound" of their peaks.
     validation_rule: Literal["each repetition", "tolerance bound"] = "each repetition"
+    #: The lab table's values laxer than the package's ISO/TS 15066:2016 table (issue 27),
+    #: listed on the title page; empty for the package's own table.
+    limits_laxer: tuple[LimitDeviation, ...] = ()
 
 
 @dataclass(frozen=True)

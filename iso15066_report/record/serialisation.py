@@ -26,8 +26,9 @@ from pydantic import TypeAdapter, ValidationError
 #: ``campaign_kind_reason`` and ``validation`` (:class:`ValidationResult`), the region verdict
 #: "INCOMPLETE", ``AnalysisSettings.validation_rule``, ``TrialResult.motor_signals``, the
 #: ``contact_point`` of ``RegionResult`` and ``TrialResult``, ``RegionPlan.status``
-#: "validation".
-SCHEMA_VERSION = 6
+#: "validation". 7: ``AnalysisSettings.limits_laxer`` (a lab table's values
+#: laxer than the package's).
+SCHEMA_VERSION = 7
 
 
 _T = TypeVar("_T", bound="_Serialisable")

@@ -11,6 +11,7 @@ from __future__ import annotations
 from ..analysis.force_filter import HALF_WIDTH_CYCLES, MAX_PEAK_REDUCTION, describe
 from ..analysis.uncertainty import guard_band_words
 from ..record import Analysis, AnalysisSettings, DeviceInfo
+from ..standard.limits_compare import deviation_words
 from .view import MISSING, NBSP, Row, number
 
 STANDARD = "ISO/TS 15066:2016"
@@ -75,15 +76,19 @@ def rule_rows(analysis: Analysis) -> tuple[Row, ...]:
     overall = analysis.overall
     edition = settings.limits_edition or STANDARD
     sha = settings.limits_sha256
-    return (
+    rows: list[Row] = [
         ("Verdict covers", coverage_line(overall.force_verdict, overall.pressure_verdict)),
         ("Decision rule", RULES.get(settings.decision_rule, settings.decision_rule)),
         ("Guard band", guard_band_words(settings, analysis.parameters.device)),
         ("Limits", f"{edition} ({settings.limits_file or 'built in'}"
                    f"{', SHA-256 ' + sha if sha else ''})"),
-        ("Head regions judged at", f"the {settings.head_transient_limit} limit "
-                                   "(head_transient_limit)"),
-    )
+    ]
+    if settings.limits_laxer:  # a lab table laxer than the standard: every value, page 1
+        rows.append((f"Limits laxer than {STANDARD}",
+                     "; ".join(deviation_words(d) for d in settings.limits_laxer)))
+    rows.append(("Head regions judged at", f"the {settings.head_transient_limit} limit "
+                                           "(head_transient_limit)"))
+    return tuple(rows)
 
 
 def device_rows(device: DeviceInfo) -> tuple[Row, ...]:

@@ -1,0 +1,123 @@
+"""Issue 27 point 4: a lab limits table under the standard's name must be the standard's; one
+under another name that is laxer is listed value by value on the title page and in
+metrics.json.
+
+The red-team case: the skull's quasi-static force 130 -> 200 N, the edition still named
+"ISO/TS 15066:2016": the sample's skull PASSed at 1016 rpm with no word.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from skull_campaign import skull_campaign  # noqa: E402
+
+from iso15066_report.cli import main  # noqa: E402
+from iso15066_report.standard import iso  # noqa: E402
+from iso15066_report.standard.limits import DEFAULT_LIMITS_FILE, LimitsFileError, load_limits  # noqa: E402
+from iso15066_report.standard.limits_compare import (  # noqa: E402
+    LimitDeviation, deviations, laxer_values,
+)
+
+DATA = Path(iso.__file__).parent / "data" / DEFAULT_LIMITS_FILE
+#: Table A.2 locations 1 and 2 (middle of forehead, temple: the skull's) at 130 N.
+SKULL = 'name = "Middle of forehead"\nquasi_static_force_N = 130'
+TEMPLE = 'name = "Temple"\nquasi_static_force_N = 130'
+
+
+def _table(tmp_path: Path, *edits: tuple[str, str], name: str = "lab.toml") -> Path:
+    text = DATA.read_text(encoding="utf-8")
+    for old, new in edits:
+        assert old in text
+        text = text.replace(old, new, 1)
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def _skull_200(tmp_path: Path, edition: str | None = None) -> Path:
+    edits = [(SKULL, SKULL.replace("130", "200")), (TEMPLE, TEMPLE.replace("130", "200"))]
+    if edition is not None:
+        edits.append(('name = "ISO/TS 15066:2016"', f'name = "{edition}"'))
+    return _table(tmp_path, *edits)
+
+
+def test_the_skull_rows_are_locations_1_and_2_at_130_n():
+    # the edit below changes exactly the value the issue names (the region's force is the
+    # lowest of its locations', so both)
+    skull = iso.body_region("skull_and_forehead")
+    assert [(a.number, a.quasi_static_force_limit) for a in skull.areas] == [(1, 130.0),
+                                                                              (2, 130.0)]
+
+
+@pytest.mark.parametrize("edition", [None, "iso/ts 15066 : 2016"])
+def test_a_laxer_table_under_the_standards_name_is_refused(tmp_path, edition):
+    path = _skull_200(tmp_path, edition)
+    with pytest.raises(LimitsFileError) as caught:
+        load_limits(path)
+    message = str(caught.value)
+    assert message.startswith(f"{path}: [edition] name ") and "\n" not in message
+    assert "Skull and forehead, location 1: quasi-static force 200 N (ISO/TS 15066:2016: 130 N)" \
+        in message
+
+
+def test_a_stricter_table_under_the_standards_name_is_refused_too(tmp_path):
+    # "must equal it": a stricter value under the standard's name is still not the standard
+    path = _table(tmp_path, (SKULL, SKULL.replace("130", "120")))
+    with pytest.raises(LimitsFileError, match="must equal it"):
+        load_limits(path)
+
+
+def test_the_standards_own_values_under_its_name_load(tmp_path):
+    # a byte-different copy (a comment added) with equal values is the standard
+    path = _table(tmp_path, ("# ISO/TS 15066:2016 Annex A", "# a lab's copy\n# ISO/TS 15066:2016 Annex A"))
+    assert deviations(load_limits(path)) == ()
+
+
+def test_deviations_name_each_value_and_which_are_laxer(tmp_path):
+    path = _table(tmp_path, (SKULL, SKULL.replace("130", "200")),
+                  ('name = "Sternum"\nquasi_static_force_N = 140\nquasi_static_pressure_N_per_cm2 = 120',
+                   'name = "Sternum"\nquasi_static_force_N = 140\nquasi_static_pressure_N_per_cm2 = 100'),
+                  ('name = "ISO/TS 15066:2016"', 'name = "Company rule"'))
+    table = load_limits(path)
+    found = deviations(table)
+    # 200 > 130 N is laxer; 100 < 120 N/cm^2 at the sternum (location 8) is stricter
+    assert found == (LimitDeviation("quasi_static_force", "skull_and_forehead", 1, 200.0, 130.0),
+                     LimitDeviation("quasi_static_pressure", "chest", 8, 100.0e4, 120.0e4))
+    assert laxer_values(table) == found[:1]
+
+
+def test_a_laxer_table_under_its_own_name_is_listed_on_page_1_and_in_metrics(tmp_path):
+    folder = skull_campaign(tmp_path / "c")
+    path = _skull_200(tmp_path, "Lab rule 7")
+    out = tmp_path / "out"
+    code = main(["analyze", str(folder), "-o", str(out), "--limits", str(path), "--quiet",
+                 "--format", "html"])
+    metrics = json.loads((out / "metrics.json").read_text(encoding="utf-8"))
+    laxer = metrics["parameters"]["settings"]["limits_laxer"]
+    assert laxer == [{"quantity": "quasi_static_force", "region": "skull_and_forehead",
+                      "location": n, "value": 200.0, "package_value": 130.0} for n in (1, 2)]
+    html = (out / "report.html").read_text(encoding="utf-8")
+    title = html[html.index('id="title"'):html.index('id="summary"')]
+    assert "Limits laxer than ISO/TS 15066:2016" in title
+    assert "Skull and forehead, location 2: quasi-static force 200 N (ISO/TS 15066:2016: " \
+        "130 N)" in title
+    # the lab's table is the one the checks use: every skull trial passes at 200 N (the
+    # highest peak 126.3 N + U = 5 N), so the cap at 400 rpm goes; the fit's bound stands
+    assert code == 0 and metrics["overall"]["verdict"] == "PASS"
+    assert metrics["overall"]["motor_speed_rpm"] > 500.0
+
+
+def test_the_cli_refuses_the_misnamed_table_before_the_analysis(tmp_path, capsys):
+    folder = skull_campaign(tmp_path / "c")
+    code = main(["analyze", str(folder), "-o", str(tmp_path / "out"), "--limits",
+                 str(_skull_200(tmp_path)), "--quiet"])
+    assert code == 2
+    assert "must equal it" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
