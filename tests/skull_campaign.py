@@ -51,3 +51,33 @@ def drop_rows(folder: Path, stems: tuple[str, ...]) -> None:
             config["trials"].pop(f"{stem}.mcap")
 
     edit_config(folder, drop)
+
+
+def cut_trial(folder: Path, stem: str, end_time: float, chunk_size: int | None = None) -> None:
+    """Rewrite ``folder/STEM.mcap`` as a valid MCAP (zstd, as the sample) that ends at
+    ``end_time`` [s] on the control clock: control samples and the force samples whose time on
+    the control clock (the aligned clock offset added) is at most ``end_time``. With
+    ``chunk_size`` [bytes] the chunks are that small (so a cut file can be salvaged)."""
+    import numpy as np
+
+    from iso15066_report.logs import load_campaign_config, read_trial
+    from iso15066_report.logs.mcap_io import ROSBAG2_CHUNK_SIZE
+    from iso15066_report.logs.writer import write_trial
+
+    path = folder / f"{stem}.mcap"
+    trial = read_trial(path, load_campaign_config(folder / "campaign.toml"))
+    keep = trial.t <= end_time
+    kept = {name: None if getattr(trial, name) is None else getattr(trial, name)[keep]
+            for name in ("t", "motor_position", "motor_torque", "motor_velocity",
+                         "load_position", "online_estimate")}
+    on_control = trial.force_t + (trial.clock_offset or 0.0)
+    force = np.flatnonzero(on_control <= end_time)
+    write_trial(trial.replace(**kept, force_t=trial.force_t[force], force=trial.force[force],
+                              clock_offset=None, warnings=()),
+                folder, stem, compression="zstd", chunk_size=chunk_size or ROSBAG2_CHUNK_SIZE)
+
+
+def first_impact(analysis: Any, stem: str) -> tuple[float, float]:
+    """(onset, end) [s, control clock] of the first impact of trial ``stem`` in ``analysis``."""
+    row = next(t for t in analysis.trials if t.trial_id == stem)
+    return row.impacts[0].onset_time, row.impacts[0].end_time

@@ -432,14 +432,18 @@ def test_missing_folder_is_a_clear_error(tmp_path: Path) -> None:
 def test_force_record_ending_in_contact_leaves_the_quasi_static_check_not_assessed() -> None:
     """A force record that stops mid-contact (a salvaged truncated file) has not measured the
     force 0.5 s after onset: the quasi-static check is NOT ASSESSED, never a silent PASS, and so
-    are the impact and the trial; the same trial recorded to its end passes."""
-    full = make_trial("abdomen", 3000.0, 1, 180.0, noise=0.0)
-    keep = full.force_t < 1.2  # the pulse runs from 1.0 s to 1.3 s
+    are the impact and the trial; the same trial recorded to its end passes. The record runs
+    0.75 s past the first onset (issue 27: a shorter one is ``recording_short`` as a whole, see
+    below), into a second contact it cuts 0.1 s after that contact's onset."""
+    full = make_trial("abdomen", 3000.0, 1, 180.0, noise=0.0, starts=(1.0, 1.65))
+    keep = full.force_t < 1.75  # pulses from 1.0 to 1.3 s and from 1.65 to 1.95 s
     cut = full.replace(force_t=full.force_t[keep], force=full.force[keep])
     row = analyze_trial(cut).result
-    assert len(row.impacts) == 1
-    impact = row.impacts[0]
-    assert impact.transient.verdict == "PASS"  # 180 N seen, below the 220 N abdomen limit
+    assert len(row.impacts) == 2
+    # the control record goes on to 3 s: the force record's shortfall is flagged as before
+    assert [f.kind for f in row.flags] == ["force_record_short"]
+    impact = row.impacts[1]
+    assert impact.transient.verdict == "PASS"  # 180 N x sin(pi/3) seen, below 220 N
     assert impact.quasi_static.verdict == "NOT ASSESSED"
     assert "ends in contact" in impact.quasi_static.note
     assert impact.verdict == "NOT ASSESSED" and row.verdict == "NOT ASSESSED"
@@ -451,6 +455,13 @@ def test_force_record_ending_in_contact_leaves_the_quasi_static_check_not_assess
     region = _campaign([cut, *others]).regions[0]
     assert region.trials_verdict == "PASS" and region.fits[1].n == 4
     assert "1 trials not assessed (a check could not be made)" in region.verdict_reason
+    # The record cut 0.2 s after the only onset is too short to show a re-impact (0.6 s):
+    # every check it would pass is NOT ASSESSED, its transient too (issue 27 point 2).
+    early = full.replace(force_t=full.force_t[full.force_t < 1.2],
+                         force=full.force[full.force_t < 1.2])
+    short = analyze_trial(early).result
+    assert [f.kind for f in short.flags] == ["force_record_short", "recording_short"]
+    assert short.transient.verdict == "NOT ASSESSED" and short.verdict == "NOT ASSESSED"
 
 
 def test_a_head_contact_between_the_quasi_static_and_transient_limit_fails_by_default() -> None:

@@ -14,7 +14,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from . import completeness, force_filter, plausibility
+from . import completeness, force_filter, plausibility, recording_coverage
 from . import observer_evaluation as oe
 from .. import __version__
 from ..actuator.model import ActuatorParams, ControllerParams
@@ -217,6 +217,8 @@ def assemble(
     observers = oe.observer_comparison(trials, None, observer)
     trial_blockers = (*oe.model_mismatch_blockers(trials),
                       *plausibility.implausible_blockers(trials),
+                      *recording_coverage.recording_blockers(trials),
+                      *recording_coverage.not_assessed_blockers(trials),
                       *force_filter.filter_blockers(trials))
     versions = package_versions()
     regions: list[RegionResult] = provisional.mark_regions(assessed, trials,

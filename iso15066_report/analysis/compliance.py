@@ -45,6 +45,7 @@ from ..record import (
 )
 from ..standard.iso import BodyRegion, energy_model_speed
 from .operating import operating_verdict
+from .recording_coverage import cap_at_unassessed_trials
 from .regression import choose_model, fit_both
 from .speed_basis import (cap_at_failing_trials, cap_at_missing_trials, mark_unsupported,
                           refuting_failure_speed)
@@ -107,6 +108,8 @@ def region_assessment(
     failing_rpm = refuting_failure_speed(permissible, assessed)
     # Never at or above a tested speed where a trial fails (re-impacts, quasi-static, pressure).
     permissible = cap_at_failing_trials(permissible, assessed)
+    # Nor at or above a tested speed with a trial NOT ASSESSED: it might have failed (issue 27).
+    permissible = cap_at_unassessed_trials(permissible, trials)
     # Nor at or above a listed speed whose trial was not analysed: it might have failed.
     present = permissible
     permissible = cap_at_missing_trials(present, assessed, unanalysed)

@@ -28,6 +28,7 @@ from . import metrics
 from ..record import (NOT_ASSESSED, PASS, Blocker, Check, ImpactResult, PlausibilityFlag,
                        TrialResult)
 from .limit_checks import combine_checks
+from .recording_coverage import RECORDING_KINDS
 from ..logs.align import _smooth, model_contact_torque
 from ..logs.trial import Trial
 
@@ -412,7 +413,8 @@ def implausible_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...]:
     out = []
     for t in trials:
         conflicts = [f.message for f in t.flags if f.kind == RECORD_CONFLICT]
-        others = [f.message for f in t.flags if f.kind != RECORD_CONFLICT]
+        others = [f.message for f in t.flags
+                  if f.kind != RECORD_CONFLICT and f.kind not in RECORDING_KINDS]
         out += [Blocker(RECORD_CONFLICT, f"{t.source_file}: {m}") for m in conflicts]
         if others:
             out.append(Blocker("implausible_measurement",

@@ -25,6 +25,7 @@ from typing import Iterable, Sequence
 
 from ..logs.discover import ListedTrial
 from ..record import INCOMPLETE, NOT_ASSESSED, OverallResult, RegionResult, TrialResult
+from .recording_coverage import RECORDING_KINDS
 from .speed_basis import provisional
 
 
@@ -55,7 +56,13 @@ def data_concerns(region: RegionResult, trials: Sequence[TrialResult],
     campaign.toml ``[trials]`` does not list (their region is unknown).
     """
     out = []
-    implausible = [t.source_file for t in trials if t.flags]
+    implausible = [t.source_file for t in trials
+                   if any(getattr(f, "kind", "") not in RECORDING_KINDS for f in t.flags)]
+    cut_short = [t.source_file for t in trials
+                 if any(getattr(f, "kind", "") in RECORDING_KINDS for f in t.flags)]
+    if cut_short:
+        out.append(f"provisional: the recording of {_named(cut_short)} is incomplete (a "
+                   "later contact may be missing, so the trial supports no speed)")
     if implausible:
         out.append(f"provisional: implausible measurement in {_named(implausible)} (until it "
                    "is explained, the trial's forces and so this speed are not trusted)")

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import force_filter, plausibility
+from . import force_filter, plausibility, recording_coverage
 from . import metrics
 from . import observer_evaluation as oe
 from ..actuator.model import ActuatorParams, ControllerParams
@@ -345,7 +345,8 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
         plausibility.trial_flags(trial, device_impacts, control,
                                   recorded_force=raw_force, recorded_impacts=recorded_impacts)
         + tuple(f for f in [plausibility.pressure_map_flag(
-            map_figures.force if map_figures is not None else None, peak_force)] if f))
+            map_figures.force if map_figures is not None else None, peak_force)] if f)
+        + recording_coverage.recording_flags(trial, impacts[0].onset_time if impacts else None))
     return TrialOutcome(result=result, trace=trace, actuator=trial.actuator,
                         controller=trial.controller,
                         force_sha256=hashlib.sha256(raw_force.tobytes()).hexdigest(),

@@ -487,4 +487,5 @@ def _read_trial(path: Path, config: CampaignConfig, align: bool, decoder: Decode
         actuator_mismatch=log.actuator_mismatch,
         record_conflict=log.record_conflict,
         motor_signals=log.motor_signals,
+        salvaged=log.error is not None,
     )

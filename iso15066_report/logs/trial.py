@@ -148,6 +148,9 @@ class Trial:
         control log): ``t`` is then the device clock ``force_t`` and ``motor_position`` /
         ``motor_torque`` are zeros that nothing reads; the verdict stands on the force, the
         observers, the free-motion check and the clock alignment are not assessed.
+    salvaged : bool
+        True when the file was truncated and only its intact part was read (the trial is
+        then flagged, never PASS: what followed the cut is not known).
     """
 
     t: np.ndarray
@@ -168,6 +171,7 @@ class Trial:
     actuator_mismatch: str = ""
     record_conflict: str = ""
     motor_signals: bool = True
+    salvaged: bool = False
 
     def __post_init__(self) -> None:
         for name in _ARRAY_FIELDS:
@@ -196,7 +200,7 @@ class Trial:
             return NotImplemented
         scalars = ("meta", "actuator", "controller", "clock_offset", "warnings", "truth",
                    "alignment_correlation", "actuator_mismatch", "record_conflict",
-                   "motor_signals")
+                   "motor_signals", "salvaged")
         return all(getattr(self, n) == getattr(other, n) for n in scalars) and _arrays_equal(
             self, other
         )
