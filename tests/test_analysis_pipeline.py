@@ -158,8 +158,11 @@ def _campaign(trials: list[Trial]) -> Analysis:
 def test_region_fit_speeds_and_overall_minimum() -> None:
     rng = np.random.default_rng(7)
     slopes = {"abdomen": 0.030, "lower_legs": 0.020}  # [N/rpm]
-    trials = [make_trial(region, speed, rep, slope * speed + rng.normal(0, 3), seed=rep)
-              for region, slope in slopes.items()
+    # each trial its own device noise (seed), as independent recordings have: with one noise
+    # sample shared the records would be one recording rescaled (issue 27, duplicate_evidence)
+    trials = [make_trial(region, speed, rep, slope * speed + rng.normal(0, 3),
+                         seed=100 * k + int(speed) // 1000 * 10 + rep)
+              for k, (region, slope) in enumerate(slopes.items())
               for speed in (1000.0, 2000.0, 3000.0, 4000.0) for rep in (1, 2, 3)]
     trials.append(make_trial("face", 1000.0, 1, 40.0))
     analysis = _campaign(trials)

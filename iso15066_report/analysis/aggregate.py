@@ -14,7 +14,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from . import completeness, force_filter, plausibility, recording_coverage
+from . import completeness, duplicate_evidence, force_filter, plausibility, recording_coverage
 from . import observer_evaluation as oe
 from .. import __version__
 from ..actuator.model import ActuatorParams, ControllerParams
@@ -219,6 +219,9 @@ def assemble(
                       *plausibility.implausible_blockers(trials),
                       *recording_coverage.recording_blockers(trials),
                       *recording_coverage.not_assessed_blockers(trials),
+                      *duplicate_evidence.duplicate_blockers(
+                          [o.recording for o in outcomes if o.recording is not None]),
+                      *duplicate_evidence.shared_pressure_map_blockers(trials),
                       *force_filter.filter_blockers(trials))
     versions = package_versions()
     regions: list[RegionResult] = provisional.mark_regions(assessed, trials,

@@ -32,6 +32,7 @@ from .limit_checks import (
     QUASI_STATIC_FORCE, TRANSIENT_FORCE, combine_checks, force_check, judged_area,
     not_assessed_check, pressure_checks, resolve_location, worst_check,
 )
+from .duplicate_evidence import RecordingPrint, recording_print
 from .lab_rules import correction_note, energy_model_correction
 
 
@@ -52,6 +53,8 @@ class TrialOutcome:
     controller: ControllerParams = ControllerParams()
     force_sha256: str = ""  # SHA-256 of the force samples: duplicates under other names
     heat_map: PressureHeatMap | None = None
+    #: What the near-duplicate comparison across trials needs (:mod:`.duplicate_evidence`).
+    recording: RecordingPrint | None = None
 
 
 def _median_rate(t: np.ndarray) -> float:
@@ -351,4 +354,5 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
                         controller=trial.controller,
                         force_sha256=hashlib.sha256(raw_force.tobytes()).hexdigest(),
                         heat_map=(heat_map(trial.meta.trial_id, pressure_map)
-                                  if pressure_map is not None else None))
+                                  if pressure_map is not None else None),
+                        recording=recording_print(trial, raw_force))

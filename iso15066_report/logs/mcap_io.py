@@ -284,7 +284,11 @@ def _scan(
                 found[record.topic] = sink
                 by_channel[record.id] = sink
             elif kind is Metadata:
-                metadata.setdefault(record.name, dict(record.metadata))
+                given = dict(record.metadata)
+                if metadata.setdefault(record.name, given) != given:
+                    raise LogFormatError(
+                        f"{path}: two different '{record.name}' metadata records: which one "
+                        "describes the trial cannot be known")
     except LogFormatError:
         raise  # a bomb or an impossible time is refused, never salvaged as a cut file
     except Exception as error:  # noqa: BLE001 - mcap raises McapError, struct.error, ValueError...
