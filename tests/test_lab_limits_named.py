@@ -20,9 +20,9 @@ from skull_campaign import skull_campaign  # noqa: E402
 
 from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.standard import iso  # noqa: E402
-from iso15066_report.standard.limits import DEFAULT_LIMITS_FILE, LimitsFileError, load_limits  # noqa: E402
+from iso15066_report.standard.limits import DEFAULT_LIMITS_FILE, LimitsFileError  # noqa: E402
 from iso15066_report.standard.limits_compare import (  # noqa: E402
-    LimitDeviation, deviations, laxer_values,
+    LimitDeviation, deviations, laxer_values, load_lab_limits as load_limits,
 )
 
 DATA = Path(iso.__file__).parent / "data" / DEFAULT_LIMITS_FILE

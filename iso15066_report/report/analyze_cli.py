@@ -47,9 +47,9 @@ def run_analyze(args: argparse.Namespace, observer_fields: Sequence[str]) -> int
     observer = observer_overrides(args, logdir, observer_fields)
     limits = getattr(args, "limits", None)
     if limits is not None:
-        from ..standard.limits import load_limits
+        from ..standard.limits_compare import load_lab_limits
 
-        load_limits(limits)  # a bad table fails now, naming the row, before any analysis
+        load_lab_limits(limits)  # a bad table fails now, naming the row, before any analysis
 
     from ..analysis.pipeline import analyze  # heavy imports only once the arguments are good
 

@@ -360,9 +360,9 @@ def load_limits(path: Path | str) -> LimitsTable:
     Raises
     ------
     LimitsFileError
-        The file cannot be read, is not TOML, or a row is bad (named in the message), or it
-        names the package's edition with other values
-        (:func:`~.limits_compare.refuse_misnamed`).
+        The file cannot be read, is not TOML, or a row is bad (named in the message). A lab's
+        table is read by :func:`~.limits_compare.load_lab_limits`, which also refuses one that
+        names the package's edition with other values.
     """
     path = Path(path)
     raw = read_regular(path, "limits file", MAX_TEXT_FILE, LimitsFileError)

@@ -18,7 +18,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .limits import LimitsFileError, LimitsTable, default_limits
+from pathlib import Path
+
+from .limits import LimitsFileError, LimitsTable, default_limits, load_limits
 
 #: Quantity codes of a :class:`LimitDeviation`.
 QUASI_STATIC_FORCE = "quasi_static_force"
@@ -179,3 +181,9 @@ def refuse_misnamed(table: LimitsTable) -> LimitsTable:
         f"{table.file}: [edition] name {table.edition!r} is the standard's, but the values "
         f"differ from it ({named}{more}): a table under the standard's name must equal it; "
         "give a company rule or another edition its own name")
+
+
+def load_lab_limits(path: Path | str) -> LimitsTable:
+    """A lab's limits table (``--limits``, ``[analysis] limits``): :func:`~.limits.load_limits`,
+    refused when it names the package's edition with other values (:func:`refuse_misnamed`)."""
+    return refuse_misnamed(load_limits(path))
