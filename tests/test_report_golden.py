@@ -270,16 +270,21 @@ def test_not_measured_quasi_static_force_is_explained_under_the_trial_table(
     under the same table (a reader must not guess why a trial is NOT ASSESSED).
 
     The CSV campaign's records all end free of contact, so one is cut as a logger stopped too early
-    would: the device record 0.1 s after the first force above 50 N (inside the contact, well
-    within the 0.5 s the quasi-static check needs), the control record 0.2 s later.
+    would: the device record 0.05 s after the re-impact's first force above 50 N (inside that
+    contact, well within the 0.5 s the quasi-static check needs), the control record 0.2 s later.
+    The re-impact comes 0.64 s after the first onset, so the record is long enough to support
+    the first impact's check (issue 27: a record ending within 0.6 s of the first onset is cut
+    short as a whole and shows no "not measured" cell).
     """
     campaign = tmp_path / "campaign"
     shutil.copytree(CSV_CAMPAIGN, campaign)
     stem = campaign / "abdomen_05000rpm_r1"
     force_lines = (stem.with_suffix(".force.csv")).read_text(encoding="utf-8").splitlines()[1:]
-    onset = next(float(t) for t, f in (line.split(",") for line in force_lines) if float(f) > 50)
-    _cut_csv(stem.with_suffix(".force.csv"), onset + 0.1)
-    _cut_csv(stem.with_suffix(".csv"), onset + 0.3)
+    samples = [(float(t), float(f)) for t, f in (line.split(",") for line in force_lines)]
+    onset = next(t for t, f in samples if f > 50)
+    reimpact = next(t for t, f in samples if f > 50 and t > onset + 0.4)
+    _cut_csv(stem.with_suffix(".force.csv"), reimpact + 0.05)
+    _cut_csv(stem.with_suffix(".csv"), reimpact + 0.25)
     out = tmp_path / "out"
     with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
         code = main(["analyze", str(campaign), "-o", str(out), "--format", "html"])

@@ -244,8 +244,8 @@ def test_html_prints_the_numbers_of_the_analysis(html_text: str) -> None:
     assert "Limiting region: Face" in text
     # The chest trial at 8000 rpm: first (only) impact 0.036 x 8000 + 1 = 289.0 N against the
     # 280 N transient limit, no re-impact, margin -9.0 N = -3.2 % of the limit, FAIL; no
-    # pressure input: "not assessed".
-    assert "289.0 N \u2014 none (< 0.5 s) -9.0 N -3.2 % not assessed FAIL" in text
+    # pressure input: "not assessed"; the hand-made row has no measured-to-model ratio: a dash.
+    assert "289.0 N \u2014 none (< 0.5 s) -9.0 N -3.2 % not assessed \u2014 FAIL" in text
     # Summary row of the abdomen: 6 trials, max 0.03 x 6000 + 2 = 182.0 N, limit 220 N, then
     # the permissible (tolerance bound), point-estimate and prediction-bound speeds.
     assert "Abdomen 6 182.0 N 220 N 6600 rpm 7333 rpm 6900 rpm" in text

@@ -14,7 +14,8 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from . import completeness, duplicate_evidence, force_filter, plausibility, recording_coverage
+from . import (completeness, duplicate_evidence, force_filter, model_ratio, plausibility,
+               recording_coverage)
 from . import observer_evaluation as oe
 from .. import __version__
 from ..actuator.model import ActuatorParams, ControllerParams
@@ -238,7 +239,9 @@ def assemble(
         date = _dt.datetime.fromtimestamp(min(starts) / 1e9, tz=_dt.timezone.utc).date()
         campaign = CampaignInfo(campaign.campaign_id, campaign.device, campaign.fields,
                                 campaign.folder, min(starts), max(starts), date.isoformat())
+    ratio = model_ratio.campaign_ratio(trials, settings.force_model_tolerance)
     blockers = (*rejected_input_blockers(rejected),
+                *model_ratio.ratio_blockers(ratio),
                 *missing_trial_blockers(sorted(missing_trials)),
                 *trial_blockers,
                 *pressure_blockers(regions),
@@ -278,6 +281,7 @@ def assemble(
             operating_speed_rpm=(next(iter(motor_rpms)) if len(motor_rpms) == 1 else None),
             region_speeds_rpm=tuple(operating.items())),
         actuators=tuple(per_actuator),
+        force_model_ratio=ratio,
     )
 
 

@@ -15,7 +15,7 @@ import os
 from pathlib import Path
 from typing import Callable
 
-from . import force_filter
+from . import force_filter, model_ratio
 from . import metrics
 from ..errors import CampaignConfigError
 from ..logs import CAMPAIGN_FILE, CampaignConfig, load_campaign_config
@@ -27,9 +27,9 @@ from ..record import (
     RejectedInput, SkippedInput,
 )
 from ..input_files import inside_folder
-from ..standard.iso import LIMITS, LimitsTable, load_limits
+from ..standard.iso import LIMITS, LimitsTable
 from ..standard.limits import LimitsFileError
-from ..standard.limits_compare import laxer_values
+from ..standard.limits_compare import laxer_values, load_lab_limits
 from .aggregate import _table_order, assemble
 from .tolerance import DEFAULT_COVERAGE
 from .trial_analysis import TrialOutcome
@@ -72,6 +72,8 @@ def _settings(config: CampaignConfig, alpha: float | None,
         limits_file=Path(table.file).name,
         limits_sha256=table.sha256,
         limits_laxer=laxer_values(table) if limits is not None else (),
+        force_model_tolerance=float(getattr(section, "force_model_tolerance",
+                                            model_ratio.DEFAULT_TOLERANCE)),
         coverage=float(coverage if coverage is not None else DEFAULT_COVERAGE),
         confidence=float(confidence if confidence is not None else 1.0 - alpha),
         validation_rule=str(getattr(section, "validation_rule", "each repetition")),
@@ -125,10 +127,10 @@ def campaign_limits(config: CampaignConfig, folder: Path,
         table is bad (:func:`load_limits`).
     """
     if limits is not None:
-        return load_limits(limits)  # given on the command line: the user's own choice
+        return load_lab_limits(limits)  # given on the command line: the user's own choice
     named = getattr(config.analysis, "limits", None)
     if named:
-        return load_limits(inside_folder(Path(folder) / named, folder, "the limits table "
+        return load_lab_limits(inside_folder(Path(folder) / named, folder, "the limits table "
                                          "([analysis] limits)", LimitsFileError))
     return None
 

@@ -92,6 +92,16 @@ def _trace(trial: Trial, measured: np.ndarray, corrected: dict[str, np.ndarray],
                  decimation=step)
 
 
+def _model_ratio(trial: Trial, impacts: list[ImpactResult]) -> float | None:
+    """[-] measured over model contact torque (Eq. 16) on the largest impact inside the
+    control record (:func:`.plausibility.model_factor`), None without one."""
+    inside = [i for i in impacts if trial.t[0] <= i.onset_time <= trial.t[-1]]
+    if not inside:
+        return None
+    largest = max(inside, key=lambda i: i.peak_force)
+    return plausibility.model_factor(trial, largest.onset_time, largest.end_time)
+
+
 def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
                   settings: AnalysisSettings = AnalysisSettings(),
                   limits: LimitsTable | None = None, device: DeviceInfo = DeviceInfo(),
@@ -343,6 +353,7 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
         motor_signals=trial.motor_signals,
         contact_point=trial.meta.contact_point,
     )
+    result = dataclasses.replace(result, model_force_ratio=_model_ratio(trial, impacts))
     result = plausibility.apply_flags(
         dataclasses.replace(result, alignment_correlation=trial.alignment_correlation),
         plausibility.trial_flags(trial, device_impacts, control,

@@ -99,6 +99,8 @@ class AnalysisSettings(StrictModel):
     #: every repetition under the decision rule (default, the measuring labs' practice), or
     #: the one-sided tolerance bound of the repetitions' highest peaks as well.
     validation_rule: Literal["each repetition", "tolerance bound"] = "each repetition"
+    #: How far the mean measured-to-model force ratio (Eq. 16) may lie from 1 (issue 27).
+    force_model_tolerance: float = _bounded("analysis", "force_model_tolerance", 0.08)
 
 
 class DeviceSection(StrictModel):

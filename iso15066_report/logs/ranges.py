@@ -117,6 +117,11 @@ RANGES: dict[str, Range] = {
         0.0, 5e6, "Hz", "cut-off of the force filter: positive, and below the Nyquist "
         "frequency of the force device (half its sampling rate, at most 1e7 Hz / 2; checked "
         "per trial against the device's own rate)", low_open=True),
+    "analysis.force_model_tolerance": _r(
+        0.0, 0.2, "-", "the campaign's mean measured force x lever arm over the contact "
+        "torque of the rigid model (Eq. 16) may differ from 1 by this much (0.08: the seed "
+        "paper's twin agrees with its real rig within 8 %); above 20 % a force read at 0.8 of "
+        "its value would pass", low_open=True),
     # [validation]
     "validation.max_period_deviation": _r(0.0, 1.0, "-", "a sample period more than twice the "
                                           "median is a gap", low_open=True),

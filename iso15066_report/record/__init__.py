@@ -32,7 +32,8 @@ from .verdicts import (
 from .trial import (
     ObserverImpactMetrics, LevantCheck, FreeMotionResidual, ImpactResult, TrialResult,
 )
-from .measurement import PlausibilityFlag, PressureMapResult, PressureHeatMap, FilterFinding
+from .measurement import (PlausibilityFlag, PressureMapResult, PressureHeatMap, FilterFinding,
+                          ForceModelRatio)
 from .fit import Band, Diagnostic, LackOfFit, ForceSpeedFit
 from .observer import (
     ObserverAggregate,
@@ -66,7 +67,7 @@ from .analysis import ActuatorAssessment, Analysis, SCHEMA_FILE, write_json_sche
 __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "NOT_ASSESSED", "OverallVerdict",
            "RegionVerdict", "INCOMPLETE", "CHARACTERISED", "BoundStatus", "ModelName",
            "SpeedBound", "Check", "ObserverImpactMetrics", "LevantCheck", "FreeMotionResidual",
-           "ImpactResult", "PlausibilityFlag", "PressureMapResult", "PressureHeatMap",
+           "ImpactResult", "ForceModelRatio", "PlausibilityFlag", "PressureMapResult", "PressureHeatMap",
            "FilterFinding", "TrialResult", "Band", "Diagnostic", "LackOfFit", "ForceSpeedFit",
            "ObserverAggregate", "Gamma", "Trace", "ObserverMode", "RestSegment",
            "LevantSummary", "FreeMotionSummary", "ObserverComparison", "RegionResult",

@@ -54,6 +54,7 @@ from .campaign import (
     RejectedInput, SettingRow, SkippedInput,
 )
 from .design import ActuatorDesign
+from .measurement import ForceModelRatio
 from .observer import ObserverComparison
 from .plan import NextTests
 from .region import OverallResult, RegionResult
@@ -135,6 +136,9 @@ class Analysis(_Serialisable):
         One per named actuator (``[actuators.NAME]``), in name order: its parameters, design
         and maximum permissible speed; empty for the single unnamed ``[actuator]`` (then
         ``parameters.actuator``, ``actuator_design`` and ``overall`` say it).
+    force_model_ratio : ForceModelRatio or None
+        The trials' measured-to-model force ratio, its mean and scatter (None: no trial has
+        one).
     """
 
     schema_version: int
@@ -155,6 +159,7 @@ class Analysis(_Serialisable):
     plan: NextTests | None = None
     application: ApplicationInfo | None = None
     actuators: tuple[ActuatorAssessment, ...] = ()
+    force_model_ratio: ForceModelRatio | None = None
 
     def to_json(self, indent: int | None = 1) -> str:
         """JSON text; lossless (floats by shortest repr), keys in field order, no NaN."""

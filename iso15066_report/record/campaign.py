@@ -121,6 +121,8 @@ class AnalysisSettings(_Serialisable):
     #: The lab table's values laxer than the package's ISO/TS 15066:2016 table (issue 27),
     #: listed on the title page; empty for the package's own table.
     limits_laxer: tuple[LimitDeviation, ...] = ()
+    #: [-] how far the campaign's mean measured-to-model force ratio may lie from 1 (issue 27).
+    force_model_tolerance: float = 0.08
 
 
 @dataclass(frozen=True)

@@ -108,3 +108,31 @@ class FilterFinding(_Serialisable):
 
     kind: str
     message: str
+
+
+@dataclass(frozen=True)
+class ForceModelRatio(_Serialisable):
+    """The campaign's measured-to-model force ratio (issue 27 point 9,
+    :mod:`iso15066_report.analysis.model_ratio`).
+
+    Attributes
+    ----------
+    n : int
+        Trials with a ratio (an impact and a model torque).
+    mean, std, minimum, maximum : float
+        [-] mean, sample standard deviation (0 for one trial) and range of the trials'
+        ``TrialResult.model_force_ratio``.
+    tolerance : float
+        [-] the mean may differ from 1 by at most this much (``[analysis]
+        force_model_tolerance``).
+    within : bool
+        ``|mean - 1| <= tolerance``; False keeps the campaign from a PASS.
+    """
+
+    n: int
+    mean: float
+    std: float
+    minimum: float
+    maximum: float
+    tolerance: float
+    within: bool

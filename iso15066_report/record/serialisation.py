@@ -27,7 +27,8 @@ from pydantic import TypeAdapter, ValidationError
 #: "INCOMPLETE", ``AnalysisSettings.validation_rule``, ``TrialResult.motor_signals``, the
 #: ``contact_point`` of ``RegionResult`` and ``TrialResult``, ``RegionPlan.status``
 #: "validation". 7: ``AnalysisSettings.limits_laxer`` (a lab table's values
-#: laxer than the package's).
+#: laxer than the package's), ``AnalysisSettings.force_model_tolerance``,
+#: ``TrialResult.model_force_ratio`` and ``Analysis.force_model_ratio``.
 SCHEMA_VERSION = 7
 
 

@@ -315,6 +315,10 @@ class TrialResult(_Serialisable):
     #: Name of the actuator (``[actuators.NAME]``) the trial was analysed with; None for the
     #: campaign's single unnamed ``[actuator]``.
     actuator: str | None = None
+    #: [-] measured force x lever arm over the contact torque of the rigid model (Eq. 16, from
+    #: the encoder and the motor torque) on the trial's largest impact (least squares,
+    #: :func:`iso15066_report.analysis.plausibility.model_factor`); None without one.
+    model_force_ratio: float | None = None
 
     @property
     def reimpact_above_first(self) -> bool:

@@ -201,4 +201,20 @@ def method_rows(analysis: Analysis) -> tuple[tuple[str, str, str], ...]:
         ("Energy-model force correction",
          "applied: F sqrt(K / k_device)" if settings.energy_model_correction else
          "not applied (measured forces as recorded)", f"{PACKAGE} (off)"),
+        ("Measured force against the model", model_ratio_text(analysis),
+         "source paper Eq. 16 (rigid model) and Section 5.4 (its twin within 8 % of the real "
+         "rig); [analysis] force_model_tolerance"),
     )
+
+
+def model_ratio_text(analysis: Analysis) -> str:
+    """The campaign's measured-to-model force ratio (Eq. 16) with its scatter, and its check."""
+    ratio = analysis.force_model_ratio
+    if ratio is None:
+        return "not computed: no trial has an impact and a model torque"
+    verdict = "within" if ratio.within else "OUTSIDE: the campaign cannot pass"
+    return (f"measured force x lever arm over the model's contact torque (from the encoder "
+            f"and the motor torque), largest impact of each trial: mean {ratio.mean:.3f} "
+            f"over {ratio.n} trials (sd {ratio.std:.3f}, {ratio.minimum:.3f} to "
+            f"{ratio.maximum:.3f}; per trial on the region pages); accepted "
+            f"{1.0 - ratio.tolerance:.2f} to {1.0 + ratio.tolerance:.2f}: {verdict}")

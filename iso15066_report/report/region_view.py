@@ -121,6 +121,7 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
             margin_percent=number(t.margin_percent, 1, "%") if t.peak_measured else MISSING,
             verdict=t.verdict,
             pressure=pressure_cell(t),
+            model_ratio=number(t.model_force_ratio, 3),
             **filter_cells(t),
         )
         for t in trials

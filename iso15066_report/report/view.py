@@ -87,6 +87,8 @@ class TrialRow:
     raw_peak: str = ""
     filter_change: str = ""
     filter_rules: str = ""
+    #: Measured over model force (Eq. 16) on the trial's largest impact.
+    model_ratio: str = ""
 
 
 @dataclass(frozen=True)

@@ -1,1 +1,1 @@
-pages: 35
+pages: 36
