@@ -11,9 +11,9 @@ PASS):
   (:func:`iso15066_report.logs.discover.skipped_files` decides which: in a subfolder, hidden,
   the suffix in other letters, half a CSV pair, a pressure map without its trial); a trial
   moved out of sight might have failed;
-- ``few_repetitions``: a tested speed at or below a region's permissible speed (the speeds
-  the result says pass there) has fewer than :data:`~.lab_rules.MIN_REPETITIONS` assessed
-  trials: with failing repetitions deleted, the one left can lift the cap of the failing
+- ``few_repetitions``: in a region with an operating speed (validated, so the result can be
+  a PASS), a tested speed at or below its permissible speed (the speeds the result says pass
+  there) has fewer than :data:`~.lab_rules.MIN_REPETITIONS` assessed trials: with failing repetitions deleted, the one left can lift the cap of the failing
   trials (:func:`~.speed_basis.cap_at_failing_trials`).
 """
 
@@ -75,12 +75,15 @@ def unread_look_alike_blockers(skipped: Sequence[SkippedInput]) -> tuple[Blocker
 
 def few_repetitions_blockers(regions: Sequence[RegionResult], trials: Sequence[TrialResult]
                              ) -> tuple[Blocker, ...]:
-    """One ``few_repetitions`` blocker per assessed region with a tested speed at or below its
-    permissible speed [rpm] that has fewer than :data:`MIN_REPETITIONS` assessed trials."""
+    """One ``few_repetitions`` blocker per validated region (one with an operating speed)
+    with a tested speed at or below its permissible speed [rpm] that has fewer than
+    :data:`MIN_REPETITIONS` assessed trials. A characterised region (no operating speed) keeps
+    the campaign from a PASS already; its repetitions are flagged on its page."""
     out = []
     for region in regions:
         speed = region.permissible_speed.speed_rpm
-        if region.verdict == NOT_ASSESSED or speed is None:
+        if (region.verdict == NOT_ASSESSED or speed is None
+                or region.operating_speed_rpm is None):
             continue
         counts = Counter(t.speed_rpm for t in trials
                          if t.body_region == region.key and t.actuator == region.actuator
