@@ -9,13 +9,16 @@ PASSes at 400 rpm: each mutation of a test is then the only reason it does not.
 
 from __future__ import annotations
 
+import sys
 import tomllib
 from pathlib import Path
 from typing import Any, Callable
 
 import tomli_w
 
-from campaign_subset import subset_campaign
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # collected with --import-mode=importlib
+
+from campaign_subset import subset_campaign  # noqa: E402
 
 SAMPLE = Path(__file__).resolve().parents[1] / "sample_logs"
 SPEEDS = (300, 400, 500)
