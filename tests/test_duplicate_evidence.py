@@ -42,8 +42,10 @@ def _copy(folder: Path, stem: str, repetition: int, rng: np.random.Generator,
     config = load_campaign_config(folder / "campaign.toml")
     trial = read_trial(folder / f"{stem}.mcap", config, align=False)
     name = stem.rsplit("_r", 1)[0] + f"_r{repetition}"
+    start = trial.meta.start_time_ns + repetition * 60 * 10**9  # a minute per repetition
     meta = trial.meta.__class__(**{**trial.meta.__dict__, "trial_id": name,
-                                   "repetition": repetition, "source_file": f"{name}.mcap"})
+                                   "repetition": repetition, "source_file": f"{name}.mcap",
+                                   "start_time_ns": start})
     copy = trial.replace(meta=meta, warnings=(),
                          force=trial.force + rng.normal(0.0, 1e-3, trial.force.size),
                          motor_position=trial.motor_position
@@ -51,8 +53,9 @@ def _copy(folder: Path, stem: str, repetition: int, rng: np.random.Generator,
     write_trial(copy, folder, name, compression="zstd", chunk_size=ROSBAG2_CHUNK_SIZE)
 
     def add_row(c: dict[str, Any]) -> None:
-        row = dict(c["trials"][f"{stem}.mcap"], repetition=repetition, trial_id=name)
-        row["start_time_ns"] += repetition * 60 * 10**9
+        # the row says what the copy's own record says (no [trials] conflict)
+        row = dict(c["trials"][f"{stem}.mcap"], repetition=repetition, trial_id=name,
+                   start_time_ns=start)
         c["trials"][f"{name}.mcap"] = row
 
     edit_config(folder, add_row)
@@ -87,6 +90,7 @@ def test_copies_with_a_millinewton_of_noise_are_one_recording(tmp_path):
     # the copies are read and assessed (not rejected: their bytes differ), and they would
     # otherwise count as 5 repetitions at 400 rpm
     assert not analysis.rejected and len(analysis.trials) == 11
+    assert not any(t.flags for t in analysis.trials)
 
 
 def test_one_pressure_map_for_trials_of_two_speeds_is_a_finding(tmp_path):
