@@ -46,6 +46,12 @@ def bag_campaign(folder: Path, stems: list[str], storage: str, *, motor: bool = 
         shutil.copy(SAMPLE / f"{stem}.pressure.csv", folder / f"{stem}.pressure.csv")
         rows[key(stem, storage)] = row
     data["trials"] = rows
+    # The application names only the regions the bags test (issue 27 point 5: a region it
+    # names without an assessed trial keeps the campaign from a PASS).
+    tested = {row["body_region"] for row in rows.values()}
+    if "regions" in data.get("application", {}):
+        data["application"] = {**data["application"], "regions": {
+            k: v for k, v in data["application"]["regions"].items() if k in tested}}
     if change is not None:
         change(data)
     (folder / "campaign.toml").write_text(tomli_w.dumps(data), encoding="utf-8")
