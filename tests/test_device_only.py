@@ -53,6 +53,9 @@ def _campaign(folder: Path, kind: str) -> Path:
         shutil.copy(SAMPLE / f"{stem}.pressure.csv", folder / f"{stem}.pressure.csv")
     data = {k: v for k, v in TOML.items() if k != "trials"}
     data["trials"] = rows
+    # the application names the chest alone, the region these trials test (issue 27 point 5)
+    data["application"] = {**data["application"], "regions": {
+        "chest": data["application"]["regions"]["chest"]}}
     (folder / "campaign.toml").write_text(tomli_w.dumps(data), encoding="utf-8")
     return folder
 
