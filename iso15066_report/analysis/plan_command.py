@@ -88,10 +88,13 @@ def simulate_command(analysis: Analysis, regions: Sequence[RegionPlan], folder: 
               for k in order]
     args = parse_simulate(["simulate", "OUTDIR"])  # fixed words: the defaults, nothing parsed
     if folder is not None and (Path(folder) / "campaign.toml").is_file():
-        args.campaign = f"{name}/campaign.toml"
         config = campaign_of(folder)
         if config is not None and config.simulation is not None:
+            # a campaign the twin made: its [simulation] record reproduces it, and the
+            # command names no folder (metrics.json is the same however the folder is given)
             args = twin_arguments(config, args)
+        else:
+            args.campaign = f"{name}/campaign.toml"
     args.outdir, args.points, args.online_observers = outdir, points, online
     args.regions = args.speeds = args.repetitions = None
     if actuator_name is not None:
