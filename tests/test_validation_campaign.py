@@ -34,6 +34,11 @@ def sample_subset(folder: Path, stems: list[str], change=None) -> Path:
     folder.mkdir()
     data = tomllib.loads((SAMPLE / "campaign.toml").read_text(encoding="utf-8"))
     data["trials"] = {f"{s}.mcap": data["trials"][f"{s}.mcap"] for s in stems}
+    # the application names only the regions these trials test: a region it names without an
+    # assessed trial is INCOMPLETE (issue 27 point 5), which is not what these tests are about
+    tested = {row["body_region"] for row in data["trials"].values()}
+    regions = data["application"]["regions"]
+    data["application"]["regions"] = {k: v for k, v in regions.items() if k in tested}
     for stem in stems:
         for suffix in (".mcap", ".pressure.csv"):
             shutil.copy(SAMPLE / f"{stem}{suffix}", folder / f"{stem}{suffix}")
