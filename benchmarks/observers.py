@@ -6,8 +6,9 @@ The log is one hour at 1 kHz (3.6 million samples): the link swings +-0.5 rad at
 a soft half-sine contact every 5 s, the encoder quantised to 16384 counts/rev on the motor,
 2 mN m of current noise. The kernels are timed on the whole log after a warm-up call (numba
 compile and cache load excluded, best of 3, rates from the thread's CPU time so that other
-processes on a shared machine do not count). The plain-Python baseline is the streaming step
-objects (:class:`~iso15066_report.observers.streaming.SimpleObserver`, ``HosmObserver``): they are timed
+processes on a shared machine do not count). The baseline is the streaming step objects
+(:class:`~iso15066_report.observers.streaming.SimpleObserver`, ``HosmObserver``: one call of the
+same compiled step per sample from a Python loop, what a controller loop pays): they are timed
 on a shorter slice and their rate is extrapolated to the hour, which the output says.
 """
 

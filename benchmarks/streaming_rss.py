@@ -49,7 +49,7 @@ def status(key):
             return int(line.split()[1]) * 1024
 
 small = write_trial(synth_trial(duration=1.0), Path(tempfile.mkdtemp()), "warm")[0]
-try:  # a long file's filters run numba-compiled (numerics/jit.py): load them in the warm-up
+try:  # trees with numerics/jit.py (before issue 24): their long-file kernels compiled, as warm-up
     from iso15066_report.numerics import jit
 except ImportError:  # a tree before the relayout, or before numba on demand
     try:

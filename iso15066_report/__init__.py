@@ -8,7 +8,6 @@ package), and ``iso15066_report.analyze(folder)`` runs a campaign.
 The layers, lowest first (each folder's docstring says what it may import; a test,
 ``tests/test_import_layers.py``, walks the import graph):
 
-- :mod:`.numerics`: filters and numba on demand (no physics);
 - :mod:`.standard`: ISO/TS 15066 body regions, limits data file, energy model;
 - :mod:`.actuator`: the Wolfrom actuator model;
 - :mod:`.observers`: the disturbance observers (simple DOB, HOSM DOB);

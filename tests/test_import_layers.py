@@ -15,7 +15,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parent.parent / "iso15066_report"
 #: The layers, lowest first: each may import the ones before it (besides itself and COMMON).
 #: The same order is in the package docstring and each folder's "May import:" line.
-LAYERS = ["numerics", "standard", "actuator", "observers", "record", "logs", "docs", "twin", "analysis", "report",
+LAYERS = ["standard", "actuator", "observers", "record", "logs", "docs", "twin", "analysis", "report",
           "fleet", "cli"]
 ALLOWED = {layer: set(LAYERS[:i]) for i, layer in enumerate(LAYERS)}
 #: Top-level modules every layer may import; they import nothing of the package.

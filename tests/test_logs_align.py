@@ -22,7 +22,7 @@ from iso15066_report.logs import estimate_clock_offset, read_trial, write_trial 
 from iso15066_report.logs import align  # noqa: E402
 from iso15066_report.logs.align import model_contact_torque  # noqa: E402
 from iso15066_report.actuator.model import ActuatorParams  # noqa: E402
-from iso15066_report.numerics.dsp import correlate_valid, correlation_fft_size  # noqa: E402
+from scipy.signal import correlate  # noqa: E402
 from iso15066_report.twin.trial import TwinScenario, simulate_trial  # noqa: E402
 
 TOLERANCE = 0.5e-3  # [s] half a control period (rigid synthetic trial)
@@ -103,8 +103,11 @@ def test_force_unrelated_to_the_motion_is_an_alignment_error():
 
 
 def _scores_by_three_correlations(t, reference, force_t, force, max_offset, min_overlap=0.5):
-    """correlation_by_offset as first written: whole-array grids, three correlate_valid calls
-    (scipy.signal.correlate's bits, test_dsp.py), sliding sums of the whole running sum."""
+    """correlation_by_offset as first written: whole-array grids, three FFT correlations
+    (scipy.signal.correlate), sliding sums of the whole running sum."""
+    def correlate_valid(x, y):
+        return correlate(x, y, mode="valid", method="fft")
+
     def sliding(values, length):
         sums = np.concatenate([[0.0], np.cumsum(values)])
         return sums[length:] - sums[:-length]
@@ -152,12 +155,11 @@ def _impacts_record(duration, offset, seed):
 
 
 @pytest.mark.parametrize("duration, offset", [(1.5, 0.035), (20.0, -0.2), (140.0, 0.0123)])
-def test_correlation_in_two_spectrum_buffers_has_the_bits_of_three_correlations(duration, offset):
-    # The memory-lean correlation (shared spectra, chunked grids and sums) against the whole-
-    # array formula: equal bits, so the offsets and correlations of every report are unchanged.
-    # 140 s: grids of several chunks, an FFT longer than TRIM_FFT_SIZE (the heap is released
-    # before the transforms); the device record starts 0.1 s after the control record and
-    # ends 0.2 s before it (the inside indicator cuts both ends at the large offsets).
+def test_correlation_by_offset_has_the_bits_of_three_correlations(duration, offset):
+    # The alignment's correlation against the whole-array formula written out here: equal
+    # bits, so the offsets and correlations of every report are those of the formula. The
+    # device record starts 0.1 s after the control record and ends 0.2 s before it (the inside
+    # indicator cuts both ends at the large offsets).
     t, reference, force_t, force = _impacts_record(duration, offset, seed=int(duration))
     for max_offset in (0.5, 0.05):
         got = align.correlation_by_offset(t, reference, force_t, force, max_offset)
@@ -165,9 +167,6 @@ def test_correlation_in_two_spectrum_buffers_has_the_bits_of_three_correlations(
         assert np.array_equal(got[0], expected[0]) and np.array_equal(got[1], expected[1])
         best = int(np.argmax(got[1]))
         assert got[0][best] == pytest.approx(offset, abs=1e-3) or max_offset < abs(offset)
-    grid = align.OffsetGrid.of(t, force_t, 0.5)
-    size = correlation_fft_size(grid.length + 2 * grid.steps, grid.length)
-    assert (size >= align.TRIM_FFT_SIZE) == (duration > 100)
 
 
 def test_model_contact_torque_in_place_has_the_bits_of_the_whole_expression():

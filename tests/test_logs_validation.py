@@ -15,7 +15,8 @@ from iso15066_report.errors import AlignmentError, LogFormatError  # noqa: E402
 from iso15066_report.logs import CampaignConfig, Mapping, TrialEntry, Units, read_trial, write_trial  # noqa: E402
 from iso15066_report.logs.campaign_sections import ValidationSettings  # noqa: E402
 from iso15066_report.logs.validate import check_times, force_noise  # noqa: E402
-from iso15066_report.numerics.chunked import CHUNK  # noqa: E402
+
+CHUNK = 1 << 16  # [samples] the faults below sit beyond the first 65,536 samples
 
 
 @pytest.fixture(scope="module")
@@ -212,10 +213,10 @@ def test_jointstate_with_fewer_values_than_joints_names_topic_field_and_joint(tm
     (3 * CHUNK - 1, "gap", r"sample period drifts: 2 ms at index 196607 \(t = 196\.608000 s\) against the median 1 ms"),
 ])
 def test_clock_checks_name_the_first_bad_sample_beyond_the_first_chunks(index, change, message):
-    # The checks run chunk by chunk on a long record (200,000 samples, 1 kHz): the first bad
-    # sample is named with its index and time as a whole-array check names it; the same fault
-    # again 10 samples before the end never wins. The faults sit in the second and third
-    # chunk, at the first sample of a chunk and at the last sample of one.
+    # A long record (200,000 samples, 1 kHz): the first bad sample is named with its index
+    # and time; the same fault again 10 samples before the end never wins. The faults sit far
+    # into the record (the checks once ran in chunks of 65,536 samples; these were their
+    # boundaries).
     t = np.arange(200_000) * 1e-3
     for i in (index, t.size - 10):
         if change == "duplicate":

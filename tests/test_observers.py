@@ -17,6 +17,7 @@ import subprocess
 import sys
 from dataclasses import replace
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Callable
 
 import numpy as np
@@ -24,7 +25,6 @@ import pytest
 
 from iso15066_report.observers import estimators as observers
 from iso15066_report.observers import kernels as observer_kernels
-from iso15066_report.observers import streaming
 from iso15066_report.actuator.model import ActuatorParams
 from iso15066_report.observers.streaming import HosmObserver, SimpleObserver
 from iso15066_report.observers.estimators import (
@@ -224,10 +224,12 @@ def test_hosm_with_printed_eq19b_does_not_converge(
     """Erratum 2: Eq. 19b as printed, |v2 - v1'| sign(.) without the exponent 1/2, breaks the
     homogeneity of Levant's differentiator; the step estimate is then still more than 2 N m off
     1 s after the step (measured 4.2 N m), where the corrected form is within 0.54 N m."""
-    monkeypatch.setattr(streaming, "_py_signed_sqrt", lambda x: x)  # the printed |x| sign(x)
-    obs = HosmObserver(ACTUATOR, PARAMS, DT, float(step_log.motor_position[0]))
+    # The step's plain-Python function with sqrt(x) -> x: the printed |x| sign(x).
+    monkeypatch.setattr(observer_kernels, "math", SimpleNamespace(sqrt=lambda x: x, sin=math.sin))
+    state = observer_kernels.hosm_state(float(step_log.motor_position[0]), ACTUATOR.gear_ratio)
+    parameters = observers.hosm_parameters(ACTUATOR, PARAMS, DT)
     printed = np.array(
-        [obs.step(float(p), float(u))[0]
+        [observer_kernels.hosm_step.py_func(state, parameters, float(p), float(u))[0]
          for p, u in zip(step_log.motor_position, step_log.motor_torque)]
     )
     corrected = step_log.run("hosm").estimate
@@ -317,19 +319,17 @@ def test_streaming_step_equals_kernel(pulse_log: Log, name: str, cls: type) -> N
 
 
 def test_kernels_run_without_jit(pulse_log: Log, tmp_path: Path) -> None:
-    """NUMBA_DISABLE_JIT=1 runs the kernels' compiled path as plain Python: the same bits."""
+    """NUMBA_DISABLE_JIT=1 runs the kernels as plain Python: the same bits."""
     np.save(tmp_path / "position.npy", pulse_log.motor_position)
     np.save(tmp_path / "torque.npy", pulse_log.motor_torque)
     script = (
         "import json, sys, numpy as np\n"
-        "from iso15066_report.numerics import jit\n"
         "from iso15066_report.observers import kernels as observer_kernels, estimators as o\n"
         "from iso15066_report.actuator.model import ActuatorParams\n"
-        "jit._spent = jit.PYTHON_BUDGET  # the compiled path, which numba leaves uncompiled\n"
         "p, u = np.load(sys.argv[1] + '/position.npy'), np.load(sys.argv[1] + '/torque.npy')\n"
         "out = {n: o.run_observer(n, p, u, 1e-3, ActuatorParams()).estimate.tolist()\n"
         "       for n in ('simple', 'hosm')}\n"
-        "out['jit'] = observer_kernels.hosm_kernel.compiled().__class__.__name__\n"
+        "out['jit'] = observer_kernels.hosm_step.__class__.__name__\n"
         "print(json.dumps(out))\n"
     )
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
@@ -342,7 +342,7 @@ def test_kernels_run_without_jit(pulse_log: Log, tmp_path: Path) -> None:
     )
     plain = json.loads(result.stdout)
     assert plain["jit"] == "function"  # really the un-jitted Python function
-    assert observer_kernels.hosm_kernel.compiled().__class__.__name__ != "function"  # jitted here
+    assert observer_kernels.hosm_step.__class__.__name__ != "function"  # jitted here
     for name in ("simple", "hosm"):
         jitted = pulse_log.run(name).estimate
         assert np.array_equal(np.array(plain[name]), jitted), name  # JSON keeps every bit

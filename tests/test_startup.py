@@ -1,5 +1,5 @@
 """Start-up: the analyze command imports only what its outputs need, and the console script
-leaves without the interpreter's teardown yet with every byte written (issue 13)."""
+leaves with every byte written (issue 13)."""
 
 from __future__ import annotations
 
@@ -47,15 +47,14 @@ def test_html_analysis_imports_neither_weasyprint_nor_statsmodels_api(tmp_path):
     assert (tmp_path / "out" / "report.html").stat().st_size > 10_000
 
 
-def test_html_analysis_of_a_short_mcap_trial_loads_no_scipy_numba_pandas_or_statsmodels(tmp_path):
-    # One MCAP trial of the sample (2,291 control samples): the observers and the clock
-    # alignment's filters run as plain Python (iso15066_report.numerics.jit: numba's first call costs
-    # 0.3-0.5 s), scipy.signal's filters come from iso15066_report.numerics.dsp (importing scipy.signal
-    # costs 0.8 s), a region with one speed is not fitted (no statsmodels, scipy.stats), and
-    # no CSV is read (no pandas). Together about half of the process's time before.
+def test_html_analysis_of_a_short_mcap_trial_loads_no_pandas_statsmodels_or_weasyprint(tmp_path):
+    # One MCAP trial of the sample (2,291 control samples): the observers run numba-compiled
+    # and the clock alignment filters with scipy.signal (the libraries themselves, issue 24),
+    # but a region with one speed is not fitted (no statsmodels), no CSV is read (no pandas)
+    # and the HTML needs no PDF engine (no WeasyPrint).
     folder = subset_campaign(REPO / "sample_logs", tmp_path / "campaign",
                              ["skull_and_forehead_00400rpm_r1"])
-    heavy = ("scipy", "numba", "pandas", "statsmodels", "weasyprint")
+    heavy = ("scipy.signal", "numba", "pandas", "statsmodels", "weasyprint")
     code = (
         "import sys, json\n"
         "from iso15066_report.cli import main\n"
@@ -64,7 +63,7 @@ def test_html_analysis_of_a_short_mcap_trial_loads_no_scipy_numba_pandas_or_stat
     )
     code_, loaded = json.loads(_python(code, tmp_path).stdout.strip().splitlines()[-1])
     assert code_ in (0, 1, 4, 5)  # a verdict, not an error
-    assert loaded == []
+    assert loaded == ["numba", "scipy.signal"]
     metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
     assert len(metrics["trials"]) == 1 and metrics["trials"][0]["clock_offset"] is not None
 

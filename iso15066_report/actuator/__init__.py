@@ -4,7 +4,7 @@ the drive bandwidths (Eq. 11-15, Figure 3, :mod:`.bandwidth`). The report's desi
 from them is :mod:`iso15066_report.analysis.actuator_design` (it makes record types, so it sits
 above).
 
-May import: :mod:`iso15066_report.numerics`, :mod:`iso15066_report.standard` (and numpy, scipy).
+May import: :mod:`iso15066_report.standard` (and numpy, scipy).
 """
 
 from .model import (

@@ -21,6 +21,6 @@ Modules, in the order the data flows:
   :mod:`.plan_command` (their twin command), :mod:`.tune` with :mod:`.tune_scoring` (observer
   gains against the measured force).
 
-May import: numerics, standard, actuator, observers, record, logs, twin (the planner names
+May import: standard, actuator, observers, record, logs, twin (the planner names
 the twin's ``simulate`` command); never the report, fleet or CLI.
 """

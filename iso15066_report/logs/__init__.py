@@ -9,7 +9,7 @@ an MCAP file), :mod:`.mcap_ros2` + :mod:`.cdr` (ROS 2 JointState/WrenchStamped),
 :mod:`.pressure_map` (a trial's pressure-film or sensor-matrix map: reader, writer, its
 figures), :mod:`.settings_table` (campaign.toml's settings as the report's table rows).
 
-May import: numerics, standard, actuator, observers (the parameters campaign.toml holds),
+May import: standard, actuator, observers (the parameters campaign.toml holds),
 record (the record types a pressure map and the settings table become); never the twin,
 analysis or report.
 

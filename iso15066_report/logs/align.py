@@ -8,8 +8,7 @@ encoder and motor torque (no observer lag):
 
 with theta_L = motor_position / i and the accelerations from second differences. Both
 tau_ref and the device force pass through the same zero-phase low-pass (Butterworth,
-``filtfilt``), so filtering adds no relative delay (:mod:`..dsp` computes scipy.signal's
-``butter``, ``filtfilt`` and FFT ``correlate`` bit for bit without importing scipy.signal).
+``scipy.signal.filtfilt``), so filtering adds no relative delay.
 The whole force record is slid along the reference over the bounded window ``+-max_offset``
 in steps of one control period (:func:`correlation_by_offset`: normalised cross-correlation on
 the overlap of the two records); the best step is refined by a parabola through its neighbours.
@@ -28,19 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..actuator.model import ActuatorParams
-from ..numerics.chunked import CHUNK, gradient, interp_on_grid, sliding_sums
-from ..numerics.heap import release_free_heap
-from ..numerics.dsp import (butter_lowpass, correlate_valid, correlation_fft_size, filtfilt,
-                            median_step, valid_part)
 from ..errors import AlignmentError
 
 SMOOTHING_CUTOFF = 40.0
 """[Hz] cutoff of the zero-phase low-pass applied to both signals."""
-
-
-TRIM_FFT_SIZE = 1 << 18
-"""[samples] from this FFT length on (spectra of 2 MB and more, records of about 2 min at
-1 kHz) freed heap memory is returned to the system before the transforms (:mod:`..numerics.heap`)."""
 
 
 @dataclass(frozen=True)
@@ -68,48 +58,44 @@ def model_contact_torque(
     """[N m] load-side contact torque implied by the rigid model (Eq. 16 solved for tau_d).
 
     Uses Eq. 22 gravity G sin(theta_L) and Eq. 6 friction nu omega_M + tau_c sign(omega_M)
-    (motor side, reflected with i as in Eq. 16). Computed term by term in place, with the
-    derivatives of ``np.gradient`` (:func:`..numerics.chunked.gradient`): the bits of
-    ``i tau_M - J_hat thdd_L - G sin(theta_L) - i tau_f`` evaluated left to right, with about
-    three record-length arrays alive at a time instead of eight.
+    (motor side, reflected with i as in Eq. 16), with the derivatives of ``np.gradient``.
     """
     i = actuator.gear_ratio
     theta_load = motor_position / i
-    velocity_load = gradient(theta_load, t)
-    np.sin(theta_load, out=theta_load)
-    theta_load *= actuator.gravity_torque  # G sin(theta_L)
-    term = gradient(velocity_load, t)  # accel_load
-    del velocity_load
-    term *= actuator.reflected_inertia
-    torque = i * motor_torque
-    torque -= term
-    torque -= theta_load
-    del theta_load
-    omega_motor = gradient(motor_position, t)
-    np.sign(omega_motor, out=term)
-    term *= actuator.coulomb_friction
-    omega_motor *= actuator.viscous_friction
-    omega_motor += term  # friction nu omega_M + tau_c sign(omega_M)
-    del term
-    omega_motor *= i
-    torque -= omega_motor
-    return torque
+    acceleration_load = np.gradient(np.gradient(theta_load, t), t)
+    omega_motor = np.gradient(motor_position, t)
+    friction = actuator.viscous_friction * omega_motor + actuator.coulomb_friction * np.sign(
+        omega_motor)
+    return (i * motor_torque - actuator.reflected_inertia * acceleration_load
+            - actuator.gravity_torque * np.sin(theta_load) - i * friction)
 
 
-def _smooth(values: np.ndarray, period: float, offset: float | None = None) -> np.ndarray:
-    """Zero-phase low-pass of ``values`` (``values - offset`` with ``offset``)."""
+def _smooth(values: np.ndarray, period: float) -> np.ndarray:
+    """Zero-phase low-pass of ``values`` (second-order Butterworth, ``filtfilt``)."""
+    from scipy.signal import butter, filtfilt
+
     nyquist = 0.5 / period
     cutoff = min(SMOOTHING_CUTOFF, 0.8 * nyquist)
-    b, a = butter_lowpass(2, cutoff / nyquist)  # scipy.signal.butter(2, ...), bit for bit
+    b, a = butter(2, cutoff / nyquist)
     if values.size <= 3 * max(len(a), len(b)):
-        return values if offset is None else values - offset
-    return filtfilt(b, a, values, offset)
+        return values
+    return filtfilt(b, a, values)
 
 
 def _centred_smooth(values: np.ndarray, period: float) -> np.ndarray:
-    """``_smooth(values - np.median(values), period)``, the difference written straight into
-    the filter's padded copy."""
-    return _smooth(values, period, float(np.median(values)))
+    """``_smooth(values - np.median(values), period)``."""
+    return _smooth(values - float(np.median(values)), period)
+
+
+def _sample_period(t: np.ndarray) -> float:
+    """[s] the median step of sample times ``t``."""
+    return float(np.median(np.diff(t)))
+
+
+def _sliding_sums(values: np.ndarray, length: int) -> np.ndarray:
+    """Sums of every ``length`` consecutive elements of ``values`` (running-sum differences)."""
+    sums = np.concatenate([[0.0], np.cumsum(values)])
+    return sums[length:] - sums[:-length]
 
 
 @dataclass(frozen=True)
@@ -128,97 +114,46 @@ class OffsetGrid:
 
     @classmethod
     def of(cls, t: np.ndarray, force_t: np.ndarray, max_offset: float) -> "OffsetGrid":
-        period = median_step(t)
+        period = _sample_period(t)
         length = int((force_t[-1] - force_t[0]) / period) + 1
         return cls(period, int(round(max_offset / period)), length, force_t[0] + period * 0.0)
 
     def template(self, force_t: np.ndarray, force: np.ndarray) -> np.ndarray:
-        """The force at the grid instants (linear interpolation): the first ``length`` samples
-        of a buffer of ``length + 2 steps``, which :meth:`scores` reuses for the last inside
-        indicator once the template is transformed."""
-        buffer = np.empty(self.length + 2 * self.steps)
-        return interp_on_grid(self.start, self.period, 0, self.length, force_t, force,
-                              out=buffer[: self.length])
+        """The force at the grid instants (linear interpolation)."""
+        return np.interp(self.start + self.period * np.arange(self.length), force_t, force)
+
+    def _shifted(self) -> np.ndarray:
+        """The reference's instants: the grid extended by ``steps`` periods on each side."""
+        return self.start + self.period * np.arange(-self.steps, self.length + self.steps)
 
     def reference(self, t: np.ndarray, reference: np.ndarray) -> np.ndarray:
         """The reference at the shifted instants, 0 outside the control record."""
-        return interp_on_grid(self.start, self.period, -self.steps, self.length + 2 * self.steps,
-                              t, reference, lambda x: self._inside(x, t))
+        x = self._shifted()
+        return np.interp(x, t, reference) * self._inside(x, t)
 
-    def inside(self, t: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-        """1.0 at the shifted instants within the control record, else 0.0 (into ``out``)."""
-        count = self.length + 2 * self.steps
-        out = np.empty(count) if out is None else out
-        for first in range(0, count, CHUNK):
-            x = self.start + self.period * np.arange(first - self.steps,
-                                                     min(first + CHUNK, count) - self.steps)
-            out[first : first + x.size] = self._inside(x, t)
-        return out
+    def inside(self, t: np.ndarray) -> np.ndarray:
+        """1.0 at the shifted instants within the control record, else 0.0."""
+        return self._inside(self._shifted(), t)
 
     @staticmethod
     def _inside(x: np.ndarray, t: np.ndarray) -> np.ndarray:
         return ((x >= t[0]) & (x <= t[-1])).astype(np.float64)
 
-    def scores(self, t: np.ndarray, resampled: list[np.ndarray], min_overlap: float = 0.5
-               ) -> tuple[np.ndarray, np.ndarray]:
-        """Offsets [s] and normalised correlations of :func:`correlation_by_offset` from
-        ``resampled = [template, reference]`` (:meth:`template`, :meth:`reference`).
+    def scores(self, t: np.ndarray, template: np.ndarray, ref: np.ndarray,
+               min_overlap: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+        """Offsets [s] and normalised correlations of :func:`correlation_by_offset` from the
+        resampled force ``template`` (:meth:`template`) and ``ref`` (:meth:`reference`): the
+        sums per offset by running sums and FFT correlations (``scipy.signal.correlate``)."""
+        from scipy.signal import correlate
 
-        Consumes ``resampled`` (emptied; the template is squared in place): each array is
-        released as soon as its spectrum is taken. The three FFT correlations are computed as
-        :func:`..numerics.dsp.correlate_valid` computes them, so the bits are those of three
-        ``correlate_valid`` calls, but in two spectrum buffers: the six forward and three
-        inverse transforms run with at most two spectra (each about two record lengths of
-        float64) and two record-length arrays alive. With numpy's plan and work buffer of the
-        running transform (two spectra more) that is about nine control-record lengths, the
-        least these transforms allow (the three calls held up to 14).
-        """
-        template, ref = resampled
-        resampled.clear()
-        n_ref, n_template = ref.shape[0], template.shape[0]
-        if n_template < 2:  # correlate_valid's plain product (no FFT)
-            return self._finish(sliding_sums(self.inside(t), n_template),
-                                correlate_valid(self.inside(t), template),
-                                correlate_valid(self.inside(t), template**2),
-                                sliding_sums(ref, n_template),
-                                sliding_sums(ref, n_template, np.square),
-                                correlate_valid(ref, template), n_template, min_overlap)
-        size = correlation_fft_size(n_ref, n_template)
-        if size >= TRIM_FFT_SIZE:  # the resampling's freed memory, before the peak
-            release_free_heap()
-        s_r = sliding_sums(ref, n_template)
-        s_rr = sliding_sums(ref, n_template, np.square)
-        # Two spectrum buffers, ``first`` and ``second``: each product goes into one of them and
-        # its inverse transform into the other (a spectrum viewed as float64), the inside
-        # indicator too, so no record-length array is allocated while two spectra are alive.
-        first = np.fft.rfft(ref, size)
-        del ref
-        second = np.fft.rfft(template[::-1], size)
-        np.multiply(first, second, out=first)  # correlate_valid(ref, template)
-        s_tr = valid_part(first, n_ref, n_template, out=second.view(np.float64))
-        inside = self.inside(t, out=second.view(np.float64)[:n_ref])
-        n = sliding_sums(inside, n_template)
-        np.fft.rfft(inside, size, out=first)
-        del inside
-        np.fft.rfft(template[::-1], size, out=second)
-        np.multiply(first, second, out=second)  # correlate_valid(inside, template)
-        s_t = valid_part(second, n_ref, n_template, out=first.view(np.float64))
-        np.square(template, out=template)
-        np.fft.rfft(template[::-1], size, out=second)
-        buffer = template.base if template.base is not None and template.base.size >= n_ref else None
-        del template
-        inside = self.inside(t, out=None if buffer is None else buffer[:n_ref])
-        np.fft.rfft(inside, size, out=first)  # the inside's spectrum again, rather than held
-        del inside, buffer
-        np.multiply(first, second, out=first)  # correlate_valid(inside, template**2)
-        s_tt = valid_part(first, n_ref, n_template, out=second.view(np.float64))
-        del first, second
-        return self._finish(n, s_t, s_tt, s_r, s_rr, s_tr, n_template, min_overlap)
-
-    def _finish(self, n: np.ndarray, s_t: np.ndarray, s_tt: np.ndarray, s_r: np.ndarray,
-                s_rr: np.ndarray, s_tr: np.ndarray, n_template: int, min_overlap: float
-                ) -> tuple[np.ndarray, np.ndarray]:
-        """Offsets and scores from the overlap counts and the sums per offset."""
+        n_template = template.shape[0]
+        inside = self.inside(t)
+        n = _sliding_sums(inside, n_template)
+        s_t = correlate(inside, template, mode="valid", method="fft")
+        s_tt = correlate(inside, template**2, mode="valid", method="fft")
+        s_r = _sliding_sums(ref, n_template)
+        s_rr = _sliding_sums(ref**2, n_template)
+        s_tr = correlate(ref, template, mode="valid", method="fft")
         with np.errstate(divide="ignore", invalid="ignore"):
             cov = s_tr - s_t * s_r / n
             var_t = s_tt - s_t**2 / n
@@ -251,8 +186,8 @@ def correlation_by_offset(
         [s] candidate offsets and their correlation in [-1, 1].
     """
     grid = OffsetGrid.of(t, force_t, max_offset)
-    resampled = [grid.template(force_t, force), grid.reference(t, reference)]
-    return grid.scores(t, resampled, min_overlap)
+    return grid.scores(t, grid.template(force_t, force), grid.reference(t, reference),
+                       min_overlap)
 
 
 def estimate_clock_offset(
@@ -281,13 +216,10 @@ def estimate_clock_offset(
     """
     where = f"{path}: " if path else ""
     grid = OffsetGrid.of(t, force_t, max_offset)
-    # Each record-length intermediate is released once resampled (memory of a long trial).
-    resampled = [grid.template(force_t, _centred_smooth(force, median_step(force_t)))]
+    template = grid.template(force_t, _centred_smooth(force, _sample_period(force_t)))
     reference = _centred_smooth(model_contact_torque(t, motor_position, motor_torque, actuator),
                                 grid.period)
-    resampled.append(grid.reference(t, reference))
-    del reference
-    offsets, scores = grid.scores(t, resampled)
+    offsets, scores = grid.scores(t, template, grid.reference(t, reference))
     # The contact torque has the sign of the motion (the force is positive either way): a
     # motion in the negative direction shows as a negative correlation.
     best = int(np.argmax(np.abs(scores)))

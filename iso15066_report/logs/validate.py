@@ -10,8 +10,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import LogFormatError
-from ..numerics.chunked import Differences, first_index
-from ..numerics.dsp import median_step
 from .campaign_sections import ValidationSettings
 from .decoded import DecodedLog
 
@@ -19,6 +17,12 @@ MIN_SAMPLES = 10
 """Fewer samples than this on either clock cannot hold an impact."""
 
 _MAD_TO_SIGMA = 1.4826  # sigma of a normal distribution per median absolute deviation
+
+
+def _first(hits: np.ndarray) -> int | None:
+    """The first index where ``hits`` is true, else None."""
+    index = int(np.argmax(hits)) if hits.size else 0
+    return index if hits.size and hits[index] else None
 
 
 def check_times(path: str, name: str, t: np.ndarray, settings: ValidationSettings) -> None:
@@ -31,9 +35,8 @@ def check_times(path: str, name: str, t: np.ndarray, settings: ValidationSetting
     if t.size < MIN_SAMPLES:
         raise LogFormatError(f"{path}: {name} has {t.size} samples; at least {MIN_SAMPLES} needed")
     _check_finite(path, name, t, None)
-    # Chunk by chunk (chunked.first_index): no record-length temporaries besides the one copy
-    # of the sample periods the median partitions.
-    bad = first_index(lambda d: d <= 0.0, Differences(t))
+    periods = np.diff(t)
+    bad = _first(periods <= 0.0)
     if bad is not None:
         i = bad + 1
         kind = "duplicated" if t[i] - t[i - 1] == 0.0 else "non-monotonic"
@@ -41,7 +44,7 @@ def check_times(path: str, name: str, t: np.ndarray, settings: ValidationSetting
             f"{path}: {name} timestamps are {kind} at index {i} (t = {t[i]:.6f} s after "
             f"{t[i - 1]:.6f} s)"
         )
-    period = median_step(t)
+    period = float(np.median(periods))
     rate = 1.0 / period
     if not settings.min_rate <= rate <= settings.max_rate:
         raise LogFormatError(
@@ -49,7 +52,7 @@ def check_times(path: str, name: str, t: np.ndarray, settings: ValidationSetting
             f"{settings.max_rate:g} Hz (check the time unit of the mapping)"
         )
     tolerance = settings.max_period_deviation
-    worst = first_index(lambda d: np.abs(d - period) / period > tolerance, Differences(t))
+    worst = _first(np.abs(periods - period) / period > tolerance)
     if worst is not None:
         i = worst + 1
         raise LogFormatError(
@@ -70,7 +73,7 @@ def check_times(path: str, name: str, t: np.ndarray, settings: ValidationSetting
 
 
 def _check_finite(path: str, name: str, values: np.ndarray, t: np.ndarray | None) -> None:
-    i = first_index(lambda v: ~np.isfinite(v), values)
+    i = _first(~np.isfinite(values))
     if i is not None:
         when = f" (t = {t[i]:.6f} s)" if t is not None and i < t.size else ""
         raise LogFormatError(f"{path}: signal '{name}' is {values[i]} at index {i}{when}")
@@ -130,7 +133,7 @@ def check_decoded(log: DecodedLog, settings: ValidationSettings) -> None:
 
 
 def _check_range(path: str, name: str, values: np.ndarray, t: np.ndarray, limit: float, unit: str) -> None:
-    i = first_index(lambda v: np.abs(v) > limit, values)
+    i = _first(np.abs(values) > limit)
     if i is not None:
         raise LogFormatError(
             f"{path}: signal '{name}' is {values[i]:.4g} {unit} at index {i} (t = {t[i]:.6f} s), "

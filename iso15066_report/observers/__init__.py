@@ -1,9 +1,10 @@
 """Torque-sensorless contact estimation: the simple DOB (Eq. 18) and the HOSM DOB (Eq. 19-20)
-as streaming classes (:mod:`.estimators`) and numba whole-log kernels (:mod:`.kernels`), tested
-equal. Their offline evaluation and tuning are analysis (:mod:`iso15066_report.analysis`).
+as one numba-compiled step each (:mod:`.kernels`), shared by the whole-log runners
+(:mod:`.estimators`) and the streaming classes (:mod:`.streaming`). Their offline evaluation
+and tuning are analysis (:mod:`iso15066_report.analysis`).
 
-May import: :mod:`iso15066_report.numerics`, :mod:`iso15066_report.standard`,
-:mod:`iso15066_report.actuator` (numpy; numba on demand).
+May import: :mod:`iso15066_report.standard`, :mod:`iso15066_report.actuator` (numpy; numba when
+an observer first runs, plain Python where numba is not installed).
 
 ``from iso15066_report import observers`` gives this package; its public names are those of
 :mod:`.estimators` (``run_observer``, ``ObserverParams``, ``SimpleObserver``, ``HosmObserver``).

@@ -6,11 +6,10 @@ motor torque tau_M only (no torque sensor). The estimate is positive when the en
 positive motion. The load angle is ``theta_L = theta_M / i`` with 0 = link pointing down, so the
 gravity model Eq. 22 is ``tau_g_hat = G sin(theta_L)``; friction is Eq. 6 on the motor side.
 
-Each observer exists twice, with the same equations: a numba kernel behind the whole-log runners
-:func:`run_simple`, :func:`run_hosm` (what the report uses) and a plain-Python streaming object
-:class:`~.streaming.SimpleObserver`, :class:`~.streaming.HosmObserver` (:mod:`.streaming`, what
-a 1 kHz controller runs); a test holds them
-equal to 1e-12. Sample k of a log: theta_M,k is read at t_k and tau_M,k is applied from t_k to
+Each observer's equations are written once, as a numba-compiled step (:mod:`.kernels`) that the
+whole-log runners :func:`run_simple`, :func:`run_hosm` (what the report uses) and the streaming
+objects :class:`~.streaming.SimpleObserver`, :class:`~.streaming.HosmObserver` (:mod:`.streaming`,
+what a 1 kHz controller runs) share. Sample k of a log: theta_M,k is read at t_k and tau_M,k is applied from t_k to
 t_k+1. The estimate at sample k uses positions up to k and torques up to k - 1 (only sample 0
 also uses tau_M,0). The streaming ``step`` takes tau_M,k together with theta_M,k, so a controller
 that steps once per period, after applying tau_M,k, feeds back the estimate of sample k - 1 (one
@@ -75,8 +74,6 @@ from typing import Literal
 import numpy as np
 
 from ..actuator.model import ActuatorParams
-from ..numerics.dsp import lfilter
-from .kernels import hosm_kernel, simple_kernel
 
 
 ObserverName = Literal["simple", "hosm"]
@@ -179,6 +176,30 @@ def _check_hosm_params(params: ObserverParams) -> None:
         raise ValueError(f"HOSM gains must be positive and finite, got {bad}")
 
 
+def simple_parameters(actuator: ActuatorParams, params: ObserverParams, dt: float) -> np.ndarray:
+    """The parameter array of :func:`.kernels.simple_step` (checks ``dt`` and the cutoff)."""
+    from . import kernels
+
+    _check_period(dt)
+    return kernels.simple_parameters(
+        float(dt), actuator.gear_ratio, actuator.reflected_inertia, actuator.viscous_friction,
+        actuator.coulomb_friction, actuator.gravity_torque,
+        _lowpass_gain(params.lowpass_cutoff, dt))
+
+
+def hosm_parameters(actuator: ActuatorParams, params: ObserverParams, dt: float) -> np.ndarray:
+    """The parameter array of :func:`.kernels.hosm_step` (checks ``dt`` and the gains)."""
+    from . import kernels
+
+    _check_period(dt)
+    _check_hosm_params(params)
+    return kernels.hosm_parameters(
+        float(dt), actuator.gear_ratio, actuator.reflected_inertia, actuator.viscous_friction,
+        actuator.coulomb_friction, actuator.gravity_torque, params.luenberger_l1,
+        params.luenberger_l2, params.hosm_gain, params.hosm_alpha1, params.hosm_alpha2,
+        params.hosm_alpha3)
+
+
 def _check_inputs(
     motor_position: np.ndarray, motor_torque: np.ndarray, dt: float
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -210,10 +231,11 @@ def run_simple(
     actuator: ActuatorParams,
     params: ObserverParams = ObserverParams(),
 ) -> ObserverOutput:
-    """Simple disturbance observer, Eq. 18 (erratum 4), over a whole log (numba kernel).
+    """Simple disturbance observer, Eq. 18 (erratum 4), over a whole log.
 
-    Backward differences of the encoder, first-order low-pass at
-    ``params.lowpass_cutoff`` discretised exactly (zero-order hold); see the module notes.
+    :func:`.kernels.simple_step` for every sample: backward differences of the encoder,
+    first-order low-pass at ``params.lowpass_cutoff`` discretised exactly (zero-order hold);
+    see the module notes.
 
     Parameters
     ----------
@@ -246,15 +268,14 @@ def run_simple(
     >>> round(float(out.estimate[-1]), 6)   # an obstacle holds the link against 10 N m
     10.0
     """
+    from . import kernels  # numba, when an observer first runs
+
     position, torque = _check_inputs(motor_position, motor_torque, dt)
     estimate = np.empty_like(position)
     velocity = np.empty_like(position)
     initial = float(position[0]) if position.size else 0.0
-    simple_kernel(
-        position, torque, float(dt), actuator.gear_ratio, actuator.reflected_inertia,
-        actuator.viscous_friction, actuator.coulomb_friction, actuator.gravity_torque,
-        _lowpass_gain(params.lowpass_cutoff, dt), initial, estimate, velocity,
-    )
+    kernels.simple_log(kernels.simple_state(initial), simple_parameters(actuator, params, dt),
+                       position, torque, estimate, velocity)
     return ObserverOutput(estimate=estimate, load_velocity=velocity)
 
 
@@ -265,10 +286,10 @@ def run_hosm(
     actuator: ActuatorParams,
     params: ObserverParams = ObserverParams(),
 ) -> ObserverOutput:
-    """HOSM disturbance observer, Eq. 16, 19 (erratum 2), 20, over a whole log (numba kernel).
+    """HOSM disturbance observer, Eq. 16, 19 (erratum 2), 20, over a whole log.
 
-    Luenberger observer plus Levant's second-order differentiator, explicit (forward) Euler at
-    the log's sample period ``dt``; see the module notes for the sign of Eq. 20 and the choice
+    :func:`.kernels.hosm_step` for every sample: Luenberger observer plus Levant's
+    second-order differentiator, explicit (forward) Euler at the log's sample period ``dt``; see the module notes for the sign of Eq. 20 and the choice
     of N.
 
     Parameters
@@ -291,17 +312,14 @@ def run_hosm(
         ``estimate`` [N m] load-side tau_d_hat of Eq. 20 and ``load_velocity`` [rad/s], the
         corrected speed ``z2 + v2 + l1 v1``, one per sample.
     """
+    from . import kernels  # numba, when an observer first runs
+
     position, torque = _check_inputs(motor_position, motor_torque, dt)
-    _check_hosm_params(params)
     estimate = np.empty_like(position)
     velocity = np.empty_like(position)
     initial = float(position[0]) if position.size else 0.0
-    hosm_kernel(
-        position, torque, float(dt), actuator.gear_ratio, actuator.reflected_inertia,
-        actuator.viscous_friction, actuator.coulomb_friction, actuator.gravity_torque,
-        params.luenberger_l1, params.luenberger_l2, params.hosm_gain, params.hosm_alpha1,
-        params.hosm_alpha2, params.hosm_alpha3, initial, estimate, velocity,
-    )
+    kernels.hosm_log(kernels.hosm_state(initial, actuator.gear_ratio),
+                     hosm_parameters(actuator, params, dt), position, torque, estimate, velocity)
     return ObserverOutput(estimate=estimate, load_velocity=velocity)
 
 
@@ -351,6 +369,7 @@ def lowpass(signal: np.ndarray, cutoff: float, dt: float) -> np.ndarray:
     x = np.ascontiguousarray(signal, dtype=np.float64)
     if x.size == 0:
         return x.copy()
-    # scipy.signal.lfilter's recursion, bit for bit, without importing scipy.signal (0.8 s)
-    y, _ = lfilter([gain], [1.0, gain - 1.0], x, [(1.0 - gain) * x[0]])
+    from scipy.signal import lfilter
+
+    y, _ = lfilter([gain], [1.0, gain - 1.0], x, zi=[(1.0 - gain) * x[0]])
     return np.asarray(y, dtype=np.float64)

@@ -7,7 +7,7 @@ Modules: :mod:`.analysis` (the root and the schema), :mod:`.trial`, :mod:`.measu
 :mod:`.fit`, :mod:`.observer`, :mod:`.region` (and the overall result), :mod:`.design`,
 :mod:`.campaign`, :mod:`.plan`, :mod:`.verdicts`, :mod:`.serialisation`.
 
-May import: :mod:`iso15066_report.numerics`, :mod:`iso15066_report.standard`,
+May import: :mod:`iso15066_report.standard`,
 :mod:`iso15066_report.actuator`, :mod:`iso15066_report.observers` (the parameter types the record
 embeds; pydantic).
 

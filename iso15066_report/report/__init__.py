@@ -6,7 +6,7 @@
 impacts.csv, regions.csv, report.html, report.pdf) through a staging folder.
 The ``*_cli`` modules print and write what the subcommands found (the CLI parses, they print).
 
-May import: every layer below (numerics, standard, actuator, observers, record, logs, twin, analysis);
+May import: every layer below (standard, actuator, observers, record, logs, twin, analysis);
 never the fleet or the CLI.
 """
 

@@ -2,6 +2,5 @@
 file ``data/iso_ts_15066_2016.toml`` (:mod:`.limits`), the energy model (Eq. 1-3, Eq. 27) and
 region names (:mod:`.iso`). Pure data and physics.
 
-May import: :mod:`iso15066_report.numerics` and :mod:`iso15066_report.errors` (numpy, the
-stdlib).
+May import: :mod:`iso15066_report.errors` (numpy, the stdlib).
 """

@@ -2,6 +2,6 @@
 move, one trial, a whole campaign written in the real log formats, its pressure maps, and the
 ``simulate`` command's arguments (:mod:`.command`, also read by the planner).
 
-May import: numerics, standard, actuator, observers, record, logs; never the analysis, report
+May import: standard, actuator, observers, record, logs; never the analysis, report
 or fleet.
 """
