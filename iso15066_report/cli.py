@@ -16,7 +16,7 @@ from typing import Sequence
 
 from . import __version__
 from .arguments import OBSERVER_OPTIONS, bounded_int, positive_int
-from .errors import ReportError
+from .errors import ReportError, require_extra
 from .exit_codes import EXIT_CODES_HELP, EXIT_FAIL, EXIT_INPUT, EXIT_INTERNAL
 from .exit_codes import EXIT_PASS as EXIT_OK
 from .twin.command import register as _register_simulate  # simulate's arguments: the twin's
@@ -207,6 +207,9 @@ def _register_analyze(sub: "argparse._SubParsersAction[argparse.ArgumentParser]"
 
 def _run_analyze(args: argparse.Namespace) -> int:
     from .report.analyze_cli import run_analyze
+
+    if "pdf" in args.formats:
+        require_extra("pdf")  # before the analysis, not after it
 
     return run_analyze(args, [field for _, field, _ in OBSERVER_OPTIONS])
 
@@ -431,6 +434,9 @@ def _register_fleet(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") 
 
 
 def _run_fleet(args: argparse.Namespace) -> int:
+    require_extra("fleet")
+    if "pdf" in args.formats:
+        require_extra("pdf")
     from .fleet.runner import fleet_exit_code, run_fleet
 
     if args.scheduler and args.workers:

@@ -35,3 +35,34 @@ class UnknownBodyRegionError(ReportError, KeyError):
 
     def __str__(self) -> str:  # KeyError quotes its argument; we want the plain sentence.
         return str(self.args[0]) if self.args else ""
+
+
+class MissingExtraError(ReportError, ImportError):
+    """An optional part of the package was asked for but its libraries are not installed; the
+    message names the extra that installs them."""
+
+
+#: The optional parts: extra -> (the module it needs, what it is for).
+EXTRAS = {"pdf": ("weasyprint", "the PDF report"), "fleet": ("distributed", "the fleet command")}
+
+
+def require_extra(extra: str) -> None:
+    """Raise :class:`MissingExtraError` unless the module of ``extra`` (:data:`EXTRAS`) can be
+    found, without importing it (WeasyPrint's import alone takes about a second)."""
+    import importlib.util
+
+    module, purpose = EXTRAS[extra]
+    try:
+        found = importlib.util.find_spec(module) is not None
+    except (ImportError, ValueError):
+        found = False
+    if not found:
+        raise MissingExtraError(missing_extra_message(extra))
+
+
+def missing_extra_message(extra: str) -> str:
+    """One line: what needs which module, and the command that installs it."""
+    module, purpose = EXTRAS[extra]
+    hint = "; or choose --format html" if extra == "pdf" else ""
+    return (f"{purpose} needs {module}, which is not installed: "
+            f"pip install 'iso15066-report[{extra}]'{hint}")

@@ -36,7 +36,8 @@ def test_readme_set_up_commands_come_first() -> None:
     assert commands[:4] == [
         "python3 -m venv .venv && . .venv/bin/activate",
         "sudo apt-get install libpango-1.0-0 libpangoft2-1.0-0 fonts-dejavu-core",
-        "python3 -m pip install -e . && iso15066-report analyze sample_logs -o report --force",
+        # the PDF is the default output: the first command installs its extra
+        "python3 -m pip install -e '.[pdf]' && iso15066-report analyze sample_logs -o report --force",
         "python3 -m pip install -e '.[test]' && python3 -m pytest",  # what CI runs (.ci/run)
     ]
     assert all(c in setup for c in commands[:4])

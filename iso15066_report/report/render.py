@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Iterable, Iterator
 
 import jinja2
 
+from ..errors import MissingExtraError, missing_extra_message
 from .figure_pool import drawn_in_parallel
 from .text import display_text, strip_controls
 from .view import ReportView, verdict_class
@@ -99,7 +100,10 @@ def html_from_view(view: ReportView) -> str:
 
 def pdf_from_html(html: str, path: Path, *, source_date_epoch: int | None = None) -> None:
     """Write the PDF of the report's HTML text to ``path`` (WeasyPrint, A4)."""
-    import weasyprint  # slow import; only the PDF needs it
+    try:
+        import weasyprint  # slow import; only the PDF needs it
+    except ImportError as error:  # the [pdf] extra not installed
+        raise MissingExtraError(missing_extra_message("pdf")) from error
 
     with _source_date_epoch(source_date_epoch):
         document = weasyprint.HTML(string=html, base_url=str(templates_dir()))
