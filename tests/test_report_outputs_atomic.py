@@ -193,3 +193,95 @@ def test_exchange_is_one_atomic_step_on_linux(tmp_path):
     assert (b / "x").read_text() == "new" and (a / "x").read_text() == "old"
     if sys.platform.startswith("linux"):
         assert atomic
+
+
+_KILLED_WRITER = """
+import dataclasses, sys
+sys.path.insert(0, sys.argv[2])
+from test_report_render import example_analysis
+from iso15066_report.report.outputs import write_outputs
+first = example_analysis()
+second = dataclasses.replace(first, campaign=dataclasses.replace(first.campaign,
+                                                                 campaign_id="second"))
+print("ready", flush=True)
+k = 0
+while True:  # until killed
+    write_outputs((first, second)[k % 2], sys.argv[1], formats=("html",), force=True)
+    k += 1
+"""
+
+
+def _complete_set(folder: Path, others: frozenset[str] = frozenset()) -> str:
+    """The campaign id of a folder whose every file but ``others`` (the user's) matches its
+    manifest (else fail)."""
+    manifest = json.loads((folder / MANIFEST).read_text())
+    for entry in manifest["files"]:
+        assert hashlib.sha256((folder / entry["path"]).read_bytes()).hexdigest() == entry["sha256"]
+    names = {p.name for p in folder.iterdir()} - {MANIFEST} - others
+    assert names == {entry["path"] for entry in manifest["files"]}  # no file of another set
+    return json.loads((folder / "metrics.json").read_text())["campaign"]["campaign_id"]
+
+
+def test_sigkill_while_replacing_leaves_the_old_set_or_the_new_one(tmp_path, analyses):
+    # kill -9 (no handler, no clean-up) at moments spread over the writes: the folder is
+    # always one whole set, and the next run removes the killed run's staging folder.
+    import random
+    import subprocess
+    import time
+
+    out = tmp_path / "out"
+    write_outputs(analyses[0], out, formats=HTML)
+    rng = random.Random(15066)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [str(Path(outputs.__file__).parents[2]), os.environ.get("PYTHONPATH", "")]))
+    seen = set()
+    for _ in range(6):
+        child = subprocess.Popen([sys.executable, "-c", _KILLED_WRITER, str(out),
+                                  str(Path(__file__).parent)], env=env, stdout=subprocess.PIPE,
+                                 text=True)
+        assert child.stdout.readline().strip() == "ready"
+        time.sleep(rng.uniform(0.0, 1.5))
+        child.send_signal(signal.SIGKILL)
+        child.wait()
+        child.stdout.close()
+        seen.add(_complete_set(out))
+    assert seen <= {"second", analyses[0].campaign.campaign_id}
+    write_outputs(analyses[1], out, formats=HTML, force=True)  # the next run cleans up
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_without_a_folder_exchange_the_files_move_one_by_one_the_manifest_last(
+        tmp_path, analyses, monkeypatch):
+    # Where the system cannot swap two folders (Windows, macOS), each file moves in by
+    # os.replace and the manifest last: until then the folder's manifest is the old one. The
+    # result is the same set, the user's files kept, the old PDF removed.
+    from iso15066_report.report import swap
+
+    out = tmp_path / "out"
+    write_outputs(analyses[0], out, formats=("html",))
+    (out / "report.pdf").write_bytes(b"%PDF-1.7 earlier")
+    manifest = json.loads((out / MANIFEST).read_text())
+    manifest["files"].append({"path": "report.pdf", "sha256": "0" * 64})
+    (out / MANIFEST).write_text(json.dumps(manifest))
+    (out / "notes.txt").write_text("the user's own notes")
+    monkeypatch.setattr(swap, "exchange", lambda new, target: False)
+    moved: list[str] = []
+    replace = os.replace
+
+    def recorded(source, target):
+        if Path(target).parent == out:
+            moved.append(Path(target).name)
+        replace(source, target)
+
+    monkeypatch.setattr(swap.os, "replace", recorded)
+    lines: list[str] = []
+    write_outputs(analyses[1], out, formats=HTML, force=True, log=lines.append)
+    assert moved[-1] == MANIFEST and sorted(moved[:-1]) == sorted(
+        e["path"] for e in json.loads((out / MANIFEST).read_text())["files"])
+    assert _complete_set(out, frozenset({"notes.txt"})) == "second"
+    assert (out / "notes.txt").read_text() == "the user's own notes"
+    assert not (out / "report.pdf").exists()
+    assert json.loads((out / "metrics.json").read_text())["campaign"]["campaign_id"] == "second"
+    [line] = lines
+    assert "removed report.pdf" in line and "kept notes.txt" in line
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]

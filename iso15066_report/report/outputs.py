@@ -8,7 +8,8 @@ file-by-file replacement left metrics.json saying FAIL beside a report.html sayi
 2. every file is written into a new hidden staging folder beside OUTDIR (same file system),
    with ``manifest.json`` listing the product's files and their SHA-256;
 3. a missing OUTDIR becomes the staging folder by one rename; an existing one (``--force``)
-   trades places with it in one ``renameat2`` exchange (:func:`.swap.exchange`) and the old set
+   trades places with it in one exchange where the kernel has one, else the files move in one by
+   one with ``os.replace``, the manifest last (:func:`.swap.replace_files`), and the old set
    is removed. Only the product's own files are replaced: the files an earlier run listed in
    its manifest. Any other file in OUTDIR (the user's) is carried into the new folder by a hard
    link, untouched; a folder that holds output-named files without a manifest is refused
@@ -30,7 +31,7 @@ from typing import Callable, Iterable
 from ..record import Analysis
 from ..errors import ReportError
 from .render import render_reports
-from .swap import exchange, output_lock, remove_stale_staging, staging_dir, terminate_cleanly
+from .swap import output_lock, remove_stale_staging, replace_files, staging_dir, terminate_cleanly
 from .tables import write_tables
 
 #: The manifest of an output folder: which files the product wrote there.
@@ -165,15 +166,17 @@ def write_outputs(
             if outdir.is_dir() and any(outdir.iterdir()):
                 ours = _manifest_files(outdir) or set()
                 kept = _carry_over(outdir, staging, ours)
-                exchange(staging, outdir)
+                old = sorted(ours & {p.name for p in outdir.iterdir()})
+                gone = [n for n in old if n not in written]
+                replace_files(staging, outdir, written, gone)
                 if log is not None:
-                    old = sorted(ours & {p.name for p in staging.iterdir()})
-                    gone = [n for n in old if n not in written]
                     log(f"{outdir}: replaced the earlier report ({', '.join(old)})"
                         + (f"; removed {', '.join(gone)} (not written by this run)" if gone else "")
                         + (f"; kept {', '.join(kept)} (not ours)" if kept else ""))
-                shutil.rmtree(staging, ignore_errors=True)  # now the old set
+                shutil.rmtree(staging, ignore_errors=True)  # now the old set (or what is left of it)
             else:
+                if os.name == "nt" and outdir.is_dir():
+                    outdir.rmdir()  # an empty folder: Windows renames no folder over one
                 os.rename(staging, outdir)  # replaces an empty folder too (POSIX rename)
         except BaseException:
             shutil.rmtree(staging, ignore_errors=True)

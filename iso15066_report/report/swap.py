@@ -1,16 +1,23 @@
 """File-system steps of replacing an output folder as a whole (issue 14).
 
-- :func:`output_lock`: an exclusive ``flock`` on ``.NAME.iso15066-lock`` beside the output
-  folder, so a second run into the same folder fails at once with a clear message (the kernel
-  drops the lock when a process dies, even by SIGKILL; the file is removed after the run);
+- :func:`output_lock`: an exclusive lock (``fcntl.flock``; ``msvcrt.locking`` on Windows) on
+  ``.NAME.iso15066-lock`` beside the output folder, so a second run into the same folder fails
+  at once with a clear message (the system drops the lock when a process dies, even by
+  SIGKILL; the file is removed after the run);
 - :func:`staging_dir`: a fresh hidden folder ``.NAME.iso15066-tmp-PID-TOKEN`` beside it (same
   file system, so moving it into place is a rename), made with the mode any folder the user
   makes gets (0777 less the umask), not ``tempfile.mkdtemp``'s 0700;
 - :func:`remove_stale_staging`: staging folders of earlier runs whose process is gone (killed)
   are removed, recognised by that name (and the ``.NAME.tmp-XXXXXXXX`` name of older versions);
-- :func:`exchange`: the new folder and the old one trade places in one ``renameat2``
-  (``RENAME_EXCHANGE``, Linux 3.15+), so a reader sees the old set or the new one, never a mix;
-  elsewhere two renames, between which the folder is briefly absent (never mixed);
+- :func:`replace_files`: the new set takes the old one's place. Where the kernel can swap two
+  folders in one step (Linux 3.15+: ``renameat2`` with ``RENAME_EXCHANGE``, which Python's
+  ``os`` does not expose, called through ``ctypes`` on Linux only) the staging folder and the
+  output folder trade places, so a reader, and a SIGKILL at any moment, sees the old set or the
+  new one, never a mix. Elsewhere (Windows, macOS, file systems that refuse the exchange) each
+  file moves into place by ``os.replace`` (atomic per file), the old product's files that the
+  new set lacks are removed, and the manifest moves last: until it does, the folder's manifest
+  is the old one and a file that changed no longer matches its SHA-256, so a reader that checks
+  the manifest knows the set is being replaced;
 - :func:`terminate_cleanly`: SIGTERM during the write raises :class:`Terminated`, so the staging
   folder is removed like on any other error (exit status 143).
 """
@@ -18,18 +25,16 @@
 from __future__ import annotations
 
 import contextlib
-import ctypes
-import ctypes.util
 import errno
-import fcntl
 import os
 import re
 import secrets
 import shutil
 import signal
+import sys
 import threading
 from pathlib import Path
-from typing import Iterator
+from typing import Iterator, Sequence
 
 from ..errors import ReportError
 
@@ -63,7 +68,7 @@ def output_lock(parent: Path, name: str) -> Iterator[Path]:
     while True:
         fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
         try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            _lock(fd)
         except BlockingIOError:
             holder = os.read(fd, 32).decode("ascii", "replace").strip() or "another process"
             os.close(fd)
@@ -82,9 +87,31 @@ def output_lock(parent: Path, name: str) -> Iterator[Path]:
         os.write(fd, str(os.getpid()).encode("ascii"))
         yield path
     finally:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(path)
+        if os.name != "nt":
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(path)  # while locked: a run waiting for the lock finds another file
         os.close(fd)
+        if os.name == "nt":  # Windows removes no open file
+            with contextlib.suppress(OSError):
+                os.unlink(path)
+
+
+def _lock(fd: int) -> None:
+    """Lock the open file ``fd`` exclusively, without waiting (BlockingIOError if held)."""
+    if sys.platform == "win32":
+        import msvcrt
+
+        os.lseek(fd, 1 << 30, os.SEEK_SET)  # one byte far beyond the pid: it stays readable
+        try:
+            msvcrt.locking(fd, msvcrt.LK_NBLCK, 1)
+        except OSError as error:
+            raise BlockingIOError(*error.args) from error
+        finally:
+            os.lseek(fd, 0, os.SEEK_SET)
+        return
+    import fcntl
+
+    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
 
 
 def staging_dir(parent: Path, name: str) -> Path:
@@ -124,7 +151,13 @@ def remove_stale_staging(parent: Path, name: str) -> list[Path]:
     return removed
 
 
-def _renameat2() -> object | None:
+def _renameat2():  # type: ignore[no-untyped-def]
+    """libc's ``renameat2`` on Linux, else None."""
+    if not sys.platform.startswith("linux"):
+        return None
+    import ctypes
+    import ctypes.util
+
     libc_name = ctypes.util.find_library("c")
     if libc_name is None:
         return None
@@ -139,23 +172,42 @@ def _renameat2() -> object | None:
 
 
 def exchange(new: Path, target: Path) -> bool:
-    """Swap the folders ``new`` and ``target`` in one step; True when it was atomic.
+    """Swap the folders ``new`` and ``target`` in one step; False where the system cannot.
 
-    Afterwards ``target`` holds the new set and ``new`` the old one (remove it). Falls back to
-    two renames where ``renameat2`` is missing or refuses (another OS, some file systems).
+    Afterwards ``target`` holds the new set and ``new`` the old one (remove it). Without the
+    exchange (another OS, a file system that refuses it) nothing is moved.
     """
     function = _renameat2()
-    if function is not None:
-        result = function(_AT_FDCWD, os.fsencode(new), _AT_FDCWD, os.fsencode(target),
-                          _RENAME_EXCHANGE)  # type: ignore[operator]
-        if result == 0:
-            return True
-        if ctypes.get_errno() not in (errno.ENOSYS, errno.EINVAL, errno.ENOTSUP):
-            raise OSError(ctypes.get_errno(), os.strerror(ctypes.get_errno()), str(target))
-    aside = new.with_name(new.name + "-old")
-    os.rename(target, aside)
-    os.rename(new, target)
-    os.rename(aside, new)
+    if function is None:
+        return False
+    import ctypes
+
+    result = function(_AT_FDCWD, os.fsencode(new), _AT_FDCWD, os.fsencode(target),
+                      _RENAME_EXCHANGE)
+    if result == 0:
+        return True
+    if ctypes.get_errno() not in (errno.ENOSYS, errno.EINVAL, errno.ENOTSUP):
+        raise OSError(ctypes.get_errno(), os.strerror(ctypes.get_errno()), str(target))
+    return False
+
+
+def replace_files(new: Path, target: Path, names: Sequence[str], stale: Sequence[str]) -> bool:
+    """Put the set of files ``names`` of folder ``new`` (the manifest last) in place of the old
+    set in folder ``target``, whose product files ``stale`` the new set lacks; True when it was
+    one atomic exchange of the folders (see the module docstring), False when file by file.
+
+    ``new`` also holds (hard links of) every other entry of ``target``, for the exchange.
+    Afterwards ``new`` holds what is to be removed (the old set, or the stale files).
+    """
+    if exchange(new, target):
+        return True
+    *files, manifest = names
+    for name in files:
+        os.replace(new / name, target / name)
+    for name in stale:
+        with contextlib.suppress(FileNotFoundError):
+            os.replace(target / name, new / name)  # out of the set, removed with ``new``
+    os.replace(new / manifest, target / manifest)
     return False
 
 
