@@ -1,27 +1,17 @@
-"""The report's figures drawn in two processes at once.
+"""The report's figures recorded while a view is built, then drawn, each in this process.
 
-Drawing the figures is most of a short campaign's run (a 1-trial report: four figures, about
-0.5 s of matplotlib layout and SVG writing on one core, a quarter of the process). They are
-independent pure functions of numbers the analysis holds, so :func:`drawn_in_parallel` first
-builds the report's view with every figure call recorded (each returns a placeholder), then
-draws every other figure in a forked child while this process draws the rest, and
-``fill`` puts each SVG where its placeholder is. The child inherits matplotlib (imported
-before the fork) and sends back its SVG text and warnings through a pipe; whatever goes wrong
-in it, this process draws those figures itself. The text is the same either way (a figure's
-SVG depends only on its arguments: ids are salted by the figure's own id).
-
-Forking needs a process with one thread (a pool of threads could hold a lock the child then
-waits for forever): with more threads, or one core, or one figure, they are drawn in turn.
+:func:`drawn_in_parallel` builds the report's view with every figure call recorded (each
+returns a placeholder), then draws the recorded figures one after the other, and ``fill`` puts
+each SVG where its placeholder is. The figures were once drawn half in a forked child process;
+forking a process that may hold other threads is unsafe (a lock held by one of them is never
+released in the child), and on the 2-core machine the child saved nothing measurable
+(``benchmarks/library_tricks.py``), so they are drawn here, in turn.
 """
 
 from __future__ import annotations
 
 import functools
-import os
-import pickle
 import secrets
-import threading
-import warnings
 from typing import Any, Callable, TypeVar
 
 _T = TypeVar("_T")
@@ -50,9 +40,9 @@ def deferrable(function: _F) -> _F:
 _NONCE = secrets.token_hex(8)  # no text from a log can spell a placeholder
 
 
-def drawn_in_parallel(build: Callable[[], _T],
-                      processes: int = 2) -> tuple[_T, Callable[[str, Callable[[str], str]], str]]:
-    """``build()`` with its figures drawn in up to ``processes`` processes (1 or 2).
+def drawn_in_parallel(build: Callable[[], _T]
+                      ) -> tuple[_T, Callable[[str, Callable[[str], str]], str]]:
+    """``build()`` with its figures recorded, then drawn.
 
     Returns ``build``'s result and ``fill(text, transform)``: ``text`` with each placeholder
     replaced by ``transform(svg)`` (the transform the text's renderer applied to the
@@ -65,7 +55,7 @@ def drawn_in_parallel(build: Callable[[], _T],
         calls = _recording
     finally:
         _recording = None
-    svgs = _draw(list(calls.items()), processes)
+    svgs = _draw_all(list(calls.items()))
 
     def fill(text: str, transform: Callable[[str], str] = lambda s: s) -> str:
         for token, svg in svgs.items():
@@ -78,50 +68,3 @@ def drawn_in_parallel(build: Callable[[], _T],
 def _draw_all(items: list[tuple[str, tuple[Callable[..., str], tuple[Any, ...],
                                            dict[str, Any]]]]) -> dict[str, str]:
     return {token: function(*args, **kwargs) for token, (function, args, kwargs) in items}
-
-
-def _draw(items: list[tuple[str, tuple[Callable[..., str], tuple[Any, ...], dict[str, Any]]]],
-          processes: int) -> dict[str, str]:
-    if (processes < 2 or len(items) < 2 or (os.cpu_count() or 1) < 2
-            or not hasattr(os, "fork") or threading.active_count() > 1):
-        return _draw_all(items)
-    import matplotlib.backends.backend_svg  # noqa: F401  (once, before the fork: inherited)
-    import matplotlib.figure  # noqa: F401
-
-    mine, theirs = items[0::2], items[1::2]
-    read_end, write_end = os.pipe()
-    try:
-        pid = os.fork()
-    except OSError:
-        os.close(read_end)
-        os.close(write_end)
-        return _draw_all(items)
-    if pid == 0:  # the child: draw, send, leave at once (no atexit, no flushing of buffers)
-        try:
-            os.close(read_end)
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always")
-                drawn = _draw_all(theirs)
-            data = pickle.dumps((drawn, [(str(w.message), w.category) for w in caught]))
-        except BaseException:  # noqa: BLE001 - the parent draws them instead
-            data = b""
-        try:
-            with os.fdopen(write_end, "wb") as pipe:
-                pipe.write(data)
-        finally:
-            os._exit(0)
-    os.close(write_end)
-    try:
-        drawn = _draw_all(mine)
-    finally:
-        with os.fdopen(read_end, "rb") as pipe:
-            data = pipe.read()
-        os.waitpid(pid, 0)
-    if not data:
-        drawn.update(_draw_all(theirs))
-        return drawn
-    theirs_drawn, caught = pickle.loads(data)
-    for message, category in caught:  # the child's warnings, as if drawn here
-        warnings.warn(message, category, stacklevel=2)
-    drawn.update(theirs_drawn)
-    return drawn
