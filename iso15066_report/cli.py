@@ -73,20 +73,16 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def run() -> None:
-    """The console script: :func:`main`, then leave at once with its exit code.
-
-    Everything is written and closed when :func:`main` returns; the interpreter's teardown
-    (freeing numba's compiled code, matplotlib, scipy, ... module by module) took about 1 s
-    after the last file of a report was written, so the process flushes its streams and ends
-    with ``os._exit`` instead.
-    """
+    """The console script: :func:`main`; its exit code is the process's (the interpreter
+    shuts down normally: atexit handlers run, buffers are flushed)."""
     code = main()
-    for stream in (sys.stdout, sys.stderr):
-        try:
-            stream.flush()
-        except (OSError, ValueError):  # a closed pipe (`| head`) or an already closed stream
-            pass
-    os._exit(code)
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:  # output piped into `head`: no "Exception ignored" at shutdown
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError):  # an already closed stream
+        pass
+    sys.exit(code)
 
 
 def _one_line(error: BaseException) -> str:

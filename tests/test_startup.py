@@ -69,8 +69,8 @@ def test_html_analysis_of_a_short_mcap_trial_loads_no_pandas_statsmodels_or_weas
 
 
 def test_console_script_exits_with_the_code_and_everything_flushed(tmp_path):
-    # run() ends with os._exit: the summary printed to a pipe and every output file must be
-    # complete, and the exit code the verdict's (metrics.json names it).
+    # The summary printed to a pipe and every output file must be complete, and the exit code
+    # the verdict's (metrics.json names it).
     folder = _one_trial(tmp_path)
     env = dict(os.environ, PYTHONPATH=str(REPO))
     done = subprocess.run([sys.executable, "-m", "iso15066_report.cli", "analyze", str(folder),
@@ -87,30 +87,17 @@ def test_console_script_exits_with_the_code_and_everything_flushed(tmp_path):
     assert (tmp_path / "out" / "report.html").read_text().rstrip().endswith("</html>")
 
 
-def test_compiled_templates_are_cached_and_a_cache_that_cannot_be_written_costs_nothing(
-        tmp_path, monkeypatch):
-    # jinja2 compiled the report's templates in every run (0.05-0.1 s): they are cached on
-    # disk, named with a hash of the renderer module, and the report is the same with or
-    # without the cache.
-    import tempfile
-
-    import jinja2
-    import pytest
-
-    from iso15066_report.report import render
-    from iso15066_report.report.assemble import build_view
-    from iso15066_report import analyze
-
-    view = build_view(analyze(_one_trial(tmp_path)))
-    monkeypatch.setattr(tempfile, "gettempdir", lambda: str(tmp_path / "tmp"))
-    (tmp_path / "tmp").mkdir()
-    first = render.html_from_view(view)
-    (cached,) = (tmp_path / "tmp").glob("iso15066-report-templates-*/*.cache")
-    assert cached.stat().st_size > 10_000
-    with monkeypatch.context() as m:  # the second environment compiles nothing
-        m.setattr(jinja2.Environment, "compile", lambda *a, **k: pytest.fail("compiled again"))
-        assert render.html_from_view(view) == first
-    (tmp_path / "file").write_text("not a folder")
-    monkeypatch.setattr(tempfile, "gettempdir", lambda: str(tmp_path / "file"))
-    assert render._bytecode_cache() is None
-    assert render.html_from_view(view) == first  # compiled in memory, same report
+def test_console_script_runs_the_atexit_handlers(tmp_path):
+    # run() leaves through the interpreter's shutdown (no os._exit): what a library or the
+    # caller registered with atexit runs, after the command's last line.
+    code = ("import atexit, sys\n"
+            "atexit.register(lambda: print('atexit handler ran', flush=True))\n"
+            "sys.argv = ['iso15066-report', '--version']\n"
+            "from iso15066_report.cli import run\n"
+            "run()\n")
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
+                          capture_output=True, text=True)
+    assert done.returncode == 0
+    assert done.stdout.splitlines()[-1] == "atexit handler ran"
+    assert done.stdout.splitlines()[0].startswith("iso15066-report ")  # --version came first

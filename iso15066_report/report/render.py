@@ -10,9 +10,7 @@ environment does not, so the same analysis gives the same PDF bytes.
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import os
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, Iterator
 
@@ -40,34 +38,9 @@ def templates_dir() -> Path:
     )
 
 
-class _TemplateCache(jinja2.FileSystemBytecodeCache):
-    """jinja2's on-disk cache of compiled templates (compiling the report's templates took
-    0.05-0.1 s of every run). A template's entry is checked against its source's checksum by
-    jinja2; the file names also carry a hash of this module and jinja2's version, so a change
-    of the environment's options (autoescape, finalize ...) never meets code compiled under
-    the old ones. A cache folder that cannot be written costs nothing but the compilation."""
-
-    def dump_bytecode(self, bucket: jinja2.bccache.Bucket) -> None:
-        with contextlib.suppress(OSError):
-            super().dump_bytecode(bucket)
-
-
-def _bytecode_cache() -> jinja2.BytecodeCache | None:
-    key = hashlib.sha256(Path(__file__).read_bytes() + jinja2.__version__.encode()).hexdigest()
-    folder = Path(tempfile.gettempdir()) / f"iso15066-report-templates-{os.getuid()}"
-    try:
-        folder.mkdir(mode=0o700, exist_ok=True)
-        if folder.stat().st_uid != os.getuid():  # not ours: another user's files
-            return None
-    except OSError:
-        return None
-    return _TemplateCache(str(folder), pattern=f"{key[:16]}-%s.cache")
-
-
 def _environment() -> jinja2.Environment:
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates_dir())),
-        bytecode_cache=_bytecode_cache(),
         autoescape=True,  # every string from a log is escaped (XSS test)
         undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True,
@@ -149,7 +122,7 @@ def render_reports(analysis: "Analysis", folder: Path, formats: Iterable[str]) -
     from .assemble import build_view, campaign_epoch
 
     wanted = set(formats)
-    # The figures are drawn two at a time (figure_pool); the templates' filter of markup
+    # The figures are recorded, then drawn (figure_pool); the templates' filter of markup
     # (strip_controls, _finalize) is applied to each SVG as to its placeholder.
     view, fill = drawn_in_parallel(lambda: build_view(analysis))
     html = fill(html_from_view(view), strip_controls)
