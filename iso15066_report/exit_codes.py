@@ -7,7 +7,8 @@ from __future__ import annotations
 
 #: Every assessed region validated at the operating speed, every check made.
 EXIT_PASS = 0
-#: A region fails (a limit exceeded, or the operating speed above the permissible speed).
+#: A region fails (a limit exceeded, or the operating speed above the permissible speed), or
+#: NOT PERMISSIBLE (an operating speed on a head contact point without prevention by design).
 EXIT_FAIL = 1
 #: An input file rejected or a listed trial missing, nothing assessed, or a usage or
 #: campaign.toml error.
@@ -23,7 +24,10 @@ EXIT_CHARACTERISED = 5
 EXIT_CODES_HELP = """\
 exit codes:
   0  PASS: every assessed region validated at the operating speed, every check made
-  1  FAIL: a region fails (a limit exceeded, or the operating speed above the permissible speed)
+  1  FAIL: a region fails (a limit exceeded, or the operating speed above the permissible speed);
+     or NOT PERMISSIBLE: an operating speed on a head contact point (skull, forehead, face:
+     transient contact not permissible, ISO/TS 15066 A.3.2) without [application]
+     head_contact_prevented_by_design stating why head contact cannot happen
   2  an input file was rejected or a listed trial is missing (the report is still written and
      names it), no region could be assessed, or a usage or campaign.toml error
   3  internal error (rerun with --debug)

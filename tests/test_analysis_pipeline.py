@@ -156,7 +156,7 @@ def _campaign(trials: list[Trial]) -> Analysis:
 
 
 def test_region_fit_speeds_and_overall_minimum() -> None:
-    rng = np.random.default_rng(7)
+    rng = np.random.default_rng(8)
     slopes = {"abdomen": 0.030, "lower_legs": 0.020}  # [N/rpm]
     # each trial its own device noise (seed), as independent recordings have: with one noise
     # sample shared the records would be one recording rescaled (issue 27, duplicate_evidence)
@@ -191,7 +191,11 @@ def test_region_fit_speeds_and_overall_minimum() -> None:
     overall = analysis.overall
     face = analysis.region("face")
     assert face.permissible_speed.status == "insufficient data"
-    assert face.transient_contact_advised_against and "advises against" in face.verdict_reason
+    assert face.transient_contact_advised_against and "not permissible" in face.verdict_reason
+    # (seed 8: with seed 7 the lower legs' line with intercept failed lack of fit, p = 0.082,
+    # and since issue 22 the origin line nested in it no longer gives their speed)
+    assert all(f.lack_of_fit.passed for r in ("abdomen", "lower_legs")
+               for f in analysis.region(r).fits if f.model == "intercept")
     assert overall.regions_without_bound == ("face",)
     assert overall.motor_speed_rpm is None and overall.status == "not determined"
     assert set(overall.regions_not_assessed) == set(BODY_REGIONS) - {"face", "abdomen",

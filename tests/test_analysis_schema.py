@@ -111,7 +111,10 @@ def test_analysis_json_is_standard_json_without_nan() -> None:
     data = json.loads(text)
     assert data["regions"][0]["fits"][0]["allowed_speed"] == {
         "status": "insufficient data", "speed_rpm": None, "note": "2 distinct speeds",
-        "extrapolated": False, "unsupported": False, "provisional": False}
+        "extrapolated": False, "unsupported": False, "provisional": False,
+        # issue 22: the codes of a permissible speed (empty for a fit's speed)
+        "basis": "", "response": "", "one_sample_bound": None, "limit": None, "cap_reason": "",
+        "rejected_caps": []}
 
 
 def test_nan_in_analysis_is_refused_not_written() -> None:

@@ -4,7 +4,11 @@ from __future__ import annotations
 
 import math
 
+import dataclasses
+
 import pytest
+
+from iso15066_report.analysis.head_contact import head_contact_rule
 
 from iso15066_report.analysis import compliance
 from iso15066_report.actuator.model import ActuatorParams, ControllerParams
@@ -96,7 +100,12 @@ def test_overall_speed_is_the_minimum_over_regions_with_units() -> None:
     assert overall.limiting_region == "abdomen"
     # The basis is the tolerance bound's speed of each region's chosen model (issue 9).
     assert overall.basis == "tolerance_speed"
-    assert a.permissible_speed == a.tolerance_speed == a.fit(a.chosen_model).tolerance_speed
+    assert a.permissible_speed.speed_rpm == a.tolerance_speed.speed_rpm == a.fit(
+        a.chosen_model).tolerance_speed.speed_rpm
+    assert a.tolerance_speed == a.fit(a.chosen_model).tolerance_speed
+    # A line's speed: basis "tolerance_bound" (issue 22), from the first impacts (no re-impact).
+    assert (a.permissible_speed.basis, a.permissible_speed.response) == (
+        "tolerance_bound", "first_impact")
     assert overall.motor_speed_rpm == min(a.permissible_speed.speed_rpm,
                                           b.permissible_speed.speed_rpm)
     # 95 % of contacts at 90 % confidence is stricter than one new test: a lower speed.
@@ -121,7 +130,8 @@ def test_a_region_without_a_speed_makes_the_maximum_not_determined() -> None:
     few = _region("neck", [_row("neck", 2000.0, 60.0), _row("neck", 3000.0, 90.0)])
     overall = compliance.overall_result([a, few], ACTUATOR)
     assert few.permissible_speed == SpeedBound(
-        "insufficient data", None, few.permissible_speed.note)
+        "insufficient data", None, few.permissible_speed.note, basis="not_determined",
+        response="first_impact")
     assert a.permissible_speed.speed_rpm is not None
     assert overall.motor_speed_rpm is None and overall.limiting_region is None
     assert overall.status == "not determined"
@@ -140,7 +150,17 @@ def test_skull_and_face_are_flagged_whatever_the_numbers() -> None:
         region = _region(key, [_row(key, s, 10.0) for s in (1e3, 2e3, 3e3)])
         assert region.trials_verdict == "PASS" and region.verdict == "CHARACTERISED"
         assert region.transient_contact_advised_against
-        assert "advises against transient contact" in region.verdict_reason
+        # the head rule (issue 22 point 4): no operating speed, no statement: characterised,
+        # with the standard's words
+        region = head_contact_rule(region, None)
+        assert region.verdict == "CHARACTERISED" and not region.information_only
+        assert "is not permissible (ISO/TS 15066 A.3.2)" in region.verdict_reason
+        # an operating speed without the statement: NOT PERMISSIBLE; with it: for information
+        at_speed = dataclasses.replace(region, operating_speed_rpm=2000.0)
+        assert head_contact_rule(at_speed, None).verdict == "NOT PERMISSIBLE"
+        info = head_contact_rule(at_speed, "a fixed guard")
+        assert info.information_only and "for information" in info.verdict_reason
+        assert compliance.overall_result([info], ACTUATOR).verdict == "NOT ASSESSED"
     assert not _region("chest", [_row("chest", s, 10.0) for s in (1e3, 2e3, 3e3)]
                        ).transient_contact_advised_against
 

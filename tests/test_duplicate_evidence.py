@@ -1,6 +1,6 @@
 """Issue 27 point 8: one recording counted twice never raises a speed or PASSes.
 
-Built from the sample's skull (tests/skull_campaign.py, PASS at 400 rpm): copies of its trials
+Built from the sample's chest (tests/chest_campaign.py, PASS at 2450 rpm): copies of its trials
 under new names with a millinewton of force noise (what the red team did to the chest: 18 such
 copies raised it from 3408 to 3442 rpm), a pressure map named by trials of two speeds, and a
 file with two conflicting ``iso15066`` metadata records.
@@ -18,7 +18,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from skull_campaign import STEMS, edit_config, skull_campaign  # noqa: E402
+from chest_campaign import STEMS, chest_campaign, edit_config  # noqa: E402
 
 from iso15066_report.analysis.duplicate_evidence import (  # noqa: E402
     MIN_DUPLICATE_CORRELATION, force_correlation,
@@ -28,7 +28,7 @@ from iso15066_report.logs import load_campaign_config, read_trial  # noqa: E402
 from iso15066_report.logs.mcap_io import ROSBAG2_CHUNK_SIZE  # noqa: E402
 from iso15066_report.logs.writer import write_trial  # noqa: E402
 
-SOURCE = "skull_and_forehead_00400rpm_r1"
+SOURCE = "chest_02450rpm_r1"
 
 
 def _kinds(analysis) -> list[str]:
@@ -63,7 +63,7 @@ def _copy(folder: Path, stem: str, repetition: int, rng: np.random.Generator,
 
 
 def test_independent_repetitions_correlate_below_the_duplicate_threshold():
-    # The threshold's reason: the sample's skull repetitions (same speed, independent noise
+    # The threshold's reason: the sample's chest repetitions (same speed, independent noise
     # and clock offsets), index by index, stay far below 0.99999 (the sample's highest
     # same-index value over all 36 trials is 0.9987, chest 3500 rpm).
     folder = Path(__file__).resolve().parents[1] / "sample_logs"
@@ -75,7 +75,7 @@ def test_independent_repetitions_correlate_below_the_duplicate_threshold():
 
 
 def test_copies_with_a_millinewton_of_noise_are_one_recording(tmp_path):
-    folder = skull_campaign(tmp_path / "c")
+    folder = chest_campaign(tmp_path / "c")
     rng = np.random.default_rng(27)
     same_control = _copy(folder, SOURCE, 4, rng)  # control byte-equal
     other_control = _copy(folder, SOURCE, 5, rng, control_noise=1e-9)  # force correlation
@@ -88,16 +88,16 @@ def test_copies_with_a_millinewton_of_noise_are_one_recording(tmp_path):
     assert "correlating at 1.0000000 and byte-equal control records" in message
     assert "correlating at 1.0000000;" in message or message.count("correlating at") == 2
     # the copies are read and assessed (not rejected: their bytes differ), and they would
-    # otherwise count as 5 repetitions at 400 rpm
+    # otherwise count as 5 repetitions at 2450 rpm
     assert not analysis.rejected and len(analysis.trials) == 11
     assert not any(t.flags for t in analysis.trials)
 
 
 def test_one_pressure_map_for_trials_of_two_speeds_is_a_finding(tmp_path):
-    folder = skull_campaign(tmp_path / "c")
-    stem = "skull_and_forehead_00300rpm_r1"
+    folder = chest_campaign(tmp_path / "c")
+    stem = "chest_03500rpm_r2"
     (folder / f"{stem}.pressure.csv").unlink()
-    # the file's own record names the 400 rpm trial's map (an MCAP's record is its metadata)
+    # the file's own record names the 2450 rpm trial's map (an MCAP's record is its metadata)
     config = load_campaign_config(folder / "campaign.toml")
     trial = read_trial(folder / f"{stem}.mcap", config, align=False)
     meta = trial.meta.__class__(**{**trial.meta.__dict__,
@@ -111,7 +111,7 @@ def test_one_pressure_map_for_trials_of_two_speeds_is_a_finding(tmp_path):
         == f"{SOURCE}.pressure.csv"
     assert _kinds(analysis) == ["shared_pressure_map"]
     message = analysis.overall.blockers[0].message
-    assert "300, 400 rpm" in message and f"{SOURCE}.pressure.csv" in message
+    assert "2450, 3500 rpm" in message and f"{SOURCE}.pressure.csv" in message
     assert analysis.overall.verdict == "INCOMPLETE"
 
 
@@ -119,7 +119,7 @@ def test_a_second_conflicting_metadata_record_rejects_the_file(tmp_path):
     from mcap.reader import make_reader
     from mcap.writer import Writer
 
-    folder = skull_campaign(tmp_path / "c", [SOURCE])
+    folder = chest_campaign(tmp_path / "c", [SOURCE])
     path = folder / f"{SOURCE}.mcap"
     with path.open("rb") as stream:
         reader = make_reader(stream)
@@ -147,7 +147,7 @@ def test_a_second_conflicting_metadata_record_rejects_the_file(tmp_path):
 
     config = load_campaign_config(folder / "campaign.toml")
     write(dict(record.metadata))  # the same record twice: harmless
-    assert read_trial(out, config).meta.speed_rpm == 400.0
-    write({**record.metadata, "speed_rpm": "500.0"})  # which speed is true?
+    assert read_trial(out, config).meta.speed_rpm == 2450.0
+    write({**record.metadata, "speed_rpm": "3500.0"})  # which speed is true?
     with pytest.raises(Exception, match="two different 'iso15066' metadata records"):
         read_trial(out, config)

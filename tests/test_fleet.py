@@ -204,9 +204,11 @@ def test_fleet_exit_code_is_the_most_severe_campaign_code():
 
 def test_fleet_rows_give_the_reports_permissible_speed_not_the_prediction_bound(tmp_path):
     # The sample's skull: its first-impact fit reaches the limit near 650 rpm (the prediction
-    # bound at 652 rpm), but trials fail at 500 rpm, so the report caps the permissible speed
-    # at 400 rpm, the highest tested speed below them where every trial passes. The fleet
-    # summary printed the prediction bound (652 rpm) until it read the permissible speed.
+    # bound at 652 rpm), but its highest peaks fail lack of fit (issue 22), so the report caps
+    # the permissible speed at the tested 400 rpm (every trial passes, one-sample bound
+    # 115.2 N <= 125 N). The fleet summary printed the prediction bound (652 rpm) until it read
+    # the permissible speed. The skull is for information (head contact prevented by design):
+    # the campaign's maximum is the chest's 2450 rpm.
     analysis = analyze(REPO / "sample_logs")
     (tmp_path / "metrics.json").write_text(analysis.to_json(), encoding="utf-8")
     outcome = CampaignOutcome("sample", "sample_logs", str(tmp_path), "analysed", 0)
@@ -214,19 +216,20 @@ def test_fleet_rows_give_the_reports_permissible_speed_not_the_prediction_bound(
     skull = rows["skull_and_forehead"]
     assert analysis.region("skull_and_forehead").conservative_speed.speed_rpm > 650
     assert float(skull["max_speed_rpm"]) == 400.0
-    assert "capped at 400 rpm" in skull["max_speed_note"]
-    assert skull["max_speed_basis"] == "tolerance_speed (bounded)"
+    assert "capped at the tested speed 400 rpm" in skull["max_speed_note"]
+    assert skull["max_speed_basis"] == "tolerance_speed (bounded, capped_at_tested_speed)"
     for key, row in rows.items():  # every region: the number the report prints
         assert float(row["max_speed_rpm"]) == analysis.region(key).permissible_speed.speed_rpm
-        assert float(row["campaign_max_speed_rpm"]) == analysis.overall.motor_speed_rpm == 400.0
+        assert float(row["campaign_max_speed_rpm"]) == analysis.overall.motor_speed_rpm == 2450.0
         assert row["actuator_name"] == ""  # the campaign's single [actuator]
         assert row["campaign_max_speed_provisional"] == "false"  # a complete PASS campaign
 
 
 def test_a_provisional_speed_is_marked_in_the_fleet_summary(tmp_path):
     # Without skull_and_forehead_00400rpm_r2 the report caps the skull below 400 rpm, at
-    # 300 rpm, and calls it provisional (the missing trial might have failed): the fleet row
-    # gives the same number and says provisional.
+    # 300 rpm (the two trials left give no one-sample bound under the limit, issue 22), and
+    # calls it provisional (the missing trial might have failed): the fleet row gives the same
+    # number and says provisional.
     folder = tmp_path / "sample"
     shutil.copytree(REPO / "sample_logs", folder)
     (folder / "skull_and_forehead_00400rpm_r2.mcap").unlink()
@@ -235,8 +238,10 @@ def test_a_provisional_speed_is_marked_in_the_fleet_summary(tmp_path):
     outcome = CampaignOutcome("sample", "sample", str(tmp_path), "analysed", 2)
     skull = {r["region"]: r for r in fleet_rows([outcome])}["skull_and_forehead"]
     assert float(skull["max_speed_rpm"]) == 300.0
-    assert skull["max_speed_basis"] == "tolerance_speed (bounded, provisional)"
+    assert skull["max_speed_basis"] == ("tolerance_speed (bounded, capped_at_tested_speed, "
+                                        "provisional)")
     assert "skull_and_forehead_00400rpm_r2" in skull["max_speed_note"]
-    # The campaign's maximum (INCOMPLETE: a listed trial missing) is provisional too.
-    assert skull["campaign_max_speed_rpm"] == "300.0"
+    # The campaign's maximum (INCOMPLETE: a listed trial missing) is provisional too; it is
+    # the chest's 2450 rpm (the skull is for information).
+    assert skull["campaign_max_speed_rpm"] == "2450.0"
     assert skull["campaign_max_speed_provisional"] == "true"

@@ -41,7 +41,9 @@ def _bound_at_permissible(analysis) -> tuple[float, float]:
     region = analysis.region("chest") if hasattr(analysis, "region") else next(
         r for r in analysis.regions if r.key == "chest")
     fit = next(f for f in region.fits if f.model == region.chosen_model)
-    speed = region.permissible_speed.speed_rpm
+    # the first-impact line's speed (since issue 22 the permissible speed may be the
+    # highest-peak line's or a tested speed; each line is derived against the same L - U)
+    speed = region.first_impact_speed.speed_rpm
     assert speed is not None
     bound = tolerance.tolerance_bound(speed, fit.intercept or 0.0, fit.slope,
                                       np.asarray(fit.design_inverse), fit.residual_std_error,
@@ -62,4 +64,9 @@ def test_guarded_acceptance_derives_the_permissible_speed_against_l_minus_u(ches
     region = next(r for r in analysis.regions if r.key == "chest")
     assert "260.0 N" in region.chosen_model_reason and "guarded acceptance" in \
         region.chosen_model_reason
-    assert analysis.overall.motor_speed_rpm == pytest.approx(speed_u20)
+    assert analysis.overall.motor_speed_rpm == pytest.approx(
+        region.permissible_speed.speed_rpm)
+    assert region.permissible_speed.speed_rpm <= speed_u20
+    if region.permissible_speed.basis == "capped_at_tested_speed":  # the cap's bound too
+        assert region.permissible_speed.limit == pytest.approx(260.0)
+        assert region.permissible_speed.one_sample_bound <= 260.0

@@ -3,7 +3,9 @@ under another name that is laxer is listed value by value on the title page and 
 metrics.json.
 
 The red-team case: the skull's quasi-static force 130 -> 200 N, the edition still named
-"ISO/TS 15066:2016": the sample's skull PASSed at 1016 rpm with no word.
+"ISO/TS 15066:2016": the sample's skull PASSed at 1016 rpm with no word. The table's own rules
+are tested on that edit; the analysis under a laxer table on the chest's (140 -> 200 N), since
+a head contact point is not permissible whatever its limit (issue 22 point 4).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from skull_campaign import skull_campaign  # noqa: E402
+from chest_campaign import chest_campaign  # noqa: E402
 
 from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.standard import iso  # noqa: E402
@@ -29,6 +31,9 @@ DATA = Path(iso.__file__).parent / "data" / DEFAULT_LIMITS_FILE
 #: Table A.2 locations 1 and 2 (middle of forehead, temple: the skull's) at 130 N.
 SKULL = 'name = "Middle of forehead"\nquasi_static_force_N = 130'
 TEMPLE = 'name = "Temple"\nquasi_static_force_N = 130'
+#: Table A.2 locations 8 and 9 (sternum, pectoral muscle: the chest's) at 140 N.
+STERNUM = 'name = "Sternum"\nquasi_static_force_N = 140'
+PECTORAL = 'name = "Pectoral muscle"\nquasi_static_force_N = 140'
 
 
 def _table(tmp_path: Path, *edits: tuple[str, str], name: str = "lab.toml") -> Path:
@@ -46,6 +51,12 @@ def _skull_200(tmp_path: Path, edition: str | None = None) -> Path:
     if edition is not None:
         edits.append(('name = "ISO/TS 15066:2016"', f'name = "{edition}"'))
     return _table(tmp_path, *edits)
+
+
+def _chest_200(tmp_path: Path, edition: str) -> Path:
+    return _table(tmp_path, (STERNUM, STERNUM.replace("140", "200")),
+                  (PECTORAL, PECTORAL.replace("140", "200")),
+                  ('name = "ISO/TS 15066:2016"', f'name = "{edition}"'))
 
 
 def test_the_skull_rows_are_locations_1_and_2_at_130_n():
@@ -94,28 +105,32 @@ def test_deviations_name_each_value_and_which_are_laxer(tmp_path):
 
 
 def test_a_laxer_table_under_its_own_name_is_listed_on_page_1_and_in_metrics(tmp_path):
-    folder = skull_campaign(tmp_path / "c")
-    path = _skull_200(tmp_path, "Lab rule 7")
+    folder = chest_campaign(tmp_path / "c")
+    path = _chest_200(tmp_path, "Lab rule 7")
     out = tmp_path / "out"
     code = main(["analyze", str(folder), "-o", str(out), "--limits", str(path), "--quiet",
                  "--format", "html"])
     metrics = json.loads((out / "metrics.json").read_text(encoding="utf-8"))
     laxer = metrics["parameters"]["settings"]["limits_laxer"]
-    assert laxer == [{"quantity": "quasi_static_force", "region": "skull_and_forehead",
-                      "location": n, "value": 200.0, "package_value": 130.0} for n in (1, 2)]
+    assert laxer == [{"quantity": "quasi_static_force", "region": "chest",
+                      "location": n, "value": 200.0, "package_value": 140.0} for n in (8, 9)]
     html = (out / "report.html").read_text(encoding="utf-8")
     title = html[html.index('id="title"'):html.index('id="summary"')]
     assert "Limits laxer than ISO/TS 15066:2016" in title
-    assert "Skull and forehead, location 2: quasi-static force 200 N (ISO/TS 15066:2016: " \
-        "130 N)" in title
-    # the lab's table is the one the checks use: every skull trial passes at 200 N (the
-    # highest peak 126.3 N + U = 5 N), so the cap at 400 rpm goes; the fit's bound stands
+    assert "Chest, location 9: quasi-static force 200 N (ISO/TS 15066:2016: 140 N)" in title
+    # the lab's table is the one the checks use: the transient limit is 400 N, so every chest
+    # trial passes (the highest peak 357.4 N + U = 5 N), the cap at 2450 rpm goes, and the
+    # speed stands on the highest tested speed under the first-impact line's, 4550 rpm
+    # (one-sample bound of 357.4, 352.6, 353.4 N: 368.1 N <= 395 N)
     assert code == 0 and metrics["overall"]["verdict"] == "PASS"
-    assert metrics["overall"]["motor_speed_rpm"] > 500.0
+    assert metrics["overall"]["motor_speed_rpm"] == 4550.0
+    chest = next(r for r in metrics["regions"] if r["key"] == "chest")
+    assert chest["permissible_speed"]["one_sample_bound"] == pytest.approx(368.1, abs=0.05)
+    assert chest["permissible_speed"]["limit"] == 395.0
 
 
 def test_the_cli_refuses_the_misnamed_table_before_the_analysis(tmp_path, capsys):
-    folder = skull_campaign(tmp_path / "c")
+    folder = chest_campaign(tmp_path / "c")
     code = main(["analyze", str(folder), "-o", str(tmp_path / "out"), "--limits",
                  str(_skull_200(tmp_path)), "--quiet"])
     assert code == 2

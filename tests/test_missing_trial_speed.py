@@ -6,10 +6,13 @@ The reproduction is the sample campaign with ``skull_and_forehead_00400rpm_r2.mc
 By hand, from the sample's speeds (README "sample_logs"): the skull is tested at 300, 400 and
 500 rpm, three trials each; at 500 rpm the re-impacts fail (126 N + U = 5 N above the 130 N
 quasi-static limit), so with every trial present the permissible speed is capped at 400 rpm,
-the highest tested speed below 500 where every trial passes. With one 400 rpm trial missing,
-400 rpm is no longer a speed where every listed trial is known to pass: the cap moves strictly
-below 400 rpm, to the highest tested speed below it whose three trials are present and pass,
-300 rpm. Running the missing trial may raise it back to 400 rpm.
+the highest tested speed where every trial passes and the one-sample tolerance bound of the
+three highest peaks (115.2 N) is at or under 125 N (issue 22). With one 400 rpm trial missing,
+the two left there give no such bound (k = 13.1 for n = 2: 140.6 N), so the analysed trials
+alone give 300 rpm, below the missing trial: the speed stays 300 rpm, provisional. Running the
+missing trial may settle 400 rpm. The sample states head contact is prevented by design, so the
+skull is for information (issue 22 point 4): the campaign's maximum is the chest's 2450 rpm,
+provisional because the campaign is INCOMPLETE.
 """
 
 from __future__ import annotations
@@ -87,11 +90,14 @@ def test_skull_speed_is_capped_below_the_missing_trial_at_300_rpm(missing):
     bound = region["permissible_speed"]
     assert (bound["status"], bound["speed_rpm"], bound["provisional"]) == ("bounded", 300.0, True)
     assert region["unanalysed_trials"] == [[GONE, 400.0]]
-    # what the analysed trials alone give: the failing trials' cap, as in the full sample
-    assert region["speed_without_unanalysed"]["speed_rpm"] == 400.0
+    # what the analysed trials alone give: two trials at 400 rpm have a one-sample bound of
+    # 140.6 N > 125 N, so the tested-speed cap is 300 rpm (issue 22 point 1)
+    assert region["speed_without_unanalysed"]["speed_rpm"] == 300.0
+    assert region["speed_without_unanalysed"]["rejected_caps"][0][0] == 400.0
+    assert region["speed_without_unanalysed"]["rejected_caps"][0][1] > 125.0
     assert not region["speed_without_unanalysed"]["provisional"]
-    assert GONE in bound["note"] and "may raise it back to 400 rpm" in bound["note"]
-    assert "capped at 300 rpm" in bound["note"]
+    assert GONE in bound["note"] and "running the missing trials settles it" in bound["note"]
+    assert "capped at the tested speed 300 rpm (all trials pass" in bound["note"]
 
 
 def test_campaign_stays_incomplete_exit_2_and_its_maximum_is_provisional(missing):
@@ -99,19 +105,30 @@ def test_campaign_stays_incomplete_exit_2_and_its_maximum_is_provisional(missing
     assert missing["code"] == 2  # a listed trial is missing: as before the change
     overall = m["overall"]
     assert overall["verdict"] == "INCOMPLETE"
-    # min over regions: the skull's 300 rpm lies below chest ~3408, abdomen ~5223, pelvis ~4753
-    assert overall["motor_speed_rpm"] == 300.0
-    assert overall["limiting_region"] == "skull_and_forehead"
+    # min over the regions that count: the skull is for information (its 300 rpm does not set
+    # the maximum); the chest's 2450 rpm lies below abdomen ~5223, pelvis ~4753
+    assert overall["motor_speed_rpm"] == 2450.0
+    assert overall["limiting_region"] == "chest"
     assert overall["provisional"] and "INCOMPLETE" in overall["provisional_note"]
-    kinds = [b["kind"] for b in overall["blockers"]]
-    assert "missing_trial" in kinds
-    # The skull is not validated at its operating speed 400 rpm: a confirmation trial there
-    # is missing (before: PASS on the two trials left). Not FAIL either: the missing trial
-    # might pass, and nothing analysed fails at or below 400 rpm.
+    kinds = sorted(b["kind"] for b in overall["blockers"])
+    # the missing trial's pressure map, left without its trial, is an unread look-alike
+    # (issue 27 point 6); nothing else keeps the campaign from a PASS
+    assert kinds == ["missing_trial", "unread_look_alike"]
+    look = next(b["message"] for b in overall["blockers"] if b["kind"] == "unread_look_alike")
+    assert GONE.replace(".mcap", ".pressure.csv") in look
+    # The skull is characterisation only: never PASS, never FAIL on the operating speed.
     skull = _region(m, "skull_and_forehead")
-    assert skull["verdict"] == "CHARACTERISED"
-    assert "operating_speed_not_confirmed" in kinds
-    assert GONE in skull["verdict_reason"]
+    assert skull["verdict"] == "CHARACTERISED" and skull["information_only"]
+    # Without the head statement the operating speed's verdict would stand, and the missing
+    # confirmation trial keeps it from a PASS (operating_verdict, below: not FAIL either).
+    verdict, reason, _ = operating_verdict(
+        [SimpleNamespace(**t) for t in m["trials"] if t["body_region"] == skull["key"]],
+        SpeedBound(**skull["permissible_speed"] | {"rejected_caps": tuple(
+            tuple(c) for c in skull["permissible_speed"]["rejected_caps"])}),
+        400.0, "FAIL", "", unanalysed=[(GONE, 400.0)],
+        present=SpeedBound(**skull["speed_without_unanalysed"] | {"rejected_caps": tuple(
+            tuple(c) for c in skull["speed_without_unanalysed"]["rejected_caps"])}))
+    assert verdict == "CHARACTERISED" and GONE in reason
 
 
 def test_other_regions_keep_the_full_samples_speeds_and_are_not_provisional(missing):
@@ -132,18 +149,17 @@ def test_other_regions_keep_the_full_samples_speeds_and_are_not_provisional(miss
 def test_every_output_says_provisional(missing):
     stdout = missing["stdout"]
     assert "300 rpm (provisional)" in stdout
-    assert "Maximum permissible speed: 300 rpm (provisional) motor" in stdout
-    assert "Provisional: the permissible speed of Skull and forehead" in stdout
+    assert "Maximum permissible speed: 2450 rpm (provisional) motor" in stdout
+    assert "Provisional: the campaign is INCOMPLETE" in stdout
     text = missing["text"]
     # title page: the maximum and the note under it; summary and region page: the speed
-    assert "Motor speed 300 rpm (provisional)" in text
-    assert "Provisional: the permissible speed of Skull and forehead stands on incomplete data" \
-        in text
-    assert text.count("300 rpm (provisional)") >= 3  # title page, summary table, region page
+    assert "Motor speed 2450 rpm (provisional)" in text
+    assert "Provisional: the campaign is INCOMPLETE" in text
+    assert text.count("300 rpm (provisional)") >= 2  # summary table, region page
     assert "Listed trials not analysed (absent or rejected) 1, at 400 rpm" in text
     assert f"provisional: {GONE} is listed in campaign.toml [trials]" in text  # its note
-    assert "Permissible speed of the analysed trials alone (not established) 400 rpm" in text
-    assert "running the missing trials may raise it back to 400 rpm" in text
+    assert "Permissible speed of the analysed trials alone (not established) 300 rpm" in text
+    assert "running the missing trials settles it" in text
     # no 400 rpm printed as the skull's permissible speed
     assert "Maximum permissible speed (one-sided tolerance bound, 95 % of contacts, 90 % " \
            "confidence) 400 rpm" not in text
@@ -164,8 +180,9 @@ def test_plan_runs_the_missing_trial_first(missing):
     # no second set of 3 planned there
     assert not any(p["purpose"] == "confirmation" and p["speed_rpm"] == 400.0
                    for p in plan["points"])
-    # the rest stands on the analysed trials' 400 rpm (failing trials at 500 rpm cap it)
-    assert plan["bound_speed_rpm"] == 400.0 and plan["status"] == "capped"
+    # the rest stands on the analysed trials' 300 rpm (the two 400 rpm trials left miss the
+    # one-sample bound, issue 22)
+    assert plan["bound_speed_rpm"] == 300.0 and plan["status"] == "capped"
 
 
 # --------------------------------------------------------------------------- a rejected trial
@@ -208,8 +225,9 @@ def test_rejected_trials_make_the_speed_provisional_without_a_cap_above_it(rejec
 
 
 def _row(speed: float, verdict: str = "PASS") -> SimpleNamespace:
+    # equal highest peaks: the one-sample bound is their mean, far under an infinite limit
     return SimpleNamespace(speed_rpm=speed, verdict=verdict, margin=1.0,
-                           trial_id=f"t_{speed:g}")
+                           trial_id=f"t_{speed:g}", peak_force=100.0)
 
 
 def test_cap_at_missing_trials_treats_a_missing_trial_as_a_possible_failure():
@@ -236,7 +254,8 @@ def test_cap_at_missing_trials_treats_a_missing_trial_as_a_possible_failure():
 
 
 def test_operating_speed_between_the_provisional_cap_and_the_analysed_trials_speed():
-    rows = [_row(300.0), _row(400.0), _row(400.0), _row(500.0, "FAIL")]
+    # two trials at 300 rpm: a cap needs a one-sample bound, so at least two (issue 22)
+    rows = [_row(300.0), _row(300.0), _row(400.0), _row(400.0), _row(500.0, "FAIL")]
     present = SpeedBound("bounded", 400.0)
     capped = cap_at_missing_trials(present, rows, [("s_r2.mcap", 400.0)])
     args = dict(unanalysed=[("s_r2.mcap", 400.0)], present=present)

@@ -81,7 +81,10 @@ def test_each_actuator_gets_its_own_fit_equal_to_its_campaign_alone(analyses):
     # different permissible speeds (other gear ratio, a quarter of the reflected inertia).
     assert {t.source_file[0] for t in both.trials_in(a)} == {"A"}
     assert {t.source_file[0] for t in both.trials_in(b)} == {"B"}
-    assert a.permissible_speed.speed_rpm != pytest.approx(b.permissible_speed.speed_rpm, rel=0.05)
+    # (their lines: since issue 22 the permissible speed may be capped at a tested speed, and
+    # both actuators were tested at the same speeds)
+    assert a.first_impact_speed.speed_rpm != pytest.approx(b.first_impact_speed.speed_rpm,
+                                                           rel=0.05)
     for trial in both.trials:  # each trial analysed with its own actuator
         assert trial.actuator == trial.source_file[0]
         assert trial.flags == ()

@@ -68,13 +68,16 @@ def test_bracketing_campaign_is_characterised_without_an_operating_speed() -> No
 
 
 def test_operating_speed_below_the_crossing_passes_and_trials_above_are_characterisation():
-    region = _region(5000.0)
+    # Issue 22 point 6: the confirmation trials are the ones at the operating speed (4000 rpm,
+    # two trials); 5000 rpm, where no trial ran, would not be confirmed by the lower ones.
+    assert _region(5000.0).verdict == "CHARACTERISED"
+    region = _region(4000.0)
     assert region.verdict == "PASS"
     # The trials at 6000 and 8000 rpm are characterisation (the 8000 rpm ones fail) ...
     assert region.characterisation_trials == ("abdomen_6000_1", "abdomen_6000_2",
                                               "abdomen_8000_1", "abdomen_8000_2")
     assert "4 trials above it are characterisation" in region.verdict_reason
-    assert "all 6 assessed trials at or below it pass" in region.verdict_reason
+    assert "all 2 trials at it pass" in region.verdict_reason
     # ... and do not fail the campaign: PASS with no blocker.
     overall = compliance.overall_result([region], ACTUATOR)
     assert overall.verdict == "PASS" and overall.blockers == ()
@@ -148,7 +151,8 @@ def test_an_operating_speed_above_every_tested_speed_is_not_a_pass() -> None:
                                           alpha=0.1, operating_speed_rpm=6500.0)
     assert region.permissible_speed.speed_rpm > 6500.0 and region.permissible_speed.extrapolated
     assert region.verdict == "CHARACTERISED"
-    assert "above the highest assessed tested speed 6000 rpm" in region.verdict_reason
+    # (issue 22: no trial at 6500 rpm confirms it; the lower ones do not)
+    assert "no assessed trial at the operating speed confirms it" in region.verdict_reason
     overall = compliance.overall_result([region], ACTUATOR)
     assert overall.verdict == "INCOMPLETE"
     assert [b.kind for b in overall.blockers] == ["operating_speed_not_confirmed"]
@@ -199,7 +203,8 @@ def test_sample_campaign_with_an_application_section_is_validated_per_region(tmp
 
     analysis = Analysis.from_json((out / "metrics.json").read_text(encoding="utf-8"))
     chest = analysis.region("chest")
-    assert chest.permissible_speed.speed_rpm > 2450.0
+    # capped at its lowest tested speed: the highest-peak line fails lack of fit (issue 22)
+    assert chest.permissible_speed.speed_rpm == 2450.0
     assert chest.operating_speed_rpm == 2450.0 and chest.verdict == "PASS"
     assert chest.characterisation_trials  # the chest trials at 3500 and 4550 rpm
     assert all(r.verdict == "CHARACTERISED" for r in analysis.regions if r.key != "chest")
@@ -213,9 +218,11 @@ def test_sample_campaign_with_an_application_section_is_validated_per_region(tmp
 def test_a_trial_failing_below_the_fitted_bound_caps_the_permissible_speed(tmp_path) -> None:
     """Skull and forehead in the sample: the fit of first impacts reaches 130 N - U near
     650 rpm, but at 500 rpm the re-impacts (about 1.35 x the first impact, 122-126 N) plus
-    U = 5 N exceed the 130 N quasi-static limit. The data do not support any speed at or above
-    500 rpm, so the permissible speed is 400 rpm, the highest tested speed below 500 rpm where
-    every trial passes; the note says why, and the region (operating speed 400 rpm) passes."""
+    U = 5 N exceed the 130 N quasi-static limit, and the highest-peak line fails lack of fit
+    (issue 22): the speed stands on tested speeds only, 400 rpm, where every trial passes and
+    the one-sample tolerance bound of the highest peaks is 115.2 N <= 125 N. The sample states
+    head contact is prevented by design, so the skull is for information (issue 22 point 4)
+    and the campaign's maximum is the chest's 2450 rpm."""
     out = tmp_path / "out"
     code = main(["analyze", str(SAMPLE), "-o", str(out), "--format", "html", "--quiet"])
     from iso15066_report.record import Analysis
@@ -227,20 +234,17 @@ def test_a_trial_failing_below_the_fitted_bound_caps_the_permissible_speed(tmp_p
     failing = [t for t in analysis.trials_of(skull.key) if t.verdict == "FAIL"]
     assert failing and min(t.speed_rpm for t in failing) == 500.0
     assert skull.permissible_speed.speed_rpm == 400.0
-    assert "capped at 400 rpm" in skull.permissible_speed.note
-    assert skull.operating_speed_rpm == 400.0 and skull.verdict == "PASS"
-    assert analysis.overall.motor_speed_rpm == 400.0
-    assert analysis.overall.limiting_region == skull.key
+    assert ("capped at the tested speed 400 rpm (all trials pass; one-sample tolerance bound "
+            "115.2 N <= 125 N)") in skull.permissible_speed.note
+    assert skull.operating_speed_rpm == 400.0 and skull.information_only
+    assert skull.verdict == "CHARACTERISED"
+    chest = analysis.region("chest")
+    assert analysis.overall.motor_speed_rpm == 2450.0 == chest.permissible_speed.speed_rpm
+    assert analysis.overall.limiting_region == "chest"
     assert analysis.overall.verdict == "PASS" and code == 0
-    # The fit's point estimate (about 670 rpm) is refuted by the failing 500 rpm trials: the
-    # report marks it unsupported instead of asking for a confirming test at that speed.
+    # The fit's point estimate (about 670 rpm) is refuted by the failing 500 rpm trials: it is
+    # marked unsupported instead of asking for a confirming test at that speed.
     assert skull.allowed_speed.speed_rpm > 500.0 and skull.allowed_speed.unsupported
-    assert analysis.overall.point_limiting_region == skull.key
-    assert analysis.overall.point_unsupported
-    html = (out / "report.html").read_text(encoding="utf-8")
-    assert "\u2020 The point estimate: Skull and forehead: trials fail at 500\u00a0rpm" in html \
-        or "\u2020 The point estimate: Skull and forehead: trials fail at 500 rpm" in html
-    assert "The point estimate is extrapolated" not in html
     # The planner does not propose tests above the failing 500 rpm (they cannot raise a capped
     # speed): one point midway between the cap and the failing speed, 450 rpm, which raises the
     # cap only if every trial there passes.
@@ -250,11 +254,9 @@ def test_a_trial_failing_below_the_fitted_bound_caps_the_permissible_speed(tmp_p
     assert [(p.speed_rpm, p.purpose) for p in skull_plan.points] == [(450.0, "bracket")]
     assert skull_plan.expected_bound_speed_rpm == 450.0
     assert "cannot raise it" in skull_plan.note
-    # The chest's trials fail at 3500 rpm too, but above its tolerance bound (3408 rpm): the
-    # fit explains them, so nothing is marked and its plan is the usual design.
-    chest = analysis.region("chest")
-    assert chest.permissible_speed.speed_rpm < 3500.0 and not chest.allowed_speed.unsupported
-    assert plans["chest"].status == "planned"
+    # The chest's trials fail at 3500 rpm too, above its first-impact bound (3408 rpm): the fit
+    # explains them, so nothing is marked.
+    assert chest.first_impact_speed.speed_rpm < 3500.0 and not chest.allowed_speed.unsupported
 
 
 def test_simulate_writes_the_operating_speeds_into_campaign_toml(tmp_path) -> None:

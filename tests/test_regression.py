@@ -344,7 +344,7 @@ def test_model_choice_is_the_lower_tolerance_speed_among_models_passing_lack_of_
     model, speed, reason = regression.choose_model(*both)
     assert speed.status == "not determined" and speed.speed_rpm is None
     assert "no straight line describes these data" in speed.note
-    assert "both models fail the lack-of-fit test" in reason
+    assert "no line is used" in reason  # issue 22: the general line failing decides
 
 
 def test_speed_beyond_the_tested_range_is_flagged_extrapolated() -> None:

@@ -213,21 +213,28 @@ def test_sample_maximum_speed_is_bracketed_by_tested_speeds_in_every_region(
         sample_report: dict[str, Any]) -> None:
     """The sample is designed as a lab runs it (issue 11): in every region, the limiting one
     first, the permissible speed lies between the lowest and the highest tested speed (not
-    extrapolated), at least one tested speed passes below it, and every point has 3 trials."""
+    extrapolated), at least one tested speed passes below it, and every point has 3 trials.
+    Since issue 22 a speed capped at a tested speed may be the lowest tested speed: the chest's
+    highest peaks (re-impacts at 2450 rpm) fail lack of fit, so its speed stands on 2450 rpm."""
     m = sample_report["metrics"]
     overall = m["overall"]
     assert overall["motor_speed_rpm"] is not None and not overall["extrapolated"]
     for region in m["regions"]:
         tested = [t["speed_rpm"] for t in m["trials"] if t["body_region"] == region["key"]]
         speed = region["permissible_speed"]["speed_rpm"]
-        assert speed is not None and min(tested) < speed < max(tested), region["key"]
+        capped = region["permissible_speed"]["basis"] == "capped_at_tested_speed"
+        assert speed is not None and min(tested) <= speed < max(tested), region["key"]
+        assert capped == (speed in tested), region["key"]
+        if not capped:
+            assert min(tested) < speed, region["key"]
         assert not region["permissible_speed"]["extrapolated"]
         assert all(tested.count(v) == 3 for v in tested)
         below = [t for t in m["trials"] if t["body_region"] == region["key"]
                  and t["speed_rpm"] <= speed]
         assert below and all(t["verdict"] == "PASS" for t in below), region["key"]
     limiting = next(r for r in m["regions"] if r["key"] == overall["limiting_region"])
-    assert limiting["key"] == "skull_and_forehead"
+    # the skull is for information (head contact prevented by design, issue 22 point 4)
+    assert limiting["key"] == "chest"
     assert overall["motor_speed_rpm"] == limiting["permissible_speed"]["speed_rpm"]
     # [application] sets each region's operating speed at a tested speed at or below its
     # permissible speed: its 3 trials are the confirmation set, and the README's first command
@@ -237,7 +244,8 @@ def test_sample_maximum_speed_is_bracketed_by_tested_speeds_in_every_region(
         assert region["operating_speed_rpm"] in tested
         assert region["operating_speed_rpm"] <= region["permissible_speed"]["speed_rpm"]
         assert tested.count(region["operating_speed_rpm"]) == 3
-        assert region["verdict"] == "PASS"
+        assert region["verdict"] == ("CHARACTERISED" if region["information_only"] else "PASS")
+        assert region["information_only"] == (region["key"] == "skull_and_forehead")
     assert overall["verdict"] == "PASS" and sample_report["code"] == 0
     # The planner targets the operating speed and finds its confirmation set done (3 trials,
     # all PASS): it plans no other confirmation (issue 16, last point).

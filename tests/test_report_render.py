@@ -253,8 +253,8 @@ def test_html_prints_the_numbers_of_the_analysis(html_text: str) -> None:
     assert text.count("NOT ASSESSED") >= 9
     # gamma in the positive convention, as a percentage.
     assert "+35.0 %" in text
-    # Skull/forehead and face: the standard advises against transient contact.
-    assert text.count("advises against any transient contact") == 1
+    # Skull/forehead and face: transient contact is not permissible (ISO/TS 15066 A.3.2).
+    assert text.count("Transient contact with the skull, forehead and face is not permissible") == 1
 
 
 def test_html_lists_rejected_files_with_their_reasons(html_text: str) -> None:

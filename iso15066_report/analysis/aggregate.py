@@ -14,8 +14,8 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from . import (completeness, duplicate_evidence, force_filter, model_ratio, plausibility,
-               recording_coverage)
+from . import (completeness, contact_speed, duplicate_evidence, force_filter, model_ratio,
+               plausibility, recording_coverage)
 from . import observer_evaluation as oe
 from .. import __version__
 from ..actuator.model import ActuatorParams, ControllerParams
@@ -38,6 +38,7 @@ from . import provisional
 from .trial_analysis import TrialOutcome
 from .uncertainty import uncertainty_blockers
 from .validation import validate_region, validation_blockers
+from .head_contact import head_contact_rule
 
 
 #: Dependencies whose versions the report lists.
@@ -88,6 +89,8 @@ class _RegionTask:
     unanalysed: tuple[tuple[str, float], ...] = ()
     #: The application's contact point (None: the implicit one of actuator and region).
     contact_point: str | None = None
+    #: The application's statement that transient head contact is prevented by design.
+    head_prevented: str | None = None
 
 
 def _assess_region(task: _RegionTask, context: tuple[ObserverParams, AnalysisSettings,
@@ -115,7 +118,9 @@ def _assess_region(task: _RegionTask, context: tuple[ObserverParams, AnalysisSet
     # A chosen force filter's findings, per trial, on the region page (each a blocker).
     lab["flags"] = lab["flags"] + tuple(f"{t.trial_id}: {f.message}" for t in rows
                                         for f in t.force_filter_findings)
-    result = dataclasses.replace(result, **lab)
+    # Commanded and measured contact speed more than 3 % apart (issue 22 point 5).
+    lab["flags"] = lab["flags"] + contact_speed.speed_axis_flags(rows)
+    result = head_contact_rule(dataclasses.replace(result, **lab), task.head_prevented)
     # Every trial at the operating speed: the repetitions decide, no fit (issue 21).
     result = validate_region(result, rows, fit_limit, rule=settings.validation_rule,
                              coverage=settings.coverage, confidence=settings.confidence)
@@ -210,7 +215,9 @@ def assemble(
                 tasks.append(_RegionTask(
                     region, tuple(rows), representative_trace(rows, traces),
                     {t.source_file: heat_maps.get(t.source_file) for t in rows}, v_op, params,
-                    name, unanalysed.get((name, region.key), ()), point))
+                    name, unanalysed.get((name, region.key), ()), point,
+                    None if application is None
+                    else application.head_contact_prevented_by_design))
         if application is not None:
             motor_rpms.add(application.motor_rpm(params.gear_ratio, params.lever_arm))
     context = (observer, settings, controller, device)
@@ -225,12 +232,13 @@ def assemble(
                       *duplicate_evidence.shared_pressure_map_blockers(trials),
                       *force_filter.filter_blockers(trials))
     versions = package_versions()
+    keys = tuple(r.key for r in table.regions)  # the lab's table with --limits (issue 22)
     regions: list[RegionResult] = provisional.mark_regions(assessed, trials,
                                                           unlisted_rejected)
     per_actuator = [ActuatorAssessment(
         name=name, parameters=params, design=actuator_design(params, controller),
         overall=with_coverage(mine, overall_result(
-            mine, params, [t for t in trials if t.actuator == name])),
+            mine, params, [t for t in trials if t.actuator == name], region_keys=keys)),
         n_trials=sum(1 for t in trials if t.actuator == name))
         for name, params in groups if name is not None
         for mine in [[r for r in regions if r.actuator == name]]]
@@ -252,9 +260,10 @@ def assemble(
                 *completeness.unread_look_alike_blockers(skipped),
                 *completeness.few_repetitions_blockers(regions, trials))
     if len(groups) == 1:
-        overall = overall_result(regions, groups[0][1], trials, blockers=blockers)
+        overall = overall_result(regions, groups[0][1], trials, blockers=blockers,
+                                 region_keys=keys)
     else:
-        overall = per_actuator_result(regions, per_actuator, blockers)
+        overall = per_actuator_result(regions, per_actuator, blockers, region_keys=keys)
         # each actuator's maximum is printed beside the campaign's verdict
         per_actuator = [dataclasses.replace(a, overall=provisional.label_maximum(
             a.overall, [r for r in regions if r.actuator == a.name], overall.verdict))
@@ -279,7 +288,8 @@ def assemble(
             description=application.description,
             # one motor speed only when every actuator converts the application's to the same
             operating_speed_rpm=(next(iter(motor_rpms)) if len(motor_rpms) == 1 else None),
-            region_speeds_rpm=tuple(operating.items())),
+            region_speeds_rpm=tuple(operating.items()),
+            head_contact_prevented_by_design=application.head_contact_prevented_by_design or ""),
         actuators=tuple(per_actuator),
         force_model_ratio=ratio,
     )

@@ -45,6 +45,7 @@ from ..record import (
 )
 from ..standard.iso import BodyRegion, energy_model_speed
 from .operating import operating_verdict
+from .permissible import lower_of_responses
 from .recording_coverage import cap_at_unassessed_trials
 from .regression import choose_model, fit_both
 from .speed_basis import (cap_at_failing_trials, cap_at_missing_trials, mark_unsupported,
@@ -96,23 +97,32 @@ def region_assessment(
     fit_limit = region.transient_force_limit if speed_limit is None else speed_limit
     assessed = [t for t in trials if t.verdict != NOT_ASSESSED]
     measured = [t for t in trials if t.peak_measured]  # the fit's data
+    # x: the commanded speed (the measured contact speed is recorded and flagged beyond 3 %;
+    # fitting on the lower of the two, issue 22 point 5, is not switched on yet)
     speeds = [t.speed_rpm for t in measured]
-    forces = [t.fit_force for t in measured]
+    levels = dict(limit=fit_limit, alpha=alpha, coverage=coverage, confidence=confidence)
     fits: tuple[ForceSpeedFit, ForceSpeedFit] = fit_both(
-        speeds, forces, limit=fit_limit, alpha=alpha, coverage=coverage,
-        confidence=confidence,
-    )
-    chosen, permissible, reason = choose_model(*fits)
-    # The data refute the fit when trials fail below its tolerance bound (a re-impact, the
-    # quasi-static force or the pressure fails first; failures above the bound it explains).
-    failing_rpm = refuting_failure_speed(permissible, assessed)
-    # Never at or above a tested speed where a trial fails (re-impacts, quasi-static, pressure).
-    permissible = cap_at_failing_trials(permissible, assessed)
-    # Nor at or above a tested speed with a trial NOT ASSESSED: it might have failed (issue 27).
-    permissible = cap_at_unassessed_trials(permissible, trials)
+        speeds, [t.fit_force for t in measured], **levels)
+    peak_fits = fit_both(speeds, [t.peak_force for t in measured], **levels)
+    chosen, first_speed, reason = choose_model(*fits)
+    peak_chosen, peak_speed, peak_reason = choose_model(*peak_fits)
+    permissible, response_reason = lower_of_responses(first_speed, peak_speed, peak_fits,
+                                                      assessed, fit_limit, coverage, confidence)
+    # The data refute the lines when trials fail below their bound (the quasi-static force or
+    # the pressure fails first; failures above the bound it explains).
+    failing_rpm = refuting_failure_speed(first_speed, assessed)
+    caps = dict(limit=fit_limit, coverage=coverage, confidence=confidence)
+    # Never at or above a tested speed where a trial fails (quasi-static, pressure, ...).
+    permissible = cap_at_failing_trials(permissible, assessed, **caps)
+    # What the assessed trials give: an operating speed above it fails whatever the trials
+    # not assessed or not analysed would show; one below it waits for them.
+    established = permissible
+    # Nor at or above a tested speed with a trial NOT ASSESSED: it might have failed, as a
+    # missing one might (issue 27).
+    permissible = cap_at_unassessed_trials(permissible, trials, **caps)
     # Nor at or above a listed speed whose trial was not analysed: it might have failed.
     present = permissible
-    permissible = cap_at_missing_trials(present, assessed, unanalysed)
+    permissible = cap_at_missing_trials(present, assessed, unanalysed, **caps)
     # The fit's other speeds stay as fitted but say where the data refute them.
     fits = tuple(_mark_fit(f, failing_rpm, region.name) for f in fits)  # type: ignore[assignment]
     chosen_fit = fits[0] if chosen == "intercept" else fits[1]
@@ -136,9 +146,8 @@ def region_assessment(
     trials_verdict = verdict
     verdict, verdict_reason, above = operating_verdict(
         trials, permissible, operating_speed_rpm, trials_verdict, verdict_reason,
-        unanalysed=unanalysed, present=present)
-    if region.transient_contact_advised_against:
-        verdict_reason += "; ISO/TS 15066 advises against transient contact with this region"
+        unanalysed=unanalysed, present=established,
+        unassessed=tuple((t.trial_id, t.speed_rpm) for t in trials if t.verdict == NOT_ASSESSED))
     j_hat = actuator.reflected_inertia
     qs = [t.quasi_static_force for t in trials if t.quasi_static_force is not None]
     return RegionResult(
@@ -165,6 +174,12 @@ def region_assessment(
         trials_verdict=trials_verdict,
         characterisation_trials=above,
         unanalysed_trials=tuple(sorted(unanalysed)),
+        peak_fits=peak_fits,
+        peak_chosen_model=peak_chosen,
+        peak_chosen_model_reason=peak_reason,
+        first_impact_speed=first_speed,
+        highest_peak_speed=peak_speed,
+        response_reason=response_reason,
         speed_without_unanalysed=present if unanalysed else None,
         energy_model=energy_model_speed(region, controller.virtual_inertia(j_hat),
                                         actuator.lever_arm, actuator.gear_ratio,

@@ -172,7 +172,7 @@ def pressure_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, ...]:
 def with_coverage(regions: Sequence[RegionResult], overall: OverallResult) -> OverallResult:
     """``overall`` with what its verdict covers: force and pressure verdicts of the assessed
     regions (pressure PASS only when every assessed region's pressure passed)."""
-    assessed = [r for r in regions if r.verdict != NOT_ASSESSED]
+    assessed = [r for r in regions if r.verdict != NOT_ASSESSED and not r.information_only]
     return dataclasses.replace(
         overall,
         force_verdict=combine_checks([r.force_verdict for r in assessed]),

@@ -213,7 +213,7 @@ def judged_area(region: BodyRegion, area: BodyArea, head_transient_limit: str = 
                 ) -> tuple[BodyArea, str]:
     """The location whose limits a trial's checks use, and a note when they differ from Table A.2.
 
-    For the regions where ISO/TS 15066 advises against transient contact (skull and forehead,
+    For the regions where ISO/TS 15066 does not permit transient contact (skull and forehead,
     face) under the default ``head_transient_limit = "quasi-static"``, a contact is judged
     against the quasi-static force and pressure limits (no transient multiplier): the same limit
     the region's permissible speed is derived against (:func:`speed_force_limit`), so no trial
@@ -237,7 +237,7 @@ def judged_area(region: BodyRegion, area: BodyArea, head_transient_limit: str = 
         return area, ""
     judged = dataclasses.replace(area, transient_force_limit=area.quasi_static_force_limit,
                                  transient_pressure_limit=area.quasi_static_pressure_limit)
-    return judged, ("judged at the quasi-static limit: ISO/TS 15066 advises against transient "
+    return judged, ("judged at the quasi-static limit: ISO/TS 15066 does not permit transient "
                     "contact with this region ([analysis] head_transient_limit)")
 
 
@@ -245,7 +245,7 @@ def speed_force_limit(region: BodyRegion, head_transient_limit: str = "quasi-sta
                       ) -> tuple[float, str]:
     """[N] the force limit a region's permissible speed is derived against, and its basis.
 
-    The transient limit, except for the regions where ISO/TS 15066 advises against transient
+    The transient limit, except for the regions where ISO/TS 15066 does not permit transient
     contact (skull and forehead, face): there the quasi-static limit by default
     (``[analysis] head_transient_limit = "quasi-static"``), the transient one only when asked.
 

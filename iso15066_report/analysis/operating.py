@@ -8,7 +8,9 @@ it by design. Validation asks whether the application, at the speed it will run,
   below v_op (the confirmation trials) passes; FAIL when a trial at or below v_op fails, or when
   v_op is above the permissible speed (the reason names both speeds). Trials above v_op are
   characterisation: shown and marked, they do not fail the verdict;
-- PASS also needs at least one assessed trial at or below v_op: a speed no trial confirms is
+- PASS also needs confirmation trials **at** v_op (within :data:`CONFIRMATION_SPEED_TOLERANCE`,
+  issue 22 point 6), every one assessed and passing: trials at lower speeds confirm nothing
+  about v_op, and a confirmation trial NOT ASSESSED might have failed. Otherwise the region is
   CHARACTERISED, not PASS (the campaign is INCOMPLETE, :data:`OPERATING_SPEED_NOT_CONFIRMED`);
 - without an operating speed, or without a permissible speed to compare it with, the region is
   CHARACTERISED ("permissible up to X rpm"): neither PASS nor FAIL.
@@ -29,6 +31,9 @@ from ..record import FAIL, NOT_ASSESSED, PASS, RegionVerdict, SpeedBound, TrialR
 #: Blocker kind: an operating speed is given, but no assessed trial at or below it confirms it.
 OPERATING_SPEED_NOT_CONFIRMED = "operating_speed_not_confirmed"
 CHARACTERISED_REGION: RegionVerdict = "CHARACTERISED"
+#: [-] a trial confirms the operating speed v_op when its commanded speed is within this
+#: fraction of v_op (the contact-speed flag's 3 %, :mod:`.contact_speed`).
+CONFIRMATION_SPEED_TOLERANCE = 0.03
 
 
 def _rpm(value: float) -> str:
@@ -59,6 +64,7 @@ def operating_verdict(
     *,
     unanalysed: Sequence[tuple[str, float]] = (),
     present: SpeedBound | None = None,
+    unassessed: Sequence[tuple[str, float]] = (),
 ) -> tuple[RegionVerdict, str, tuple[str, ...]]:
     """The region verdict, its reason and the characterisation trials (above v_op).
 
@@ -79,6 +85,11 @@ def operating_verdict(
         above ``present`` FAILs as it would without them (the analysed data already put
         it above the permissible speed); one between ``permissible`` and ``present`` cannot be
         validated: CHARACTERISED, never PASS, until they are run.
+    unassessed : sequence of (str, float)
+        (trial, speed [rpm]) of the region's trials NOT ASSESSED (a check could not be made):
+        they cap ``permissible`` as missing ones do (issue 27), and ``present`` is then the
+        speed the assessed trials give; an operating speed between the two is CHARACTERISED
+        until they are repeated.
     """
     if trials_verdict == NOT_ASSESSED:
         return NOT_ASSESSED, trials_reason, ()
@@ -89,8 +100,10 @@ def operating_verdict(
             f"(campaign.toml [application]) for a verdict; the trials at their own speeds: "
             f"{trials_reason}"), ()
     v_op = float(operating_speed_rpm)
-    confirming = [t for t in trials if t.speed_rpm <= v_op]
-    above = tuple(t.trial_id for t in trials if t.speed_rpm > v_op)
+    tolerance = CONFIRMATION_SPEED_TOLERANCE * v_op
+    confirming = [t for t in trials if t.speed_rpm <= v_op + tolerance]  # a failure counts
+    at_speed = [t for t in confirming if abs(t.speed_rpm - v_op) <= tolerance]
+    above = tuple(t.trial_id for t in trials if t.speed_rpm > v_op + tolerance)
     marked = (f"; {len(above)} trials above it are characterisation, not failing the verdict"
               if above else "")
     failing = [t for t in confirming if t.verdict == FAIL]
@@ -99,30 +112,55 @@ def operating_verdict(
         return FAIL, (f"{len(failing)} of {len(confirming)} trials at or below the operating "
                       f"speed {_rpm(v_op)} exceed a limit (worst: {worst.trial_id} at "
                       f"{_rpm(worst.speed_rpm)}){marked}"), above
-    established = present if unanalysed and present is not None else permissible
-    if established.speed_rpm is not None and v_op > established.speed_rpm:
-        given = " the analysed trials give" if unanalysed else ""
+    pending = bool(unanalysed or unassessed)
+    established = present if pending and present is not None else permissible
+    # A tested speed the one-sample bound rejected while one of its listed trials is missing
+    # or not assessed is not settled against v_op: that trial may complete the set (issue 22
+    # point 1).
+    missing_rpm = {speed for _, speed in (*unanalysed, *unassessed)}
+    unsettled = any(speed in missing_rpm and speed <= v_op
+                    for speed, _ in established.rejected_caps)
+    if established.speed_rpm is not None and v_op > established.speed_rpm and not unsettled:
+        given = (" the analysed trials give" if unanalysed else
+                 " the assessed trials give" if unassessed else "")
         return FAIL, (f"the operating speed {_rpm(v_op)} is above the maximum permissible "
                       f"speed{given} {_rpm(established.speed_rpm)}{marked}"), above
-    if unanalysed and (permissible.speed_rpm is None or v_op > permissible.speed_rpm):
-        names = sorted(name for name, _ in unanalysed)
+    if pending and (permissible.speed_rpm is None or v_op > permissible.speed_rpm):
         capped = (f"the region is provisionally {up_to}, below the operating speed"
                   if permissible.speed_rpm is not None else
                   "no permissible speed is given for now")
+        why = []
+        if unanalysed:
+            names = sorted(name for name, _ in unanalysed)
+            why.append(f"{', '.join(names)} {'is' if len(names) == 1 else 'are'} listed in "
+                       "campaign.toml [trials] but not analysed (absent or rejected)")
+        if unassessed:
+            names = sorted(name for name, _ in unassessed)
+            why.append(f"{', '.join(names)} {'is' if len(names) == 1 else 'are'} not assessed "
+                       "(a check could not be made)")
+        todo = ("run the missing trials" if not unassessed else "repeat the trials not assessed"
+                if not unanalysed else "run the missing trials and repeat those not assessed")
         return CHARACTERISED_REGION, (
-            f"the operating speed {_rpm(v_op)} cannot be validated: {', '.join(names)} "
-            f"{'is' if len(names) == 1 else 'are'} listed in campaign.toml [trials] but not "
-            f"analysed (absent or rejected) and might have failed, so {capped}; run the missing "
-            f"trials{marked}"), above
+            f"the operating speed {_rpm(v_op)} cannot be validated: {' and '.join(why)} and "
+            f"might have failed, so {capped}; {todo}{marked}"), above
     if permissible.speed_rpm is None:
         return CHARACTERISED_REGION, (
             f"the operating speed {_rpm(v_op)} cannot be validated: {up_to}{marked}"), above
-    passed = [t for t in confirming if t.verdict == PASS]
+    passed = [t for t in at_speed if t.verdict == PASS]
     if not passed:
+        lower = (f" (the {len(confirming)} trials below it do not confirm it)"
+                 if confirming else "")
         return CHARACTERISED_REGION, (
             f"the operating speed {_rpm(v_op)} is at or below the maximum permissible speed "
-            f"{_rpm(permissible.speed_rpm)}, but no assessed trial at or below it confirms it: "
-            f"test at the operating speed{marked}"), above
+            f"{_rpm(permissible.speed_rpm)}, but no assessed trial at the operating speed "
+            f"confirms it{lower}: test at the operating speed{marked}"), above
+    unmade = [t for t in at_speed if t.verdict != PASS]
+    if unmade:
+        return CHARACTERISED_REGION, (
+            f"the operating speed {_rpm(v_op)} is at or below the maximum permissible speed "
+            f"{_rpm(permissible.speed_rpm)}, but {len(unmade)} of the {len(at_speed)} "
+            f"confirmation trials at it are not assessed ({', '.join(t.trial_id for t in unmade)})"
+            f": a check could not be made, so they might have failed; repeat them{marked}"), above
     # The permissible speed above the highest assessed tested speed rests on the fit's
     # extrapolation ("confirm by a test at this speed"): an operating speed there is no more
     # confirmed than one below every tested speed.
@@ -133,8 +171,6 @@ def operating_verdict(
             f"{_rpm(permissible.speed_rpm)}, but above the highest assessed tested speed "
             f"{_rpm(tested)}: the fit is extrapolated there and no trial confirms it; test at "
             f"or above the operating speed{marked}"), above
-    unmade = len(confirming) - len(passed)
-    note = f"; {unmade} of them not assessed (a check could not be made)" if unmade else ""
     return PASS, (f"the operating speed {_rpm(v_op)} is at or below the maximum permissible "
-                  f"speed {_rpm(permissible.speed_rpm)} and all {len(passed)} assessed trials at "
-                  f"or below it pass{note}{marked}"), above
+                  f"speed {_rpm(permissible.speed_rpm)} and all {len(passed)} trials at it pass"
+                  f"{marked}"), above

@@ -10,7 +10,8 @@ from typing import Sequence
 
 from ..actuator.model import ActuatorParams
 from ..record import (
-    ActuatorAssessment, CHARACTERISED, FAIL, INCOMPLETE, Blocker, NOT_ASSESSED, PASS, OverallResult, OverallVerdict,
+    ActuatorAssessment, CHARACTERISED, FAIL, INCOMPLETE, Blocker, NOT_ASSESSED, NOT_PERMISSIBLE, PASS,
+    OverallResult, OverallVerdict,
     RegionResult, RejectedInput, SpeedBound, TrialResult, Verdict,
 )
 from ..standard.iso import BODY_REGIONS, RAD_PER_S_PER_RPM
@@ -94,7 +95,9 @@ def overall_verdict(region_verdicts: Sequence[Verdict],
                     blockers: Sequence[Blocker] = ()) -> OverallVerdict:
     """The campaign verdict from the region verdicts and the reasons it is not a plain PASS.
 
-    NOT ASSESSED when no region is assessed; FAIL when an assessed region fails; INCOMPLETE when
+    NOT ASSESSED when no region is assessed; NOT PERMISSIBLE when a region is (an operating
+    speed on a head contact point, :mod:`.head_contact`); FAIL when an assessed region fails;
+    INCOMPLETE when
     any blocker other than the missing operating speed remains (a PASS needs every check made
     on every input); CHARACTERISED when the only blocker is the missing operating speed; PASS
     otherwise.
@@ -107,12 +110,16 @@ def overall_verdict(region_verdicts: Sequence[Verdict],
     'FAIL'
     >>> overall_verdict(["PASS"], [Blocker(NO_OPERATING_SPEED, "x")])
     'CHARACTERISED'
+    >>> overall_verdict(["FAIL", "NOT PERMISSIBLE"])
+    'NOT PERMISSIBLE'
     >>> overall_verdict(["NOT ASSESSED"]), overall_verdict([])
     ('NOT ASSESSED', 'NOT ASSESSED')
     """
     assessed = [v for v in region_verdicts if v != NOT_ASSESSED]
     if not assessed:
         return NOT_ASSESSED
+    if NOT_PERMISSIBLE in assessed:
+        return NOT_PERMISSIBLE
     if FAIL in assessed:
         return FAIL
     kinds = {b.kind for b in blockers}
@@ -177,7 +184,8 @@ def operating_speed_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, 
 
 def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
                    trials: Sequence[TrialResult] = (),
-                   blockers: Sequence[Blocker] = ()) -> OverallResult:
+                   blockers: Sequence[Blocker] = (),
+                   region_keys: Sequence[str] = BODY_REGIONS) -> OverallResult:
     """Campaign verdict and maximum permissible speed (minimum over assessed regions).
 
     The maximum is the minimum of the assessed regions' permissible speeds (the tolerance
@@ -192,13 +200,20 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
     says beyond which tested speed of the limiting region (its assessed ``trials``, the
     regression's data; without them, the bound's own note). ``blockers`` are the reasons found
     elsewhere (readers, plausibility checks) that the campaign cannot be a plain PASS;
-    :func:`overall_verdict` combines them with the region verdicts.
+    :func:`overall_verdict` combines them with the region verdicts. Regions
+    :attr:`~RegionResult.information_only` (head contact prevented by design) are left out of
+    the maximum, the blockers and the verdict. ``region_keys``: the limits table's regions, in
+    its order (the lab's table with ``--limits``): those without an assessed region are
+    "regions not assessed".
     """
+    present = {r.key for r in regions if r.verdict != NOT_ASSESSED}
+    regions = [r for r in regions if not r.information_only]
     every = [r for r in regions if r.verdict != NOT_ASSESSED]
-    present = {r.key for r in every}
     # A validated contact point (repetitions at its operating speed) has no permissible
-    # speed: the maximum is over the characterised ones (a speed sweep) alone.
-    assessed = [r for r in every if r.campaign_kind != "validation"]
+    # speed: the maximum is over the characterised ones (a speed sweep) alone. A NOT
+    # PERMISSIBLE head contact point has none either: its verdict counts, not its speeds.
+    assessed = [r for r in every if r.campaign_kind != "validation"
+                and r.verdict != NOT_PERMISSIBLE]
     without = tuple(r.key for r in assessed if r.permissible_speed.speed_rpm is None)
     speed, limiting = _minimum(assessed, "permissible_speed")
     point, point_region = _minimum(assessed, "allowed_speed")
@@ -233,7 +248,7 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
         limiting_region=limiting,
         point_motor_speed_rpm=point,
         point_limiting_region=point_region,
-        regions_not_assessed=tuple(k for k in BODY_REGIONS if k not in present),
+        regions_not_assessed=tuple(k for k in region_keys if k not in present),
         regions_without_bound=without,
         extrapolated=extrapolated,
         note=note,
@@ -246,7 +261,8 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
 
 def per_actuator_result(regions: Sequence[RegionResult],
                         per_actuator: Sequence[ActuatorAssessment],
-                        blockers: Sequence[Blocker] = ()) -> OverallResult:
+                        blockers: Sequence[Blocker] = (),
+                        region_keys: Sequence[str] = BODY_REGIONS) -> OverallResult:
     """The campaign's result when it assesses several actuators.
 
     The verdict is over every region of every actuator and every blocker (the campaign's
@@ -260,6 +276,7 @@ def per_actuator_result(regions: Sequence[RegionResult],
     derived = tuple(b for a in per_actuator for b in a.overall.blockers)
     every = (*blockers, *derived)
     present = {r.key for r in regions if r.verdict != NOT_ASSESSED}
+    regions = [r for r in regions if not r.information_only]
     without = tuple(dict.fromkeys(k for a in per_actuator
                                   for k in a.overall.regions_without_bound))
     return OverallResult(
@@ -272,7 +289,7 @@ def per_actuator_result(regions: Sequence[RegionResult],
         limiting_region=None,
         point_motor_speed_rpm=None,
         point_limiting_region=None,
-        regions_not_assessed=tuple(k for k in BODY_REGIONS if k not in present),
+        regions_not_assessed=tuple(k for k in region_keys if k not in present),
         regions_without_bound=without,
         blockers=every,
     )

@@ -49,6 +49,9 @@ def twin_arguments(config: CampaignConfig, args: argparse.Namespace) -> argparse
             setattr(args, f"observer_{field}", value)
     if config.application is not None:
         args.application = config.application.description or None
+        # the next campaign keeps the statement, or its head contact points become NOT
+        # PERMISSIBLE (issue 22 point 4)
+        args.head_contact_prevented = config.application.head_contact_prevented_by_design
         args.operating_speeds = [(key, speed.operating_speed_rpm) for key, speed
                                  in config.application.regions.items()
                                  if speed.operating_speed_rpm is not None] or None

@@ -35,11 +35,15 @@ the rule is a floor, not the recommendation (record until the link rests).
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from typing import Sequence
 
 from ..logs.trial import Trial
+from .tolerance import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 from ..record import NOT_ASSESSED, Blocker, PlausibilityFlag, SpeedBound, TrialResult
-from .speed_basis import highest_passing_speed_below, provisional
+from .speed_basis import provisional
+from .tested_cap import cap_at_tested_speed, cap_words
 
 #: [s] shortest record after the first impact's onset that supports a verdict (module doc).
 MIN_RECORD_AFTER_ONSET = 0.6
@@ -112,18 +116,22 @@ def not_assessed_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...]:
                     "have failed, as a missing one might, so the campaign cannot pass"),)
 
 
-def cap_at_unassessed_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
-                             ) -> SpeedBound:
+def cap_at_unassessed_trials(permissible: SpeedBound, trials: Sequence[TrialResult],
+                             limit: float = math.inf, coverage: float = DEFAULT_COVERAGE,
+                             confidence: float = DEFAULT_CONFIDENCE) -> SpeedBound:
     """The permissible speed when trials of the region are NOT ASSESSED (a recording cut
     short, an implausible measurement, a check that could not be made): such a trial might
     have failed, so it caps the speed as a missing one does
     (:func:`~.speed_basis.cap_at_missing_trials`): at or above the lowest speed v_n of such a
     trial, the speed drops to the highest tested speed below v_n where every assessed trial
-    passes ("not determined" when there is none). Marked provisional either way.
+    passes and the one-sample tolerance bound of their highest peaks is at or under ``limit``
+    [N] (:func:`~.tested_cap.cap_at_tested_speed`; "not determined" when there is none).
+    Marked provisional either way.
 
     >>> from types import SimpleNamespace as T
-    >>> rows = [T(speed_rpm=s, verdict=v, source_file=f"s{s:g}_{v}") for s, v in
-    ...         ((300.0, "PASS"), (400.0, "PASS"), (500.0, "PASS"), (500.0, "NOT ASSESSED"))]
+    >>> rows = [T(speed_rpm=s, verdict=v, source_file=f"s{s:g}_{v}", peak_force=f) for s, v, f in
+    ...         ((400.0, "PASS", 100.0), (400.0, "PASS", 101.0), (500.0, "PASS", 120.0),
+    ...          (500.0, "NOT ASSESSED", 0.0))]
     >>> capped = cap_at_unassessed_trials(SpeedBound("bounded", 645.0), rows)
     >>> capped.speed_rpm, capped.provisional
     (400.0, True)
@@ -140,16 +148,17 @@ def cap_at_unassessed_trials(permissible: SpeedBound, trials: Sequence[TrialResu
     if permissible.speed_rpm < lowest:
         return provisional(permissible, why)
     assessed = [t for t in trials if t.verdict != NOT_ASSESSED]
-    cap = highest_passing_speed_below(lowest, assessed)
     if permissible.note:
         why = f"{permissible.note}; {why}"
-    if cap is None:
-        return SpeedBound("not determined", None,
-                          f"{why}, at or below the {permissible.speed_rpm:.0f} rpm the others "
-                          "give, and no lower tested speed has every trial assessed and "
-                          "passing", provisional=True)
-    return SpeedBound("bounded", cap,
-                      f"{why}, at or below the {permissible.speed_rpm:.0f} rpm the others "
-                      f"give: capped at {cap:.0f} rpm, the highest tested speed below them "
-                      "where every trial is assessed and passes (conservative)",
-                      provisional=True)
+    cap = cap_at_tested_speed(lowest, assessed, limit, coverage, confidence,
+                              reason="unassessed_trial")
+    cap = dataclasses.replace(cap, response=permissible.response, provisional=True)
+    if cap.speed_rpm is None:
+        return dataclasses.replace(cap, note=(
+            f"{why}, at or below the {permissible.speed_rpm:.0f} rpm the others give, and no "
+            "lower tested speed has every trial assessed and passing within the one-sample "
+            "tolerance bound"))
+    return dataclasses.replace(cap, note=(
+        f"{why}, at or below the {permissible.speed_rpm:.0f} rpm the others give: "
+        f"{cap_words(cap)}, the highest tested speed below them where every trial is assessed "
+        "and passes (conservative)"))

@@ -10,10 +10,14 @@ is "not determined": the report says so instead of printing a number from a wron
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Sequence
 
-from ..record import FAIL, PASS, ForceSpeedFit, ModelName, SpeedBound, TrialResult
+from ..record import (FAIL, NOT_DETERMINED_BASIS, PASS, ForceSpeedFit, ModelName, SpeedBound,
+                      TrialResult)
+from .tested_cap import cap_words, rejected_words, cap_at_tested_speed
+from .tolerance import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 
 #: The models in words, as the reasons print them.
 MODEL_WORDS = {"intercept": "with intercept", "origin": "through the origin"}
@@ -36,34 +40,40 @@ def _lof_words(fit: ForceSpeedFit) -> str:
 
 def choose_model(intercept_fit: ForceSpeedFit,
                  origin_fit: ForceSpeedFit) -> tuple[ModelName, SpeedBound, str]:
-    """The model the region's permissible speed comes from, that speed, and why (issue 9).
+    """The model the region's permissible speed comes from, that speed, and why (issues 9, 22).
 
-    Conservative: no pre-test picks the less conservative model. Of the models whose straight
-    line is not contradicted by the lack-of-fit test (failed: left out; not testable: kept), the
-    one whose tolerance speed is lower (a bound that never reaches the limit counts as
-    infinite). When both fail lack of fit, no straight line describes the data: the speed is
-    "not determined" (the model with the lower tolerance speed is still named, for the plot).
+    The models are nested: F = b1 x is F = b0 + b1 x with b0 = 0. When the general line (with
+    intercept) fails the lack-of-fit test, no straight line describes the data and the
+    restricted one cannot either (its F statistic spreads the same misfit over two more
+    degrees of freedom, so it can pass where the general line fails: in simulation 0.3-4.3 %
+    of such campaigns, non-conservative in most of them): the speed is "not determined",
+    whatever the origin line gives (issue 22 point 3). Otherwise, conservative: of the models
+    not contradicted by the test (failed: left out; not testable: kept), the one whose
+    tolerance speed is lower (a bound that never reaches the limit counts as infinite).
     """
     fits = [f for f in (intercept_fit, origin_fit) if f.status == "fitted"]
     if not fits:
         return "origin", origin_fit.tolerance_speed, (
             "through the origin (Eq. 27); too few distinct speeds for a fit")
-    candidates = [f for f in fits if f.lack_of_fit is None or f.lack_of_fit.passed is not False]
+    general_fails = (intercept_fit.status == "fitted" and intercept_fit.lack_of_fit is not None
+                     and intercept_fit.lack_of_fit.passed is False)
+    candidates = [] if general_fails else [
+        f for f in fits if f.lack_of_fit is None or f.lack_of_fit.passed is not False]
     tests = "; ".join(_lof_words(f) for f in fits)
     level = (f"upper tolerance bound ({100 * fits[0].coverage:g} % of contacts, "
              f"{100 * fits[0].confidence:g} % confidence)")
     if not candidates:
         lower = min(fits, key=lambda f: _order(f.tolerance_speed))
-        alpha = lower.alpha
-        p_values = ", ".join(f"{MODEL_WORDS[f.model]} p = {f.lack_of_fit.p_value:.3g}"
-                             for f in fits if f.lack_of_fit and f.lack_of_fit.p_value is not None)
-        return lower.model, SpeedBound(
-            "not determined", None,
-            f"no straight line describes these data: both models fail the lack-of-fit test at "
-            f"{alpha:g} ({p_values}), so no permissible speed is given; test at more speeds or "
-            "model the curvature",
-        ), (f"both models fail the lack-of-fit test ({p_values}): no permissible speed; "
-            f"{MODEL_WORDS[lower.model]} is drawn, it has the lower {level} speed")
+        lof = intercept_fit.lack_of_fit
+        p = f"p = {lof.p_value:.3g}" if lof and lof.p_value is not None else "p not given"
+        why = (f"no straight line describes these data: the line with intercept fails the "
+               f"lack-of-fit test at {lower.alpha:g} ({p}), and the line through the origin, "
+               "a special case of it, cannot rescue it; so no permissible speed is given from a "
+               "line; test at more speeds or model the curvature")
+        return lower.model, SpeedBound("not determined", None, why,
+                                       basis=NOT_DETERMINED_BASIS), (
+            f"{tests}: no line is used; {MODEL_WORDS[lower.model]} is drawn, it has the lower "
+            f"{level} speed")
     chosen = min(candidates, key=lambda f: _order(f.tolerance_speed))
     speeds = ", ".join(f"{MODEL_WORDS[f.model]} "
                        f"{_speed_words(f.tolerance_speed)}" for f in candidates)
@@ -83,33 +93,37 @@ def _speed_words(bound: SpeedBound) -> str:
     return f"{bound.speed_rpm:.0f} rpm"
 
 
-def cap_at_failing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]) -> SpeedBound:
+def cap_at_failing_trials(permissible: SpeedBound, trials: Sequence[TrialResult],
+                          limit: float, coverage: float = DEFAULT_COVERAGE,
+                          confidence: float = DEFAULT_CONFIDENCE) -> SpeedBound:
     """The permissible speed no higher than the data allows: never at or above a tested speed
     where an assessed trial fails.
 
-    The fit takes each trial's first impact (issue 9); a trial can still fail below the fit's
-    bound, on a re-impact above its first impact, on the quasi-static force or on pressure.
-    Then the fit's number is not supported by the data: the permissible speed becomes the
-    highest tested speed below the lowest failing one at which every trial was assessed and
-    passes (a tested, passing speed), or "not determined" when there is none. Conservative;
-    the note says why.
+    A trial can fail below the lines' bound: on the quasi-static force, on pressure, or on a
+    re-impact at a tested speed. Then the line's number is not supported by the data: the
+    permissible speed becomes the highest tested speed below the lowest failing one where every
+    trial passes and the one-sample tolerance bound of the highest peaks is at or under
+    ``limit`` [N] (:func:`~.tested_cap.cap_at_tested_speed`, issue 22 point 1), or "not
+    determined" when there is none. Conservative; the note says why.
 
     Examples
     --------
-    Only a row's ``speed_rpm``, ``verdict``, ``margin`` and ``trial_id`` are read:
+    Only a row's ``speed_rpm``, ``verdict``, ``margin``, ``trial_id`` and ``peak_force`` are
+    read:
 
     >>> from types import SimpleNamespace
-    >>> def row(speed, verdict):
+    >>> def row(speed, verdict, force=100.0):
     ...     return SimpleNamespace(speed_rpm=speed, verdict=verdict, margin=-1.0,
-    ...                            trial_id=f"skull_{speed:g}")
-    >>> capped = cap_at_failing_trials(SpeedBound("bounded", 631.0),
-    ...     [row(300.0, "PASS"), row(420.0, "PASS"), row(500.0, "FAIL"), row(930.0, "FAIL")])
-    >>> capped.status, capped.speed_rpm
-    ('bounded', 420.0)
+    ...                            trial_id=f"skull_{speed:g}", peak_force=force)
+    >>> rows = [row(300.0, "PASS", 90.0), row(300.0, "PASS", 91.0), row(420.0, "PASS", 110.0),
+    ...         row(420.0, "PASS", 111.0), row(500.0, "FAIL", 140.0)]
+    >>> capped = cap_at_failing_trials(SpeedBound("bounded", 631.0), rows, 125.0)
+    >>> capped.status, capped.speed_rpm, capped.basis
+    ('bounded', 420.0, 'capped_at_tested_speed')
     >>> cap_at_failing_trials(SpeedBound("bounded", 631.0),
-    ...     [row(500.0, "FAIL"), row(700.0, "FAIL")]).status
+    ...     [row(500.0, "FAIL"), row(700.0, "FAIL")], 125.0).status
     'not determined'
-    >>> cap_at_failing_trials(SpeedBound("bounded", 450.0), [row(500.0, "FAIL")]).speed_rpm
+    >>> cap_at_failing_trials(SpeedBound("bounded", 450.0), [row(500.0, "FAIL")], 125.0).speed_rpm
     450.0
     """
     lowest_fail = refuting_failure_speed(permissible, trials)
@@ -117,37 +131,22 @@ def cap_at_failing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
         return permissible
     failing = [t for t in trials if t.verdict == FAIL]
     worst = min((t for t in failing if t.speed_rpm == lowest_fail), key=lambda t: t.margin)
-    why = (f"trials fail at {lowest_fail:.0f} rpm (worst: {worst.trial_id}), below the fit's "
-           f"bound of {permissible.speed_rpm:.0f} rpm (the fit takes first impacts; a re-impact, "
-           "the quasi-static force or the pressure can fail below it)")
-    cap = highest_passing_speed_below(lowest_fail, trials)
-    if cap is None:
-        return SpeedBound("not determined", None,
-                          f"{why}; no lower tested speed where every trial passes: test lower")
-    return SpeedBound("bounded", cap,
-                      f"{why}; so it is capped at {cap:.0f} rpm, the highest tested speed below "
-                      "them where every trial passes (conservative)")
-
-
-def highest_passing_speed_below(speed_rpm: float, trials: Sequence[TrialResult]) -> float | None:
-    """[rpm] the highest tested speed strictly below ``speed_rpm`` at which every one of
-    ``trials`` (the assessed ones) passes, or None: where a permissible speed the data refute
-    (or cannot confirm) at ``speed_rpm`` is capped.
-
-    >>> from types import SimpleNamespace
-    >>> rows = [SimpleNamespace(speed_rpm=s, verdict=v) for s, v in
-    ...         ((300.0, "PASS"), (350.0, "FAIL"), (400.0, "PASS"), (500.0, "FAIL"))]
-    >>> highest_passing_speed_below(500.0, rows), highest_passing_speed_below(400.0, rows)
-    (400.0, 300.0)
-    >>> highest_passing_speed_below(300.0, rows) is None
-    True
-    """
-    by_speed: dict[float, list[TrialResult]] = {}
-    for t in trials:
-        by_speed.setdefault(t.speed_rpm, []).append(t)
-    passing = [s for s, rows in by_speed.items()
-               if s < speed_rpm and all(t.verdict == PASS for t in rows)]
-    return float(max(passing)) if passing else None
+    why = (f"trials fail at {lowest_fail:.0f} rpm (worst: {worst.trial_id}), below the lines' "
+           f"bound of {permissible.speed_rpm:.0f} rpm (a re-impact, the quasi-static force or "
+           "the pressure can fail below it)")
+    cap = cap_at_tested_speed(lowest_fail, trials, limit, coverage, confidence,
+                           reason="failing_trial")
+    skipped = rejected_words(cap)
+    if skipped:
+        why = f"{why}; {skipped}"
+    cap = dataclasses.replace(cap, response=permissible.response)
+    if cap.speed_rpm is None:
+        return dataclasses.replace(cap, note=f"{why}; no lower tested speed where every trial "
+                                             "passes within the one-sample tolerance bound: "
+                                             "test lower")
+    return dataclasses.replace(cap, note=f"{why}; so it is {cap_words(cap)}, the highest "
+                                         "tested speed below them that meets both "
+                                         "(conservative)")
 
 
 def _files_words(names: Sequence[str]) -> str:
@@ -156,14 +155,17 @@ def _files_words(names: Sequence[str]) -> str:
 
 
 def cap_at_missing_trials(permissible: SpeedBound, trials: Sequence[TrialResult],
-                          missing: Sequence[tuple[str, float]]) -> SpeedBound:
+                          missing: Sequence[tuple[str, float]], limit: float = math.inf,
+                          coverage: float = DEFAULT_COVERAGE,
+                          confidence: float = DEFAULT_CONFIDENCE) -> SpeedBound:
     """The permissible speed when trials listed in campaign.toml ``[trials]`` were not analysed
     (the file absent or rejected): ``missing`` holds their (file, speed [rpm]).
 
     A trial that was not analysed might have failed. It is treated as a failing trial is by
     :func:`cap_at_failing_trials`: when the lowest missing speed v_m lies at or below the
     speed, the speed is capped at the highest tested speed below v_m where every assessed
-    trial passes (at those speeds every listed trial is present), or "not determined" when
+    trial passes and the one-sample tolerance bound of the highest peaks is at or under
+    ``limit`` [N] (at those speeds every listed trial is present), or "not determined" when
     there is none. Below v_m the speed is not capped (a failure there would not refute it),
     but the fit stands on fewer trials than listed. Either way the result is marked
     :attr:`~SpeedBound.provisional`: the note names the files and says that running them may
@@ -172,7 +174,8 @@ def cap_at_missing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
     Examples
     --------
     >>> from types import SimpleNamespace
-    >>> rows = [SimpleNamespace(speed_rpm=s, verdict="PASS") for s in (300.0, 400.0, 400.0)]
+    >>> rows = [SimpleNamespace(speed_rpm=s, verdict="PASS", peak_force=f)
+    ...         for s, f in ((300.0, 80.0), (300.0, 81.0), (400.0, 100.0), (400.0, 102.0))]
     >>> capped = cap_at_missing_trials(SpeedBound("bounded", 400.0), rows, [("r2.mcap", 400.0)])
     >>> capped.speed_rpm, capped.provisional
     (300.0, True)
@@ -201,17 +204,20 @@ def cap_at_missing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
            f"the {present} the trials present give")
     if permissible.note:  # why the trials present give that speed (e.g. failing trials' cap)
         why = f"{permissible.note}; {why}"
-    cap = highest_passing_speed_below(lowest, trials)
-    if cap is None:
-        return SpeedBound("not determined", None,
-                          f"{why}; no lower tested speed where every trial is present and "
-                          "passes, so no permissible speed is given; running the missing "
-                          f"trials may raise it back to {present}", provisional=True)
-    return SpeedBound("bounded", cap,
-                      f"{why}; so it is capped at {cap:.0f} rpm, the highest tested speed below "
-                      f"{lowest:.0f} rpm where every trial is present and passes (conservative); "
-                      f"running the missing trials may raise it back to {present}",
-                      provisional=True)
+    cap = cap_at_tested_speed(lowest, trials, limit, coverage, confidence, reason="missing_trial")
+    skipped = rejected_words(cap)
+    if skipped:
+        why = f"{why}; {skipped}"
+    cap = dataclasses.replace(cap, response=permissible.response, provisional=True)
+    if cap.speed_rpm is None:
+        return dataclasses.replace(cap, note=(
+            f"{why}; no lower tested speed where every trial is present and passes within the "
+            "one-sample tolerance bound, so no permissible speed is given; running the missing "
+            f"trials may raise it back to {present}"))
+    return dataclasses.replace(cap, note=(
+        f"{why}; so it is {cap_words(cap)}, the highest tested speed below {lowest:.0f} rpm "
+        "where every trial is present and that meets both (conservative); running the missing "
+        f"trials may raise it back to {present}"))
 
 
 def provisional(bound: SpeedBound, why: str) -> SpeedBound:
@@ -221,10 +227,8 @@ def provisional(bound: SpeedBound, why: str) -> SpeedBound:
     >>> b.provisional, b.speed_rpm, b.note
     (True, 3408.0, 'provisional: pressure not assessed')
     """
-    parts = [part for part in bound.note.split("; ") if part]
-    note = "; ".join(parts + [why]) if why not in bound.note else bound.note
-    return SpeedBound(bound.status, bound.speed_rpm, note, bound.extrapolated, bound.unsupported,
-                      True)
+    note = bound.note if why in bound.note else "; ".join(p for p in (bound.note, why) if p)
+    return dataclasses.replace(bound, note=note, provisional=True)
 
 
 def lowest_failing_speed(trials: Sequence[TrialResult]) -> float | None:
@@ -285,5 +289,4 @@ def mark_unsupported(bound: SpeedBound, failing_rpm: float | None,
            "impacts only): not supported by the data, not a speed to test")
     # An "extrapolated ...: confirm by a test" part would contradict it: dropped.
     kept = [part for part in bound.note.split("; ") if part and not part.startswith("extrapolated")]
-    return SpeedBound(bound.status, bound.speed_rpm, "; ".join([*kept, why]), bound.extrapolated,
-                      True)
+    return dataclasses.replace(bound, note="; ".join([*kept, why]), unsupported=True)

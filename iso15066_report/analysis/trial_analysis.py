@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import force_filter, plausibility, recording_coverage
+from . import contact_speed, force_filter, plausibility, recording_coverage
 from . import metrics
 from . import observer_evaluation as oe
 from ..actuator.model import ActuatorParams, ControllerParams
@@ -352,6 +352,9 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
         force_filter_findings=tuple(findings),
         motor_signals=trial.motor_signals,
         contact_point=trial.meta.contact_point,
+        contact_speed_rpm=(contact_speed.contact_speed_rpm(trial, control[0].onset_time)
+                           if trial.motor_signals and control and control[0] is not None
+                           else None),
     )
     result = dataclasses.replace(result, model_force_ratio=_model_ratio(trial, impacts))
     result = plausibility.apply_flags(

@@ -74,13 +74,18 @@ def _actuator_names(analysis: "Analysis") -> list[str | None]:
 
 
 def speed_basis(overall_basis: str, bound: "SpeedBound") -> str:
-    """The basis column: which speed, its status and its marks.
+    """The basis column: which speed, its status, the rule that set it (issue 22) and its
+    marks.
 
     >>> from iso15066_report.record import SpeedBound
     >>> speed_basis("tolerance_speed", SpeedBound("bounded", 300.0, provisional=True))
     'tolerance_speed (bounded, provisional)'
+    >>> speed_basis("tolerance_speed", SpeedBound("bounded", 400.0,
+    ...                                           basis="capped_at_tested_speed"))
+    'tolerance_speed (bounded, capped_at_tested_speed)'
     """
-    marks = [bound.status] + [word for word, on in (("extrapolated", bound.extrapolated),
+    marks = [bound.status] + ([bound.basis] if bound.basis and bound.speed_rpm is not None
+                              else []) + [word for word, on in (("extrapolated", bound.extrapolated),
                                                     ("unsupported", bound.unsupported),
                                                     ("provisional", bound.provisional)) if on]
     return f"{overall_basis} ({', '.join(marks)})"

@@ -14,6 +14,14 @@ speed it will run (validation). This section says which speed that is::
 
 Without the section (or without a speed for a region) the region is characterised, not
 validated: the report gives "permissible up to X rpm" and asks for an operating speed.
+
+ISO/TS 15066 (A.3.2) does not permit transient contact with the skull, forehead or face. An
+operating speed on a head contact point is NOT PERMISSIBLE unless the section states why such
+contact cannot happen (issue 22 point 4)::
+
+    head_contact_prevented_by_design = "the arm works below 1.1 m, under the operator's shoulders"
+
+Then the head trials are characterisation only, reported for information.
 """
 
 from __future__ import annotations
@@ -158,6 +166,20 @@ class ApplicationSection(OperatingSpeed):
         region's, else the application's)."""
         own = self.contact_points[name].motor_rpm(gear_ratio, lever_arm)
         return own if own is not None else self.region_motor_rpm(key, gear_ratio, lever_arm)
+
+    #: How the application prevents transient contact with the head (skull, forehead, face) by
+    #: design, in words (a guard, a working height): required for a head contact point with an
+    #: operating speed, which is otherwise NOT PERMISSIBLE (ISO/TS 15066 A.3.2); the head trials
+    #: are then for information only.
+    head_contact_prevented_by_design: str | None = Field(None, max_length=MAX_DESCRIPTION_CHARS)
+
+    @field_validator("head_contact_prevented_by_design")
+    @classmethod
+    def _reason_given(cls, value: str | None) -> str | None:
+        if value is not None and not value.strip():
+            raise ValueError("head_contact_prevented_by_design needs the reason: say how the "
+                             "application prevents transient contact with the head")
+        return None if value is None else value.strip()
 
     @field_validator("regions")
     @classmethod

@@ -24,10 +24,15 @@ from .verdicts import (
     RegionVerdict,
     INCOMPLETE,
     CHARACTERISED,
+    NOT_PERMISSIBLE,
     BoundStatus,
     ModelName,
     SpeedBound,
     Check,
+    SpeedBasis,
+    TOLERANCE_BOUND,
+    CAPPED_AT_TESTED_SPEED,
+    NOT_DETERMINED_BASIS,
 )
 from .trial import (
     ObserverImpactMetrics, LevantCheck, FreeMotionResidual, ImpactResult, TrialResult,
@@ -65,7 +70,8 @@ from .plan import PlannedPoint, RegionPlan, NextTests
 from .analysis import ActuatorAssessment, Analysis, SCHEMA_FILE, write_json_schema, json_schema
 
 __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "NOT_ASSESSED", "OverallVerdict",
-           "RegionVerdict", "INCOMPLETE", "CHARACTERISED", "BoundStatus", "ModelName",
+           "RegionVerdict", "INCOMPLETE", "CHARACTERISED", "NOT_PERMISSIBLE", "BoundStatus", "ModelName",
+           "SpeedBasis", "TOLERANCE_BOUND", "CAPPED_AT_TESTED_SPEED", "NOT_DETERMINED_BASIS",
            "SpeedBound", "Check", "ObserverImpactMetrics", "LevantCheck", "FreeMotionResidual",
            "ImpactResult", "ForceModelRatio", "PlausibilityFlag", "PressureMapResult", "PressureHeatMap",
            "FilterFinding", "TrialResult", "Band", "Diagnostic", "LackOfFit", "ForceSpeedFit",

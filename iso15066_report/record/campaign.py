@@ -70,7 +70,7 @@ class AnalysisSettings(_Serialisable):
         ``"simple acceptance"`` (PASS when value <= limit).
     head_transient_limit : str
         ``"quasi-static"`` (default: skull, forehead and face judged at the quasi-static limit,
-        the standard advises against transient contact there) or ``"transient"``.
+        the standard does not permit transient contact there) or ``"transient"``.
     limits_edition, limits_file, limits_sha256 : str
         The limits table used: its edition, file and SHA-256.
     pressure_smoothing_area : float
@@ -302,8 +302,13 @@ class ApplicationInfo(_Serialisable):
     region_speeds_rpm : tuple of (str, float)
         (region key, [rpm]) the operating motor speed of each assessed region that has one,
         resolved from rpm or contact-point m/s with the campaign's gear ratio and lever arm.
+    head_contact_prevented_by_design : str
+        Why transient contact with the head cannot happen in the application, as stated
+        (empty: not stated; then an operating speed on a head contact point is NOT
+        PERMISSIBLE, issue 22 point 4).
     """
 
     description: str
     operating_speed_rpm: float | None
     region_speeds_rpm: tuple[tuple[str, float], ...] = ()
+    head_contact_prevented_by_design: str = ""

@@ -90,6 +90,21 @@ class RegionResult(_Serialisable):
         campaign.toml ``[trials]`` that were not analysed: absent or rejected. Each might have
         failed, so ``permissible_speed`` is capped below the lowest of their speeds and marked
         provisional.
+    peak_fits : tuple of ForceSpeedFit
+        The same two models fitted to each trial's highest peak (first impact and re-impacts,
+        issue 22 point 2), ``("intercept", "origin")``.
+    peak_chosen_model : str
+        The highest-peak model chosen as for ``chosen_model``.
+    peak_chosen_model_reason : str
+    first_impact_speed, highest_peak_speed : SpeedBound
+        [rpm] the chosen tolerance speed of each response (before any cap).
+    response_reason : str
+        Which response limits ``permissible_speed`` and why, in words.
+    information_only : bool
+        True for a head contact point (skull, forehead, face) of an application that states
+        transient head contact is prevented by design: characterisation only, reported for
+        information; never sets the campaign's maximum, and its verdict does not enter the
+        campaign's (issue 22 point 4).
     speed_without_unanalysed : SpeedBound or None
         [rpm] the permissible speed the analysed trials alone give (before that cap): what
         running the missing trials may raise it back to when they pass. None when no listed
@@ -144,6 +159,13 @@ class RegionResult(_Serialisable):
     #: The application's contact point this result is about (``[application.contact_points]``;
     #: ``name`` then ends with it); None: the implicit one of (actuator, body region).
     contact_point: str | None = None
+    peak_fits: tuple[ForceSpeedFit, ...] = ()
+    peak_chosen_model: ModelName = "intercept"
+    peak_chosen_model_reason: str = ""
+    first_impact_speed: SpeedBound = SpeedBound("insufficient data", None)
+    highest_peak_speed: SpeedBound = SpeedBound("insufficient data", None)
+    response_reason: str = ""
+    information_only: bool = False
 
     def fit(self, model: ModelName) -> ForceSpeedFit:
         """The fit of one model (``"intercept"`` or ``"origin"``)."""

@@ -267,6 +267,9 @@ class TrialResult(_Serialisable):
     force_filter_findings : tuple of FilterFinding
         The rules the chosen filter breaks on this trial's impacts (each keeps the campaign
         from a PASS).
+    contact_speed_rpm : float or None
+        [rpm] the motor speed measured from the encoder over the last 20 ms before the first
+        impact's onset; None without an encoder (a device-only trial) or without an impact.
     """
 
     trial_id: str
@@ -315,10 +318,21 @@ class TrialResult(_Serialisable):
     #: Name of the actuator (``[actuators.NAME]``) the trial was analysed with; None for the
     #: campaign's single unnamed ``[actuator]``.
     actuator: str | None = None
+    contact_speed_rpm: float | None = None
     #: [-] measured force x lever arm over the contact torque of the rigid model (Eq. 16, from
     #: the encoder and the motor torque) on the trial's largest impact (least squares,
     #: :func:`iso15066_report.analysis.plausibility.model_factor`); None without one.
     model_force_ratio: float | None = None
+
+    @property
+    def fit_speed_rpm(self) -> float:
+        """[rpm] the regression's x (issue 22 point 5): the lower of the commanded and the
+        measured contact speed (conservative: where the encoder ran slower than commanded,
+        the force belongs to the lower speed, which steepens the line); the commanded speed
+        when none was measured (device-only trials)."""
+        if self.contact_speed_rpm is None:
+            return self.speed_rpm
+        return min(self.speed_rpm, self.contact_speed_rpm)
 
     @property
     def reimpact_above_first(self) -> bool:

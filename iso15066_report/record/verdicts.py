@@ -20,18 +20,41 @@ NOT_ASSESSED: Verdict = "NOT ASSESSED"
 #: campaign can have. INCOMPLETE: nothing fails, but something a PASS needs is missing or not
 #: trustworthy (see :class:`Blocker`); CHARACTERISED: complete and nothing fails, but no
 #: operating speed was given, so the report can only say up to which speed contact is permissible.
-OverallVerdict = Literal["PASS", "FAIL", "INCOMPLETE", "CHARACTERISED", "NOT ASSESSED"]
+OverallVerdict = Literal["PASS", "FAIL", "NOT PERMISSIBLE", "INCOMPLETE", "CHARACTERISED",
+                         "NOT ASSESSED"]
 #: A body region's verdict (issue 16): PASS / FAIL about the application's operating speed,
 #: CHARACTERISED when there is none to validate (or no permissible speed to compare it with):
 #: "permissible up to X rpm", neither PASS nor FAIL; NOT ASSESSED without any measured trial.
 #: INCOMPLETE (issue 21): a validation with fewer than 3 repetitions at the operating speed.
-RegionVerdict = Literal["PASS", "FAIL", "CHARACTERISED", "INCOMPLETE", "NOT ASSESSED"]
+RegionVerdict = Literal["PASS", "FAIL", "NOT PERMISSIBLE", "CHARACTERISED", "INCOMPLETE",
+                        "NOT ASSESSED"]
 INCOMPLETE: OverallVerdict = "INCOMPLETE"
+#: A failing verdict (issue 22 point 4): an operating speed on a head contact point (skull,
+#: forehead, face), where ISO/TS 15066 (A.3.2) does not permit transient contact, without the
+#: application stating that transient head contact is prevented by design.
+NOT_PERMISSIBLE: OverallVerdict = "NOT PERMISSIBLE"
 CHARACTERISED: OverallVerdict = "CHARACTERISED"
 
 BoundStatus = Literal["bounded", "not bounded", "insufficient data", "exceeded at zero speed",
                       "not determined", "per actuator"]
 ModelName = Literal["intercept", "origin"]
+#: What a region's permissible speed stands on (issue 22), a code the report puts in words:
+#: ``"tolerance_bound"`` the fitted line's one-sided regression tolerance bound reaching the
+#: limit; ``"capped_at_tested_speed"`` a tested speed where every trial passes and the
+#: one-sample tolerance bound of the highest peaks is at or under the limit; ``"not_determined"``
+#: no number; empty for a speed that is not a permissible speed (fit speeds, bands).
+SpeedBasis = Literal["", "tolerance_bound", "capped_at_tested_speed", "not_determined"]
+TOLERANCE_BOUND: SpeedBasis = "tolerance_bound"
+CAPPED_AT_TESTED_SPEED: SpeedBasis = "capped_at_tested_speed"
+NOT_DETERMINED_BASIS: SpeedBasis = "not_determined"
+#: The response a permissible speed was derived from: each trial's first impact (at the contact
+#: speed) or its highest peak (first impact and re-impacts).
+Response = Literal["", "first_impact", "highest_peak"]
+#: Why a speed was capped at a tested speed: a failing trial above it, a listed trial not
+#: analysed, a trial NOT ASSESSED (it might have failed), the highest-peak line failing lack of
+#: fit.
+CapReason = Literal["", "failing_trial", "missing_trial", "unassessed_trial",
+                    "highest_peak_lack_of_fit"]
 
 
 @dataclass(frozen=True)
@@ -70,6 +93,22 @@ class SpeedBound(_Serialisable):
         measurement, a force-filter finding, the pressure not assessed, a model mismatch, a
         rejected file of unknown region). Not an established speed: every output prints it
         as provisional; ``note`` names what is missing and what settles it.
+    basis : str
+        :data:`SpeedBasis` code of a permissible speed (empty for other speeds).
+    response : str
+        :data:`Response`: which peak the limiting speed was derived from.
+    one_sample_bound : float or None
+        [N] at a cap (``basis == "capped_at_tested_speed"``): the one-sided upper one-sample
+        tolerance bound of the trials' highest peaks at that tested speed (same coverage and
+        confidence as the fit's).
+    limit : float or None
+        [N] the force the speed is derived against (L, or L - U under guarded acceptance).
+    cap_reason : str
+        :data:`CapReason`: why the speed is a tested speed rather than the line's.
+    rejected_caps : tuple of (float, float or None)
+        ([rpm], [N]) tested speeds above the cap where every trial passes but the one-sample
+        bound exceeds ``limit`` (None: a single trial, no bound): the cap moved down past
+        them.
     """
 
     status: BoundStatus
@@ -78,6 +117,12 @@ class SpeedBound(_Serialisable):
     extrapolated: bool = False
     unsupported: bool = False
     provisional: bool = False
+    basis: SpeedBasis = ""
+    response: Response = ""
+    one_sample_bound: float | None = None
+    limit: float | None = None
+    cap_reason: CapReason = ""
+    rejected_caps: tuple[tuple[float, float | None], ...] = ()
 
     @property
     def is_number(self) -> bool:

@@ -29,6 +29,7 @@ from .speed_words import (
     band_level,
     prediction_words,
     region_name,
+    rule_tag,
     speed,
     tolerance_words,
 )
@@ -244,15 +245,15 @@ def _summary(analysis: Analysis) -> tuple[SummaryRow, ...]:
             limit=number(judged_limit(region), 0, "N"),
             allowed_speed=speed(region.allowed_speed),
             conservative_speed=speed(region.conservative_speed),
-            energy_speed=number(region.energy_model.motor_speed_rpm, 0, "rpm"),
+            energy_speed=number(region.energy_model_reflected.motor_speed_rpm, 0, "rpm"),
             verdict=region.verdict,
-            permissible_speed=speed(region.permissible_speed),
+            permissible_speed=speed(region.permissible_speed) + rule_tag(region.permissible_speed),
         ) for region in of_key]
     # Regions the ISO table does not know (never expected: readers reject them) still print.
     rows += [SummaryRow(r.name, str(r.n_trials), number(r.max_peak_force, 1, "N"),
                         number(judged_limit(r), 0, "N"), speed(r.allowed_speed),
                         speed(r.conservative_speed),
-                        number(r.energy_model.motor_speed_rpm, 0, "rpm"), r.verdict,
+                        number(r.energy_model_reflected.motor_speed_rpm, 0, "rpm"), r.verdict,
                         speed(r.permissible_speed))
              for r in analysis.regions if r.key not in iso.BODY_REGIONS]
     return tuple(rows)

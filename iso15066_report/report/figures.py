@@ -136,6 +136,11 @@ def force_speed_svg(
     reimpact_forces: Sequence[float] = (),
     reimpact_verdicts: Sequence[str] = (),
     operating_speed_rpm: float | None = None,
+    highest_speeds_rpm: Sequence[float] = (),
+    highest_forces: Sequence[float] = (),
+    highest_verdicts: Sequence[str] = (),
+    highest_tolerance_upper: Sequence[float] = (),
+    highest_grid_rpm: Sequence[float] = (),
 ) -> str:
     """Peak force against commanded motor speed for one body region.
 
@@ -177,6 +182,12 @@ def force_speed_svg(
         [rpm], [N], verdict of each later impact (re-impacts): open triangles, not in the fit.
     operating_speed_rpm : float or None
         [rpm] the application's operating speed (the verdict is about it), when given.
+    highest_speeds_rpm, highest_forces, highest_verdicts : sequence
+        [rpm], [N], verdict of each trial's highest peak (the second response, issue 22):
+        open circles.
+    highest_tolerance_upper : sequence of float
+        [N] the highest-peak line's upper tolerance bound on ``highest_grid_rpm`` [rpm]
+        (dashed).
     """
     figure = _figure(2.8)
     axes = figure.add_subplot()
@@ -194,6 +205,9 @@ def force_speed_svg(
     if len(grid) and len(tolerance_upper):
         axes.plot(grid, _finite(tolerance_upper), color="#e31a1c", linewidth=1.0,
                   label=f"upper tolerance bound ({tolerance_label})")
+    if len(highest_grid_rpm) and len(highest_tolerance_upper):
+        axes.plot(_finite(highest_grid_rpm), _finite(highest_tolerance_upper), color="#e31a1c", linewidth=1.0,
+                  linestyle=(0, (3, 2)), label=f"upper tolerance bound, highest peaks")
     if len(grid) and len(fit_mean):
         axes.plot(grid, _finite(fit_mean), color="#08519c", label=fit_label)
     if other_fit is not None and len(other_fit[1]):
@@ -207,6 +221,13 @@ def force_speed_svg(
         if xs:
             axes.scatter(xs, ys, s=16, marker=marker, color=VERDICT_COLOURS[verdict], zorder=3,
                          label=f"first impact, {verdict.lower()}")
+    for verdict in ("PASS", "FAIL", "NOT ASSESSED"):
+        xs = [s for s, v in zip(highest_speeds_rpm, highest_verdicts) if v == verdict]
+        ys = [f for f, v in zip(highest_forces, highest_verdicts) if v == verdict]
+        if xs:
+            axes.scatter(xs, ys, s=30, marker="o", facecolors="none",
+                         edgecolors=VERDICT_COLOURS[verdict], linewidths=0.9, zorder=3,
+                         label=f"highest peak, {verdict.lower()}")
     for verdict in ("PASS", "FAIL", "NOT ASSESSED"):
         xs = [s for s, v in zip(reimpact_speeds_rpm, reimpact_verdicts) if v == verdict]
         ys = [f for f, v in zip(reimpact_forces, reimpact_verdicts) if v == verdict]

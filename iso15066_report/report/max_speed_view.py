@@ -12,6 +12,7 @@ from .speed_words import (
     PROVISIONAL_WORDS,
     UNSUPPORTED_MARK,
     region_name,
+    rule_words,
     tolerance_words,
 )
 from .view import Row, number
@@ -20,11 +21,11 @@ from .view import Row, number
 def basis_words(analysis: Analysis) -> str:
     """What the maximum permissible speed stands on, in words (title page, appendix)."""
     if analysis.overall.basis == "tolerance_speed":
-        words = (f"{tolerance_words(analysis)} of each region's first-impact peak force "
-                 "reaching the limit its speeds are derived against; per region the lower of "
-                 "the two straight-line models that pass the lack-of-fit test (conservative), "
-                 "never at or above a tested speed where a trial fails; the minimum over the "
-                 "assessed regions")
+        words = (f"{tolerance_words(analysis)} of first impacts and of highest peaks "
+                 "reaching the limit: the lower line of the models passing lack of fit (none if "
+                 "the line with intercept fails), or where the data refute it a tested speed "
+                 "passing the one-sample bound; the minimum over the regions; at the tested "
+                 "contact radius and direction only")
         if analysis.overall.status == "per actuator":
             words += (" of each actuator, one maximum per actuator (its gear ratio, reflected "
                       "inertia and lever arm set its speeds; no fit pools two actuators)")
@@ -36,6 +37,26 @@ def basis_words(analysis: Analysis) -> str:
             words += f". {limiting.name}: {limiting.permissible_speed.note}"
         return words
     return analysis.overall.basis
+
+
+def limiting_rule(analysis: Analysis, overall: OverallResult, actuator: str | None = None) -> str:
+    """Which rule set the maximum: the limiting region's rule in words (empty without one)."""
+    region = next((r for r in analysis.regions if r.key == overall.limiting_region
+                   and (actuator is None or r.actuator == actuator)), None)
+    if region is None:
+        return ""
+    return f"{region.name}: {rule_words(region.permissible_speed, analysis)}"
+
+
+def holds_at_words(analysis: Analysis) -> str:
+    """Where the permissible speed holds: the tested contact radius and direction only."""
+    if len(analysis.actuators) > 1:
+        radius = "each actuator's tested contact radius (its lever arm)"
+    else:
+        radius = (f"the tested contact radius (lever arm "
+                  f"{number(analysis.parameters.actuator.lever_arm, 3, 'm')})")
+    return (f"at {radius} and contact direction only; another radius or direction needs its "
+            "own tests")
 
 
 def not_determined_words(analysis: Analysis, overall: OverallResult | None = None,
@@ -72,7 +93,8 @@ def _speed_rows(analysis: Analysis, overall: OverallResult, actuator: str | None
         rows += [
             (f"{prefix}Motor speed", number(overall.motor_speed_rpm, 0, "rpm")
              + (EXTRAPOLATED_MARK if overall.extrapolated else "")
-             + (PROVISIONAL_WORDS if overall.provisional else "")),
+             + (PROVISIONAL_WORDS if overall.provisional else "")
+             + f" ({limiting_rule(analysis, overall, actuator)})"),
             (f"{prefix}Load (joint) speed", number(overall.load_speed_rpm, 2, "rpm")),
             (f"{prefix}Contact-point speed", number(overall.contact_speed, 3, "m/s")),
         ]

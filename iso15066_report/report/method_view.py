@@ -180,6 +180,10 @@ def method_rows(analysis: Analysis) -> tuple[tuple[str, str, str], ...]:
                      "over the contact area printed beside); the map's peak also against the "
                      "quasi-static limit when the contact lasted beyond 0.5 s (conservative)",
          f"{PACKAGE}: the Table A.2 pressures come from a 1.4 cm x 1.4 cm probe; {PAS}"),
+        ("Speed axis", "the commanded motor speed; the encoder speed over the last 20 ms "
+                       "before contact recorded per trial, more than 3 % apart flagged, more "
+                       "than 10 % not assessed; the permissible speed holds at the tested "
+                       "contact radius and direction only", PACKAGE),
         ("Body location", "the trial's Table A.2 location; without one the region's most "
                           "conservative (lowest pressure limit)", f"{STANDARD} Table A.2; "
                                                                    f"{PACKAGE}"),

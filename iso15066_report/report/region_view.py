@@ -24,6 +24,8 @@ from .speed_words import (
     band_level,
     extrapolated_legend,
     one_sided_level,
+    rule_tag,
+    rule_words,
     speed,
     tolerance_level,
     tolerance_words,
@@ -38,9 +40,25 @@ from .table_cells import (
 )
 
 ADVISED_AGAINST = (
-    "ISO/TS 15066 advises against any transient contact with the skull, forehead and face: "
-    "whatever the numbers below, the application must avoid transient contact with this region."
+    "Transient contact with the skull, forehead and face is not permissible (ISO/TS 15066 "
+    "A.3.2): an operating speed on this contact point is not permissible unless the "
+    "application prevents head contact by design; the numbers below are for information."
 )
+
+
+def speed_axis_note(trials) -> str:
+    """What the fit's speed axis is (issue 22 point 5), and which trials had no encoder."""
+    lower = sum(1 for t in trials if t.contact_speed_rpm is not None
+                and t.contact_speed_rpm < t.speed_rpm)
+    without = sum(1 for t in trials if t.contact_speed_rpm is None)
+    words = ("The fit's speed is the commanded motor speed; the speed measured from the "
+             "encoder over the last 20 ms before contact is recorded per trial (more than 3 % "
+             f"apart flagged, more than 10 % not assessed); {lower} of {len(trials)} trials "
+             "contacted below their commanded speed")
+    if without:
+        words += (f"; {without} trials have no encoder record (device only) and use their "
+                  "commanded speed")
+    return words + ". The permissible speed holds at the tested contact radius and direction only."
 
 
 def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionView:
@@ -59,13 +77,15 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
     for bound in (region.permissible_speed, region.allowed_speed, region.conservative_speed):
         if bound.note and bound.note not in notes:
             notes.append(bound.note)
+    notes.append(speed_axis_note(trials))
     above = [t for t in trials if t.reimpact_above_first]
     if above:
         notes.append(
             f"{len(above)} of {len(trials)} trials have a re-impact above their first impact "
             f"({', '.join(t.trial_id for t in above)}): the controller drives into the body "
-            "again. Re-impacts are checked against the limits but not fitted: the fit takes "
-            "each trial's first impact, the one at the commanded speed.")
+            "again. Every impact is checked against the limits; each trial's first impact and "
+            "its highest peak are fitted as two responses, and the lower of their speeds "
+            "stands.")
 
     limit_rows: tuple[Row, ...] = (
         ("Quasi-static force limit", number(region.quasi_static_force_limit, 0, "N")),
@@ -84,8 +104,12 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
     tested = [t.speed_rpm for t in trials]
     one_sided = one_sided_level(analysis)
     speed_rows: tuple[Row, ...] = (
-        (f"Maximum permissible speed (one-sided tolerance bound, {tolerance_level(analysis)})",
-         speed(region.permissible_speed)),
+        ("Maximum permissible speed",
+         ", ".join(filter(None, (speed(region.permissible_speed),
+                                 rule_words(region.permissible_speed, analysis))))),
+        ("Which response limits it", region.response_reason or MISSING),
+        ("First-impact line (tolerance bound)", speed(region.first_impact_speed)),
+        ("Highest-peak line (tolerance bound)", speed(region.highest_peak_speed)),
         *_unanalysed_rows(region),
         ("Operating speed ([application])",
          number(region.operating_speed_rpm, 0, "rpm") if region.operating_speed_rpm is not None
@@ -131,6 +155,8 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
     other_fit = ((MODEL_NAMES[others[0].model], others[0].band.speed_rpm, others[0].band.mean)
                  if others and others[0].band is not None else None)
     svg = None
+    peak_fit = next((f for f in region.peak_fits if f.model == region.peak_chosen_model), None)
+    peak_band = peak_fit.band if peak_fit is not None else None
     if trials:
         band = chosen.band
         svg = Markup(figures.force_speed_svg(
@@ -140,15 +166,17 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
             speeds_rpm=[t.speed_rpm for t in trials if t.peak_measured],
             peak_forces=[t.fit_force for t in trials if t.peak_measured],
             verdicts=[t.verdict for t in trials if t.peak_measured],
-            reimpact_speeds_rpm=[t.speed_rpm for t in trials for _ in t.impacts[1:]],
-            reimpact_forces=[i.peak_force for t in trials for i in t.impacts[1:]],
-            reimpact_verdicts=[i.verdict for t in trials for i in t.impacts[1:]],
+            highest_speeds_rpm=[t.speed_rpm for t in trials if t.peak_measured],
+            highest_forces=[t.peak_force for t in trials if t.peak_measured],
+            highest_verdicts=[t.verdict for t in trials if t.peak_measured],
+            highest_tolerance_upper=peak_band.tolerance_upper if peak_band else (),
+            highest_grid_rpm=peak_band.speed_rpm if peak_band else (),
             tolerance_upper=band.tolerance_upper if band else (),
             tolerance_speed_rpm=region.permissible_speed.speed_rpm,
             tolerance_label=tolerance_level(analysis),
             permissible_label="permissible" + (PROVISIONAL_WORDS
                                                if region.permissible_speed.provisional else
-                                               " (tolerance bound)"),
+                                               rule_tag(region.permissible_speed)),
             operating_speed_rpm=region.operating_speed_rpm,
             grid_rpm=band.speed_rpm if band else (),
             fit_mean=band.mean if band else (),
@@ -286,7 +314,10 @@ ENERGY_MODEL_NOTE = (
     "Energy model: both speeds are printed; the lower (marked) is set beside the measured "
     "speed, because "
     "inertia shaping (J_d) does not act within a short stiff impact: the twin's chest and skull "
-    "peaks follow J_hat, only the soft abdomen's follow J_d.")
+    "peaks follow J_hat, only the soft abdomen's follow J_d. Where the report calls one number "
+    "\"the energy-model speed\" (summary, regions.csv) it is the J_hat one. The energy model "
+    "of ISO/TS 15066 (Annex A, Eq. 1-3) assumes a free body, not one backed by a rigid "
+    "surface: it lies above a test against a grounded pad.")
 
 
 def _location_rows(trials: tuple[TrialResult, ...] | list[TrialResult]) -> tuple[Row, ...]:

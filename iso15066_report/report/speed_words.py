@@ -105,3 +105,40 @@ def prediction_words(analysis: Analysis) -> str:
 def tolerance_words(analysis: Analysis) -> str:
     """The tolerance bound with its levels and sidedness, as every table labels it."""
     return f"one-sided upper tolerance bound ({tolerance_level(analysis)})"
+
+
+def rule_words(bound: SpeedBound, analysis: Analysis) -> str:
+    """Which rule set a permissible speed, with its numbers (issue 22: never "tolerance bound"
+    alone for a speed that stands on a tested speed).
+
+    >>> from types import SimpleNamespace
+    >>> a = SimpleNamespace(parameters=SimpleNamespace(settings=SimpleNamespace(
+    ...     coverage=0.95, confidence=0.9, alpha=0.1)))
+    >>> rule_words(SpeedBound("bounded", 400.0, basis="capped_at_tested_speed",
+    ...            one_sample_bound=115.21, limit=125.0), a).replace(NBSP, " ")
+    'capped at the tested speed 400 rpm (all trials pass; one-sample tolerance bound 115.2 N <= 125 N)'
+    >>> rule_words(SpeedBound("bounded", 5223.0, basis="tolerance_bound",
+    ...            response="highest_peak"), a).replace(NBSP, " ")
+    'one-sided tolerance bound (95 % of contacts, 90 % confidence) of the highest peaks'
+    """
+    if bound.basis == "capped_at_tested_speed" and bound.speed_rpm is not None:
+        return (f"capped at the tested speed {number(bound.speed_rpm, 0, 'rpm')} (all trials "
+                f"pass; one-sample tolerance bound {number(bound.one_sample_bound, 1, 'N')} "
+                f"<= {number(bound.limit, 0, 'N')})")
+    if bound.basis == "tolerance_bound" and bound.speed_rpm is not None:
+        of = {"first_impact": "first impacts", "highest_peak": "highest peaks"}.get(
+            bound.response, "peaks")
+        return f"one-sided tolerance bound ({tolerance_level(analysis)}) of the {of}"
+    return ""
+
+
+def rule_tag(bound: SpeedBound) -> str:
+    """The rule in a table cell, after the speed: ``" (capped)"``, ``" (tolerance bound)"``.
+
+    >>> rule_tag(SpeedBound("bounded", 400.0, basis="capped_at_tested_speed"))
+    ' (capped at a tested speed)'
+    """
+    if bound.speed_rpm is None:
+        return ""
+    return {"capped_at_tested_speed": " (capped at a tested speed)",
+            "tolerance_bound": " (tolerance bound)"}.get(bound.basis, "")

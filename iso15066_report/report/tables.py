@@ -200,7 +200,8 @@ def _region_row(analysis: Analysis, r: RegionResult) -> list[Any]:
         r.quasi_static_force_limit, r.chosen_model, fit.slope, fit.intercept,
         r.allowed_speed.speed_rpm, r.allowed_speed.status, r.confidence_speed.speed_rpm,
         r.conservative_speed.speed_rpm, r.conservative_speed.status,
-        r.energy_model.motor_speed_rpm, r.energy_model.contact_speed,
+        # the energy-model speed with J_hat (the lower one; the free-body model, issue 22)
+        r.energy_model_reflected.motor_speed_rpm, r.energy_model_reflected.contact_speed,
         r.transient_contact_advised_against,
         r.permissible_speed.speed_rpm, r.permissible_speed.status,
         r.permissible_speed.provisional, r.permissible_speed.note,

@@ -7,9 +7,10 @@ from ..analysis.overall import INPUT_BLOCKERS
 from ..exit_codes import (EXIT_CHARACTERISED, EXIT_FAIL, EXIT_INCOMPLETE, EXIT_INPUT,
                           EXIT_PASS)
 from .assemble import application_rows, judged_limit
-from .max_speed_view import basis_words, max_speed_notes, not_determined_words
+from .max_speed_view import basis_words, limiting_rule, max_speed_notes, not_determined_words
 from .speed_words import (EXTRAPOLATED_MARK, PROVISIONAL_LEGEND, PROVISIONAL_WORDS,
-                          UNSUPPORTED_LEGEND, extrapolated_legend, region_name, speed)
+                          UNSUPPORTED_LEGEND, extrapolated_legend, region_name, rule_tag,
+                          speed)
 from .view import NBSP, number
 
 _HEADER = ("Body region", "Trials", "Max force", "Limit", "Permissible speed", "Fit at limit",
@@ -31,7 +32,7 @@ def summary_table(analysis: Analysis) -> str:
     for r in analysis.regions:
         # a validation has no sweep, so no speeds: say so instead of "insufficient data"
         speeds = (("validation",) * 3 if r.campaign_kind == "validation" else
-                  (speed(r.permissible_speed), speed(r.allowed_speed),
+                  (speed(r.permissible_speed) + rule_tag(r.permissible_speed), speed(r.allowed_speed),
                    speed(r.conservative_speed)))
         rows.append((r.name, str(r.n_trials), number(r.max_peak_force, 1, "N"),
                      number(judged_limit(r), 0, "N"), *speeds, r.verdict))
@@ -71,14 +72,14 @@ def summary_table(analysis: Analysis) -> str:
     for label, maximum, name in maxima:  # one per actuator: motor speeds are not comparable
         head = f"Maximum permissible speed{', ' + label if label else ''}: "
         if maximum.motor_speed_rpm is not None:
-            limiting = region_name(maximum.limiting_region) if maximum.limiting_region else "?"
+            limit_words = limiting_rule(analysis, maximum, name) or "?"
             lines.append(_plain(
                 f"{head}{number(maximum.motor_speed_rpm, 0, 'rpm')}"
                 f"{EXTRAPOLATED_MARK if maximum.extrapolated else ''}"
                 f"{PROVISIONAL_WORDS if maximum.provisional else ''} motor, "
                 f"{number(maximum.load_speed_rpm, 2, 'rpm')} load, "
                 f"{number(maximum.contact_speed, 3, 'm/s')} at the contact point "
-                f"(limited by {limiting})"))
+                f"(limited by {limit_words})"))
         else:  # never blank: why there is no number, the regions named (blockers above)
             lines.append(_plain(f"{head}{not_determined_words(analysis, maximum, name)}"))
     lines += [_plain(note) for note in max_speed_notes(analysis, point=False)]
@@ -108,5 +109,5 @@ def exit_code(analysis: Analysis) -> int:
             or overall.verdict == "NOT ASSESSED"
             or all(r.verdict == "NOT ASSESSED" for r in analysis.regions)):
         return EXIT_INPUT
-    return {"FAIL": EXIT_FAIL, "INCOMPLETE": EXIT_INCOMPLETE,
+    return {"FAIL": EXIT_FAIL, "NOT PERMISSIBLE": EXIT_FAIL, "INCOMPLETE": EXIT_INCOMPLETE,
             "CHARACTERISED": EXIT_CHARACTERISED}.get(overall.verdict, EXIT_PASS)

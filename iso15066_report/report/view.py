@@ -47,7 +47,8 @@ def verdict_class(verdict: str) -> str:
     >>> verdict_class("PASS"), verdict_class("NOT ASSESSED"), verdict_class("INCOMPLETE")
     ('verdict-pass', 'verdict-na', 'verdict-na')
     """
-    return {"PASS": "verdict-pass", "FAIL": "verdict-fail"}.get(verdict.upper(), "verdict-na")
+    return {"PASS": "verdict-pass", "FAIL": "verdict-fail",
+            "NOT PERMISSIBLE": "verdict-fail"}.get(verdict.upper(), "verdict-na")
 
 
 Row = tuple[str, str]

@@ -56,7 +56,7 @@ REGION_KEYS = (
     "upper_arms_and_elbow_joints", "lower_arms_and_wrist_joints", "hands_and_fingers",
     "thighs_and_knees", "lower_legs",
 )
-#: The regions where ISO/TS 15066 advises against transient contact (skull and forehead,
+#: The regions where ISO/TS 15066 does not permit transient contact (skull and forehead,
 #: face): ``transient_contact_advised_against`` is true for them in every limits file.
 HEAD_REGION_KEYS = ("skull_and_forehead", "face")
 _UNITS = {"force_unit": "N", "pressure_unit": "N/cm^2", "spring_constant_unit": "N/mm",
@@ -130,7 +130,7 @@ class BodyRegion:
     human_mass : float
         [kg] effective mass of the human body region m_H (Table A.3).
     transient_contact_advised_against : bool
-        True where the standard advises against transient contact at all (skull, forehead and
+        True where the standard does not permit transient contact at all (skull, forehead and
         face; Table A.2 gives no transient value there): the report says so, and the
         permissible speed is judged against the quasi-static limit by default.
     areas : tuple of BodyArea
@@ -293,7 +293,7 @@ def limits_from_dict(data: dict[str, Any], *, file: str, sha256: str) -> LimitsT
         if key in HEAD_REGION_KEYS and not advised:
             raise LimitsFileError(
                 f"{path}: {where}: 'transient_contact_advised_against' must be true for "
-                f"{key!r} (ISO/TS 15066:2016 advises against transient contact with skull, "
+                f"{key!r} (ISO/TS 15066:2016 does not permit transient contact with skull, "
                 "forehead and face, and Table A.2 gives no transient value there); to judge "
                 "this region at the transient limit deliberately, set campaign.toml [analysis] "
                 "head_transient_limit = \"transient\" (the report then says so)")

@@ -100,6 +100,10 @@ def register(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None
                         "campaign.toml [application.regions.REGION] (the verdict is about it)")
     p.add_argument("--application", default=None, metavar="TEXT",
                    help="description of the application, campaign.toml [application]")
+    p.add_argument("--head-contact-prevented", default=None, metavar="TEXT",
+                   help="how the application prevents transient head contact by design, "
+                        "campaign.toml [application] head_contact_prevented_by_design (without "
+                        "it an operating speed on skull, forehead or face is not permissible)")
     p.add_argument("--online-observer", nargs="+", choices=("simple", "hosm"), default=["hosm"],
                    dest="online_observers", metavar="NAME",
                    help="observer feeding the controller, cycled over the regions "
@@ -153,6 +157,8 @@ def simulate_command(args: argparse.Namespace) -> str:
         parts += ["--operating-speed", *(f"{r}:{number(v)}" for r, v in args.operating_speeds)]
     if getattr(args, "application", None):
         parts += ["--application", args.application]
+    if getattr(args, "head_contact_prevented", None):
+        parts += ["--head-contact-prevented", args.head_contact_prevented]
     parts += ["--online-observer", *args.online_observers, "--format", args.fmt,
               "--seed", str(args.seed)]
     if getattr(args, "start_angle", None) is not None:
@@ -239,7 +245,8 @@ def simulate_plan(args: argparse.Namespace) -> "object":
             if len(regions) != len(args.operating_speeds or ()):
                 raise ValueError("--operating-speed gives a region twice")
             plan = dataclasses.replace(plan, application=ApplicationSection(
-                description=args.application or "", regions=regions))
+                description=args.application or "", regions=regions,
+                head_contact_prevented_by_design=getattr(args, "head_contact_prevented", None)))
         name = getattr(args, "actuator_name", None)
         if name is not None:
             import dataclasses

@@ -1,1 +1,1 @@
-pages: 36
+pages: 39

@@ -18,7 +18,7 @@ inputs:
   abdomen_07500rpm_r2.pressure.csv: d8c069f1ef77cb3d8811e74b10e6dd1ee1c883a9f62a8b9a9973df589178c324
   abdomen_07500rpm_r3.mcap: 162fc9e510b09868f09e756901d990a324ce7ac07f8b543803abdc9ec1a2a59c
   abdomen_07500rpm_r3.pressure.csv: 55c1c9bdc88d00da0090c7c6cdbd7482fec73d2a6009db81f69a08238ee07120
-  campaign.toml: ec7bfab4798ba3150cd3278546fce0fd17842e333f28fc3afe1cedefd8ffcc72
+  campaign.toml: d26514bac4b19f747d41f7ec7617b37bac31777634dc60e51cf2cdb291ac16f5
   chest_02450rpm_r1.mcap: 95d5bc1157e2e6e28d99cb667af59bfe4073b98047761482690b4753ff95146a
   chest_02450rpm_r1.pressure.csv: a27b766167ef1363f9102db693c47168a0303edb3b8dd51f2ebcc106f54cd9ed
   chest_02450rpm_r2.mcap: 46c7b986538764b049620d74022e3e1cfaea614f9632d03a8b814d478c18c2f4
@@ -74,7 +74,7 @@ inputs:
   skull_and_forehead_00500rpm_r3.mcap: 0e80dc4551303b3ab7c0a170856c42b2798db6419e2858cddab47958d2b583e2
   skull_and_forehead_00500rpm_r3.pressure.csv: b001cc690ce9efe3526140219a123d1d174c6cbb0e3db450b1e910f760864cf9
 overall:
-  limiting_region: skull_and_forehead
+  limiting_region: chest
   regions_not_assessed:
   - face
   - neck
@@ -126,7 +126,7 @@ regions:
     - true
     n_trials: 9
     permissible: bounded
-    verdict: PASS
+    verdict: CHARACTERISED
 rejected: []
 trials:
   abdomen_04000rpm_r1: PASS 2 impact(s)

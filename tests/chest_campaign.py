@@ -1,10 +1,21 @@
-"""The sample's nine skull trials as a campaign of their own (issue 27's red-team cases).
+"""The sample's nine chest trials as a campaign of their own (issue 27's red-team cases).
 
-The skull of sample_logs is the campaign's limiting region: 300, 400 and 500 rpm, three
-repetitions each; every trial passes at 300 and 400 rpm, two of the three fail at 500 rpm on
-their re-impact (126.3 and 125.9 N + U = 5 N > 130 N), so the fit's 645 rpm is capped at
-400 rpm. With only the skull's operating speed (400 rpm) in ``[application]`` the campaign
-PASSes at 400 rpm: each mutation of a test is then the only reason it does not.
+Issue 27's cases were first built on the sample's skull (PASS at 400 rpm); issue 22 point 4
+makes a head contact point with an operating speed not permissible (the sample's skull is for
+information only), so they stand on the chest, a region a cobot may touch:
+
+2450, 3500 and 4550 rpm, three repetitions each. Every 2450 rpm trial passes (first impacts
+192.3-197.2 N, re-impacts 209.8-215.6 N, their highest peaks); at 3500 rpm two of the three
+fail on their first impact (277.5 and 276.2 N + U = 5 N > 280 N), at 4550 rpm all three. The
+first-impact line gives 3408 rpm; the highest-peak line fails lack of fit (the 2450 rpm
+re-impacts lie above it), so the speed stands on tested speeds: capped at 2450 rpm (all trials
+pass; one-sample tolerance bound 228.2 N <= 275 N). With only the chest's operating speed
+(2450 rpm) in ``[application]`` the campaign PASSes at 2450 rpm: each mutation of a test is then
+the only reason it does not.
+
+:func:`region_campaign` makes the same from another region of the sample (the abdomen: 4000,
+5700, 7500 rpm, PASS at 4000 rpm on the first-impact line's 5223 rpm), for a case the chest's
+recordings cannot show.
 """
 
 from __future__ import annotations
@@ -21,10 +32,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))  # collected with --imp
 from campaign_subset import subset_campaign  # noqa: E402
 
 SAMPLE = Path(__file__).resolve().parents[1] / "sample_logs"
-SPEEDS = (300, 400, 500)
-STEMS = [f"skull_and_forehead_{v:05d}rpm_r{r}" for v in SPEEDS for r in (1, 2, 3)]
-#: The two trials that fail (re-impact 126.3 N and 125.9 N, guarded limit 125 N).
-FAILING = ("skull_and_forehead_00500rpm_r2", "skull_and_forehead_00500rpm_r3")
+SPEEDS = (2450, 3500, 4550)
+STEMS = [f"chest_{v:05d}rpm_r{r}" for v in SPEEDS for r in (1, 2, 3)]
+#: The two 3500 rpm trials that fail (first impact 277.5 N and 276.2 N, guarded limit 275 N).
+FAILING = ("chest_03500rpm_r1", "chest_03500rpm_r3")
+#: The sample's tested speeds [rpm] of each region and its operating speed (the lowest).
+SAMPLE_SPEEDS = {"chest": SPEEDS, "abdomen": (4000, 5700, 7500), "pelvis": (3850, 5500, 7200)}
 
 
 def edit_config(folder: Path, change: Callable[[dict[str, Any]], None]) -> None:
@@ -35,16 +48,24 @@ def edit_config(folder: Path, change: Callable[[dict[str, Any]], None]) -> None:
     path.write_text(tomli_w.dumps(config), encoding="utf-8")
 
 
-def skull_campaign(folder: Path, stems: list[str] | None = None) -> Path:
-    """``folder`` with the skull trials ``stems`` (default all nine) and a campaign.toml whose
-    application names the skull alone (operating speed 400 rpm)."""
-    subset_campaign(SAMPLE, folder, STEMS if stems is None else stems)
+def region_campaign(folder: Path, region: str, stems: list[str] | None = None) -> Path:
+    """``folder`` with the sample's trials of ``region`` (``stems``, default all nine) and a
+    campaign.toml whose application names that region alone, at its lowest tested speed."""
+    speeds = SAMPLE_SPEEDS[region]
+    every = [f"{region}_{v:05d}rpm_r{r}" for v in speeds for r in (1, 2, 3)]
+    subset_campaign(SAMPLE, folder, every if stems is None else stems)
 
-    def only_skull(config: dict[str, Any]) -> None:
-        config["application"]["regions"] = {"skull_and_forehead": {"operating_speed_rpm": 400.0}}
+    def only_region(config: dict[str, Any]) -> None:
+        config["application"]["regions"] = {region: {"operating_speed_rpm": float(speeds[0])}}
 
-    edit_config(folder, only_skull)
+    edit_config(folder, only_region)
     return folder
+
+
+def chest_campaign(folder: Path, stems: list[str] | None = None) -> Path:
+    """``folder`` with the chest trials ``stems`` (default all nine) and a campaign.toml whose
+    application names the chest alone (operating speed 2450 rpm)."""
+    return region_campaign(folder, "chest", stems)
 
 
 def drop_rows(folder: Path, stems: tuple[str, ...]) -> None:
