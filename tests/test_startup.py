@@ -48,12 +48,13 @@ def test_html_analysis_imports_neither_weasyprint_nor_statsmodels_api(tmp_path):
 
 
 def test_html_analysis_of_a_short_mcap_trial_loads_no_pandas_statsmodels_or_weasyprint(tmp_path):
-    # One MCAP trial of the sample (2,291 control samples): the observers run numba-compiled
+    # One MCAP trial of the sample (the chest at 2450 rpm: a head trial alone would be for
+    # information, NOT ASSESSED, exit 2, issue 22 point 4): the observers run numba-compiled
     # and the clock alignment filters with scipy.signal (the libraries themselves, issue 24),
     # but a region with one speed is not fitted (no statsmodels), no CSV is read (no pandas)
     # and the HTML needs no PDF engine (no WeasyPrint).
     folder = subset_campaign(REPO / "sample_logs", tmp_path / "campaign",
-                             ["skull_and_forehead_00400rpm_r1"])
+                             ["chest_02450rpm_r1"])
     heavy = ("scipy.signal", "numba", "pandas", "statsmodels", "weasyprint")
     code = (
         "import sys, json\n"
