@@ -40,8 +40,9 @@ def _cli_without(modules: tuple[str, ...], args: list[str], cwd: Path
 
 @pytest.fixture(scope="module")
 def one_trial(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    # the chest: a head trial alone is for information, NOT ASSESSED, exit 2 (issue 22 point 4)
     return subset_campaign(REPO / "sample_logs", tmp_path_factory.mktemp("one") / "campaign",
-                           ["skull_and_forehead_00400rpm_r1"])
+                           ["chest_02450rpm_r1"])
 
 
 def test_html_analysis_runs_without_the_pdf_and_fleet_extras(one_trial: Path,
@@ -52,7 +53,7 @@ def test_html_analysis_runs_without_the_pdf_and_fleet_extras(one_trial: Path,
     assert done.stdout.splitlines()[-1] == "loaded: []"
     assert (tmp_path / "out" / "report.html").read_text().rstrip().endswith("</html>")
     metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
-    assert [t["trial_id"] for t in metrics["trials"]] == ["skull_and_forehead_00400rpm_r1"]
+    assert [t["trial_id"] for t in metrics["trials"]] == ["chest_02450rpm_r1"]
     assert not (tmp_path / "out" / "report.pdf").exists()
 
 
