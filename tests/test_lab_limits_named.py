@@ -136,3 +136,31 @@ def test_the_cli_refuses_the_misnamed_table_before_the_analysis(tmp_path, capsys
     assert code == 2
     assert "must equal it" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+#: Table A.2 location 3 (masticatory muscle, the face's only one) at 65 N.
+FACE = 'name = "Masticatory muscle"\nquasi_static_force_N = 65'
+
+
+def test_regions_not_assessed_print_the_limit_of_the_table_used(tmp_path):
+    # Issue 22 point 6: the summary's rows of the regions not assessed came from the package's
+    # table loaded at import, with the transient value: the Face row read 130 N. Now: the
+    # limit the region would be judged against, from the table the analysis used: the face
+    # (head) on its quasi-static 65 N, 50 N under a lab's stricter table; the neck's 300 N
+    # (2 x 150 N) stays.
+    from iso15066_report.analysis.pipeline import analyze
+    from iso15066_report.report.assemble import build_view
+
+    folder = chest_campaign(tmp_path / "c")
+    base = analyze(folder)
+    assert dict(base.overall.not_assessed_limits)["face"] == 65.0
+    lab = _table(tmp_path, (FACE, FACE.replace("65", "50")),
+                 ('name = "ISO/TS 15066:2016"', 'name = "Lab rule 8"'))
+    analysis = analyze(folder, limits=lab)
+    assert "face" in analysis.overall.regions_not_assessed
+    limits = dict(analysis.overall.not_assessed_limits)
+    assert (limits["face"], limits["neck"]) == (50.0, 300.0)
+    rows = {r.region: r for r in build_view(analysis).summary}
+    assert rows["Face"].limit.replace("\u00a0", " ") == "50 N"
+    assert rows["Face"].verdict == "NOT ASSESSED"
+    assert rows["Neck"].limit.replace("\u00a0", " ") == "300 N"

@@ -21,8 +21,6 @@ SPEEDS = (2000.0, 4000.0, 6000.0)
 FORCES = [(s, 0.03 * s + d, r + 1) for s in SPEEDS for r, d in enumerate((-1.0, 0.0, 1.0))]
 
 
-@pytest.mark.skip(reason="issue 22 point 5: fitting on the lower speed is not switched on yet "
-                         "(TrialResult.fit_speed_rpm exists; compliance fits commanded speed)")
 def test_a_five_percent_slow_encoder_lowers_the_permissible_speed_by_five_percent() -> None:
     # The same forces, once with the encoder at the commanded speed, once 5 % slow: the fit's
     # x is the lower speed, so the line is 1/0.95 steeper. OLS and the tolerance bound scale
@@ -86,3 +84,84 @@ def test_a_not_assessed_confirmation_trial_blocks_pass() -> None:
     region = assess(rows, operating=4000.0)
     assert region.verdict == "CHARACTERISED"
     assert "not assessed" in region.verdict_reason and rows[k].trial_id in region.verdict_reason
+
+
+def test_lack_of_fit_groups_repetitions_by_tested_speed_when_x_is_the_driven_speed() -> None:
+    # Driven speeds differ a little between repetitions (an encoder 1-3 % slow), so no x is
+    # repeated: without groups there is no pure error and the test cannot run, which would keep
+    # every line. Grouped by the tested (commanded) speed, pure error is the residuals' scatter
+    # within a group and lack of fit the groups' mean residuals; recomputed here from a
+    # statsmodels OLS on the driven speeds.
+    import statsmodels.api as sm
+    from scipy import stats
+
+    from iso15066_report.analysis.fit_diagnostics import lack_of_fit
+
+    commanded = np.repeat([2000.0, 4000.0, 6000.0], 3)
+    driven = commanded * np.tile([0.99, 0.98, 0.97], 3)
+    force = 0.03 * driven + np.array([-1.0, 0.5, 0.5, 1.5, 1.0, 2.0, -0.5, 0.0, -1.5])
+    exog = sm.add_constant(driven)
+    fit = sm.OLS(force, exog).fit()
+    fitted = fit.fittedvalues
+    assert lack_of_fit(driven, force, fitted, n_params=2, alpha=0.1).passed is None
+    lof = lack_of_fit(driven, force, fitted, n_params=2, alpha=0.1, groups=commanded)
+    residual = force - fitted
+    means = {c: residual[commanded == c].mean() for c in (2000.0, 4000.0, 6000.0)}
+    ss_pe = sum((residual[i] - means[c]) ** 2 for i, c in enumerate(commanded))
+    ss_lof = sum(3 * m ** 2 for m in means.values())
+    assert ss_pe + ss_lof == pytest.approx(fit.ssr, rel=1e-12)
+    f = (ss_lof / 1) / (ss_pe / 6)
+    assert lof.statistic == pytest.approx(f, rel=1e-9)
+    assert lof.p_value == pytest.approx(stats.f.sf(f, 1, 6), rel=1e-9)
+    # With x equal within each group it is the classical test, whatever the groups say.
+    classical = lack_of_fit(commanded, force, sm.OLS(force, sm.add_constant(commanded)).fit()
+                            .fittedvalues, n_params=2, alpha=0.1)
+    grouped = lack_of_fit(commanded, force, sm.OLS(force, sm.add_constant(commanded)).fit()
+                          .fittedvalues, n_params=2, alpha=0.1, groups=commanded)
+    assert grouped.statistic == pytest.approx(classical.statistic, rel=1e-12)
+
+
+def _cap_rows(scale: float, driven: float | tuple[float, float, float] = 1.0):
+    """test_speed_rules22's cap campaign (300 / 400 / 500 rpm, guarded 125 N, the highest-peak
+    line not straight, 500 rpm failing) with commanded speeds x ``scale`` and the encoder at
+    ``driven`` x the true speed (one factor per repetition, or one for all)."""
+    factors = driven if isinstance(driven, tuple) else (driven,) * 3
+    peaks = {300.0: (80.0, 81.0, 82.0), 400.0: (110.0, 111.0, 112.0),
+             500.0: (150.0, 152.0, 151.0)}
+    return [row(scale * s, 0.1 * s + d, p, r + 1, limit=130.0, uncertainty=5.0,
+                contact_speed=factors[r] * s)
+            for s, ps in peaks.items() for r, (p, d) in enumerate(zip(ps, (-1.0, 0.0, 1.0)))]
+
+
+def test_a_cap_stands_at_the_speed_really_driven_and_relabelled_speeds_do_not_raise_it() -> None:
+    # The encoder at the commanded speed: capped at the tested 400 rpm (111 + 5.311 * 1 N).
+    base = assess(_cap_rows(1.0), speed_limit=125.0).permissible_speed
+    assert (base.speed_rpm, base.basis, base.tested_speed_rpm) == (
+        400.0, "capped_at_tested_speed", 400.0)
+    # The encoder 2 / 3 / 1 % slow at every speed: the cap is the lowest speed driven at the
+    # tested 400 rpm, 388 rpm, and says both.
+    slow = assess(_cap_rows(1.0, (0.98, 0.97, 0.99)), speed_limit=125.0).permissible_speed
+    assert slow.speed_rpm == pytest.approx(388.0, rel=1e-12) and slow.tested_speed_rpm == 400.0
+    assert "capped at the tested speed 400 rpm, driven at 388 rpm" in slow.note
+    # Issue 27 point 9: the same trials with their commanded speeds relabelled x 1.07 (the
+    # encoder still measuring the true speed): the cap stays at the speed really driven.
+    relabelled = assess(_cap_rows(1.07), speed_limit=125.0).permissible_speed
+    assert relabelled.tested_speed_rpm == pytest.approx(428.0)
+    assert relabelled.speed_rpm == pytest.approx(base.speed_rpm, rel=1e-12)
+    flags = speed_axis_flags(_cap_rows(1.07))
+    assert len(flags) == 9 and all("-6.5 %" in f for f in flags)
+
+
+def test_relabelled_speeds_do_not_raise_a_line_and_ten_percent_blocks_the_pass() -> None:
+    # The abdomen line of FORCES with commanded speeds x 1.07 and the encoder at the true
+    # speed: fitted on the driven speeds, the permissible speed is the unrelabelled one.
+    true = assess([row(s, f, f, r, contact_speed=s) for s, f, r in FORCES])
+    relabelled = assess([row(1.07 * s, f, f, r, contact_speed=s) for s, f, r in FORCES])
+    assert relabelled.permissible_speed.speed_rpm == pytest.approx(
+        true.permissible_speed.speed_rpm, rel=1e-9)
+    # The operating speed is compared as it was driven: 4000 rpm commanded, driven 3800 rpm
+    # (5 % slow), against the driven axis's speed.
+    slow = assess([row(s, f, f, r, contact_speed=0.95 * s) for s, f, r in FORCES],
+                  operating=4000.0)
+    assert slow.verdict == "PASS" and "driven at 3800 rpm at contact" in slow.verdict_reason
+    # (Over 10 % apart the trial is not assessed, speed_mismatch: test_never_silent_pass.)

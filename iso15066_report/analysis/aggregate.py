@@ -268,6 +268,11 @@ def assemble(
         per_actuator = [dataclasses.replace(a, overall=provisional.label_maximum(
             a.overall, [r for r in regions if r.actuator == a.name], overall.verdict))
             for a in per_actuator]
+    # the regions not assessed with the limits of the table used (issue 22 point 6: the lab's
+    # with --limits, not the package's)
+    overall = dataclasses.replace(overall, not_assessed_limits=tuple(
+        (key, speed_force_limit(table.region(key), settings.head_transient_limit)[0])
+        for key in overall.regions_not_assessed))
     if actuators:  # the campaign's parameters: the first named actuator's (name order)
         actuator = groups[0][1]
     return Analysis(

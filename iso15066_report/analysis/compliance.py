@@ -97,10 +97,12 @@ def region_assessment(
     fit_limit = region.transient_force_limit if speed_limit is None else speed_limit
     assessed = [t for t in trials if t.verdict != NOT_ASSESSED]
     measured = [t for t in trials if t.peak_measured]  # the fit's data
-    # x: the commanded speed (the measured contact speed is recorded and flagged beyond 3 %;
-    # fitting on the lower of the two, issue 22 point 5, is not switched on yet)
-    speeds = [t.speed_rpm for t in measured]
-    levels = dict(limit=fit_limit, alpha=alpha, coverage=coverage, confidence=confidence)
+    # x: per trial the lower of the commanded and the measured contact speed (issue 22 point
+    # 5: where the encoder ran slower, the force belongs to the lower speed, which steepens the
+    # line); the commanded speed for a trial without an encoder (device-only)
+    speeds = [t.fit_speed_rpm for t in measured]
+    levels = dict(limit=fit_limit, alpha=alpha, coverage=coverage, confidence=confidence,
+                  groups=[t.speed_rpm for t in measured])  # repetitions: the tested speeds
     fits: tuple[ForceSpeedFit, ForceSpeedFit] = fit_both(
         speeds, [t.fit_force for t in measured], **levels)
     peak_fits = fit_both(speeds, [t.peak_force for t in measured], **levels)

@@ -35,7 +35,7 @@ DIAGNOSTIC_LEVEL = 0.05
 
 def lack_of_fit(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[float] | np.ndarray,
                 fitted: Sequence[float] | np.ndarray, *, n_params: int,
-                alpha: float) -> LackOfFit:
+                alpha: float, groups: Sequence[float] | np.ndarray | None = None) -> LackOfFit:
     """Lack-of-fit F test of a fitted line against the speed means (module docstring).
 
     Parameters
@@ -48,6 +48,12 @@ def lack_of_fit(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[fl
         p: 2 with an intercept, 1 through the origin.
     alpha : float
         The test fails (``passed`` False) when its p-value is below ``alpha``.
+    groups : array_like, optional
+        The repetitions' groups: the tested (commanded) speed of each trial when the fit's x is
+        the speed really driven, which differs a little from one repetition to the next
+        (issue 22 point 5); default the x values themselves. Pure error is then the scatter
+        of the residuals within a group, lack of fit the groups' mean residuals
+        (SS_pe + SS_lof = SSR; with x equal within a group it is the classical test).
 
     Not tested (``passed`` None, ``note`` says why) without a repeated speed (no pure error),
     with no more distinct speeds than parameters (no lack-of-fit degrees of freedom), or when
@@ -58,10 +64,13 @@ def lack_of_fit(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[fl
     x = np.asarray(speed_rpm, dtype=np.float64)
     y = np.asarray(peak_force, dtype=np.float64)
     residual = y - np.asarray(fitted, dtype=np.float64)
-    levels, group = np.unique(x, return_inverse=True)
+    levels, group = np.unique(x if groups is None else np.asarray(groups, dtype=np.float64),
+                              return_inverse=True)
     n, m = int(x.size), int(levels.size)
-    means = np.bincount(group, weights=y) / np.bincount(group)
-    ss_pe = float(np.sum((y - means[group]) ** 2))
+    # within a group: the residuals' scatter about their mean (y's about its mean when the
+    # group's x are equal, since the line is then constant over it)
+    mean_residual = np.bincount(group, weights=residual) / np.bincount(group)
+    ss_pe = float(np.sum((residual - mean_residual[group]) ** 2))
     ssr = float(residual @ residual)
     df_lof, df_pe = m - n_params, n - m
     if df_pe <= 0:

@@ -27,6 +27,7 @@ from __future__ import annotations
 from typing import Sequence
 
 from ..record import FAIL, NOT_ASSESSED, PASS, RegionVerdict, SpeedBound, TrialResult, Verdict
+from .tested_cap import axis_speed
 
 #: Blocker kind: an operating speed is given, but no assessed trial at or below it confirms it.
 OPERATING_SPEED_NOT_CONFIRMED = "operating_speed_not_confirmed"
@@ -106,6 +107,13 @@ def operating_verdict(
     above = tuple(t.trial_id for t in trials if t.speed_rpm > v_op + tolerance)
     marked = (f"; {len(above)} trials above it are characterisation, not failing the verdict"
               if above else "")
+    # The permissible speed is on the fit's axis, the speed really driven (the lower of the
+    # commanded and the measured contact speed, issue 22 point 5): v_op is compared on it too,
+    # scaled as its confirmation trials were driven (their setting is the application's).
+    driven = min((axis_speed(t) / t.speed_rpm for t in at_speed if t.speed_rpm), default=1.0)
+    v_axis = v_op * min(driven, 1.0)
+    as_driven = (f" (driven at {_rpm(v_axis)} at contact, as its trials were)"
+                 if round(v_axis) < round(v_op) else "")
     failing = [t for t in confirming if t.verdict == FAIL]
     if failing:
         worst = min(failing, key=lambda t: t.margin)
@@ -120,12 +128,12 @@ def operating_verdict(
     missing_rpm = {speed for _, speed in (*unanalysed, *unassessed)}
     unsettled = any(speed in missing_rpm and speed <= v_op
                     for speed, _ in established.rejected_caps)
-    if established.speed_rpm is not None and v_op > established.speed_rpm and not unsettled:
+    if established.speed_rpm is not None and v_axis > established.speed_rpm and not unsettled:
         given = (" the analysed trials give" if unanalysed else
                  " the assessed trials give" if unassessed else "")
-        return FAIL, (f"the operating speed {_rpm(v_op)} is above the maximum permissible "
-                      f"speed{given} {_rpm(established.speed_rpm)}{marked}"), above
-    if pending and (permissible.speed_rpm is None or v_op > permissible.speed_rpm):
+        return FAIL, (f"the operating speed {_rpm(v_op)}{as_driven} is above the maximum "
+                      f"permissible speed{given} {_rpm(established.speed_rpm)}{marked}"), above
+    if pending and (permissible.speed_rpm is None or v_axis > permissible.speed_rpm):
         capped = (f"the region is provisionally {up_to}, below the operating speed"
                   if permissible.speed_rpm is not None else
                   "no permissible speed is given for now")
@@ -151,8 +159,8 @@ def operating_verdict(
         lower = (f" (the {len(confirming)} trials below it do not confirm it)"
                  if confirming else "")
         return CHARACTERISED_REGION, (
-            f"the operating speed {_rpm(v_op)} is at or below the maximum permissible speed "
-            f"{_rpm(permissible.speed_rpm)}, but no assessed trial at the operating speed "
+            f"the operating speed {_rpm(v_op)}{as_driven} is at or below the maximum permissible "
+            f"speed {_rpm(permissible.speed_rpm)}, but no assessed trial at the operating speed "
             f"confirms it{lower}: test at the operating speed{marked}"), above
     unmade = [t for t in at_speed if t.verdict != PASS]
     if unmade:
@@ -171,6 +179,6 @@ def operating_verdict(
             f"{_rpm(permissible.speed_rpm)}, but above the highest assessed tested speed "
             f"{_rpm(tested)}: the fit is extrapolated there and no trial confirms it; test at "
             f"or above the operating speed{marked}"), above
-    return PASS, (f"the operating speed {_rpm(v_op)} is at or below the maximum permissible "
-                  f"speed {_rpm(permissible.speed_rpm)} and all {len(passed)} trials at it pass"
-                  f"{marked}"), above
+    return PASS, (f"the operating speed {_rpm(v_op)}{as_driven} is at or below the maximum "
+                  f"permissible speed {_rpm(permissible.speed_rpm)} and all {len(passed)} "
+                  f"trials at it pass{marked}"), above

@@ -315,7 +315,8 @@ def fit_force_speed(
 
 
 def _fit_bounds(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[float] | np.ndarray,
-                model: ModelName, limit: float, alpha: float, coverage: float, confidence: float
+                model: ModelName, limit: float, alpha: float, coverage: float, confidence: float,
+                groups: Sequence[float] | np.ndarray | None = None
                 ) -> ForceSpeedFit | tuple[tuple[SpeedBound, ...], Callable[[np.ndarray | None],
                                                                        ForceSpeedFit]]:
     """The fit and its four speeds at ``limit``; the insufficient fit, or (the speeds, a
@@ -330,7 +331,8 @@ def _fit_bounds(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[fl
         raise ValueError(f"alpha must be in (0, 1), got {alpha}")
     check_levels(coverage, confidence)
     n = int(x.size)
-    distinct = int(np.unique(x).size)
+    # distinct tested speeds (the groups' when x is the speed really driven)
+    distinct = int(np.unique(x if groups is None else np.asarray(groups, dtype=np.float64)).size)
     if distinct < MIN_DISTINCT_SPEEDS:
         return _insufficient(model, n, distinct, alpha, coverage, confidence)
     # Imported here, not at the top: a campaign too small to fit never loads them (start-up).
@@ -401,7 +403,8 @@ def _fit_bounds(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[fl
             diagnostics=residual_diagnostics(x, np.asarray(result.resid, dtype=np.float64)),
             band=band, allowed_speed=allowed, confidence_speed=confidence_bound,
             conservative_speed=conservative,
-            lack_of_fit=lack_of_fit(x, y, fitted, n_params=exog.shape[1], alpha=alpha),
+            lack_of_fit=lack_of_fit(x, y, fitted, n_params=exog.shape[1], alpha=alpha,
+                                    groups=groups),
             coverage=float(coverage), confidence=float(confidence),
             design_inverse=tuple(tuple(float(v) for v in row) for row in inverse),
             tolerance_speed=tolerance_speed,
@@ -418,10 +421,15 @@ def fit_both(
     alpha: float = 0.1,
     coverage: float = DEFAULT_COVERAGE,
     confidence: float = DEFAULT_CONFIDENCE,
+    groups: Sequence[float] | np.ndarray | None = None,
 ) -> tuple[ForceSpeedFit, ForceSpeedFit]:
-    """The intercept and through-origin fits on one common speed grid (for one plot)."""
+    """The intercept and through-origin fits on one common speed grid (for one plot).
+
+    ``groups``: each trial's tested (commanded) speed when ``speed_rpm`` is the speed really
+    driven (the repetitions and distinct speeds of the lack-of-fit test,
+    :func:`~.fit_diagnostics.lack_of_fit`); default ``speed_rpm``."""
     x = np.asarray(speed_rpm, dtype=np.float64)
-    first = [_fit_bounds(x, peak_force, m, limit, alpha, coverage, confidence)  # type: ignore[arg-type]
+    first = [_fit_bounds(x, peak_force, m, limit, alpha, coverage, confidence, groups)  # type: ignore[arg-type]
              for m in ("intercept", "origin")]
     if any(isinstance(f, ForceSpeedFit) for f in first):  # not both fitted: each on its own grid
         return tuple(f if isinstance(f, ForceSpeedFit) else f[1](None)  # type: ignore[return-value]

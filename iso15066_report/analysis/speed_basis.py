@@ -16,7 +16,7 @@ from typing import Sequence
 
 from ..record import (FAIL, NOT_DETERMINED_BASIS, PASS, ForceSpeedFit, ModelName, SpeedBound,
                       TrialResult)
-from .tested_cap import cap_words, rejected_words, cap_at_tested_speed
+from .tested_cap import axis_speed, cap_words, rejected_words, cap_at_tested_speed
 from .tolerance import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 
 #: The models in words, as the reasons print them.
@@ -259,7 +259,13 @@ def refuting_failure_speed(permissible: SpeedBound,
     True
     """
     lowest = lowest_failing_speed(trials)
-    if lowest is None or permissible.speed_rpm is None or permissible.speed_rpm < lowest:
+    if lowest is None or permissible.speed_rpm is None:
+        return None
+    # compared on the fit's axis: a failing trial driven below its commanded speed refutes a
+    # line speed between the two (issue 22 point 5)
+    driven = min([lowest, *(axis_speed(t) for t in trials
+                            if t.verdict == FAIL and t.speed_rpm == lowest)])
+    if permissible.speed_rpm < driven:
         return None
     return lowest
 

@@ -45,6 +45,13 @@ def by_tested_speed(trials: Sequence[TrialResult]) -> dict[float, list[TrialResu
     return out
 
 
+def axis_speed(trial: TrialResult) -> float:
+    """[rpm] the trial's speed on the fit's axis: the lower of its commanded and measured
+    contact speed (:attr:`~iso15066_report.record.TrialResult.fit_speed_rpm`; rows without one,
+    such as hand-made ones, use the commanded speed)."""
+    return float(getattr(trial, "fit_speed_rpm", trial.speed_rpm))
+
+
 def speed_bound_at(rows: Sequence[TrialResult], coverage: float = DEFAULT_COVERAGE,
                    confidence: float = DEFAULT_CONFIDENCE) -> float | None:
     """[N] the one-sample tolerance bound of the highest peaks of ``rows`` (one tested
@@ -57,28 +64,36 @@ def speed_bound_at(rows: Sequence[TrialResult], coverage: float = DEFAULT_COVERA
 def cap_at_tested_speed(ceiling_rpm: float, trials: Sequence[TrialResult], limit: float,
                      coverage: float = DEFAULT_COVERAGE, confidence: float = DEFAULT_CONFIDENCE,
                      *, inclusive: bool = False, reason: CapReason = "") -> SpeedBound:
-    """The highest tested speed below ``ceiling_rpm`` [rpm] (at or below with ``inclusive``)
-    where every one of ``trials`` (the assessed ones) passes and the one-sample tolerance
-    bound of their highest peaks is at or under ``limit`` [N]; "not determined" when none.
+    """The highest tested speed below ``ceiling_rpm`` [rpm] where every one of ``trials`` (the
+    assessed ones) passes and the one-sample tolerance bound of their highest peaks is at or
+    under ``limit`` [N]; "not determined" when none.
 
-    ``basis`` is ``"capped_at_tested_speed"`` (``"not_determined"`` without one),
-    ``one_sample_bound`` and ``limit`` the numbers; ``rejected_caps`` the higher tested
-    speeds where every trial passes but the bound exceeds the limit. ``note`` is left empty:
-    the caller says why the speed is capped.
+    Without ``inclusive``, ``ceiling_rpm`` is a tested (commanded) speed and the cap lies at a
+    tested speed strictly below it; with ``inclusive`` it is a line's speed on the fit's axis,
+    and a tested speed qualifies when the speed it was driven at is at or below it.
+
+    The cap's ``speed_rpm`` is the speed really driven there: the lowest of the commanded speed
+    and its trials' measured contact speeds (:func:`axis_speed`; issue 22 point 5: a speed
+    relabelled upwards cannot raise it past what the encoder measured); ``tested_speed_rpm``
+    the commanded one. ``basis`` is ``"capped_at_tested_speed"`` (``"not_determined"``
+    without one), ``one_sample_bound`` and ``limit`` the numbers; ``rejected_caps`` the higher
+    tested speeds where every trial passes but the bound exceeds the limit. ``note`` is left
+    empty: the caller says why the speed is capped.
     """
     groups = by_tested_speed(trials)
     rejected: list[tuple[float, float | None]] = []
     for speed in sorted(groups, reverse=True):
-        if speed > ceiling_rpm or (speed == ceiling_rpm and not inclusive):
-            continue
         rows = groups[speed]
+        driven = min(min(axis_speed(t) for t in rows), speed)
+        if (driven > ceiling_rpm) if inclusive else (speed >= ceiling_rpm):
+            continue
         if not all(t.verdict == PASS for t in rows):
             continue
         bound = speed_bound_at(rows, coverage, confidence)
         if bound is not None and bound <= limit:
-            return SpeedBound("bounded", speed, basis=CAPPED_AT_TESTED_SPEED,
+            return SpeedBound("bounded", driven, basis=CAPPED_AT_TESTED_SPEED,
                               one_sample_bound=bound, limit=float(limit), cap_reason=reason,
-                              rejected_caps=tuple(rejected))
+                              rejected_caps=tuple(rejected), tested_speed_rpm=speed)
         rejected.append((speed, bound))
     return SpeedBound("not determined", None, basis=NOT_DETERMINED_BASIS, limit=float(limit),
                       cap_reason=reason, rejected_caps=tuple(rejected))
@@ -108,6 +123,12 @@ def cap_words(cap: SpeedBound) -> str:
     >>> cap_words(SpeedBound("bounded", 400.0, basis="capped_at_tested_speed",
     ...                      one_sample_bound=115.2, limit=125.0))
     'capped at the tested speed 400 rpm (all trials pass; one-sample tolerance bound 115.2 N <= 125 N)'
+    >>> cap_words(SpeedBound("bounded", 387.2, basis="capped_at_tested_speed",
+    ...                      one_sample_bound=115.2, limit=125.0, tested_speed_rpm=400.0))[:95]
+    'capped at the tested speed 400 rpm, driven at 387 rpm (the lowest measured contact speed there)'
     """
-    return (f"capped at the tested speed {cap.speed_rpm:.0f} rpm (all trials pass; one-sample "
+    tested = cap.tested_speed_rpm if cap.tested_speed_rpm is not None else cap.speed_rpm
+    driven = (f", driven at {cap.speed_rpm:.0f} rpm (the lowest measured contact speed there)"
+              if round(cap.speed_rpm) < round(tested) else "")
+    return (f"capped at the tested speed {tested:.0f} rpm{driven} (all trials pass; one-sample "
             f"tolerance bound {cap.one_sample_bound:.1f} N <= {cap.limit:g} N)")

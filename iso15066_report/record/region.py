@@ -256,6 +256,10 @@ class OverallResult(_Serialisable):
         INCOMPLETE. Every output prints the maximum as provisional then.
     provisional_note : str
         Why, in one sentence (printed under the maximum); empty otherwise.
+    not_assessed_limits : tuple of (str, float)
+        ([N]) per region in ``regions_not_assessed``, the force limit its contacts would be
+        judged against, from the limits table the analysis used (a lab's with ``--limits``):
+        the transient limit, the quasi-static one for the head under the default rule.
     """
 
     verdict: OverallVerdict
@@ -279,3 +283,4 @@ class OverallResult(_Serialisable):
     pressure_verdict: Verdict = "NOT ASSESSED"
     provisional: bool = False
     provisional_note: str = ""
+    not_assessed_limits: tuple[tuple[str, float], ...] = ()

@@ -109,6 +109,10 @@ class SpeedBound(_Serialisable):
         ([rpm], [N]) tested speeds above the cap where every trial passes but the one-sample
         bound exceeds ``limit`` (None: a single trial, no bound): the cap moved down past
         them.
+    tested_speed_rpm : float or None
+        [rpm] at a cap: the commanded speed of the tested speed it stands on. ``speed_rpm`` is
+        the lowest of it and its trials' measured contact speeds (the speed really driven,
+        issue 22 point 5), so it can lie below.
     """
 
     status: BoundStatus
@@ -123,6 +127,7 @@ class SpeedBound(_Serialisable):
     limit: float | None = None
     cap_reason: CapReason = ""
     rejected_caps: tuple[tuple[float, float | None], ...] = ()
+    tested_speed_rpm: float | None = None
 
     @property
     def is_number(self) -> bool:

@@ -234,8 +234,13 @@ def _summary(analysis: Analysis) -> tuple[SummaryRow, ...]:
         of_key = [r for r in analysis.regions if r.key == key]
         if not of_key:
             if key in analysis.overall.regions_not_assessed:
-                rows.append(SummaryRow(table_region.name, "0", MISSING,
-                                       number(table_region.transient_force_limit, 0, "N"),
+                # the limit from the table the analysis used (a lab's with --limits); a
+                # record without it (older metrics.json): the package's, as judged
+                limit = dict(analysis.overall.not_assessed_limits).get(
+                    key, table_region.quasi_static_force_limit
+                    if table_region.transient_contact_advised_against
+                    else table_region.transient_force_limit)
+                rows.append(SummaryRow(table_region.name, "0", MISSING, number(limit, 0, "N"),
                                        MISSING, MISSING, MISSING, "NOT ASSESSED", MISSING))
             continue
         rows += [SummaryRow(

@@ -142,7 +142,7 @@ def force_speed_svg(
     highest_tolerance_upper: Sequence[float] = (),
     highest_grid_rpm: Sequence[float] = (),
 ) -> str:
-    """Peak force against commanded motor speed for one body region.
+    """Peak force against motor speed at contact (the fit's axis) for one body region.
 
     Parameters
     ----------
@@ -246,7 +246,7 @@ def force_speed_svg(
         if speed is not None and math.isfinite(speed):
             axes.axvline(speed, color=colour, linestyle=style, linewidth=1.1,
                          label=f"{label}: {speed:.0f} rpm")
-    axes.set_xlabel("commanded motor speed [rpm]")
+    axes.set_xlabel("motor speed at contact (lower of commanded and measured) [rpm]")
     axes.set_ylabel("peak contact force [N]")
     axes.set_title(_literal(f"{region_name}: peak force against speed"))
     axes.set_xlim(left=0.0)

@@ -180,10 +180,13 @@ def method_rows(analysis: Analysis) -> tuple[tuple[str, str, str], ...]:
                      "over the contact area printed beside); the map's peak also against the "
                      "quasi-static limit when the contact lasted beyond 0.5 s (conservative)",
          f"{PACKAGE}: the Table A.2 pressures come from a 1.4 cm x 1.4 cm probe; {PAS}"),
-        ("Speed axis", "the commanded motor speed; the encoder speed over the last 20 ms "
-                       "before contact recorded per trial, more than 3 % apart flagged, more "
-                       "than 10 % not assessed; the permissible speed holds at the tested "
-                       "contact radius and direction only", PACKAGE),
+        ("Speed axis", "per trial the lower of the commanded motor speed and the encoder "
+                       "speed over the last 20 ms before contact (conservative: a motor "
+                       "slower than commanded steepens the line); a trial without an encoder "
+                       "record (device only) at its commanded speed; more than 3 % apart "
+                       "flagged, more than 10 % not assessed; a cap at a tested speed is the "
+                       "lowest speed its trials were driven at; the permissible speed holds at "
+                       "the tested contact radius and direction only", PACKAGE),
         ("Body location", "the trial's Table A.2 location; without one the region's most "
                           "conservative (lowest pressure limit)", f"{STANDARD} Table A.2; "
                                                                    f"{PACKAGE}"),

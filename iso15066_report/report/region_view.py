@@ -51,13 +51,15 @@ def speed_axis_note(trials) -> str:
     lower = sum(1 for t in trials if t.contact_speed_rpm is not None
                 and t.contact_speed_rpm < t.speed_rpm)
     without = sum(1 for t in trials if t.contact_speed_rpm is None)
-    words = ("The fit's speed is the commanded motor speed; the speed measured from the "
-             "encoder over the last 20 ms before contact is recorded per trial (more than 3 % "
-             f"apart flagged, more than 10 % not assessed); {lower} of {len(trials)} trials "
-             "contacted below their commanded speed")
+    words = ("The fit's speed is, per trial, the lower of the commanded motor speed and the "
+             "speed measured from the encoder over the last 20 ms before contact "
+             "(conservative: where the motor ran slower than commanded, the force belongs to "
+             "the lower speed, which steepens the line); more than 3 % apart is flagged, more "
+             f"than 10 % not assessed; {lower} of {len(trials)} trials contacted below their "
+             "commanded speed and are fitted at the measured one")
     if without:
-        words += (f"; {without} trials have no encoder record (device only) and use their "
-                  "commanded speed")
+        words += (f"; {without} trials have no encoder record (device only) and are fitted "
+                  "at their commanded speed")
     return words + ". The permissible speed holds at the tested contact radius and direction only."
 
 
@@ -163,10 +165,10 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
             figure_id=f"force-speed-{index}",
             region_name=region.name,
             # The fit's data: every measured peak (a trial without impact has none).
-            speeds_rpm=[t.speed_rpm for t in trials if t.peak_measured],
+            speeds_rpm=[t.fit_speed_rpm for t in trials if t.peak_measured],
             peak_forces=[t.fit_force for t in trials if t.peak_measured],
             verdicts=[t.verdict for t in trials if t.peak_measured],
-            highest_speeds_rpm=[t.speed_rpm for t in trials if t.peak_measured],
+            highest_speeds_rpm=[t.fit_speed_rpm for t in trials if t.peak_measured],
             highest_forces=[t.peak_force for t in trials if t.peak_measured],
             highest_verdicts=[t.verdict for t in trials if t.peak_measured],
             highest_tolerance_upper=peak_band.tolerance_upper if peak_band else (),

@@ -117,12 +117,19 @@ def rule_words(bound: SpeedBound, analysis: Analysis) -> str:
     >>> rule_words(SpeedBound("bounded", 400.0, basis="capped_at_tested_speed",
     ...            one_sample_bound=115.21, limit=125.0), a).replace(NBSP, " ")
     'capped at the tested speed 400 rpm (all trials pass; one-sample tolerance bound 115.2 N <= 125 N)'
+    >>> rule_words(SpeedBound("bounded", 391.8, basis="capped_at_tested_speed",
+    ...            one_sample_bound=115.21, limit=125.0, tested_speed_rpm=400.0),
+    ...            a).replace(NBSP, " ")[:95]
+    'capped at the tested speed 400 rpm, driven at 392 rpm (the lowest measured contact speed there)'
     >>> rule_words(SpeedBound("bounded", 5223.0, basis="tolerance_bound",
     ...            response="highest_peak"), a).replace(NBSP, " ")
     'one-sided tolerance bound (95 % of contacts, 90 % confidence) of the highest peaks'
     """
     if bound.basis == "capped_at_tested_speed" and bound.speed_rpm is not None:
-        return (f"capped at the tested speed {number(bound.speed_rpm, 0, 'rpm')} (all trials "
+        tested = bound.tested_speed_rpm if bound.tested_speed_rpm is not None else bound.speed_rpm
+        driven = (f", driven at {number(bound.speed_rpm, 0, 'rpm')} (the lowest measured "
+                  "contact speed there)" if round(bound.speed_rpm) < round(tested) else "")
+        return (f"capped at the tested speed {number(tested, 0, 'rpm')}{driven} (all trials "
                 f"pass; one-sample tolerance bound {number(bound.one_sample_bound, 1, 'N')} "
                 f"<= {number(bound.limit, 0, 'N')})")
     if bound.basis == "tolerance_bound" and bound.speed_rpm is not None:

@@ -119,7 +119,7 @@ regions:
     verdict: PASS
   skull_and_forehead:
     allowed: bounded
-    chosen_model: origin
+    chosen_model: intercept
     conservative: bounded
     lack_of_fit_passed:
     - true
