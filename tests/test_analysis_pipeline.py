@@ -170,8 +170,11 @@ def test_region_fit_speeds_and_overall_minimum() -> None:
     abdomen = analysis.region("abdomen")
     rows = analysis.trials_of("abdomen")
     assert [r.speed_rpm for r in rows] == sorted(r.speed_rpm for r in rows)
-    expected = regression.fit_both([r.speed_rpm for r in rows], [r.peak_force for r in rows],
-                                   limit=220.0, alpha=0.1)
+    # x: per trial the lower of the commanded and the measured contact speed, repetitions
+    # grouped by the commanded one (issue 22 point 5)
+    assert all(r.fit_speed_rpm <= r.speed_rpm for r in rows)
+    expected = regression.fit_both([r.fit_speed_rpm for r in rows], [r.peak_force for r in rows],
+                                   limit=220.0, alpha=0.1, groups=[r.speed_rpm for r in rows])
     assert abdomen.fits == expected  # the region's fits are the regression of its rows
     chosen = abdomen.fit(abdomen.chosen_model)
     assert abdomen.conservative_speed == chosen.conservative_speed
@@ -391,9 +394,10 @@ def test_csv_campaign_end_to_end() -> None:
     for region in analysis.regions:
         # The region's proportional fit is the closed form sum(x F) / sum(x^2) of its rows
         # (only twin-independent facts here: the twin's physics is tested by its own tests).
-        # It is fitted on each trial's first impact (issue 9), not its largest peak.
+        # It is fitted on each trial's first impact (issue 9), not its largest peak, against
+        # the speed really driven: the lower of commanded and measured (issue 22 point 5).
         rows = analysis.trials_of(region.key)
-        x = np.array([r.speed_rpm for r in rows])
+        x = np.array([min(r.speed_rpm, r.contact_speed_rpm or r.speed_rpm) for r in rows])
         f = np.array([r.impacts[0].peak_force for r in rows])
         assert region.fit("origin").slope == pytest.approx(float(x @ f / (x @ x)), rel=1e-10)
         assert region.max_peak_force == max(r.peak_force for r in rows)
