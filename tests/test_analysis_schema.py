@@ -114,7 +114,9 @@ def test_analysis_json_is_standard_json_without_nan() -> None:
         "extrapolated": False, "unsupported": False, "provisional": False,
         # issue 22: the codes of a permissible speed (empty for a fit's speed)
         "basis": "", "response": "", "one_sample_bound": None, "limit": None, "cap_reason": "",
-        "rejected_caps": []}
+        "rejected_caps": [],
+        # issue 22 point 5: a cap's tested (commanded) speed beside the speed driven there
+        "tested_speed_rpm": None}
 
 
 def test_nan_in_analysis_is_refused_not_written() -> None:

@@ -214,8 +214,12 @@ def test_fleet_rows_give_the_reports_permissible_speed_not_the_prediction_bound(
     outcome = CampaignOutcome("sample", "sample_logs", str(tmp_path), "analysed", 0)
     rows = {row["region"]: row for row in fleet_rows([outcome])}
     skull = rows["skull_and_forehead"]
-    assert analysis.region("skull_and_forehead").conservative_speed.speed_rpm > 650
-    assert float(skull["max_speed_rpm"]) == 400.0
+    # (on the speed really driven, issue 22 point 5: the prediction bound 636 rpm, the cap at
+    # the tested 400 rpm driven at 391.8 rpm, the lowest encoder contact speed there)
+    assert analysis.region("skull_and_forehead").conservative_speed.speed_rpm > 600
+    driven = min(min(t.contact_speed_rpm, 400.0) for t in analysis.trials_of("skull_and_forehead")
+                 if t.speed_rpm == 400.0)
+    assert float(skull["max_speed_rpm"]) == driven == pytest.approx(391.846, abs=1e-3)
     assert "capped at the tested speed 400 rpm" in skull["max_speed_note"]
     assert skull["max_speed_basis"] == "tolerance_speed (bounded, capped_at_tested_speed)"
     for key, row in rows.items():  # every region: the number the report prints
@@ -237,7 +241,10 @@ def test_a_provisional_speed_is_marked_in_the_fleet_summary(tmp_path):
     (tmp_path / "metrics.json").write_text(analysis.to_json(), encoding="utf-8")
     outcome = CampaignOutcome("sample", "sample", str(tmp_path), "analysed", 2)
     skull = {r["region"]: r for r in fleet_rows([outcome])}["skull_and_forehead"]
-    assert float(skull["max_speed_rpm"]) == 300.0
+    # at the speed driven at the tested 300 rpm (issue 22 point 5)
+    driven = min(min(t.contact_speed_rpm, 300.0) for t in analysis.trials_of("skull_and_forehead")
+                 if t.speed_rpm == 300.0)
+    assert float(skull["max_speed_rpm"]) == driven and 0.97 * 300.0 < driven <= 300.0
     assert skull["max_speed_basis"] == ("tolerance_speed (bounded, capped_at_tested_speed, "
                                         "provisional)")
     assert "skull_and_forehead_00400rpm_r2" in skull["max_speed_note"]

@@ -88,16 +88,21 @@ def test_skull_speed_is_capped_below_the_missing_trial_at_300_rpm(missing):
     assert any(t["verdict"] == "FAIL" for t in skull if t["speed_rpm"] == 500.0)
     region = _region(m, "skull_and_forehead")
     bound = region["permissible_speed"]
-    assert (bound["status"], bound["speed_rpm"], bound["provisional"]) == ("bounded", 300.0, True)
+    # capped at the tested 300 rpm, at the speed really driven there: the lowest encoder contact
+    # speed of its trials (issue 22 point 5: never above what the encoder measured)
+    driven = min(min(t["contact_speed_rpm"], 300.0) for t in skull if t["speed_rpm"] == 300.0)
+    assert 0.97 * 300.0 < driven <= 300.0
+    assert (bound["status"], bound["speed_rpm"], bound["provisional"]) == ("bounded", driven, True)
+    assert bound["tested_speed_rpm"] == 300.0
     assert region["unanalysed_trials"] == [[GONE, 400.0]]
     # what the analysed trials alone give: two trials at 400 rpm have a one-sample bound of
     # 140.6 N > 125 N, so the tested-speed cap is 300 rpm (issue 22 point 1)
-    assert region["speed_without_unanalysed"]["speed_rpm"] == 300.0
+    assert region["speed_without_unanalysed"]["speed_rpm"] == driven
     assert region["speed_without_unanalysed"]["rejected_caps"][0][0] == 400.0
     assert region["speed_without_unanalysed"]["rejected_caps"][0][1] > 125.0
     assert not region["speed_without_unanalysed"]["provisional"]
     assert GONE in bound["note"] and "running the missing trials settles it" in bound["note"]
-    assert "capped at the tested speed 300 rpm (all trials pass" in bound["note"]
+    assert "capped at the tested speed 300 rpm, driven at 298 rpm (the lowest measured contact speed there) (all trials pass" in bound["note"]
 
 
 def test_campaign_stays_incomplete_exit_2_and_its_maximum_is_provisional(missing):
@@ -137,7 +142,9 @@ def test_other_regions_keep_the_full_samples_speeds_and_are_not_provisional(miss
     m = missing["metrics"]
     assert [r["key"] for r in m["regions"]] == ["skull_and_forehead", "chest", "abdomen",
                                                 "pelvis"]
-    assert full[0] == 400.0  # the skull's speed with every trial present
+    # the skull's speed with every trial present: capped at the tested 400 rpm, driven at
+    # 391.8 rpm (the lowest encoder contact speed of its three 400 rpm trials, issue 22 point 5)
+    assert full[0] == pytest.approx(391.846, abs=1e-3)
     for region, speed in zip(m["regions"][1:], full[1:]):
         # their trials are the same files: the same fit, to the last digit
         assert region["permissible_speed"]["speed_rpm"] == pytest.approx(speed, rel=1e-9)
@@ -148,23 +155,26 @@ def test_other_regions_keep_the_full_samples_speeds_and_are_not_provisional(miss
 
 def test_every_output_says_provisional(missing):
     stdout = missing["stdout"]
-    assert "300 rpm (provisional)" in stdout
+    # the cap at the tested 300 rpm stands at the 298 rpm driven there (issue 22 point 5)
+    assert "298 rpm (provisional)" in stdout
     assert "Maximum permissible speed: 2450 rpm (provisional) motor" in stdout
     assert "Provisional: the campaign is INCOMPLETE" in stdout
     text = missing["text"]
     # title page: the maximum and the note under it; summary and region page: the speed
     assert "Motor speed 2450 rpm (provisional)" in text
     assert "Provisional: the campaign is INCOMPLETE" in text
-    assert text.count("300 rpm (provisional)") >= 2  # summary table, region page
+    assert text.count("298 rpm (provisional)") >= 2  # summary table, region page
     assert "Listed trials not analysed (absent or rejected) 1, at 400 rpm" in text
     assert f"provisional: {GONE} is listed in campaign.toml [trials]" in text  # its note
-    assert "Permissible speed of the analysed trials alone (not established) 300 rpm" in text
+    assert "Permissible speed of the analysed trials alone (not established) 298 rpm" in text
     assert "running the missing trials settles it" in text
     # no 400 rpm printed as the skull's permissible speed
     assert "Maximum permissible speed (one-sided tolerance bound, 95 % of contacts, 90 % " \
            "confidence) 400 rpm" not in text
     rows = {r["body_region"]: r for r in missing["regions_csv"]}
-    assert rows["skull_and_forehead"]["permissible_speed_rpm"] == "300.0"
+    assert rows["skull_and_forehead"]["permissible_speed_rpm"] == repr(min(
+        min(t["contact_speed_rpm"], 300.0) for t in missing["metrics"]["trials"]
+        if t["body_region"] == "skull_and_forehead" and t["speed_rpm"] == 300.0))
     assert rows["skull_and_forehead"]["permissible_speed_provisional"] == "true"
     assert rows["skull_and_forehead"]["unanalysed_trials"] == GONE
     assert rows["chest"]["permissible_speed_provisional"] == "false"
@@ -182,7 +192,10 @@ def test_plan_runs_the_missing_trial_first(missing):
                    for p in plan["points"])
     # the rest stands on the analysed trials' 300 rpm (the two 400 rpm trials left miss the
     # one-sample bound, issue 22)
-    assert plan["bound_speed_rpm"] == 300.0 and plan["status"] == "capped"
+    # (the speed driven there, 298.5 rpm: issue 22 point 5)
+    skull = [t for t in missing["metrics"]["trials"] if t["body_region"] == "skull_and_forehead"]
+    driven = min(min(t["contact_speed_rpm"], 300.0) for t in skull if t["speed_rpm"] == 300.0)
+    assert plan["bound_speed_rpm"] == driven and plan["status"] == "capped"
 
 
 # --------------------------------------------------------------------------- a rejected trial

@@ -332,11 +332,17 @@ def test_a_missing_trial_caps_only_its_own_actuators_region(campaigns, analyses,
     # at the highest tested speed whose trials are all present and pass, 1000 rpm.
     assert b.speed_without_unanalysed.speed_rpm > 1500.0
     assert all(t.verdict == "PASS" for t in analysis.trials_in(b) if t.speed_rpm == 1000.0)
-    assert (b.permissible_speed.status, b.permissible_speed.speed_rpm) == ("bounded", 1000.0)
+    # at the speed really driven there, the lowest encoder contact speed of its trials (issue
+    # 22 point 5)
+    driven = min(min(t.contact_speed_rpm, 1000.0) for t in analysis.trials_in(b)
+                 if t.speed_rpm == 1000.0)
+    assert 0.97 * 1000.0 < driven <= 1000.0
+    assert (b.permissible_speed.status, b.permissible_speed.speed_rpm) == ("bounded", driven)
+    assert b.permissible_speed.tested_speed_rpm == 1000.0
     assert not b.permissible_speed.extrapolated  # a tested speed now
     assert gone in b.permissible_speed.note
     assert analysis.overall.verdict == "INCOMPLETE"
     # each actuator's maximum is printed beside INCOMPLETE: provisional, B's from its cap
     maxima = {x.name: x.overall for x in analysis.actuators}
-    assert maxima["B"].motor_speed_rpm == 1000.0 and maxima["B"].provisional
+    assert maxima["B"].motor_speed_rpm == driven and maxima["B"].provisional
     assert maxima["A"].provisional and "INCOMPLETE" in maxima["A"].provisional_note

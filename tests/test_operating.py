@@ -233,9 +233,14 @@ def test_a_trial_failing_below_the_fitted_bound_caps_the_permissible_speed(tmp_p
     assert fitted is not None and fitted > 500.0
     failing = [t for t in analysis.trials_of(skull.key) if t.verdict == "FAIL"]
     assert failing and min(t.speed_rpm for t in failing) == 500.0
-    assert skull.permissible_speed.speed_rpm == 400.0
-    assert ("capped at the tested speed 400 rpm (all trials pass; one-sample tolerance bound "
-            "115.2 N <= 125 N)") in skull.permissible_speed.note
+    # capped at the tested 400 rpm, at the lowest encoder contact speed of its trials there
+    # (issue 22 point 5), 391.8 rpm
+    driven = min(min(t.contact_speed_rpm, 400.0) for t in analysis.trials_of(skull.key)
+                 if t.speed_rpm == 400.0)
+    assert skull.permissible_speed.speed_rpm == driven == pytest.approx(391.846, abs=1e-3)
+    assert ("capped at the tested speed 400 rpm, driven at 392 rpm (the lowest measured contact "
+            "speed there) (all trials pass; one-sample tolerance bound 115.2 N <= 125 N)"
+            ) in skull.permissible_speed.note
     assert skull.operating_speed_rpm == 400.0 and skull.information_only
     assert skull.verdict == "CHARACTERISED"
     chest = analysis.region("chest")

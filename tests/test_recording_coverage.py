@@ -101,7 +101,7 @@ def test_trials_ending_inside_their_re_impact_cap_the_speed_like_missing_ones(tm
     # PASS at 4000 rpm on trials that were not assessed).
     base = analyze(region_campaign(tmp_path / "b", "abdomen"))
     assert base.overall.verdict == "PASS"
-    assert round(base.overall.motor_speed_rpm) == 5223
+    assert round(base.overall.motor_speed_rpm) == 5220  # on the speed really driven (5223 on the commanded axis: issue 22 point 5)
     folder = region_campaign(tmp_path / "c", "abdomen")
     for stem in ABDOMEN_AT_4000:
         reimpact = _row(base, stem).impacts[1].onset_time
