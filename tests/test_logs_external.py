@@ -63,14 +63,41 @@ def test_conformance_files_scan_to_the_expected_messages_and_metadata():
         assert len(scan.metadata) == min(metadata_count, 1), path
 
 
-@pytest.mark.parametrize("path", CONFORMANCE + BAGS, ids=lambda p: p.name)
-def test_foreign_file_is_rejected_naming_the_missing_topics(path):
-    with pytest.raises(LogFormatError) as caught:
-        read_trial(path)
-    text = str(caught.value)
-    assert text.startswith(str(path))
-    assert "missing topics '/joint_states', '/force'" in text
-    assert caught.value.__cause__ is None  # not a wrapped low-level failure
+def _families() -> dict[str, list[Path]]:
+    """The files by record family (the conformance suite's folders: NoData, OneMessage, ...,
+    current and legacy-pad alike) and the two rosbag2 recordings as one more family."""
+    families: dict[str, list[Path]] = {}
+    for path in CONFORMANCE:
+        families.setdefault(path.parent.name, []).append(path)
+    families["ros2-bags"] = list(BAGS)
+    return families
+
+
+FAMILIES = _families()
+
+
+def test_the_families_hold_every_file() -> None:
+    assert sorted(FAMILIES) == ["NoData", "OneAttachment", "OneMessage", "OneMetadata",
+                                "TenMessages", "ros2-bags"]
+    assert sum(len(paths) for paths in FAMILIES.values()) == len(CONFORMANCE) + len(BAGS)
+
+
+@pytest.mark.parametrize("family", sorted(FAMILIES))
+def test_foreign_files_are_rejected_naming_the_missing_topics(family):
+    """One test per record family (not one per file): each file of it is refused with our
+    LogFormatError naming the file and the missing topics, never a wrapped low-level error."""
+    wrong = []
+    for path in FAMILIES[family]:
+        try:
+            read_trial(path)
+        except LogFormatError as caught:
+            text = str(caught)
+            if not (text.startswith(str(path)) and "missing topics '/joint_states', '/force'"
+                    in text and caught.__cause__ is None):
+                wrong.append(f"{path.name}: {text}")
+        else:
+            wrong.append(f"{path.name}: read without an error")
+    assert wrong == []
 
 
 def test_rosbag2_recordings_count_and_name_their_topics():
