@@ -190,9 +190,12 @@ def test_exchange_is_one_atomic_step_on_linux(tmp_path):
     (a / "x").write_text("new")
     (b / "x").write_text("old")
     atomic = exchange(a, b)
-    assert (b / "x").read_text() == "new" and (a / "x").read_text() == "old"
     if sys.platform.startswith("linux"):
         assert atomic
+    if atomic:
+        assert (b / "x").read_text() == "new" and (a / "x").read_text() == "old"
+    else:  # no folder exchange on this system: nothing moved (replace_files goes file by file)
+        assert (b / "x").read_text() == "old" and (a / "x").read_text() == "new"
 
 
 _KILLED_WRITER = """
