@@ -64,9 +64,54 @@ def _by_id(outcomes: list[CampaignOutcome]) -> dict[str, CampaignOutcome]:
     return {o.campaign_id: o for o in outcomes}
 
 
-def test_local_cluster_fleet_equals_serial_analyze_and_reruns_skip(fleet_root, tmp_path):
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def dask_cluster():
+    """A real scheduler and two single-threaded worker processes, as a user starts them, on
+    random free local ports: the one cluster of this module's fleet runs (issue 24 point 7)."""
+    from distributed import Client
+
+    port, dashboard = _free_port(), _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    dask = [sys.executable, "-m", "dask"]
+    processes = [subprocess.Popen(dask + ["scheduler", "--host", "127.0.0.1", "--port", str(port),
+                                          "--dashboard-address", f"127.0.0.1:{dashboard}"],
+                                  env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        processes.append(subprocess.Popen(
+            dask + ["worker", address, "--nworkers", "2", "--nthreads", "1", "--host", "127.0.0.1",
+                    "--no-dashboard"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        deadline = time.monotonic() + 120
+        while True:
+            try:
+                with Client(address, timeout="5s") as client:
+                    client.wait_for_workers(2, timeout=120)
+                break
+            except OSError:
+                if time.monotonic() > deadline:
+                    raise
+                time.sleep(0.5)
+        yield address, dashboard
+    finally:
+        for process in reversed(processes):  # the worker first, then the scheduler
+            process.terminate()
+            try:
+                process.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+
+
+def test_fleet_equals_serial_analyze_and_reruns_skip(fleet_root, tmp_path, dask_cluster):
+    address, _ = dask_cluster
     out = tmp_path / "out"
-    outcomes = _by_id(run_fleet(fleet_root, out, workers=2, formats=("html",), progress=False))
+    outcomes = _by_id(run_fleet(fleet_root, out, scheduler=address, formats=("html",), progress=False))
     assert sorted(outcomes) == ["broken", "cell-a-0", "cell-a-1", "cell-a-2"]
     broken = outcomes["broken"]
     assert broken.status == "failed" and broken.exit_code == 2
@@ -101,64 +146,22 @@ def test_local_cluster_fleet_equals_serial_analyze_and_reruns_skip(fleet_root, t
     assert "1 failed" in page and 'href="cell-a-0/report.html"' in page
     # Rerun: nothing changed, nothing redone (the files keep their bytes and times).
     stamp = (out / "cell-a-1" / "metrics.json").stat().st_mtime_ns
-    again = _by_id(run_fleet(fleet_root, out, workers=2, formats=("html",), progress=False))
+    again = _by_id(run_fleet(fleet_root, out, scheduler=address, formats=("html",), progress=False))
     assert [again[f"cell-a-{k}"].status for k in range(3)] == ["skipped"] * 3
     assert (out / "cell-a-1" / "metrics.json").stat().st_mtime_ns == stamp
     # One input file edited: that campaign only is redone; --force redoes all.
     toml = fleet_root / "line-a" / "2026-1" / "campaign.toml"
     toml.write_text(toml.read_text(encoding="utf-8") + "# re-checked\n", encoding="utf-8")
-    edited = _by_id(run_fleet(fleet_root, out, workers=1, formats=("html",), progress=False))
+    edited = _by_id(run_fleet(fleet_root, out, scheduler=address, formats=("html",), progress=False))
     assert [edited[f"cell-a-{k}"].status for k in range(3)] == ["skipped", "analysed", "skipped"]
-    forced = _by_id(run_fleet(fleet_root, out, workers=1, formats=("html",), force=True,
+    forced = _by_id(run_fleet(fleet_root, out, scheduler=address, formats=("html",), force=True,
                               progress=False))
     assert [forced[f"cell-a-{k}"].status for k in range(3)] == ["analysed"] * 3
     assert fleet_exit_code(list(forced.values())) == 2  # the broken campaign: an input problem
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-@pytest.fixture
-def dask_cluster():
-    """A real scheduler and one worker, as a user starts them, on random free local ports."""
-    from distributed import Client
-
-    port, dashboard = _free_port(), _free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    env = dict(os.environ, PYTHONPATH=str(REPO))
-    dask = [sys.executable, "-m", "dask"]
-    processes = [subprocess.Popen(dask + ["scheduler", "--host", "127.0.0.1", "--port", str(port),
-                                          "--dashboard-address", f"127.0.0.1:{dashboard}"],
-                                  env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
-    try:
-        processes.append(subprocess.Popen(
-            dask + ["worker", address, "--nworkers", "1", "--nthreads", "1", "--host", "127.0.0.1",
-                    "--no-dashboard"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        deadline = time.monotonic() + 120
-        while True:
-            try:
-                with Client(address, timeout="5s") as client:
-                    client.wait_for_workers(1, timeout=120)
-                break
-            except OSError:
-                if time.monotonic() > deadline:
-                    raise
-                time.sleep(0.5)
-        yield address, dashboard
-    finally:
-        for process in reversed(processes):  # the worker first, then the scheduler
-            process.terminate()
-            try:
-                process.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
-
-
-def test_fleet_on_a_running_dask_scheduler_equals_the_local_cluster(fleet_root, tmp_path, dask_cluster):
+def test_fleet_on_a_running_dask_scheduler_equals_the_local_cluster(fleet_root, tmp_path,
+                                                                   dask_cluster):
     address, dashboard = dask_cluster
     local, remote = tmp_path / "local", tmp_path / "remote"
     run_fleet(fleet_root, local, workers=1, formats=("html",), progress=False)
