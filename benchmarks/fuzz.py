@@ -14,7 +14,7 @@ exception (must be 0).
 
 Then (``--issue27 N``, default 2000) the families of issue 27 (``benchmarks/fuzz_families.py``,
 one per numbered point), about N variants spread evenly over them, each in its own forked
-process under a time and memory cap (``--seconds 120``, ``--memory-gb 2``; ``--jobs 2`` at a
+process under a CPU-time and memory cap (``--seconds 120``, a wall-time hang cap ``--hang-seconds 600``, ``--memory-gb 2``; ``--jobs 2`` at a
 time): printed per family are the variants, the answers as expected, silent PASSes, exit 3,
 runs over a cap, other wrong answers and file content echoed; first the clean bases and the
 whole sample (false alarms: must all give their own verdict without a flag). ``--seeds 0
@@ -63,7 +63,10 @@ def main() -> int:
                         help="variants of the issue 27 families in all (0: none)")
     parser.add_argument("--families", nargs="+", default=None, help="only these families")
     parser.add_argument("--jobs", type=int, default=2, help="variants run at a time")
-    parser.add_argument("--seconds", type=float, default=120.0, help="time cap per run [s]")
+    parser.add_argument("--seconds", type=float, default=120.0,
+                        help="CPU-time cap per run [s] (its child processes included)")
+    parser.add_argument("--hang-seconds", type=float, default=600.0,
+                        help="wall-time cap per run [s]: a run waiting without using the CPU")
     parser.add_argument("--memory-gb", type=float, default=2.0, help="RSS cap per run [GB]")
     parser.add_argument("--seed", type=int, default=27, help="seed of the issue 27 variants")
     parser.add_argument("--max-minutes", type=float, default=float("inf"),

@@ -38,7 +38,7 @@ def _run_all(variants, args, on_result) -> None:
             running.append(Running(*spec))
         time.sleep(0.02)
         for job in list(running):
-            result = job.poll(args.seconds, cap)
+            result = job.poll(args.seconds, cap, args.hang_seconds)
             if result is not None:
                 running.remove(job)
                 on_result(Variant(job.family, job.folder, (), result.get("expect", ""),
@@ -97,6 +97,7 @@ def run_issue27(args) -> int:
         peaks: dict[str, float] = collections.defaultdict(float)
         cpu: dict[str, float] = collections.defaultdict(float)
         slowest: dict[str, float] = collections.defaultdict(float)
+        most_cpu: dict[str, float] = collections.defaultdict(float)
         work = root / "variants"
         work.mkdir()
         start = time.perf_counter()
@@ -125,8 +126,11 @@ def run_issue27(args) -> int:
                 detail = (result.get("over") or result.get("build_error") or result.get("error")
                           or f"exit {result['code']}")
                 notes[variant.family][f"{outcome}: {variant.note} -> {detail}"[:160]] += 1
+                print(f"  {variant.family} {variant.folder.name}: {outcome}: {variant.note} -> "
+                      f"{detail}"[:200], flush=True)
             peaks[variant.family] = max(peaks[variant.family], result["peak_rss"])
             slowest[variant.family] = max(slowest[variant.family], result["seconds"])
+            most_cpu[variant.family] = max(most_cpu[variant.family], result["cpu"])
             cpu[variant.family] += result["cpu"]
             name = variant.folder.name  # the folder and its own siblings only (not -10 of -1)
             for path in [variant.folder, *variant.folder.parent.glob(f"{name}-*"),
@@ -141,13 +145,13 @@ def run_issue27(args) -> int:
         _run_all(variants(), args, seen)
         elapsed = time.perf_counter() - start
         print(f"\n{'family':<24} {'runs':>5} " + " ".join(f"{o:>12}" for o in OUTCOMES)
-              + f" {'peak MB':>8} {'max s':>6} {'CPU s':>6}")
+              + f" {'peak MB':>8} {'max s':>6} {'max CPU':>7} {'CPU s':>6}")
         totals: collections.Counter[str] = collections.Counter()
         for name in names:
             c = counts[name]
             totals.update(c)
             print(f"{name:<24} {sum(c.values()):>5} " + " ".join(f"{c[o]:>12}" for o in OUTCOMES)
-                  + f" {peaks[name] / 2**20:>8.0f} {slowest[name]:>6.1f} "
+                  + f" {peaks[name] / 2**20:>8.0f} {slowest[name]:>6.1f} {most_cpu[name]:>7.1f} "
                   f"{cpu[name] / max(1, sum(c.values())):>6.2f}")
         print(f"{'all':<24} {sum(totals.values()):>5} "
               + " ".join(f"{totals[o]:>12}" for o in OUTCOMES))

@@ -146,6 +146,16 @@ def _run_child(folder: Path, build: Callable[[], Variant], write: int) -> None:
         os._exit(0)
 
 
+def _cpu(pid: int) -> float:
+    """[s] CPU time of ``pid`` so far, its reaped children included (0 when it is gone)."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as stat:
+            fields = stat.read().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return sum(int(f) for f in fields[11:15]) / os.sysconf("SC_CLK_TCK")
+
+
 def _rss(pid: int) -> int:
     """[bytes] resident memory of ``pid`` now (0 when it is gone)."""
     try:
@@ -183,8 +193,14 @@ class Running:
         self.peak = 0
         self.killed = ""
 
-    def poll(self, seconds_cap: float, memory_cap: int) -> dict[str, Any] | None:
-        """The result when the child has ended (killed over a cap included), else None."""
+    def poll(self, seconds_cap: float, memory_cap: int,
+             hang_seconds: float = 600.0) -> dict[str, Any] | None:
+        """The result when the child has ended (killed over a cap included), else None.
+
+        ``seconds_cap`` caps the child's CPU time (its own and its reaped children's), so that
+        a loaded machine (other jobs, a test suite beside it) does not turn a slow start into an
+        "over limits"; ``hang_seconds`` of wall time catch a run that waits for ever without
+        using the CPU (a FIFO read)."""
         while select.select([self.pipe], [], [], 0)[0]:
             block = os.read(self.pipe, 65536)
             if not block:
@@ -197,8 +213,10 @@ class Running:
             self.peak = max(self.peak, rss)
             if rss > memory_cap:
                 self.killed = f"memory {rss / 2**30:.2f} GB"
-            elif elapsed > seconds_cap:
-                self.killed = f"time {elapsed:.0f} s"
+            elif _cpu(self.pid) > seconds_cap:
+                self.killed = f"CPU {_cpu(self.pid):.0f} s"
+            elif elapsed > hang_seconds:
+                self.killed = f"hang: {elapsed:.0f} s wall"
             if self.killed:
                 os.kill(self.pid, signal.SIGKILL)
             return None
@@ -222,8 +240,8 @@ class Running:
         result["peak_rss"] = peak
         if peak > memory_cap:
             result["over"] = result.get("over") or f"memory {peak / 2**30:.2f} GB"
-        if elapsed > seconds_cap:
-            result["over"] = result.get("over") or f"time {elapsed:.0f} s"
+        if result["cpu"] > seconds_cap:
+            result["over"] = result.get("over") or f"CPU {result['cpu']:.0f} s"
         return result
 
 
