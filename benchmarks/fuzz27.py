@@ -20,7 +20,7 @@ OUTCOMES = ("ok", "silent PASS", "exit 3", "over limits", "wrong answer", "leak"
 #: render a campaign twice (4 s CPU a variant against 0.1-1 s), so fewer of them.
 WEIGHTS = {"p10_fleet_hash": 0.3, "p18_fleet_csv": 0.3}
 #: What each clean base must give (exit code): the false-alarm check.
-CLEAN = {"pass": 0, "fail": 1, "skull": 0, "csv": 0, "sample_logs": 0}
+CLEAN = {"pass": 0, "fail": 1, "chest": 0, "csv": 0, "sample_logs": 0}
 
 
 def _run_all(variants, args, on_result) -> None:

@@ -12,7 +12,8 @@ CSV pairs), one mutation applied, and an action with what the product must answe
 
 Bases (built once by :func:`build_bases`): ``pass`` = the nine pelvis trials (3850 rpm
 passes, 5500 and 7200 rpm fail; operating speed 3850: PASS, exit 0), ``fail`` = the same at
-operating speed 5500 (FAIL, exit 1), ``skull`` = the nine skull trials (operating 400: PASS),
+operating speed 5500 (FAIL, exit 1), ``chest`` = the nine chest trials (operating 2450: PASS; since issue 22 a head region is
+for information only, so the skull base of the first runs became the chest),
 ``csv`` = the pelvis trials written as CSV pairs (PASS).
 """
 
@@ -38,7 +39,7 @@ from mcap_bombs import with_extra_chunk  # noqa: E402
 SAMPLE = ROOT / "sample_logs"
 LIMITS = ROOT / "iso15066_report" / "standard" / "data" / "iso_ts_15066_2016.toml"
 SECRET = "SECRET-TOKEN-27-never-echoed"
-SPEEDS = {"pelvis": (3850, 5500, 7200), "skull_and_forehead": (300, 400, 500)}
+SPEEDS = {"pelvis": (3850, 5500, 7200), "chest": (2450, 3500, 4550)}
 
 
 @dataclasses.dataclass
@@ -76,7 +77,7 @@ def build_bases(root: Path) -> dict[str, Path]:
 
     bases = {}
     for name, region, speed in (("pass", "pelvis", 3850), ("fail", "pelvis", 5500),
-                                ("skull", "skull_and_forehead", 400)):
+                                ("chest", "chest", 2450)):
         folder = subset_campaign(SAMPLE, root / name, stems(region))
         _only_region(folder, region, speed)
         bases[name] = folder
@@ -199,8 +200,8 @@ def p01_comment(rng, bases, folder):
 
 
 def p02_short_recording(rng, bases, folder):
-    copy_base(bases, "skull", folder)
-    victims = [f"skull_and_forehead_00500rpm_r{k}.mcap" for k in (1, 2, 3)]
+    copy_base(bases, "chest", folder)
+    victims = [f"chest_04550rpm_r{k}.mcap" for k in (1, 2, 3)]
     victims = rng.sample(victims, rng.randrange(1, 4))
     mode = rng.choice(["bytes", "time"])
     for name in victims:
