@@ -20,14 +20,12 @@ recordings cannot show.
 
 from __future__ import annotations
 
-import sys
 import tomllib
 from pathlib import Path
 from typing import Any, Callable
 
 import tomli_w
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))  # collected with --import-mode=importlib
 
 from campaign_subset import subset_campaign  # noqa: E402
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-import sys
 from pathlib import Path
 
 import pytest
@@ -20,7 +19,6 @@ from iso15066_report.actuator.model import ActuatorParams, ControllerParams
 from iso15066_report.analysis.actuator_design import FIGURE3_GRID, actuator_design, figure3_curves
 from iso15066_report.report import render_html
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 from test_report_render import example_analysis  # noqa: E402  (the hand-built Analysis)
 
 A = ActuatorParams()

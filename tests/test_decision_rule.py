@@ -8,7 +8,6 @@ Hand numbers throughout: limits of ISO/TS 15066:2016 Table A.2 (abdomen 110 N qu
 from __future__ import annotations
 
 import dataclasses
-import sys
 from pathlib import Path
 
 import pytest
@@ -18,7 +17,6 @@ from iso15066_report.record import DeviceInfo
 from iso15066_report.standard.iso import body_region
 from iso15066_report.analysis.trial_analysis import analyze_trial
 
-sys.path.insert(0, str(Path(__file__).parent))
 from test_analysis_pipeline import make_trial  # noqa: E402
 
 

@@ -11,14 +11,12 @@ assessed, said once.
 from __future__ import annotations
 
 import shutil
-import sys
 import tomllib
 from pathlib import Path
 
 import pytest
 import tomli_w
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bag_writer import write_bag  # noqa: E402
 

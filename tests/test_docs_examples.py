@@ -6,12 +6,10 @@ from __future__ import annotations
 
 import contextlib
 import io
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from doc_blocks import DOCS, README, anchors, blocks, links, pages  # noqa: E402
 

@@ -10,12 +10,10 @@ import contextlib
 import io
 import shlex
 import shutil
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bag_writer import write_bag  # noqa: E402
 from doc_blocks import DOCS, blocks  # noqa: E402

@@ -9,14 +9,12 @@ file with two conflicting ``iso15066`` metadata records.
 from __future__ import annotations
 
 import itertools
-import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from chest_campaign import STEMS, chest_campaign, edit_config  # noqa: E402
 

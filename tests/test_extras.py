@@ -14,7 +14,6 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
 from campaign_subset import subset_campaign  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]

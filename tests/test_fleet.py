@@ -24,7 +24,6 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
 from campaign_subset import subset_campaign  # noqa: E402
 
 from iso15066_report.record import Analysis  # noqa: E402
@@ -205,14 +204,15 @@ def test_fleet_exit_code_is_the_most_severe_campaign_code():
     assert fleet_exit_code([outcome(2), outcome(3)]) == 3
 
 
-def test_fleet_rows_give_the_reports_permissible_speed_not_the_prediction_bound(tmp_path):
+def test_fleet_rows_give_the_reports_permissible_speed_not_the_prediction_bound(
+        tmp_path, sample_analysis):
     # The sample's skull: its first-impact fit reaches the limit near 650 rpm (the prediction
     # bound at 652 rpm), but its highest peaks fail lack of fit (issue 22), so the report caps
     # the permissible speed at the tested 400 rpm (every trial passes, one-sample bound
     # 115.2 N <= 125 N). The fleet summary printed the prediction bound (652 rpm) until it read
     # the permissible speed. The skull is for information (head contact prevented by design):
     # the campaign's maximum is the chest's 2450 rpm.
-    analysis = analyze(REPO / "sample_logs")
+    analysis = sample_analysis
     (tmp_path / "metrics.json").write_text(analysis.to_json(), encoding="utf-8")
     outcome = CampaignOutcome("sample", "sample_logs", str(tmp_path), "analysed", 0)
     rows = {row["region"]: row for row in fleet_rows([outcome])}

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import sys
 import tomllib
 from pathlib import Path
 
@@ -25,7 +24,6 @@ from iso15066_report.errors import CampaignConfigError
 from iso15066_report.logs.campaign import campaign_config_from_dict
 from iso15066_report.record import AnalysisSettings
 
-sys.path.insert(0, str(Path(__file__).parent))
 from campaign_subset import subset_campaign  # noqa: E402
 from test_analysis_pipeline import make_trial  # noqa: E402
 

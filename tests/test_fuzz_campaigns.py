@@ -7,12 +7,10 @@ A few hundred variants here (fast); ``benchmarks/fuzz.py`` runs thousands and re
 from __future__ import annotations
 
 import random
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from campaign_fuzz import MUTATIONS, outcome, toml_variant, variant  # noqa: E402
 

@@ -11,14 +11,12 @@ from __future__ import annotations
 import contextlib
 import io
 import json
-import sys
 import tomllib
 from pathlib import Path
 
 import pytest
 import tomli_w
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from campaign_subset import subset_campaign  # noqa: E402
 
@@ -78,16 +76,15 @@ def test_the_design_statement_needs_its_reason():
         "head_contact_prevented_by_design"] == "guard"
 
 
-def test_the_planned_next_campaign_keeps_the_design_statement(tmp_path):
+def test_the_planned_next_campaign_keeps_the_design_statement(sample_analysis):
     # The planner's simulate command for the sample's next campaign carries the statement, so
     # the campaign it makes keeps its skull for information instead of NOT PERMISSIBLE.
     import shlex
 
-    from iso15066_report.analysis.pipeline import analyze
     from iso15066_report.logs import load_campaign_config
 
     statement = load_campaign_config(SAMPLE / "campaign.toml").application \
         .head_contact_prevented_by_design
     assert statement and "fixed guard" in statement
-    words = shlex.split(analyze(SAMPLE).plan.simulate_command)
+    words = shlex.split(sample_analysis.plan.simulate_command)
     assert words[words.index("--head-contact-prevented") + 1] == statement

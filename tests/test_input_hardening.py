@@ -15,14 +15,12 @@ import os
 import resource
 import shutil
 import signal
-import sys
 import tomllib
 from pathlib import Path
 
 import pytest
 import tomli_w
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from campaign_fuzz import copy_trial, sample_config  # noqa: E402
 from campaign_subset import subset_campaign  # noqa: E402

@@ -11,12 +11,10 @@ a head contact point is not permissible whatever its limit (issue 22 point 4).
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from chest_campaign import chest_campaign  # noqa: E402
 

@@ -8,7 +8,6 @@ seed paper's Table 1 for K.
 from __future__ import annotations
 
 import re
-import sys
 import tomllib
 import zipfile
 from pathlib import Path
@@ -251,7 +250,6 @@ def test_a_lab_limits_file_is_listed_among_the_input_files_with_its_sha256(tmp_p
 
     from iso15066_report.cli import main
 
-    sys.path.insert(0, str(Path(__file__).parent))
     from campaign_subset import subset_campaign
 
     source = Path(__file__).parent / "csv_campaign"

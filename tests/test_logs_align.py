@@ -8,13 +8,11 @@ offsets drawn in +-0.15 s) the largest error measured was 0.75 ms, RMS 0.13 ms.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
 from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.errors import AlignmentError  # noqa: E402

@@ -4,12 +4,10 @@ rejected naming the key; iter_campaign reads trials one at a time and rejects ba
 from __future__ import annotations
 
 import dataclasses
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
 from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.actuator.model import ActuatorParams, ControllerParams  # noqa: E402

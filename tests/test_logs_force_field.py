@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +23,6 @@ from mcap.writer import Writer as McapWriter
 from mcap_ros2.decoder import DecoderFactory
 from mcap_ros2.writer import Writer as Ros2Writer
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.errors import CampaignConfigError, LogFormatError  # noqa: E402

@@ -4,14 +4,12 @@ checked. Files are written here from the synthetic collision test of tests/logs_
 from __future__ import annotations
 
 import io
-import sys
 from pathlib import Path
 
 import pytest
 from mcap.reader import make_reader
 from mcap.writer import Writer
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.errors import LogFormatError  # noqa: E402

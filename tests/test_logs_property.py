@@ -9,7 +9,6 @@ with a warning; otherwise it is rejected.
 from __future__ import annotations
 
 import io
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +17,6 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from mcap.reader import make_reader
 
-sys.path.insert(0, str(Path(__file__).parent))
 from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.errors import LogFormatError  # noqa: E402

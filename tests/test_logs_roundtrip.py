@@ -4,7 +4,6 @@ the vectorised CDR decoder equals the libraries; units and CSV dialects of the m
 from __future__ import annotations
 
 import dataclasses
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +11,6 @@ import pytest
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory as Ros2DecoderFactory
 
-sys.path.insert(0, str(Path(__file__).parent))
 from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.actuator.model import ActuatorParams  # noqa: E402

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import hashlib
 import io
-import sys
 import tracemalloc
 from pathlib import Path
 
@@ -13,7 +12,6 @@ import numpy as np
 import pytest
 from mcap.writer import CompressionType, Writer
 
-sys.path.insert(0, str(Path(__file__).parent))
 from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.logs import columns, read_trial, write_trial  # noqa: E402

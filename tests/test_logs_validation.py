@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
 from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.errors import AlignmentError, LogFormatError  # noqa: E402

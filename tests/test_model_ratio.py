@@ -8,12 +8,10 @@ the twin: ratio 1.000, sd 0.002); each variant scales every trial's force by one
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from campaign_fuzz import BASE_TRIALS, _map_force, copy_trial, sample_config  # noqa: E402
 

@@ -8,13 +8,11 @@ each mutation below is the only reason the verdict is not PASS.
 from __future__ import annotations
 
 import shutil
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from campaign_fuzz import (  # noqa: E402
     BASE_TRIALS,

@@ -205,7 +205,6 @@ def test_a_campaign_analysed_with_the_wrong_gear_ratio_cannot_pass(tmp_path: Pat
 
     import tomli_w
 
-    sys.path.insert(0, str(Path(__file__).parent))
     from campaign_subset import subset_campaign
 
     from iso15066_report.analysis.pipeline import analyze

@@ -9,12 +9,10 @@ with one mutation.
 from __future__ import annotations
 
 import shutil
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from chest_campaign import FAILING, chest_campaign, drop_rows, edit_config  # noqa: E402
 

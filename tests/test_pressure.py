@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -97,7 +96,6 @@ def test_the_twins_map_holds_the_force_and_concentrates_at_the_edge() -> None:
 def test_a_trial_with_its_map_is_judged_on_the_smoothed_peak(tmp_path: Path) -> None:
     """The hand map beside an abdomen trial: smoothed peak 35 N/cm^2 against the abdominal
     muscle's 280 N/cm^2 transient limit (2 x 140, Table A.2): pressure PASS, figures kept."""
-    sys.path.insert(0, str(Path(__file__).parent))
     from test_analysis_pipeline import make_trial
 
     from iso15066_report.analysis.trial_analysis import analyze_trial
@@ -122,7 +120,6 @@ def test_the_heat_maps_colour_bar_names_the_limit_the_contact_was_judged_at(tmp_
     at the quasi-static pressure limit (the temple's 110 N/cm^2, Table A.2 location 2, the
     region's most conservative), so the colour bar says so; the chest is judged at the
     transient limit (the sternum's 2 x 120 = 240 N/cm^2)."""
-    sys.path.insert(0, str(Path(__file__).parent))
     from campaign_subset import subset_campaign
 
     from iso15066_report.analysis.pipeline import analyze

@@ -8,12 +8,10 @@ highest peaks. A recording that stops before a re-impact hides it: the red team'
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from chest_campaign import (chest_campaign, cut_trial, first_impact,  # noqa: E402
                             region_campaign)

@@ -21,7 +21,6 @@ from iso15066_report.report import outputs
 from iso15066_report.report.outputs import MANIFEST, OutputDirectoryError, write_outputs
 from iso15066_report.report.swap import OutputLockedError, Terminated, exchange, output_lock
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 from test_report_render import example_analysis  # noqa: E402
 
 HTML = ("html",)

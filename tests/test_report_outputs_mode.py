@@ -9,14 +9,12 @@ from __future__ import annotations
 
 import os
 import stat
-import sys
 from pathlib import Path
 
 import pytest
 
 from iso15066_report.report.outputs import OUTPUT_FILES, write_outputs
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 from test_report_render import example_analysis  # noqa: E402  (hand-built Analysis, no logs)
 
 

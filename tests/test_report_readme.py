@@ -5,10 +5,8 @@ live in docs/ now, tested by tests/test_docs_examples.py with the same assertion
 from __future__ import annotations
 
 import re
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from doc_blocks import DOCS, README, blocks  # noqa: E402
 
@@ -38,7 +36,7 @@ def test_readme_set_up_commands_come_first() -> None:
         "sudo apt-get install libpango-1.0-0 libpangoft2-1.0-0 fonts-dejavu-core",
         # the PDF is the default output: the first command installs its extra
         "python3 -m pip install -e '.[pdf]' && iso15066-report analyze sample_logs -o report --force",
-        "python3 -m pip install -e '.[test]' && python3 -m pytest",  # what CI runs (.ci/run)
+        "python3 -m pip install -e '.[test]' && python3 -m pytest -n auto --dist loadfile",
     ]
     assert all(c in setup for c in commands[:4])
     ci = (README.parent / ".ci" / "run").read_text(encoding="utf-8")
@@ -46,7 +44,8 @@ def test_readme_set_up_commands_come_first() -> None:
     for package in ("libpango-1.0-0", "libpangoft2-1.0-0", "fonts-dejavu-core",
                     "poppler-utils", "chromium"):
         assert package in setup and package in ci, package
-    assert "python3 -m pytest" in ci
+    # CI runs the README's test command
+    assert "python3 -m pytest -q -n auto --dist loadfile" in ci
 
 
 def test_readme_validation_example_is_the_one_the_suite_runs() -> None:

@@ -9,10 +9,8 @@ from __future__ import annotations
 
 import csv
 import re
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from campaign_fuzz import BASE_TRIALS, copy_trial, sample_config  # noqa: E402
 

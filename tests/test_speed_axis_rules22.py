@@ -4,13 +4,11 @@ through its real MCAP file."""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from test_speed_rules22 import assess, independent_tolerance_speed, row  # noqa: E402
 
@@ -50,7 +48,6 @@ def test_sample_trial_contact_speed_is_measured_over_the_last_20_ms(tmp_path) ->
     # The sample's skull at 400 rpm: the issue's review measured the encoder -0.5 to -3.3 %
     # from the commanded speed just before contact; 20 ms at 1 kHz are 20 samples.
     from iso15066_report.analysis.pipeline import analyze
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
     from campaign_subset import subset_campaign
     sample = Path(__file__).resolve().parent.parent / "sample_logs"
     folder = subset_campaign(sample, tmp_path / "c", [

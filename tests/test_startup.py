@@ -9,7 +9,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).parent))
 from campaign_subset import subset_campaign  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]

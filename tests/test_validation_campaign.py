@@ -9,7 +9,6 @@ tolerance-bound margin shown. The rules themselves are checked on hand-made rows
 from __future__ import annotations
 
 import shutil
-import sys
 import tomllib
 from pathlib import Path
 
@@ -17,7 +16,6 @@ import numpy as np
 import pytest
 import tomli_w
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from iso15066_report.analysis import compliance  # noqa: E402
 from iso15066_report.analysis.pipeline import analyze  # noqa: E402
