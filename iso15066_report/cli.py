@@ -113,6 +113,16 @@ def _formats(text: str) -> tuple[str, ...]:
     return names
 
 
+def _reports(text: str) -> tuple[str, ...]:
+    names = tuple(dict.fromkeys(p.strip().lower() for p in text.split(",") if p.strip()))
+    bad = [n for n in names if n not in ("certificate", "engineering")]
+    if bad or not names:
+        raise argparse.ArgumentTypeError(
+            f"invalid report list {text!r}: use certificate, engineering or "
+            "certificate,engineering")
+    return names
+
+
 def _alpha(text: str) -> float:
     try:
         value = float(text)
@@ -157,7 +167,8 @@ def _register_analyze(sub: "argparse._SubParsersAction[argparse.ArgumentParser]"
         description=(
             "Read every trial of LOGDIR (campaign.toml plus *.mcap or NAME.csv/NAME.force.csv "
             "files), re-run the simple and HOSM observers offline, fit peak force against "
-            "speed per body region and write report.html, report.pdf, metrics.json, "
+            "speed per body region and write the certificate (report.html, report.pdf), the "
+            "engineering report (engineering.html, engineering.pdf), metrics.json, "
             "impacts.csv and regions.csv into OUTDIR. Files are written into a temporary "
             "folder first and moved into place, so a failed run leaves no half report."
         ),
@@ -169,6 +180,12 @@ def _register_analyze(sub: "argparse._SubParsersAction[argparse.ArgumentParser]"
                    help="output folder (created; must be empty unless --force)")
     p.add_argument("--format", dest="formats", type=_formats, default=("html", "pdf"),
                    metavar="LIST", help="reports to write: html, pdf or html,pdf (default)")
+    p.add_argument("--report", dest="reports", type=_reports,
+                   default=("certificate", "engineering"), metavar="LIST",
+                   help="which reports: certificate (report.html/.pdf, the customer's), "
+                        "engineering (engineering.html/.pdf: observers, actuator, every "
+                        "setting) or certificate,engineering (default); metrics.json and "
+                        "the CSV tables are the same either way")
     p.add_argument("--jobs", "-j", type=positive_int, default=1, metavar="N",
                    help="trials analysed in N processes at once: this one and N - 1 "
                         "workers (default 1)")
@@ -204,8 +221,10 @@ def _register_analyze(sub: "argparse._SubParsersAction[argparse.ArgumentParser]"
 def _run_analyze(args: argparse.Namespace) -> int:
     from .report.analyze_cli import run_analyze
 
-    if "pdf" in args.formats:
-        require_extra("pdf")  # before the analysis, not after it
+    if "pdf" in args.formats:  # before the analysis, not after it
+        from .report.pdf_engine import require_engine
+
+        require_engine()
 
     return run_analyze(args, [field for _, field, _ in OBSERVER_OPTIONS])
 
@@ -432,7 +451,9 @@ def _register_fleet(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") 
 def _run_fleet(args: argparse.Namespace) -> int:
     require_extra("fleet")
     if "pdf" in args.formats:
-        require_extra("pdf")
+        from .report.pdf_engine import require_engine
+
+        require_engine()
     from .fleet.runner import fleet_exit_code, run_fleet
 
     if args.scheduler and args.workers:

@@ -63,6 +63,6 @@ def require_extra(extra: str) -> None:
 def missing_extra_message(extra: str) -> str:
     """One line: what needs which module, and the command that installs it."""
     module, purpose = EXTRAS[extra]
-    hint = "; or choose --format html" if extra == "pdf" else ""
+    hint = "; or put Chromium on PATH; or choose --format html" if extra == "pdf" else ""
     return (f"{purpose} needs {module}, which is not installed: "
             f"pip install 'iso15066-report[{extra}]'{hint}")

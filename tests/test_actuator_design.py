@@ -88,7 +88,7 @@ def test_report_prints_the_stored_design_not_a_recomputation(tmp_path: Path) -> 
         reflected_inertia_with_efficiency=9.8765, efficiency_sensitivity=-0.5,
         open_loop_period=12.5, figure3_table=dataclasses.replace(table, forward=forward))
     analysis = dataclasses.replace(example_analysis(), actuator_design=fake)
-    render_html(analysis, tmp_path / "r.html")
+    render_html(analysis, tmp_path / "r.html", report="engineering")
     text = _words(tmp_path / "r.html")
     # 2 pi x 700 rad/s = 4398.2 rad/s = 700.0 Hz.
     assert "Backward drive B(s), Eq. 12b, 15 4398.2 rad/s (700.0 Hz)" in text
@@ -100,5 +100,6 @@ def test_report_prints_the_stored_design_not_a_recomputation(tmp_path: Path) -> 
     row = re.search(r"10 \u2014 \d+ 111 \d+ 111 \d+ 111 \d+ 30 ", text)
     assert row is not None
     # Without a design the section is left out rather than recomputed.
-    render_html(dataclasses.replace(analysis, actuator_design=None), tmp_path / "none.html")
+    render_html(dataclasses.replace(analysis, actuator_design=None), tmp_path / "none.html",
+                report="engineering")
     assert 'id="actuator"' not in (tmp_path / "none.html").read_text(encoding="utf-8")

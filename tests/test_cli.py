@@ -31,7 +31,7 @@ from iso15066_report.twin.trial import TwinScenario, simulate_trial
 SCRIPT_ID = "abd<script>alert(1)</script>"
 SCRIPT_OPERATOR = "<script>alert(2)</script>"
 OUTPUTS = ("metrics.json", "impacts.csv", "regions.csv", "plan.csv", "report.html",
-           "manifest.json")
+           "engineering.html", "manifest.json")
 
 
 @pytest.fixture(scope="module")
@@ -150,7 +150,8 @@ def test_failed_run_leaves_no_half_report(campaign: Path, tmp_path: Path,
                                           capsys: pytest.CaptureFixture[str]) -> None:
     from iso15066_report.report import outputs
 
-    def broken(analysis: Analysis, folder: Path, formats: object) -> list[Path]:
+    def broken(analysis: Analysis, folder: Path, formats: object, *reports: object
+               ) -> list[Path]:
         (folder / "report.html").write_text("half")
         raise RuntimeError("renderer crashed")
 
@@ -265,7 +266,11 @@ def test_campaign_with_only_bad_files_still_reports_not_assessed(
     assert main(["analyze", str(logs), "-o", str(out), "--format", "html", "--quiet"]) == 2
     metrics = json.loads((out / "metrics.json").read_text(encoding="utf-8"))
     assert metrics["overall"]["verdict"] == "NOT ASSESSED" and metrics["regions"] == []
-    html = (out / "report.html").read_text(encoding="utf-8")
+    # The certificate says so on page 1; the engineering report's summary lists every region.
+    certificate = (out / "report.html").read_text(encoding="utf-8")
+    assert "No contact point was assessed." in certificate and "corrupt.mcap" in certificate
+    assert 'verdict-pass">PASS' not in certificate
+    html = (out / "engineering.html").read_text(encoding="utf-8")
     assert "No body region was assessed" in html and "corrupt.mcap" in html
     # All 12 ISO regions appear in the summary as NOT ASSESSED, none as PASS.
     assert html.count('verdict-na">NOT ASSESSED') >= 12 and 'verdict-pass">PASS' not in html

@@ -148,8 +148,8 @@ def test_the_report_states_coverage_rule_edition_device_and_method(tmp_path: Pat
     from iso15066_report.record import DeviceInfo
 
     analysis = _passing_campaign(None, device=DeviceInfo())  # no [device] U given
-    path = tmp_path / "report.html"
-    render_html(analysis, path)
+    path = tmp_path / "engineering.html"  # the engineering report's statement of its rules
+    render_html(analysis, path, report="engineering")
     html = path.read_text(encoding="utf-8")
     assert "force: PASS, pressure: not assessed" in html
     assert "guarded acceptance (ILAC-G8:2019)" in html
@@ -161,7 +161,7 @@ def test_the_report_states_coverage_rule_edition_device_and_method(tmp_path: Pat
     assert "measurement uncertainty not stated: no guard band, the campaign cannot pass" in html
     assert "fewer than 3 repetitions" not in html  # 3 per speed here
     measured = _passing_campaign(100.0e4)
-    render_html(measured, path)
+    render_html(measured, path, report="engineering")
     html = path.read_text(encoding="utf-8")
     assert "100.0\u00a0N/cm\u00b2 (PASS)" in html  # the trial table's pressure column
     assert "force: PASS, pressure: PASS" in html

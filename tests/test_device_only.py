@@ -86,7 +86,10 @@ def test_device_only_trials_give_the_verdict_from_the_force(tmp_path, kind, full
     # said once, in words, on the terminal and in the report
     assert printed.count(NOT_ASSESSED_WORDS) == 1
     assert "every trial records only the measuring device's force and pressure" in printed
-    assert (out / "report.html").read_text(encoding="utf-8").count(NOT_ASSESSED_WORDS) == 1
+    # the observers' "not assessed" is the engineering report's; the certificate has no
+    # observer content at all (issue 23)
+    assert (out / "engineering.html").read_text(encoding="utf-8").count(NOT_ASSESSED_WORDS) == 1
+    assert NOT_ASSESSED_WORDS not in (out / "report.html").read_text(encoding="utf-8")
 
 
 def test_a_control_csv_beside_the_device_file_is_still_one_pair(tmp_path) -> None:

@@ -112,10 +112,15 @@ def test_a_laxer_table_under_its_own_name_is_listed_on_page_1_and_in_metrics(tmp
     laxer = metrics["parameters"]["settings"]["limits_laxer"]
     assert laxer == [{"quantity": "quasi_static_force", "region": "chest",
                       "location": n, "value": 200.0, "package_value": 140.0} for n in (8, 9)]
-    html = (out / "report.html").read_text(encoding="utf-8")
+    html = (out / "engineering.html").read_text(encoding="utf-8")
     title = html[html.index('id="title"'):html.index('id="summary"')]
     assert "Limits laxer than ISO/TS 15066:2016" in title
     assert "Chest, location 9: quasi-static force 200 N (ISO/TS 15066:2016: 140 N)" in title
+    # and on the certificate's page 1, where the customer reads the verdict (issue 23)
+    html = (out / "report.html").read_text(encoding="utf-8")
+    page_one = html[html.index('id="verdict"'):html.index('class="contents"')]
+    assert "Limits laxer than ISO/TS 15066:2016" in page_one
+    assert "Chest, location 9: quasi-static force 200 N (ISO/TS 15066:2016: 140 N)" in page_one
     # the lab's table is the one the checks use: the transient limit is 400 N, so every chest
     # trial passes (the highest peak 357.4 N + U = 5 N), the cap at 2450 rpm goes, and the
     # speed stands on the highest tested speed under the first-impact line's, 4550 rpm

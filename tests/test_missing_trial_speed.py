@@ -49,11 +49,15 @@ def _run(folder: Path, out: Path) -> dict[str, Any]:
     stdout, stderr = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
         code = main(["analyze", str(folder), "-o", str(out), "--jobs", "2", "--format", "html"])
-    html = (out / "report.html").read_text(encoding="utf-8")
-    text = html_lib.unescape(re.sub(r"<[^>]+>", " ", re.sub(r"<svg\b.*?</svg>", " ", html,
-                                                               flags=re.DOTALL)))
+    def words(name: str) -> str:
+        html = (out / name).read_text(encoding="utf-8")
+        text = html_lib.unescape(re.sub(r"<[^>]+>", " ", re.sub(r"<svg\b.*?</svg>", " ", html,
+                                                                   flags=re.DOTALL)))
+        return " ".join(text.replace("\u00a0", " ").split())
+
     return {"code": code, "stdout": stdout.getvalue(), "out": out,
-            "text": " ".join(text.replace("\u00a0", " ").split()),
+            # the engineering report (title page, summary, region pages) and the certificate
+            "text": words("engineering.html"), "certificate": words("report.html"),
             "metrics": json.loads((out / "metrics.json").read_text(encoding="utf-8")),
             "regions_csv": list(csv.DictReader(io.StringIO(
                 (out / "regions.csv").read_text(encoding="utf-8"))))}
@@ -169,6 +173,14 @@ def test_every_output_says_provisional(missing):
     # no 400 rpm printed as the skull's permissible speed
     assert "Maximum permissible speed (one-sided tolerance bound, 95 % of contacts, 90 % " \
            "confidence) 400 rpm" not in text
+    # the certificate's page 1 says it beside the maximum too
+    certificate = missing["certificate"]
+    # (the chest's 2450 rpm: the skull is for information, issue 22; the campaign is
+    # INCOMPLETE, so every maximum is provisional)
+    assert "Maximum permissible speed 2450 rpm motor speed (provisional)" in certificate
+    assert "Provisional: the campaign is INCOMPLETE" in certificate
+    # and the skull's own page says its capped speed is provisional
+    assert "Maximum permissible speed 298 rpm (provisional)" in certificate
     rows = {r["body_region"]: r for r in missing["regions_csv"]}
     assert rows["skull_and_forehead"]["permissible_speed_rpm"] == repr(min(
         min(t["contact_speed_rpm"], 300.0) for t in missing["metrics"]["trials"]

@@ -294,6 +294,6 @@ def test_appendix_lists_every_setting_and_marks_the_changed_ones(tmp_path, confi
     assert rows["mapping.units.force"].value == "'N'"
     out = tmp_path / "out"
     main(["analyze", str(folder), "-o", str(out), "--format", "html", "--quiet"])
-    html = (out / "report.html").read_text(encoding="utf-8")
+    html = (out / "engineering.html").read_text(encoding="utf-8")  # every setting: there
     assert html.count('<tr class="changed">') == 2
     assert "validation.max_clock_offset" in html and "0.4\u00a0s" in html

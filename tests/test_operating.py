@@ -210,7 +210,7 @@ def test_sample_campaign_with_an_application_section_is_validated_per_region(tmp
     assert all(r.verdict == "CHARACTERISED" for r in analysis.regions if r.key != "chest")
     assert analysis.overall.verdict == "CHARACTERISED" and code == 5
     assert analysis.application.description == "test cell, chest contact"
-    html = (out / "report.html").read_text(encoding="utf-8")
+    html = (out / "engineering.html").read_text(encoding="utf-8")
     assert "test cell, chest contact" in html and "2450\u00a0rpm motor" in html
     assert "characterisation</span>" in html  # the chest trials above 2450 rpm are marked
 

@@ -134,7 +134,8 @@ def test_html_and_pdf_title_page_say_extrapolated_and_region_page_explains_star(
         analysis, tmp_path: Path) -> None:
     from pypdf import PdfReader
 
-    render_html(analysis, tmp_path / "r.html")
+    # The engineering report's title page and region page (the certificate: below).
+    render_html(analysis, tmp_path / "r.html", report="engineering")
     text = _words((tmp_path / "r.html").read_text(encoding="utf-8"))
     speed = f"{analysis.overall.motor_speed_rpm:.0f} rpm*"
     assert f"Motor speed {speed}" in text
@@ -143,10 +144,16 @@ def test_html_and_pdf_title_page_say_extrapolated_and_region_page_explains_star(
     # table's caption (both models' prediction bounds are below 2000 rpm).
     assert text.count("* The speed lies outside the tested speeds (2000 to 4000 rpm)") == 2
     assert "A speed marked * lies outside the tested speeds" in text
-    render_pdf(analysis, tmp_path / "r.pdf")
+    render_pdf(analysis, tmp_path / "r.pdf", report="engineering")
     pages = [" ".join((p.extract_text() or "").replace("\u00a0", " ").split())
              for p in PdfReader(str(tmp_path / "r.pdf")).pages]
     assert f"Motor speed {speed}" in pages[0]
     assert "The maximum permissible speed is extrapolated below the lowest tested" in pages[0]
     region_page = next(p for p in pages if "Limits used" in p)
     assert "The speed lies outside the tested speeds (2000 to 4000 rpm)" in region_page
+    # The certificate's page 1 carries the same mark and sentence beside its maximum.
+    render_pdf(analysis, tmp_path / "c.pdf")
+    first = " ".join((PdfReader(str(tmp_path / "c.pdf")).pages[0].extract_text() or "")
+                     .replace("\u00a0", " ").split())
+    assert f"Maximum permissible speed {speed} motor speed" in first
+    assert "The maximum permissible speed is extrapolated below the lowest tested" in first

@@ -161,40 +161,51 @@ def normalise_html(text: str, outdir: str) -> str:
 
 def test_sample_html_matches_the_normalised_golden(sample_report: dict[str, Any],
                                                    file_regression: Any) -> None:
-    text = (sample_report["out"] / "report.html").read_text(encoding="utf-8")
-    file_regression.check(normalise_html(text, str(sample_report["out"])),
-                          basename="sample_report", extension=".html", encoding="utf-8")
+    # Both reports: the certificate (report.html) and the engineering report.
+    for name, basename in (("report.html", "sample_report"),
+                           ("engineering.html", "sample_engineering")):
+        text = (sample_report["out"] / name).read_text(encoding="utf-8")
+        file_regression.check(normalise_html(text, str(sample_report["out"])),
+                              basename=basename, extension=".html", encoding="utf-8")
+
+
+def _pdf_pages(path: Path) -> list[str]:
+    from pypdf import PdfReader
+
+    return [" ".join((p.extract_text() or "").replace("\u00a0", " ").split())
+            for p in PdfReader(str(path)).pages]
 
 
 def test_sample_pdf_pages_and_text(sample_report: dict[str, Any], data_regression: Any) -> None:
-    from pypdf import PdfReader
-
-    reader = PdfReader(str(sample_report["out"] / "report.pdf"))
-    pages = [" ".join((p.extract_text() or "").replace("\u00a0", " ").split())
-             for p in reader.pages]
+    pages = _pdf_pages(sample_report["out"] / "report.pdf")
     n = len(pages)
+    assert n <= 14  # issue 23: a certificate, not a 35-page research report
     for k, page in enumerate(pages, start=1):
         assert f"Page {k} of {n}" in page
     text = " ".join(pages)
     m = sample_report["metrics"]
     for region in m["regions"]:
-        # The region's heading with its verdict word, and its row in the summary table.
-        assert f'{region["name"]} {region["verdict"]}' in text
+        # The contact point's heading with its verdict word.
+        assert f'Contact point: {region["name"]} {region["verdict"]}' in text
     for rejected in m["rejected"]:
         assert rejected["path"] in text
     assert m["overall"]["verdict"] in pages[0]
-    # The screenshots of docs/report.md are the pages its caption names, showing what it says
-    # they show (the README shows page 1).
+    # The README's screenshots are the pages its caption names, showing what it says they show.
     readme = (REPO / "docs" / "report.md").read_text(encoding="utf-8")
-    caption = re.search(r"\(Pages 1 and (\d+) of the sample report: (.*?)\)\n", readme, re.DOTALL)
+    caption = re.search(r"\(Pages 1 and (\d+) of the sample certificate: (.*?)\)\n", readme,
+                        re.DOTALL)
     assert caption is not None
     region_page = pages[int(caption.group(1)) - 1]
     words = " ".join(caption.group(2).split())
     assert "pressure map" in words and "peak force against speed" in words
-    assert "trial table" not in words
-    assert "Skull and forehead" in region_page and "Pressure map" in region_page
-    assert "Peak force against speed" in region_page
-    data_regression.check({"pages": n}, basename="sample_pdf")
+    # the chest: the contact point that sets the sample's maximum (issue 22)
+    assert "Contact point: Chest" in region_page and "chest contact point" in words
+    assert "Chest: peak force against speed" in region_page
+    engineering = _pdf_pages(sample_report["out"] / "engineering.pdf")
+    for k, page in enumerate(engineering, start=1):
+        assert f"Page {k} of {len(engineering)}" in page
+    data_regression.check({"pages": n, "engineering_pages": len(engineering)},
+                          basename="sample_pdf")
 
 
 def test_sample_speeds_are_established_not_provisional(sample_report: dict[str, Any]) -> None:
@@ -310,7 +321,7 @@ def test_not_measured_quasi_static_force_is_explained_under_the_trial_table(
     # No region fails: without an operating speed they are characterised (issue 16); the cut
     # trial is NOT ASSESSED, not rejected, so the campaign is INCOMPLETE (exit 4).
     assert code == 4
-    html_text = (out / "report.html").read_text(encoding="utf-8")
+    html_text = (out / "engineering.html").read_text(encoding="utf-8")
     sections = html_text.split('<section class="region"')[1:]
     with_cell = [s for s in sections if ">not measured<" in s or ", then not measured<" in s]
     assert with_cell  # the cut abdomen trial's force record ends inside a contact

@@ -86,7 +86,7 @@ def test_failure_during_force_leaves_the_old_set_whole(tmp_path, analyses, monke
     write_outputs(analyses[0], out, formats=HTML)
     before = _snapshot(out)
 
-    def crash(analysis, folder, formats):
+    def crash(analysis, folder, formats, *reports):
         (folder / "report.html").write_text("half")
         raise RuntimeError("renderer crashed")
 
@@ -102,7 +102,7 @@ def test_sigterm_while_writing_removes_the_staging_folder(tmp_path, analyses, mo
     write_outputs(analyses[0], out, formats=HTML)
     before = _snapshot(out)
 
-    def killed(analysis, folder, formats):
+    def killed(analysis, folder, formats, *reports):
         (folder / "report.html").write_text("half")
         os.kill(os.getpid(), signal.SIGTERM)  # what `kill PID` does to a running report
 

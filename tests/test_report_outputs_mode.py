@@ -38,7 +38,9 @@ def test_output_folder_and_files_follow_the_umask(tmp_path: Path, umask: int,
     assert _mode(outdir) == folder_mode
     # Every file analyze writes for these formats, each with the umask's file mode (the
     # hand-built analysis has no plan, so no plan.csv).
-    expected = [n for n in OUTPUT_FILES if (not n.startswith("report.") or n[7:] in formats)
+    # Both reports (the certificate report.*, the engineering report engineering.*).
+    expected = [n for n in OUTPUT_FILES
+                if (not n.startswith(("report.", "engineering.")) or n.split(".")[1] in formats)
                 and n != "plan.csv"]
     assert [p.name for p in written] == expected
     assert {p.name: _mode(p) for p in written} == {n: file_mode for n in expected}

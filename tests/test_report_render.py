@@ -174,15 +174,16 @@ def analysis() -> an.Analysis:
 
 @pytest.fixture(scope="module")
 def html_text(analysis: an.Analysis, tmp_path_factory: pytest.TempPathFactory) -> str:
-    path = tmp_path_factory.mktemp("html") / "report.html"
-    render_html(analysis, path)
+    # The engineering report: every section (the certificate: tests/test_certificate.py).
+    path = tmp_path_factory.mktemp("html") / "engineering.html"
+    render_html(analysis, path, report="engineering")
     return path.read_text(encoding="utf-8")
 
 
 @pytest.fixture(scope="module")
 def pdf_file(analysis: an.Analysis, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    path = tmp_path_factory.mktemp("pdf") / "report.pdf"
-    render_pdf(analysis, path)
+    path = tmp_path_factory.mktemp("pdf") / "engineering.pdf"
+    render_pdf(analysis, path, report="engineering")
     return path
 
 
@@ -266,7 +267,7 @@ def test_html_lists_rejected_files_with_their_reasons(html_text: str) -> None:
 def test_html_is_byte_identical_for_the_same_analysis(analysis: an.Analysis,
                                                       html_text: str, tmp_path: Path) -> None:
     again = tmp_path / "again.html"
-    render_html(an.Analysis.from_json(analysis.to_json()), again)
+    render_html(an.Analysis.from_json(analysis.to_json()), again, report="engineering")
     assert again.read_text(encoding="utf-8") == html_text
     # Nothing from the wall clock: the only dates are the campaign's, from the logs.
     years = set(re.findall(r"\b(20\d\d)-\d\d-\d\d\b", html_text))
@@ -306,7 +307,7 @@ def test_pdf_is_byte_identical_with_source_date_epoch(analysis: an.Analysis, pdf
     # a second run with it set explicitly to the same value gives the same bytes.
     monkeypatch.setenv("SOURCE_DATE_EPOCH", str(1_765_000_000))
     again = tmp_path / "again.pdf"
-    render_pdf(analysis, again)
+    render_pdf(analysis, again, report="engineering")
     assert again.read_bytes() == pdf_file.read_bytes()
 
 
@@ -416,7 +417,7 @@ def test_speeds_without_a_bound_print_the_reason_never_a_number(analysis: an.Ana
                                   permissible_speed=short)
     regions = tuple(changed if r.key == "chest" else r for r in analysis.regions)
     path = tmp_path / "report.html"
-    render_html(dataclasses.replace(analysis, regions=regions), path)
+    render_html(dataclasses.replace(analysis, regions=regions), path, report="engineering")
     text = _html_words(path.read_text(encoding="utf-8"))
     # Summary row: permissible speed and point estimate "insufficient data", prediction bound
     # "not bounded".
@@ -463,17 +464,46 @@ def test_appendix_says_in_words_what_the_maximum_speed_stands_on(html_text: str)
         " 90 % band)" in words
 
 
-def test_force_speed_plot_draws_every_point_of_the_fit() -> None:
-    """A trial NOT ASSESSED because its force record ends in contact still has a measured peak
-    in the fit: the plot draws it (grey square, "impact, not assessed"), not only PASS/FAIL."""
-    from iso15066_report.report import figures
+def test_speed_figure_draws_each_impact_in_its_own_verdict_and_reads_at_a_glance() -> None:
+    """Issue 23: a trial that fails on a re-impact is a failing re-impact (red open triangle
+    above the limit) over a passing first impact (green, under it), never a red "failing first
+    impact" under the line; a measured peak of a NOT ASSESSED trial is drawn (grey); the
+    legend has at most 6 entries; the energy-model speed beyond the tested speeds is a number,
+    not an axis stretched to it."""
+    import re
+
+    from iso15066_report.report import speed_figure
+    from iso15066_report.report.figures import VERDICT_COLOURS
 
     grid = [0.0, 1000.0, 2000.0, 3000.0]
-    svg = figures.force_speed_svg(
-        figure_id="t", region_name="Abdomen", speeds_rpm=[1000.0, 2000.0, 3000.0],
-        peak_forces=[30.0, 60.0, 90.0], verdicts=["PASS", "NOT ASSESSED", "PASS"],
-        grid_rpm=grid, fit_mean=[0.03 * x for x in grid], confidence_band=None,
-        prediction_band=None, transient_limit=220.0, allowed_speed_rpm=None,
-        conservative_speed_rpm=None, energy_model_speed_rpm=None, fit_label="fit",
-        confidence_level=0.9)
-    assert "first impact, not assessed" in svg and "first impact, pass" in svg
+    svg = speed_figure.contact_speed_svg(
+        figure_id="t", title="Abdomen: peak force against speed",
+        first=[(1000.0, 30.0, "PASS"), (2000.0, 60.0, "NOT ASSESSED"), (3000.0, 90.0, "PASS")],
+        highest=[(3000.0, 240.0, "FAIL")], limit=220.0, limit_label="transient limit",
+        grid=grid, fit_mean=[0.03 * x for x in grid], band_label="fit",
+        tolerance_upper=[0.035 * x for x in grid], tolerance_label="bound",
+        permissible=2500.0, operating=2000.0, energy_model=9000.0)
+    fills = re.findall(r"fill: ?(#[0-9a-f]{6})", svg)
+    assert VERDICT_COLOURS["PASS"] in fills and VERDICT_COLOURS["NOT ASSESSED"] in fills
+    # the only red marker is the open re-impact (stroke, no fill)
+    assert re.search(r"fill: ?none; ?stroke: ?" + VERDICT_COLOURS["FAIL"], svg)
+    legend = svg[svg.index('id="t-legend_1"'):]
+    # fit, bound, limit, first impact, re-impact (the colours are the caption's)
+    assert legend.count("<text") == 5
+    assert "energy model: 9000 rpm (off scale)" in svg
+    assert "permissible 2500 rpm" in svg and "operating 2000 rpm" in svg
+    # with the highest-peak line's bound (issue 22: the second response), dashed: six entries
+    svg = speed_figure.contact_speed_svg(
+        figure_id="u", title="Abdomen: peak force against speed",
+        first=[(1000.0, 30.0, "PASS"), (3000.0, 90.0, "PASS")], highest=[(3000.0, 240.0, "FAIL")],
+        limit=220.0, limit_label="transient limit", grid=grid,
+        fit_mean=[0.03 * x for x in grid], band_label="fit",
+        tolerance_upper=[0.035 * x for x in grid], highest_grid=grid,
+        highest_tolerance_upper=[0.08 * x for x in grid], tolerance_label="bound",
+        permissible=2500.0, permissible_suffix=" (capped at a tested speed)", operating=2000.0,
+        energy_model=2800.0)
+    legend = svg[svg.index('id="u-legend_1"'):]
+    assert legend.count("<text") == 6
+    assert "bound, first impacts" in legend and "bound, highest peaks" in legend
+    assert "permissible 2500 rpm (capped at a tested speed)" in svg
+    assert "energy model 2800 rpm" in svg and "off scale" not in svg  # on the axis, named

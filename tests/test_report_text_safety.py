@@ -53,7 +53,11 @@ def test_report_of_misleading_names_and_a_long_word(tmp_path, capsys):
     html = (out / "report.html").read_text(encoding="utf-8")
     assert "\u202e" not in html and "\x00" not in html
     assert "gnp.exe" in html  # the name is shown, only its controls are gone
-    longest = max(len(w) for w in re.split(r"[\s\u200b<>]", html))
+    # the words a reader sees: the package's embedded images (a pressure map's PNG as a data
+    # URI, issue 23) are markup, not text, and are left out of the count
+    words = re.split(r"[\s\u200b<>]", re.sub(r'"data:image/[a-z]+;base64,[A-Za-z0-9+/=]*"',
+                                               '""', html))
+    longest = max(len(w) for w in words)
     assert longest < 1000  # the 4000-character word got break opportunities
     assert (out / "report.pdf").stat().st_size > 10_000
     assert "\u202e" not in printed and "\x00" not in printed

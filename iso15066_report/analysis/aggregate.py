@@ -245,8 +245,8 @@ def assemble(
     starts = [t.start_time_ns for t in trials if t.start_time_ns is not None]
     if starts:
         date = _dt.datetime.fromtimestamp(min(starts) / 1e9, tz=_dt.timezone.utc).date()
-        campaign = CampaignInfo(campaign.campaign_id, campaign.device, campaign.fields,
-                                campaign.folder, min(starts), max(starts), date.isoformat())
+        campaign = dataclasses.replace(campaign, start_time_ns=min(starts),
+                                       end_time_ns=max(starts), date=date.isoformat())
     ratio = model_ratio.campaign_ratio(trials, settings.force_model_tolerance)
     blockers = (*rejected_input_blockers(rejected),
                 *model_ratio.ratio_blockers(ratio),

@@ -31,13 +31,21 @@ from ..standard.iso import LIMITS, LimitsTable
 from ..standard.limits import LimitsFileError
 from ..standard.limits_compare import laxer_values, load_lab_limits
 from .aggregate import _table_order, assemble
+from .photos import checked_photos
 from .tolerance import DEFAULT_COVERAGE
 from .trial_analysis import TrialOutcome
 from .trial_files import _relative, reject_duplicates
 from .trial_pool import Companions, process_files, sha256
 
 
-def _campaign_info(config: CampaignConfig, folder: Path) -> CampaignInfo:
+#: The approval block's roles and the ``[campaign]`` keys of each role's name and date.
+APPROVAL_ROLES = (("Tested by", "tested_by", "tested_date"),
+                  ("Reviewed by", "reviewed_by", "reviewed_date"),
+                  ("Approved by", "approved_by", "approved_date"))
+
+
+def _campaign_info(config: CampaignConfig, folder: Path,
+                   photos: tuple[str, ...] = ()) -> CampaignInfo:
     info = getattr(config, "campaign", None)
     campaign_id = str(getattr(info, "id", "") or folder.name)
     device = str(getattr(info, "device", ""))
@@ -45,7 +53,12 @@ def _campaign_info(config: CampaignConfig, folder: Path) -> CampaignInfo:
                                                                    "notes")
                    if getattr(info, name, ""))
     date = str(getattr(info, "date", "")) or None
-    return CampaignInfo(campaign_id, device, fields, folder.name, None, None, date)
+    approvals = tuple((role, str(getattr(info, who, None) or ""),
+                       str(getattr(info, when, None) or ""))
+                      for role, who, when in APPROVAL_ROLES)
+    return CampaignInfo(campaign_id, device, fields, folder.name, None, None, date,
+                        simulated=bool(getattr(info, "simulated", None)),
+                        approvals=approvals, photos=photos)
 
 
 def _settings(config: CampaignConfig, alpha: float | None,
@@ -193,6 +206,8 @@ def run_analysis(
     table = campaign_limits(config, folder, limits)
     settings = _settings(config, alpha, table, coverage, confidence)
     device = device_info(config)
+    # Photos are checked before any trial is read: a bad one fails in a second.
+    photos = checked_photos(getattr(config.campaign, "photos", None) or (), folder, toml)
     files = [Path(p) for p in discover_trial_files(folder)]
     total = len(files)
     outcomes: list[TrialOutcome] = []
@@ -211,6 +226,7 @@ def run_analysis(
         inputs = []
         if toml.exists():
             inputs.append(InputFile(toml.name, sha256(toml), "configuration"))
+        inputs.extend(InputFile(name, sha, "photo") for name, sha in photos)
         if table is not None:  # a lab's limits table: an input the verdicts depend on
             inputs.append(InputFile(_relative(os.path.abspath(table.file), folder),
                                     table.sha256, "limits"))
@@ -231,7 +247,9 @@ def run_analysis(
         listed = {name: listed_trial(config, name) for name in (*missing, *rejected_paths)}
         return assemble(kept, out, actuator=actuator, controller=controller,
                         observer=observer, settings=settings,
-                        campaign=_campaign_info(config, folder), inputs=inputs,
+                        campaign=_campaign_info(config, folder,
+                                                tuple(name for name, _ in photos)),
+                        inputs=inputs,
                         skipped=skipped, missing_trials=missing, listed=listed,
                         limits=table, device=device,
                         application=getattr(config, "application", None),

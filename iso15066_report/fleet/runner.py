@@ -209,7 +209,8 @@ def _analyze_into(task: CampaignTask) -> int:
         raise CampaignConfigError(f"{folder}: no trial files found (expected *.mcap or NAME.csv "
                                   "with NAME.force.csv)")
     analysis = dataclasses.replace(analysis, command=analyze_command(task))
-    write_outputs(analysis, Path(task.outdir), formats=task.formats, force=True)
+    write_outputs(analysis, Path(task.outdir), formats=task.formats, force=True,
+                  campaign_folder=folder)
     return exit_code(analysis)
 
 

@@ -14,7 +14,8 @@ from pydantic import Field, field_validator, model_validator
 from ..errors import UnknownBodyRegionError
 from ..standard.iso import region_key
 from .mapping import StrictModel
-from .ranges import MAX_ACTUATOR_NAME, MAX_NOTES_CHARS, MAX_TEXT_CHARS, RANGES, range_of
+from .ranges import (MAX_ACTUATOR_NAME, MAX_NOTES_CHARS, MAX_PHOTOS, MAX_TEXT_CHARS, RANGES,
+                     range_of)
 from .trial import TrialMeta
 
 
@@ -52,6 +53,20 @@ class CampaignInfo(StrictModel):
     site: str = Field("", max_length=MAX_TEXT_CHARS)
     date: str = Field("", max_length=MAX_TEXT_CHARS)
     notes: str = Field("", max_length=MAX_NOTES_CHARS)
+    #: True for a campaign of simulated recordings (the virtual twin writes it): the
+    #: certificate then carries "SIMULATED DATA, not a measurement" on every page.
+    simulated: bool | None = None
+    #: The certificate's approval block: who tested, reviewed and approved, with the dates
+    #: (free text; an empty one prints as a blank line to fill in by hand, never a name).
+    tested_by: str | None = Field(None, max_length=MAX_TEXT_CHARS)
+    tested_date: str | None = Field(None, max_length=MAX_TEXT_CHARS)
+    reviewed_by: str | None = Field(None, max_length=MAX_TEXT_CHARS)
+    reviewed_date: str | None = Field(None, max_length=MAX_TEXT_CHARS)
+    approved_by: str | None = Field(None, max_length=MAX_TEXT_CHARS)
+    approved_date: str | None = Field(None, max_length=MAX_TEXT_CHARS)
+    #: Set-up photos: image files (PNG or JPEG) inside the campaign folder, paths relative to
+    #: it; embedded in the certificate, their SHA-256 in its appendix (:mod:`..analysis.photos`).
+    photos: list[str] | None = Field(None, max_length=MAX_PHOTOS)
 
 
 class AnalysisSettings(StrictModel):

@@ -161,6 +161,9 @@ MAX_TEXT_CHARS = 200
 #: trials, 10,000 is twenty such campaigns in one folder (a million rows took 2 GB and wrote
 #: 510 MB of reports).
 MAX_TRIALS = 10_000
+#: At most this many set-up photos per campaign (each at most MAX_PHOTO_BYTES).
+MAX_PHOTOS = 12
+MAX_PHOTO_BYTES = 8 * 1024 * 1024
 #: Longest actuator name (``[actuators.NAME]``) [characters]: printed in titles and tables.
 MAX_ACTUATOR_NAME = 40
 

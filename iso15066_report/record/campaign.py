@@ -29,6 +29,16 @@ class CampaignInfo(_Serialisable):
         [ns since epoch] earliest and latest trial start in the logs.
     date : str or None
         ISO 8601 UTC date (YYYY-MM-DD) of ``start_time_ns``.
+    simulated : bool
+        True when ``campaign.toml`` says the recordings are simulated (the virtual twin's):
+        the certificate marks every page "SIMULATED DATA, not a measurement".
+    approvals : tuple of (str, str, str)
+        (role, name, date) of ``tested``, ``reviewed`` and ``approved`` (``[campaign]``
+        ``tested_by`` ... ``approved_date``), in that order; an empty name or date is a blank
+        line to fill in on the certificate.
+    photos : tuple of str
+        Set-up photos, relative to the campaign folder (their SHA-256 are among the inputs,
+        status ``"photo"``).
     """
 
     campaign_id: str
@@ -38,6 +48,9 @@ class CampaignInfo(_Serialisable):
     start_time_ns: int | None
     end_time_ns: int | None
     date: str | None
+    simulated: bool = False
+    approvals: tuple[tuple[str, str, str], ...] = ()
+    photos: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -231,14 +244,15 @@ class InputFile(_Serialisable):
     sha256 : str
         Hex digest; empty when the file could not be read at all.
     status : str
-        ``"analysed"``, ``"rejected"``, ``"configuration"`` (``campaign.toml``) or ``"limits"``
+        ``"analysed"``, ``"rejected"``, ``"configuration"`` (``campaign.toml``), ``"limits"``
         (a lab's limits table given by ``--limits`` or ``[analysis] limits``: its path relative
-        to the campaign folder, or its name when it lies outside).
+        to the campaign folder, or its name when it lies outside) or ``"photo"`` (a set-up
+        photo of ``[campaign] photos``).
     """
 
     path: str
     sha256: str
-    status: Literal["analysed", "rejected", "configuration", "limits"]
+    status: Literal["analysed", "rejected", "configuration", "limits", "photo"]
 
 
 @dataclass(frozen=True)

@@ -29,7 +29,9 @@ from pydantic import TypeAdapter, ValidationError
 #: "validation". 7: ``AnalysisSettings.limits_laxer`` (a lab table's values
 #: laxer than the package's), ``AnalysisSettings.force_model_tolerance``,
 #: ``TrialResult.model_force_ratio`` and ``Analysis.force_model_ratio``.
-SCHEMA_VERSION = 7
+#: 8: the certificate (issue 23): ``CampaignInfo.simulated``, ``approvals`` and ``photos``,
+#: the input status "photo".
+SCHEMA_VERSION = 8
 
 
 _T = TypeVar("_T", bound="_Serialisable")

@@ -86,6 +86,8 @@ def run_analyze(args: argparse.Namespace, observer_fields: Sequence[str]) -> int
         warnings.simplefilter("always")  # matplotlib, numpy: one line each, never raw text
         written = write_outputs(
             analysis, outdir, formats=args.formats, force=args.force,
+            reports=getattr(args, "reports", ("certificate", "engineering")),
+            campaign_folder=logdir,
             log=lambda line: print("iso15066-report: " + terminal_text(line), file=sys.stderr))
     for line in dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught):
         print("iso15066-report: warning: " + terminal_text(line), file=sys.stderr)

@@ -45,7 +45,7 @@ from .view import (
     percent,
 )
 
-TITLE = "ISO/TS 15066 compliance report"
+TITLE = "ISO/TS 15066 engineering report"
 
 
 def utc_time(ns: int | None) -> str:
@@ -190,23 +190,28 @@ def application_rows(analysis: Analysis) -> tuple[Row, ...]:
 def _overall_statement(analysis: Analysis) -> str:
     regions = analysis.regions
     # A region whose trials all lack an impact is NOT ASSESSED: never counted as assessed.
-    assessed = [r for r in regions if r.verdict != "NOT ASSESSED"]
-    failing = [r.name for r in assessed if r.verdict == "FAIL"]
+    # A head contact point kept out of reach by design is for information (issue 22 point 4):
+    # named apart, never counted among the passing ones.
+    information = [r.name for r in regions if r.information_only]
+    also = (f" For information only (head contact prevented by design): "
+            f"{', '.join(information)}." if information else "")
+    assessed = [r for r in regions if r.verdict != "NOT ASSESSED" and not r.information_only]
+    failing = [r.name for r in assessed if r.verdict in ("FAIL", "NOT PERMISSIBLE")]
     if not regions:
         return "No body region was assessed: the campaign holds no analysable trial."
     if not assessed:
         return "No body region was assessed: no trial has an impact."
     if failing:
         return (f"{len(failing)} of {len(assessed)} assessed body regions fail: "
-                f"{', '.join(failing)}.")
+                f"{', '.join(failing)}." + also)
     verdict = analysis.overall.verdict
     if verdict == "INCOMPLETE":
         return (f"No assessed body region fails, but the campaign is incomplete, so it cannot "
-                f"pass ({len(analysis.overall.blockers)} reasons below).")
+                f"pass ({len(analysis.overall.blockers)} reasons below)." + also)
     if verdict == "CHARACTERISED":
         return ("No assessed body region fails: the campaign characterises the permissible "
-                "speeds; give the application's operating speed for a verdict.")
-    return f"All {len(assessed)} assessed body regions pass."
+                "speeds; give the application's operating speed for a verdict." + also)
+    return f"All {len(assessed)} assessed body regions pass." + also
 
 
 def rejected_line(path: str, reason: str) -> str:

@@ -11,6 +11,8 @@ released in the child), and on the 2-core machine the child saved nothing measur
 from __future__ import annotations
 
 import functools
+import hashlib
+import pickle
 import secrets
 from typing import Any, Callable, TypeVar
 
@@ -30,8 +32,14 @@ def deferrable(function: _F) -> _F:
     def wrapper(*args: Any, **kwargs: Any) -> str:
         if _recording is None:
             return function(*args, **kwargs)
-        token = f"<!--figure {_NONCE} {len(_recording)}-->"
-        _recording[token] = (function, args, kwargs)
+        # The same figure asked for twice (the certificate and the engineering report draw
+        # the same contact point) is drawn once: its placeholder is keyed by its arguments.
+        try:
+            key = hashlib.sha256(pickle.dumps((function.__qualname__, args, kwargs))).hexdigest()
+        except (pickle.PicklingError, TypeError, AttributeError):
+            key = str(len(_recording))
+        token = f"<!--figure {_NONCE} {key}-->"
+        _recording.setdefault(token, (function, args, kwargs))
         return token
 
     return wrapper  # type: ignore[return-value]

@@ -195,7 +195,7 @@ def method_rows(analysis: Analysis) -> tuple[tuple[str, str, str], ...]:
          "the practice of the measuring labs (each repetition); [analysis] validation_rule"),
         ("Head regions", f"permissible speed against the {settings.head_transient_limit} "
                          "limit", f"{STANDARD} (transient contact with skull, forehead and face "
-                                  "is advised against); [analysis] head_transient_limit"),
+                                  "is not permissible, A.3.2); [analysis] head_transient_limit"),
         ("Limits", f"{settings.limits_edition or STANDARD}, "
                    f"{settings.limits_file or 'built in'}", "[analysis] limits / --limits"),
         ("Repetitions", "fewer than 3 per measuring point (region and speed) flagged",

@@ -38,8 +38,10 @@ from .tables import write_tables
 MANIFEST = "manifest.json"
 #: Every file ``analyze`` may write, in the order it writes them (the manifest last).
 OUTPUT_FILES = ("metrics.json", "impacts.csv", "regions.csv", "plan.csv", "report.html",
-                "report.pdf", MANIFEST)
+                "report.pdf", "engineering.html", "engineering.pdf", MANIFEST)
 FORMATS = ("html", "pdf")
+#: The certificate (``report.*``) and the engineering report (``engineering.*``).
+REPORTS = ("certificate", "engineering")
 
 
 class OutputDirectoryError(ReportError, FileExistsError):
@@ -123,7 +125,8 @@ def _link_or_copy(source: str | Path, target: str | Path) -> None:
 
 def write_outputs(
     analysis: Analysis, outdir: Path, *, formats: Iterable[str] = FORMATS, force: bool = False,
-    log: Callable[[str], None] | None = None,
+    log: Callable[[str], None] | None = None, reports: Iterable[str] = REPORTS,
+    campaign_folder: Path | None = None,
 ) -> list[Path]:
     """Write ``metrics.json``, the CSV tables, the requested reports and ``manifest.json`` into
     ``outdir`` as one set (see the module docstring).
@@ -136,6 +139,11 @@ def write_outputs(
         the earlier report (its manifest) are replaced or removed, other files are kept.
     formats : iterable of str
         Subset of ``("html", "pdf")``.
+    reports : iterable of str
+        Subset of ``("certificate", "engineering")``; metrics.json and the CSV tables are the
+        same whichever are written.
+    campaign_folder : Path, optional
+        The campaign folder, for the certificate's set-up photos.
     log : callable, optional
         Receives one line saying what ``force`` replaced, removed and kept.
 
@@ -145,10 +153,13 @@ def write_outputs(
         The files written, in :data:`OUTPUT_FILES` order.
     """
     outdir = Path(outdir)
-    wanted = set(formats)
+    wanted, chosen = set(formats), set(reports)
     unknown = wanted - set(FORMATS)
     if unknown:
         raise ValueError(f"unknown report format(s) {sorted(unknown)}; choose from html, pdf")
+    if chosen - set(REPORTS):
+        raise ValueError(f"unknown report(s) {sorted(chosen - set(REPORTS))}; choose from "
+                         "certificate, engineering")
     parent = outdir.absolute().parent
     parent.mkdir(parents=True, exist_ok=True)
     with output_lock(parent, outdir.name), terminate_cleanly():
@@ -158,8 +169,8 @@ def write_outputs(
         try:
             (staging / "metrics.json").write_bytes((analysis.to_json() + "\n").encode("utf-8"))
             write_tables(analysis, staging)
-            if wanted:
-                render_reports(analysis, staging, wanted)
+            if wanted and chosen:
+                render_reports(analysis, staging, wanted, chosen, campaign_folder)
             written = [name for name in OUTPUT_FILES if (staging / name).exists()]
             _write_manifest(staging, written)
             written.append(MANIFEST)

@@ -13,18 +13,17 @@ from ..analysis.force_filter import describe as describe_filter
 from ..standard import iso
 from ..record import Analysis, RegionResult, TrialResult
 from . import figures
+from .contact_figure import speed_figure
 from .method_view import coverage_line
 from .observer_view import observer_caption, observer_notes, observer_rows
 from .view import MISSING, NBSP, RegionView, Row, TrialRow, number
 from .text import cut, strip_controls
 from .speed_words import (
     PROVISIONAL_LEGEND,
-    PROVISIONAL_WORDS,
     UNSUPPORTED_LEGEND,
     band_level,
     extrapolated_legend,
     one_sided_level,
-    rule_tag,
     rule_words,
     speed,
     tolerance_level,
@@ -152,51 +151,7 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         )
         for t in trials
     )
-    chosen = region.fit(region.chosen_model)
-    others = [f for f in region.fits if f.model != region.chosen_model and f.band is not None]
-    other_fit = ((MODEL_NAMES[others[0].model], others[0].band.speed_rpm, others[0].band.mean)
-                 if others and others[0].band is not None else None)
-    svg = None
-    peak_fit = next((f for f in region.peak_fits if f.model == region.peak_chosen_model), None)
-    peak_band = peak_fit.band if peak_fit is not None else None
-    if trials:
-        band = chosen.band
-        svg = Markup(figures.force_speed_svg(
-            figure_id=f"force-speed-{index}",
-            region_name=region.name,
-            # The fit's data: every measured peak (a trial without impact has none).
-            speeds_rpm=[t.fit_speed_rpm for t in trials if t.peak_measured],
-            peak_forces=[t.fit_force for t in trials if t.peak_measured],
-            verdicts=[t.verdict for t in trials if t.peak_measured],
-            highest_speeds_rpm=[t.fit_speed_rpm for t in trials if t.peak_measured],
-            highest_forces=[t.peak_force for t in trials if t.peak_measured],
-            highest_verdicts=[t.verdict for t in trials if t.peak_measured],
-            highest_tolerance_upper=peak_band.tolerance_upper if peak_band else (),
-            highest_grid_rpm=peak_band.speed_rpm if peak_band else (),
-            tolerance_upper=band.tolerance_upper if band else (),
-            tolerance_speed_rpm=region.permissible_speed.speed_rpm,
-            tolerance_label=tolerance_level(analysis),
-            permissible_label="permissible" + (PROVISIONAL_WORDS
-                                               if region.permissible_speed.provisional else
-                                               rule_tag(region.permissible_speed)),
-            operating_speed_rpm=region.operating_speed_rpm,
-            grid_rpm=band.speed_rpm if band else (),
-            fit_mean=band.mean if band else (),
-            confidence_band=(band.confidence_lower, band.confidence_upper) if band else None,
-            prediction_band=(band.prediction_lower, band.prediction_upper) if band else None,
-            transient_limit=(region.speed_force_limit if region.speed_force_limit is not None
-                             else region.transient_force_limit),
-            allowed_speed_rpm=region.allowed_speed.speed_rpm,
-            conservative_speed_rpm=region.conservative_speed.speed_rpm,
-            energy_model_speed_rpm=(reflected.motor_speed_rpm
-                                    if region.energy_model_lower == "J_hat"
-                                    else energy.motor_speed_rpm),
-            fit_label=MODEL_NAMES[region.chosen_model],
-            limit_label=("quasi-static limit" if region.speed_limit_basis == "quasi-static"
-                         else "transient limit"),
-            confidence_level=1 - analysis.parameters.settings.alpha,
-            other_fit=other_fit,
-        ))
+    svg = speed_figure(analysis, region, index)  # the certificate's figure of the contact
     tested_assessed = tuple(t.speed_rpm for t in trials if t.peak_measured)  # the fit's data
     shown_bounds = [region.permissible_speed, region.allowed_speed, region.confidence_speed,
                     region.conservative_speed]

@@ -1,28 +1,27 @@
 """HTML and PDF rendering of the report from the jinja2 templates in ``templates/``.
 
-The HTML is one self-contained file: the CSS is inlined and the figures are inline SVG, so it
-opens in a browser without network access. The PDF is made by WeasyPrint from the same HTML (A4
-pages with page numbers from the CSS ``@page`` rules). WeasyPrint embeds font timestamps unless
-``SOURCE_DATE_EPOCH`` is set; :func:`render_pdf` sets it from the campaign date when the
-environment does not, so the same analysis gives the same PDF bytes.
+Two reports from one analysis (:data:`REPORTS`): the certificate (``report.*``, the customer's)
+and the engineering report (``engineering.*``). Each HTML is one self-contained file: the CSS is
+inlined and the figures are inline SVG, so it opens in a browser without network access. The
+PDF is printed from the same HTML (A4 pages with page numbers from the CSS ``@page`` rules) by
+:mod:`.pdf_engine`, dated from the campaign's start, so the same analysis gives the same PDF
+bytes.
 """
 
 from __future__ import annotations
 
-import contextlib
-import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterable, Iterator
+from typing import TYPE_CHECKING, Iterable
 
 import jinja2
 
-from ..errors import MissingExtraError, missing_extra_message
 from .figure_pool import drawn_in_parallel
 from .text import display_text, strip_controls
 from .view import ReportView, verdict_class
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..record import Analysis
+    from .certificate_types import CertificateView
 
 _PACKAGE_DIR = Path(__file__).resolve().parent.parent
 
@@ -63,46 +62,50 @@ def _finalize(value: object) -> object:
     return value
 
 
-def html_from_view(view: ReportView) -> str:
-    """The report's HTML text for a :class:`ReportView`."""
+#: The two reports of one analysis: (template, style sheets, file stem) of each.
+REPORTS = {
+    "certificate": ("certificate.html.j2", ("report.css", "certificate.css"), "report"),
+    "engineering": ("report.html.j2", ("report.css",), "engineering"),
+}
+
+
+def html_from_view(view: "ReportView | CertificateView", report: str = "engineering") -> str:
+    """The HTML text of one report (``"certificate"`` or ``"engineering"``) for its view."""
+    template_name, sheets, _ = REPORTS[report]
     env = _environment()
-    css = (templates_dir() / "report.css").read_text(encoding="utf-8")
-    template = env.get_template("report.html.j2")
+    css = "\n".join((templates_dir() / name).read_text(encoding="utf-8") for name in sheets)
+    template = env.get_template(template_name)
     return template.render(view=view, css=jinja2.utils.markupsafe.Markup(css))
 
 
+def _build(analysis: "Analysis", report: str, campaign_folder: Path | None = None
+           ) -> "ReportView | CertificateView":
+    if report == "certificate":
+        from .certificate_view import build_certificate
+
+        return build_certificate(analysis, campaign_folder)
+    from .assemble import build_view
+
+    return build_view(analysis)
+
+
 def pdf_from_html(html: str, path: Path, *, source_date_epoch: int | None = None) -> None:
-    """Write the PDF of the report's HTML text to ``path`` (WeasyPrint, A4)."""
-    try:
-        import weasyprint  # slow import; only the PDF needs it
-    except ImportError as error:  # the [pdf] extra not installed
-        raise MissingExtraError(missing_extra_message("pdf")) from error
+    """Write the A4 PDF of a report's HTML text to ``path`` (:mod:`.pdf_engine`: headless
+    Chromium where installed, else WeasyPrint; the same bytes for the same HTML)."""
+    from .pdf_engine import write_pdf
 
-    with _source_date_epoch(source_date_epoch):
-        document = weasyprint.HTML(string=html, base_url=str(templates_dir()))
-        document.write_pdf(str(path))
+    write_pdf(html, Path(path), source_date_epoch=source_date_epoch,
+              base_url=str(templates_dir()))
 
 
-def pdf_from_view(view: ReportView, path: Path, *, source_date_epoch: int | None = None) -> None:
-    """Write the PDF of a :class:`ReportView` to ``path`` (WeasyPrint, A4)."""
-    pdf_from_html(html_from_view(view), path, source_date_epoch=source_date_epoch)
+def pdf_from_view(view: "ReportView | CertificateView", path: Path, *,
+                  source_date_epoch: int | None = None, report: str = "engineering") -> None:
+    """Write the PDF of one report's view to ``path`` (WeasyPrint, A4)."""
+    pdf_from_html(html_from_view(view, report), path, source_date_epoch=source_date_epoch)
 
 
-@contextlib.contextmanager
-def _source_date_epoch(default: int | None) -> Iterator[None]:
-    """Set ``SOURCE_DATE_EPOCH`` for the duration of the block unless the caller already did."""
-    if default is None or "SOURCE_DATE_EPOCH" in os.environ:
-        yield
-        return
-    os.environ["SOURCE_DATE_EPOCH"] = str(int(default))
-    try:
-        yield
-    finally:
-        os.environ.pop("SOURCE_DATE_EPOCH", None)
-
-
-def render_html(analysis: "Analysis", path: Path) -> None:
-    """Write the self-contained HTML report of ``analysis`` to ``path`` (UTF-8).
+def render_html(analysis: "Analysis", path: Path, report: str = "certificate") -> None:
+    """Write one self-contained HTML report of ``analysis`` to ``path`` (UTF-8).
 
     Parameters
     ----------
@@ -110,35 +113,47 @@ def render_html(analysis: "Analysis", path: Path) -> None:
         What :func:`iso15066_report.analysis.pipeline.analyze` returned.
     path : Path
         Output file.
+    report : str
+        ``"certificate"`` (the customer's report, default) or ``"engineering"``.
     """
-    from .assemble import build_view
-
-    text = html_from_view(build_view(analysis))
+    text = html_from_view(_build(analysis, report), report)
     Path(path).write_bytes(text.encode("utf-8"))
 
 
-def render_reports(analysis: "Analysis", folder: Path, formats: Iterable[str]) -> list[Path]:
-    """Write ``report.html`` and/or ``report.pdf`` into ``folder``, drawing the figures once."""
-    from .assemble import build_view, campaign_epoch
+def render_reports(analysis: "Analysis", folder: Path, formats: Iterable[str],
+                   reports: Iterable[str] = tuple(REPORTS),
+                   campaign_folder: Path | None = None) -> list[Path]:
+    """Write each of ``reports`` (certificate: ``report.*``, engineering: ``engineering.*``)
+    in each of ``formats`` into ``folder``, drawing every figure once (a figure both reports
+    show is drawn once); ``campaign_folder`` gives the certificate its set-up photos."""
+    from .assemble import campaign_epoch
 
-    wanted = set(formats)
+    wanted, chosen = set(formats), [r for r in REPORTS if r in set(reports)]
     # The figures are recorded, then drawn (figure_pool); the templates' filter of markup
     # (strip_controls, _finalize) is applied to each SVG as to its placeholder.
-    view, fill = drawn_in_parallel(lambda: build_view(analysis))
-    html = fill(html_from_view(view), strip_controls)
-    written = []
-    if "html" in wanted:
-        (folder / "report.html").write_bytes(html.encode("utf-8"))
-        written.append(folder / "report.html")
-    if "pdf" in wanted:
-        pdf_from_html(html, folder / "report.pdf", source_date_epoch=campaign_epoch(analysis))
-        written.append(folder / "report.pdf")
+    views, fill = drawn_in_parallel(
+        lambda: {r: _build(analysis, r, campaign_folder) for r in chosen})
+    written, printing = [], []
+    for report in chosen:
+        stem = REPORTS[report][2]
+        html = fill(html_from_view(views[report], report), strip_controls)
+        if "html" in wanted:
+            (folder / f"{stem}.html").write_bytes(html.encode("utf-8"))
+            written.append(folder / f"{stem}.html")
+        if "pdf" in wanted:
+            printing.append((html, folder / f"{stem}.pdf"))
+            written.append(folder / f"{stem}.pdf")
+    if printing:  # both PDFs at once (pdf_engine)
+        from .pdf_engine import write_pdfs
+
+        write_pdfs(printing, source_date_epoch=campaign_epoch(analysis),
+                   base_url=str(templates_dir()))
     return written
 
 
-def render_pdf(analysis: "Analysis", path: Path) -> None:
-    """Write the A4 PDF report of ``analysis`` to ``path`` (same templates as the HTML)."""
-    from .assemble import build_view, campaign_epoch
+def render_pdf(analysis: "Analysis", path: Path, report: str = "certificate") -> None:
+    """Write one A4 PDF report of ``analysis`` to ``path`` (same templates as the HTML)."""
+    from .assemble import campaign_epoch
 
-    pdf_from_view(build_view(analysis), Path(path),
-                  source_date_epoch=campaign_epoch(analysis))
+    pdf_from_view(_build(analysis, report), Path(path),
+                  source_date_epoch=campaign_epoch(analysis), report=report)

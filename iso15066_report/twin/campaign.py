@@ -252,6 +252,7 @@ def campaign_toml(plan: CampaignPlan, fmt: str) -> str:
             site="virtual test rig, single joint, Wolfrom actuator (seed Table 2)",
             date="2026-01-01",
             notes=notes,
+            simulated=True,
         ),
         actuator=plan.actuator,
         actuators={} if plan.actuator_name is None else {plan.actuator_name: plan.actuator},

@@ -1,1 +1,2 @@
-pages: 39
+engineering_pages: 23
+pages: 9
