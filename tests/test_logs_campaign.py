@@ -79,7 +79,7 @@ def test_missing_sections_take_the_defaults(tmp_path):
         ("[mapping.units]\nmotor_position = \"grad\"\n", r"'mapping.units.motor_position'"),
         ("[trials.\"x.csv\"]\nbody_region = \"tail\"\nspeed_rpm = 3000.0\n",
          r"unknown body region 'tail'; known regions: skull_and_forehead, face, neck"),
-        ("[trials.\"x.csv\"]\nbody_region = \"chest\"\n", r"'trials.x.csv.speed_rpm': Field required"),
+        ("[trials.\"x.csv\"]\nbody_region = \"chest\"\n", r"'trials.x.csv': Value error, give the trial's speed once: 'speed_rpm'"),
         ("[trials.\"x.csv\"]\nbody_region = \"chest\"\nspeed_rpm = -5.0\n", r"speed_rpm"),
         ("[actuator\ngear_ratio = 2\n", r"not valid TOML"),
         ("[mapping]\ndecimal = \",\"\n", r"decimal ',' must differ from delimiter ','"),

@@ -27,6 +27,7 @@ from ..record import (
     ApplicationInfo, CampaignInfo, DeviceInfo, InputFile, PackageVersion, PressureHeatMap,
     RegionResult, RejectedInput, SkippedInput, Trace, TrialResult,
 )
+from ..standard import speed_axis
 from ..standard.iso import BODY_REGIONS, LIMITS, BodyRegion, LimitsTable
 from .actuator_design import actuator_design
 from .overall import (missing_trial_blockers, overall_result, per_actuator_result,
@@ -147,12 +148,16 @@ def _by_contact_point(rows: list[TrialResult], application: ApplicationSection |
 
 def _operating_rpm(application: ApplicationSection | None, point: str | None, key: str,
                    params: ActuatorParams) -> float | None:
-    """[rpm] the operating motor speed of a contact point (None: characterised)."""
+    """The operating speed of a contact point on the campaign's speed axis (None:
+    characterised): [rpm] the motor speed, or [mm/s] the contact speed as given (no
+    conversion, :mod:`~iso15066_report.standard.speed_axis`)."""
     if application is None:
         return None
+    axis = speed_axis.current()
     if point is not None:
-        return application.point_motor_rpm(point, key, params.gear_ratio, params.lever_arm)
-    return application.region_motor_rpm(key, params.gear_ratio, params.lever_arm)
+        return application.point_motor_rpm(point, key, params.gear_ratio, params.lever_arm,
+                                           axis)
+    return application.region_motor_rpm(key, params.gear_ratio, params.lever_arm, axis)
 
 
 def assemble(
@@ -219,7 +224,8 @@ def assemble(
                     None if application is None
                     else application.head_contact_prevented_by_design))
         if application is not None:
-            motor_rpms.add(application.motor_rpm(params.gear_ratio, params.lever_arm))
+            motor_rpms.add(application.axis_speed(speed_axis.current(), params.gear_ratio,
+                                                  params.lever_arm))
     context = (observer, settings, controller, device)
     assessed = [_assess_region(task, context) for task in tasks]  # independent regions
     observers = oe.observer_comparison(trials, None, observer)
@@ -286,7 +292,9 @@ def assemble(
         observers=observers,
         overall=with_coverage(regions, overall),
         versions=versions,
-        actuator_design=actuator_design(actuator, controller),
+        # no actuator on a contact-speed axis: no design, no actuator section
+        actuator_design=None if speed_axis.is_contact() else actuator_design(actuator,
+                                                                              controller),
         skipped=tuple(sorted(skipped, key=lambda f: f.path)),
         missing_trials=tuple(sorted(missing_trials)),
         application=None if application is None else ApplicationInfo(

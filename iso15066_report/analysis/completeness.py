@@ -22,6 +22,7 @@ from __future__ import annotations
 from collections import Counter
 from typing import Iterable, Sequence
 
+from ..standard.speed_axis import speed_text
 from ..record import NOT_ASSESSED, Blocker, RegionResult, SkippedInput, TrialResult
 from ..standard.iso import BODY_REGIONS
 from .lab_rules import MIN_REPETITIONS
@@ -91,9 +92,10 @@ def few_repetitions_blockers(regions: Sequence[RegionResult], trials: Sequence[T
         short = sorted((s, n) for s, n in counts.items() if n < MIN_REPETITIONS)
         if not short:
             continue
-        points = ", ".join(f"{s:.0f} rpm ({n})" for s, n in short)
+        points = ", ".join(f"{speed_text(s)} ({n})" for s, n in short)
         out.append(Blocker(FEW_REPETITIONS,
                            f"{region.name}: fewer than {MIN_REPETITIONS} assessed repetitions "
-                           f"at {points}, at or below its permissible speed of {speed:.0f} "
-                           f"rpm: the speed stands on them, so each needs {MIN_REPETITIONS}"))
+                           f"at {points}, at or below its permissible speed of "
+                           f"{speed_text(speed)}: the speed stands on them, so each needs "
+                           f"{MIN_REPETITIONS}"))
     return tuple(out)

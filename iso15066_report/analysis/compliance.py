@@ -43,6 +43,7 @@ from ..actuator.model import ActuatorParams, ControllerParams
 from ..record import (
     FAIL, NOT_ASSESSED, PASS, ForceSpeedFit, ObserverComparison, RegionResult, TrialResult,
 )
+from ..standard import speed_axis
 from ..standard.iso import BodyRegion, energy_model_speed
 from .operating import operating_verdict
 from .permissible import lower_of_responses
@@ -183,11 +184,12 @@ def region_assessment(
         highest_peak_speed=peak_speed,
         response_reason=response_reason,
         speed_without_unanalysed=present if unanalysed else None,
-        energy_model=energy_model_speed(region, controller.virtual_inertia(j_hat),
-                                        actuator.lever_arm, actuator.gear_ratio,
-                                        force_limit=fit_limit),
-        energy_model_reflected=energy_model_speed(region, j_hat, actuator.lever_arm,
-                                                  actuator.gear_ratio, force_limit=fit_limit),
+        # no actuator on a contact-speed axis: no effective mass, no energy-model speed
+        energy_model=None if speed_axis.is_contact() else energy_model_speed(
+            region, controller.virtual_inertia(j_hat), actuator.lever_arm,
+            actuator.gear_ratio, force_limit=fit_limit),
+        energy_model_reflected=None if speed_axis.is_contact() else energy_model_speed(
+            region, j_hat, actuator.lever_arm, actuator.gear_ratio, force_limit=fit_limit),
         verdict=verdict,
         verdict_reason=verdict_reason,
         observers=comparison,

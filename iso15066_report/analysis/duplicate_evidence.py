@@ -30,6 +30,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..standard import speed_axis
 from ..logs.trial import Trial
 from ..record import Blocker, TrialResult
 
@@ -165,7 +166,7 @@ def shared_pressure_map_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker
         files = sorted({t.pressure_map.file for t in rows if t.pressure_map is not None})
         out.append(Blocker(SHARED_PRESSURE_MAP,
                            f"one pressure map ({', '.join(files)}) is used by trials at "
-                           f"{', '.join(f'{s:.0f}' for s in speeds)} rpm "
+                           f"{', '.join(f'{s:.0f}' for s in speeds)} {speed_axis.unit()} "
                            f"({', '.join(sorted(t.source_file for t in rows))}): a map shows "
                            "one contact, so the pressure at the other speeds is not measured"))
     return tuple(out)

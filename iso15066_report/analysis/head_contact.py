@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from ..standard.speed_axis import speed_text
 from ..record import NOT_ASSESSED, NOT_PERMISSIBLE, RegionResult
 from .operating import CHARACTERISED_REGION
 
@@ -42,7 +43,7 @@ def head_contact_rule(region: RegionResult, prevented_by_design: str | None) -> 
             verdict_reason=(
                 f"not permissible: transient contact with this region is not permissible "
                 f"(ISO/TS 15066 A.3.2), and the application gives it an operating speed of "
-                f"{region.operating_speed_rpm:.0f} rpm without stating that transient head "
+                f"{speed_text(region.operating_speed_rpm)} without stating that transient head "
                 "contact is prevented by design; state how the application prevents it, or "
                 "remove the contact point"))
     return dataclasses.replace(

@@ -25,6 +25,7 @@ import dataclasses
 from collections import Counter
 from typing import Any, Mapping, Sequence
 
+from ..standard.speed_axis import speed_text
 from ..record import (
     NOT_ASSESSED,
     Blocker,
@@ -54,7 +55,7 @@ def repetition_flags(trials: Sequence[TrialResult], region_name: str) -> tuple[s
     short = [(speed, n) for speed, n in sorted(counts.items()) if n < MIN_REPETITIONS]
     if not short:
         return ()
-    points = ", ".join(f"{speed:.0f} rpm ({n})" for speed, n in short)
+    points = ", ".join(f"{speed_text(speed)} ({n})" for speed, n in short)
     return (f"{region_name}: fewer than {MIN_REPETITIONS} repetitions at {points}: three per "
             "measuring point is what labs do",)
 
@@ -132,8 +133,9 @@ def region_rules(result: RegionResult, region: BodyRegion, trials: Sequence[Tria
             "measured forces)" if factor != 1.0 else
             f"{region.name}: energy-model correction asked for, but [device] gives no spring "
             "rate for this region: not applied")
-    lower = ("J_hat" if result.energy_model_reflected.motor_speed_rpm
-             <= result.energy_model.motor_speed_rpm else "J_d")
+    reflected, shaped = result.energy_model_reflected, result.energy_model
+    lower = ("" if reflected is None or shaped is None else  # no actuator: no energy model
+             "J_hat" if reflected.motor_speed_rpm <= shaped.motor_speed_rpm else "J_d")
     with_map = [t for t in trials if t.pressure_map is not None and heat_maps.get(t.source_file)]
     heat = None
     if with_map:

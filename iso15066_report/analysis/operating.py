@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
+from ..standard import speed_axis
 from ..record import FAIL, NOT_ASSESSED, PASS, RegionVerdict, SpeedBound, TrialResult, Verdict
 from .tested_cap import axis_speed
 
@@ -38,7 +39,7 @@ CONFIRMATION_SPEED_TOLERANCE = 0.03
 
 
 def _rpm(value: float) -> str:
-    return f"{value:.0f} rpm"
+    return speed_axis.speed_text(value)
 
 
 def permissible_words(permissible: SpeedBound) -> str:
@@ -52,7 +53,8 @@ def permissible_words(permissible: SpeedBound) -> str:
     if permissible.speed_rpm is None:
         return f"maximum permissible speed {permissible.status}"
     if permissible.status == "exceeded at zero speed":
-        return "no transient contact permissible (the bound exceeds the limit at 0 rpm)"
+        return ("no transient contact permissible (the bound exceeds the limit at "
+                f"0 {speed_axis.unit()})")
     return f"permissible up to {_rpm(permissible.speed_rpm)}"
 
 

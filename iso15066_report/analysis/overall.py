@@ -14,6 +14,7 @@ from ..record import (
     OverallResult, OverallVerdict,
     RegionResult, RejectedInput, SpeedBound, TrialResult, Verdict,
 )
+from ..standard import speed_axis
 from ..standard.iso import BODY_REGIONS, RAD_PER_S_PER_RPM
 from .operating import CHARACTERISED_REGION, OPERATING_SPEED_NOT_CONFIRMED, permissible_words
 from .provisional import label_maximum
@@ -171,10 +172,11 @@ def operating_speed_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, 
     unset = [r for r in characterised if r.operating_speed_rpm is None]
     if unset:
         limits = "; ".join(f"{r.name} {permissible_words(r.permissible_speed)}" for r in unset)
+        keys = ("operating_contact_speed_mm_s or operating_contact_speed"
+                if speed_axis.is_contact() else "operating_speed_rpm or operating_contact_speed")
         out.append(Blocker(NO_OPERATING_SPEED,
-                           "no operating speed given (campaign.toml [application] "
-                           "operating_speed_rpm or operating_contact_speed): characterised, not "
-                           f"validated; permissible speeds: {limits}"))
+                           f"no operating speed given (campaign.toml [application] {keys}): "
+                           f"characterised, not validated; permissible speeds: {limits}"))
     for r in characterised:
         if r.operating_speed_rpm is not None and r.permissible_speed.speed_rpm is not None:
             out.append(Blocker(OPERATING_SPEED_NOT_CONFIRMED,
@@ -227,7 +229,9 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
         status = "not determined"
     else:
         status = "insufficient data"
-    load = None if speed is None else speed / actuator.gear_ratio
+    # a contact-speed axis has no actuator: the maximum is the contact speed [mm/s] itself,
+    # no load or contact speed is converted from it
+    load = None if speed is None or speed_axis.is_contact() else speed / actuator.gear_ratio
     extrapolated, note = _extrapolation(assessed, limiting, "permissible_speed", trials)
     point_extrapolated, point_note = _extrapolation(assessed, point_region, "allowed_speed",
                                                     trials)

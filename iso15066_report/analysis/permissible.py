@@ -16,6 +16,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Sequence
 
+from ..standard.speed_axis import speed_text
 from ..record import (NOT_DETERMINED_BASIS, TOLERANCE_BOUND, ForceSpeedFit, SpeedBasis,
                       SpeedBound, TrialResult)
 from .tested_cap import cap_words, rejected_words, cap_at_tested_speed
@@ -34,7 +35,7 @@ def _basis(bound: SpeedBound) -> SpeedBasis:
 
 
 def _rpm(bound: SpeedBound) -> str:
-    return f"{bound.speed_rpm:.0f} rpm" if bound.speed_rpm is not None else bound.status
+    return f"{speed_text(bound.speed_rpm)}" if bound.speed_rpm is not None else bound.status
 
 
 def lower_of_responses(first: SpeedBound, peak: SpeedBound,
@@ -61,7 +62,7 @@ def lower_of_responses(first: SpeedBound, peak: SpeedBound,
         return first, "the first-impact line gives no permissible speed"
     if _general_line_fails(peak_fits):
         if first.speed_rpm == 0.0:
-            return first, "the first-impact bound exceeds the limit at 0 rpm"
+            return first, f"the first-impact bound exceeds the limit at {speed_text(0)}"
         cap = cap_at_tested_speed(first.speed_rpm, trials, limit, coverage, confidence,
                                inclusive=True, reason="highest_peak_lack_of_fit")
         cap = dataclasses.replace(cap, response="highest_peak")

@@ -27,6 +27,7 @@ from ..record import (
     RejectedInput, SkippedInput,
 )
 from ..input_files import inside_folder
+from ..standard import speed_axis
 from ..standard.iso import LIMITS, LimitsTable
 from ..standard.limits import LimitsFileError
 from ..standard.limits_compare import laxer_values, load_lab_limits
@@ -202,6 +203,17 @@ def run_analysis(
     folder = Path(os.path.abspath(given))
     toml = folder / CAMPAIGN_FILE
     config = load_campaign_config(given / CAMPAIGN_FILE) if toml.exists() else CampaignConfig()
+    with speed_axis.using(config.speed_axis):  # every speed printed in the campaign's unit
+        return _analyse(folder, given, toml, config, jobs=jobs, observer=observer, alpha=alpha,
+                        progress=progress, limits=limits, coverage=coverage,
+                        confidence=confidence)
+
+
+def _analyse(folder: Path, given: Path, toml: Path, config: CampaignConfig, *, jobs: int,
+             observer: ObserverParams | None, alpha: float | None,
+             progress: Callable[[int, int], None] | None, limits: Path | str | None,
+             coverage: float | None, confidence: float | None) -> Analysis:
+    """The body of :func:`run_analysis`, on the campaign's speed axis."""
     observer = config.observer if observer is None else observer
     table = campaign_limits(config, folder, limits)
     settings = _settings(config, alpha, table, coverage, confidence)
@@ -266,9 +278,10 @@ def run_analysis(
 
     parameters = dataclasses.replace(analysis.parameters,
                                      observer_sources=observer_sources(observer, config))
+    analysis = dataclasses.replace(analysis, settings=settings_rows(config),
+                                   parameters=parameters, speed_axis=config.speed_axis)
     return dataclasses.replace(analysis, plan=plan_tests(analysis, folder=folder,
-                                                         name=folder.name),
-                               settings=settings_rows(config), parameters=parameters)
+                                                         name=folder.name))
 
 
 #: The public name of the campaign runner (``iso15066_report.analysis.pipeline.analyze``; the rules in

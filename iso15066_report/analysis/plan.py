@@ -46,6 +46,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..standard import speed_axis
+from ..standard.speed_axis import speed_text
 from ..record import Analysis, NextTests, PlannedPoint, RegionPlan, RegionResult
 from .plan_command import simulate_command
 from .plan_missing import missing_first
@@ -182,6 +184,12 @@ def _prior_speed(region: RegionResult, x: np.ndarray, y: np.ndarray, limit: floa
     if x.size and float(x @ y) > 0:
         slope = float(x @ y) / float(x @ x)
         return limit / slope, "the line through the origin of the data so far"
+    if region.energy_model is None or region.energy_model_reflected is None:
+        # a contact-speed campaign: no actuator, no energy model; the highest speed tested,
+        # else ISO 10218-1's reduced speed for collaborative operation
+        if x.size:
+            return float(np.max(x)), "the highest tested speed (no actuator: no energy model)"
+        return 250.0, "ISO 10218-1's reduced speed 250 mm/s (no actuator: no energy model)"
     energy = min(region.energy_model.motor_speed_rpm, region.energy_model_reflected.motor_speed_rpm)
     return energy, "the energy model (Eq. 1-3, the lower of J_d and J_hat)"
 
@@ -231,13 +239,13 @@ def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repeti
     if chosen is None or point is None or bound is None:
         prior, source = _prior_speed(region, x, y, limit)
         points = tuple(PlannedPoint(round_near(f * prior), repetitions, "bracket", None,
-                                    f"{f:g} x the prior estimate {prior:.0f} rpm")
+                                    f"{f:g} x the prior estimate {speed_text(prior)}")
                        for f in STARTING_DESIGN)
         why = ("no fit with a rising force yet" if chosen is None else
                "the fit gives no speed at the limit")
         return RegionPlan(
             **common, status="starting design", point_speed_rpm=point, bound_speed_rpm=bound,
-            bracketed=False, bracket_note=f"{why}: a starting design around {prior:.0f} rpm "
+            bracketed=False, bracket_note=f"{why}: a starting design around {speed_text(prior)} "
             f"({source})", expected_bound_speed_rpm=None, window_rpm=(),
             confirmation_speed_rpm=target, confirmation_basis="after a fit: plan again",
             confirmation_pass_probability=None, points=points,
@@ -255,13 +263,13 @@ def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repeti
     if not low_ok:
         speed = round_down(BRACKET_BELOW * bound) if bound > 0 else round_down(0.5 * point)
         planned.append(PlannedPoint(speed, repetitions, "bracket", chosen.mean(speed),
-                                    f"below the bound speed {bound:.0f} rpm"))
-        notes.append(f"no tested speed at or below the bound speed ({bound:.0f} rpm)")
+                                    f"below the bound speed {speed_text(bound)}"))
+        notes.append(f"no tested speed at or below the bound speed ({speed_text(bound)})")
     if not high_ok:
         speed = round_up(BRACKET_ABOVE * point)
         planned.append(PlannedPoint(speed, repetitions, "bracket", chosen.mean(speed),
-                                    f"above the point estimate {point:.0f} rpm"))
-        notes.append(f"no tested speed at or above the point estimate ({point:.0f} rpm)")
+                                    f"above the point estimate {speed_text(point)}"))
+        notes.append(f"no tested speed at or above the point estimate ({speed_text(point)})")
     bracket_note = ("the tested speeds bracket the crossing" if not notes else
                     "; ".join(notes))
     fixed = [float(v) for v in x] + [p.speed_rpm for p in planned for _ in range(p.repetitions)]
@@ -298,13 +306,13 @@ def _confirmation(analysis: Analysis, region: RegionResult, chosen: LineFit, x: 
         confirm, basis = round_down(bound), "today's bound speed, rounded down"
     note = ""
     if target is not None and target > bound:
-        note = (f"the operating speed {target:g} rpm is above today's bound speed "
-                f"{bound:.0f} rpm: the confirmation is not expected to pass")
+        note = (f"the operating speed {target:g} {speed_axis.unit()} is above today's bound speed "
+                f"{speed_text(bound)}: the confirmation is not expected to pass")
     probability = None
     done = [t for t in analysis.trials_in(region) if abs(t.speed_rpm - confirm) < 0.5]
     if confirm > 0 and len(done) >= confirmation_repetitions and all(
             t.verdict == "PASS" for t in done):
-        basis += f"; done: {len(done)} trials at {confirm:g} rpm, all PASS"
+        basis += f"; done: {len(done)} trials at {confirm:g} {speed_axis.unit()}, all PASS"
     elif confirm > 0:
         planned.append(PlannedPoint(
             confirm, confirmation_repetitions, "confirmation", chosen.mean(confirm),
@@ -332,22 +340,23 @@ def _capped_plan(analysis: Analysis, region: RegionResult, common: dict, chosen:
     if bound < middle < failing:
         planned.append(PlannedPoint(
             middle, repetitions, "bracket", chosen.mean(middle),
-            f"between {bound:.0f} rpm (every trial passes) and {failing:.0f} rpm (trials fail): "
-            "narrows the cap"))
+            f"between {speed_text(bound)} (every trial passes) and {speed_text(failing)} "
+            "(trials fail): narrows the cap"))
     expected = middle if planned else bound
     confirm, basis, probability, note = _confirmation(
         analysis, region, chosen, x, bound, target, confirmation_repetitions, u, planned)
-    why = (f"the permissible speed is capped at {bound:.0f} rpm by trials failing at "
-           f"{failing:.0f} rpm, below the first-impact fit's crossing ({point:.0f} rpm): tests "
-           f"above {failing:.0f} rpm cannot raise it; to go higher, remove what fails there "
+    why = (f"the permissible speed is capped at {speed_text(bound)} by trials failing at "
+           f"{speed_text(failing)}, below the first-impact fit's crossing "
+           f"({speed_text(point)}): tests above {speed_text(failing)} cannot raise it; to go "
+           "higher, remove what fails there "
            "(see the region's trial table, e.g. re-impacts), then test again"
-           + (f"; the bound after the plan ({middle:.0f} rpm) holds only if every trial at "
-              f"{middle:.0f} rpm passes" if planned else ""))
+           + (f"; the bound after the plan ({speed_text(middle)}) holds only if every trial at "
+              f"{speed_text(middle)} passes" if planned else ""))
     return RegionPlan(
         **common, status="capped", point_speed_rpm=point, bound_speed_rpm=bound,
         bracketed=True,
-        bracket_note=(f"bracketed by tested speeds {bound:.0f} rpm (every trial passes) and "
-                      f"{failing:.0f} rpm (trials fail)"),
+        bracket_note=(f"bracketed by tested speeds {speed_text(bound)} (every trial passes) and "
+                      f"{speed_text(failing)} (trials fail)"),
         expected_bound_speed_rpm=expected, window_rpm=(bound, failing),
         confirmation_speed_rpm=confirm if confirm > 0 else None, confirmation_basis=basis,
         confirmation_pass_probability=probability, points=tuple(planned),
@@ -400,7 +409,9 @@ def plan_tests(
                                 confirmation_repetitions=confirmation_repetitions)
                     for r in analysis.regions)
     base = None if folder is None else Path(folder)
-    if len(analysis.actuators) > 1:  # one twin command per actuator: never one pooled campaign
+    if analysis.speed_axis == speed_axis.CONTACT_SPEED_MM_S:
+        command = ""  # the twin is an actuator rig: it cannot rehearse a robot arm's contacts
+    elif len(analysis.actuators) > 1:  # one twin command per actuator: never one pooled campaign
         commands = []
         for actuator in analysis.actuators:
             mine = [i for i, r in enumerate(analysis.regions) if r.actuator == actuator.name]

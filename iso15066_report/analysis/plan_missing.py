@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from ..standard.speed_axis import speed_text
 from ..record import Analysis, PlannedPoint, RegionPlan, RegionResult
 
 
@@ -35,7 +36,7 @@ def missing_first(analysis: Analysis, region: RegionResult, later: RegionPlan,
         return (point.purpose == "confirmation" and point.speed_rpm in by_speed
                 and len(passing) + len(by_speed[point.speed_rpm]) >= confirmation_repetitions)
 
-    shown = (f"{present.speed_rpm:.0f} rpm" if present.speed_rpm is not None
+    shown = (f"{speed_text(present.speed_rpm)}" if present.speed_rpm is not None
              else present.status)
     why = (f"run the listed trials not analysed first ({sum(p.repetitions for p in first)}): "
            f"until then the permissible speed is provisional, capped below them; the rest of "

@@ -39,6 +39,7 @@ import dataclasses
 import math
 from typing import Sequence
 
+from ..standard.speed_axis import speed_text
 from ..logs.trial import Trial
 from .tolerance import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 from ..record import NOT_ASSESSED, Blocker, PlausibilityFlag, SpeedBound, TrialResult
@@ -143,7 +144,7 @@ def cap_at_unassessed_trials(permissible: SpeedBound, trials: Sequence[TrialResu
         return permissible
     lowest = min(t.speed_rpm for t in unassessed)
     names = ", ".join(sorted(t.source_file for t in unassessed if t.speed_rpm == lowest)[:5])
-    why = (f"provisional: trials not assessed at {lowest:.0f} rpm ({names}) might have "
+    why = (f"provisional: trials not assessed at {speed_text(lowest)} ({names}) might have "
            "failed")
     if permissible.speed_rpm < lowest:
         return provisional(permissible, why)
@@ -155,10 +156,10 @@ def cap_at_unassessed_trials(permissible: SpeedBound, trials: Sequence[TrialResu
     cap = dataclasses.replace(cap, response=permissible.response, provisional=True)
     if cap.speed_rpm is None:
         return dataclasses.replace(cap, note=(
-            f"{why}, at or below the {permissible.speed_rpm:.0f} rpm the others give, and no "
+            f"{why}, at or below the {speed_text(permissible.speed_rpm)} the others give, and no "
             "lower tested speed has every trial assessed and passing within the one-sample "
             "tolerance bound"))
     return dataclasses.replace(cap, note=(
-        f"{why}, at or below the {permissible.speed_rpm:.0f} rpm the others give: "
+        f"{why}, at or below the {speed_text(permissible.speed_rpm)} the others give: "
         f"{cap_words(cap)}, the highest tested speed below them where every trial is assessed "
         "and passes (conservative)"))

@@ -50,6 +50,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from ..standard import speed_axis
+from ..standard.speed_axis import speed_text
 from ..record import Band, Diagnostic, ForceSpeedFit, ModelName, SpeedBound
 from .fit_diagnostics import lack_of_fit, residual_diagnostics
 from .speed_basis import choose_model
@@ -175,7 +177,7 @@ def band_crossing_speed(
     if at_zero >= limit:
         return SpeedBound(
             "exceeded at zero speed", 0.0,
-            f"the upper band is {at_zero:.1f} N at 0 rpm, above the {limit:g} N limit",
+            f"the upper band is {at_zero:.1f} N at {speed_text(0)}, above the {limit:g} N limit",
         )
     if slope + t_quantile * math.sqrt(max(v11, 0.0)) <= 0:
         return SpeedBound("not bounded", None, _NOT_BOUNDED_BAND)
@@ -210,7 +212,8 @@ def point_speed(intercept: float, slope: float, limit: float) -> SpeedBound:
         return SpeedBound("not bounded", None, _NOT_BOUNDED_SLOPE)
     if intercept >= limit:
         return SpeedBound("exceeded at zero speed", 0.0,
-                          f"the fit is {intercept:.1f} N at 0 rpm, above the {limit:g} N limit")
+                          f"the fit is {intercept:.1f} N at {speed_text(0)}, above the "
+                          f"{limit:g} N limit")
     return SpeedBound("bounded", float((limit - intercept) / slope))
 
 
@@ -226,9 +229,9 @@ def extrapolation_note(speed_rpm: float, lowest_rpm: float, highest_rpm: float,
     """
     of = f" of {region}" if region else ""
     if speed_rpm < lowest_rpm:
-        where = f"below the lowest tested speed{of} ({lowest_rpm:g} rpm)"
+        where = f"below the lowest tested speed{of} ({lowest_rpm:g} {speed_axis.unit()})"
     elif speed_rpm > highest_rpm:
-        where = f"above the highest tested speed{of} ({highest_rpm:g} rpm)"
+        where = f"above the highest tested speed{of} ({highest_rpm:g} {speed_axis.unit()})"
     else:
         return ""
     return f"extrapolated {where}: confirm by a test at this speed"

@@ -14,6 +14,7 @@ import dataclasses
 import math
 from typing import Sequence
 
+from ..standard.speed_axis import speed_text
 from ..record import (FAIL, NOT_DETERMINED_BASIS, PASS, ForceSpeedFit, ModelName, SpeedBound,
                       TrialResult)
 from .tested_cap import axis_speed, cap_words, rejected_words, cap_at_tested_speed
@@ -90,7 +91,7 @@ def choose_model(intercept_fit: ForceSpeedFit,
 def _speed_words(bound: SpeedBound) -> str:
     if bound.speed_rpm is None:
         return bound.status
-    return f"{bound.speed_rpm:.0f} rpm"
+    return f"{speed_text(bound.speed_rpm)}"
 
 
 def cap_at_failing_trials(permissible: SpeedBound, trials: Sequence[TrialResult],
@@ -131,8 +132,8 @@ def cap_at_failing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
         return permissible
     failing = [t for t in trials if t.verdict == FAIL]
     worst = min((t for t in failing if t.speed_rpm == lowest_fail), key=lambda t: t.margin)
-    why = (f"trials fail at {lowest_fail:.0f} rpm (worst: {worst.trial_id}), below the lines' "
-           f"bound of {permissible.speed_rpm:.0f} rpm (a re-impact, the quasi-static force or "
+    why = (f"trials fail at {speed_text(lowest_fail)} (worst: {worst.trial_id}), below the lines' "
+           f"bound of {speed_text(permissible.speed_rpm)} (a re-impact, the quasi-static force or "
            "the pressure can fail below it)")
     cap = cap_at_tested_speed(lowest_fail, trials, limit, coverage, confidence,
                            reason="failing_trial")
@@ -200,7 +201,7 @@ def cap_at_missing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
         why = (f"{listed}; the speed stands on the trials present, {gives}; running the "
                "missing trials settles it (their forces may move the fit)")
         return provisional(permissible, why)
-    why = (f"{listed}; the lowest at {lowest:.0f} rpm ({', '.join(at_lowest)}), at or below "
+    why = (f"{listed}; the lowest at {speed_text(lowest)} ({', '.join(at_lowest)}), at or below "
            f"the {present} the trials present give")
     if permissible.note:  # why the trials present give that speed (e.g. failing trials' cap)
         why = f"{permissible.note}; {why}"
@@ -215,7 +216,7 @@ def cap_at_missing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
             "one-sample tolerance bound, so no permissible speed is given; running the missing "
             f"trials may raise it back to {present}"))
     return dataclasses.replace(cap, note=(
-        f"{why}; so it is {cap_words(cap)}, the highest tested speed below {lowest:.0f} rpm "
+        f"{why}; so it is {cap_words(cap)}, the highest tested speed below {speed_text(lowest)} "
         "where every trial is present and that meets both (conservative); running the missing "
         f"trials may raise it back to {present}"))
 
@@ -291,7 +292,7 @@ def mark_unsupported(bound: SpeedBound, failing_rpm: float | None,
             or bound.speed_rpm < failing_rpm):
         return bound
     who = f"{region_name}: trials" if region_name else "trials"
-    why = (f"{who} fail at {failing_rpm:.0f} rpm, at or below this speed (the fit takes first "
+    why = (f"{who} fail at {speed_text(failing_rpm)}, at or below this speed (the fit takes first "
            "impacts only): not supported by the data, not a speed to test")
     # An "extrapolated ...: confirm by a test" part would contradict it: dropped.
     kept = [part for part in bound.note.split("; ") if part and not part.startswith("extrapolated")]

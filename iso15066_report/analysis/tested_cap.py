@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
+from ..standard.speed_axis import speed_text
 from ..record import (CAPPED_AT_TESTED_SPEED, NOT_DETERMINED_BASIS, PASS, SpeedBound,
                       TrialResult)
 from ..record.verdicts import CapReason
@@ -109,10 +110,10 @@ def rejected_words(cap: SpeedBound) -> str:
     parts = []
     for speed, bound in cap.rejected_caps:
         if bound is None:  # a single trial
-            parts.append(f"at {speed:.0f} rpm a single trial passes (no tolerance bound from "
+            parts.append(f"at {speed_text(speed)} a single trial passes (no tolerance bound from "
                          "one trial)")
         else:
-            parts.append(f"at {speed:.0f} rpm every trial passes but the one-sample tolerance "
+            parts.append(f"at {speed_text(speed)} every trial passes but the one-sample tolerance "
                          f"bound of the highest peaks is {bound:.1f} N, above {cap.limit:g} N")
     return "; ".join(parts)
 
@@ -128,7 +129,7 @@ def cap_words(cap: SpeedBound) -> str:
     'capped at the tested speed 400 rpm, driven at 387 rpm (the lowest measured contact speed there)'
     """
     tested = cap.tested_speed_rpm if cap.tested_speed_rpm is not None else cap.speed_rpm
-    driven = (f", driven at {cap.speed_rpm:.0f} rpm (the lowest measured contact speed there)"
+    driven = (f", driven at {speed_text(cap.speed_rpm)} (the lowest measured contact speed there)"
               if round(cap.speed_rpm) < round(tested) else "")
-    return (f"capped at the tested speed {tested:.0f} rpm{driven} (all trials pass; one-sample "
+    return (f"capped at the tested speed {speed_text(tested)}{driven} (all trials pass; one-sample "
             f"tolerance bound {cap.one_sample_bound:.1f} N <= {cap.limit:g} N)")

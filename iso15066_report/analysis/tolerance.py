@@ -45,6 +45,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from ..standard.speed_axis import speed_text
 from ..record import ModelName, SpeedBound
 
 #: Defaults of campaign.toml ``[analysis]`` ``coverage`` and ``confidence`` (issue 9).
@@ -279,8 +280,8 @@ def tolerance_bound_speed(intercept: float, slope: float, inverse: np.ndarray,
     at_zero = float(bound(0.0))
     if at_zero >= limit:
         return SpeedBound("exceeded at zero speed", 0.0,
-                          f"the upper tolerance bound is {at_zero:.1f} N at 0 rpm, above the "
-                          f"{limit:g} N limit")
+                          f"the upper tolerance bound is {at_zero:.1f} N at {speed_text(0)}, "
+                          f"above the {limit:g} N limit")
     m = np.atleast_2d(np.asarray(inverse, dtype=np.float64))
     t_q = float(stats.t.ppf(confidence, df))
     if slope + t_q * residual_std_error * math.sqrt(max(float(m[-1, -1]), 0.0)) <= 0:

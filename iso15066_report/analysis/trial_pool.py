@@ -40,6 +40,7 @@ from ..logs.rosbag2_bag import bag_sha256
 from ..observers.estimators import ObserverParams
 from ..record import AnalysisSettings, DeviceInfo, RejectedInput, Trace
 from ..standard.iso import LimitsTable
+from ..standard import speed_axis
 from .trial_analysis import TrialOutcome
 from .trial_files import _relative, process_file
 
@@ -129,7 +130,8 @@ def _process_batch(paths: Sequence[Path], folder: Path
     assert _WORKER_STATE is not None, "worker started without _init_worker"
     out = []
     for path in paths:
-        item = process_file(path, *_WORKER_STATE)
+        with speed_axis.using(getattr(_WORKER_STATE[0], "speed_axis", None)):
+            item = process_file(path, *_WORKER_STATE)
         if isinstance(item, TrialOutcome) and item.trace is not None:
             item = dataclasses.replace(item, trace=PackedTrace.of(item.trace))  # type: ignore[arg-type]
         out.append((item, companions(path, folder)))

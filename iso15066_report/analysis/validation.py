@@ -26,6 +26,7 @@ import dataclasses
 import math
 from typing import Sequence
 
+from ..standard import speed_axis
 from ..record import FAIL, NOT_ASSESSED, PASS, Blocker, RegionResult, TrialResult, ValidationResult
 from .tolerance import one_sample_tolerance_bound, one_sample_tolerance_factor
 
@@ -49,7 +50,7 @@ def is_validation(trials: Sequence[TrialResult], operating_speed_rpm: float | No
 
 
 def _rpm(value: float) -> str:
-    return f"{value:.0f} rpm"
+    return speed_axis.speed_text(value)
 
 
 def validation_result(trials: Sequence[TrialResult], operating_speed_rpm: float, limit: float,

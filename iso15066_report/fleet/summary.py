@@ -35,7 +35,9 @@ COLUMNS = (
     "regions_not_assessed", "hosm_mean_abs_nu",
     "simple_mean_abs_nu", "exit_code", "error",
 )
-"""Columns of fleet.csv (speeds in rpm of the motor, |nu| dimensionless). ``actuator_name``:
+"""Columns of fleet.csv (speeds in rpm of the motor, |nu| dimensionless; a contact-speed
+campaign's speeds in mm/s, its ``actuator`` cell saying so: :data:`CONTACT_SPEED_ACTUATOR`,
+its own series). ``actuator_name``:
 the region's ``[actuators.NAME]`` (empty for the unnamed ``[actuator]``);
 ``campaign_max_speed_rpm``: the campaign's maximum for that actuator;
 ``campaign_max_speed_provisional``: "true" when that maximum stands on incomplete data (a
@@ -51,9 +53,15 @@ def _load(outcome: "CampaignOutcome") -> "Analysis | None":
     return Analysis.from_json(path.read_text(encoding="utf-8"))
 
 
+#: The ``actuator`` cell of a contact-speed campaign (a robot arm: no actuator, mm/s).
+CONTACT_SPEED_ACTUATOR = "none: a robot arm, speeds are contact speeds in mm/s"
+
+
 def actuator_label(analysis: "Analysis", name: str | None = None) -> tuple[str, str]:
     """Short descriptions of an actuator of the campaign (``name``: a named one, None: the
     campaign's) and of the controller the campaign was analysed with."""
+    if analysis.speed_axis == "contact_speed_mm_s":  # never in one series with motor speeds
+        return CONTACT_SPEED_ACTUATOR, "none"
     a, c = _actuator(analysis, name)[0], analysis.parameters.controller
     actuator = f"i={a.gear_ratio:g} J={a.reflected_inertia:g} kg m2 l={a.lever_arm:g} m"
     controller = f"inertia ratio {c.inertia_ratio:g}, D={c.damping:g}, K={c.stiffness:g}"
@@ -185,7 +193,8 @@ def trend_svg(points: Sequence[SeriesPoint], title: str, figure_id: str) -> str:
         known = [(d, s) for d, s in zip(dates, speeds) if s is not None]
         if known:
             speed_axes.plot(*zip(*known), marker="o", color="#1b7837", label="maximum permissible speed")
-        speed_axes.set_ylabel("max speed [rpm]")
+        speed_axes.set_ylabel("max speed [mm/s]" if CONTACT_SPEED_ACTUATOR in title
+                              else "max speed [rpm]")
         speed_axes.set_title(title, fontsize=8)
         for name, colour in (("hosm", "#2166ac"), ("simple", "#e08214")):
             values = [(d, p.abs_nu.get(name)) for d, p in zip(dates, points) if p.abs_nu.get(name) is not None]

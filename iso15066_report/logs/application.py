@@ -8,6 +8,7 @@ speed it will run (validation). This section says which speed that is::
     description = "pick-and-place cell, contact with the operator's chest and hands"
     operating_speed_rpm = 3000.0          # motor speed [rpm] ...
     # operating_contact_speed = 0.2       # ... or speed of the contact point [m/s]
+    # operating_contact_speed_mm_s = 200  # ... or the same in mm/s
 
     [application.regions.chest]           # per body region where it differs
     operating_speed_rpm = 2500.0
@@ -22,6 +23,11 @@ contact cannot happen (issue 22 point 4)::
     head_contact_prevented_by_design = "the arm works below 1.1 m, under the operator's shoulders"
 
 Then the head trials are characterisation only, reported for information.
+
+On a contact-speed campaign (``[trials] speed_mm_s``, :mod:`~iso15066_report.standard.speed_axis`)
+the operating speed is a contact speed, compared with the trials' speeds directly
+(:meth:`OperatingSpeed.axis_speed`: m/s x 1000, mm/s as given); a motor speed in rpm is an
+error there (no actuator converts it).
 """
 
 from __future__ import annotations
@@ -30,6 +36,7 @@ from pydantic import Field, field_validator, model_validator
 
 from ..errors import UnknownBodyRegionError
 from ..standard.iso import RAD_PER_S_PER_RPM, region_key
+from ..standard.speed_axis import CONTACT_SPEED_MM_S
 from .mapping import StrictModel
 
 #: Longest description printed on the title page.
@@ -37,7 +44,7 @@ MAX_DESCRIPTION_CHARS = 2000
 
 
 class OperatingSpeed(StrictModel):
-    """One operating speed: motor rpm or contact-point m/s (not both).
+    """One operating speed: motor rpm, or contact-point m/s or mm/s (one of them).
 
     Attributes
     ----------
@@ -45,18 +52,47 @@ class OperatingSpeed(StrictModel):
         [rpm] the motor speed at which the application runs, the speed the verdict validates.
     operating_contact_speed : float
         [m/s] the speed of the contact point instead (converted to motor rpm with the
-        actuator's gear ratio and lever arm).
+        actuator's gear ratio and lever arm on an actuator rig; compared directly on a
+        contact-speed campaign).
+    operating_contact_speed_mm_s : float
+        [mm/s] the speed of the contact point in mm/s (instead of motor rpm or m/s).
     """
 
     operating_speed_rpm: float | None = Field(None, gt=0.0, le=1e6, allow_inf_nan=False)
     operating_contact_speed: float | None = Field(None, gt=0.0, le=100.0, allow_inf_nan=False)
+    operating_contact_speed_mm_s: float | None = Field(None, gt=0.0, le=1e5,
+                                                       allow_inf_nan=False)
 
     @model_validator(mode="after")
     def _one_form(self) -> "OperatingSpeed":
-        if self.operating_speed_rpm is not None and self.operating_contact_speed is not None:
-            raise ValueError("give the operating speed either as 'operating_speed_rpm' or as "
-                             "'operating_contact_speed', not both")
+        given = [self.operating_speed_rpm, self.operating_contact_speed,
+                 self.operating_contact_speed_mm_s]
+        if sum(v is not None for v in given) > 1:
+            raise ValueError("give the operating speed as one of 'operating_speed_rpm', "
+                             "'operating_contact_speed' [m/s] or "
+                             "'operating_contact_speed_mm_s', not both")
         return self
+
+    def contact_mm_s(self) -> float | None:
+        """[mm/s] the operating contact speed as given (m/s x 1000), None when none is given
+        in m/s or mm/s.
+
+        >>> OperatingSpeed(operating_contact_speed=0.2).contact_mm_s()
+        200.0
+        """
+        if self.operating_contact_speed_mm_s is not None:
+            return float(self.operating_contact_speed_mm_s)
+        if self.operating_contact_speed is not None:
+            return float(self.operating_contact_speed) * 1000.0
+        return None
+
+    def axis_speed(self, axis: str, gear_ratio: float, lever_arm: float) -> float | None:
+        """The operating speed on the campaign's speed axis: motor rpm (a contact speed
+        converted with the actuator), or on a contact-speed axis the contact speed in mm/s
+        (no conversion; an rpm there is refused when the campaign is loaded)."""
+        if axis == CONTACT_SPEED_MM_S:
+            return self.contact_mm_s()
+        return self.motor_rpm(gear_ratio, lever_arm)
 
     def motor_rpm(self, gear_ratio: float, lever_arm: float) -> float | None:
         """[rpm] the operating motor speed: the rpm given, or the contact speed v [m/s] as
@@ -67,9 +103,9 @@ class OperatingSpeed(StrictModel):
         """
         if self.operating_speed_rpm is not None:
             return float(self.operating_speed_rpm)
-        if self.operating_contact_speed is not None:
-            return float(self.operating_contact_speed) / (RAD_PER_S_PER_RPM * lever_arm) \
-                * gear_ratio
+        contact = self.contact_mm_s()
+        if contact is not None:
+            return contact / 1000.0 / (RAD_PER_S_PER_RPM * lever_arm) * gear_ratio
         return None
 
 
@@ -92,8 +128,6 @@ class ContactPoint(OperatingSpeed):
     location : int
         Its ISO/TS 15066 Table A.2 location number (1 to 29): the pressure limits it is judged
         at, also for its trials that name no location.
-    operating_contact_speed_mm_s : float
-        [mm/s] the speed of the contact point in mm/s (instead of motor rpm or m/s).
     direction : str
         The direction of the robot's motion at the contact, in words.
     description : str
@@ -102,8 +136,6 @@ class ContactPoint(OperatingSpeed):
 
     body_region: str
     location: int | None = Field(None, ge=1, le=29)
-    operating_contact_speed_mm_s: float | None = Field(None, gt=0.0, le=1e5,
-                                                       allow_inf_nan=False)
     direction: str = Field("", max_length=MAX_CONTACT_TEXT)
     description: str = Field("", max_length=MAX_CONTACT_TEXT)
 
@@ -115,22 +147,6 @@ class ContactPoint(OperatingSpeed):
         except UnknownBodyRegionError as error:
             raise ValueError(str(error)) from None
 
-    @model_validator(mode="after")
-    def _one_speed(self) -> "ContactPoint":
-        given = [self.operating_speed_rpm, self.operating_contact_speed,
-                 self.operating_contact_speed_mm_s]
-        if sum(v is not None for v in given) > 1:
-            raise ValueError("give a contact point's operating speed once: operating_speed_rpm, "
-                             "operating_contact_speed [m/s] or operating_contact_speed_mm_s")
-        return self
-
-    def motor_rpm(self, gear_ratio: float, lever_arm: float) -> float | None:
-        """[rpm] the operating motor speed (a contact speed in mm/s converted as in m/s)."""
-        if self.operating_contact_speed_mm_s is not None:
-            return OperatingSpeed(
-                operating_contact_speed=self.operating_contact_speed_mm_s / 1000.0
-            ).motor_rpm(gear_ratio, lever_arm)
-        return super().motor_rpm(gear_ratio, lever_arm)
 
 
 class ApplicationSection(OperatingSpeed):
@@ -161,11 +177,25 @@ class ApplicationSection(OperatingSpeed):
         return [name for name, point in self.contact_points.items() if point.body_region == key]
 
     def point_motor_rpm(self, name: str, key: str, gear_ratio: float,
-                        lever_arm: float) -> float | None:
-        """[rpm] the operating motor speed of contact point ``name`` (its own, else the
-        region's, else the application's)."""
-        own = self.contact_points[name].motor_rpm(gear_ratio, lever_arm)
-        return own if own is not None else self.region_motor_rpm(key, gear_ratio, lever_arm)
+                        lever_arm: float, axis: str = "motor_rpm") -> float | None:
+        """The operating speed of contact point ``name`` (its own, else the region's, else the
+        application's) on the speed ``axis``: [rpm] the motor speed, or [mm/s] the contact
+        speed on a contact-speed campaign."""
+        own = self.contact_points[name].axis_speed(axis, gear_ratio, lever_arm)
+        return own if own is not None else self.region_motor_rpm(key, gear_ratio, lever_arm,
+                                                                 axis)
+
+    def rpm_keys(self) -> list[str]:
+        """The keys giving an operating speed in rpm (``application.operating_speed_rpm``,
+        ``application.regions.chest.operating_speed_rpm``, ...): refused on a contact-speed
+        campaign, where no actuator converts them."""
+        keys = ["application.operating_speed_rpm"] if self.operating_speed_rpm is not None \
+            else []
+        keys += [f"application.regions.{k}.operating_speed_rpm"
+                 for k, v in self.regions.items() if v.operating_speed_rpm is not None]
+        keys += [f"application.contact_points.{k}.operating_speed_rpm"
+                 for k, v in self.contact_points.items() if v.operating_speed_rpm is not None]
+        return keys
 
     #: How the application prevents transient contact with the head (skull, forehead, face) by
     #: design, in words (a guard, a working height): required for a head contact point with an
@@ -197,11 +227,13 @@ class ApplicationSection(OperatingSpeed):
             out[key], given[key] = speed, name
         return out
 
-    def region_motor_rpm(self, key: str, gear_ratio: float, lever_arm: float) -> float | None:
-        """[rpm] the operating motor speed of region ``key``: its own, else the section's."""
+    def region_motor_rpm(self, key: str, gear_ratio: float, lever_arm: float,
+                         axis: str = "motor_rpm") -> float | None:
+        """The operating speed of region ``key`` (its own, else the section's) on the speed
+        ``axis``: [rpm] the motor speed, or [mm/s] the contact speed."""
         own = self.regions.get(key)
         if own is not None:
-            speed = own.motor_rpm(gear_ratio, lever_arm)
+            speed = own.axis_speed(axis, gear_ratio, lever_arm)
             if speed is not None:
                 return speed
-        return self.motor_rpm(gear_ratio, lever_arm)
+        return self.axis_speed(axis, gear_ratio, lever_arm)

@@ -20,13 +20,19 @@ equal config). Sections::
     [validation]  limits of :mod:`.validate` and :mod:`.align`
     [application] description, operating_speed_rpm or operating_contact_speed, per region in
                   [application.regions.KEY] (:mod:`.application`, issue 16)
-    [trials."FILE"] body_region, speed_rpm, repetition, online_observer, trial_id,
+    [trials."FILE"] body_region, speed_rpm or speed_mm_s, repetition, online_observer, trial_id,
                   start_time_ns, contact_area, location, peak_pressure, pressure_map,
                   actuator (for files without an ``iso15066`` record; ``actuator`` also
                   assigns a file that has one)
 
 The sections' models are :mod:`.campaign_sections`; this module holds the whole file
 (:class:`CampaignConfig`), its reading and its writing.
+
+The rows' speeds set the campaign's speed axis (:mod:`~iso15066_report.standard.speed_axis`):
+``speed_rpm`` the motor speed of an actuator rig, ``speed_mm_s`` the contact speed of a robot
+arm whose motor signals are not recorded. One campaign, one axis: rows mixing the two are an
+error naming them; a contact-speed campaign has no ``[actuator]`` and no operating speed in
+rpm (nothing converts between the two).
 """
 
 from __future__ import annotations
@@ -46,6 +52,7 @@ from ..actuator.model import ActuatorParams, ControllerParams
 from ..errors import CampaignConfigError
 from ..input_files import MAX_TEXT_FILE, read_regular
 from ..observers.estimators import ObserverParams
+from ..standard.speed_axis import CONTACT_SPEED_MM_S, MOTOR_RPM
 from .application import ApplicationSection
 from .simulation import SimulationSection
 # all public names of the split-off module: importable from here too
@@ -111,6 +118,9 @@ class CampaignConfig:
     #: the ``[observer]`` keys the file gave, and whether it says they come from ``tune``
     observer_keys: frozenset[str] = field(default=frozenset(), compare=False)
     observer_from_tune: bool = False
+    #: ``motor_rpm`` or ``contact_speed_mm_s``: the unit of every trial speed, fit, bound and
+    #: permissible speed (set by the ``[trials]`` rows: ``speed_rpm`` or ``speed_mm_s``).
+    speed_axis: str = MOTOR_RPM
 
     def actuator_for(self, name: str | None, trial: str) -> tuple[str | None, ActuatorParams]:
         """The actuator a trial named ``name`` (None: it names none) is analysed with, and its
@@ -345,14 +355,60 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
             raise CampaignConfigError(
                 _format_validation_error(source, f"trials.{name}", error, TrialEntry)
             ) from error
+    axis = _speed_axis(data, trials, values.get("application"), source)
     config = CampaignConfig(
         **values, trials=trials, explicit_sections=frozenset(k for k in data if k != "trials"),
-        actuators=actuators,
+        actuators=actuators, speed_axis=axis,
     )
     for name, entry in trials.items():  # every listed trial names a known actuator
         config.actuator_for(entry.actuator, f"{source}: [trials.{name!r}]")
         _known_contact_point(config, name, entry, source)
     return config
+
+
+def _rows_words(names: list[str]) -> str:
+    shown = ", ".join(repr(n) for n in names[:6])
+    return shown + (f" and {len(names) - 6} more" if len(names) > 6 else "")
+
+
+def _speed_axis(data: dict[str, Any], trials: dict[str, TrialEntry],
+                application: ApplicationSection | None, source: str) -> str:
+    """The campaign's speed axis from its ``[trials]`` rows (``motor_rpm`` when they give
+    ``speed_rpm`` or there are none, ``contact_speed_mm_s`` when they give ``speed_mm_s``).
+
+    Raises
+    ------
+    CampaignConfigError
+        Rows mixing the two (naming both sets), or a contact-speed campaign with an
+        ``[actuator]`` / ``[actuators]`` section or an operating speed in rpm (no actuator
+        converts between motor and contact speed there).
+    """
+    by_rpm = [name for name, row in trials.items() if row.speed_rpm is not None]
+    by_mm_s = [name for name, row in trials.items() if row.speed_mm_s is not None]
+    if by_rpm and by_mm_s:
+        raise CampaignConfigError(
+            f"{source}: the [trials] rows mix two speed axes: {_rows_words(by_mm_s)} "
+            f"{'gives' if len(by_mm_s) == 1 else 'give'} speed_mm_s (contact speed), "
+            f"{_rows_words(by_rpm)} {'gives' if len(by_rpm) == 1 else 'give'} speed_rpm "
+            "(motor speed); a campaign's fit needs one axis: give every row the same one "
+            "(speed_mm_s for a robot arm without motor signals, speed_rpm for an actuator rig)")
+    if not by_mm_s:
+        return MOTOR_RPM
+    rig = [f"[{name}]" for name in ("actuator", "actuators") if name in data]
+    if rig:
+        raise CampaignConfigError(
+            f"{source}: the [trials] rows give contact speeds (speed_mm_s), but the campaign "
+            f"has {' and '.join(rig)}: a contact-speed campaign is a robot arm whose motor "
+            "signals are not recorded, its speeds are not converted with an actuator; remove "
+            f"{' and '.join(rig)}, or give the rows' motor speeds as speed_rpm")
+    rpm = [] if application is None else application.rpm_keys()
+    if rpm:
+        raise CampaignConfigError(
+            f"{source}: {', '.join(repr(k) for k in rpm)}: an operating speed in rpm on a "
+            "campaign whose [trials] rows give contact speeds (speed_mm_s): no actuator "
+            "converts a motor speed to the contact speed; give operating_contact_speed_mm_s "
+            "[mm/s] or operating_contact_speed [m/s]")
+    return CONTACT_SPEED_MM_S
 
 
 def _known_contact_point(config: CampaignConfig, name: str, entry: TrialEntry,
@@ -442,13 +498,17 @@ def _drop_none(data: dict[str, Any]) -> dict[str, Any]:
 def campaign_toml_text(config: CampaignConfig) -> str:
     """The ``campaign.toml`` text of ``config`` (deterministic; loads back to an equal config).
 
-    Every section is written in full, so the written file is explicit about all parameters.
+    Every section is written in full, so the written file is explicit about all parameters
+    (but ``[actuator]`` on a contact-speed campaign, which has none).
     """
     data: dict[str, Any] = {
         "campaign": config.campaign.model_dump(),
         **({"actuators": {name: dataclasses.asdict(params)
                           for name, params in config.actuators.items()}}
-           if config.actuators else {"actuator": dataclasses.asdict(config.actuator)}),
+           if config.actuators else
+           # a contact-speed campaign has no actuator (an [actuator] there is an error)
+           {} if config.speed_axis == CONTACT_SPEED_MM_S else
+           {"actuator": dataclasses.asdict(config.actuator)}),
         "controller": dataclasses.asdict(config.controller),
         "observer": {**dataclasses.asdict(config.observer),
                      **({FROM_TUNE: True} if config.observer_from_tune else {})},

@@ -263,7 +263,11 @@ class TrialEntry(StrictModel):
         The ISO/TS 15066 body region the trial tested: its key (``chest``), printed name or
         alias.
     speed_rpm : float
-        [rpm] the commanded motor speed of the trial.
+        [rpm] the commanded motor speed of the trial (an actuator rig).
+    speed_mm_s : float
+        [mm/s] instead, the contact speed of the robot at the contact point (a robot arm whose
+        motor signals are not recorded): the campaign's speed axis is then the contact speed,
+        its fits, bounds and permissible speed in mm/s. Every row gives the same one of the two.
     repetition : int
         [-] which repetition at this region and speed (1, 2, 3, ...).
     online_observer : str
@@ -280,7 +284,8 @@ class TrialEntry(StrictModel):
     """
 
     body_region: str
-    speed_rpm: float = Field(**RANGES["trials.speed_rpm"].constraints())
+    speed_rpm: float | None = Field(None, **RANGES["trials.speed_rpm"].constraints())
+    speed_mm_s: float | None = Field(None, **RANGES["trials.speed_mm_s"].constraints())
     repetition: int = _bounded("trials", "repetition", 1)
     online_observer: Literal["simple", "hosm", "none"] = "none"
     trial_id: str | None = Field(None, max_length=MAX_TEXT_CHARS)
@@ -305,6 +310,25 @@ class TrialEntry(StrictModel):
         except UnknownBodyRegionError as error:
             raise ValueError(str(error)) from None
 
+    @model_validator(mode="after")
+    def _one_speed(self) -> "TrialEntry":
+        if (self.speed_rpm is None) == (self.speed_mm_s is None):
+            raise ValueError(
+                "give the trial's speed once: 'speed_rpm' (commanded motor speed [rpm], an "
+                "actuator rig) or 'speed_mm_s' (contact speed [mm/s], a robot arm)"
+                + (", not both" if self.speed_rpm is not None else ""))
+        return self
+
+    @property
+    def speed(self) -> float:
+        """The trial's speed on the campaign's axis (rpm or mm/s)."""
+        return float(self.speed_rpm if self.speed_rpm is not None else self.speed_mm_s)
+
+    @property
+    def speed_axis(self) -> str:
+        """``motor_rpm`` or ``contact_speed_mm_s``: the axis this row's speed is on."""
+        return "motor_rpm" if self.speed_rpm is not None else "contact_speed_mm_s"
+
     @classmethod
     def from_meta(cls, meta: TrialMeta) -> "TrialEntry":
         """The table row that reproduces ``meta`` (source file and hash are not stored)."""
@@ -328,7 +352,7 @@ class TrialEntry(StrictModel):
         return TrialMeta(
             trial_id=self.trial_id if self.trial_id is not None else default_trial_id,
             body_region=self.body_region,
-            speed_rpm=self.speed_rpm,
+            speed_rpm=self.speed,  # the axis's value (rpm or mm/s: CampaignConfig.speed_axis)
             repetition=self.repetition,
             online_observer=self.online_observer,
             start_time_ns=self.start_time_ns,

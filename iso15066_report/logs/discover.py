@@ -172,7 +172,8 @@ class ListedTrial:
     analysed (absent or rejected): whose region and speed its missing data concern.
 
     ``actuator`` is the named actuator (``[actuators.NAME]``) it was run with, None for the
-    campaign's single unnamed ``[actuator]``; ``speed_rpm`` [rpm] the commanded motor speed.
+    campaign's single unnamed ``[actuator]``; ``speed_rpm`` the speed on the campaign's axis
+    ([rpm] the commanded motor speed, or [mm/s] the contact speed).
     """
 
     file: str
@@ -188,7 +189,7 @@ def listed_trial(config: CampaignConfig, file_name: str) -> ListedTrial | None:
     if entry is None:
         return None
     actuator, _ = config.actuator_for(entry.actuator, file_name)
-    return ListedTrial(file_name, entry.body_region, float(entry.speed_rpm), actuator)
+    return ListedTrial(file_name, entry.body_region, entry.speed, actuator)
 
 
 def missing_trials(config: CampaignConfig, files: list[Path]) -> list[str]:

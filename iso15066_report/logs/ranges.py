@@ -149,6 +149,8 @@ RANGES: dict[str, Range] = {
                                   "Table 2: 0.145 m)"),
     # [trials."FILE"]
     "trials.speed_rpm": _r(0.0, 100_000.0, "rpm", "commanded motor speed", low_open=True),
+    "trials.speed_mm_s": _r(0.0, 10_000.0, "mm/s", "contact speed of the robot at the contact "
+                            "point (ISO/TS 15066 robots run well below 10 m/s)", low_open=True),
     "trials.repetition": _r(1, 100_000, "-", "1-based repetition index"),
     "trials.contact_area": _r(0.0, 1.0, "m^2", "contact area of the pad", low_open=True),
     "trials.start_time_ns": _r(0, 2**63 - 1, "ns", "wall-clock start since the Unix epoch"),

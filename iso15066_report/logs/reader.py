@@ -30,6 +30,7 @@ from pydantic import ValidationError
 
 from ..actuator.model import ActuatorParams, ControllerParams
 from ..errors import LogFormatError, ReportError
+from ..standard.speed_axis import CONTACT_SPEED_MM_S
 from .align import estimate_clock_offset
 from .campaign import CampaignConfig, check_params, trial_stem
 from .campaign_sections import TrialEntry
@@ -385,6 +386,12 @@ def assign_contact_point(path: Path, meta: TrialMeta, config: CampaignConfig) ->
 
 
 def _meta(path: Path, record: dict[str, str] | None, config: CampaignConfig) -> TrialMeta:
+    if record is not None and config.speed_axis == CONTACT_SPEED_MM_S:
+        raise LogFormatError(
+            f"{path}: its '{METADATA_NAME}' record states a commanded motor speed "
+            f"({record.get('speed_rpm', '?')} rpm), but the campaign's [trials] rows give "
+            "contact speeds (speed_mm_s): a file recorded on an actuator rig does not belong "
+            "to a contact-speed campaign (no actuator converts one speed to the other)")
     if record is not None:
         try:
             meta = meta_from_record(record, _stem(path))
@@ -402,7 +409,8 @@ def _meta(path: Path, record: dict[str, str] | None, config: CampaignConfig) -> 
     if entry is None:
         raise LogFormatError(
             f"{path}: no trial metadata: neither an MCAP metadata record '{METADATA_NAME}' nor a "
-            f"[trials.\"{path.name}\"] entry in campaign.toml (body_region, speed_rpm, repetition)"
+            f"[trials.\"{path.name}\"] entry in campaign.toml (body_region, speed_rpm or "
+            "speed_mm_s, repetition)"
         )
     return entry.to_meta(_stem(path))
 
@@ -459,6 +467,15 @@ def _read_trial(path: Path, config: CampaignConfig, align: bool, decoder: Decode
             f"part ({log.t.size} control and {log.force.size} force samples, the impact is complete)"
         )
     check_decoded(log, settings)
+    if log.motor_signals and config.speed_axis == CONTACT_SPEED_MM_S:
+        # Conservative: the fit's x is the lower of the commanded and the measured speed
+        # (issue 22 point 5); a motor encoder cannot be compared with a contact speed without
+        # an actuator, so the trial would lose that check. Its axis is the motor speed.
+        raise LogFormatError(
+            f"{path}: records motor signals ([mapping] control topic), but the campaign's "
+            "[trials] rows give contact speeds (speed_mm_s): a trial with motor signals is "
+            "on the motor-speed axis (give speed_rpm and the [actuator]), or record the "
+            "contact-speed campaign with the measuring device's force alone")
     assert log.meta is not None and log.actuator is not None and log.controller is not None
     offset = correlation = None
     if align and log.motor_signals:  # a device-only trial has one clock: nothing to align

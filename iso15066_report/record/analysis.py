@@ -47,7 +47,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from .campaign import (
     AnalysisParameters, ApplicationInfo, CampaignInfo, InputFile, PackageVersion,
@@ -139,6 +139,12 @@ class Analysis(_Serialisable):
     force_model_ratio : ForceModelRatio or None
         The trials' measured-to-model force ratio, its mean and scatter (None: no trial has
         one).
+    speed_axis : str
+        The unit of every trial speed, fit, bound and permissible speed in this record (the
+        fields named ``..._rpm`` included): ``"motor_rpm"``, the commanded motor speed [rpm]
+        of an actuator rig, or ``"contact_speed_mm_s"``, the contact speed [mm/s] of a robot
+        arm whose motor signals are not recorded (no actuator: no rpm, no conversion, no
+        energy-model speed). Set by campaign.toml ``[trials]`` ``speed_rpm`` or ``speed_mm_s``.
     """
 
     schema_version: int
@@ -160,6 +166,7 @@ class Analysis(_Serialisable):
     application: ApplicationInfo | None = None
     actuators: tuple[ActuatorAssessment, ...] = ()
     force_model_ratio: ForceModelRatio | None = None
+    speed_axis: Literal["motor_rpm", "contact_speed_mm_s"] = "motor_rpm"
 
     def to_json(self, indent: int | None = 1) -> str:
         """JSON text; lossless (floats by shortest repr), keys in field order, no NaN."""

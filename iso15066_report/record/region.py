@@ -49,10 +49,13 @@ class RegionResult(_Serialisable):
         Why, in words (the basis of the permissible speed and the lack-of-fit results).
     allowed_speed, confidence_speed, conservative_speed, tolerance_speed : SpeedBound
         Copied from the chosen fit.
-    energy_model : EnergyModelSpeed
-        Eq. 1-3 with the controller's virtual inertia J_d (m_R = J_d / l^2).
-    energy_model_reflected : EnergyModelSpeed
-        Eq. 1-3 with the reflected inertia J_hat (for reference: no inertia shaping).
+    energy_model : EnergyModelSpeed or None
+        Eq. 1-3 with the controller's virtual inertia J_d (m_R = J_d / l^2); None without an
+        actuator (a contact-speed campaign, ``Analysis.speed_axis``): the energy model needs
+        the robot's effective mass, which such a campaign does not state.
+    energy_model_reflected : EnergyModelSpeed or None
+        Eq. 1-3 with the reflected inertia J_hat (for reference: no inertia shaping); None
+        without an actuator.
     verdict : str
         FAIL when any trial fails; PASS when at least one trial is assessed and every assessed
         trial passes; NOT ASSESSED otherwise (no trial could be assessed).
@@ -71,15 +74,17 @@ class RegionResult(_Serialisable):
         spring rate more than 10 % from the region's K, an energy-model correction applied.
     energy_model_lower : str
         ``"J_hat"`` or ``"J_d"``: which energy-model speed is the lower, the one set beside the
-        measured speed.
+        measured speed (empty without an actuator).
     pressure_heat_map : PressureHeatMap or None
         The map of the region's trial with the highest smoothed peak pressure.
     permissible_speed : SpeedBound
-        [rpm] the region's maximum permissible speed: the chosen fit's tolerance speed, or
+        [rpm, or mm/s on a contact-speed campaign: ``Analysis.speed_axis``, as every speed of
+        this record] the region's maximum permissible speed: the chosen fit's tolerance speed, or
         "not determined" (no model passes lack of fit) / the tolerance speed's own status.
     operating_speed_rpm : float or None
         [rpm] the application's operating motor speed for this region (campaign.toml
-        ``[application]``); None: characterised, not validated.
+        ``[application]``; the contact speed [mm/s] on a contact-speed campaign); None:
+        characterised, not validated.
     trials_verdict : str
         The verdict of every trial at its own speed (FAIL if any exceeds a limit): the
         characterisation; ``verdict`` is about the operating speed (issue 16).
@@ -128,8 +133,8 @@ class RegionResult(_Serialisable):
     allowed_speed: SpeedBound
     confidence_speed: SpeedBound
     conservative_speed: SpeedBound
-    energy_model: EnergyModelSpeed
-    energy_model_reflected: EnergyModelSpeed
+    energy_model: EnergyModelSpeed | None
+    energy_model_reflected: EnergyModelSpeed | None
     verdict: RegionVerdict
     verdict_reason: str
     observers: ObserverComparison
@@ -213,7 +218,9 @@ class OverallResult(_Serialisable):
         does not (``"insufficient data"`` when none has enough distinct speeds).
     motor_speed_rpm, load_speed_rpm : float or None
         [rpm] minimum of the assessed regions' permissible speeds, None unless every assessed
-        region has one (no region drops out of the maximum); load = motor / i.
+        region has one (no region drops out of the maximum); load = motor / i. On a
+        contact-speed campaign (``Analysis.speed_axis``) ``motor_speed_rpm`` is the contact
+        speed [mm/s] and ``load_speed_rpm`` and ``contact_speed`` are None (no actuator).
     contact_speed : float or None
         [m/s] at the contact point, ``l * load speed``.
     limiting_region : str or None

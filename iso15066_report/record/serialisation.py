@@ -30,8 +30,10 @@ from pydantic import TypeAdapter, ValidationError
 #: laxer than the package's), ``AnalysisSettings.force_model_tolerance``,
 #: ``TrialResult.model_force_ratio`` and ``Analysis.force_model_ratio``.
 #: 8: the certificate (issue 23): ``CampaignInfo.simulated``, ``approvals`` and ``photos``,
-#: the input status "photo".
-SCHEMA_VERSION = 8
+#: the input status "photo". 9: the speed axis (``Analysis.speed_axis``: every ``..._rpm``
+#: speed is in its unit, rpm or the contact speed in mm/s), ``RegionResult.energy_model`` and
+#: ``energy_model_reflected`` None without an actuator (a contact-speed campaign).
+SCHEMA_VERSION = 9
 
 
 _T = TypeVar("_T", bound="_Serialisable")

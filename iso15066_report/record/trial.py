@@ -199,7 +199,8 @@ class TrialResult(_Serialisable):
     body_region : str
         Canonical region key.
     speed_rpm : float
-        [rpm] commanded motor speed.
+        [rpm] commanded motor speed; on a contact-speed campaign (``Analysis.speed_axis``
+        ``"contact_speed_mm_s"``) the contact speed [mm/s] the lab set.
     repetition : int
         1-based repetition.
     online_observer : str

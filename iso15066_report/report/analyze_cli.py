@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Sequence
 
 from ..errors import CampaignConfigError
+from ..standard import speed_axis
 from ..logs.campaign import CAMPAIGN_FILE, load_campaign_config
 from ..observers.estimators import ObserverParams
 from .assemble import rejected_line
@@ -92,7 +93,9 @@ def run_analyze(args: argparse.Namespace, observer_fields: Sequence[str]) -> int
     for line in dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught):
         print("iso15066-report: warning: " + terminal_text(line), file=sys.stderr)
     if not args.quiet:  # names from the logs without control or bidi characters
-        print("\n".join(strip_controls(line) for line in summary_table(analysis).splitlines()))
+        with speed_axis.using(analysis.speed_axis):  # the summary in the campaign's unit
+            summary = summary_table(analysis)
+        print("\n".join(strip_controls(line) for line in summary.splitlines()))
         print("")
     print("wrote " + ", ".join(str(p) for p in written))
     for rejected in analysis.rejected:

@@ -13,7 +13,7 @@ import shlex
 from pathlib import PurePosixPath
 
 
-from ..standard import iso
+from ..standard import iso, speed_axis
 from ..actuator import ActuatorParams
 from ..record import Analysis, RegionResult
 from .actuator_view import actuator_views
@@ -29,6 +29,7 @@ from .speed_words import (
     band_level,
     prediction_words,
     region_name,
+    energy_speed_words,
     rule_tag,
     speed,
     tolerance_words,
@@ -43,6 +44,7 @@ from .view import (
     SummaryRow,
     number,
     percent,
+    speed_number,
 )
 
 TITLE = "ISO/TS 15066 engineering report"
@@ -95,6 +97,8 @@ def build_view(analysis: Analysis) -> ReportView:
         max_speed_notes=max_speed_notes(analysis),
         plan=None if analysis.plan is None else plan_view(analysis.plan),
         tolerance_words=tolerance_words(analysis),
+        speed_kind=("contact speeds of the robot at the contact point in mm/s"
+                    if speed_axis.is_contact() else "motor speeds"),
         prediction_words=prediction_words(analysis),
         rule_rows=rule_rows(analysis),
         coverage=coverage_line(analysis.overall.force_verdict, analysis.overall.pressure_verdict),
@@ -160,16 +164,20 @@ def application_rows(analysis: Analysis) -> tuple[Row, ...]:
     given = {id(r): r.operating_speed_rpm for r in analysis.regions
              if r.operating_speed_rpm is not None}
     if application is None or not given:
+        keys = ("operating_contact_speed_mm_s (or operating_contact_speed [m/s])"
+                if speed_axis.is_contact() else
+                "operating_speed_rpm (or operating_contact_speed)")
         return (("Operating speed", "not given: the campaign is characterised, not validated; "
-                 "give campaign.toml [application] operating_speed_rpm (or "
-                 "operating_contact_speed) for a verdict"),)
+                 f"give campaign.toml [application] {keys} for a verdict"),)
     rows: list[Row] = []
     if application.description:
         rows.append(("Application", application.description))
 
     def words(rpm: float, actuator: ActuatorParams) -> str:
+        if speed_axis.is_contact():  # the contact speed as given: no actuator converts it
+            return f"{speed_number(rpm)} at the contact point"
         contact = rpm / actuator.gear_ratio * iso.RAD_PER_S_PER_RPM * actuator.lever_arm
-        return f"{number(rpm, 0, 'rpm')} motor ({number(contact, 3, 'm/s')} at the contact point)"
+        return f"{speed_number(rpm)} motor ({number(contact, 3, 'm/s')} at the contact point)"
 
     common = application.operating_speed_rpm
     if common is not None:
@@ -255,7 +263,7 @@ def _summary(analysis: Analysis) -> tuple[SummaryRow, ...]:
             limit=number(judged_limit(region), 0, "N"),
             allowed_speed=speed(region.allowed_speed),
             conservative_speed=speed(region.conservative_speed),
-            energy_speed=number(region.energy_model_reflected.motor_speed_rpm, 0, "rpm"),
+            energy_speed=energy_speed_words(region),
             verdict=region.verdict,
             permissible_speed=speed(region.permissible_speed) + rule_tag(region.permissible_speed),
         ) for region in of_key]
@@ -263,7 +271,7 @@ def _summary(analysis: Analysis) -> tuple[SummaryRow, ...]:
     rows += [SummaryRow(r.name, str(r.n_trials), number(r.max_peak_force, 1, "N"),
                         number(judged_limit(r), 0, "N"), speed(r.allowed_speed),
                         speed(r.conservative_speed),
-                        number(r.energy_model_reflected.motor_speed_rpm, 0, "rpm"), r.verdict,
+                        energy_speed_words(r), r.verdict,
                         speed(r.permissible_speed))
              for r in analysis.regions if r.key not in iso.BODY_REGIONS]
     return tuple(rows)

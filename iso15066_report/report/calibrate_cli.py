@@ -110,6 +110,11 @@ def run_calibrate(args: argparse.Namespace) -> int:
     _check_output(out, args.force)
     toml = logdir / CAMPAIGN_FILE
     config = load_campaign_config(toml) if toml.exists() else CampaignConfig()
+    if config.speed_axis == "contact_speed_mm_s":
+        raise CampaignConfigError(
+            f"{toml}: the [trials] rows give contact speeds (speed_mm_s): calibrate fits the "
+            "virtual twin of an actuator rig to its motor signals, and a contact-speed "
+            "campaign has no actuator and no motor signals")
     trials = []
     for path in discover_trial_files(logdir):
         try:

@@ -24,8 +24,10 @@ from .contact_page import basis_words, contact_page, contact_row
 from .max_speed_view import holds_at_words, max_speed_notes, not_determined_words
 from .method_view import RULES, STANDARD, VALIDATION_RULES, device_rows, filter_text
 from ..standard.limits_compare import deviation_words
-from .speed_words import EXTRAPOLATED_MARK, PROVISIONAL_WORDS, region_name, tolerance_level
-from .view import MISSING, Row, number
+from ..standard import speed_axis
+from .speed_words import (ENERGY_MODEL_NOT_AVAILABLE, EXTRAPOLATED_MARK, PROVISIONAL_WORDS,
+                          region_name, tolerance_level)
+from .view import MISSING, Row, number, speed_number
 
 TITLE = "Collision test report: power and force limiting"
 SIMULATED = "SIMULATED DATA, not a measurement"
@@ -105,6 +107,12 @@ def _sentence(analysis: Analysis, motor: float | None, load: float | None,
     region = next((r for r in analysis.regions if r.key == limiting
                    and (actuator is None or r.actuator == actuator)), None)
     mark = EXTRAPOLATED_MARK if overall.extrapolated else ""
+    if speed_axis.is_contact():  # the robot's contact speed: no actuator, nothing converted
+        head = (f"Maximum permissible speed {speed_number(motor)}{mark} at the contact point"
+                f"{PROVISIONAL_WORDS if overall.provisional else ''}, set by "
+                f"{region_name(limiting) if limiting else MISSING}")
+        return head + "." if region is None else plain_words(
+            f"{head}: {basis_words(analysis, region).rstrip('.')}.")
     head = (f"Maximum permissible speed {number(motor, 0, 'rpm')}{mark} motor speed"
             f"{PROVISIONAL_WORDS if overall.provisional else ''} "
             f"({number(load, 2, 'rpm')} at the joint, {number(contact, 3, 'm/s')} at the "
@@ -160,9 +168,12 @@ def _method_rows(analysis: Analysis) -> tuple[Row, ...]:
                                        "trials above the operating speed (or all trials "
                                        "without one) are characterisation: shown, used for "
                                        "the permissible speed only, not failing the verdict"),
-        ("Speed of a trial", "the lower of the commanded motor speed and the speed measured "
-                             "before contact (conservative); more than 3 % apart is noted, "
-                             "more than 10 % apart the trial is not assessed"),
+        ("Speed of a trial", "the speed of the robot at the contact point in mm/s, as set "
+                             "for the trial (no motor signals are recorded)"
+         if speed_axis.is_contact() else
+         "the lower of the commanded motor speed and the speed measured "
+         "before contact (conservative); more than 3 % apart is noted, "
+         "more than 10 % apart the trial is not assessed"),
         ("Maximum permissible speed",
          f"from a speed sweep: where the one-sided upper tolerance bound "
          f"({tolerance_level(analysis)}) of the peak forces reaches the limit, for each "
@@ -175,10 +186,12 @@ def _method_rows(analysis: Analysis) -> tuple[Row, ...]:
         *((("Validation at the operating speed",
              VALIDATION_RULES.get(settings.validation_rule, settings.validation_rule)),)
           if any(r.campaign_kind == "validation" for r in analysis.regions) else ()),
-        ("Energy model", "the speed of the energy model of ISO/TS 15066 Annex A, for "
-                         "information: it assumes a free body, not one backed by a rigid "
-                         "surface, so it lies above the speed measured against the test's "
-                         "grounded pad; the measured speed governs"),
+        ("Energy model", ENERGY_MODEL_NOT_AVAILABLE + "; the measured speed governs"
+         if speed_axis.is_contact() else
+         "the speed of the energy model of ISO/TS 15066 Annex A, for "
+         "information: it assumes a free body, not one backed by a rigid "
+         "surface, so it lies above the speed measured against the test's "
+         "grounded pad; the measured speed governs"),
     )
 
 

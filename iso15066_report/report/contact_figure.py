@@ -6,6 +6,7 @@ from __future__ import annotations
 from markupsafe import Markup
 
 from ..record import Analysis, RegionResult
+from ..standard import speed_axis
 from .speed_figure import contact_speed_svg
 from .speed_words import band_level
 
@@ -52,5 +53,9 @@ def speed_figure(analysis: Analysis, region: RegionResult, index: int) -> Markup
         permissible_suffix=(" (capped at a tested speed)"
                             if bound.basis == "capped_at_tested_speed" else ""),
         operating=region.operating_speed_rpm,
-        energy_model=energy.motor_speed_rpm,
+        energy_model=None if energy is None else energy.motor_speed_rpm,  # None: no actuator
+        unit=speed_axis.unit(),
+        axis_label=("contact speed of the robot at the contact point [mm/s]"
+                    if speed_axis.is_contact() else
+                    "motor speed at contact (lower of commanded and measured) [rpm]"),
     ))

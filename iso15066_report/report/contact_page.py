@@ -11,14 +11,14 @@ from __future__ import annotations
 from markupsafe import Markup
 
 from ..record import Analysis, RegionResult, TrialResult
-from ..standard import iso
+from ..standard import iso, speed_axis
 from .certificate_blockers import plain_words
 from .certificate_types import ContactPage, ContactRow, RepetitionRow
 from .region_view import _location_rows, _speed_basis
 from .contact_figure import judged_limit, speed_figure
-from .speed_words import rule_tag, speed, tolerance_level
+from .speed_words import energy_speed_words, rule_tag, speed, tolerance_level
 from .table_cells import pressure_cell, quasi_static_cell, reimpact_cell
-from .view import MISSING, NBSP, Row, number
+from .view import MISSING, NBSP, Row, number, speed_number
 
 
 def anchor(region: RegionResult, index: int) -> str:
@@ -66,7 +66,7 @@ def contact_row(analysis: Analysis, region: RegionResult, index: int) -> Contact
         anchor=anchor(region, index),
         name=region.name,
         location="; ".join(f"{n} {name}" for n, name in located) or MISSING,
-        operating_speed=(number(region.operating_speed_rpm, 0, "rpm")
+        operating_speed=(speed_number(region.operating_speed_rpm)
                          if region.operating_speed_rpm is not None else "not given"),
         worst_peak=worst_peak(analysis, region),
         force_limit=number(judged_limit(region), 0, "N"),
@@ -93,7 +93,7 @@ def _unless_pass(verdict: str) -> str:
 def repetition_rows(analysis: Analysis, region: RegionResult) -> tuple[RepetitionRow, ...]:
     return tuple(RepetitionRow(
         trial=t.trial_id,
-        speed=number(t.speed_rpm, 0, "rpm"),
+        speed=speed_number(t.speed_rpm),
         repetition=str(t.repetition),
         first_impact=(number(t.first_impact_force, 1, "N") + _unless_pass(t.impacts[0].verdict)
                       if t.impacts and t.first_impact_force is not None else MISSING),
@@ -116,11 +116,11 @@ def _setup_rows(analysis: Analysis, region: RegionResult,
     rows: list[Row] = [("Body region", region.name)]
     if region.actuator is not None:
         rows.append(("Actuator", region.actuator))
-    rows.append(("Operating speed", number(region.operating_speed_rpm, 0, "rpm")
+    rows.append(("Operating speed", speed_number(region.operating_speed_rpm)
                  if region.operating_speed_rpm is not None
                  else "not given: characterised, not validated"))
-    rows.append(("Speeds tested", ", ".join(number(s, 0) for s in speeds) + f"{NBSP}rpm"
-                 if speeds else MISSING))
+    rows.append(("Speeds tested", ", ".join(number(s, 0) for s in speeds)
+                 + f"{NBSP}{speed_axis.unit()}" if speeds else MISSING))
     rows.append(("Trials", f"{len(trials)}"))
     rows.append(("Spring rate of the measuring device",
                  number(rate / 1e3, 0, "N/mm") if rate is not None else MISSING))
@@ -146,11 +146,11 @@ def _speed_rows(analysis: Analysis, region: RegionResult) -> tuple[Row, ...]:
     bound = region.permissible_speed
     rows: list[Row] = [("Maximum permissible speed", speed(bound) + rule_tag(bound))]
     tested = [t.speed_rpm for t in analysis.trials_in(region)]
-    rows.append(("Highest speed tested", number(max(tested), 0, "rpm") if tested else MISSING))
+    rows.append(("Highest speed tested", speed_number(max(tested)) if tested else MISSING))
     # "the energy-model speed" is the one with the reflected inertia J_hat (issue 22); the
     # model assumes a free body, so it lies above a test against a backed pad
     rows.append(("Energy-model speed (for information)",
-                 number(region.energy_model_reflected.motor_speed_rpm, 0, "rpm")))
+                 energy_speed_words(region)))
     return tuple(rows)
 
 

@@ -15,7 +15,8 @@ from .speed_words import (
     rule_words,
     tolerance_words,
 )
-from .view import Row, number
+from ..standard import speed_axis
+from .view import Row, number, speed_number
 
 
 def basis_words(analysis: Analysis) -> str:
@@ -25,7 +26,8 @@ def basis_words(analysis: Analysis) -> str:
                  "reaching the limit: the lower line of the models passing lack of fit (none if "
                  "the line with intercept fails), or where the data refute it a tested speed "
                  "passing the one-sample bound; the minimum over the regions; at the tested "
-                 "contact radius and direction only")
+                 + ("contact point" if speed_axis.is_contact() else "contact radius")
+                 + " and direction only")
         if analysis.overall.status == "per actuator":
             words += (" of each actuator, one maximum per actuator (its gear ratio, reflected "
                       "inertia and lever arm set its speeds; no fit pools two actuators)")
@@ -50,12 +52,15 @@ def limiting_rule(analysis: Analysis, overall: OverallResult, actuator: str | No
 
 def holds_at_words(analysis: Analysis) -> str:
     """Where the permissible speed holds: the tested contact radius and direction only."""
-    if len(analysis.actuators) > 1:
+    if speed_axis.is_contact():
+        radius = "the tested contact point"
+    elif len(analysis.actuators) > 1:
         radius = "each actuator's tested contact radius (its lever arm)"
     else:
         radius = (f"the tested contact radius (lever arm "
                   f"{number(analysis.parameters.actuator.lever_arm, 3, 'm')})")
-    return (f"at {radius} and contact direction only; another radius or direction needs its "
+    other = "contact point" if speed_axis.is_contact() else "radius"
+    return (f"at {radius} and contact direction only; another {other} or direction needs its "
             "own tests")
 
 
@@ -87,15 +92,21 @@ def _speed_rows(analysis: Analysis, overall: OverallResult, actuator: str | None
     """Motor, load and contact speed of one maximum, its point estimate and the regions
     without a permissible speed (``prefix`` names the actuator)."""
     rows: list[Row] = []
+    name = "Contact speed" if speed_axis.is_contact() else "Motor speed"
     if overall.motor_speed_rpm is None:
-        rows.append((f"{prefix}Motor speed", not_determined_words(analysis, overall, actuator)))
+        rows.append((f"{prefix}{name}", not_determined_words(analysis, overall, actuator)))
+    elif speed_axis.is_contact():  # no actuator: no load speed, nothing converted
+        rows.append((f"{prefix}{name}", speed_number(overall.motor_speed_rpm)
+                     + (EXTRAPOLATED_MARK if overall.extrapolated else "")
+                     + (PROVISIONAL_WORDS if overall.provisional else "")
+                     + f" ({limiting_rule(analysis, overall, actuator)})"))
     else:
         rows += [
-            (f"{prefix}Motor speed", number(overall.motor_speed_rpm, 0, "rpm")
+            (f"{prefix}Motor speed", speed_number(overall.motor_speed_rpm)
              + (EXTRAPOLATED_MARK if overall.extrapolated else "")
              + (PROVISIONAL_WORDS if overall.provisional else "")
              + f" ({limiting_rule(analysis, overall, actuator)})"),
-            (f"{prefix}Load (joint) speed", number(overall.load_speed_rpm, 2, "rpm")),
+            (f"{prefix}Load (joint) speed", speed_number(overall.load_speed_rpm, 2)),
             (f"{prefix}Contact-point speed", number(overall.contact_speed, 3, "m/s")),
         ]
     return rows
@@ -110,7 +121,7 @@ def _point_rows(analysis: Analysis, overall: OverallResult, actuator: str | None
         mark = (UNSUPPORTED_MARK if overall.point_unsupported else
                 EXTRAPOLATED_MARK if overall.point_extrapolated else "")
         rows.append((f"{prefix}Point estimate (fit reaches the limit; not a permissible speed)",
-                     number(overall.point_motor_speed_rpm, 0, "rpm") + mark + where))
+                     speed_number(overall.point_motor_speed_rpm) + mark + where))
     for key in overall.regions_without_bound:
         region = next((r for r in analysis.regions if r.key == key
                        and (actuator is None or r.actuator == actuator)), None)

@@ -12,6 +12,7 @@ from ..analysis.force_filter import HALF_WIDTH_CYCLES, MAX_PEAK_REDUCTION, descr
 from ..analysis.uncertainty import guard_band_words
 from ..record import Analysis, AnalysisSettings, DeviceInfo
 from ..standard.limits_compare import deviation_words
+from ..standard import speed_axis
 from .view import MISSING, NBSP, Row, number
 
 STANDARD = "ISO/TS 15066:2016"
@@ -147,6 +148,14 @@ def filter_source(settings: AnalysisSettings) -> str:
             "this package")
 
 
+#: The speed axis of a contact-speed campaign (a robot arm without motor signals), in words.
+CONTACT_SPEED_AXIS = ("the contact speed of the robot at the contact point in mm/s, per trial "
+                      "as the lab set it (no motor signals: no encoder speed to compare, no "
+                      "actuator to convert it); fits, bounds and the permissible speed in mm/s; "
+                      "the permissible speed holds at the tested contact point and direction "
+                      "only")
+
+
 def method_rows(analysis: Analysis) -> tuple[tuple[str, str, str], ...]:
     """The Method section: (measurement choice, as applied, source)."""
     settings = analysis.parameters.settings
@@ -180,7 +189,8 @@ def method_rows(analysis: Analysis) -> tuple[tuple[str, str, str], ...]:
                      "over the contact area printed beside); the map's peak also against the "
                      "quasi-static limit when the contact lasted beyond 0.5 s (conservative)",
          f"{PACKAGE}: the Table A.2 pressures come from a 1.4 cm x 1.4 cm probe; {PAS}"),
-        ("Speed axis", "per trial the lower of the commanded motor speed and the encoder "
+        ("Speed axis", CONTACT_SPEED_AXIS if speed_axis.is_contact() else
+                       "per trial the lower of the commanded motor speed and the encoder "
                        "speed over the last 20 ms before contact (conservative: a motor "
                        "slower than commanded steepens the line); a trial without an encoder "
                        "record (device only) at its commanded speed; more than 3 % apart "
@@ -202,8 +212,12 @@ def method_rows(analysis: Analysis) -> tuple[tuple[str, str, str], ...]:
          f"lab practice; {PAS}"),
         ("Device spring", "flagged when more than 10 % from the region's K",
          f"{STANDARD} Table A.3"),
-        ("Energy model", "Eq. 1-3 with J_hat and with J_d; the lower beside the measured speed "
-                         "(inertia shaping does not act within a short stiff impact)",
+        ("Energy model", "not available: no actuator (Eq. 1-3 need the robot's effective "
+                         "mass at the contact point, which a contact-speed campaign does not "
+                         "state; the permissible speed stands on the measured forces alone)"
+         if speed_axis.is_contact() else
+         "Eq. 1-3 with J_hat and with J_d; the lower beside the measured speed "
+         "(inertia shaping does not act within a short stiff impact)",
          f"{STANDARD} Annex A.3; source paper Eq. 27"),
         ("Energy-model force correction",
          "applied: F sqrt(K / k_device)" if settings.energy_model_correction else

@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Callable, Iterable
 
 from ..record import Analysis
+from ..standard import speed_axis
 from ..errors import ReportError
 from .render import render_reports
 from .swap import output_lock, remove_stale_staging, replace_files, staging_dir, terminate_cleanly
@@ -162,7 +163,9 @@ def write_outputs(
                          "certificate, engineering")
     parent = outdir.absolute().parent
     parent.mkdir(parents=True, exist_ok=True)
-    with output_lock(parent, outdir.name), terminate_cleanly():
+    # every speed in the tables and reports in the campaign's unit (rpm or mm/s)
+    with speed_axis.using(analysis.speed_axis), output_lock(parent, outdir.name), \
+            terminate_cleanly():
         check_output_dir(outdir, force=force)  # again under the lock: another run may be done
         remove_stale_staging(parent, outdir.name)
         staging = staging_dir(parent, outdir.name)

@@ -6,12 +6,18 @@ import argparse
 import sys
 from pathlib import Path
 
+from typing import TYPE_CHECKING
+
 from ..errors import CampaignConfigError
+from ..standard import speed_axis
 from ..exit_codes import EXIT_INPUT, EXIT_PASS
 from .assemble import rejected_line
 from .outputs import OutputDirectoryError
 from .plan_view import plan_table
 from .tables import plan_csv
+
+if TYPE_CHECKING:
+    from ..record import Analysis
 
 
 def plan_path(args: argparse.Namespace) -> Path:
@@ -41,7 +47,6 @@ def run_plan(args: argparse.Namespace) -> int:
     if not logdir.is_dir():
         raise CampaignConfigError(f"{logdir}: not a folder (expected a campaign folder)")
     from ..analysis.pipeline import analyze
-    from ..analysis.plan import DEFAULT_BUDGET, plan_tests
 
     csv_path = plan_path(args)
     if getattr(args, "twin", None) is not None:
@@ -54,6 +59,14 @@ def run_plan(args: argparse.Namespace) -> int:
         raise CampaignConfigError(
             f"{logdir}: no trial to plan from (expected *.mcap or NAME.csv with NAME.force.csv)")
     name = args.logdir.rstrip("/\\") or args.logdir
+    with speed_axis.using(analysis.speed_axis):  # the plan's speeds in the campaign's unit
+        return _plan(analysis, args, logdir, name, csv_path)
+
+
+def _plan(analysis: Analysis, args: argparse.Namespace, logdir: Path, name: str,
+          csv_path: Path) -> int:
+    from ..analysis.plan import DEFAULT_BUDGET, plan_tests
+
     plan = plan_tests(analysis, folder=logdir, name=name,
                       budget=DEFAULT_BUDGET if args.budget is None else args.budget,
                       repetitions=args.repetitions,

@@ -4,21 +4,28 @@
 from __future__ import annotations
 
 from ..record import NextTests, PlannedPoint, RegionPlan
-from .view import MISSING, NBSP, PlanPointRow, PlanRegionRow, PlanView, number, percent
+from ..standard import speed_axis
+from .view import (MISSING, NBSP, PlanPointRow, PlanRegionRow, PlanView, number, percent,
+                   speed_number)
+
+#: Where the twin's command would print on a contact-speed campaign (no actuator to simulate).
+NO_TWIN = ("not available: the virtual twin simulates an actuator rig, and a contact-speed "
+           "campaign has no actuator; run the planned contact speeds on the robot")
 
 PURPOSE_WORDS = {"missing": "missing: run first", "bracket": "bracket", "design": "design",
                  "confirmation": "confirmation"}
 
 
 def _speed(value: float | None) -> str:
-    return number(value, 0, "rpm")
+    return speed_number(value)
 
 
 def _tested(plan: RegionPlan) -> str:
     if not plan.tested_speeds_rpm:
         return "none"
     low, high = plan.tested_speeds_rpm[0], plan.tested_speeds_rpm[-1]
-    span = f"{low:.0f}{NBSP}rpm" if low == high else f"{low:.0f}-{high:.0f}{NBSP}rpm"
+    unit = speed_axis.unit()
+    span = f"{low:.0f}{NBSP}{unit}" if low == high else f"{low:.0f}-{high:.0f}{NBSP}{unit}"
     return f"{plan.n_trials} trials, {len(plan.tested_speeds_rpm)} speeds, {span}"
 
 
@@ -82,7 +89,8 @@ def plan_view(plan: NextTests) -> PlanView:
     )
     return PlanView(intro=intro, criterion=f"Design criterion: {plan.criterion}.",
                     points=points, regions=regions, notes=notes, settings=settings,
-                    simulate_command=plan.simulate_command or MISSING)
+                    simulate_command=plan.simulate_command or (
+                        NO_TWIN if speed_axis.is_contact() else MISSING))
 
 
 def _plain(text: str) -> str:
@@ -132,6 +140,8 @@ def plan_table(plan: NextTests) -> str:
     lines.append("")
     lines += [_plain(f"Confirmation, {r.region}: {r.confirmation}") for r in view.regions]
     lines += [_plain(n) for n in view.notes]
+    if speed_axis.is_contact() and not plan.simulate_command:
+        return "\n".join([*lines, "", f"Rehearsal on the virtual twin: {NO_TWIN}"])
     lines += ["", "Run the plan on the virtual twin (from the folder that holds the campaign):",
               f"  {plan.simulate_command}", rehearsal_line(plan)]
     return "\n".join(lines)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from markupsafe import Markup
 
+from ..standard import speed_axis
 from ..analysis.force_filter import HALF_WIDTH_CYCLES, MAX_PEAK_REDUCTION
 from ..analysis.force_filter import describe as describe_filter
 from ..standard import iso
@@ -16,9 +17,10 @@ from . import figures
 from .contact_figure import speed_figure
 from .method_view import coverage_line
 from .observer_view import observer_caption, observer_notes, observer_rows
-from .view import MISSING, NBSP, RegionView, Row, TrialRow, number
+from .view import MISSING, NBSP, RegionView, Row, TrialRow, number, speed_number
 from .text import cut, strip_controls
 from .speed_words import (
+    ENERGY_MODEL_NOT_AVAILABLE,
     PROVISIONAL_LEGEND,
     UNSUPPORTED_LEGEND,
     band_level,
@@ -47,6 +49,12 @@ ADVISED_AGAINST = (
 
 def speed_axis_note(trials) -> str:
     """What the fit's speed axis is (issue 22 point 5), and which trials had no encoder."""
+    if speed_axis.is_contact():  # issue 21: a robot arm's contact speed, as the lab set it
+        return ("The fit's speed is, per trial, the contact speed of the robot at the contact "
+                "point in mm/s, as the campaign states it (campaign.toml [trials] "
+                "speed_mm_s; no motor signals are recorded, so no encoder speed is compared "
+                "and no actuator converts it). The permissible speed holds at the tested "
+                "contact point and direction only.")
     lower = sum(1 for t in trials if t.contact_speed_rpm is not None
                 and t.contact_speed_rpm < t.speed_rpm)
     without = sum(1 for t in trials if t.contact_speed_rpm is None)
@@ -113,26 +121,28 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         ("Highest-peak line (tolerance bound)", speed(region.highest_peak_speed)),
         *_unanalysed_rows(region),
         ("Operating speed ([application])",
-         number(region.operating_speed_rpm, 0, "rpm") if region.operating_speed_rpm is not None
+         speed_number(region.operating_speed_rpm) if region.operating_speed_rpm is not None
          else "not given: characterised"),
         ("Speeds derived against", _speed_basis(region)),
         ("Point estimate (fit reaches the limit)", speed(region.allowed_speed)),
         (f"One-sided {one_sided} confidence bound of the mean", speed(region.confidence_speed)),
         (f"One-sided {one_sided} prediction bound of one new test",
          speed(region.conservative_speed)),
-        (f"Energy model Eq. 1-3 with J_d (m_R {number(energy.robot_mass, 1, 'kg')})",
-         f"{number(energy.motor_speed_rpm, 0, 'rpm')}, {number(energy.contact_speed, 3, 'm/s')}"
-         f"{lower_mark[0]}"),
-        (f"Energy model Eq. 1-3 with J_hat (m_R {number(reflected.robot_mass, 1, 'kg')})",
-         f"{number(reflected.motor_speed_rpm, 0, 'rpm')}, "
-         f"{number(reflected.contact_speed, 3, 'm/s')}{lower_mark[1]}"),
-        ("Highest speed tested", number(max(tested), 0, "rpm") if tested else MISSING),
+        *((("Energy model Eq. 1-3", ENERGY_MODEL_NOT_AVAILABLE),)
+          if energy is None or reflected is None else (
+            (f"Energy model Eq. 1-3 with J_d (m_R {number(energy.robot_mass, 1, 'kg')})",
+             f"{speed_number(energy.motor_speed_rpm)}, "
+             f"{number(energy.contact_speed, 3, 'm/s')}{lower_mark[0]}"),
+            (f"Energy model Eq. 1-3 with J_hat (m_R {number(reflected.robot_mass, 1, 'kg')})",
+             f"{speed_number(reflected.motor_speed_rpm)}, "
+             f"{number(reflected.contact_speed, 3, 'm/s')}{lower_mark[1]}"))),
+        ("Highest speed tested", speed_number(max(tested)) if tested else MISSING),
     )
     trial_rows = tuple(
         TrialRow(
             trial=t.trial_id,
             file=t.source_file,
-            speed=number(t.speed_rpm, 0, "rpm"),
+            speed=speed_number(t.speed_rpm),
             repetition=str(t.repetition),
             peak_force=number(t.peak_force, 1, "N"),
             first_impact=number(t.first_impact_force, 1, "N"),
@@ -175,7 +185,9 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         f"Tolerance bound: {tolerance_words(analysis)}, the basis of the permissible speed. "
         f"Lack of fit: F test of the line against the means of the repeated speeds, flagged "
         f"below p{NBSP}={NBSP}{alpha:g}. Chosen model: {MODEL_NAMES[region.chosen_model]}; "
-        f"{reason} Slope in N per rpm of motor speed; residual diagnostics at the 5{NBSP}% "
+        f"{reason} Slope in N per {speed_axis.unit()} of "
+        f"{'contact' if speed_axis.is_contact() else 'motor'} speed; residual diagnostics at "
+        f"the 5{NBSP}% "
         "level, flagged when they fail."
     )
     if fit_legend:
@@ -305,7 +317,7 @@ def _unanalysed_rows(region: RegionResult) -> tuple[Row, ...]:
     # the files are named in the speed's note above (a file name would not fit this column)
     rows: list[Row] = [("Listed trials not analysed (absent or rejected)",
                         f"{len(region.unanalysed_trials)}, at "
-                        + ", ".join(number(rpm, 0, "rpm") for rpm in speeds))]
+                        + ", ".join(speed_number(rpm) for rpm in speeds))]
     if region.speed_without_unanalysed is not None:
         rows.append(("Permissible speed of the analysed trials alone (not established)",
                      speed(region.speed_without_unanalysed)))

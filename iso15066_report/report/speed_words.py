@@ -6,9 +6,9 @@ page and the terminal.
 
 from __future__ import annotations
 
-from ..record import Analysis, SpeedBound
-from ..standard import iso
-from .view import NBSP, number
+from ..record import Analysis, RegionResult, SpeedBound
+from ..standard import iso, speed_axis
+from .view import NBSP, number, speed_number
 
 #: Appended to a speed that lies outside the tested speeds; every table that can show it is
 #: followed by :func:`extrapolated_legend` (summary page, region pages, terminal summary).
@@ -34,6 +34,25 @@ PROVISIONAL_LEGEND = (
     "missing, and running or resolving it may raise the speed back.")
 
 
+#: Where the energy model's speed would print on a contact-speed campaign: Eq. 1-3 need the
+#: robot's effective mass at the contact point, which comes from the actuator here.
+ENERGY_MODEL_NOT_AVAILABLE = ("not available: no actuator (the energy model, ISO/TS 15066 "
+                              "Eq. 1-3, needs the robot's effective mass)")
+
+
+def energy_speed_words(region: RegionResult) -> str:
+    """The energy-model speed with J_hat (the free-body model), or why there is none.
+
+    >>> from types import SimpleNamespace
+    >>> energy_speed_words(SimpleNamespace(energy_model_reflected=None))[:28]
+    'not available: no actuator ('
+    """
+    reflected = region.energy_model_reflected
+    if reflected is None:
+        return ENERGY_MODEL_NOT_AVAILABLE
+    return speed_number(reflected.motor_speed_rpm)
+
+
 def region_name(key: str) -> str:
     """Printed name of a region key (the key itself when the table does not know it).
 
@@ -56,12 +75,13 @@ def speed(bound: SpeedBound) -> str:
     '300\\xa0rpm (provisional)'
     """
     if bound.status == "exceeded at zero speed":
-        return f"0{NBSP}rpm (limit exceeded at 0 rpm)"
+        unit = speed_axis.unit()
+        return f"0{NBSP}{unit} (limit exceeded at 0 {unit})"
     if bound.speed_rpm is None:
         return bound.status
     mark = (UNSUPPORTED_MARK if bound.unsupported else
             EXTRAPOLATED_MARK if bound.extrapolated else "")
-    return (number(bound.speed_rpm, 0, "rpm") + mark
+    return (speed_number(bound.speed_rpm) + mark
             + (PROVISIONAL_WORDS if bound.provisional else ""))
 
 
@@ -72,7 +92,7 @@ def extrapolated_legend(tested_rpm: tuple[float, ...] = ()) -> str:
     '* The speed lies outside the tested speeds (2000 to 8000\\xa0rpm)'
     """
     tested = (f" ({number(min(tested_rpm), 0)} to "
-              f"{number(max(tested_rpm), 0, 'rpm')})" if tested_rpm else "")
+              f"{speed_number(max(tested_rpm))})" if tested_rpm else "")
     return (f"{EXTRAPOLATED_MARK} The speed lies outside the tested speeds{tested}: it rests on "
             "the straight-line fit beyond the data and needs a confirming test at the speed "
             "finally used.")
@@ -127,9 +147,9 @@ def rule_words(bound: SpeedBound, analysis: Analysis) -> str:
     """
     if bound.basis == "capped_at_tested_speed" and bound.speed_rpm is not None:
         tested = bound.tested_speed_rpm if bound.tested_speed_rpm is not None else bound.speed_rpm
-        driven = (f", driven at {number(bound.speed_rpm, 0, 'rpm')} (the lowest measured "
+        driven = (f", driven at {speed_number(bound.speed_rpm)} (the lowest measured "
                   "contact speed there)" if round(bound.speed_rpm) < round(tested) else "")
-        return (f"capped at the tested speed {number(tested, 0, 'rpm')}{driven} (all trials "
+        return (f"capped at the tested speed {speed_number(tested)}{driven} (all trials "
                 f"pass; one-sample tolerance bound {number(bound.one_sample_bound, 1, 'N')} "
                 f"<= {number(bound.limit, 0, 'N')})")
     if bound.basis == "tolerance_bound" and bound.speed_rpm is not None:

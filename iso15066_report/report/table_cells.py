@@ -5,6 +5,7 @@ what the record holds.
 
 from __future__ import annotations
 
+from ..standard import speed_axis
 from ..record import ForceSpeedFit, TrialResult
 from .speed_words import speed
 from .view import MISSING, NBSP, FitRow, number
@@ -96,7 +97,8 @@ def fit_row(fit: ForceSpeedFit, chosen: bool) -> FitRow:
     return FitRow(
         model=MODEL_NAMES[fit.model],
         chosen=chosen,
-        slope=number(fit.slope, 5, "N/rpm"),
+        slope=number(fit.slope, 5, f"N/({speed_axis.unit()})" if speed_axis.is_contact()
+                     else "N/rpm"),
         intercept=intercept,
         r_squared=number(fit.r_squared, 3),
         residual_se=number(fit.residual_std_error, 2, "N"),

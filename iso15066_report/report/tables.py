@@ -1,6 +1,8 @@
 """The per-impact and per-region CSV tables written beside the report.
 
-Columns carry their unit in the name (``peak_force_N``); missing values are empty cells; floats
+Columns carry their unit in the name (``peak_force_N``; a speed's ``_rpm``, or ``_mm_s`` on a
+contact-speed campaign, :mod:`~iso15066_report.standard.speed_axis`, where the energy-model
+columns, which need an actuator, are empty); missing values are empty cells; floats
 are written with Python's shortest round-trip repr, so the CSVs are as exact as ``metrics.json``
 and byte-identical for the same analysis.
 """
@@ -9,10 +11,11 @@ from __future__ import annotations
 
 import csv
 import io
+import re
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from ..standard import iso
+from ..standard import iso, speed_axis
 from ..record import Analysis, ForceSpeedFit, ModelName, NextTests, RegionResult
 from ..observers.estimators import OBSERVERS
 from .text import csv_cell
@@ -77,10 +80,18 @@ def _cell(value: Any) -> str:
     return csv_cell(str(value))  # a trial name "=cmd()" must not run in a spreadsheet
 
 
+def _axis_column(name: str) -> str:
+    """A column's name in the campaign's speed unit: ``speed_rpm`` -> ``speed_mm_s`` and
+    ``slope_N_per_rpm`` -> ``slope_N_per_mm_s`` on a contact-speed axis."""
+    if not speed_axis.is_contact():
+        return name
+    return re.sub(r"rpm(?=_|$)", "mm_s", name)
+
+
 def _csv_text(columns: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(columns)
+    writer.writerow([_axis_column(c) for c in columns])
     for row in rows:
         writer.writerow([_cell(v) for v in row])
     return buffer.getvalue()
@@ -200,8 +211,10 @@ def _region_row(analysis: Analysis, r: RegionResult) -> list[Any]:
         r.quasi_static_force_limit, r.chosen_model, fit.slope, fit.intercept,
         r.allowed_speed.speed_rpm, r.allowed_speed.status, r.confidence_speed.speed_rpm,
         r.conservative_speed.speed_rpm, r.conservative_speed.status,
-        # the energy-model speed with J_hat (the lower one; the free-body model, issue 22)
-        r.energy_model_reflected.motor_speed_rpm, r.energy_model_reflected.contact_speed,
+        # the energy-model speed with J_hat (the lower one; the free-body model, issue 22);
+        # empty without an actuator (a contact-speed campaign)
+        *((None, None) if r.energy_model_reflected is None else
+          (r.energy_model_reflected.motor_speed_rpm, r.energy_model_reflected.contact_speed)),
         r.transient_contact_advised_against,
         r.permissible_speed.speed_rpm, r.permissible_speed.status,
         r.permissible_speed.provisional, r.permissible_speed.note,

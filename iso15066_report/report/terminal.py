@@ -11,7 +11,8 @@ from .max_speed_view import basis_words, limiting_rule, max_speed_notes, not_det
 from .speed_words import (EXTRAPOLATED_MARK, PROVISIONAL_LEGEND, PROVISIONAL_WORDS,
                           UNSUPPORTED_LEGEND, extrapolated_legend, region_name, rule_tag,
                           speed)
-from .view import NBSP, number
+from ..standard import speed_axis
+from .view import NBSP, number, speed_number
 
 _HEADER = ("Body region", "Trials", "Max force", "Limit", "Permissible speed", "Fit at limit",
            "Prediction bound", "Verdict")
@@ -71,13 +72,19 @@ def summary_table(analysis: Analysis) -> str:
               if analysis.actuators else [("", overall, None)])
     for label, maximum, name in maxima:  # one per actuator: motor speeds are not comparable
         head = f"Maximum permissible speed{', ' + label if label else ''}: "
-        if maximum.motor_speed_rpm is not None:
+        if maximum.motor_speed_rpm is not None and speed_axis.is_contact():
+            lines.append(_plain(  # a contact speed: no actuator, nothing to convert
+                f"{head}{speed_number(maximum.motor_speed_rpm)}"
+                f"{EXTRAPOLATED_MARK if maximum.extrapolated else ''}"
+                f"{PROVISIONAL_WORDS if maximum.provisional else ''} at the contact point "
+                f"(limited by {limiting_rule(analysis, maximum, name) or '?'})"))
+        elif maximum.motor_speed_rpm is not None:
             limit_words = limiting_rule(analysis, maximum, name) or "?"
             lines.append(_plain(
-                f"{head}{number(maximum.motor_speed_rpm, 0, 'rpm')}"
+                f"{head}{speed_number(maximum.motor_speed_rpm)}"
                 f"{EXTRAPOLATED_MARK if maximum.extrapolated else ''}"
                 f"{PROVISIONAL_WORDS if maximum.provisional else ''} motor, "
-                f"{number(maximum.load_speed_rpm, 2, 'rpm')} load, "
+                f"{speed_number(maximum.load_speed_rpm, 2)} load, "
                 f"{number(maximum.contact_speed, 3, 'm/s')} at the contact point "
                 f"(limited by {limit_words})"))
         else:  # never blank: why there is no number, the regions named (blockers above)

@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 
 from markupsafe import Markup
 
+from ..standard import speed_axis
+
 NBSP = "\u00a0"
 MISSING = "\u2014"  # em dash: no value
 
@@ -29,6 +31,16 @@ def number(value: float | None, digits: int = 1, unit: str = "") -> str:
     if text.startswith("-") and float(text.replace(NBSP, "")) == 0.0:
         text = text[1:]
     return f"{text}{NBSP}{unit}" if unit else text
+
+
+def speed_number(value: float | None, digits: int = 0) -> str:
+    """A speed with the campaign's unit (``"2450 rpm"``, or ``"239 mm/s"`` on a contact-speed
+    axis, :mod:`~iso15066_report.standard.speed_axis`): every printed speed goes through it.
+
+    >>> speed_number(2450.0), speed_number(None)
+    ('2450\\xa0rpm', '—')
+    """
+    return number(value, digits, speed_axis.unit())
 
 
 def percent(value: float | None, digits: int = 1) -> str:
@@ -230,6 +242,8 @@ class ReportView:
     plan: PlanView | None = None  # the "Next tests" section (report.plan_view)
     tolerance_words: str = ""
     prediction_words: str = ""
+    #: what the speeds are, in words ("motor speeds", or "contact speeds in mm/s")
+    speed_kind: str = "motor speeds"
     rule_rows: tuple[Row, ...] = field(default=())
     coverage: str = ""
     device_rows: tuple[Row, ...] = field(default=())
