@@ -1,8 +1,8 @@
 """The actuator section's numbers as an :class:`~iso15066_report.record.ActuatorDesign`.
 
 Closed-form functions of the actuator and controller parameters (:mod:`iso15066_report.actuator.model`,
-Eq. 5, 12-17, 24), evaluated once by the pipeline so the report only prints them (DESIGN.md
-"Layers": renderers never recompute). The ``bandwidth`` sub-command uses the same functions.
+Eq. 5, 12-17, 24), evaluated once by the pipeline so the report only prints them
+(renderers never recompute). The ``bandwidth`` sub-command uses the same functions.
 
 Examples
 --------

@@ -119,10 +119,10 @@ def _assess_region(task: _RegionTask, context: tuple[ObserverParams, AnalysisSet
     # A chosen force filter's findings, per trial, on the region page (each a blocker).
     lab["flags"] = lab["flags"] + tuple(f"{t.trial_id}: {f.message}" for t in rows
                                         for f in t.force_filter_findings)
-    # Commanded and measured contact speed more than 3 % apart (issue 22 point 5).
+    # Commanded and measured contact speed more than 3 % apart.
     lab["flags"] = lab["flags"] + contact_speed.speed_axis_flags(rows)
     result = head_contact_rule(dataclasses.replace(result, **lab), task.head_prevented)
-    # Every trial at the operating speed: the repetitions decide, no fit (issue 21).
+    # Every trial at the operating speed: the repetitions decide, no fit.
     result = validate_region(result, rows, fit_limit, rule=settings.validation_rule,
                              coverage=settings.coverage, confidence=settings.confidence)
     if task.contact_point is not None:  # one verdict per contact point
@@ -181,7 +181,7 @@ def assemble(
     """The :class:`Analysis` from per-trial outcomes (any order in, one fixed order out).
 
     ``application`` (campaign.toml ``[application]``) gives each region's operating speed, the
-    speed its verdict is about (issue 16); without it every region is characterised.
+    speed its verdict is about; without it every region is characterised.
     ``listed`` gives the campaign.toml ``[trials]`` row of each missing or rejected file (None:
     not listed): such a trial might have failed, so its region's permissible speed is capped
     below its speed and provisional (:mod:`.provisional`).
@@ -238,7 +238,7 @@ def assemble(
                       *duplicate_evidence.shared_pressure_map_blockers(trials),
                       *force_filter.filter_blockers(trials))
     versions = package_versions()
-    keys = tuple(r.key for r in table.regions)  # the lab's table with --limits (issue 22)
+    keys = tuple(r.key for r in table.regions)  # the lab's table with --limits
     regions: list[RegionResult] = provisional.mark_regions(assessed, trials,
                                                           unlisted_rejected)
     per_actuator = [ActuatorAssessment(
@@ -274,7 +274,7 @@ def assemble(
         per_actuator = [dataclasses.replace(a, overall=provisional.label_maximum(
             a.overall, [r for r in regions if r.actuator == a.name], overall.verdict))
             for a in per_actuator]
-    # the regions not assessed with the limits of the table used (issue 22 point 6: the lab's
+    # the regions not assessed with the limits of the table used (the lab's
     # with --limits, not the package's)
     overall = dataclasses.replace(overall, not_assessed_limits=tuple(
         (key, speed_force_limit(table.region(key), settings.head_transient_limit)[0])

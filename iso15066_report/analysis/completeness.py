@@ -1,5 +1,5 @@
 """What a PASS must have seen: every region the application names tested, every trial-like file
-read, three repetitions at every speed the result stands on (issue 27 points 5 and 6).
+read, three repetitions at every speed the result stands on.
 
 Each finding is a :class:`~iso15066_report.record.Blocker` (the campaign is INCOMPLETE, never
 PASS):

@@ -1,6 +1,6 @@
 """ISO/TS 15066 verdicts: per impact, per trial, per body region, and the permissible speed.
 
-The rules (DESIGN.md "Compliance per impact", "Regression and limits"):
+The rules:
 
 - transient: the peak force of an impact must not exceed the region's transient force limit
   (twice the quasi-static limit, seed Table 1);
@@ -86,10 +86,10 @@ def region_assessment(
     ``speed_limit`` [N] is the force the permissible speeds (fits, energy model) are derived
     against; default the region's transient limit (:func:`speed_force_limit` gives the
     quasi-static one for skull, forehead and face). The fits take each trial's first impact
-    (the one at the commanded speed, issue 9); every impact, re-impacts included, is still
+    (the one at the commanded speed); every impact, re-impacts included, is still
     checked against the limits in the trial verdicts. The permissible speed is the tolerance
     speed of :func:`~.speed_basis.choose_model`. The verdict is about ``operating_speed_rpm``
-    [rpm] (:func:`~.operating.operating_verdict`, issue 16): CHARACTERISED without one.
+    [rpm] (:func:`~.operating.operating_verdict`): CHARACTERISED without one.
     ``unanalysed`` holds (file, speed [rpm]) of the region's trials listed in campaign.toml
     ``[trials]`` but not analysed (absent or rejected): they might have failed, so the
     permissible speed is capped below the lowest of their speeds and marked provisional
@@ -98,8 +98,8 @@ def region_assessment(
     fit_limit = region.transient_force_limit if speed_limit is None else speed_limit
     assessed = [t for t in trials if t.verdict != NOT_ASSESSED]
     measured = [t for t in trials if t.peak_measured]  # the fit's data
-    # x: per trial the lower of the commanded and the measured contact speed (issue 22 point
-    # 5: where the encoder ran slower, the force belongs to the lower speed, which steepens the
+    # x: per trial the lower of the commanded and the measured contact speed (where
+    # the encoder ran slower, the force belongs to the lower speed, which steepens the
     # line); the commanded speed for a trial without an encoder (device-only)
     speeds = [t.fit_speed_rpm for t in measured]
     levels = dict(limit=fit_limit, alpha=alpha, coverage=coverage, confidence=confidence,
@@ -121,7 +121,7 @@ def region_assessment(
     # not assessed or not analysed would show; one below it waits for them.
     established = permissible
     # Nor at or above a tested speed with a trial NOT ASSESSED: it might have failed, as a
-    # missing one might (issue 27).
+    # missing one might.
     permissible = cap_at_unassessed_trials(permissible, trials, **caps)
     # Nor at or above a listed speed whose trial was not analysed: it might have failed.
     present = permissible

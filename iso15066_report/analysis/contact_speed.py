@@ -1,4 +1,4 @@
-"""The speed that was really driven (issue 22 point 5).
+"""The speed that was really driven.
 
 The fit's x is, per trial, the lower of the commanded motor speed and the speed measured from
 the encoder over the last 20 ms before the first impact's onset. Where the encoder ran slower
@@ -21,7 +21,7 @@ from ..logs.trial import Trial
 from ..record import TrialResult
 
 #: [s] the contact speed a trial's fit uses is the encoder's over this window before the first
-#: impact's onset (issue 22 point 5).
+#: impact's onset.
 CONTACT_SPEED_WINDOW = 0.020
 #: [-] a relative difference between commanded and measured contact speed above this is
 #: flagged (not blocking; above :data:`MAX_SPEED_DEVIATION` the trial is not assessed).

@@ -1,5 +1,4 @@
-"""One recording counted twice: near-identical trials and shared pressure maps (issue 27
-point 8).
+"""One recording counted twice: near-identical trials and shared pressure maps.
 
 :func:`~.trial_files.reject_duplicates` rejects byte-equal files and byte-equal force samples.
 A copy with a millinewton of noise added to its force passes that test, and 18 of them raised

@@ -50,8 +50,8 @@ def lack_of_fit(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[fl
         The test fails (``passed`` False) when its p-value is below ``alpha``.
     groups : array_like, optional
         The repetitions' groups: the tested (commanded) speed of each trial when the fit's x is
-        the speed really driven, which differs a little from one repetition to the next
-        (issue 22 point 5); default the x values themselves. Pure error is then the scatter
+        the speed really driven, which differs a little from one repetition to the next;
+        default the x values themselves. Pure error is then the scatter
         of the residuals within a group, lack of fit the groups' mean residuals
         (SS_pe + SS_lof = SSR; with x equal within a group it is the classical test).
 

@@ -2,7 +2,7 @@
 
 ISO/TS 15066 (A.3.2) gives no transient value for the skull, forehead and face and does not
 permit transient contact with them (the source paper's 260 N skull value is not the
-standard's, erratum 8). So (issue 22 point 4):
+standard's, erratum 8). So:
 
 - a head contact point with an operating speed is NOT PERMISSIBLE (a failing verdict, exit 1),
   whatever its trials measured, unless campaign.toml ``[application]`` states, with its reason,

@@ -117,7 +117,7 @@ def region_rules(result: RegionResult, region: BodyRegion, trials: Sequence[Tria
 
     The force and pressure verdicts (what the region's verdict covers) are over the trials the
     verdict is about: with an operating speed, those at or below it (the confirmation trials;
-    the ones above are characterisation, issue 16); without one, every trial."""
+    the ones above are characterisation); without one, every trial."""
     judged = (trials if result.operating_speed_rpm is None else
               [t for t in trials if t.speed_rpm <= result.operating_speed_rpm])
     measured = [t for t in judged if t.peak_measured]

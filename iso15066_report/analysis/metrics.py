@@ -4,7 +4,7 @@ How an observer's estimate is scored against the measured torque over one impact
 transient window, Levant check, free-motion residual, aggregates) is in
 :mod:`iso15066_report.analysis.observer_metrics`, built on the functions here.
 
-Definitions (DESIGN.md "Metrics"; one place for each):
+Definitions (one place for each):
 
 - An impact is a contiguous span where the measured force exceeds a threshold: the larger of a
   fraction (default 5 %) of the trial's peak and a multiple (default 3) of the device noise.
@@ -39,9 +39,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Impact threshold as a fraction of the trial's peak force (DESIGN.md).
+#: Impact threshold as a fraction of the trial's peak force.
 THRESHOLD_FRACTION = 0.05
-#: The threshold is at least this many device-noise standard deviations (DESIGN.md).
+#: The threshold is at least this many device-noise standard deviations.
 NOISE_FACTOR = 3.0
 #: [s] spans above the threshold closer than this are one impact (bounce).
 MERGE_GAP = 0.1
@@ -134,7 +134,7 @@ def segment_impacts(
     merge_gap: float = MERGE_GAP,
     min_duration: float = MIN_IMPACT_DURATION,
 ) -> tuple[Impact, ...]:
-    """Impacts in a force record: spans above the threshold (DESIGN.md "Metrics").
+    """Impacts in a force record: spans above the threshold.
 
     Parameters
     ----------
@@ -293,8 +293,9 @@ def gamma(
     ``gamma = (A_hat_HOSM / t_peak_HOSM) / (A_hat_simple / t_peak_simple) - 1``: how much more
     estimated amplitude per unit of peak half-width the HOSM observer delivers. Eq. 26 as
     printed is ``1 - ratio``, which is -0.350 for the paper's figures although the text says
-    "HOSM outperforms simple by 35 %"; this package reports the positive form (DESIGN.md
-    erratum 7). The amplitudes may be absolute [N m] or relative to the measured peak.
+    "HOSM outperforms simple by 35 %"; this package reports the positive form
+    (an erratum of the source paper, docs/paper-reproduction.md). The amplitudes may be
+    absolute [N m] or relative to the measured peak.
 
     >>> round(gamma(0.915, 0.26, 0.782, 0.30), 3)
     0.35

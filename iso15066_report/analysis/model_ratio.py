@@ -1,5 +1,5 @@
 """The measured force against the model's: a quieter sensor or a wrong lever arm never passes
-unseen (issue 27 point 9).
+unseen.
 
 Per trial, :func:`~.plausibility.model_factor` gives k, the least-squares factor of measured
 contact torque (force x lever arm) over the contact torque of the rigid model (Eq. 16, from the

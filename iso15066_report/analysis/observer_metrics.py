@@ -1,4 +1,4 @@
-"""Observer estimates scored against the measured contact torque (DESIGN.md "Metrics").
+"""Observer estimates scored against the measured contact torque.
 
 Built on :mod:`iso15066_report.analysis.metrics` (segmentation, peak error, half-width, Eq. 25, gamma).
 Every function takes numpy arrays and floats.

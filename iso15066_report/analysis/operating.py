@@ -1,15 +1,15 @@
-"""A body region's verdict about the application's operating speed (issue 16).
+"""A body region's verdict about the application's operating speed.
 
 Characterisation finds the permissible speed: a campaign that brackets a limit has trials above
 it by design. Validation asks whether the application, at the speed it will run, passes. So:
 
 - with an operating speed v_op [rpm], the region is PASS only when v_op is at or below the
-  region's permissible speed (the tolerance bound's speed, issue 9) **and** every trial at or
+  region's permissible speed (the tolerance bound's speed) **and** every trial at or
   below v_op (the confirmation trials) passes; FAIL when a trial at or below v_op fails, or when
   v_op is above the permissible speed (the reason names both speeds). Trials above v_op are
   characterisation: shown and marked, they do not fail the verdict;
-- PASS also needs confirmation trials **at** v_op (within :data:`CONFIRMATION_SPEED_TOLERANCE`,
-  issue 22 point 6), every one assessed and passing: trials at lower speeds confirm nothing
+- PASS also needs confirmation trials **at** v_op (within :data:`CONFIRMATION_SPEED_TOLERANCE`),
+  every one assessed and passing: trials at lower speeds confirm nothing
   about v_op, and a confirmation trial NOT ASSESSED might have failed. Otherwise the region is
   CHARACTERISED, not PASS (the campaign is INCOMPLETE, :data:`OPERATING_SPEED_NOT_CONFIRMED`);
 - without an operating speed, or without a permissible speed to compare it with, the region is
@@ -90,7 +90,7 @@ def operating_verdict(
         validated: CHARACTERISED, never PASS, until they are run.
     unassessed : sequence of (str, float)
         (trial, speed [rpm]) of the region's trials NOT ASSESSED (a check could not be made):
-        they cap ``permissible`` as missing ones do (issue 27), and ``present`` is then the
+        they cap ``permissible`` as missing ones do, and ``present`` is then the
         speed the assessed trials give; an operating speed between the two is CHARACTERISED
         until they are repeated.
     """
@@ -110,7 +110,7 @@ def operating_verdict(
     marked = (f"; {len(above)} trials above it are characterisation, not failing the verdict"
               if above else "")
     # The permissible speed is on the fit's axis, the speed really driven (the lower of the
-    # commanded and the measured contact speed, issue 22 point 5): v_op is compared on it too,
+    # commanded and the measured contact speed): v_op is compared on it too,
     # scaled as its confirmation trials were driven (their setting is the application's).
     driven = min((axis_speed(t) / t.speed_rpm for t in at_speed if t.speed_rpm), default=1.0)
     v_axis = v_op * min(driven, 1.0)
@@ -125,8 +125,7 @@ def operating_verdict(
     pending = bool(unanalysed or unassessed)
     established = present if pending and present is not None else permissible
     # A tested speed the one-sample bound rejected while one of its listed trials is missing
-    # or not assessed is not settled against v_op: that trial may complete the set (issue 22
-    # point 1).
+    # or not assessed is not settled against v_op: that trial may complete the set.
     missing_rpm = {speed for _, speed in (*unanalysed, *unassessed)}
     unsettled = any(speed in missing_rpm and speed <= v_op
                     for speed, _ in established.rejected_caps)

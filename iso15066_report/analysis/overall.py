@@ -137,7 +137,7 @@ SPEED_NOT_DETERMINED = "speed_not_determined"
 
 def speed_not_determined_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, ...]:
     """One ``speed_not_determined`` blocker per assessed region whose permissible speed is not
-    a number: the campaign's maximum cannot be signed without it (issue 9 point 2).
+    a number: the campaign's maximum cannot be signed without it.
 
     >>> from iso15066_report.record import SpeedBound
     >>> region = type("R", (), {"name": "Chest", "verdict": "PASS",
@@ -162,7 +162,7 @@ def speed_not_determined_blockers(regions: Sequence[RegionResult]) -> tuple[Bloc
 
 
 def operating_speed_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, ...]:
-    """Why characterised regions are not validated (issue 16): one ``no_operating_speed``
+    """Why characterised regions are not validated: one ``no_operating_speed``
     blocker naming the regions without an operating speed (the campaign is CHARACTERISED, exit
     5), one ``operating_speed_not_confirmed`` per region whose operating speed no trial at or
     below it confirms (INCOMPLETE). A region without a permissible speed already has its

@@ -1,4 +1,4 @@
-"""A region's permissible speed from its two responses (issue 22 point 2).
+"""A region's permissible speed from its two responses.
 
 Each trial gives two peaks: its first impact (the contact at the commanded speed) and its
 highest peak over every impact (re-impacts included: a controller that drives into the body

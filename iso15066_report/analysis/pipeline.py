@@ -66,7 +66,7 @@ def _settings(config: CampaignConfig, alpha: float | None,
               limits: LimitsTable | None = None, coverage: float | None = None,
               confidence: float | None = None) -> AnalysisSettings:
     """The analysis settings: the arguments where given, else campaign.toml ``[analysis]``;
-    the tolerance bound's confidence defaults to 1 - alpha (issue 9)."""
+    the tolerance bound's confidence defaults to 1 - alpha."""
     section = getattr(config, "analysis", None)
     table = limits if limits is not None else LIMITS
     alpha = float(alpha if alpha is not None else getattr(section, "alpha", 0.1))

@@ -1,4 +1,4 @@
-"""The next tests of a campaign: bracket the limit, shrink the bound, confirm (issue 11).
+"""The next tests of a campaign: bracket the limit, shrink the bound, confirm.
 
 :func:`plan_tests` turns an :class:`~iso15066_report.record.Analysis` into a
 :class:`~iso15066_report.record.NextTests`. Per assessed body region, in the order a lab runs
@@ -18,7 +18,7 @@ them:
    or below the limit less the device's expanded uncertainty U (guarded acceptance).
 
 A region whose trials fail at a tested speed at or below the fit's point estimate is
-**capped** (the permissible speed lies below the failing speed, issue 9's cap): tests above the
+**capped** (the permissible speed lies below the failing speed, cap): tests above the
 failing speed cannot raise it, so its plan is the midpoint between the cap and the failing speed
 and the confirmation, and the note says what must change to go higher.
 
@@ -67,7 +67,7 @@ from .plan_design import (
 
 #: Design trials per region when the caller gives no budget.
 DEFAULT_BUDGET = 6
-#: Trials per measuring point (three per point is what labs do, issue 10).
+#: Trials per measuring point (three per point is what labs do).
 DEFAULT_REPETITIONS = 3
 #: The confirmation set has at least this many trials.
 MIN_CONFIRMATION = 3
@@ -77,7 +77,7 @@ BRACKET_BELOW, BRACKET_ABOVE = 0.85, 1.15
 WINDOW = (0.75, 1.25)
 #: Starting design, as fractions of the prior estimate of the crossing.
 STARTING_DESIGN = (0.7, 1.0, 1.3)
-#: The bound the plan shrinks: issue 9's one-sided regression tolerance bound.
+#: The bound the plan shrinks: the one-sided regression tolerance bound.
 BASIS: BasisName = "tolerance"
 
 
@@ -117,7 +117,7 @@ def criterion_words(alpha: float, basis: BasisName = BASIS, coverage: float = 0.
 
 def fit_points(analysis: Analysis, region: RegionResult) -> tuple[np.ndarray, np.ndarray]:
     """[rpm], [N] the speeds and forces the region's fit stands on: each trial's first impact
-    (issue 9, :attr:`TrialResult.fit_force`)."""
+    (:attr:`TrialResult.fit_force`)."""
     trials = [t for t in analysis.trials_in(region) if t.peak_measured]
     return (np.array([t.speed_rpm for t in trials], dtype=np.float64),
             np.array([t.fit_force for t in trials], dtype=np.float64))
@@ -125,7 +125,7 @@ def fit_points(analysis: Analysis, region: RegionResult) -> tuple[np.ndarray, np
 
 def speed_limit(region: RegionResult) -> tuple[float, str]:
     """[N] the limit the region's permissible speed is derived against (the head's quasi-static
-    limit by default, issue 10), and its name."""
+    limit by default), and its name."""
     if region.speed_force_limit is None:
         return region.transient_force_limit, "transient force"
     return region.speed_force_limit, f"{region.speed_limit_basis or 'transient'} force"
@@ -133,7 +133,7 @@ def speed_limit(region: RegionResult) -> tuple[float, str]:
 
 def bound_speed(analysis: Analysis, region: RegionResult) -> float | None:
     """[rpm] today's basis of the permissible speed (None when there is none): the region's
-    permissible speed, the tolerance bound's speed of the conservatively chosen model (issue 9)."""
+    permissible speed, the tolerance bound's speed of the conservatively chosen model."""
     return region.permissible_speed.speed_rpm
 
 
@@ -145,14 +145,14 @@ def levels(analysis: Analysis) -> tuple[float, float, float]:
 
 def operating_speed(analysis: Analysis, key: str) -> float | None:
     """[rpm] the application's operating speed for region ``key`` (campaign.toml
-    ``[application]``, issue 16; None when not given)."""
+    ``[application]``; None when not given)."""
     region = next((r for r in analysis.regions if r.key == key), None)
     return None if region is None else region.operating_speed_rpm
 
 
 def force_uncertainty(analysis: Analysis, limit: float) -> float:
     """[N] what a confirmation trial's force must stay below ``limit`` by: the device's expanded
-    uncertainty U (k = 2) at the limit under guarded acceptance (ILAC-G8, issue 10), 0 under
+    uncertainty U (k = 2) at the limit under guarded acceptance (ILAC-G8), 0 under
     simple acceptance or when the device gives none. The analysis derives the permissible speed
     against ``limit - U`` (:func:`~.compliance.guarded_speed_limit`), so the design aims there."""
     from .limit_checks import guarded_speed_limit  # the analysis's own guard band
@@ -167,7 +167,7 @@ def force_uncertainty(analysis: Analysis, limit: float) -> float:
 
 def line_fits(region: RegionResult) -> list[LineFit]:
     """Today's fitted models whose force rises with speed and that the lack-of-fit test does not
-    reject (issue 9: the permissible speed comes from those); the design is judged over them."""
+    reject (the permissible speed comes from those); the design is judged over them."""
     out = []
     for fit in region.fits:
         rejected = fit.lack_of_fit is not None and fit.lack_of_fit.passed is False

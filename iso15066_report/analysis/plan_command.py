@@ -6,7 +6,7 @@ online observers), the campaign's campaign.toml (``--campaign``: actuator, contr
 observer; ``[application]``: the operating speeds) and, for a campaign the twin made, its
 ``[simulation]`` table (seed, file format, start of the move), so the tested trials come out
 identical. The comment the twin writes at the top of campaign.toml is never read: a comment is
-not a command line (issue 27: one ``--help`` in it ended ``analyze`` with exit 0).
+not a command line (one ``--help`` in it ended ``analyze`` with exit 0).
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ def twin_arguments(config: CampaignConfig, args: argparse.Namespace) -> argparse
     if config.application is not None:
         args.application = config.application.description or None
         # the next campaign keeps the statement, or its head contact points become NOT
-        # PERMISSIBLE (issue 22 point 4)
+        # PERMISSIBLE
         args.head_contact_prevented = config.application.head_contact_prevented_by_design
         args.operating_speeds = [(key, speed.operating_speed_rpm) for key, speed
                                  in config.application.regions.items()

@@ -1,4 +1,4 @@
-"""Where to test next: the bound's crossing as a function of the test design (issue 11).
+"""Where to test next: the bound's crossing as a function of the test design.
 
 The permissible speed of a body region is where an upper bound of the force-speed fit reaches
 the force limit L. Written for a straight line ``F = b0 + b1 x`` (or ``F = b1 x``) with residual
@@ -137,7 +137,7 @@ def worst_crossing(fits: Sequence[LineFit], speeds_rpm: Sequence[float], limit: 
                    alpha: float, coverage: float, confidence: float,
                    basis: BasisName) -> float | None:
     """[rpm] the lowest crossing over ``fits`` (None when any model gives none): a design is
-    judged by the model that allows the least, as the permissible speed is (issue 9)."""
+    judged by the model that allows the least, as the permissible speed is."""
     values = [design_crossing(f, speeds_rpm, limit, alpha=alpha, coverage=coverage,
                               confidence=confidence, basis=basis) for f in fits]
     if not values or any(v is None for v in values):

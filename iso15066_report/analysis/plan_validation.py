@@ -1,4 +1,4 @@
-"""The next tests of a contact point validated at its operating speed (issue 21): no speed
+"""The next tests of a contact point validated at its operating speed: no speed
 sweep, only the repetitions it lacks (:func:`validation_plan`, called by :mod:`.plan`)."""
 
 from __future__ import annotations

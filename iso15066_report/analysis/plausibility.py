@@ -1,4 +1,4 @@
-"""Is the measurement plausible? Checks only this product can make (issue 14).
+"""Is the measurement plausible? Checks only this product can make.
 
 A trial file can pass every format check and still be wrong: a clipped force, a force in lbf
 read as N, a tare offset, a force file paired with another trial's control file, a commanded
@@ -46,7 +46,7 @@ SATURATION_RUN = 3
 #: axis carrying 60 % of the force (k = 0.6), a torque divided by a lever arm 1.6 x too long
 #: (k = 0.63), a trial of the paper's 222:1 actuator listed under a 100:1 one (k = 1.96).
 MAX_MODEL_FACTOR = 1.5
-#: Flag kind: the ``[trials]`` row and the file's own record disagree (issue 21).
+#: Flag kind: the ``[trials]`` row and the file's own record disagree.
 RECORD_CONFLICT = "record_conflict"
 #: [-] the force before contact must be within this fraction of the impact's peak of zero
 #: (a tare offset shifts every force the limits are checked against) ...

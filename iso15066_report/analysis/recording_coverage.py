@@ -1,4 +1,4 @@
-"""Does a trial's recording cover the contact and what follows it? (issue 27 point 2)
+"""Does a trial's recording cover the contact and what follows it?
 
 A recording that stops early hides what the controller does after the first contact: on the
 sample's skull the failing contact is the re-impact, 0.53 s after the first onset at 500 rpm;

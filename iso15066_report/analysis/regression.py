@@ -1,4 +1,4 @@
-"""Peak force against motor speed: OLS fits, bands, inverse prediction (DESIGN.md).
+"""Peak force against motor speed: OLS fits, bands, inverse prediction.
 
 Per body region the peak force F [N] of each trial is regressed on the commanded motor speed
 x [rpm] by ordinary least squares (statsmodels), with an intercept (``F = b0 + b1 x``) and
@@ -131,7 +131,7 @@ def band_crossing_speed(
     *,
     prediction: bool,
 ) -> SpeedBound:
-    """[rpm] speed at which the upper band reaches ``limit`` (DESIGN.md "Library facts").
+    """[rpm] speed at which the upper band reaches ``limit``.
 
     The upper band ``U(x)`` (:func:`upper_band`) is convex in x. When ``U(0) < L`` and
     ``b1 + t sqrt(V11) > 0`` (its slope at infinite speed) it reaches L exactly once, on the

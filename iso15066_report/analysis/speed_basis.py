@@ -1,4 +1,4 @@
-"""Which fit the maximum permissible speed of a body region stands on, and why (issue 9).
+"""Which fit the maximum permissible speed of a body region stands on, and why.
 
 The choice is conservative: both straight lines are fitted (with intercept and through the
 origin, Eq. 27), no pre-test picks the less conservative one, and the speed is the lower of the
@@ -48,7 +48,7 @@ def choose_model(intercept_fit: ForceSpeedFit,
     restricted one cannot either (its F statistic spreads the same misfit over two more
     degrees of freedom, so it can pass where the general line fails: in simulation 0.3-4.3 %
     of such campaigns, non-conservative in most of them): the speed is "not determined",
-    whatever the origin line gives (issue 22 point 3). Otherwise, conservative: of the models
+    whatever the origin line gives. Otherwise, conservative: of the models
     not contradicted by the test (failed: left out; not testable: kept), the one whose
     tolerance speed is lower (a bound that never reaches the limit counts as infinite).
     """
@@ -104,7 +104,7 @@ def cap_at_failing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
     re-impact at a tested speed. Then the line's number is not supported by the data: the
     permissible speed becomes the highest tested speed below the lowest failing one where every
     trial passes and the one-sample tolerance bound of the highest peaks is at or under
-    ``limit`` [N] (:func:`~.tested_cap.cap_at_tested_speed`, issue 22 point 1), or "not
+    ``limit`` [N] (:func:`~.tested_cap.cap_at_tested_speed`), or "not
     determined" when there is none. Conservative; the note says why.
 
     Examples
@@ -263,7 +263,7 @@ def refuting_failure_speed(permissible: SpeedBound,
     if lowest is None or permissible.speed_rpm is None:
         return None
     # compared on the fit's axis: a failing trial driven below its commanded speed refutes a
-    # line speed between the two (issue 22 point 5)
+    # line speed between the two
     driven = min([lowest, *(axis_speed(t) for t in trials
                             if t.verdict == FAIL and t.speed_rpm == lowest)])
     if permissible.speed_rpm < driven:

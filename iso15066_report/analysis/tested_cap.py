@@ -1,4 +1,4 @@
-"""A permissible speed that stands on a tested speed, not on a line (issue 22 point 1).
+"""A permissible speed that stands on a tested speed, not on a line.
 
 When the data refute a fitted line's speed (a trial fails below it, a listed trial was not
 analysed, the highest-peak line fails lack of fit), the speed is capped at a tested speed. "All
@@ -74,7 +74,7 @@ def cap_at_tested_speed(ceiling_rpm: float, trials: Sequence[TrialResult], limit
     and a tested speed qualifies when the speed it was driven at is at or below it.
 
     The cap's ``speed_rpm`` is the speed really driven there: the lowest of the commanded speed
-    and its trials' measured contact speeds (:func:`axis_speed`; issue 22 point 5: a speed
+    and its trials' measured contact speeds (:func:`axis_speed`: a speed
     relabelled upwards cannot raise it past what the encoder measured); ``tested_speed_rpm``
     the commanded one. ``basis`` is ``"capped_at_tested_speed"`` (``"not_determined"``
     without one), ``one_sample_bound`` and ``limit`` the numbers; ``rejected_caps`` the higher

@@ -48,7 +48,7 @@ import numpy as np
 from ..standard.speed_axis import speed_text
 from ..record import ModelName, SpeedBound
 
-#: Defaults of campaign.toml ``[analysis]`` ``coverage`` and ``confidence`` (issue 9).
+#: Defaults of campaign.toml ``[analysis]`` ``coverage`` and ``confidence``.
 DEFAULT_COVERAGE = 0.95
 DEFAULT_CONFIDENCE = 0.90
 #: Below this noncentrality the noncentral t quantile is used; above, its h0 -> 0 limit.

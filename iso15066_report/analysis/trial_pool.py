@@ -1,7 +1,7 @@
 """Every trial file of a campaign through :func:`.trial_files.process_file`, in this process
 or spread over ``jobs`` processes: this one and ``jobs - 1`` pool workers.
 
-How the work is shared (issue 13: ``--jobs 2`` must pay on 2 cores):
+How the work is shared (``--jobs 2`` must pay on 2 cores):
 
 - This process is one of the ``jobs``: it analyses trial files itself, one at a time from the
   end of the list, while the workers take batches of consecutive files from the front. On 2

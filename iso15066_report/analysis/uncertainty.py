@@ -1,6 +1,6 @@
 """Is the guard band stated? Guarded acceptance (ILAC-G8:2019) judges value + U against the
 limit, so a campaign that states no expanded uncertainty U of its force device has no guard
-band and cannot PASS under it (issue 21): a 278.8 N contact would pass a 280 N limit with the
+band and cannot PASS under it: a 278.8 N contact would pass a 280 N limit with the
 device's U silently 0. U = 0 is accepted only when the lab states it with a reason.
 
 Examples

@@ -1,4 +1,4 @@
-"""Validation: a contact point measured at its operating speed only, repetitions (issue 21).
+"""Validation: a contact point measured at its operating speed only, repetitions.
 
 A lab validates an application by measuring each contact point at least three times at the
 setting in use. No speed sweep, so no fit and no permissible speed: the verdict stands on the

@@ -82,7 +82,7 @@ def _actuator_names(analysis: "Analysis") -> list[str | None]:
 
 
 def speed_basis(overall_basis: str, bound: "SpeedBound") -> str:
-    """The basis column: which speed, its status, the rule that set it (issue 22) and its
+    """The basis column: which speed, its status, the rule that set it and its
     marks.
 
     >>> from iso15066_report.record import SpeedBound

@@ -1,4 +1,4 @@
-"""``campaign.toml [application]``: what the verdict is about (issue 16).
+"""``campaign.toml [application]``: what the verdict is about.
 
 A campaign that brackets a limit has trials above it by design: that is how the permissible
 speed is found (characterisation). The verdict of a test lab is about the application at the
@@ -18,7 +18,7 @@ validated: the report gives "permissible up to X rpm" and asks for an operating 
 
 ISO/TS 15066 (A.3.2) does not permit transient contact with the skull, forehead or face. An
 operating speed on a head contact point is NOT PERMISSIBLE unless the section states why such
-contact cannot happen (issue 22 point 4)::
+contact cannot happen::
 
     head_contact_prevented_by_design = "the arm works below 1.1 m, under the operator's shoulders"
 
@@ -115,7 +115,7 @@ MAX_CONTACT_TEXT = 500
 
 
 class ContactPoint(OperatingSpeed):
-    """``[application.contact_points.NAME]``: where the robot can touch whom (issue 21).
+    """``[application.contact_points.NAME]``: where the robot can touch whom.
 
     ``body_region`` (key, name or alias), ``location`` (its ISO/TS 15066 Table A.2 number),
     the operating speed (motor rpm, contact speed in m/s, or ``operating_contact_speed_mm_s``

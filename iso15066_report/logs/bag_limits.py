@@ -1,6 +1,6 @@
 """A rosbag2 bag folder checked before rosbags reads it: rosbags opens whatever
 ``metadata.yaml`` names and inflates MCAP chunks and zstd files without a bound, so the files,
-their paths and their chunks are checked here (issue 27 points 11, 12 and 17).
+their paths and their chunks are checked here.
 
 - ``metadata.yaml`` must be a regular file of at most :data:`MAX_BAG_METADATA` bytes;
 - every storage file it lists must lie inside the bag folder (symlinks resolved) and be a

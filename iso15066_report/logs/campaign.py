@@ -19,7 +19,7 @@ equal config). Sections::
     [contact]     the impactor's contact geometry (face area, edge radius; the twin's maps)
     [validation]  limits of :mod:`.validate` and :mod:`.align`
     [application] description, operating_speed_rpm or operating_contact_speed, per region in
-                  [application.regions.KEY] (:mod:`.application`, issue 16)
+                  [application.regions.KEY] (:mod:`.application`)
     [trials."FILE"] body_region, speed_rpm or speed_mm_s, repetition, online_observer, trial_id,
                   start_time_ns, contact_area, location, peak_pressure, pressure_map,
                   actuator (for files without an ``iso15066`` record; ``actuator`` also

@@ -70,7 +70,7 @@ class CampaignInfo(StrictModel):
 
 
 class AnalysisSettings(StrictModel):
-    """Settings of the analysis (impact threshold of DESIGN.md "Metrics", band level), each
+    """Settings of the analysis (impact threshold of band level), each
     bounded where a value would change what the check means (:mod:`.ranges`).
 
     Attributes
@@ -101,7 +101,7 @@ class AnalysisSettings(StrictModel):
     limits: str | None = None
     #: Correct measured forces to the body's K: F sqrt(K / k_device) (off by default).
     energy_model_correction: bool = False
-    #: p of the upper tolerance bound the permissible speed stands on (issue 9); None: 0.95.
+    #: p of the upper tolerance bound the permissible speed stands on; None: 0.95.
     coverage: float | None = _bounded("analysis", "coverage", None)
     #: 1 - alpha of that bound; None: 1 - ``alpha``.
     confidence: float | None = _bounded("analysis", "confidence", None)
@@ -114,7 +114,7 @@ class AnalysisSettings(StrictModel):
     #: every repetition under the decision rule (default, the measuring labs' practice), or
     #: the one-sided tolerance bound of the repetitions' highest peaks as well.
     validation_rule: Literal["each repetition", "tolerance bound"] = "each repetition"
-    #: How far the mean measured-to-model force ratio (Eq. 16) may lie from 1 (issue 27).
+    #: How far the mean measured-to-model force ratio (Eq. 16) may lie from 1.
     force_model_tolerance: float = _bounded("analysis", "force_model_tolerance", 0.08)
 
 

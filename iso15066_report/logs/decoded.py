@@ -41,7 +41,7 @@ class DecodedLog:
     record_conflict: str = ""
     motor_signals: bool = True
     """False for a device-only trial (force, and pressure, but no control log): ``t`` is the
-    device clock and the motor arrays are placeholders that nothing reads (issue 21)."""
+    device clock and the motor arrays are placeholders that nothing reads."""
     """The campaign's ``[trials]`` row contradicts the file's record (both values named)."""
 
 

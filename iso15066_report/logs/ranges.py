@@ -94,7 +94,7 @@ RANGES: dict[str, Range] = {
     # [analysis]: bounded where a value would change what a check means
     "analysis.force_threshold_fraction": _r(
         0.01, 0.2, "-", "the impact starts and ends where the force crosses this fraction of "
-        "its peak (DESIGN.md: 5 %); above 20 % the impact window misses the start and the "
+        "its peak (5 %); above 20 % the impact window misses the start and the "
         "quasi-static phase of a clamp, so a clamp could pass as a short impact"),
     "analysis.noise_multiple": _r(
         1.0, 10.0, "-", "the impact threshold is at least this many noise sigmas (3); above "

@@ -330,7 +330,7 @@ def row_conflicts(recorded: TrialMeta, row: TrialEntry | None) -> str:
     """The sentence naming every field a file's ``[trials]`` row sets to another value than
     the file's own record states (empty when they agree, the record states none, or there is
     no row): the trial is flagged,
-    never PASS, because which of the two is right is the lab's to say (issue 21)."""
+    never PASS, because which of the two is right is the lab's to say."""
     if row is None:
         return ""
     listed = row.to_meta(recorded.trial_id)
@@ -469,7 +469,7 @@ def _read_trial(path: Path, config: CampaignConfig, align: bool, decoder: Decode
     check_decoded(log, settings)
     if log.motor_signals and config.speed_axis == CONTACT_SPEED_MM_S:
         # Conservative: the fit's x is the lower of the commanded and the measured speed
-        # (issue 22 point 5); a motor encoder cannot be compared with a contact speed without
+        #; a motor encoder cannot be compared with a contact speed without
         # an actuator, so the trial would lose that check. Its axis is the motor speed.
         raise LogFormatError(
             f"{path}: records motor signals ([mapping] control topic), but the campaign's "

@@ -92,7 +92,7 @@ def scan_bag(path: Path | str, topics: Iterable[str], sink_for: SinkFactory) -> 
     from rosbags.typesys import Stores, get_typestore
 
     path = Path(path)
-    check_bag_folder(path)  # regular files inside the bag, chunks under the cap (issue 27)
+    check_bag_folder(path)  # regular files inside the bag, chunks under the cap
     wanted = set(topics)
     typestore = get_typestore(Stores.ROS2_HUMBLE)
     found: dict[str, TopicSink] = {}

@@ -1,6 +1,6 @@
 """Every ``[analysis]``, ``[validation]`` and ``[mapping]`` setting of a campaign, as printed in
-the report's appendix: value, unit, default, and whether it differs from the default (issue 14:
-a changed setting can change what a check means, so a reader must see it)."""
+the report's appendix: value, unit, default, and whether it differs from the default (a
+changed setting can change what a check means, so a reader must see it)."""
 
 from __future__ import annotations
 

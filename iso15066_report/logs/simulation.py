@@ -11,7 +11,7 @@ name)::
     start_angle_deg = 210.0
 
 The comment at the top of a simulated campaign.toml shows the command that made it, for a
-reader; nothing parses it (issue 27: a comment is never a command line). A campaign of a real
+reader; nothing parses it (a comment is never a command line). A campaign of a real
 rig has no ``[simulation]``.
 """
 

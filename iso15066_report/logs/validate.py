@@ -1,4 +1,4 @@
-"""Checks every decoded trial passes before it is analysed (DESIGN.md "Bad input").
+"""Checks every decoded trial passes before it is analysed.
 
 Each failure is a :class:`~iso15066_report.errors.LogFormatError` naming the file, the signal
 and the first bad index and time. Limits come from ``[validation]`` of ``campaign.toml``
@@ -144,8 +144,9 @@ def _check_range(path: str, name: str, values: np.ndarray, t: np.ndarray, limit:
 def impact_is_complete(force: np.ndarray, fraction: float = 0.05, noise_multiple: float = 3.0) -> bool:
     """True when the force falls back below the impact threshold after its peak.
 
-    The threshold is DESIGN.md's (the ``[analysis]`` settings the metrics use): ``fraction`` of
-    the peak above baseline and at least ``noise_multiple`` times the force noise. A truncated
+    The threshold is the impact definition's (the ``[analysis]`` settings the metrics use):
+    ``fraction`` of the peak above baseline and at least ``noise_multiple`` times the force
+    noise. A truncated
     file is salvaged only when this holds for its intact part.
     """
     if force.size < MIN_SAMPLES:

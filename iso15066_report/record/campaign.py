@@ -55,7 +55,7 @@ class CampaignInfo(_Serialisable):
 
 @dataclass(frozen=True)
 class AnalysisSettings(_Serialisable):
-    """Settings of the analysis itself (DESIGN.md "Metrics", "Compliance per impact").
+    """Settings of the analysis itself.
 
     Attributes
     ----------
@@ -128,13 +128,13 @@ class AnalysisSettings(_Serialisable):
     force_filter_order: int | None = None
     force_filter_cutoff: float | None = None
     force_filter_source: str = "package default"
-    #: What decides a validation at the operating speed (issue 21): "each repetition" passes
+    #: What decides a validation at the operating speed: "each repetition" passes
     #: the decision rule (the measuring labs' practice), or "tolerance bound" of their peaks.
     validation_rule: Literal["each repetition", "tolerance bound"] = "each repetition"
-    #: The lab table's values laxer than the package's ISO/TS 15066:2016 table (issue 27),
+    #: The lab table's values laxer than the package's ISO/TS 15066:2016 table,
     #: listed on the title page; empty for the package's own table.
     limits_laxer: tuple[LimitDeviation, ...] = ()
-    #: [-] how far the campaign's mean measured-to-model force ratio may lie from 1 (issue 27).
+    #: [-] how far the campaign's mean measured-to-model force ratio may lie from 1.
     force_model_tolerance: float = 0.08
 
 
@@ -305,7 +305,7 @@ class PackageVersion(_Serialisable):
 
 @dataclass(frozen=True)
 class ApplicationInfo(_Serialisable):
-    """What the verdict is about (campaign.toml ``[application]``, issue 16).
+    """What the verdict is about (campaign.toml ``[application]``).
 
     Attributes
     ----------
@@ -319,7 +319,7 @@ class ApplicationInfo(_Serialisable):
     head_contact_prevented_by_design : str
         Why transient contact with the head cannot happen in the application, as stated
         (empty: not stated; then an operating speed on a head contact point is NOT
-        PERMISSIBLE, issue 22 point 4).
+        PERMISSIBLE).
     """
 
     description: str

@@ -112,8 +112,8 @@ class FilterFinding(_Serialisable):
 
 @dataclass(frozen=True)
 class ForceModelRatio(_Serialisable):
-    """The campaign's measured-to-model force ratio (issue 27 point 9,
-    :mod:`iso15066_report.analysis.model_ratio`).
+    """The campaign's measured-to-model force ratio
+    (:mod:`iso15066_report.analysis.model_ratio`).
 
     Attributes
     ----------

@@ -42,7 +42,7 @@ class RegionResult(_Serialisable):
         ``("intercept", "origin")`` in that order.
     chosen_model : str
         Model the speeds below come from: of the models that pass the lack-of-fit test, the
-        one with the lower tolerance speed (the conservative choice, issue 9); when both fail,
+        one with the lower tolerance speed (the conservative choice); when both fail,
         the one with the lower tolerance speed, shown but not used (``permissible_speed``
         "not determined").
     chosen_model_reason : str
@@ -87,7 +87,7 @@ class RegionResult(_Serialisable):
         characterised, not validated.
     trials_verdict : str
         The verdict of every trial at its own speed (FAIL if any exceeds a limit): the
-        characterisation; ``verdict`` is about the operating speed (issue 16).
+        characterisation; ``verdict`` is about the operating speed.
     characterisation_trials : tuple of str
         Trials above the operating speed: characterisation, shown but not failing the verdict.
     unanalysed_trials : tuple of (str, float)
@@ -96,8 +96,8 @@ class RegionResult(_Serialisable):
         failed, so ``permissible_speed`` is capped below the lowest of their speeds and marked
         provisional.
     peak_fits : tuple of ForceSpeedFit
-        The same two models fitted to each trial's highest peak (first impact and re-impacts,
-        issue 22 point 2), ``("intercept", "origin")``.
+        The same two models fitted to each trial's highest peak (first impact and
+        re-impacts), ``("intercept", "origin")``.
     peak_chosen_model : str
         The highest-peak model chosen as for ``chosen_model``.
     peak_chosen_model_reason : str
@@ -109,7 +109,7 @@ class RegionResult(_Serialisable):
         True for a head contact point (skull, forehead, face) of an application that states
         transient head contact is prevented by design: characterisation only, reported for
         information; never sets the campaign's maximum, and its verdict does not enter the
-        campaign's (issue 22 point 4).
+        campaign's.
     speed_without_unanalysed : SpeedBound or None
         [rpm] the permissible speed the analysed trials alone give (before that cap): what
         running the missing trials may raise it back to when they pass. None when no listed
@@ -157,7 +157,7 @@ class RegionResult(_Serialisable):
     unanalysed_trials: tuple[tuple[str, float], ...] = ()
     speed_without_unanalysed: SpeedBound | None = None
     #: "validation" (every trial at the operating speed: the repetitions decide, no fit) or
-    #: "characterisation" (a speed sweep), and why (issue 21).
+    #: "characterisation" (a speed sweep), and why.
     campaign_kind: CampaignKind = "characterisation"
     campaign_kind_reason: str = ""
     validation: ValidationResult | None = None
@@ -255,7 +255,7 @@ class OverallResult(_Serialisable):
     blockers : tuple of Blocker
         Every reason the campaign is not a plain PASS (empty for a PASS).
     force_verdict, pressure_verdict : str
-        What the verdict covers (issue 10): the assessed regions' force verdicts combined, and
+        What the verdict covers: the assessed regions' force verdicts combined, and
         their pressure verdicts (NOT ASSESSED when any assessed region's pressure was not).
     provisional : bool
         True when ``motor_speed_rpm`` is given but not established: an assessed region's

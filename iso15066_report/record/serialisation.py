@@ -21,7 +21,7 @@ from pydantic import TypeAdapter, ValidationError
 #: ``RegionResult.actuator``, ``Analysis.actuators``, ``OverallResult.status`` "per actuator").
 #: 5: speeds on incomplete data (``SpeedBound.provisional``, ``RegionResult.unanalysed_trials``
 #: and ``speed_without_unanalysed``, ``OverallResult.provisional`` and ``provisional_note``,
-#: ``PlannedPoint.purpose`` "missing", ``RegionPlan.actuator``). 6: lab workflow (issue 21):
+#: ``PlannedPoint.purpose`` "missing", ``RegionPlan.actuator``). 6: lab workflow:
 #: ``DeviceInfo.force_uncertainty_reason``, ``RegionResult.campaign_kind``,
 #: ``campaign_kind_reason`` and ``validation`` (:class:`ValidationResult`), the region verdict
 #: "INCOMPLETE", ``AnalysisSettings.validation_rule``, ``TrialResult.motor_signals``, the
@@ -29,7 +29,7 @@ from pydantic import TypeAdapter, ValidationError
 #: "validation". 7: ``AnalysisSettings.limits_laxer`` (a lab table's values
 #: laxer than the package's), ``AnalysisSettings.force_model_tolerance``,
 #: ``TrialResult.model_force_ratio`` and ``Analysis.force_model_ratio``.
-#: 8: the certificate (issue 23): ``CampaignInfo.simulated``, ``approvals`` and ``photos``,
+#: 8: the certificate: ``CampaignInfo.simulated``, ``approvals`` and ``photos``,
 #: the input status "photo". 9: the speed axis (``Analysis.speed_axis``: every ``..._rpm``
 #: speed is in its unit, rpm or the contact speed in mm/s), ``RegionResult.energy_model`` and
 #: ``energy_model_reflected`` None without an actuator (a contact-speed campaign).

@@ -14,7 +14,7 @@ from .verdicts import Check, NOT_ASSESSED, Verdict
 
 @dataclass(frozen=True)
 class ObserverImpactMetrics(_Serialisable):
-    """How one observer estimated one impact (DESIGN.md "Metrics").
+    """How one observer estimated one impact.
 
     Attributes
     ----------
@@ -257,8 +257,8 @@ class TrialResult(_Serialisable):
     pressure_map : PressureMapResult or None
         The figures of the trial's pressure map, when it has one.
     first_impact_force : float or None
-        [N] peak force of the first impact, the one at the commanded speed: the regression's y
-        (issue 9); None without an impact.
+        [N] peak force of the first impact, the one at the commanded speed: the regression's y;
+        None without an impact.
     reimpact_force : float or None
         [N] highest peak of the later impacts (re-impacts, e.g. the controller driving into
         the body again); None when the trial has one impact or none.
@@ -311,10 +311,10 @@ class TrialResult(_Serialisable):
     raw_peak_force: float | None = None
     force_filter_findings: tuple[FilterFinding, ...] = ()
     #: False for a device-only trial (force and pressure, no control log): the observers,
-    #: the free-motion check and the clock alignment are not assessed (issue 21).
+    #: the free-motion check and the clock alignment are not assessed.
     motor_signals: bool = True
     #: The application's contact point the trial tests (None: the implicit one of its
-    #: actuator and body region), issue 21.
+    #: actuator and body region).
     contact_point: str | None = None
     #: Name of the actuator (``[actuators.NAME]``) the trial was analysed with; None for the
     #: campaign's single unnamed ``[actuator]``.
@@ -327,7 +327,7 @@ class TrialResult(_Serialisable):
 
     @property
     def fit_speed_rpm(self) -> float:
-        """[rpm] the regression's x (issue 22 point 5): the lower of the commanded and the
+        """[rpm] the regression's x: the lower of the commanded and the
         measured contact speed (conservative: where the encoder ran slower than commanded,
         the force belongs to the lower speed, which steepens the line); the commanded speed
         when none was measured (device-only trials)."""

@@ -1,4 +1,4 @@
-"""A contact point validated at its operating speed: :class:`ValidationResult` (issue 21)."""
+"""A contact point validated at its operating speed: :class:`ValidationResult`."""
 
 from __future__ import annotations
 

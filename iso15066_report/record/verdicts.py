@@ -22,14 +22,14 @@ NOT_ASSESSED: Verdict = "NOT ASSESSED"
 #: operating speed was given, so the report can only say up to which speed contact is permissible.
 OverallVerdict = Literal["PASS", "FAIL", "NOT PERMISSIBLE", "INCOMPLETE", "CHARACTERISED",
                          "NOT ASSESSED"]
-#: A body region's verdict (issue 16): PASS / FAIL about the application's operating speed,
+#: A body region's verdict: PASS / FAIL about the application's operating speed,
 #: CHARACTERISED when there is none to validate (or no permissible speed to compare it with):
 #: "permissible up to X rpm", neither PASS nor FAIL; NOT ASSESSED without any measured trial.
-#: INCOMPLETE (issue 21): a validation with fewer than 3 repetitions at the operating speed.
+#: INCOMPLETE: a validation with fewer than 3 repetitions at the operating speed.
 RegionVerdict = Literal["PASS", "FAIL", "NOT PERMISSIBLE", "CHARACTERISED", "INCOMPLETE",
                         "NOT ASSESSED"]
 INCOMPLETE: OverallVerdict = "INCOMPLETE"
-#: A failing verdict (issue 22 point 4): an operating speed on a head contact point (skull,
+#: A failing verdict: an operating speed on a head contact point (skull,
 #: forehead, face), where ISO/TS 15066 (A.3.2) does not permit transient contact, without the
 #: application stating that transient head contact is prevented by design.
 NOT_PERMISSIBLE: OverallVerdict = "NOT PERMISSIBLE"
@@ -38,7 +38,7 @@ CHARACTERISED: OverallVerdict = "CHARACTERISED"
 BoundStatus = Literal["bounded", "not bounded", "insufficient data", "exceeded at zero speed",
                       "not determined", "per actuator"]
 ModelName = Literal["intercept", "origin"]
-#: What a region's permissible speed stands on (issue 22), a code the report puts in words:
+#: What a region's permissible speed stands on, a code the report puts in words:
 #: ``"tolerance_bound"`` the fitted line's one-sided regression tolerance bound reaching the
 #: limit; ``"capped_at_tested_speed"`` a tested speed where every trial passes and the
 #: one-sample tolerance bound of the highest peaks is at or under the limit; ``"not_determined"``
@@ -111,8 +111,8 @@ class SpeedBound(_Serialisable):
         them.
     tested_speed_rpm : float or None
         [rpm] at a cap: the commanded speed of the tested speed it stands on. ``speed_rpm`` is
-        the lowest of it and its trials' measured contact speeds (the speed really driven,
-        issue 22 point 5), so it can lie below.
+        the lowest of it and its trials' measured contact speeds (the speed really
+        driven), so it can lie below.
     """
 
     status: BoundStatus

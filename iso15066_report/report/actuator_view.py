@@ -2,7 +2,7 @@
 
 Prints what the analysis holds: the parameters (``Analysis.parameters``) and the numbers derived
 from them once by the pipeline (``Analysis.actuator_design``, see
-:mod:`iso15066_report.analysis.actuator_design`). Nothing here evaluates a model (DESIGN.md "Layers").
+:mod:`iso15066_report.analysis.actuator_design`). Nothing here evaluates a model.
 """
 
 from __future__ import annotations

@@ -158,7 +158,7 @@ def limiting_words(analysis: Analysis) -> str:
 
 
 def application_rows(analysis: Analysis) -> tuple[Row, ...]:
-    """The application and its operating speed (campaign.toml ``[application]``, issue 16), or
+    """The application and its operating speed (campaign.toml ``[application]``), or
     the request for one: the verdict is about that speed."""
     application = analysis.application
     given = {id(r): r.operating_speed_rpm for r in analysis.regions
@@ -198,7 +198,7 @@ def application_rows(analysis: Analysis) -> tuple[Row, ...]:
 def _overall_statement(analysis: Analysis) -> str:
     regions = analysis.regions
     # A region whose trials all lack an impact is NOT ASSESSED: never counted as assessed.
-    # A head contact point kept out of reach by design is for information (issue 22 point 4):
+    # A head contact point kept out of reach by design is for information:
     # named apart, never counted among the passing ones.
     information = [r.name for r in regions if r.information_only]
     also = (f" For information only (head contact prevented by design): "

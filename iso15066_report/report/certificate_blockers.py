@@ -1,4 +1,4 @@
-"""The reasons a campaign cannot pass, as the certificate prints them (issue 23).
+"""The reasons a campaign cannot pass, as the certificate prints them.
 
 A :class:`~iso15066_report.record.Blocker`'s message is written for the lab: it names the
 campaign.toml key to change, the model equation a check uses, the observer that found it. The

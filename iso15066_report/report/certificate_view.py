@@ -95,7 +95,7 @@ def max_speed_sentence(analysis: Analysis) -> str:
         text = _sentence(analysis, overall.motor_speed_rpm, overall.load_speed_rpm,
                          overall.contact_speed, overall.limiting_region, None)
         found = overall.motor_speed_rpm is not None
-    # where it holds (issue 22): the tested contact radius and direction, nowhere else
+    # where it holds: the tested contact radius and direction, nowhere else
     return text + (f" It holds {holds_at_words(analysis)}." if found else "")
 
 
@@ -124,7 +124,7 @@ def _sentence(analysis: Analysis, motor: float | None, load: float | None,
 
 def _statement(analysis: Analysis) -> str:
     # a head contact point the application keeps out of reach by design is for information:
-    # not counted as passing, named as such (issue 22 point 4)
+    # not counted as passing, named as such
     information = [r.name for r in analysis.regions if r.information_only]
     also = (f" For information only (head contact prevented by design): "
             f"{', '.join(information)}." if information else "")
@@ -197,7 +197,7 @@ def _method_rows(analysis: Analysis) -> tuple[Row, ...]:
 
 def _not_assessed(analysis: Analysis) -> str:
     """The body regions not assessed, each with the force limit of the limits table used
-    that its contacts would be judged against (issue 22)."""
+    that its contacts would be judged against."""
     limits = dict(analysis.overall.not_assessed_limits)
     return ", ".join(region_name(k) + (f" ({number(limits[k], 0, 'N')})" if k in limits else "")
                      for k in analysis.overall.regions_not_assessed) or "none"

@@ -24,8 +24,8 @@ def speed_figure(analysis: Analysis, region: RegionResult, index: int) -> Markup
     band = region.fit(region.chosen_model).band
     peak_fit = next((f for f in region.peak_fits if f.model == region.peak_chosen_model), None)
     peak_band = peak_fit.band if peak_fit is not None else None
-    energy = region.energy_model_reflected  # "the energy-model speed": J_hat (issue 22)
-    # x: the speed the fit takes (the lower of commanded and measured, issue 22 point 5)
+    energy = region.energy_model_reflected  # "the energy-model speed": J_hat
+    # x: the speed the fit takes (the lower of commanded and measured)
     highest = [(t.fit_speed_rpm, i.peak_force, i.verdict) for t in trials if len(t.impacts) > 1
                for i in [max(t.impacts[1:], key=lambda i: i.peak_force)]]
     level = band_level(analysis)
@@ -49,7 +49,7 @@ def speed_figure(analysis: Analysis, region: RegionResult, index: int) -> Markup
         tolerance_label="tolerance bound",
         permissible=bound.speed_rpm,
         permissible_label="permissible" + (" (provisional)" if bound.provisional else ""),
-        # never "tolerance bound" for a speed that stands on a tested speed (issue 22)
+        # never "tolerance bound" for a speed that stands on a tested speed
         permissible_suffix=(" (capped at a tested speed)"
                             if bound.basis == "capped_at_tested_speed" else ""),
         operating=region.operating_speed_rpm,

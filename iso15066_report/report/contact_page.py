@@ -147,7 +147,7 @@ def _speed_rows(analysis: Analysis, region: RegionResult) -> tuple[Row, ...]:
     rows: list[Row] = [("Maximum permissible speed", speed(bound) + rule_tag(bound))]
     tested = [t.speed_rpm for t in analysis.trials_in(region)]
     rows.append(("Highest speed tested", speed_number(max(tested)) if tested else MISSING))
-    # "the energy-model speed" is the one with the reflected inertia J_hat (issue 22); the
+    # "the energy-model speed" is the one with the reflected inertia J_hat; the
     # model assumes a free body, so it lies above a test against a backed pad
     rows.append(("Energy-model speed (for information)",
                  energy_speed_words(region)))

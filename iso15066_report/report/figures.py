@@ -4,7 +4,7 @@ Every function takes numbers the analysis already computed and returns an SVG do
 string; none of them fits, filters or integrates anything (renderers never recompute).
 
 Reproducible output: matplotlib writes random ids and the current date into SVG unless
-``svg.hashsalt`` is fixed and ``metadata={"Date": None}`` (DESIGN.md, "Library facts"). Each
+``svg.hashsalt`` is fixed and ``metadata={"Date": None}``. Each
 figure gets its own salt, so two figures inlined in the same HTML page never share an id.
 Text stays text (``svg.fonttype = "none"``) so it is searchable in the HTML and extractable from
 the PDF.
@@ -212,7 +212,7 @@ def _bandwidth_figure(gear_ratios: Sequence[float],
 def _plain_log_labels(axes: Any) -> None:
     """Log-axis tick labels as plain numbers ("200", "1000") instead of mathtext ("2 x 10^2"):
     the same ticks, and no mathtext parsing, which took most of this figure's drawing time
-    (start-up budget of a report, issue 13)."""
+    (start-up budget of a report)."""
     from matplotlib.ticker import LogFormatter
 
     for axis in (axes.xaxis, axes.yaxis):

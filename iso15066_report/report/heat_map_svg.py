@@ -1,5 +1,5 @@
 """A pressure map as a heat map: one embedded PNG of the cells and a vector colour bar, written
-as SVG text directly (issue 23).
+as SVG text directly.
 
 matplotlib drew the same figure in about 0.12 s of CPU (most of it laying out tick labels it
 then wrote as text anyway); this module writes the few dozen SVG elements itself in a few

@@ -31,7 +31,7 @@ RULES = {
 }
 
 
-#: How a contact point measured at its operating speed only is decided (issue 21).
+#: How a contact point measured at its operating speed only is decided.
 VALIDATION_RULES = {
     "each repetition": (
         "a contact point whose trials were all run at its operating speed is validated by at "

@@ -48,8 +48,8 @@ ADVISED_AGAINST = (
 
 
 def speed_axis_note(trials) -> str:
-    """What the fit's speed axis is (issue 22 point 5), and which trials had no encoder."""
-    if speed_axis.is_contact():  # issue 21: a robot arm's contact speed, as the lab set it
+    """What the fit's speed axis is, and which trials had no encoder."""
+    if speed_axis.is_contact():  # a robot arm's contact speed, as the lab set it
         return ("The fit's speed is, per trial, the contact speed of the robot at the contact "
                 "point in mm/s, as the campaign states it (campaign.toml [trials] "
                 "speed_mm_s; no motor signals are recorded, so no encoder speed is compared "

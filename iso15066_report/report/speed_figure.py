@@ -7,10 +7,10 @@ engineering report, read at a glance.
   under the line).
 - The chosen fit with its confidence and prediction bands as one legend entry, the upper
   tolerance bound of the first impacts (solid) and of the highest peaks (dashed: each trial's
-  highest peak is the second response, issue 22) as another, the limit: at most six entries,
+  highest peak is the second response) as another, the limit: at most six entries,
   outside the axes.
 - x is the speed the fit takes: per trial the lower of the commanded and the measured contact
-  speed (issue 22 point 5).
+  speed.
 - The x axis covers the tested speeds, the permissible and the operating speed; the
   energy-model speed is a marked number at the edge when it lies beyond them.
 - The permissible speed a solid red line, the operating speed a dashed black one, each named

@@ -128,7 +128,7 @@ def tolerance_words(analysis: Analysis) -> str:
 
 
 def rule_words(bound: SpeedBound, analysis: Analysis) -> str:
-    """Which rule set a permissible speed, with its numbers (issue 22: never "tolerance bound"
+    """Which rule set a permissible speed, with its numbers (never "tolerance bound"
     alone for a speed that stands on a tested speed).
 
     >>> from types import SimpleNamespace

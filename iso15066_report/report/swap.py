@@ -1,4 +1,4 @@
-"""File-system steps of replacing an output folder as a whole (issue 14).
+"""File-system steps of replacing an output folder as a whole.
 
 - :func:`output_lock`: an exclusive lock (``fcntl.flock``; ``msvcrt.locking`` on Windows) on
   ``.NAME.iso15066-lock`` beside the output folder, so a second run into the same folder fails
@@ -139,7 +139,7 @@ def remove_stale_staging(parent: Path, name: str) -> list[Path]:
     """Remove the staging folders of earlier runs of ``name`` whose process is gone; call it
     holding :func:`output_lock` (no run of ours is writing then). Returns what was removed."""
     ours = re.compile(rf"^\.{re.escape(name)}\.{STAGING_TAG}-(\d+)-[0-9a-f]{{8}}$")
-    older = re.compile(rf"^\.{re.escape(name)}\.tmp-[0-9a-f]{{8}}$")  # before issue 14
+    older = re.compile(rf"^\.{re.escape(name)}\.tmp-[0-9a-f]{{8}}$")  # older releases
     removed = []
     for entry in parent.iterdir():
         match = ours.match(entry.name)

@@ -32,7 +32,7 @@ IMPACT_COLUMNS: tuple[str, ...] = (
     for column in ("measured_peak_Nm", "estimated_peak_Nm", "nu", "abs_nu", "peak_lag_s",
                    "half_width_s", "integral_error")
 ) + (
-    # observer basis (issue 12): kind, smoothing, Levant, raw peaks, identical filtering
+    # observer basis: kind, smoothing, Levant, raw peaks, identical filtering
     "observer_impact_kind", "smoothing_window_s", "levant_max_torque_rate_Nm_per_s",
     "levant_required_gain", "levant_hosm_gain", "levant_satisfied",
 ) + tuple(
@@ -109,7 +109,7 @@ def _with_actuator(analysis: Analysis, columns: Sequence[str], rows: list[list[A
 def _with_contact_point(analysis: Analysis, columns: Sequence[str], rows: list[list[Any]],
                         names: Sequence[str | None], points: Sequence[str | None]) -> str:
     """:func:`_with_actuator`'s CSV text, then a last ``contact_point`` column when the
-    application names contact points (issue 21: every table speaks of them)."""
+    application names contact points (every table speaks of them)."""
     if not any(r.contact_point for r in analysis.regions):
         return _with_actuator(analysis, columns, rows, names)
     rows = [row + [point] for row, point in zip(rows, points)]
@@ -180,7 +180,7 @@ def regions_csv(analysis: Analysis) -> str:
     """One row per ISO body region: assessed ones with their numbers, the others NOT ASSESSED.
 
     Both models with their lack of fit and tolerance speed, the permissible speed (the basis of
-    the maximum), the chosen model and why (issue 9).
+    the maximum), the chosen model and why.
     """
     settings = analysis.parameters.settings
     rows: list[list[Any]] = []
@@ -211,7 +211,7 @@ def _region_row(analysis: Analysis, r: RegionResult) -> list[Any]:
         r.quasi_static_force_limit, r.chosen_model, fit.slope, fit.intercept,
         r.allowed_speed.speed_rpm, r.allowed_speed.status, r.confidence_speed.speed_rpm,
         r.conservative_speed.speed_rpm, r.conservative_speed.status,
-        # the energy-model speed with J_hat (the lower one; the free-body model, issue 22);
+        # the energy-model speed with J_hat (the lower one; the free-body model);
         # empty without an actuator (a contact-speed campaign)
         *((None, None) if r.energy_model_reflected is None else
           (r.energy_model_reflected.motor_speed_rpm, r.energy_model_reflected.contact_speed)),

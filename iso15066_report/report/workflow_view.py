@@ -1,4 +1,4 @@
-"""The lab workflow on the title page and the terminal (issue 21): which regions are
+"""The lab workflow on the title page and the terminal: which regions are
 validations (with the statistical margin) and which characterisations, the worst contact point
 of each body region that has several, and the one sentence on device-only trials. Selects and
 formats what :class:`~iso15066_report.record.Analysis` holds; decides nothing.
@@ -20,7 +20,7 @@ def workflow_rows(analysis: Analysis) -> tuple[Row, ...]:
 
 
 def campaign_kind_rows(analysis: Analysis) -> tuple[Row, ...]:
-    """Each validated region's result with its statistical margin (issue 21); in a mixed
+    """Each validated region's result with its statistical margin; in a mixed
     campaign also why each other region is a characterisation."""
     assessed = [r for r in analysis.regions if r.verdict != "NOT ASSESSED"]
     if not any(r.validation is not None for r in assessed):
@@ -39,7 +39,7 @@ def _worst(points: list[RegionResult]) -> RegionResult:
 
 def contact_point_summary_rows(analysis: Analysis) -> tuple[Row, ...]:
     """Per body region (and actuator) with named contact points, the worst of them: the
-    per-region view as a summary (issue 21)."""
+    per-region view as a summary."""
     groups: dict[tuple[str, str | None], list[RegionResult]] = {}
     for region in analysis.regions:
         if region.contact_point is not None and region.verdict != "NOT ASSESSED":
@@ -56,7 +56,7 @@ def contact_point_summary_rows(analysis: Analysis) -> tuple[Row, ...]:
 
 
 def motor_signal_rows(analysis: Analysis) -> tuple[Row, ...]:
-    """Said once (issue 21): device-only trials (the measuring device's force and pressure,
+    """Said once: device-only trials (the measuring device's force and pressure,
     no control log) have their verdict, but no observer comparison, free-motion check or
     clock alignment."""
     device_only = [t for t in analysis.trials if not t.motor_signals]

@@ -170,7 +170,7 @@ def robot_mass_from_inertia(inertia: float, lever_arm: float) -> float:
     """Effective robot mass at the contact point of a single rotating link ``m_R = J / l^2``.
 
     This is the mass that, moving at the contact speed ``l * theta_dot_L``, carries the link's
-    kinetic energy ``J theta_dot_L^2 / 2``; DESIGN.md uses it with J_hat (or J_d) in Eq. 1-3.
+    kinetic energy ``J theta_dot_L^2 / 2``; the energy model uses it with J_hat (or J_d) in Eq. 1-3.
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""A lab's limits table against the package's (issue 27 point 4).
+"""A lab's limits table against the package's.
 
 - A table that names an edition the package ships (:data:`KNOWN_EDITIONS`: ISO/TS 15066:2016)
   must equal it value for value: a table called "ISO/TS 15066:2016" with the skull at 200 N

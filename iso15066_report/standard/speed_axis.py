@@ -1,5 +1,5 @@
 """The campaign's speed axis: the unit its trial speeds, fits, bounds and permissible speed are
-in (issue 21, "Two kinds of campaign").
+in ("Two kinds of campaign").
 
 - ``motor_rpm``: an actuator rig; the commanded motor speed [rpm] of each trial
   (``[trials] speed_rpm`` or the file's record). A contact-point speed is converted with the

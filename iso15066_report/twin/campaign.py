@@ -63,7 +63,7 @@ class CampaignPlan:
         The impactor's face and edge: each trial gets a pressure map of its peak contact force
         (:mod:`iso15066_report.twin.pressure`), ``NAME.pressure.csv`` beside it.
     application : ApplicationSection or None
-        campaign.toml ``[application]``: the operating speeds the verdict is about (issue 16).
+        campaign.toml ``[application]``: the operating speeds the verdict is about.
     actuator_name : str or None
         Names the actuator: campaign.toml then writes ``[actuators.NAME]`` and every trial's
         record names it (campaigns of several actuators are folders of such trials).
@@ -268,7 +268,7 @@ def campaign_toml(plan: CampaignPlan, fmt: str) -> str:
                                      start_angle_deg=first.start_angle_deg),
         trials=trials,
     )
-    # For a reader only: the planner reads [simulation], never this comment (issue 27).
+    # For a reader only: the planner reads [simulation], never this comment.
     header = "# Simulated campaign: regenerate it byte for byte with\n"
     if plan.command:
         header += f"#   {plan.command}\n"

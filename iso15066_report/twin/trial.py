@@ -5,7 +5,7 @@ the package's own:
 
 - plant: the double-inertia model Eq. 4a-c with friction Eq. 6 and gravity Eq. 22, hitting a
   contact pad with the body region's spring constant (:mod:`iso15066_report.twin.plant`);
-- controller: the impedance law Eq. 21 in its corrected form (DESIGN.md erratum 3) at 1 kHz,
+- controller: the impedance law Eq. 21 in its corrected form (an erratum of the paper) at 1 kHz,
   fed by the online observer of the trial (simple DOB Eq. 18 or HOSM DOB Eq. 19-20, the
   streaming objects of :mod:`iso15066_report.observers.estimators`);
 - reference: the LSPB move 180 deg -> 270 deg at the commanded motor speed
