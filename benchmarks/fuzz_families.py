@@ -200,8 +200,12 @@ def p01_comment(rng, bases, folder):
 
 
 def p02_short_recording(rng, bases, folder):
+    # The trials at the operating speed, where a lost re-impact could hide a failure. (The
+    # failing 4550 rpm trials were the victims of the first run: 10 of 1200 variants PASSed,
+    # rightly: they fail on their first impact and lie above 3500 rpm, whose failures cap the
+    # speed at 2450 rpm, so a re-impact cut off them cannot change the verdict.)
     copy_base(bases, "chest", folder)
-    victims = [f"chest_04550rpm_r{k}.mcap" for k in (1, 2, 3)]
+    victims = [f"chest_02450rpm_r{k}.mcap" for k in (1, 2, 3)]
     victims = rng.sample(victims, rng.randrange(1, 4))
     mode = rng.choice(["bytes", "time"])
     for name in victims:
