@@ -138,6 +138,33 @@ def _time_range(path: Path) -> tuple[int, int]:
     return stats.message_start_time, stats.message_end_time
 
 
+def _evidence_end(path: Path) -> int:
+    """[ns] the log time up to which ``path`` holds all its contact evidence: the last force
+    sample above 5 % of the record's peak (the end of its last contact). A cut after it
+    keeps every contact whole and loses free motion only; the recording still ends
+    at least 0.6 s after the first onset there (the sample's last chest contacts end 0.9-1.0 s
+    after the record's start), so the product's coverage rule holds and its PASS is right.
+    (A first oracle, the last contact plus 0.6 s, was stricter than the uncut files: 2 of 75
+    right PASSes counted as silent.)"""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    with path.open("rb") as source:
+        reader = make_reader(source, decoder_factories=[DecoderFactory()])
+        samples = [(m.log_time, d.wrench.force.z)
+                   for _, _, m, d in reader.iter_decoded_messages(topics=["/force"])]
+    peak = max(abs(f) for _, f in samples)
+    last = max(t for t, f in samples if abs(f) > 0.05 * peak)
+    return last
+
+
+def _message_count(path: Path) -> int:
+    from mcap.reader import make_reader
+
+    with path.open("rb") as source:
+        return make_reader(source).get_summary().statistics.message_count
+
+
 def map_trial(folder: Path, stem: str, change: Callable) -> None:
     """Rewrite ``stem``.mcap through the package's reader and writer with ``change(trial)``."""
     from iso15066_report.logs import load_campaign_config, read_trial, write_trial
@@ -208,6 +235,7 @@ def p02_short_recording(rng, bases, folder):
     victims = [f"chest_02450rpm_r{k}.mcap" for k in (1, 2, 3)]
     victims = rng.sample(victims, rng.randrange(1, 4))
     mode = rng.choice(["bytes", "time"])
+    evidence_lost = mode == "bytes"  # a truncated file: rejected or salvaged, never a PASS
     for name in victims:
         path = folder / name
         if mode == "bytes":
@@ -216,8 +244,12 @@ def p02_short_recording(rng, bases, folder):
         else:
             start, end = _time_range(path)
             cut = start + int((end - start) * rng.uniform(0.3, 0.9))
+            evidence_lost |= cut < _evidence_end(path)
             rewrite_mcap(path, keep=lambda k, t: t <= cut)
-    return Variant("p02_short_recording", folder, ("analyze",), "not_pass", mode)
+    # A cut after the last contact loses nothing: the base's own PASS (exit 0) is right then,
+    # and so is INCOMPLETE where the product finds the record ends too close to a contact.
+    return Variant("p02_short_recording", folder, ("analyze",),
+                   "not_pass" if evidence_lost else "any", mode)
 
 
 def p03_guard_without_u(rng, bases, folder):
@@ -494,7 +526,9 @@ def p16_small(rng, bases, folder):
         return Variant("p16_small", folder, ("analyze",), "usage", f"{rows} rows")
     elif how == "log time":
         stem = rng.choice(stems("pelvis"))
-        bad = rng.randrange(0, 4000)
+        # a message the file has (a pelvis trial holds about 3200: with an index drawn up to
+        # 4000, the first run left one file in five unchanged and counted its PASS as silent)
+        bad = rng.randrange(0, _message_count(folder / f"{stem}.mcap"))
         rewrite_mcap(folder / f"{stem}.mcap",
                      log_time=lambda k, t: (2**63 + rng.randrange(2**62)) if k == bad else t)
         return Variant("p16_small", folder, ("analyze",), f"reject:{stem}.mcap", how)
