@@ -165,7 +165,9 @@ def test_every_layer_is_a_folder_that_says_what_it_may_import() -> None:
         doc = ast.get_docstring(ast.parse(init.read_text(encoding="utf-8"))) or ""
         assert "May import:" in doc, layer
     top = {p.stem for p in PACKAGE.glob("*.py")} - {"__init__"}
-    assert top == {"cli"} | (COMMON - {""})
+    assert top == COMMON - {""}
+    folders = {p.parent.name for p in PACKAGE.glob("*/__init__.py")}
+    assert folders == set(LAYERS)  # the CLI is a folder too, its subcommands' modules in it
 
 
 def test_a_layer_importing_upwards_is_found() -> None:
