@@ -8,7 +8,7 @@ through the origin (``F = b1 x``, the proportionality of Eq. 27). For each fit:
   grid (statsmodels ``get_prediction(X).summary_frame(alpha)``: ``mean_ci_*``, ``obs_ci_*``);
 - the speed at which the fit reaches the transient limit L (point estimate), the speed at which
   the upper confidence band reaches it, and the conservative speed at which the upper
-  prediction band reaches it. A band ``b0 + b1 x + t sqrt(V00 + 2 V01 x + V11 x^2 + q s^2)``
+  prediction band reaches it (:mod:`.limit_crossing`). A band ``b0 + b1 x + t sqrt(V00 + 2 V01 x + V11 x^2 + q s^2)``
   reaches L where
 
       (b1^2 - t^2 V11) x^2 - 2 ((L - b0) b1 + t^2 V01) x + (L - b0)^2 - t^2 (V00 + q s^2) = 0,
@@ -51,9 +51,9 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..standard import speed_axis
-from ..standard.speed_axis import speed_text
 from ..record import Band, Diagnostic, ForceSpeedFit, ModelName, SpeedBound
 from .fit_diagnostics import lack_of_fit, residual_diagnostics
+from .limit_crossing import band_crossing_speed, point_speed
 from .speed_basis import choose_model
 from .tolerance import (
     DEFAULT_CONFIDENCE,
@@ -68,153 +68,16 @@ from .tolerance import (
 )
 
 __all__ = [
-    "band_crossing_speed", "choose_model", "design_inverse", "extrapolation_note", "first_crossing",
-    "fit_both", "fit_force_speed", "lack_of_fit", "leverage", "mark_extrapolation", "point_speed",
+    "choose_model", "design_inverse", "extrapolation_note", "first_crossing",
+    "fit_both", "fit_force_speed", "lack_of_fit", "leverage", "mark_extrapolation",
     "residual_diagnostics", "speed_grid", "tolerance_bound", "tolerance_bound_speed",
-    "tolerance_factor", "upper_band",
+    "tolerance_factor",
 ]
 
 #: Fewer distinct speeds than this give "insufficient data".
 MIN_DISTINCT_SPEEDS = 3
 #: Points of the band grid.
 GRID_POINTS = 101
-
-_NOT_BOUNDED_SLOPE = "the fitted force does not rise with speed, so no speed reaches the limit"
-_NOT_BOUNDED_BAND = (
-    "the upper bound falls with speed (b1 + t sqrt(V11) <= 0): it never reaches the limit, so "
-    "the data give no speed"
-)
-
-
-def upper_band(
-    speed_rpm: float | np.ndarray,
-    intercept: float,
-    slope: float,
-    covariance: np.ndarray,
-    residual_variance: float,
-    t_quantile: float,
-    *,
-    prediction: bool,
-) -> float | np.ndarray:
-    """[N] the upper band ``U(x) = b0 + b1 x + t sqrt(V00 + 2 V01 x + V11 x^2 + q s^2)``.
-
-    Parameters as :func:`band_crossing_speed`; ``speed_rpm`` [rpm] a speed or an array.
-
-    >>> round(float(upper_band(1000.0, 0.0, 0.03, np.array([[1e-8]]), 4.0, 2.0,
-    ...                        prediction=True)), 6)
-    34.004997
-    """
-    v00, v01, v11 = _covariance_terms(covariance)
-    q = 1.0 if prediction else 0.0
-    x = np.asarray(speed_rpm, dtype=np.float64)
-    variance = np.maximum(v00 + 2.0 * v01 * x + v11 * x * x + q * residual_variance, 0.0)
-    value = intercept + slope * x + t_quantile * np.sqrt(variance)
-    return float(value) if value.ndim == 0 else value
-
-
-def _covariance_terms(covariance: np.ndarray) -> tuple[float, float, float]:
-    """(V00, V01, V11) of a 2x2 ``cov_params``, or (0, 0, V11) of a 1x1 one (through the
-    origin)."""
-    cov = np.atleast_2d(np.asarray(covariance, dtype=np.float64))
-    if cov.shape == (1, 1):
-        return 0.0, 0.0, float(cov[0, 0])
-    return float(cov[0, 0]), float(cov[0, 1]), float(cov[1, 1])
-
-
-def band_crossing_speed(
-    intercept: float,
-    slope: float,
-    covariance: np.ndarray,
-    residual_variance: float,
-    t_quantile: float,
-    limit: float,
-    *,
-    prediction: bool,
-) -> SpeedBound:
-    """[rpm] speed at which the upper band reaches ``limit``.
-
-    The upper band ``U(x)`` (:func:`upper_band`) is convex in x. When ``U(0) < L`` and
-    ``b1 + t sqrt(V11) > 0`` (its slope at infinite speed) it reaches L exactly once, on the
-    branch ``L - b0 - b1 x >= 0`` of the squared equation
-
-        (b1^2 - t^2 V11) x^2 - 2 ((L - b0) b1 + t^2 V01) x + (L - b0)^2 - t^2 (V00 + q s^2) = 0,
-
-    i.e. at ``x = c / (B + sqrt(B^2 - a c))`` with a, B, c the coefficients above (a x^2 - 2 B x
-    + c): the smaller root when a > 0, the only positive one when a <= 0 (also when
-    ``t^2 V11 / b1^2 >= 1``, and even with a falling fit b1 < 0). The closed form is checked
-    against the bracketed root of ``U(x) - L`` (:func:`first_crossing`) and the bracketed root
-    is returned when they differ by more than 1e-6 relative (round-off in the closed form).
-    "not bounded" only when ``b1 + t sqrt(V11) <= 0``: the band never rises to L.
-
-    Parameters
-    ----------
-    intercept, slope : float
-        [N], [N/rpm] b0 (0 through the origin) and b1.
-    covariance : ndarray
-        ``cov_params``: 2x2 for (b0, b1), or 1x1 for b1 alone (through the origin).
-    residual_variance : float
-        [N^2] s^2.
-    t_quantile : float
-        t(1 - alpha/2, df_resid): the upper end of the two-sided (1 - alpha) band, a one-sided
-        (1 - alpha/2) bound.
-    limit : float
-        [N] the force limit L.
-    prediction : bool
-        True for the prediction band of one new test (q = 1), False for the confidence band.
-
-    Through the origin with b1 = 0.03 N/rpm, V11 = 1e-8, s^2 = 4 N^2, t = 2: solves
-    (220 - 0.03 x)^2 = 4 (1e-8 x^2 + 4).
-
-    >>> bound = band_crossing_speed(0.0, 0.03, np.array([[1e-8]]), 4.0, 2.0, 220.0,
-    ...                             prediction=True)
-    >>> bound.status, round(bound.speed_rpm, 2)
-    ('bounded', 7191.64)
-    """
-    v00, v01, v11 = _covariance_terms(covariance)
-    q = 1.0 if prediction else 0.0
-    t2 = t_quantile**2
-    at_zero = intercept + t_quantile * math.sqrt(max(v00 + q * residual_variance, 0.0))
-    if at_zero >= limit:
-        return SpeedBound(
-            "exceeded at zero speed", 0.0,
-            f"the upper band is {at_zero:.1f} N at {speed_text(0)}, above the {limit:g} N limit",
-        )
-    if slope + t_quantile * math.sqrt(max(v11, 0.0)) <= 0:
-        return SpeedBound("not bounded", None, _NOT_BOUNDED_BAND)
-    d = limit - intercept
-    a = slope**2 - t2 * v11
-    b = d * slope + t2 * v01
-    c = d**2 - t2 * (v00 + q * residual_variance)
-    disc = max(b * b - a * c, 0.0)
-    denominator = b + math.sqrt(disc)
-    closed = float(c / denominator) if denominator > 0 else math.inf
-
-    def band(x: float) -> float:
-        return float(upper_band(x, intercept, slope, covariance, residual_variance, t_quantile,
-                                prediction=prediction))
-
-    start = closed if math.isfinite(closed) and closed > 0 else max(d / max(slope, 1e-12), 1.0)
-    bracketed = first_crossing(band, limit, start)
-    if bracketed is None:  # not reached within 2^60 x start: numerically unbounded
-        return SpeedBound("not bounded", None, _NOT_BOUNDED_BAND)
-    if math.isfinite(closed) and abs(closed - bracketed) <= 1e-6 * max(bracketed, 1.0):
-        return SpeedBound("bounded", closed)
-    return SpeedBound("bounded", bracketed)
-
-
-def point_speed(intercept: float, slope: float, limit: float) -> SpeedBound:
-    """[rpm] speed at which the fitted line ``b0 + b1 x`` reaches ``limit``.
-
-    >>> round(point_speed(10.0, 0.03, 220.0).speed_rpm, 9)
-    7000.0
-    """
-    if slope <= 0:
-        return SpeedBound("not bounded", None, _NOT_BOUNDED_SLOPE)
-    if intercept >= limit:
-        return SpeedBound("exceeded at zero speed", 0.0,
-                          f"the fit is {intercept:.1f} N at {speed_text(0)}, above the "
-                          f"{limit:g} N limit")
-    return SpeedBound("bounded", float((limit - intercept) / slope))
 
 
 def extrapolation_note(speed_rpm: float, lowest_rpm: float, highest_rpm: float,
@@ -317,6 +180,85 @@ def fit_force_speed(
     return fitted if isinstance(fitted, ForceSpeedFit) else fitted[1](grid_rpm)
 
 
+def _check_fit_inputs(x: np.ndarray, y: np.ndarray, alpha: float, coverage: float,
+                      confidence: float) -> None:
+    """Raise ``ValueError`` unless speed ``x`` [rpm] and force ``y`` [N] are 1-D of equal length,
+    the band level ``alpha`` lies in (0, 1) and the tolerance levels are valid
+    (:func:`~.tolerance.check_levels`)."""
+    if x.shape != y.shape or x.ndim != 1:
+        raise ValueError(f"speed and force must be 1-D of equal length, got {x.shape}, {y.shape}")
+    if not 0 < alpha < 1:
+        raise ValueError(f"alpha must be in (0, 1), got {alpha}")
+    check_levels(coverage, confidence)
+
+
+def _line_coefficients(result, model: ModelName, y: np.ndarray
+                       ) -> tuple[float, float | None, float | None, float, float]:
+    """The fitted line of an OLS ``result``: b0 [N], its standard error [N] and p-value [-], b1
+    [N/rpm] and its standard error [N/rpm].
+
+    Through the origin b0 = 0 with neither error nor test. A fit exact to round-off (residual
+    standard error at most 1e-10 of the largest force ``y`` [N]) has no meaningful test of the
+    intercept: its p-value is None, not noise.
+    """
+    params = np.asarray(result.params, dtype=np.float64)
+    bse = np.asarray(result.bse, dtype=np.float64)
+    if model != "intercept":
+        return 0.0, None, None, float(params[0]), float(bse[0])
+    p_value = float(result.pvalues[0])
+    exact = math.sqrt(float(result.scale)) <= 1e-10 * float(np.max(np.abs(y)))
+    b0_p = p_value if math.isfinite(p_value) and not exact else None
+    return float(params[0]), float(bse[0]), b0_p, float(params[1]), float(bse[1])
+
+
+def _limit_speeds(b0: float, b1: float, cov: np.ndarray, scale: float, t_q: float,
+                  inverse: np.ndarray, df: float, limit: float, coverage: float,
+                  confidence: float, x: np.ndarray) -> tuple[SpeedBound, ...]:
+    """[rpm] the four speeds at which the fit reaches ``limit`` [N]: the line (point estimate),
+    the upper confidence band, the upper prediction band (conservative) and the upper tolerance
+    bound; each marked extrapolated outside the tested speeds ``x`` [rpm].
+
+    ``b0`` [N], ``b1`` [N/rpm], ``cov`` their ``cov_params``, ``scale`` [N^2] s^2, ``t_q`` the
+    bands' t quantile, ``inverse`` (X'X)^-1, ``df`` the residual degrees of freedom.
+    """
+    lowest, highest = float(x.min()), float(x.max())
+    s = math.sqrt(scale)
+    return tuple(
+        mark_extrapolation(bound, lowest, highest)
+        for bound in (
+            point_speed(b0, b1, limit),
+            band_crossing_speed(b0, b1, cov, scale, t_q, limit, prediction=False),
+            band_crossing_speed(b0, b1, cov, scale, t_q, limit, prediction=True),
+            tolerance_bound_speed(b0, b1, inverse, s, df, limit, coverage, confidence,
+                                  start_rpm=highest),
+        )
+    )
+
+
+def _bands(result, model: ModelName, grid: np.ndarray, alpha: float, b0: float, b1: float,
+           inverse: np.ndarray, df: float, coverage: float, confidence: float) -> Band:
+    """The fit's mean with its (1 - ``alpha``) confidence and prediction bands
+    (statsmodels ``summary_frame``) and its upper tolerance bound, in [N] over the speed
+    ``grid`` [rpm]."""
+    from statsmodels.tools.tools import add_constant  # lazy: start-up time
+
+    grid = np.asarray(grid, dtype=np.float64)
+    grid_exog = add_constant(grid, has_constant="add") if model == "intercept" else grid[:, None]
+    frame = result.get_prediction(grid_exog).summary_frame(alpha=alpha)
+    s = math.sqrt(float(result.scale))
+    tolerance = np.atleast_1d(tolerance_bound(grid, b0, b1, inverse, s, df, coverage,
+                                              confidence))
+    return Band(
+        speed_rpm=tuple(float(v) for v in grid),
+        mean=tuple(float(v) for v in frame["mean"]),
+        confidence_lower=tuple(float(v) for v in frame["mean_ci_lower"]),
+        confidence_upper=tuple(float(v) for v in frame["mean_ci_upper"]),
+        prediction_lower=tuple(float(v) for v in frame["obs_ci_lower"]),
+        prediction_upper=tuple(float(v) for v in frame["obs_ci_upper"]),
+        tolerance_upper=tuple(float(v) for v in tolerance),
+    )
+
+
 def _fit_bounds(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[float] | np.ndarray,
                 model: ModelName, limit: float, alpha: float, coverage: float, confidence: float,
                 groups: Sequence[float] | np.ndarray | None = None
@@ -328,11 +270,7 @@ def _fit_bounds(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[fl
     fitting and searching the speeds again."""
     x = np.asarray(speed_rpm, dtype=np.float64)
     y = np.asarray(peak_force, dtype=np.float64)
-    if x.shape != y.shape or x.ndim != 1:
-        raise ValueError(f"speed and force must be 1-D of equal length, got {x.shape}, {y.shape}")
-    if not 0 < alpha < 1:
-        raise ValueError(f"alpha must be in (0, 1), got {alpha}")
-    check_levels(coverage, confidence)
+    _check_fit_inputs(x, y, alpha, coverage, confidence)
     n = int(x.size)
     # distinct tested speeds (the groups' when x is the speed really driven)
     distinct = int(np.unique(x if groups is None else np.asarray(groups, dtype=np.float64)).size)
@@ -345,54 +283,18 @@ def _fit_bounds(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[fl
 
     exog = add_constant(x, has_constant="add") if model == "intercept" else x[:, None]
     result = OLS(y, exog).fit()
-    params = np.asarray(result.params, dtype=np.float64)
     cov = np.asarray(result.cov_params(), dtype=np.float64)
-    bse = np.asarray(result.bse, dtype=np.float64)
     scale = float(result.scale)
     df = float(result.df_resid)
     t_q = float(stats.t.ppf(1.0 - alpha / 2.0, df))
-    if model == "intercept":
-        b0, b1 = float(params[0]), float(params[1])
-        b0_se: float | None = float(bse[0])
-        p_value = float(result.pvalues[0])
-        # A fit exact to round-off has no meaningful test of the intercept: None, not noise.
-        exact = math.sqrt(scale) <= 1e-10 * float(np.max(np.abs(y)))
-        b0_p: float | None = p_value if math.isfinite(p_value) and not exact else None
-        b1_se = float(bse[1])
-    else:
-        b0, b1, b0_se, b0_p, b1_se = 0.0, float(params[0]), None, None, float(bse[0])
+    b0, b0_se, b0_p, b1, b1_se = _line_coefficients(result, model, y)
     inverse = design_inverse(x, model)
-    s = math.sqrt(scale)
-    lowest, highest = float(x.min()), float(x.max())
-    allowed, confidence_bound, conservative, tolerance_speed = (
-        mark_extrapolation(bound, lowest, highest)
-        for bound in (
-            point_speed(b0, b1, limit),
-            band_crossing_speed(b0, b1, cov, scale, t_q, limit, prediction=False),
-            band_crossing_speed(b0, b1, cov, scale, t_q, limit, prediction=True),
-            tolerance_bound_speed(b0, b1, inverse, s, df, limit, coverage, confidence,
-                                  start_rpm=highest),
-        )
-    )
+    speeds = _limit_speeds(b0, b1, cov, scale, t_q, inverse, df, limit, coverage, confidence, x)
+    allowed, confidence_bound, conservative, tolerance_speed = speeds
 
     def with_band(grid_rpm: np.ndarray | None) -> ForceSpeedFit:
-        grid = (speed_grid(x, (allowed, confidence_bound, conservative, tolerance_speed))
-                if grid_rpm is None else grid_rpm)
-        grid = np.asarray(grid, dtype=np.float64)
-        grid_exog = (add_constant(grid, has_constant="add") if model == "intercept"
-                     else grid[:, None])
-        frame = result.get_prediction(grid_exog).summary_frame(alpha=alpha)
-        tolerance = np.atleast_1d(tolerance_bound(grid, b0, b1, inverse, s, df, coverage,
-                                                  confidence))
-        band = Band(
-            speed_rpm=tuple(float(v) for v in grid),
-            mean=tuple(float(v) for v in frame["mean"]),
-            confidence_lower=tuple(float(v) for v in frame["mean_ci_lower"]),
-            confidence_upper=tuple(float(v) for v in frame["mean_ci_upper"]),
-            prediction_lower=tuple(float(v) for v in frame["obs_ci_lower"]),
-            prediction_upper=tuple(float(v) for v in frame["obs_ci_upper"]),
-            tolerance_upper=tuple(float(v) for v in tolerance),
-        )
+        grid = speed_grid(x, speeds) if grid_rpm is None else grid_rpm
+        band = _bands(result, model, grid, alpha, b0, b1, inverse, df, coverage, confidence)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # rsquared of a perfect fit divides 0 by 0
             r2 = float(result.rsquared)
@@ -401,7 +303,7 @@ def _fit_bounds(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[fl
             model=model, status="fitted", n=n, distinct_speeds=distinct, alpha=float(alpha),
             intercept=b0, intercept_se=b0_se, slope=b1, slope_se=b1_se, intercept_p_value=b0_p,
             covariance=tuple(tuple(float(v) for v in row) for row in cov),
-            residual_variance=scale, residual_std_error=s, df_resid=df,
+            residual_variance=scale, residual_std_error=math.sqrt(scale), df_resid=df,
             t_quantile=t_q, r_squared=r2 if math.isfinite(r2) else None,
             diagnostics=residual_diagnostics(x, np.asarray(result.resid, dtype=np.float64)),
             band=band, allowed_speed=allowed, confidence_speed=confidence_bound,
@@ -413,7 +315,7 @@ def _fit_bounds(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[fl
             tolerance_speed=tolerance_speed,
         )
 
-    return (allowed, confidence_bound, conservative, tolerance_speed), with_band
+    return speeds, with_band
 
 
 def fit_both(
