@@ -15,12 +15,13 @@ them:
    smaller the leverage there, i.e. the smaller the variance of the inverse prediction).
 3. **Confirmation.** ``confirmation_repetitions`` (>= 3) trials at the application's operating
    speed when the campaign gives one, else at today's bound speed rounded down; each must stay at
-   or below the limit less the device's expanded uncertainty U (guarded acceptance).
+   or below the limit less the device's expanded uncertainty U (guarded acceptance)
+   (:mod:`.plan_confirmation`).
 
 A region whose trials fail at a tested speed at or below the fit's point estimate is
 **capped** (the permissible speed lies below the failing speed, cap): tests above the
 failing speed cannot raise it, so its plan is the midpoint between the cap and the failing speed
-and the confirmation, and the note says what must change to go higher.
+and the confirmation, and the note says what must change to go higher (:mod:`.plan_capped`).
 
 A region with trials listed in campaign.toml ``[trials]`` but not analysed (absent or rejected)
 runs them **first** (purpose "missing"): its permissible speed is provisional and capped below
@@ -40,8 +41,6 @@ identical and only the planned ones are new.
 from __future__ import annotations
 
 import dataclasses
-
-import math
 from pathlib import Path
 
 import numpy as np
@@ -49,11 +48,12 @@ import numpy as np
 from ..standard import speed_axis
 from ..standard.speed_axis import speed_text
 from ..record import Analysis, NextTests, PlannedPoint, RegionPlan, RegionResult
+from .plan_capped import capped_plan
 from .plan_command import simulate_command
+from .plan_confirmation import confirmation_set
 from .plan_missing import missing_first
 from .speed_basis import lowest_failing_speed
 from .plan_validation import validation_plan
-from .tolerance import design_inverse, leverage
 from .plan_design import (
     BasisName,
     LineFit,
@@ -194,21 +194,49 @@ def _prior_speed(region: RegionResult, x: np.ndarray, y: np.ndarray, limit: floa
     return energy, "the energy model (Eq. 1-3, the lower of J_d and J_hat)"
 
 
-def _pass_probability(fit: LineFit, x: np.ndarray, speed: float, allowed: float,
-                      trials: int) -> float | None:
-    """[-] P(every one of ``trials`` new tests at ``speed`` stays at or below ``allowed`` [N]),
-    with the normal prediction distribution of today's fit: mean b0 + b1 x, variance
-    s^2 (1 + h(x)) (the trials taken as independent)."""
-    from scipy import stats  # lazy: start-up time
+def _starting_design(region: RegionResult, common: dict, x: np.ndarray, y: np.ndarray,
+                     limit: float, fitted: bool, point: float | None, bound: float | None,
+                     target: float | None, repetitions: int) -> RegionPlan:
+    """The plan of a region whose data give no rising fit (``fitted`` False) or no speed at the
+    limit: :data:`STARTING_DESIGN` fractions of a prior estimate of the crossing
+    (:func:`_prior_speed`), ``repetitions`` trials each, then plan again.
 
-    if np.unique(x).size < fit.parameters or not np.any(x):
-        return None
-    h = float(leverage(speed, design_inverse(x, fit.model)))
-    spread = fit.residual_std * math.sqrt(1.0 + h)
-    mean = fit.mean(speed)
-    if spread == 0.0:
-        return 1.0 if mean <= allowed else 0.0
-    return float(stats.norm.cdf((allowed - mean) / spread)) ** trials
+    ``x`` [rpm], ``y`` [N] the points so far, ``limit`` [N], ``point`` and ``bound`` [rpm]
+    today's point estimate and bound speed (None when there is none), ``target`` [rpm] the
+    operating speed."""
+    prior, source = _prior_speed(region, x, y, limit)
+    points = tuple(PlannedPoint(round_near(f * prior), repetitions, "bracket", None,
+                                f"{f:g} x the prior estimate {speed_text(prior)}")
+                   for f in STARTING_DESIGN)
+    why = "no fit with a rising force yet" if not fitted else "the fit gives no speed at the limit"
+    return RegionPlan(
+        **common, status="starting design", point_speed_rpm=point, bound_speed_rpm=bound,
+        bracketed=False, bracket_note=f"{why}: a starting design around {speed_text(prior)} "
+        f"({source})", expected_bound_speed_rpm=None, window_rpm=(),
+        confirmation_speed_rpm=target, confirmation_basis="after a fit: plan again",
+        confirmation_pass_probability=None, points=points,
+        note="run these, then plan again: the design and the confirmation need a fit",
+    )
+
+
+def _bracket_points(chosen: LineFit, tested: tuple[float, ...], point: float, bound: float,
+                    repetitions: int) -> tuple[list[PlannedPoint], list[str]]:
+    """Step 1, bracket: the points that make the tested speeds [rpm] bracket the crossing (one
+    at or below the bound speed ``bound``, one at or above the point estimate ``point``, both
+    [rpm]), and what each one was missing (empty when the data bracket it already)."""
+    planned: list[PlannedPoint] = []
+    notes = []
+    if not (bool(tested) and tested[0] <= bound):
+        speed = round_down(BRACKET_BELOW * bound) if bound > 0 else round_down(0.5 * point)
+        planned.append(PlannedPoint(speed, repetitions, "bracket", chosen.mean(speed),
+                                    f"below the bound speed {speed_text(bound)}"))
+        notes.append(f"no tested speed at or below the bound speed ({speed_text(bound)})")
+    if not (bool(tested) and tested[-1] >= point):
+        speed = round_up(BRACKET_ABOVE * point)
+        planned.append(PlannedPoint(speed, repetitions, "bracket", chosen.mean(speed),
+                                    f"above the point estimate {speed_text(point)}"))
+        notes.append(f"no tested speed at or above the point estimate ({speed_text(point)})")
+    return planned, notes
 
 
 def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repetitions: int,
@@ -237,39 +265,14 @@ def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repeti
     point = region.allowed_speed.speed_rpm
     bound = bound_speed(analysis, region)
     if chosen is None or point is None or bound is None:
-        prior, source = _prior_speed(region, x, y, limit)
-        points = tuple(PlannedPoint(round_near(f * prior), repetitions, "bracket", None,
-                                    f"{f:g} x the prior estimate {speed_text(prior)}")
-                       for f in STARTING_DESIGN)
-        why = ("no fit with a rising force yet" if chosen is None else
-               "the fit gives no speed at the limit")
-        return RegionPlan(
-            **common, status="starting design", point_speed_rpm=point, bound_speed_rpm=bound,
-            bracketed=False, bracket_note=f"{why}: a starting design around {speed_text(prior)} "
-            f"({source})", expected_bound_speed_rpm=None, window_rpm=(),
-            confirmation_speed_rpm=target, confirmation_basis="after a fit: plan again",
-            confirmation_pass_probability=None, points=points,
-            note="run these, then plan again: the design and the confirmation need a fit",
-        )
+        return _starting_design(region, common, x, y, limit, chosen is not None, point, bound,
+                                target, repetitions)
     failing = lowest_failing_speed(
         [t for t in analysis.trials_in(region) if t.verdict != "NOT ASSESSED"])
     if failing is not None and region.allowed_speed.unsupported:  # the fit is refuted
-        return _capped_plan(analysis, region, common, chosen, x, point, bound, failing,
-                            target, repetitions, confirmation_repetitions, u)
-    planned: list[PlannedPoint] = []
-    low_ok = bool(tested) and tested[0] <= bound
-    high_ok = bool(tested) and tested[-1] >= point
-    notes = []
-    if not low_ok:
-        speed = round_down(BRACKET_BELOW * bound) if bound > 0 else round_down(0.5 * point)
-        planned.append(PlannedPoint(speed, repetitions, "bracket", chosen.mean(speed),
-                                    f"below the bound speed {speed_text(bound)}"))
-        notes.append(f"no tested speed at or below the bound speed ({speed_text(bound)})")
-    if not high_ok:
-        speed = round_up(BRACKET_ABOVE * point)
-        planned.append(PlannedPoint(speed, repetitions, "bracket", chosen.mean(speed),
-                                    f"above the point estimate {speed_text(point)}"))
-        notes.append(f"no tested speed at or above the point estimate ({speed_text(point)})")
+        return capped_plan(analysis, region, common, chosen, x, point, bound, failing,
+                           target, repetitions, confirmation_repetitions, u)
+    planned, notes = _bracket_points(chosen, tested, point, bound, repetitions)
     bracket_note = ("the tested speeds bracket the crossing" if not notes else
                     "; ".join(notes))
     fixed = [float(v) for v in x] + [p.speed_rpm for p in planned for _ in range(p.repetitions)]
@@ -283,84 +286,14 @@ def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repeti
     if expected is None:
         expected = worst_crossing(fits, fixed, limit - u, alpha=alpha, coverage=coverage,
                                   confidence=confidence, basis=BASIS)
-    confirm, basis, probability, note = _confirmation(
-        analysis, region, chosen, x, bound, target, confirmation_repetitions, u, planned)
+    confirm, basis, probability, note = confirmation_set(
+        analysis, region, chosen, x, bound, target, confirmation_repetitions, u, planned, limit)
     return RegionPlan(
         **common, status="planned", point_speed_rpm=point, bound_speed_rpm=bound,
         bracketed=not notes, bracket_note=bracket_note, expected_bound_speed_rpm=expected,
         window_rpm=window, confirmation_speed_rpm=confirm if confirm > 0 else None,
         confirmation_basis=basis, confirmation_pass_probability=probability,
         points=tuple(planned), note=note,
-    )
-
-
-def _confirmation(analysis: Analysis, region: RegionResult, chosen: LineFit, x: np.ndarray,
-                  bound: float, target: float | None, confirmation_repetitions: int, u: float,
-                  planned: list[PlannedPoint]) -> tuple[float, str, float | None, str]:
-    """Where the confirmation set runs, why, its pass probability and a note; appends the
-    confirmation point to ``planned`` unless it is done already (every trial there passes)."""
-    limit, _ = speed_limit(region)
-    if target is not None:
-        confirm, basis = target, "the application's operating speed"
-    else:
-        confirm, basis = round_down(bound), "today's bound speed, rounded down"
-    note = ""
-    if target is not None and target > bound:
-        note = (f"the operating speed {target:g} {speed_axis.unit()} is above today's bound speed "
-                f"{speed_text(bound)}: the confirmation is not expected to pass")
-    probability = None
-    done = [t for t in analysis.trials_in(region) if abs(t.speed_rpm - confirm) < 0.5]
-    if confirm > 0 and len(done) >= confirmation_repetitions and all(
-            t.verdict == "PASS" for t in done):
-        basis += f"; done: {len(done)} trials at {confirm:g} {speed_axis.unit()}, all PASS"
-    elif confirm > 0:
-        planned.append(PlannedPoint(
-            confirm, confirmation_repetitions, "confirmation", chosen.mean(confirm),
-            f"each trial at or below {limit - u:g} N (limit {limit:g} N less U = {u:g} N)"))
-        probability = _pass_probability(chosen, x, confirm, limit - u, confirmation_repetitions)
-    else:
-        note = note or "no speed to confirm: the bound is at zero speed"
-    return confirm, basis, probability, note
-
-
-def _capped_plan(analysis: Analysis, region: RegionResult, common: dict, chosen: LineFit,
-                 x: np.ndarray, point: float, bound: float, failing: float,
-                 target: float | None, repetitions: int, confirmation_repetitions: int,
-                 u: float) -> RegionPlan:
-    """The plan of a region whose trials fail at ``failing`` [rpm], at or below the fit's
-    point estimate ``point``: the fit of first impacts is refuted there (a re-impact, the
-    quasi-static force or the pressure fails first), and the permissible speed is capped at
-    ``bound``, the highest tested speed below ``failing`` where every trial passes
-    (:func:`~.speed_basis.cap_at_failing_trials`). Tests above ``failing`` cannot raise it and
-    the design around the point estimate would aim at a refuted speed: the one useful test is
-    the midpoint between ``bound`` and ``failing`` (rounded), which raises the cap to it only
-    when every trial there passes; otherwise the failure mode itself must go."""
-    planned: list[PlannedPoint] = []
-    middle = round_near(0.5 * (bound + failing))
-    if bound < middle < failing:
-        planned.append(PlannedPoint(
-            middle, repetitions, "bracket", chosen.mean(middle),
-            f"between {speed_text(bound)} (every trial passes) and {speed_text(failing)} "
-            "(trials fail): narrows the cap"))
-    expected = middle if planned else bound
-    confirm, basis, probability, note = _confirmation(
-        analysis, region, chosen, x, bound, target, confirmation_repetitions, u, planned)
-    why = (f"the permissible speed is capped at {speed_text(bound)} by trials failing at "
-           f"{speed_text(failing)}, below the first-impact fit's crossing "
-           f"({speed_text(point)}): tests above {speed_text(failing)} cannot raise it; to go "
-           "higher, remove what fails there "
-           "(see the region's trial table, e.g. re-impacts), then test again"
-           + (f"; the bound after the plan ({speed_text(middle)}) holds only if every trial at "
-              f"{speed_text(middle)} passes" if planned else ""))
-    return RegionPlan(
-        **common, status="capped", point_speed_rpm=point, bound_speed_rpm=bound,
-        bracketed=True,
-        bracket_note=(f"bracketed by tested speeds {speed_text(bound)} (every trial passes) and "
-                      f"{speed_text(failing)} (trials fail)"),
-        expected_bound_speed_rpm=expected, window_rpm=(bound, failing),
-        confirmation_speed_rpm=confirm if confirm > 0 else None, confirmation_basis=basis,
-        confirmation_pass_probability=probability, points=tuple(planned),
-        note=f"{note}; {why}" if note else why,
     )
 
 
