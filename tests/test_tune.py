@@ -15,7 +15,8 @@ from iso15066_report.cli import main
 from iso15066_report.observers.estimators import ObserverParams
 from iso15066_report.twin.trial import TwinScenario, simulate_trial
 from iso15066_report.twin.campaign import simulate_campaign
-from iso15066_report.analysis.tune import TuneGrid, fold_of_trials, observer_toml, tune_trials
+from iso15066_report.analysis.tune import fold_of_trials, observer_toml, tune_trials
+from iso15066_report.analysis.tune_search import TuneGrid
 
 #: The twin's online HOSM ran with these gains (known), Table 2's except N.
 KNOWN = ObserverParams(hosm_gain=400.0)

@@ -35,13 +35,13 @@ ones held out by more than the fold-to-fold spread (:mod:`.tune_decision`).
 Each trial is run once per candidate gain set and the metrics cached, so the folds only
 regroup numbers (the count of runs and the time are reported).
 
-The scoring of one gain set on one trial is :mod:`.tune_scoring`; this module searches.
+The scoring of one gain set on one trial is :mod:`.tune_scoring`, the choice of the gains on
+one set of trials :mod:`.tune_search`; this module splits the trials and judges them held out.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -57,36 +57,11 @@ from ..observers.estimators import ObserverParams
 from ..record import AnalysisSettings
 from .tune_decision import Decision, decide
 from .tune_scoring import CHATTER_LIMIT, Figures, _Prepared, _Score, _figures, _score, prepare
+from .tune_search import TuneGrid, choose_cutoff, choose_hosm, hosm_candidates
 
 
 #: Default folds of the cross-validation by trial.
 FOLDS = 5
-
-
-@dataclass(frozen=True)
-class TuneGrid:
-    """The candidate gains.
-
-    Attributes
-    ----------
-    hosm_gains : tuple of float
-        [rad/s^3] N of Eq. 19.
-    alpha_scales : tuple of float
-        [-] s: alpha_1..3 = s x (1.1, 1.5, 2).
-    luenberger : tuple of float
-        [1/s] l1 = l2 = l.
-    cutoff_bounds : tuple of float
-        [Hz] search interval of the simple DOB's f_c.
-    cutoffs : tuple of float
-        [Hz] f_c values for the figure.
-    """
-
-    hosm_gains: tuple[float, ...] = (25.0, 50.0, 100.0, 200.0, 300.0, 400.0, 600.0, 800.0,
-                                     1200.0, 1600.0, 2400.0, 3200.0, 4800.0, 6400.0, 9600.0)
-    alpha_scales: tuple[float, ...] = (0.8, 1.0, 1.25, 1.6)
-    luenberger: tuple[float, ...] = (5.0, 10.0, 20.0, 40.0)
-    cutoff_bounds: tuple[float, float] = (0.5, 50.0)
-    cutoffs: tuple[float, ...] = (0.5, 1.0, 2.0, 3.0, 5.0, 8.0, 12.0, 20.0, 30.0, 50.0)
 
 
 @dataclass(frozen=True)
@@ -173,58 +148,6 @@ class TuneResult:
     read_seconds: float = 0.0
 
 
-def _hosm_candidates(base: ObserverParams, grid: TuneGrid) -> list[ObserverParams]:
-    out = []
-    for n in grid.hosm_gains:
-        for s in grid.alpha_scales:
-            for ell in grid.luenberger:
-                out.append(dataclasses.replace(
-                    base, hosm_gain=float(n), hosm_alpha1=round(1.1 * s, 9),
-                    hosm_alpha2=round(1.5 * s, 9), hosm_alpha3=round(2.0 * s, 9),
-                    luenberger_l1=float(ell), luenberger_l2=float(ell)))
-    return out
-
-
-def _choose_hosm(candidates: Sequence[ObserverParams], table: dict[int, list[_Score]],
-                 members: Sequence[int], prepared: Sequence[_Prepared],
-                 chatter_limit: float) -> tuple[int, float, float | None]:
-    """Index of the best HOSM candidate on ``members``; the Levant bound enforced; the largest
-    chatter-feasible N."""
-    limit = chatter_limit * min(float(prepared[m].peaks.min()) for m in members)
-    required = np.concatenate([prepared[m].required_gains for m in members])
-    figures = [_figures([table[c][m] for m in members]) for c in range(len(candidates))]
-    quiet = [c for c, f in enumerate(figures) if f.chatter is None or f.chatter <= limit]
-    if not quiet:  # nothing meets the chattering limit: the quietest, and say so via figures
-        best = min(range(len(candidates)), key=lambda c: figures[c].chatter or math.inf)
-        return best, float(candidates[best].hosm_gain), None
-    n_max = max(candidates[c].hosm_gain for c in quiet)
-    reachable = required[required <= n_max]
-    bound = float(reachable.max()) if reachable.size else 0.0
-    feasible = [c for c in quiet if candidates[c].hosm_gain >= bound] or quiet
-    best = min(feasible, key=lambda c: (figures[c].objective, candidates[c].hosm_gain))
-    return best, bound, n_max
-
-
-def _choose_cutoff(prepared: Sequence[_Prepared], members: Sequence[int], base: ObserverParams,
-                   grid: TuneGrid, settings: AnalysisSettings, chatter_limit: float,
-                   counter: list[int]) -> float:
-    from scipy.optimize import minimize_scalar  # lazy: start-up time
-
-    limit = chatter_limit * min(float(prepared[m].peaks.min()) for m in members)
-
-    def objective(log_cutoff: float) -> float:
-        params = dataclasses.replace(base, lowpass_cutoff=float(10.0 ** log_cutoff))
-        counter[0] += len(members)
-        f = _figures([_score(prepared[m], "simple", params, settings) for m in members])
-        penalty = 0.0 if f.chatter is None or f.chatter <= limit else 10.0 * f.chatter / limit
-        return float(f.objective) + penalty  # type: ignore[arg-type]
-
-    lo, hi = (math.log10(b) for b in grid.cutoff_bounds)
-    found = minimize_scalar(objective, bounds=(lo, hi), method="bounded",
-                            options={"xatol": 0.01})
-    return float(round(10.0 ** found.x, 2))
-
-
 def fold_of_trials(trials: Sequence[Trial], folds: int, seed: int = 0) -> list[int]:
     """Fold index per trial: each body region's trials in a seeded order, dealt round-robin.
 
@@ -249,14 +172,35 @@ def fold_of_trials(trials: Sequence[Trial], folds: int, seed: int = 0) -> list[i
     return out
 
 
-def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = ObserverParams(),
-                settings: AnalysisSettings = AnalysisSettings(), folds: int = FOLDS,
-                seed: int = 0, grid: TuneGrid = TuneGrid(),
-                chatter_limit: float = CHATTER_LIMIT,
-                rejected: Sequence[str] = ()) -> TuneResult:
-    """Search the gains on ``trials`` with a k-fold split by trial (module notes)."""
-    started = time.perf_counter()
-    rejected = list(rejected)
+@dataclass(frozen=True)
+class _HeldOut:
+    """What the k-fold cross-validation finds (:func:`_cross_validate`).
+
+    Attributes
+    ----------
+    folds : tuple of Fold
+    hosm, simple : Figures
+        The tuned gains' figures pooled over every fold's held-out impacts (HOSM with its
+        Levant violations).
+    per_fold_hosm, per_fold_simple : list of (Figures, Figures)
+        (configured, tuned) figures on each fold's held-out impacts (:func:`decide`).
+    curve_hosm : tuple of float or None
+        Held-out HOSM mean |nu| at each N of the grid (alpha scale and l chosen in each fold).
+    """
+
+    folds: tuple[Fold, ...]
+    hosm: Figures
+    simple: Figures
+    per_fold_hosm: list[tuple[Figures, Figures]]
+    per_fold_simple: list[tuple[Figures, Figures]]
+    curve_hosm: tuple[float | None, ...]
+
+
+def _prepared_trials(trials: Sequence[Trial], settings: AnalysisSettings, rejected: list[str],
+                     folds: int) -> tuple[list[Trial], list[_Prepared]]:
+    """The trials with a transient impact and each one prepared for scoring
+    (:func:`~.tune_scoring.prepare`); a trial that cannot be prepared is appended to
+    ``rejected`` as analyze rejects it. ``ReportError`` with fewer than ``folds`` left."""
     kept = []
     for trial in trials:
         try:
@@ -269,19 +213,19 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
     if len(kept) < folds:
         raise ReportError(f"tune needs at least {folds} trials with a transient impact "
                           f"(one per fold), got {len(kept)}")
-    trials = [t for t, _ in kept]
-    prepared = [p for _, p in kept]
-    read_seconds = time.perf_counter() - started
-    started = time.perf_counter()
-    n = len(prepared)
-    everyone = list(range(n))
-    candidates = _hosm_candidates(configured, grid)
-    table = {c: [_score(p, "hosm", params, settings) for p in prepared]
-             for c, params in enumerate(candidates)}
-    runs = [len(candidates) * n]
-    configured_hosm_scores = [_score(p, "hosm", configured, settings) for p in prepared]
-    configured_simple_scores = [_score(p, "simple", configured, settings) for p in prepared]
-    runs[0] += 2 * n
+    return [t for t, _ in kept], [p for _, p in kept]
+
+
+def _cross_validate(trials: Sequence[Trial], prepared: Sequence[_Prepared],
+                    candidates: Sequence[ObserverParams], table: dict[int, list[_Score]],
+                    configured: ObserverParams, configured_scores: dict[str, list[_Score]],
+                    settings: AnalysisSettings, grid: TuneGrid, folds: int, seed: int,
+                    chatter_limit: float, runs: list[int]) -> _HeldOut:
+    """The k-fold cross-validation by trial (module notes): per fold the gains are chosen on
+    the other folds (:func:`~.tune_search.choose_hosm`, :func:`~.tune_search.choose_cutoff`)
+    and scored on this one, next to the ``configured`` gains' scores (``configured_scores``
+    per observer, every trial). Observer runs are added to ``runs[0]``."""
+    everyone = list(range(len(prepared)))
     assignment = fold_of_trials(trials, folds, seed)
     fold_results = []
     held_hosm: list[_Score] = []
@@ -295,8 +239,8 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
     for k in range(folds):
         test = [i for i in everyone if assignment[i] == k]
         train = [i for i in everyone if assignment[i] != k]
-        best, _, _ = _choose_hosm(candidates, table, train, prepared, chatter_limit)
-        cutoff = _choose_cutoff(prepared, train, configured, grid, settings, chatter_limit, runs)
+        best, _, _ = choose_hosm(candidates, table, train, prepared, chatter_limit)
+        cutoff = choose_cutoff(prepared, train, configured, grid, settings, chatter_limit, runs)
         simple_params = dataclasses.replace(configured, lowpass_cutoff=cutoff)
         simple_scores = [_score(prepared[i], "simple", simple_params, settings) for i in test]
         runs[0] += len(test)
@@ -308,9 +252,9 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
             hosm=dataclasses.replace(candidates[best], lowpass_cutoff=cutoff), cutoff=cutoff,
             hosm_figures=_figures(hosm_scores, required, gain),
             simple_figures=_figures(simple_scores)))
-        per_fold_hosm.append((_figures([configured_hosm_scores[i] for i in test]),
+        per_fold_hosm.append((_figures([configured_scores["hosm"][i] for i in test]),
                               fold_results[-1].hosm_figures))
-        per_fold_simple.append((_figures([configured_simple_scores[i] for i in test]),
+        per_fold_simple.append((_figures([configured_scores["simple"][i] for i in test]),
                                 fold_results[-1].simple_figures))
         held_hosm += hosm_scores
         held_simple += simple_scores
@@ -320,11 +264,51 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
             block = range(g * per_gain, (g + 1) * per_gain)
             inner = min(block, key=lambda c: _figures([table[c][m] for m in train]).objective)
             curve[g] += [table[inner][i] for i in test]
-    required_all = np.concatenate(held_required)
-    violations = int(np.count_nonzero(required_all > np.array(held_gains)))
-    held_out_hosm = dataclasses.replace(_figures(held_hosm), levant_violations=violations)
-    best, bound, n_max = _choose_hosm(candidates, table, everyone, prepared, chatter_limit)
-    cutoff = _choose_cutoff(prepared, everyone, configured, grid, settings, chatter_limit, runs)
+    violations = int(np.count_nonzero(np.concatenate(held_required) > np.array(held_gains)))
+    return _HeldOut(
+        folds=tuple(fold_results),
+        hosm=dataclasses.replace(_figures(held_hosm), levant_violations=violations),
+        simple=_figures(held_simple), per_fold_hosm=per_fold_hosm,
+        per_fold_simple=per_fold_simple,
+        curve_hosm=tuple(_figures(curve[g]).mean_abs_nu for g in range(len(grid.hosm_gains))))
+
+
+def _recommended(configured: ObserverParams, tuned: ObserverParams, hosm: Decision,
+                 simple: Decision) -> ObserverParams:
+    """The configured gains with the recommended parts of ``tuned`` in place: its HOSM gains
+    when the ``hosm`` decision recommends them, its cut-off when the ``simple`` one does."""
+    recommended = configured
+    if hosm.recommend:
+        recommended = dataclasses.replace(tuned, lowpass_cutoff=configured.lowpass_cutoff)
+    if simple.recommend:
+        recommended = dataclasses.replace(recommended, lowpass_cutoff=tuned.lowpass_cutoff)
+    return recommended
+
+
+def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = ObserverParams(),
+                settings: AnalysisSettings = AnalysisSettings(), folds: int = FOLDS,
+                seed: int = 0, grid: TuneGrid = TuneGrid(),
+                chatter_limit: float = CHATTER_LIMIT,
+                rejected: Sequence[str] = ()) -> TuneResult:
+    """Search the gains on ``trials`` with a k-fold split by trial (module notes)."""
+    started = time.perf_counter()
+    rejected = list(rejected)
+    trials, prepared = _prepared_trials(trials, settings, rejected, folds)
+    read_seconds = time.perf_counter() - started
+    started = time.perf_counter()
+    n = len(prepared)
+    everyone = list(range(n))
+    candidates = hosm_candidates(configured, grid)
+    table = {c: [_score(p, "hosm", params, settings) for p in prepared]
+             for c, params in enumerate(candidates)}
+    runs = [len(candidates) * n]
+    configured_scores = {name: [_score(p, name, configured, settings) for p in prepared]
+                         for name in ("hosm", "simple")}
+    runs[0] += 2 * n
+    held = _cross_validate(trials, prepared, candidates, table, configured, configured_scores,
+                           settings, grid, folds, seed, chatter_limit, runs)
+    best, bound, n_max = choose_hosm(candidates, table, everyone, prepared, chatter_limit)
+    cutoff = choose_cutoff(prepared, everyone, configured, grid, settings, chatter_limit, runs)
     tuned = dataclasses.replace(candidates[best], lowpass_cutoff=cutoff)
     required_every = np.concatenate([p.required_gains for p in prepared])
     curve_cutoffs = []
@@ -335,28 +319,22 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
         runs[0] += n
     simple_final = [_score(p, "simple", tuned, settings) for p in prepared]
     runs[0] += n
-    configured_hosm = _figures(configured_hosm_scores, required_every, configured.hosm_gain)
-    configured_simple = _figures(configured_simple_scores)
-    held_out_simple = _figures(held_simple)
-    hosm_decision = decide(configured_hosm, held_out_hosm, per_fold_hosm, levant=True)
-    simple_decision = decide(configured_simple, held_out_simple, per_fold_simple)
-    recommended = configured
-    if hosm_decision.recommend:
-        recommended = dataclasses.replace(tuned, lowpass_cutoff=configured.lowpass_cutoff)
-    if simple_decision.recommend:
-        recommended = dataclasses.replace(recommended, lowpass_cutoff=tuned.lowpass_cutoff)
+    configured_hosm = _figures(configured_scores["hosm"], required_every, configured.hosm_gain)
+    configured_simple = _figures(configured_scores["simple"])
+    hosm_decision = decide(configured_hosm, held.hosm, held.per_fold_hosm, levant=True)
+    simple_decision = decide(configured_simple, held.simple, held.per_fold_simple)
     return TuneResult(
         trials=tuple(t.meta.trial_id for t in trials), rejected=tuple(rejected),
-        folds=tuple(fold_results), held_out_hosm=held_out_hosm,
-        held_out_simple=held_out_simple, configured=configured,
-        configured_hosm=configured_hosm, configured_simple=configured_simple, tuned=tuned,
+        folds=held.folds, held_out_hosm=held.hosm, held_out_simple=held.simple,
+        configured=configured, configured_hosm=configured_hosm,
+        configured_simple=configured_simple, tuned=tuned,
         tuned_hosm=_figures(table[best], required_every, tuned.hosm_gain),
         tuned_simple=_figures(simple_final), hosm_decision=hosm_decision,
-        simple_decision=simple_decision, recommended=recommended, levant_bound=bound,
-        chatter_max_gain=n_max, chatter_limit=chatter_limit,
+        simple_decision=simple_decision,
+        recommended=_recommended(configured, tuned, hosm_decision, simple_decision),
+        levant_bound=bound, chatter_max_gain=n_max, chatter_limit=chatter_limit,
         beyond_reach=int(np.count_nonzero(required_every > (n_max or 0.0))),
-        curve_gains=tuple(float(g) for g in grid.hosm_gains),
-        curve_hosm=tuple(_figures(curve[g]).mean_abs_nu for g in range(len(grid.hosm_gains))),
+        curve_gains=tuple(float(g) for g in grid.hosm_gains), curve_hosm=held.curve_hosm,
         curve_cutoffs=tuple(float(c) for c in grid.cutoffs), curve_simple=tuple(curve_cutoffs),
         runs=runs[0], campaign_evaluations=round(runs[0] / n),
         seconds=time.perf_counter() - started, read_seconds=read_seconds,

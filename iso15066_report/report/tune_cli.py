@@ -12,7 +12,8 @@ from ..arguments import bounded_int, positive_float
 from ..errors import ReportError
 from ..observers.estimators import ObserverParams
 from ..analysis.tune_scoring import Figures
-from ..analysis.tune import TuneGrid, TuneResult, observer_toml, tune_campaign
+from ..analysis.tune import TuneResult, observer_toml, tune_campaign
+from ..analysis.tune_search import TuneGrid
 from ..analysis.tune_decision import (BETTER, LEVANT_WORSE, NOT_BETTER, NU_WORSE, WITHIN_SPREAD,
                                       Decision)
 
