@@ -15,7 +15,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from . import (completeness, contact_speed, duplicate_evidence, force_filter, model_ratio,
-               plausibility, recording_coverage)
+               plausibility_verdicts, recording_coverage)
 from . import observer_evaluation as oe
 from .. import __version__
 from ..actuator.model import ActuatorParams, ControllerParams
@@ -230,7 +230,7 @@ def assemble(
     assessed = [_assess_region(task, context) for task in tasks]  # independent regions
     observers = oe.observer_comparison(trials, None, observer)
     trial_blockers = (*oe.model_mismatch_blockers(trials),
-                      *plausibility.implausible_blockers(trials),
+                      *plausibility_verdicts.implausible_blockers(trials),
                       *recording_coverage.recording_blockers(trials),
                       *recording_coverage.not_assessed_blockers(trials),
                       *duplicate_evidence.duplicate_blockers(

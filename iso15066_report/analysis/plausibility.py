@@ -4,9 +4,9 @@ A trial file can pass every format check and still be wrong: a clipped force, a 
 read as N, a tare offset, a force file paired with another trial's control file, a commanded
 speed that is not the speed the encoder saw, a device too slow for the impact. Each finding is
 a :class:`~iso15066_report.record.PlausibilityFlag` on the trial, with the figure that shows
-it; :func:`apply_flags` turns every check of a flagged trial that would PASS into NOT ASSESSED
-(a FAIL stays a FAIL: the conservative side), so the trial leaves the force-speed fit and the
-campaign cannot PASS (blocker ``implausible_measurement``).
+it; :func:`~.plausibility_verdicts.apply_flags` turns every check of a flagged trial that would
+PASS into NOT ASSESSED (a FAIL stays a FAIL: the conservative side), so the trial leaves the
+force-speed fit and the campaign cannot PASS (blocker ``implausible_measurement``).
 
 Independent estimate: the rigid model of Eq. 16 (the disturbance the observers estimate,
 without the simple DOB's low-pass) gives the contact torque from the encoder and the motor
@@ -18,17 +18,13 @@ Tolerances (module constants, printed in each flag's message):
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from typing import Sequence
 
 import numpy as np
 
 from . import metrics
-from ..record import (NOT_ASSESSED, PASS, Blocker, Check, ImpactResult, PlausibilityFlag,
-                       TrialResult)
-from .limit_checks import combine_checks
-from .recording_coverage import RECORDING_KINDS
+from ..record import PlausibilityFlag
 from ..logs.align import _smooth, model_contact_torque
 from ..logs.trial import Trial
 
@@ -94,13 +90,6 @@ __doc__ += f"""
 - pressure map: its force below {MIN_MAP_FORCE_FRACTION:.0%} of the trial's peak force (then only
   the pressure checks are NOT ASSESSED).
 """
-
-#: Flag kinds that leave the quasi-static checks alone would be listed here; every kind makes
-#: the trial's passing checks NOT ASSESSED, except :data:`QUASI_STATIC_ONLY`.
-QUASI_STATIC_ONLY = frozenset({"force_record_short"})
-#: Flag kinds that make only the pressure checks NOT ASSESSED (the force is not in doubt).
-PRESSURE_ONLY = frozenset({"pressure_map_mismatch"})
-
 
 def pressure_map_flag(map_force: float | None, peak_force: float) -> PlausibilityFlag | None:
     """The pressure map carries much less force than the trial's peak force [N] (see
@@ -351,73 +340,3 @@ def trial_flags(trial: Trial, device_impacts: Sequence[metrics.Impact],
         if first is not None:
             flags.append(speed_flag(trial, first.onset_time))
     return tuple(f for f in flags if f is not None)
-
-
-def _unassess(check: Check, why: str) -> Check:
-    if check.verdict != PASS:
-        return check
-    note = f"implausible measurement: {why}"
-    return dataclasses.replace(check, verdict=NOT_ASSESSED, note=note)
-
-
-def _checks(transient: Check, quasi: Check, pressures: Sequence[Check],
-            flags: Sequence[PlausibilityFlag]) -> tuple[Check, Check, tuple[Check, ...]]:
-    pressure_only = "; ".join(f.message for f in flags if f.kind in PRESSURE_ONLY)
-    if pressure_only:
-        pressures = tuple(_unassess(p, pressure_only) for p in pressures)
-        flags = [f for f in flags if f.kind not in PRESSURE_ONLY]
-        if not flags:
-            return transient, quasi, pressures
-    every = [f.message for f in flags if f.kind not in QUASI_STATIC_ONLY]
-    all_kinds = "; ".join(f.message for f in flags)
-    if every:
-        why = "; ".join(every)
-        return (_unassess(transient, why), _unassess(quasi, all_kinds),
-                tuple(_unassess(p, all_kinds) for p in pressures))
-    quasi_pressures = tuple(_unassess(p, all_kinds) if "quasi-static" in p.name else p
-                            for p in pressures)
-    return transient, _unassess(quasi, all_kinds), quasi_pressures
-
-
-def apply_flags(result: TrialResult, flags: Sequence[PlausibilityFlag]) -> TrialResult:
-    """``result`` with its flags: every check that would PASS becomes NOT ASSESSED (only the
-    quasi-static ones for :data:`QUASI_STATIC_ONLY` kinds), verdicts recombined; FAIL stays."""
-    if not flags:
-        return result
-    impacts: list[ImpactResult] = []
-    for imp in result.impacts:
-        transient, quasi, pressures = _checks(imp.transient, imp.quasi_static, imp.pressures,
-                                              flags)
-        verdict = combine_checks([c.verdict for c in (transient, quasi, *pressures)])
-        impacts.append(dataclasses.replace(imp, transient=transient, quasi_static=quasi,
-                                           pressures=pressures, verdict=verdict))
-    transient, quasi, pressures = _checks(result.transient, result.quasi_static,
-                                          result.pressures, flags)
-    verdict = (combine_checks([i.verdict for i in impacts]) if impacts
-               else result.verdict)
-    pressure_verdict = result.pressure_verdict
-    if any(f.kind in PRESSURE_ONLY for f in flags):  # the trial's pressure checks, unmade
-        pressure_verdict = combine_checks([c.verdict for c in pressures])
-        verdict = combine_checks([verdict, pressure_verdict])
-    return dataclasses.replace(
-        result, transient=transient, quasi_static=quasi, pressures=pressures, verdict=verdict,
-        pressure_verdict=pressure_verdict,
-        impacts=tuple(impacts), flags=tuple(flags),
-        warnings=result.warnings + tuple(f.message for f in flags))
-
-
-def implausible_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...]:
-    """One ``implausible_measurement`` blocker per flagged trial, naming the file and every
-    flag: the campaign is INCOMPLETE (never PASS) until the measurement is explained; a
-    ``[trials]`` row contradicting the file's record is its own ``record_conflict`` blocker."""
-    out = []
-    for t in trials:
-        conflicts = [f.message for f in t.flags if f.kind == RECORD_CONFLICT]
-        others = [f.message for f in t.flags
-                  if f.kind != RECORD_CONFLICT and f.kind not in RECORDING_KINDS]
-        out += [Blocker(RECORD_CONFLICT, f"{t.source_file}: {m}") for m in conflicts]
-        if others:
-            out.append(Blocker("implausible_measurement",
-                               f"implausible measurement in {t.source_file}: "
-                               + "; ".join(others)))
-    return tuple(out)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import contact_speed, force_filter, plausibility, recording_coverage
+from . import contact_speed, force_filter, plausibility, plausibility_verdicts, recording_coverage
 from . import metrics
 from . import observer_evaluation as oe
 from ..actuator.model import ActuatorParams, ControllerParams
@@ -357,7 +357,7 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
                            else None),
     )
     result = dataclasses.replace(result, model_force_ratio=_model_ratio(trial, impacts))
-    result = plausibility.apply_flags(
+    result = plausibility_verdicts.apply_flags(
         dataclasses.replace(result, alignment_correlation=trial.alignment_correlation),
         plausibility.trial_flags(trial, device_impacts, control,
                                   recorded_force=raw_force, recorded_impacts=recorded_impacts)
