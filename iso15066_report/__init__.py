@@ -20,7 +20,8 @@ The layers, lowest first (each folder's docstring says what it may import; a tes
 - :mod:`.fleet`: many campaigns on Dask, with a fleet summary;
 - :mod:`.cli`: the ``iso15066-report`` command line.
 
-:mod:`.errors` and :mod:`.exit_codes` are shared by every layer.
+:mod:`.errors`, :mod:`.exit_codes` and :mod:`.defaults` (every analysis default, once) are
+shared by every layer.
 """
 
 from __future__ import annotations

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from iso15066_report import defaults
 from iso15066_report.analysis import metrics, observer_metrics, regression
 from iso15066_report.actuator.model import ActuatorParams, ControllerParams
 from iso15066_report.record import Analysis, AnalysisSettings, CampaignInfo, RejectedInput
@@ -125,7 +126,7 @@ def test_measured_torque_is_force_times_lever_arm_and_metrics_match_the_observer
                 trial.t, measured, estimate, control[k],
                 previous_end=control[k - 1].end if k else None, next_onset=next_onset,
                 smoothing_samples=basis.smoothing_samples,
-                transient_duration=metrics.QUASI_STATIC_DELAY)
+                transient_duration=defaults.QUASI_STATIC_DELAY)
             assert got.nu == pytest.approx(direct.nu, abs=1e-9)
             assert got.half_width == pytest.approx(direct.half_width, abs=1e-9)
 

@@ -19,7 +19,7 @@ LAYERS = ["standard", "actuator", "observers", "record", "logs", "docs", "twin",
           "fleet", "cli"]
 ALLOWED = {layer: set(LAYERS[:i]) for i, layer in enumerate(LAYERS)}
 #: Top-level modules every layer may import; they import nothing of the package.
-COMMON = {"errors", "exit_codes", "arguments", "input_files", ""}
+COMMON = {"errors", "exit_codes", "arguments", "input_files", "defaults", ""}
 
 
 def _module_name(path: Path) -> str:

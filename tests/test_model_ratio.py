@@ -15,7 +15,7 @@ import pytest
 
 from campaign_fuzz import BASE_TRIALS, _map_force, copy_trial, sample_config  # noqa: E402
 
-from iso15066_report.analysis.model_ratio import DEFAULT_TOLERANCE  # noqa: E402
+from iso15066_report.defaults import FORCE_MODEL_TOLERANCE  # noqa: E402
 from iso15066_report.analysis.pipeline import analyze  # noqa: E402
 from iso15066_report.analysis.plausibility import MAX_MODEL_FACTOR  # noqa: E402
 
@@ -61,7 +61,7 @@ def test_a_force_read_low_is_caught_by_the_campaign_mean(tmp_path, factor):
                and not t.flags for t in analysis.trials)
     ratio = analysis.force_model_ratio
     assert ratio.mean == pytest.approx(factor, abs=0.01)
-    assert abs(ratio.mean - 1.0) > DEFAULT_TOLERANCE and not ratio.within
+    assert abs(ratio.mean - 1.0) > FORCE_MODEL_TOLERANCE and not ratio.within
     assert _off(analysis) and analysis.overall.verdict != "PASS"
     message = next(b.message for b in analysis.overall.blockers
                    if b.kind == "force_model_ratio_off")

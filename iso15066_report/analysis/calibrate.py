@@ -45,6 +45,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..defaults import FOLDS
 from ..logs.trial import Trial
 from ..observers.estimators import ObserverParams
 from ..twin.calibrated import TwinCalibration
@@ -134,7 +135,7 @@ def _slope(speeds: Sequence[float], peaks: Sequence[float]) -> float | None:
     return float(np.polyfit(np.asarray(speeds, float), np.asarray(peaks, float), 1)[0])
 
 
-def calibrate_trials(trials: Sequence[Trial], observer: ObserverParams, *, folds: int = 5,
+def calibrate_trials(trials: Sequence[Trial], observer: ObserverParams, *, folds: int = FOLDS,
                      fit_reaction: bool = False, fit_offsets: bool = False, seed: int = 0,
                      source: str = "", start: RigParameters | None = None) -> CalibrationResult:
     """Fit the rig to ``trials`` (module notes); ``observer``: the gains that ran online;

@@ -51,7 +51,7 @@ from .recording_coverage import cap_at_unassessed_trials
 from .regression import choose_model, fit_both
 from .speed_basis import (cap_at_failing_trials, cap_at_missing_trials, mark_unsupported,
                           refuting_failure_speed)
-from .tolerance import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
+from ..defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 
 # The public names of the split-off modules, importable from here as before.
 from .limit_checks import (

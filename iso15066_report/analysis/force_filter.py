@@ -65,9 +65,6 @@ from ..errors import CampaignConfigError
 NONE, BUTTERWORTH = "none", "butterworth"
 #: Orders a chosen Butterworth may have (higher ones ring and add nothing for a contact).
 MIN_ORDER, MAX_ORDER = 1, 8
-#: The order when ``force_filter = "butterworth"`` names none: 2 poles forward and backward,
-#: the SAE J211/1 / ISO 6487 CFC filter structure.
-DEFAULT_ORDER = 2
 #: [-] largest fraction a chosen filter may lower an impact's peak by without a finding.
 MAX_PEAK_REDUCTION = 0.02
 #: [-] f_c w at or above which a half-sine keeps its peak within 0.7 % (orders 1 to 8).

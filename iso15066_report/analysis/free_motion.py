@@ -10,6 +10,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..defaults import NOISE_FACTOR
 from .metrics import Impact
 from .observer_metrics import moving_average
 
@@ -30,7 +31,7 @@ MODEL_MISMATCH = ("the actuator or friction parameters (gear ratio, reflected in
 
 
 def free_motion_mask(t: np.ndarray, force: np.ndarray, impacts: Sequence[Impact], noise: float,
-                     *, noise_factor: float = 3.0, margin: float = FREE_MOTION_MARGIN,
+                     *, noise_factor: float = NOISE_FACTOR, margin: float = FREE_MOTION_MARGIN,
                      start: float = FREE_MOTION_START) -> np.ndarray:
     """Samples in free motion: device force [N] at most ``noise_factor x noise``, from ``start``
     after the log's start to ``margin`` before the first impact's onset.

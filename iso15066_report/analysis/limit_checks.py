@@ -16,6 +16,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Callable, Sequence
 
+from ..defaults import HEAD_TRANSIENT_LIMIT
 from ..record import DeviceInfo, FAIL, NOT_ASSESSED, PASS, Check, Verdict
 from ..standard.iso import BodyArea, BodyRegion
 
@@ -209,8 +210,8 @@ def worst_check(checks: Sequence[Check], name: str, limit: float | None, unit: s
 HEAD_LIMITS = ("quasi-static", "transient")
 
 
-def judged_area(region: BodyRegion, area: BodyArea, head_transient_limit: str = "quasi-static"
-                ) -> tuple[BodyArea, str]:
+def judged_area(region: BodyRegion, area: BodyArea,
+                head_transient_limit: str = HEAD_TRANSIENT_LIMIT) -> tuple[BodyArea, str]:
     """The location whose limits a trial's checks use, and a note when they differ from Table A.2.
 
     For the regions where ISO/TS 15066 does not permit transient contact (skull and forehead,
@@ -241,7 +242,7 @@ def judged_area(region: BodyRegion, area: BodyArea, head_transient_limit: str = 
                     "contact with this region ([analysis] head_transient_limit)")
 
 
-def speed_force_limit(region: BodyRegion, head_transient_limit: str = "quasi-static"
+def speed_force_limit(region: BodyRegion, head_transient_limit: str = HEAD_TRANSIENT_LIMIT
                       ) -> tuple[float, str]:
     """[N] the force limit a region's permissible speed is derived against, and its basis.
 

@@ -39,20 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Impact threshold as a fraction of the trial's peak force.
-THRESHOLD_FRACTION = 0.05
-#: The threshold is at least this many device-noise standard deviations.
-NOISE_FACTOR = 3.0
-#: [s] spans above the threshold closer than this are one impact (bounce).
-MERGE_GAP = 0.1
-#: [s] spans shorter than this are noise spikes, not impacts.
-MIN_IMPACT_DURATION = 0.01
-#: [s] force this long after onset is quasi-static (ISO/TS 15066).
-QUASI_STATIC_DELAY = 0.5
-#: [s] the estimate's baseline is its median over this long before onset.
-BASELINE_WINDOW = 0.2
-#: [s] the impact window extends this far past the impact's end (estimate lag, decay).
-TAIL_WINDOW = 0.3
+from ..defaults import (BASELINE_WINDOW, MERGE_GAP, MIN_IMPACT_DURATION, NOISE_FACTOR,
+                        QUASI_STATIC_DELAY, THRESHOLD_FRACTION)
 
 GAMMA_CONVENTION = (
     "gamma = (A_hat_HOSM / t_peak_HOSM) / (A_hat_simple / t_peak_simple) - 1, positive when "

@@ -8,8 +8,9 @@ One trial outside 1/1.5 to 1.5 is flagged there (a wrong unit). A force read a f
 cent low passes that test on every trial and lifts every speed: force x 0.8 lifted the sample
 to 811 rpm, x 0.9 to 719 rpm, a torque read over a 38 % too long lever arm (x 0.72) to 897 rpm.
 Over a campaign the scatter of k averages out and its mean shows the bias:
-:func:`campaign_ratio`; a mean further than :data:`DEFAULT_TOLERANCE` from 1
-(``[analysis] force_model_tolerance``) is the blocker ``force_model_ratio_off``.
+:func:`campaign_ratio`; a mean further than
+:data:`~iso15066_report.defaults.FORCE_MODEL_TOLERANCE` from 1 (``[analysis]
+force_model_tolerance``) is the blocker ``force_model_ratio_off``.
 
 Why 8 %. On a rig that measures right, k differs from 1 by what the model leaves out (friction
 and efficiency errors, compliance). The seed paper's twin, the Eq. 16 model with the rig's
@@ -28,14 +29,13 @@ from typing import Sequence
 
 import numpy as np
 
+from ..defaults import FORCE_MODEL_TOLERANCE
 from ..record import Blocker, ForceModelRatio, TrialResult
 
-#: [-] default of ``[analysis] force_model_tolerance`` (module docstring).
-DEFAULT_TOLERANCE = 0.08
 FORCE_MODEL_RATIO_OFF = "force_model_ratio_off"
 
 
-def campaign_ratio(trials: Sequence[TrialResult], tolerance: float = DEFAULT_TOLERANCE
+def campaign_ratio(trials: Sequence[TrialResult], tolerance: float = FORCE_MODEL_TOLERANCE
                    ) -> ForceModelRatio | None:
     """The mean, scatter and range of the trials' measured-to-model force ratios, and whether
     the mean lies within ``tolerance`` of 1; None when no trial has one.

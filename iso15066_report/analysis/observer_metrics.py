@@ -35,10 +35,8 @@ from typing import Literal, Protocol, Sequence
 
 import numpy as np
 
-from .metrics import (
-    BASELINE_WINDOW, QUASI_STATIC_DELAY, TAIL_WINDOW, Impact, baseline, gamma, half_width,
-    integral_error, relative_peak_error,
-)
+from ..defaults import BASELINE_WINDOW, QUASI_STATIC_DELAY, TAIL_WINDOW
+from .metrics import Impact, baseline, gamma, half_width, integral_error, relative_peak_error
 
 
 #: [-] moving-average window as a fraction of the measured torque's half-width.
@@ -222,7 +220,7 @@ def estimate_metrics(
     previous_end, next_onset : int, optional
         Indices of neighbouring impacts; the window and the half-width search stay between them.
     baseline_window, tail : float
-        [s] see :data:`~iso15066_report.analysis.metrics.BASELINE_WINDOW`, ``TAIL_WINDOW``.
+        [s] see :data:`~iso15066_report.defaults.BASELINE_WINDOW`, ``TAIL_WINDOW``.
     baseline_value : float, optional
         [N m] use this baseline instead of the median before onset (for a re-impact whose
         pre-onset window still holds the previous impact's decaying estimate).

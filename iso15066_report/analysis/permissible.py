@@ -20,7 +20,7 @@ from ..standard.speed_axis import speed_text
 from ..record import (NOT_DETERMINED_BASIS, TOLERANCE_BOUND, ForceSpeedFit, SpeedBasis,
                       SpeedBound, TrialResult)
 from .tested_cap import cap_words, rejected_words, cap_at_tested_speed
-from .tolerance import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
+from ..defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 
 
 def _general_line_fails(fits: Sequence[ForceSpeedFit]) -> bool:

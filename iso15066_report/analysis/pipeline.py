@@ -15,8 +15,8 @@ import os
 from pathlib import Path
 from typing import Callable
 
-from . import force_filter, model_ratio
-from . import metrics
+from . import force_filter
+from .. import defaults
 from ..errors import CampaignConfigError
 from ..logs import CAMPAIGN_FILE, CampaignConfig, load_campaign_config
 from ..logs.discover import discover_trial_files, listed_trial, missing_trials, skipped_files
@@ -33,7 +33,6 @@ from ..standard.limits import LimitsFileError
 from ..standard.limits_compare import laxer_values, load_lab_limits
 from .aggregate import _table_order, assemble
 from .photos import checked_photos
-from .tolerance import DEFAULT_COVERAGE
 from .trial_analysis import TrialOutcome
 from .trial_files import _relative, reject_duplicates
 from .trial_pool import Companions, process_files, sha256
@@ -69,7 +68,7 @@ def _settings(config: CampaignConfig, alpha: float | None,
     the tolerance bound's confidence defaults to 1 - alpha."""
     section = getattr(config, "analysis", None)
     table = limits if limits is not None else LIMITS
-    alpha = float(alpha if alpha is not None else getattr(section, "alpha", 0.1))
+    alpha = float(alpha if alpha is not None else getattr(section, "alpha", defaults.ALPHA))
     if coverage is None:
         coverage = getattr(section, "coverage", None)
     if confidence is None:
@@ -77,34 +76,36 @@ def _settings(config: CampaignConfig, alpha: float | None,
     return AnalysisSettings(
         alpha=alpha,
         threshold_fraction=float(getattr(section, "force_threshold_fraction",
-                                         metrics.THRESHOLD_FRACTION)),
-        noise_factor=float(getattr(section, "noise_multiple", metrics.NOISE_FACTOR)),
-        decision_rule=str(getattr(section, "decision_rule", "guarded acceptance")),
-        energy_model_correction=bool(getattr(section, "energy_model_correction", False)),
-        head_transient_limit=str(getattr(section, "head_transient_limit", "quasi-static")),
+                                         defaults.THRESHOLD_FRACTION)),
+        noise_factor=float(getattr(section, "noise_multiple", defaults.NOISE_FACTOR)),
+        decision_rule=str(getattr(section, "decision_rule", defaults.DECISION_RULE)),
+        energy_model_correction=bool(getattr(section, "energy_model_correction",
+                                             defaults.ENERGY_MODEL_CORRECTION)),
+        head_transient_limit=str(getattr(section, "head_transient_limit",
+                                         defaults.HEAD_TRANSIENT_LIMIT)),
         limits_edition=table.edition,
         limits_file=Path(table.file).name,
         limits_sha256=table.sha256,
         limits_laxer=laxer_values(table) if limits is not None else (),
         force_model_tolerance=float(getattr(section, "force_model_tolerance",
-                                            model_ratio.DEFAULT_TOLERANCE)),
-        coverage=float(coverage if coverage is not None else DEFAULT_COVERAGE),
+                                            defaults.FORCE_MODEL_TOLERANCE)),
+        coverage=float(coverage if coverage is not None else defaults.DEFAULT_COVERAGE),
         confidence=float(confidence if confidence is not None else 1.0 - alpha),
-        validation_rule=str(getattr(section, "validation_rule", "each repetition")),
+        validation_rule=str(getattr(section, "validation_rule", defaults.VALIDATION_RULE)),
         **_force_filter_settings(section),
     )
 
 
 def _force_filter_settings(section: object) -> dict[str, object]:
     """The force filter fields of :class:`AnalysisSettings` from ``[analysis]`` (the order
-    defaults to :data:`force_filter.DEFAULT_ORDER` for a Butterworth)."""
-    kind = str(getattr(section, "force_filter", force_filter.NONE))
+    defaults to :data:`~iso15066_report.defaults.FORCE_FILTER_ORDER` for a Butterworth)."""
+    kind = str(getattr(section, "force_filter", defaults.FORCE_FILTER))
     given = "force_filter" in getattr(section, "model_fields_set", ())
     butterworth = kind == force_filter.BUTTERWORTH
     order = getattr(section, "force_filter_order", None)
     return {
         "force_filter": kind,
-        "force_filter_order": (int(order) if order is not None else force_filter.DEFAULT_ORDER)
+        "force_filter_order": (int(order) if order is not None else defaults.FORCE_FILTER_ORDER)
         if butterworth else None,
         "force_filter_cutoff": (float(getattr(section, "force_filter_cutoff_hz"))
                                 if butterworth else None),

@@ -45,6 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 from ..standard import speed_axis
 from ..standard.speed_axis import speed_text
 from ..record import Analysis, NextTests, PlannedPoint, RegionPlan, RegionResult
@@ -81,8 +82,8 @@ STARTING_DESIGN = (0.7, 1.0, 1.3)
 BASIS: BasisName = "tolerance"
 
 
-def basis_words(alpha: float, basis: BasisName = BASIS, coverage: float = 0.95,
-                confidence: float = 0.90) -> str:
+def basis_words(alpha: float, basis: BasisName = BASIS, coverage: float = DEFAULT_COVERAGE,
+                confidence: float = DEFAULT_CONFIDENCE) -> str:
     """The bound the permissible speed stands on, in words (level and sidedness).
 
     >>> basis_words(0.1)
@@ -97,8 +98,8 @@ def basis_words(alpha: float, basis: BasisName = BASIS, coverage: float = 0.95,
             f"{100 * confidence:g} % confidence")
 
 
-def criterion_words(alpha: float, basis: BasisName = BASIS, coverage: float = 0.95,
-                    confidence: float = 0.90) -> str:
+def criterion_words(alpha: float, basis: BasisName = BASIS, coverage: float = DEFAULT_COVERAGE,
+                    confidence: float = DEFAULT_CONFIDENCE) -> str:
     """How the design trials were chosen, in words (printed with the plan)."""
     return (
         f"design trials maximise the speed at which the "

@@ -41,7 +41,7 @@ from typing import Sequence
 
 from ..standard.speed_axis import speed_text
 from ..logs.trial import Trial
-from .tolerance import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
+from ..defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 from ..record import NOT_ASSESSED, Blocker, PlausibilityFlag, SpeedBound, TrialResult
 from .speed_basis import provisional
 from .tested_cap import cap_at_tested_speed, cap_words

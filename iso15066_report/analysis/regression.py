@@ -55,9 +55,8 @@ from ..record import Band, Diagnostic, ForceSpeedFit, ModelName, SpeedBound
 from .fit_diagnostics import lack_of_fit, residual_diagnostics
 from .limit_crossing import band_crossing_speed, point_speed
 from .speed_basis import choose_model
+from ..defaults import ALPHA, DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 from .tolerance import (
-    DEFAULT_CONFIDENCE,
-    DEFAULT_COVERAGE,
     check_levels,
     design_inverse,
     first_crossing,
@@ -152,7 +151,7 @@ def fit_force_speed(
     *,
     model: ModelName,
     limit: float,
-    alpha: float = 0.1,
+    alpha: float = ALPHA,
     coverage: float = DEFAULT_COVERAGE,
     confidence: float = DEFAULT_CONFIDENCE,
     grid_rpm: np.ndarray | None = None,
@@ -323,7 +322,7 @@ def fit_both(
     peak_force: Sequence[float] | np.ndarray,
     *,
     limit: float,
-    alpha: float = 0.1,
+    alpha: float = ALPHA,
     coverage: float = DEFAULT_COVERAGE,
     confidence: float = DEFAULT_CONFIDENCE,
     groups: Sequence[float] | np.ndarray | None = None,

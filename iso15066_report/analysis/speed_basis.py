@@ -18,7 +18,7 @@ from ..standard.speed_axis import speed_text
 from ..record import (FAIL, NOT_DETERMINED_BASIS, PASS, ForceSpeedFit, ModelName, SpeedBound,
                       TrialResult)
 from .tested_cap import axis_speed, cap_words, rejected_words, cap_at_tested_speed
-from .tolerance import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
+from ..defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 
 #: The models in words, as the reasons print them.
 MODEL_WORDS = {"intercept": "with intercept", "origin": "through the origin"}

@@ -35,7 +35,8 @@ from ..standard.speed_axis import speed_text
 from ..record import (CAPPED_AT_TESTED_SPEED, NOT_DETERMINED_BASIS, PASS, SpeedBound,
                       TrialResult)
 from ..record.verdicts import CapReason
-from .tolerance import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE, one_sample_tolerance_bound
+from ..defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
+from .tolerance import one_sample_tolerance_bound
 
 
 def by_tested_speed(trials: Sequence[TrialResult]) -> dict[float, list[TrialResult]]:

@@ -46,11 +46,9 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..standard.speed_axis import speed_text
+from ..defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 from ..record import ModelName, SpeedBound
 
-#: Defaults of campaign.toml ``[analysis]`` ``coverage`` and ``confidence``.
-DEFAULT_COVERAGE = 0.95
-DEFAULT_CONFIDENCE = 0.90
 #: Below this noncentrality the noncentral t quantile is used; above, its h0 -> 0 limit.
 _MAX_NONCENTRALITY = 1e4
 #: Points of the scan for the first crossing of the tolerance bound.

@@ -49,6 +49,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..defaults import FOLDS, NOISE_FACTOR, THRESHOLD_FRACTION
 from ..errors import CampaignConfigError, ReportError
 from ..logs import CAMPAIGN_FILE, CampaignConfig, load_campaign_config, read_trial
 from ..logs.discover import discover_trial_files
@@ -59,9 +60,6 @@ from .tune_decision import Decision, decide
 from .tune_scoring import CHATTER_LIMIT, Figures, _Prepared, _Score, _figures, _score, prepare
 from .tune_search import TuneGrid, choose_cutoff, choose_hosm, hosm_candidates
 
-
-#: Default folds of the cross-validation by trial.
-FOLDS = 5
 
 
 @dataclass(frozen=True)
@@ -359,8 +357,8 @@ def tune_campaign(folder: Path | str, *, folds: int = FOLDS, seed: int = 0,
             rejected.append(str(error).replace(f"{folder}/", ""))
     section = getattr(config, "analysis", None)
     settings = AnalysisSettings(
-        threshold_fraction=float(getattr(section, "force_threshold_fraction", 0.05)),
-        noise_factor=float(getattr(section, "noise_multiple", 3.0)))
+        threshold_fraction=float(getattr(section, "force_threshold_fraction", THRESHOLD_FRACTION)),
+        noise_factor=float(getattr(section, "noise_multiple", NOISE_FACTOR)))
     reading = time.perf_counter() - started
     result = tune_trials(trials, configured=config.observer, settings=settings, folds=folds,
                          seed=seed, grid=grid, chatter_limit=chatter_limit, rejected=rejected)

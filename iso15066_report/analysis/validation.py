@@ -26,6 +26,7 @@ import dataclasses
 import math
 from typing import Sequence
 
+from ..defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE, VALIDATION_RULE
 from ..standard import speed_axis
 from ..record import FAIL, NOT_ASSESSED, PASS, Blocker, RegionResult, TrialResult, ValidationResult
 from .tolerance import one_sample_tolerance_bound, one_sample_tolerance_factor
@@ -54,8 +55,8 @@ def _rpm(value: float) -> str:
 
 
 def validation_result(trials: Sequence[TrialResult], operating_speed_rpm: float, limit: float,
-                      *, rule: str = EACH_REPETITION, coverage: float = 0.95,
-                      confidence: float = 0.90) -> ValidationResult:
+                      *, rule: str = VALIDATION_RULE, coverage: float = DEFAULT_COVERAGE,
+                      confidence: float = DEFAULT_CONFIDENCE) -> ValidationResult:
     """The validation of one contact point from its repetitions at ``operating_speed_rpm``.
 
     ``limit`` [N]: the force the highest peaks' tolerance bound is compared with (the limit the

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..actuator.model import ActuatorParams
+from ..defaults import MAX_CLOCK_OFFSET, MIN_ALIGNMENT_CORRELATION, MIN_ALIGNMENT_OVERLAP
 from ..errors import AlignmentError
 
 SMOOTHING_CUTOFF = 40.0
@@ -140,7 +141,7 @@ class OffsetGrid:
         return ((x >= t[0]) & (x <= t[-1])).astype(np.float64)
 
     def scores(self, t: np.ndarray, template: np.ndarray, ref: np.ndarray,
-               min_overlap: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+               min_overlap: float = MIN_ALIGNMENT_OVERLAP) -> tuple[np.ndarray, np.ndarray]:
         """Offsets [s] and normalised correlations of :func:`correlation_by_offset` from the
         resampled force ``template`` (:meth:`template`) and ``ref`` (:meth:`reference`): the
         sums per offset by running sums and FFT correlations (``scipy.signal.correlate``)."""
@@ -171,7 +172,7 @@ def correlation_by_offset(
     force_t: np.ndarray,
     force: np.ndarray,
     max_offset: float,
-    min_overlap: float = 0.5,
+    min_overlap: float = MIN_ALIGNMENT_OVERLAP,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Normalised cross-correlation of ``force`` against ``reference`` for each candidate offset.
 
@@ -197,8 +198,8 @@ def estimate_clock_offset(
     force_t: np.ndarray,
     force: np.ndarray,
     actuator: ActuatorParams,
-    max_offset: float = 0.5,
-    min_correlation: float = 0.5,
+    max_offset: float = MAX_CLOCK_OFFSET,
+    min_correlation: float = MIN_ALIGNMENT_CORRELATION,
     path: str = "",
 ) -> Alignment:
     """Device-to-control clock offset [s] of one trial (see the module docstring).

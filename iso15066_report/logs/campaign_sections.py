@@ -11,6 +11,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from .. import defaults
 from ..errors import UnknownBodyRegionError
 from ..standard.iso import region_key
 from .mapping import StrictModel
@@ -90,32 +91,34 @@ class AnalysisSettings(StrictModel):
         [Hz] its cut-off frequency (-6 dB, forward and backward).
     """
 
-    force_threshold_fraction: float = _bounded("analysis", "force_threshold_fraction", 0.05)
-    noise_multiple: float = _bounded("analysis", "noise_multiple", 3.0)
-    alpha: float = _bounded("analysis", "alpha", 0.1)
+    force_threshold_fraction: float = _bounded("analysis", "force_threshold_fraction",
+                                                defaults.THRESHOLD_FRACTION)
+    noise_multiple: float = _bounded("analysis", "noise_multiple", defaults.NOISE_FACTOR)
+    alpha: float = _bounded("analysis", "alpha", defaults.ALPHA)
     #: ILAC-G8:2019 decision rule: guarded acceptance (guard band U) or simple acceptance.
-    decision_rule: Literal["guarded acceptance", "simple acceptance"] = "guarded acceptance"
+    decision_rule: Literal["guarded acceptance", "simple acceptance"] = defaults.DECISION_RULE
     #: Which force limit the permissible speed of skull, forehead and face is derived against.
-    head_transient_limit: Literal["quasi-static", "transient"] = "quasi-static"
+    head_transient_limit: Literal["quasi-static", "transient"] = defaults.HEAD_TRANSIENT_LIMIT
     #: A lab's own limits table (path relative to the campaign folder); the package's default.
     limits: str | None = None
     #: Correct measured forces to the body's K: F sqrt(K / k_device) (off by default).
-    energy_model_correction: bool = False
+    energy_model_correction: bool = defaults.ENERGY_MODEL_CORRECTION
     #: p of the upper tolerance bound the permissible speed stands on; None: 0.95.
     coverage: float | None = _bounded("analysis", "coverage", None)
     #: 1 - alpha of that bound; None: 1 - ``alpha``.
     confidence: float | None = _bounded("analysis", "confidence", None)
     #: The measured force's low-pass: "none" (the samples as recorded) or a zero-phase
     #: "butterworth" of force_filter_order (default 2) and force_filter_cutoff_hz (needed).
-    force_filter: Literal["none", "butterworth"] = "none"
+    force_filter: Literal["none", "butterworth"] = defaults.FORCE_FILTER
     force_filter_order: int | None = _bounded("analysis", "force_filter_order", None)
     force_filter_cutoff_hz: float | None = _bounded("analysis", "force_filter_cutoff_hz", None)
     #: What decides a validation (every trial at the operating speed, >= 3 repetitions):
     #: every repetition under the decision rule (default, the measuring labs' practice), or
     #: the one-sided tolerance bound of the repetitions' highest peaks as well.
-    validation_rule: Literal["each repetition", "tolerance bound"] = "each repetition"
+    validation_rule: Literal["each repetition", "tolerance bound"] = defaults.VALIDATION_RULE
     #: How far the mean measured-to-model force ratio (Eq. 16) may lie from 1.
-    force_model_tolerance: float = _bounded("analysis", "force_model_tolerance", 0.08)
+    force_model_tolerance: float = _bounded("analysis", "force_model_tolerance",
+                                             defaults.FORCE_MODEL_TOLERANCE)
 
 
 class DeviceSection(StrictModel):
@@ -250,8 +253,9 @@ class ValidationSettings(StrictModel):
     min_force_rise: float = _bounded("validation", "min_force_rise", 1.0)
     max_abs_force: float = _bounded("validation", "max_abs_force", 20_000.0)
     max_abs_motor_torque: float = _bounded("validation", "max_abs_motor_torque", 100.0)
-    max_clock_offset: float = _bounded("validation", "max_clock_offset", 0.5)
-    min_alignment_correlation: float = _bounded("validation", "min_alignment_correlation", 0.5)
+    max_clock_offset: float = _bounded("validation", "max_clock_offset", defaults.MAX_CLOCK_OFFSET)
+    min_alignment_correlation: float = _bounded("validation", "min_alignment_correlation",
+                                               defaults.MIN_ALIGNMENT_CORRELATION)
 
 
 class TrialEntry(StrictModel):

@@ -41,14 +41,13 @@ from pathlib import Path
 import numpy as np
 
 from ..record import PressureHeatMap, PressureMapResult
+from ..defaults import PRESSURE_SMOOTHING_AREA
 from ..errors import LogFormatError
 from ..input_files import MAX_PRESSURE_MAP, read_regular
 from ..standard.limits import PA_PER_N_PER_CM2
 
 #: File-name ending of a trial's pressure map beside it (``NAME.pressure.csv``).
 PRESSURE_SUFFIX = ".pressure.csv"
-#: [m^2] window of the smoothed peak.
-SMOOTHING_AREA = 1.0e-4
 #: Units a map may be given in, with their factor to Pa.
 UNITS = {"N/cm^2": PA_PER_N_PER_CM2, "N/cm2": PA_PER_N_PER_CM2, "kPa": 1.0e3}
 #: [mm] the cell sizes a map may have: 0.05 mm is a pressure film scanned at 500 dpi, 50 mm
@@ -165,7 +164,7 @@ def read_pressure_map(path: Path | str, name: str | None = None) -> PressureMap:
     return PressureMap(label, hashlib.sha256(raw).hexdigest(), cell_mm * 1e-3, values)
 
 
-def window_cells(cell_size: float, area: float = SMOOTHING_AREA) -> int:
+def window_cells(cell_size: float, area: float = PRESSURE_SMOOTHING_AREA) -> int:
     """Cells per side of the square smoothing window closest to ``area`` [m^2] (at least 1).
 
     >>> window_cells(1e-3), window_cells(5e-3), window_cells(2.54e-3), window_cells(20e-3)
@@ -191,7 +190,7 @@ def smoothed_peak(values: np.ndarray, n: int) -> float:
 
 
 def pressure_map_figures(pressure_map: PressureMap,
-                         smoothing_area: float = SMOOTHING_AREA) -> PressureMapResult:
+                         smoothing_area: float = PRESSURE_SMOOTHING_AREA) -> PressureMapResult:
     """Raw peak, smoothed peak, mean over the contact area, contact area and force of a map."""
     values = pressure_map.values
     cell = pressure_map.cell_size

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..defaults import NOISE_FACTOR, THRESHOLD_FRACTION
 from ..errors import LogFormatError
 from .campaign_sections import ValidationSettings
 from .decoded import DecodedLog
@@ -141,7 +142,8 @@ def _check_range(path: str, name: str, values: np.ndarray, t: np.ndarray, limit:
         )
 
 
-def impact_is_complete(force: np.ndarray, fraction: float = 0.05, noise_multiple: float = 3.0) -> bool:
+def impact_is_complete(force: np.ndarray, fraction: float = THRESHOLD_FRACTION,
+                       noise_multiple: float = NOISE_FACTOR) -> bool:
     """True when the force falls back below the impact threshold after its peak.
 
     The threshold is the impact definition's (the ``[analysis]`` settings the metrics use):

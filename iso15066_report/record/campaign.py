@@ -8,6 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+from .. import defaults
 from ..actuator.model import ActuatorParams, ControllerParams
 from ..observers.estimators import ObserverParams
 from ..standard.limits_compare import LimitDeviation
@@ -106,36 +107,36 @@ class AnalysisSettings(_Serialisable):
         Where the choice comes from: ``"package default"`` or ``"campaign.toml [analysis]"``.
     """
 
-    alpha: float = 0.1
-    threshold_fraction: float = 0.05
-    noise_factor: float = 3.0
-    merge_gap: float = 0.1
-    min_impact_duration: float = 0.01
-    quasi_static_delay: float = 0.5
-    baseline_window: float = 0.2
-    tail_window: float = 0.3
+    alpha: float = defaults.ALPHA
+    threshold_fraction: float = defaults.THRESHOLD_FRACTION
+    noise_factor: float = defaults.NOISE_FACTOR
+    merge_gap: float = defaults.MERGE_GAP
+    min_impact_duration: float = defaults.MIN_IMPACT_DURATION
+    quasi_static_delay: float = defaults.QUASI_STATIC_DELAY
+    baseline_window: float = defaults.BASELINE_WINDOW
+    tail_window: float = defaults.TAIL_WINDOW
     observer_discretisation: str = "explicit Euler at the log's sample period"
-    decision_rule: str = "guarded acceptance"
-    head_transient_limit: str = "quasi-static"
+    decision_rule: str = defaults.DECISION_RULE
+    head_transient_limit: str = defaults.HEAD_TRANSIENT_LIMIT
     limits_edition: str = ""
     limits_file: str = ""
     limits_sha256: str = ""
-    pressure_smoothing_area: float = 1.0e-4
-    energy_model_correction: bool = False
-    coverage: float = 0.95
-    confidence: float = 0.90
-    force_filter: Literal["none", "butterworth"] = "none"
+    pressure_smoothing_area: float = defaults.PRESSURE_SMOOTHING_AREA
+    energy_model_correction: bool = defaults.ENERGY_MODEL_CORRECTION
+    coverage: float = defaults.DEFAULT_COVERAGE
+    confidence: float = defaults.DEFAULT_CONFIDENCE
+    force_filter: Literal["none", "butterworth"] = defaults.FORCE_FILTER
     force_filter_order: int | None = None
     force_filter_cutoff: float | None = None
     force_filter_source: str = "package default"
     #: What decides a validation at the operating speed: "each repetition" passes
     #: the decision rule (the measuring labs' practice), or "tolerance bound" of their peaks.
-    validation_rule: Literal["each repetition", "tolerance bound"] = "each repetition"
+    validation_rule: Literal["each repetition", "tolerance bound"] = defaults.VALIDATION_RULE
     #: The lab table's values laxer than the package's ISO/TS 15066:2016 table,
     #: listed on the title page; empty for the package's own table.
     limits_laxer: tuple[LimitDeviation, ...] = ()
     #: [-] how far the campaign's mean measured-to-model force ratio may lie from 1.
-    force_model_tolerance: float = 0.08
+    force_model_tolerance: float = defaults.FORCE_MODEL_TOLERANCE
 
 
 @dataclass(frozen=True)

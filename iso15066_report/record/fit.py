@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+from ..defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 from .serialisation import _Serialisable
 from .verdicts import ModelName, SpeedBound
 
@@ -169,7 +170,7 @@ class ForceSpeedFit(_Serialisable):
     confidence_speed: SpeedBound
     conservative_speed: SpeedBound
     lack_of_fit: LackOfFit | None = None
-    coverage: float = 0.95
-    confidence: float = 0.90
+    coverage: float = DEFAULT_COVERAGE
+    confidence: float = DEFAULT_CONFIDENCE
     design_inverse: tuple[tuple[float, ...], ...] = ()
     tolerance_speed: SpeedBound = SpeedBound("insufficient data", None)

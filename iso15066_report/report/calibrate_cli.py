@@ -10,6 +10,7 @@ import csv
 import io
 from pathlib import Path
 
+from ..defaults import FOLDS
 from ..errors import CampaignConfigError, ReportError
 from .outputs import OutputDirectoryError
 
@@ -157,7 +158,8 @@ def register(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None
     p.add_argument("-o", "--output", default="calibration",
                    help="folder for twin.toml, calibration.csv, calibration.svg "
                         "(default ./calibration)")
-    p.add_argument("--folds", type=int, default=5, help="folds (default 5, at most the trials)")
+    p.add_argument("--folds", type=int, default=FOLDS,
+                   help=f"folds (default {FOLDS}, at most the trials)")
     p.add_argument("--fit-reaction", action="store_true",
                    help="also fit the controller's effective reaction J_hat/J_d (needs trials "
                         "that separate it from the inertia)")

@@ -267,7 +267,7 @@ def _fraction(text: str) -> float:
 def register(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
     """Add the ``tune`` sub-parser."""
     from ..analysis.tune_scoring import CHATTER_LIMIT
-    from ..analysis.tune import FOLDS
+    from ..defaults import FOLDS
 
     p = sub.add_parser(
         "tune",

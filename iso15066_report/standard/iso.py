@@ -50,14 +50,11 @@ from .limits import (
 
 __all__ = [
     "BODY_REGIONS", "BodyArea", "BodyRegion", "EnergyModelSpeed", "LIMITS", "LimitsFileError",
-    "LimitsTable", "N_PER_M_PER_N_PER_MM", "PA_PER_N_PER_CM2", "TRANSIENT_CONTACT_DURATION",
+    "LimitsTable", "N_PER_M_PER_N_PER_MM", "PA_PER_N_PER_CM2",
     "TRANSIENT_FACTOR", "body_region", "energy_model_speed", "force_per_motor_speed",
     "load_limits", "max_impact_energy", "max_impact_energy_from_pressure", "max_relative_speed",
     "reduced_mass", "region_key", "robot_mass", "robot_mass_from_inertia",
 ]
-
-#: The standard applies the transient limits only to contacts up to this duration [s].
-TRANSIENT_CONTACT_DURATION = 0.5
 
 #: The package's limits table: ISO/TS 15066:2016 Tables A.2 and A.3, read from the cited data
 #: file ``iso15066_report/standard/data/iso_ts_15066_2016.toml`` (see :mod:`iso15066_report.standard.limits`).
