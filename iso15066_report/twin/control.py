@@ -2,13 +2,16 @@
 
 :func:`run_closed_loop` steps the controller once per control period and integrates the plant of
 :mod:`iso15066_report.twin.plant` between the periods; :mod:`iso15066_report.twin.trial` builds the
-scenarios around it (see its module notes for the control law, step by step).
+scenarios around it (see its module notes for the control law, step by step). The law itself is
+:func:`impedance_law`; the encoder, current sensor and speed filter it reads are those of
+:mod:`iso15066_report.twin.sensors`.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
@@ -16,6 +19,7 @@ from ..actuator.model import ActuatorParams, ControllerParams
 from ..observers.streaming import HosmObserver, SimpleObserver
 from ..observers.estimators import ObserverName, ObserverParams
 from .plant import NO_PAD, PlantParams, gearbox_damping, integrate_period
+from .sensors import current_sensor, drive_speed_filter, encoder_reader
 
 
 @dataclass(frozen=True)
@@ -54,8 +58,58 @@ class LoopResult:
     fine_force: np.ndarray = field(repr=False)
 
 
-def _smooth_sign(x: float, scale: float) -> float:
-    return math.tanh(x / scale)
+#: The online observer of a trial, as the controller steps it once per period.
+STREAMING_OBSERVERS = {"simple": SimpleObserver, "hosm": HosmObserver}
+
+
+def impedance_law(
+    actuator: ActuatorParams, controller: ControllerParams, friction_smoothing_speed: float
+) -> Callable[[float, float, float, float, float, float], float]:
+    """The controller of Eq. 21 (corrected, erratum 3) with its model of friction and gravity.
+
+    Parameters
+    ----------
+    actuator : ActuatorParams
+        The controller's model: J_hat, i, friction Eq. 6, gravity Eq. 22, the saturation.
+    controller : ControllerParams
+        J_hat / J_d, C_d, K_d.
+    friction_smoothing_speed : float
+        [rad/s] motor speed scale of the smoothed sign of Eq. 6 (the plant's).
+
+    Returns
+    -------
+    callable
+        ``motor_torque(theta, velocity, ref_angle, ref_speed, ref_accel, estimate)``: [rad] the
+        encoder's load angle, [rad/s] the controller's load speed, [rad], [rad/s], [rad/s^2]
+        the reference, [N m] the disturbance estimate of the previous period -> [N m] the motor
+        torque to apply, saturated at ``max_motor_torque``.
+    """
+    i = actuator.gear_ratio
+    j_hat = actuator.reflected_inertia
+    j_d = controller.virtual_inertia(j_hat)
+    c_d, k_d = controller.damping, controller.stiffness
+    nu, tau_c, gravity = actuator.viscous_friction, actuator.coulomb_friction, actuator.gravity_torque
+    limit = actuator.max_motor_torque
+    smoothing = friction_smoothing_speed
+    gain = j_hat / (i * j_d)
+
+    def motor_torque(
+        theta: float, velocity: float, ref_angle: float, ref_speed: float, ref_accel: float,
+        estimate: float,
+    ) -> float:
+        error = ref_angle - theta
+        error_rate = ref_speed - velocity
+        motor_speed = i * velocity
+        friction_hat = nu * motor_speed + tau_c * math.tanh(motor_speed / smoothing)  # Eq. 6
+        gravity_hat = gravity * math.sin(theta)  # Eq. 22
+        command = (
+            gain * (j_d * ref_accel + c_d * error_rate + k_d * error - estimate)
+            + friction_hat
+            + (gravity_hat + estimate) / i
+        )  # Eq. 21, erratum 3
+        return min(max(command, -limit), limit)
+
+    return motor_torque
 
 
 def run_closed_loop(
@@ -108,76 +162,36 @@ def run_closed_loop(
     LoopResult
     """
     ref_angle, ref_speed, ref_accel = (np.asarray(r, dtype=np.float64) for r in reference)
-    n = ref_angle.shape[0]
-    i = actuator.gear_ratio
-    j_hat = actuator.reflected_inertia
-    j_d = controller.virtual_inertia(j_hat)
-    c_d, k_d = controller.damping, controller.stiffness
-    nu, tau_c, gravity = actuator.viscous_friction, actuator.coulomb_friction, actuator.gravity_torque
-    k_t, limit = actuator.torque_constant, actuator.max_motor_torque
-    smoothing = plant.friction_smoothing_speed
-    count = 2.0 * math.pi / encoder_counts_per_rev if encoder_counts_per_rev > 0 else 0.0
+    n, i, h = ref_angle.shape[0], actuator.gear_ratio, dt / substeps
     noise = np.zeros(n) if current_noise is None else np.asarray(current_noise, dtype=np.float64)
-
+    read_encoder = encoder_reader(encoder_counts_per_rev)
+    measure_torque = current_sensor(actuator.torque_constant, torque_decimals)
+    motor_torque = impedance_law(actuator, controller, plant.friction_smoothing_speed)
     state = np.array([i * initial_load_angle, 0.0, initial_load_angle, 0.0])
-    p = plant.as_array()
-    fine_force = np.zeros(n * substeps)
-    out = {name: np.empty(n) for name in ("enc", "meas", "applied", "est", "vel", "angle")}
-
-    def read_encoder(motor_angle: float) -> float:
-        return count * math.floor(motor_angle / count) if count > 0.0 else motor_angle
-
-    obs_class = {"simple": SimpleObserver, "hosm": HosmObserver}[online_observer]
-    obs = obs_class(actuator, observer, dt, initial_motor_position=read_encoder(state[0]))
+    p, fine_force = plant.as_array(), np.zeros((n, substeps))  # one row per period
+    enc, meas, applied_log, est, vel, angle = (np.empty(n) for _ in range(6))
+    start = read_encoder(state[0])  # the encoder before the first period
+    obs = STREAMING_OBSERVERS[online_observer](actuator, observer, dt, initial_motor_position=start)
+    drive_speed = None if speed_cutoff is None else drive_speed_filter(speed_cutoff, dt, i, start)
     estimate = velocity = 0.0
-    gain = j_hat / (i * j_d)
-    previous_encoder = read_encoder(state[0])
-    speed_gain = 0.0 if speed_cutoff is None else 1.0 - math.exp(-2.0 * math.pi * speed_cutoff * dt)
-    encoder_speed = 0.0
     for k in range(n):
         encoder = read_encoder(state[0])
-        theta = encoder / i
-        if speed_cutoff is not None:
-            encoder_speed += speed_gain * ((encoder - previous_encoder) / (dt * i) - encoder_speed)
-            previous_encoder = encoder
-            velocity = encoder_speed
-        error = ref_angle[k] - theta
-        error_rate = ref_speed[k] - velocity
-        motor_speed = i * velocity
-        friction_hat = nu * motor_speed + tau_c * _smooth_sign(motor_speed, smoothing)  # Eq. 6
-        gravity_hat = gravity * math.sin(theta)  # Eq. 22
-        command = (
-            gain * (j_d * ref_accel[k] + c_d * error_rate + k_d * error - estimate)
-            + friction_hat
-            + (gravity_hat + estimate) / i
-        )  # Eq. 21, erratum 3
-        applied = min(max(command, -limit), limit)
-        measured = applied + k_t * noise[k]  # current sensor noise [A] x k_t
-        if torque_decimals is not None:
-            measured = round(measured, torque_decimals)
-        out["enc"][k], out["meas"][k], out["applied"][k] = encoder, measured, applied
-        out["angle"][k] = state[2]
+        if drive_speed is not None:
+            velocity = drive_speed(encoder)
+        applied = motor_torque(encoder / i, velocity, ref_angle[k], ref_speed[k], ref_accel[k],
+                               estimate)
+        measured = measure_torque(applied, noise[k])
+        enc[k], meas[k], applied_log[k], angle[k] = encoder, measured, applied, state[2]
         estimate, observer_velocity = obs.step(encoder, measured)
-        if speed_cutoff is None:
+        est[k], vel[k] = estimate, observer_velocity
+        if drive_speed is None:
             velocity = observer_velocity
-        out["est"][k], out["vel"][k] = estimate, observer_velocity
-        integrate_period(
-            state, applied, substeps, dt / substeps, p, fine_force[k * substeps : (k + 1) * substeps]
-        )
+        integrate_period(state, applied, substeps, h, p, fine_force[k])
     # k / rate, correctly rounded: the same float as the integer-nanosecond stamps of MCAP.
-    t = np.arange(n) / (1.0 / dt)
-    return LoopResult(
-        t=t,
-        motor_position=out["enc"],
-        motor_torque=out["meas"],
-        applied_torque=out["applied"],
-        online_estimate=out["est"],
-        online_velocity=out["vel"],
-        load_position=out["angle"],
-        contact_force=fine_force[::substeps].copy(),
-        fine_t=np.arange(n * substeps) * (dt / substeps),
-        fine_force=fine_force,
-    )
+    return LoopResult(t=np.arange(n) / (1.0 / dt), motor_position=enc, motor_torque=meas,
+                      applied_torque=applied_log, online_estimate=est, online_velocity=vel,
+                      load_position=angle, contact_force=fine_force[:, 0].copy(),
+                      fine_t=np.arange(n * substeps) * h, fine_force=fine_force.reshape(-1))
 
 
 def plant_params(
