@@ -60,7 +60,8 @@ from iso15066_report.actuator.model import ActuatorParams, ControllerParams
 from iso15066_report.standard.iso import body_region
 from iso15066_report.observers.estimators import ObserverParams, run_observer
 from iso15066_report.analysis.trial_analysis import analyze_trial
-from iso15066_report.twin.trial import TwinScenario, simulate_trial
+from iso15066_report.twin.scenario import TwinScenario
+from iso15066_report.twin.trial import simulate_trial
 from iso15066_report.twin.campaign import plan_campaign
 
 SAMPLE_REGIONS = ("abdomen", "chest", "skull_and_forehead")

@@ -43,7 +43,9 @@ from iso15066_report.actuator.model import ActuatorParams, ControllerParams  # n
 from iso15066_report.analysis import observer_metrics as om  # noqa: E402
 from iso15066_report.analysis.trial_analysis import analyze_trial  # noqa: E402
 from iso15066_report.observers.estimators import ObserverParams  # noqa: E402
-from iso15066_report.twin.trial import TwinScenario, simulate_release, simulate_trial  # noqa: E402
+from iso15066_report.twin.scenario import TwinScenario  # noqa: E402
+from iso15066_report.twin.release import simulate_release  # noqa: E402
+from iso15066_report.twin.trial import simulate_trial  # noqa: E402
 
 #: The paper's numbers (signed nu: the paper's peaks are underestimates).
 PAPER = {"nu_simple": -0.218, "nu_hosm": -0.085, "t_simple": 0.30, "t_hosm": 0.26,

@@ -362,7 +362,8 @@ def test_csv_campaign_lists_every_input_with_its_sha256(tmp_path: Path) -> None:
 def test_measured_torque_follows_the_twins_true_contact_torque() -> None:
     # The virtual twin knows the true contact torque; force x lever arm after the reader's
     # alignment must reproduce its peak within 2 % (device noise 0.5 N class, 2 kHz sampling).
-    from iso15066_report.twin.trial import TwinScenario, simulate_trial
+    from iso15066_report.twin.scenario import TwinScenario
+    from iso15066_report.twin.trial import simulate_trial
 
     trial = simulate_trial(TwinScenario("abdomen", 4000.0, 1, "hosm", seed=3))
     assert trial.truth is not None and trial.truth.clock_offset is not None

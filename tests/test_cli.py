@@ -26,7 +26,8 @@ from iso15066_report.cli import main
 from iso15066_report.errors import ReportError
 from iso15066_report.logs.writer import write_trial
 from iso15066_report.report.terminal import exit_code
-from iso15066_report.twin.trial import TwinScenario, simulate_trial
+from iso15066_report.twin.scenario import TwinScenario
+from iso15066_report.twin.trial import simulate_trial
 
 SCRIPT_ID = "abd<script>alert(1)</script>"
 SCRIPT_OPERATOR = "<script>alert(2)</script>"

@@ -21,7 +21,8 @@ from iso15066_report.logs import align  # noqa: E402
 from iso15066_report.logs.align import model_contact_torque  # noqa: E402
 from iso15066_report.actuator.model import ActuatorParams  # noqa: E402
 from scipy.signal import correlate  # noqa: E402
-from iso15066_report.twin.trial import TwinScenario, simulate_trial  # noqa: E402
+from iso15066_report.twin.scenario import TwinScenario  # noqa: E402
+from iso15066_report.twin.trial import simulate_trial  # noqa: E402
 
 TOLERANCE = 0.5e-3  # [s] half a control period (rigid synthetic trial)
 TWIN_TOLERANCE = 1.0e-3  # [s] one control period (twin: elastic gearbox, soft pads)

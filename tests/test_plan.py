@@ -19,7 +19,8 @@ from iso15066_report.cli import main
 from iso15066_report.analysis.pipeline import analyze
 from iso15066_report.observers.estimators import ObserverParams
 from iso15066_report.analysis.plan_design import LineFit, design_crossing, optimal_design, worst_crossing
-from iso15066_report.twin.trial import TwinScenario, simulate_trial
+from iso15066_report.twin.scenario import TwinScenario
+from iso15066_report.twin.trial import simulate_trial
 
 # Issue 9's example: statsmodels' obs_ci_upper (alpha 0.1, with intercept) reaches 220 N at
 # 4881.8 rpm.

@@ -13,7 +13,8 @@ import pytest
 from iso15066_report.actuator.model import ActuatorParams
 from iso15066_report.cli import main
 from iso15066_report.observers.estimators import ObserverParams
-from iso15066_report.twin.trial import TwinScenario, simulate_trial
+from iso15066_report.twin.scenario import TwinScenario
+from iso15066_report.twin.trial import simulate_trial
 from iso15066_report.twin.campaign import simulate_campaign
 from iso15066_report.analysis.tune import fold_of_trials, observer_toml, tune_trials
 from iso15066_report.analysis.tune_search import TuneGrid

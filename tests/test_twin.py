@@ -11,7 +11,9 @@ from iso15066_report.standard import iso
 from iso15066_report.actuator.model import RPM, ActuatorParams, ControllerParams
 from iso15066_report.errors import UnknownBodyRegionError
 from iso15066_report.observers.estimators import ObserverParams, run_observer
-from iso15066_report.twin.trial import TwinScenario, simulate_release, simulate_trial
+from iso15066_report.twin.scenario import TwinScenario
+from iso15066_report.twin.release import simulate_release
+from iso15066_report.twin.trial import simulate_trial
 from iso15066_report.twin.plant import (
     NO_PAD,
     PlantParams,

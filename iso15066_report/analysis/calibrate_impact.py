@@ -13,7 +13,8 @@ import numpy as np
 
 from ..logs.trial import Trial
 from ..observers.estimators import ObserverParams
-from ..twin.trial import TwinScenario, simulate_trial
+from ..twin.scenario import TwinScenario
+from ..twin.trial import simulate_trial
 
 #: Onset: the first time the force exceeds this fraction of the first impact's peak.
 ONSET_FRACTION = 0.10

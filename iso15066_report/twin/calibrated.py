@@ -59,7 +59,7 @@ class TwinCalibration:
     calibrated_from: str = ""
 
     def scenario_options(self, region: str) -> dict[str, float]:
-        """The :class:`~.trial.TwinScenario` fields this calibration sets for ``region``."""
+        """The :class:`~.scenario.TwinScenario` fields this calibration sets for ``region``."""
         out: dict[str, float] = {"plant_inertia_scale": self.plant_inertia_scale}
         stiffness, damping = dict(self.pad_stiffness), dict(self.pad_damping)
         if region in stiffness:

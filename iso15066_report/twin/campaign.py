@@ -24,7 +24,8 @@ from ..standard.iso import body_region, region_key
 from ..observers.estimators import ObserverName, ObserverParams
 from ..logs.application import ApplicationSection
 from ..logs.campaign_sections import ContactGeometry
-from .trial import TwinScenario, simulate_trial
+from .scenario import TwinScenario
+from .trial import simulate_trial
 from .pressure import contact_pressure_map
 
 #: The twin's force device as campaign.toml [device] states it: expanded uncertainties of a

@@ -4,9 +4,11 @@
 - the drive's current measurement: the applied torque plus current noise, rounded to the
   drive's reporting resolution (:func:`current_sensor`);
 - the drive's speed filter: the encoder's backward difference through a first-order low-pass
-  (:func:`drive_speed_filter`).
+  (:func:`drive_speed_filter`);
+- the force device: the true pad force sampled on the device's own clock, with noise and a
+  resolution (:func:`device_force`).
 
-They run once per control period inside the closed loop
+The first three run once per control period inside the closed loop
 (:func:`iso15066_report.twin.control.run_closed_loop`): each is a closure over its constants,
 cheap enough to call a thousand times per simulated second.
 """
@@ -15,6 +17,8 @@ from __future__ import annotations
 
 import math
 from typing import Callable
+
+import numpy as np
 
 
 def encoder_reader(counts_per_rev: int) -> Callable[[float], float]:
@@ -107,3 +111,39 @@ def drive_speed_filter(
 
     return filtered_speed
 
+
+
+def device_force(
+    fine_t: np.ndarray,
+    fine_force: np.ndarray,
+    n_samples: int,
+    sample_rate: float,
+    clock_offset: float,
+    noise: np.ndarray,
+    decimals: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The force device's record: the true pad force sampled on the device's own clock.
+
+    Parameters
+    ----------
+    fine_t, fine_force : ndarray
+        [s], [N] the true pad force at every integration sub-step, on the control clock.
+    n_samples : int
+        Number of device samples.
+    sample_rate : float
+        [Hz] device rate.
+    clock_offset : float
+        [s] ``t_control = t_device + offset``.
+    noise : ndarray
+        [N] measurement noise, at least ``n_samples`` values.
+    decimals : int
+        The measured force [N] is rounded to this many decimals (the device's resolution).
+
+    Returns
+    -------
+    force_t, force : ndarray
+        [s] device time from 0, [N] measured force (0 N plus noise outside the true record).
+    """
+    force_t = np.arange(n_samples) / sample_rate  # device clock
+    true_force = np.interp(force_t + clock_offset, fine_t, fine_force, left=0.0, right=0.0)
+    return force_t, np.round(true_force + noise[:n_samples], decimals)
