@@ -9,10 +9,14 @@ Light to import (argparse, shlex): the twin itself is imported when a plan is ma
 from __future__ import annotations
 
 import argparse
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 from ..arguments import OBSERVER_OPTIONS, positive_float, positive_int
 from ..exit_codes import EXIT_PASS
+
+if TYPE_CHECKING:
+    from ..actuator.model import ActuatorParams
+    from ..logs.campaign import CampaignConfig
 
 SIMULATE_EXAMPLES = """\
 examples:
@@ -178,10 +182,36 @@ def simulate_command(args: argparse.Namespace) -> str:
 
 def simulate_plan(args: argparse.Namespace) -> "object":
     """The :class:`~iso15066_report.twin.campaign.CampaignPlan` the arguments describe."""
-    from pathlib import Path
-
     from .campaign import plan_campaign, plan_points
 
+    _points_or_grid(args)
+    parameters = _model_parameters(args)
+    try:
+        if args.points is not None:
+            plan = plan_points(args.points, online_observers=args.online_observers,
+                               seed=args.seed, command=simulate_command(args), **parameters)
+        else:
+            plan = plan_campaign(args.regions, args.speeds, args.repetitions,
+                                 online_observers=args.online_observers, seed=args.seed,
+                                 command=simulate_command(args), **parameters)
+        if getattr(args, "operating_speeds", None) or getattr(args, "application", None):
+            plan = _with_application(plan, args)
+        name = getattr(args, "actuator_name", None)
+        if name is not None:
+            plan = _with_actuator_name(plan, name)
+        if getattr(args, "twin", None) is not None:
+            plan = _with_twin(plan, args.twin)
+        return plan
+    except ValueError as error:
+        from ..errors import CampaignConfigError
+
+        raise CampaignConfigError(f"simulate: {error}") from error
+
+
+def _points_or_grid(args: argparse.Namespace) -> None:
+    """The trials are ``--points``, or the grid ``--regions`` x ``--speeds`` x
+    ``--repetitions``, never both: raises when both are given, else fills in the grid's
+    defaults (abdomen; 2000 to 6000 rpm in steps of 1000; 2 repetitions) in ``args``."""
     if args.points is not None:
         given = [o for o, v in (("--regions", args.regions), ("--speeds", args.speeds),
                                 ("--repetitions", args.repetitions)) if v is not None]
@@ -194,30 +224,23 @@ def simulate_plan(args: argparse.Namespace) -> "object":
         args.regions = ["abdomen"] if args.regions is None else args.regions
         args.speeds = [2000.0, 3000.0, 4000.0, 5000.0, 6000.0] if args.speeds is None else args.speeds
         args.repetitions = 2 if args.repetitions is None else args.repetitions
+
+
+def _model_parameters(args: argparse.Namespace) -> dict[str, object]:
+    """The plan's keyword arguments besides the trials: ``--start-angle``; or, with
+    ``--campaign``, that campaign's actuator, controller and observer (and no start angle);
+    then the ``--observer-*`` gains over the observer (or over Table 2's)."""
     parameters: dict[str, object] = {}
     if getattr(args, "start_angle", None) is not None:
         parameters["start_angle_deg"] = float(args.start_angle)
     if args.campaign is not None:
+        from pathlib import Path
+
         from ..logs.campaign import load_campaign_config
 
         config = load_campaign_config(Path(args.campaign))
-        actuator = config.actuator
-        if config.actuators:  # a named one: --actuator-name's (or the only one)
-            from ..errors import CampaignConfigError
-
-            name = getattr(args, "actuator_name", None)
-            if name is None and len(config.actuators) > 1:
-                raise CampaignConfigError(
-                    f"simulate: {args.campaign} has several actuators "
-                    f"({', '.join(sorted(config.actuators))}): choose one with --actuator-name")
-            name = name if name is not None else next(iter(config.actuators))
-            if name not in config.actuators:
-                raise CampaignConfigError(
-                    f"simulate: {args.campaign} has no [actuators.{name}] (known actuators: "
-                    f"{', '.join(sorted(config.actuators))})")
-            actuator = config.actuators[name]
-        parameters = {"actuator": actuator, "controller": config.controller,
-                      "observer": config.observer}
+        parameters = {"actuator": _campaign_actuator(config, args),
+                      "controller": config.controller, "observer": config.observer}
     gains = {field: getattr(args, f"observer_{field}") for _, field, _ in OBSERVER_OPTIONS
              if getattr(args, f"observer_{field}", None) is not None}
     if gains:  # --observer-*: over --campaign's [observer] (or Table 2)
@@ -227,43 +250,57 @@ def simulate_plan(args: argparse.Namespace) -> "object":
 
         base = parameters.get("observer", ObserverParams())
         parameters["observer"] = dataclasses.replace(base, **gains)  # type: ignore[arg-type]
-    try:
-        if args.points is not None:
-            plan = plan_points(args.points, online_observers=args.online_observers,
-                               seed=args.seed, command=simulate_command(args), **parameters)
-        else:
-            plan = plan_campaign(args.regions, args.speeds, args.repetitions,
-                                 online_observers=args.online_observers, seed=args.seed,
-                                 command=simulate_command(args), **parameters)
-        if getattr(args, "operating_speeds", None) or getattr(args, "application", None):
-            import dataclasses
+    return parameters
 
-            from ..logs.application import ApplicationSection, OperatingSpeed
 
-            regions = {key: OperatingSpeed(operating_speed_rpm=rpm)
-                       for key, rpm in (args.operating_speeds or ())}
-            if len(regions) != len(args.operating_speeds or ()):
-                raise ValueError("--operating-speed gives a region twice")
-            plan = dataclasses.replace(plan, application=ApplicationSection(
-                description=args.application or "", regions=regions,
-                head_contact_prevented_by_design=getattr(args, "head_contact_prevented", None)))
-        name = getattr(args, "actuator_name", None)
-        if name is not None:
-            import dataclasses
+def _campaign_actuator(config: "CampaignConfig", args: argparse.Namespace) -> "ActuatorParams":
+    """The actuator of ``--campaign``'s campaign.toml: its ``[actuator]``, or when it names
+    actuators, ``[actuators.NAME]`` of ``--actuator-name`` (or of the only one)."""
+    if not config.actuators:
+        return config.actuator
+    from ..errors import CampaignConfigError
 
-            from ..logs.campaign import MAX_ACTUATOR_NAME
+    actuators = config.actuators
+    name = getattr(args, "actuator_name", None)
+    if name is None and len(actuators) > 1:
+        raise CampaignConfigError(
+            f"simulate: {args.campaign} has several actuators "
+            f"({', '.join(sorted(actuators))}): choose one with --actuator-name")
+    name = name if name is not None else next(iter(actuators))
+    if name not in actuators:
+        raise CampaignConfigError(
+            f"simulate: {args.campaign} has no [actuators.{name}] (known actuators: "
+            f"{', '.join(sorted(actuators))})")
+    return actuators[name]
 
-            if not name.strip() or len(name) > MAX_ACTUATOR_NAME or not name.isprintable():
-                raise ValueError(f"--actuator-name {name[:60]!r} must be 1 to "
-                                 f"{MAX_ACTUATOR_NAME} printable characters")
-            plan = dataclasses.replace(plan, actuator_name=name)
-        if getattr(args, "twin", None) is not None:
-            plan = _with_twin(plan, args.twin)
-        return plan
-    except ValueError as error:
-        from ..errors import CampaignConfigError
 
-        raise CampaignConfigError(f"simulate: {error}") from error
+def _with_application(plan: "object", args: argparse.Namespace) -> "object":
+    """``plan`` with campaign.toml ``[application]`` from ``--application``,
+    ``--operating-speed`` (one per region) and ``--head-contact-prevented``."""
+    import dataclasses
+
+    from ..logs.application import ApplicationSection, OperatingSpeed
+
+    regions = {key: OperatingSpeed(operating_speed_rpm=rpm)
+               for key, rpm in (args.operating_speeds or ())}
+    if len(regions) != len(args.operating_speeds or ()):
+        raise ValueError("--operating-speed gives a region twice")
+    return dataclasses.replace(plan, application=ApplicationSection(  # type: ignore[type-var]
+        description=args.application or "", regions=regions,
+        head_contact_prevented_by_design=getattr(args, "head_contact_prevented", None)))
+
+
+def _with_actuator_name(plan: "object", name: str) -> "object":
+    """``plan`` naming its actuator ``name`` (``--actuator-name``: 1 to
+    :data:`~iso15066_report.logs.campaign.MAX_ACTUATOR_NAME` printable characters)."""
+    import dataclasses
+
+    from ..logs.campaign import MAX_ACTUATOR_NAME
+
+    if not name.strip() or len(name) > MAX_ACTUATOR_NAME or not name.isprintable():
+        raise ValueError(f"--actuator-name {name[:60]!r} must be 1 to "
+                         f"{MAX_ACTUATOR_NAME} printable characters")
+    return dataclasses.replace(plan, actuator_name=name)  # type: ignore[type-var]
 
 
 def _with_twin(plan: "object", path: str) -> "object":
