@@ -62,7 +62,7 @@ from iso15066_report.observers.estimators import ObserverParams, run_observer
 from iso15066_report.analysis.trial_analysis import analyze_trial
 from iso15066_report.twin.scenario import TwinScenario
 from iso15066_report.twin.trial import simulate_trial
-from iso15066_report.twin.campaign import plan_campaign
+from iso15066_report.twin.campaign_plan import plan_campaign
 
 SAMPLE_REGIONS = ("abdomen", "chest", "skull_and_forehead")
 SAMPLE_ONLINE = ("hosm", "simple", "simple")  # the sample's --online-observer, cycled

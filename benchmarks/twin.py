@@ -23,7 +23,8 @@ import numpy as np
 from iso15066_report.actuator.model import ActuatorParams
 from iso15066_report.twin.scenario import TwinScenario
 from iso15066_report.twin.trial import simulate_trial
-from iso15066_report.twin.campaign import plan_campaign, write_campaign
+from iso15066_report.twin.campaign import write_campaign
+from iso15066_report.twin.campaign_plan import plan_campaign
 from iso15066_report.twin.control import plant_params
 from iso15066_report.twin.plant import integrate_period
 

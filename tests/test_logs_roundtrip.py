@@ -82,7 +82,8 @@ def test_compressed_chunks_are_smaller_and_the_twin_writes_zstd_as_rosbag2_does(
     sizes = {c: write_trial(trial, tmp_path / c, "c", "ros2-mcap", compression=c)[0].stat().st_size
              for c in ("none", "lz4", "zstd")}
     assert sizes["zstd"] < sizes["lz4"] < sizes["none"]
-    from iso15066_report.twin.campaign import plan_campaign, write_campaign
+    from iso15066_report.twin.campaign import write_campaign
+    from iso15066_report.twin.campaign_plan import plan_campaign
 
     # 600 rpm: a 4 s log, about 1.5 MB of messages, so more than one chunk.
     paths = write_campaign(plan_campaign(["chest"], [600.0], 1), tmp_path / "twin")

@@ -14,7 +14,8 @@ import pytest
 from iso15066_report.cli import main
 from iso15066_report.logs import load_campaign_config, read_trial
 from iso15066_report.twin.trial import simulate_trial
-from iso15066_report.twin.campaign import plan_campaign, simulate_campaign, write_campaign
+from iso15066_report.twin.campaign import simulate_campaign, write_campaign
+from iso15066_report.twin.campaign_plan import plan_campaign
 
 REGIONS = ["abdomen", "hands_and_fingers"]
 SPEEDS = [3000.0, 5000.0]

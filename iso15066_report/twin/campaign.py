@@ -1,29 +1,27 @@
-"""A whole simulated campaign: ``campaign.toml`` plus one trial file per (region, speed, repetition).
+"""A whole simulated campaign written: ``campaign.toml`` plus one trial file per (region, speed,
+repetition) of a :class:`~.campaign_plan.CampaignPlan`.
 
-What ``iso15066-report simulate`` runs. Every trial has its own seed, derived from the campaign
-seed and the trial's name, so a trial is the same whether the campaign is simulated whole, in
-parallel, or only in part (:func:`simulate_campaign` ``only=``), and the same seed gives the same
-bytes.
+What ``iso15066-report simulate`` runs. Each trial's seed comes with the plan
+(:func:`~.campaign_plan.trial_seed`), so a trial is the same whether the campaign is simulated
+whole, in parallel, or only in part (:func:`write_campaign` ``only=``), and the same seed gives
+the same bytes.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
 import shutil
 import tempfile
-import zlib
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Collection, Sequence
 
 from ..actuator.model import ActuatorParams, ControllerParams
-from ..standard.iso import body_region, region_key
+from ..standard.iso import body_region
 from ..observers.estimators import ObserverName, ObserverParams
-from ..logs.application import ApplicationSection
 from ..logs.campaign_sections import ContactGeometry
+from .campaign_plan import CampaignPlan, plan_campaign
 from .scenario import TwinScenario
 from .trial import simulate_trial
 from .pressure import contact_pressure_map
@@ -39,173 +37,6 @@ TWIN_DEVICE = {
     "force_uncertainty_N": 5.0,
     "pressure_uncertainty_percent": 10.0,
 }
-
-#: [ns] wall-clock start of the first trial of a simulated campaign (2026-01-01 09:00 UTC).
-CAMPAIGN_START_NS = 1_767_258_000 * 10**9
-#: [s] wall-clock spacing of consecutive trials in a simulated campaign.
-TRIAL_SPACING = 60.0
-
-
-@dataclass(frozen=True)
-class CampaignPlan:
-    """Everything a simulated campaign is made of (what ``campaign.toml`` and the files show).
-
-    Attributes
-    ----------
-    scenarios : tuple of TwinScenario
-        One per trial, in file-name order.
-    actuator, controller, observer
-        Parameters of the twin and of ``campaign.toml``.
-    seed : int
-        Campaign seed.
-    command : str
-        The command line that regenerates the campaign (written at the top of campaign.toml).
-    contact : ContactGeometry
-        The impactor's face and edge: each trial gets a pressure map of its peak contact force
-        (:mod:`iso15066_report.twin.pressure`), ``NAME.pressure.csv`` beside it.
-    application : ApplicationSection or None
-        campaign.toml ``[application]``: the operating speeds the verdict is about.
-    actuator_name : str or None
-        Names the actuator: campaign.toml then writes ``[actuators.NAME]`` and every trial's
-        record names it (campaigns of several actuators are folders of such trials).
-    """
-
-    scenarios: tuple[TwinScenario, ...]
-    actuator: ActuatorParams = ActuatorParams()
-    controller: ControllerParams = ControllerParams()
-    observer: ObserverParams = ObserverParams()
-    seed: int = 0
-    command: str = ""
-    contact: ContactGeometry = ContactGeometry()
-    application: "ApplicationSection | None" = None
-    actuator_name: str | None = None
-
-
-def trial_seed(campaign_seed: int, name: str) -> int:
-    """Seed of one trial: CRC-32 of ``"<campaign seed>/<trial name>"`` (stable, order-free).
-
-    >>> trial_seed(0, "abdomen_01000rpm_r1")
-    4014977433
-    """
-    return zlib.crc32(f"{campaign_seed}/{name}".encode())
-
-
-def plan_campaign(
-    regions: Sequence[str],
-    speeds_rpm: Sequence[float],
-    repetitions: int,
-    *,
-    online_observers: Sequence[ObserverName] = ("hosm",),
-    seed: int = 0,
-    actuator: ActuatorParams = ActuatorParams(),
-    controller: ControllerParams = ControllerParams(),
-    observer: ObserverParams = ObserverParams(),
-    command: str = "",
-    **scenario_options: object,
-) -> CampaignPlan:
-    """The trials of a campaign: every region x speed x repetition.
-
-    Parameters
-    ----------
-    regions : sequence of str
-        Body regions (keys, names or aliases); duplicates are an error.
-    speeds_rpm : sequence of float
-        [rpm] commanded motor speeds.
-    repetitions : int
-        Repetitions per (region, speed), at least 1.
-    online_observers : sequence of {"simple", "hosm"}
-        Cycled over the regions in the order given: region j runs ``online_observers[j % n]``
-        online (one controller per body region, so repetitions are true repeats).
-    seed : int
-        Campaign seed (see :func:`trial_seed`).
-    actuator, controller, observer
-        Parameters of the twin (and of the written campaign.toml).
-    command : str
-        Regeneration command to record.
-    **scenario_options
-        Any other :class:`TwinScenario` field, the same for every trial.
-    """
-    keys = [region_key(r) for r in regions]
-    if len(set(keys)) != len(keys):
-        raise ValueError(f"body regions given twice: {', '.join(keys)}")
-    if not speeds_rpm or any(not s > 0 for s in speeds_rpm):
-        raise ValueError(f"speeds must be positive rpm values, got {list(speeds_rpm)}")
-    return plan_points(
-        [(key, float(speed), repetitions) for key in keys for speed in speeds_rpm],
-        online_observers=online_observers, seed=seed, actuator=actuator,
-        controller=controller, observer=observer, command=command, **scenario_options,
-    )
-
-
-def plan_points(
-    points: Sequence[tuple[str, float, int]],
-    *,
-    online_observers: Sequence[ObserverName] = ("hosm",),
-    seed: int = 0,
-    actuator: ActuatorParams = ActuatorParams(),
-    controller: ControllerParams = ControllerParams(),
-    observer: ObserverParams = ObserverParams(),
-    command: str = "",
-    **scenario_options: object,
-) -> CampaignPlan:
-    """The trials of a campaign given as measuring points (what a test plan lists).
-
-    Parameters
-    ----------
-    points : sequence of (region, speed [rpm], repetitions)
-        Each region and speed once (whole rpm: the trial names carry them); repetitions
-        1..n at each point. The regions take
-        ``online_observers`` cyclically in the order they first appear.
-    online_observers, seed, actuator, controller, observer, command, **scenario_options
-        As for :func:`plan_campaign`.
-
-    >>> plan = plan_points([("chest", 3000.0, 2), ("abdomen", 5000.0, 1), ("chest", 3500.0, 1)],
-    ...                    online_observers=("simple", "hosm"))
-    >>> [(s.name, s.online_observer) for s in plan.scenarios]  # doctest: +NORMALIZE_WHITESPACE
-    [('abdomen_05000rpm_r1', 'hosm'), ('chest_03000rpm_r1', 'simple'),
-     ('chest_03000rpm_r2', 'simple'), ('chest_03500rpm_r1', 'simple')]
-    """
-    if not points:
-        raise ValueError("no measuring points given")
-    if not online_observers or any(o not in ("simple", "hosm") for o in online_observers):
-        raise ValueError(f"online observers must be 'simple' or 'hosm', got {list(online_observers)}")
-    unknown = set(scenario_options) - {f.name for f in dataclasses.fields(TwinScenario)}
-    if unknown:
-        raise ValueError(f"unknown scenario options: {', '.join(sorted(unknown))}")
-    order: list[str] = []
-    scenarios = []
-    for region, speed, repetitions in points:
-        key = region_key(region)
-        if not speed > 0 or not math.isfinite(speed):
-            raise ValueError(f"speeds must be positive rpm values, got {speed} for {key}")
-        if repetitions < 1:
-            raise ValueError(f"repetitions must be at least 1, got {repetitions}")
-        if key not in order:
-            order.append(key)
-        online = online_observers[order.index(key) % len(online_observers)]
-        for repetition in range(1, repetitions + 1):
-            scenarios.append(TwinScenario(key, float(speed), repetition, online,
-                                          **scenario_options))  # type: ignore[arg-type]
-    scenarios.sort(key=lambda s: s.name)
-    names = [s.name for s in scenarios]
-    twice = sorted({n for n in names if names.count(n) > 1})
-    if twice:  # speeds equal after rounding to whole rpm would share a file and a seed
-        speeds = sorted({p[1] for p in points})
-        raise ValueError(
-            f"speeds {speeds} give the same trial name twice ({', '.join(twice)}); "
-            "give each speed once, in whole rpm"
-        )
-    for scenario in scenarios:  # fail here, not in a worker: the pad must be hit at cruise speed
-        scenario.move(actuator).time_at(math.radians(scenario.pad_angle_deg))
-    final = tuple(
-        dataclasses.replace(
-            s,
-            seed=trial_seed(seed, s.name),
-            start_time_ns=CAMPAIGN_START_NS + int(round(k * TRIAL_SPACING * 1e9)),
-        )
-        for k, s in enumerate(scenarios)
-    )
-    return CampaignPlan(final, actuator, controller, observer, seed, command)
 
 
 def _trial_file(name: str, fmt: str) -> str:
@@ -349,11 +180,7 @@ def write_campaign(
         campaign.toml, then the trial files in name order.
     """
     folder = Path(folder)
-    existing = sorted(p for p in folder.glob("*") if _is_campaign_file(p)) if folder.is_dir() else []
-    if existing and not overwrite:
-        raise FileExistsError(
-            f"{folder}: already holds a campaign ({existing[0].name}, ...); use --force to replace it"
-        )
+    existing = _campaign_files(folder, overwrite)
     scenarios = [s for s in plan.scenarios if only is None or s.name in only]
     if only is not None and len(scenarios) != len(set(only)):
         missing = sorted(set(only) - {s.name for s in scenarios})
@@ -361,45 +188,84 @@ def write_campaign(
     folder.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=".simulate-", dir=folder))
     try:
-        written: dict[str, list[str]] = {}
-        bar = None
-        if progress:
-            from tqdm import tqdm
-
-            bar = tqdm(total=len(scenarios), unit="trial", desc="simulating", leave=False,
-                       disable=None)  # None: off when stderr is not a terminal
-        args = (plan.actuator, plan.controller, plan.observer, str(staging), fmt, plan.contact,
-                plan.actuator_name)
-        if jobs <= 1:
-            for scenario in scenarios:
-                written[scenario.name] = _simulate_and_write(scenario, *args)
-                if bar is not None:
-                    bar.update()
-        else:
-            with ProcessPoolExecutor(max_workers=jobs) as pool:
-                futures = {pool.submit(_simulate_and_write, s, *args): s.name for s in scenarios}
-                for future in as_completed(futures):
-                    written[futures[future]] = future.result()
-                    if bar is not None:
-                        bar.update()
-        if bar is not None:
-            bar.close()
+        written = _simulate_trials(plan, scenarios, staging, fmt, jobs, progress)
         (staging / "campaign.toml").write_text(campaign_toml(plan, fmt), encoding="utf-8")
-        from ..logs.campaign import trial_stem
-
-        for old in existing:  # a partial run replaces only its own trials' files
-            if only is None or old.name == "campaign.toml" or trial_stem(old.name) in only:
-                old.unlink()
-        paths = [folder / "campaign.toml"]
-        os.replace(staging / "campaign.toml", paths[0])
-        for name in sorted(written):
-            for produced in written[name]:
-                target = folder / Path(produced).name
-                os.replace(produced, target)
-                paths.append(target)
-        return paths
+        return _replace_campaign_files(folder, staging, existing, written, only)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def _campaign_files(folder: Path, overwrite: bool) -> list[Path]:
+    """The ``campaign.toml`` and trial files ``folder`` already holds, in name order; raises
+    FileExistsError when there are some and ``overwrite`` is not set."""
+    existing = sorted(p for p in folder.glob("*") if _is_campaign_file(p)) if folder.is_dir() else []
+    if existing and not overwrite:
+        raise FileExistsError(
+            f"{folder}: already holds a campaign ({existing[0].name}, ...); use --force to replace it"
+        )
+    return existing
+
+
+def _simulate_trials(
+    plan: CampaignPlan,
+    scenarios: Sequence[TwinScenario],
+    staging: Path,
+    fmt: str,
+    jobs: int,
+    progress: bool,
+) -> dict[str, list[str]]:
+    """Simulate ``scenarios`` on the plan's model and write their files into ``staging``, in
+    this process (``jobs`` 1) or in ``jobs`` worker processes, with a tqdm bar on stderr when
+    ``progress``; returns the files written [paths], by trial name."""
+    written: dict[str, list[str]] = {}
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(scenarios), unit="trial", desc="simulating", leave=False,
+                   disable=None)  # None: off when stderr is not a terminal
+    args = (plan.actuator, plan.controller, plan.observer, str(staging), fmt, plan.contact,
+            plan.actuator_name)
+    if jobs <= 1:
+        for scenario in scenarios:
+            written[scenario.name] = _simulate_and_write(scenario, *args)
+            if bar is not None:
+                bar.update()
+    else:
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            futures = {pool.submit(_simulate_and_write, s, *args): s.name for s in scenarios}
+            for future in as_completed(futures):
+                written[futures[future]] = future.result()
+                if bar is not None:
+                    bar.update()
+    if bar is not None:
+        bar.close()
+    return written
+
+
+def _replace_campaign_files(
+    folder: Path,
+    staging: Path,
+    existing: Sequence[Path],
+    written: dict[str, list[str]],
+    only: Collection[str] | None,
+) -> list[Path]:
+    """Move the staged campaign.toml and trial files into ``folder``, after removing the
+    ``existing`` files they replace (a partial run, ``only``, replaces only its own trials'
+    files and campaign.toml); returns campaign.toml, then the trial files in name order."""
+    from ..logs.campaign import trial_stem
+
+    for old in existing:  # a partial run replaces only its own trials' files
+        if only is None or old.name == "campaign.toml" or trial_stem(old.name) in only:
+            old.unlink()
+    paths = [folder / "campaign.toml"]
+    os.replace(staging / "campaign.toml", paths[0])
+    for name in sorted(written):
+        for produced in written[name]:
+            target = folder / Path(produced).name
+            os.replace(produced, target)
+            paths.append(target)
+    return paths
 
 
 def simulate_campaign(
@@ -420,8 +286,9 @@ def simulate_campaign(
     command: str = "",
     actuator_name: str | None = None,
 ) -> list[Path]:
-    """Plan and write a simulated campaign (see :func:`plan_campaign`, :func:`write_campaign`);
-    ``actuator_name`` names its actuator (:attr:`CampaignPlan.actuator_name`)."""
+    """Plan and write a simulated campaign (see :func:`~.campaign_plan.plan_campaign`,
+    :func:`write_campaign`); ``actuator_name`` names its actuator
+    (:attr:`CampaignPlan.actuator_name`)."""
     plan = plan_campaign(
         regions, speeds_rpm, repetitions, online_observers=online_observers, seed=seed,
         actuator=actuator, controller=controller, observer=observer, command=command,

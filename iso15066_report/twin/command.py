@@ -1,5 +1,5 @@
 """The ``simulate`` subcommand: its arguments, the canonical command line that regenerates a
-campaign (written at the top of its campaign.toml), the :class:`~.campaign.CampaignPlan` the
+campaign (written at the top of its campaign.toml), the :class:`~.campaign_plan.CampaignPlan` the
 arguments describe, and the run. The planner (:mod:`iso15066_report.analysis.plan`) reads and
 extends the same command, so it lives here in the twin layer rather than in :mod:`.cli`.
 
@@ -181,8 +181,8 @@ def simulate_command(args: argparse.Namespace) -> str:
 
 
 def simulate_plan(args: argparse.Namespace) -> "object":
-    """The :class:`~iso15066_report.twin.campaign.CampaignPlan` the arguments describe."""
-    from .campaign import plan_campaign, plan_points
+    """The :class:`~iso15066_report.twin.campaign_plan.CampaignPlan` the arguments describe."""
+    from .campaign_plan import plan_campaign, plan_points
 
     _points_or_grid(args)
     parameters = _model_parameters(args)
