@@ -4,6 +4,8 @@ from the campaign, never from the clock."""
 
 from __future__ import annotations
 
+import io
+import os
 import re
 from pathlib import Path
 
@@ -11,7 +13,7 @@ import pytest
 from pypdf import PdfReader
 
 from iso15066_report.errors import ReportError
-from iso15066_report.report import pdf_engine
+from iso15066_report.report import devtools_print, pdf_engine
 
 #: 2026-01-01 00:00:00 UTC: the date the PDF must carry.
 EPOCH = 1_767_225_600
@@ -79,7 +81,44 @@ def test_chromium_prints_the_certificate_to_the_same_bytes_alone_or_beside_anoth
     pdf_engine.write_pdf(certificate, alone, source_date_epoch=EPOCH, base_url=templates)
     pdf_engine.write_pdfs([(certificate, beside), (HTML, tmp_path / "other.pdf")],
                           source_date_epoch=EPOCH, base_url=templates)
+    # alone: Chromium's --print-to-pdf; beside another: both in one browser over the DevTools
+    # pipe (report/devtools_print.py). The same bytes either way.
     assert alone.read_bytes() == beside.read_bytes()
     ids = re.findall(rb"\(node(\d{8})\)", alone.read_bytes())
     assert ids and min(int(i) for i in ids) == 1  # renumbered from 1, in order
     assert len(PdfReader(str(alone)).pages) == 9  # tests/golden/sample_pdf.yml
+
+
+@pytest.mark.skipif(pdf_engine.chromium() is None, reason="no Chromium here")
+def test_a_chromium_that_cannot_print_over_the_pipe_prints_a_browser_per_pdf(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # Chromium 150 answered Page.printToPDF with "Printing failed": a browser that fails over
+    # the DevTools pipe (here the real one behind a wrapper that refuses the pipe switch) must
+    # still give both PDFs, by a browser per PDF, with the bytes of the one-browser print.
+    real = pdf_engine.chromium()
+    wrapper = tmp_path / "bin" / "chromium"
+    wrapper.parent.mkdir()
+    wrapper.write_text("#!/bin/sh\n"
+                       'for a in "$@"; do [ "$a" = --remote-debugging-pipe ] && exit 1; done\n'
+                       f'exec "{real}" "$@"\n')
+    wrapper.chmod(0o755)
+    monkeypatch.setenv(pdf_engine.ENV, "chromium")
+    monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
+    other = HTML.replace("One", "Three")
+    jobs = [(HTML, tmp_path / "one-a.pdf"), (other, tmp_path / "one-b.pdf")]
+    pdf_engine.write_pdfs(jobs, source_date_epoch=EPOCH, base_url=str(tmp_path))
+    monkeypatch.setenv("PATH", f"{wrapper.parent}:{os.environ['PATH']}")
+    assert pdf_engine.chromium() == str(wrapper)
+    jobs_each = [(HTML, tmp_path / "each-a.pdf"), (other, tmp_path / "each-b.pdf")]
+    pdf_engine.write_pdfs(jobs_each, source_date_epoch=EPOCH, base_url=str(tmp_path))
+    for (_, one), (_, each) in zip(jobs, jobs_each):
+        assert each.read_bytes() == one.read_bytes()
+    # the first print went over the pipe (the real browser prints there), the second could not
+    page = tmp_path / "page.html"
+    page.write_text(HTML, encoding="utf-8")
+    flags = tuple(f for f in pdf_engine.CHROMIUM_FLAGS if f != "--no-pdf-header-footer")
+    (printed,) = devtools_print.print_pdfs(real, flags, [page], tmp_path / "p1", 120)
+    assert printed.startswith(b"%PDF-") and len(PdfReader(io.BytesIO(printed)).pages) == 2
+    with pytest.raises(devtools_print.DevToolsError, match="closed its DevTools pipe"):
+        devtools_print.print_pdfs(str(wrapper), flags, [page], tmp_path / "p2", 120)
+    assert "Three" in PdfReader(str(tmp_path / "each-b.pdf")).pages[0].extract_text()

@@ -2,7 +2,10 @@
 
 Measured on the sample (``benchmarks/report.py``, loaded 2-core machine): Chromium prints the
 certificate and the engineering report in 7.9 s of CPU against WeasyPrint's 21.8 s (WeasyPrint
-lays out every table cell and SVG node in Python), one browser process per PDF, both at once. Both read the same HTML and CSS (``@page`` size and margins,
+lays out every table cell and SVG node in Python). Chromium prints both in one browser over its
+DevTools pipe (:mod:`.devtools_print`, the same bytes as ``--print-to-pdf``, a browser start-up
+less); a Chromium that cannot print there gets one browser process per PDF, side by side.
+Both read the same HTML and CSS (``@page`` size and margins,
 "Page N of M" in the margin boxes). What Chromium does not support is left out of its PDFs, not
 faked: the running region title of the page header (CSS ``string-set``) and the page numbers of
 the table of contents (``target-counter``); the contents stay links to their sections.
@@ -78,9 +81,9 @@ def write_pdf(html: str, path: Path, *, source_date_epoch: int | None,
 
 def write_pdfs(jobs: list[tuple[str, Path]], *, source_date_epoch: int | None,
                base_url: str) -> None:
-    """Write each (HTML text, PDF path) of ``jobs``: with Chromium all at once, one browser
-    process per PDF (the certificate and the engineering report print side by side on two
-    cores), with WeasyPrint one after the other."""
+    """Write each (HTML text, PDF path) of ``jobs``: with Chromium all in one browser over its
+    DevTools pipe, else (a Chromium that cannot print there) one browser process per PDF side
+    by side; with WeasyPrint one after the other."""
     if engine() != "chromium":
         for html, path in jobs:
             _weasyprint_pdf(html, Path(path), source_date_epoch, base_url)
@@ -92,6 +95,8 @@ def write_pdfs(jobs: list[tuple[str, Path]], *, source_date_epoch: int | None,
     given = os.environ.get("SOURCE_DATE_EPOCH", "").strip()
     stamp = int(given) if given.isdigit() else (source_date_epoch or 0)
     with tempfile.TemporaryDirectory(prefix="iso15066-report-print-") as work:
+        if len(jobs) > 1 and _print_in_one_browser(binary, jobs, Path(work), stamp):
+            return
         running = []
         try:
             for k, (html, path) in enumerate(jobs):
@@ -104,6 +109,28 @@ def write_pdfs(jobs: list[tuple[str, Path]], *, source_date_epoch: int | None,
                 if process.poll() is None:
                     process.kill()
                     process.wait()
+
+
+def _print_in_one_browser(binary: str, jobs: list[tuple[str, Path]], work: Path,
+                          stamp: int) -> bool:
+    """Print every job in one browser over the DevTools pipe (the same bytes, a browser
+    start-up less per PDF); False when that browser could not, and nothing was written."""
+    from .devtools_print import DevToolsError, print_pdfs
+
+    pages = []
+    for k, (html, _) in enumerate(jobs):
+        page = work / f"one-{k}" / "report.html"  # the name is the title of a page without one
+        page.parent.mkdir()
+        page.write_text(html, encoding="utf-8")
+        pages.append(page)
+    flags = tuple(f for f in CHROMIUM_FLAGS if f != "--no-pdf-header-footer")
+    try:
+        printed = print_pdfs(binary, flags, pages, work / "one-profile", TIMEOUT_S)
+    except DevToolsError:
+        return False  # a browser per PDF instead (an older Chromium fails to print here)
+    for (_, path), pdf in zip(jobs, printed):
+        Path(path).write_bytes(_fixed_node_ids(_fixed_dates(pdf, stamp)))
+    return True
 
 
 def _weasyprint_pdf(html: str, path: Path, epoch: int | None, base_url: str) -> None:
