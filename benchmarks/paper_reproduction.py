@@ -98,7 +98,7 @@ def observer_figures(trials, observer: ObserverParams) -> dict[str, float | int 
         by = {name: [next(m for m in metrics_of(i) if m.observer == name) for i in impacts]
               for name in ("simple", "hosm")}
         for name, ms in by.items():
-            a = om.aggregate(ms)
+            a = om.aggregate(name, ms)
             out[f"{mode}_nu_{name}"] = a.mean_nu
             out[f"{mode}_t_{name}"] = a.mean_half_width
         out[f"{mode}_gamma"] = om.paired_gamma(by["hosm"], by["simple"])[0]

@@ -16,9 +16,10 @@ from iso15066_report.actuator.wolfrom import (
     WolfromInertias, WolfromTeeth, gearbox_inertia, wolfrom_ratios,
 )
 from iso15066_report.actuator.bandwidth import (
-    backward_bandwidth, backward_drive_transfer, bandwidth_table, forward_bandwidth,
-    forward_drive_transfer, solve_bandwidth,
+    backward_bandwidth, backward_drive_transfer, forward_bandwidth, forward_drive_transfer,
+    solve_bandwidth,
 )
+from iso15066_report.analysis.actuator_design import bandwidth_grid
 
 ACT = ActuatorParams()
 J_L, J_M, I, K_S = ACT.load_inertia, ACT.motor_inertia, ACT.gear_ratio, ACT.gearbox_stiffness
@@ -210,13 +211,14 @@ def test_figure3_trends() -> None:
     """Seed Section 3.2: the backward drive bandwidth rises with lower gear ratio and higher
     inertia ratio; the forward drive bandwidth rises with higher gear ratio and lower inertia
     ratio (monotone along every row and column of the table)."""
-    table = bandwidth_table([3, 10, 30, 100, 222, 1000], [1, 10, 100], J_L, K_S)
-    assert table.forward.shape == table.backward.shape == (3, 6)
-    assert np.all(np.diff(table.backward, axis=1) < 0)  # falls with i
-    assert np.all(np.diff(table.backward, axis=0) > 0)  # rises with alpha^2
-    assert np.all(np.diff(table.forward, axis=1) > 0)  # rises with i
-    assert np.all(np.diff(table.forward, axis=0) < 0)  # falls with alpha^2
-    assert table.backward[2, 4] == pytest.approx(backward_bandwidth(J_L, J_L / 100, 222, K_S))
+    grid = bandwidth_grid((3, 10, 30, 100, 222, 1000), (1, 10, 100), J_L, K_S)
+    forward, backward = np.array(grid.forward, dtype=float), np.array(grid.backward, dtype=float)
+    assert forward.shape == backward.shape == (3, 6)
+    assert np.all(np.diff(backward, axis=1) < 0)  # falls with i
+    assert np.all(np.diff(backward, axis=0) > 0)  # rises with alpha^2
+    assert np.all(np.diff(forward, axis=1) > 0)  # rises with i
+    assert np.all(np.diff(forward, axis=0) < 0)  # falls with alpha^2
+    assert backward[2, 4] == pytest.approx(backward_bandwidth(J_L, J_L / 100, 222, K_S))
 
 
 # --- impedance ------------------------------------------------------------------------------

@@ -11,6 +11,7 @@ import math
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from iso15066_report import actuator as act
@@ -50,16 +51,21 @@ def test_bandwidths_and_figure3_are_the_actuator_models() -> None:
     assert DESIGN.backward_bandwidth == pytest.approx(expected, rel=1e-12)
     assert round(DESIGN.backward_bandwidth) == 1545
     assert DESIGN.forward_bandwidth == act.forward_bandwidth(j_l, A.motor_inertia, 222, k)
-    # The stored table and chart are actuator.bandwidth_table, cell by cell (same floats).
+    # The stored table and chart are the actuator model's bandwidths, cell by cell (same floats:
+    # J_M = J_L / alpha^2, row = inertia ratio, column = gear ratio).
+    def cells(bandwidth, gears, ratios):  # noqa: ANN001, ANN202
+        return tuple(tuple(float(bandwidth(j_l, j_l / np.float64(r), np.float64(g), k))
+                           for g in gears) for r in ratios)
+
     table = DESIGN.figure3_table
-    reference = act.bandwidth_table(list(table.gear_ratios), list(table.inertia_ratios), j_l, k)
-    assert table.forward == tuple(tuple(float(v) for v in row) for row in reference.forward)
-    assert table.backward == tuple(tuple(float(v) for v in row) for row in reference.backward)
+    assert table.forward == cells(act.forward_bandwidth, table.gear_ratios, table.inertia_ratios)
+    assert table.backward == cells(act.backward_bandwidth, table.gear_ratios, table.inertia_ratios)
     assert DESIGN.figure3_chart.gear_ratios == FIGURE3_GRID
-    chart = act.bandwidth_table(list(FIGURE3_GRID), [1.0, 10.0, 100.0, 1000.0], j_l, k)
+    ratios = (1.0, 10.0, 100.0, 1000.0)
     curves = figure3_curves(DESIGN.figure3_chart)
-    assert curves[0] == ("forward", "alpha\u00b2 = 1", [float(v) for v in chart.forward[0]])
-    assert curves[-1][2] == [float(v) for v in chart.backward[-1]]
+    assert curves[0] == ("forward", "alpha\u00b2 = 1",
+                         list(cells(act.forward_bandwidth, FIGURE3_GRID, ratios)[0]))
+    assert curves[-1][2] == list(cells(act.backward_bandwidth, FIGURE3_GRID, ratios)[-1])
 
 
 def test_design_round_trips_through_json_and_old_json_still_loads() -> None:

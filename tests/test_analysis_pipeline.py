@@ -123,7 +123,7 @@ def test_measured_torque_is_force_times_lever_arm_and_metrics_match_the_observer
                                                   next_onset=next_onset)
             assert impact.smoothing_window == pytest.approx(basis.smoothing_window, abs=1e-12)
             direct = observer_metrics.estimate_metrics(
-                trial.t, measured, estimate, control[k],
+                trial.t, measured, estimate, control[k], observer=name,
                 previous_end=control[k - 1].end if k else None, next_onset=next_onset,
                 smoothing_samples=basis.smoothing_samples,
                 transient_duration=defaults.QUASI_STATIC_DELAY)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from iso15066_report.analysis import metrics, observer_metrics
+from iso15066_report.record import ObserverImpactMetrics
 
 DT = 0.001  # [s] 1 kHz control clock
 
@@ -126,7 +127,7 @@ def test_estimate_metrics_of_a_scaled_shifted_offset_estimate() -> None:
     lag = 0.025
     est = 1.3 + 0.782 * _pulse(t, 1.0 + lag, 0.3, 30.0)
     impact = metrics.segment_impacts(t, tau, noise_std=0.01)[0]
-    m = observer_metrics.estimate_metrics(t, tau, est, impact)
+    m = observer_metrics.estimate_metrics(t, tau, est, impact, observer="simple")
     assert m.baseline == pytest.approx(1.3, abs=1e-12)  # flat before onset
     assert m.nu == pytest.approx(-0.218, abs=1e-4)  # peaks sampled within 1e-4 relative
     assert m.abs_nu == pytest.approx(0.218, abs=1e-4)
@@ -134,7 +135,7 @@ def test_estimate_metrics_of_a_scaled_shifted_offset_estimate() -> None:
     # Half-sine of width w: half height at w/6 and 5w/6, so the half-width is 2w/3 = 0.2 s.
     assert m.half_width == pytest.approx(0.2, abs=2e-5)
     # Eq. 25 by hand with a fine quadrature of the same functions over the same window.
-    start, stop = m.window
+    start, stop = observer_metrics.scoring_window(t, impact)
     tf = np.linspace(t[start], t[stop - 1], 400_001)
     meas_f = _pulse(tf, 1.0, 0.3, 30.0)
     est_f = 0.782 * _pulse(tf, 1.0 + lag, 0.3, 30.0)
@@ -152,13 +153,12 @@ def test_integral_error_is_the_papers_eq25_on_a_sinusoid() -> None:
 
 def test_aggregate_and_paired_gamma_reproduce_the_papers_figures() -> None:
     # Three impacts per observer whose mean |nu| and half-width are the paper's figures.
-    def make(nu: float, hw: float) -> observer_metrics.EstimateMetrics:
-        return observer_metrics.EstimateMetrics(0.0, 10.0, 10.0 * (1 + nu), nu, abs(nu), 0.0, hw, 0.1,
-                                       (0, 1))
+    def make(nu: float, hw: float) -> ObserverImpactMetrics:
+        return ObserverImpactMetrics("hosm", 0.0, 10.0, 10.0 * (1 + nu), nu, abs(nu), 0.0, hw, 0.1)
 
     hosm = [make(-0.085 + d, 0.26 + d / 10) for d in (-0.02, 0.0, 0.02)]
     simple = [make(-0.218 + d, 0.30 + d / 10) for d in (-0.03, 0.0, 0.03)]
-    a = observer_metrics.aggregate(hosm)
+    a = observer_metrics.aggregate("hosm", hosm)
     assert a.n_impacts == 3 and a.n_half_width == 3
     assert a.mean_abs_nu == pytest.approx(0.085, abs=1e-15)
     assert a.std_abs_nu == pytest.approx(0.02, rel=1e-12)  # ddof 1 of (-0.02, 0, 0.02)
@@ -168,16 +168,15 @@ def test_aggregate_and_paired_gamma_reproduce_the_papers_figures() -> None:
     assert value == pytest.approx(metrics.gamma_from_errors(0.085, 0.26, 0.218, 0.30), rel=1e-12)
     # An impact without a half-width drops out of gamma but not out of the nu mean.
     hosm[0] = make(-0.105, None)  # type: ignore[arg-type]
-    assert observer_metrics.aggregate(hosm).n_half_width == 2
+    assert observer_metrics.aggregate("hosm", hosm).n_half_width == 2
     assert observer_metrics.paired_gamma(hosm, simple)[1] == 2
     with pytest.raises(ValueError, match="unpaired"):
         observer_metrics.paired_gamma(hosm[:2], simple)
 
 
 def test_gamma_on_one_minus_abs_nu_does_not_reward_an_overestimate() -> None:
-    def make(nu: float, hw: float) -> observer_metrics.EstimateMetrics:
-        return observer_metrics.EstimateMetrics(0.0, 10.0, 10.0 * (1 + nu), nu, abs(nu), 0.0, hw,
-                                                0.1, (0, 1))
+    def make(nu: float, hw: float) -> ObserverImpactMetrics:
+        return ObserverImpactMetrics("hosm", 0.0, 10.0, 10.0 * (1 + nu), nu, abs(nu), 0.0, hw, 0.1)
 
     # The paper's impacts are underestimates (nu 8.5 % and 21.8 % low): both forms agree, 0.350.
     hosm, simple = [make(-0.085, 0.26)], [make(-0.218, 0.30)]
@@ -203,7 +202,8 @@ def test_baseline_override_replaces_the_pre_onset_median() -> None:
     tau = _pulse(t, 1.0, 0.3, 30.0)
     est = 2.0 + tau  # perfect estimate on a 2 N m offset
     impact = metrics.segment_impacts(t, tau, noise_std=0.01)[0]
-    assert observer_metrics.estimate_metrics(t, tau, est, impact).nu == pytest.approx(0.0, abs=1e-12)
+    assert observer_metrics.estimate_metrics(t, tau, est, impact, observer="hosm").nu == pytest.approx(
+        0.0, abs=1e-12)
     # A 1 N m baseline given from outside leaves 1 N m of the offset in the peak: nu = 1/30.
-    m = observer_metrics.estimate_metrics(t, tau, est, impact, baseline_value=1.0)
+    m = observer_metrics.estimate_metrics(t, tau, est, impact, observer="hosm", baseline_value=1.0)
     assert m.baseline == 1.0 and m.nu == pytest.approx(1.0 / 30.0, rel=1e-4)

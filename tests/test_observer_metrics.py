@@ -71,8 +71,8 @@ def test_smoothed_peak_removes_the_chattering_bias_of_the_raw_maximum() -> None:
     estimate = tau + rng.normal(0.0, 0.65, t.size)
     impact = segment_impacts(t, tau, noise_std=0.01)[0]
     basis = om.impact_basis(t, tau, impact)
-    m = om.estimate_metrics(t, tau, estimate, impact, smoothing_samples=basis.smoothing_samples,
-                            transient_duration=0.5)
+    m = om.estimate_metrics(t, tau, estimate, impact, observer="hosm",
+                            smoothing_samples=basis.smoothing_samples, transient_duration=0.5)
     assert m.nu_raw is not None and m.nu_raw > 0.10
     assert abs(m.nu) < 0.03
     assert m.measured_peak_raw == pytest.approx(10.0, rel=1e-4)

@@ -1,12 +1,12 @@
 """Forward drive F(s) and backward drive B(s) of the double-inertia model (Eq. 11-14), their
 -3 dB bandwidths [rad/s] by solving Eq. 13 numerically and in closed form (Eq. 15 is exact for
-the undamped model, erratum 6), and the Figure 3 table over gear ratio and inertia ratio.
+the undamped model, erratum 6). Figure 3, both over gear ratio and inertia ratio, is
+:func:`iso15066_report.analysis.actuator_design.bandwidth_grid`.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any, Callable
 
 import numpy as np
@@ -109,51 +109,3 @@ def forward_bandwidth(
         * a
         / (load_inertia * (math.sqrt(2.0) * a - gear_ratio**2 * motor_inertia))
     )
-
-
-@dataclass(frozen=True)
-class BandwidthTable:
-    """Forward and backward drive bandwidths over gear ratio and inertia ratio (seed Figure 3).
-
-    Attributes
-    ----------
-    gear_ratios : ndarray
-        [-] i, shape (n,).
-    inertia_ratios : ndarray
-        [-] alpha^2 = J_L / J_M, shape (m,).
-    forward, backward : ndarray
-        [rad/s] bandwidths, shape (m, n): row = inertia ratio, column = gear ratio.
-    load_inertia, stiffness : float
-        [kg m^2], [N m/rad] the J_L and K_s held fixed.
-    """
-
-    gear_ratios: np.ndarray
-    inertia_ratios: np.ndarray
-    forward: np.ndarray
-    backward: np.ndarray
-    load_inertia: float
-    stiffness: float
-
-
-def bandwidth_table(
-    gear_ratios: np.ndarray | list[float],
-    inertia_ratios: np.ndarray | list[float],
-    load_inertia: float,
-    stiffness: float,
-) -> BandwidthTable:
-    """Tabulate both bandwidths (Figure 3) for fixed J_L and K_s, J_M = J_L / alpha^2.
-
-    >>> t = bandwidth_table([10, 222], [1, 100], 0.0311, 3.0e4)
-    >>> t.backward.shape, bool(t.backward[0, 0] > t.backward[0, 1])    # falls with i
-    ((2, 2), True)
-    """
-    gears = np.asarray(gear_ratios, dtype=float)
-    ratios = np.asarray(inertia_ratios, dtype=float)
-    forward = np.empty((ratios.size, gears.size))
-    backward = np.empty_like(forward)
-    for row, ratio in enumerate(ratios):
-        for col, gear in enumerate(gears):
-            j_m = load_inertia / ratio
-            forward[row, col] = forward_bandwidth(load_inertia, j_m, gear, stiffness)
-            backward[row, col] = backward_bandwidth(load_inertia, j_m, gear, stiffness)
-    return BandwidthTable(gears, ratios, forward, backward, load_inertia, stiffness)

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .. import actuator as act
 from ..actuator.model import ActuatorParams, ControllerParams
 from ..record import ActuatorDesign, BandwidthGrid
@@ -49,13 +51,28 @@ def bandwidths(load_inertia: float, motor_inertia: float, gear_ratio: float,
 
 def bandwidth_grid(gear_ratios: tuple[float, ...], inertia_ratios: tuple[float, ...],
                    load_inertia: float, stiffness: float) -> BandwidthGrid:
-    """Figure 3 (``actuator.bandwidth_table``) as a record; non-finite bandwidths become None."""
-    table = act.bandwidth_table(list(gear_ratios), list(inertia_ratios), load_inertia, stiffness)
+    """Figure 3: both drive bandwidths [rad/s] (Eq. 12a/13, 12b/15) over ``gear_ratios`` for
+    each of ``inertia_ratios`` (alpha^2), J_L and K_s fixed and J_M = J_L / alpha^2; row =
+    inertia ratio, column = gear ratio; non-finite bandwidths become None.
+
+    >>> g = bandwidth_grid((10.0, 222.0), (1.0, 100.0), 0.0311, 3.0e4)
+    >>> len(g.backward), len(g.backward[0]), g.backward[0][0] > g.backward[0][1]  # falls with i
+    (2, 2, True)
+    """
+    gears = np.asarray(gear_ratios, dtype=float)
+    ratios = np.asarray(inertia_ratios, dtype=float)
+    forward = np.empty((ratios.size, gears.size))
+    backward = np.empty_like(forward)
+    for row, ratio in enumerate(ratios):
+        for col, gear in enumerate(gears):
+            j_m = load_inertia / ratio
+            forward[row, col] = act.forward_bandwidth(load_inertia, j_m, gear, stiffness)
+            backward[row, col] = act.backward_bandwidth(load_inertia, j_m, gear, stiffness)
     return BandwidthGrid(
         gear_ratios=tuple(float(g) for g in gear_ratios),
         inertia_ratios=tuple(float(r) for r in inertia_ratios),
-        forward=tuple(tuple(_finite(v) for v in row) for row in table.forward),
-        backward=tuple(tuple(_finite(v) for v in row) for row in table.backward),
+        forward=tuple(tuple(_finite(v) for v in row) for row in forward),
+        backward=tuple(tuple(_finite(v) for v in row) for row in backward),
         load_inertia=float(load_inertia),
         stiffness=float(stiffness),
     )

@@ -32,7 +32,6 @@ from ..record import (
     ImpactResult,
     LevantCheck,
     LevantSummary,
-    ObserverAggregate,
     ObserverComparison,
     ObserverImpactMetrics,
     ObserverMode,
@@ -131,14 +130,14 @@ def impact_bases(t: np.ndarray, measured: np.ndarray, control: Sequence[Impact |
 
 def score_estimates(t: np.ndarray, measured: np.ndarray, estimates: Mapping[str, np.ndarray],
                     control: Sequence[Impact | None], bases: Sequence[om.ImpactBasis | None],
-                    settings: AnalysisSettings) -> dict[str, list[om.EstimateMetrics | None]]:
+                    settings: AnalysisSettings) -> dict[str, list[ObserverImpactMetrics | None]]:
     """Metrics of every estimate over every impact (None outside the control record).
 
     A re-impact whose pre-onset window overlaps the previous impact's window (onset to end +
     tail) keeps the baseline of its cluster's first impact (the estimate has not settled).
     """
     kept = [i for i, c in enumerate(control) if c is not None]
-    out: dict[str, list[om.EstimateMetrics | None]] = {key: [] for key in estimates}
+    out: dict[str, list[ObserverImpactMetrics | None]] = {key: [] for key in estimates}
     cluster: dict[str, float] = {}
     for position, ctl in enumerate(control):
         basis = bases[position]
@@ -153,7 +152,7 @@ def score_estimates(t: np.ndarray, measured: np.ndarray, estimates: Mapping[str,
                                        <= ctl.onset_time - settings.baseline_window)
         for key, estimate in estimates.items():
             m = om.estimate_metrics(
-                t, measured, estimate, ctl,
+                t, measured, estimate, ctl, observer=key,
                 previous_end=previous.end if previous is not None else None,
                 next_onset=following.onset if following is not None else None,
                 baseline_window=settings.baseline_window, tail=settings.tail_window,
@@ -215,16 +214,6 @@ def free_motion_residual(trial: Trial, control: Sequence[Impact | None], noise: 
     )
 
 
-def impact_metrics_record(name: str, m: om.EstimateMetrics) -> ObserverImpactMetrics:
-    return ObserverImpactMetrics(
-        observer=name, baseline=m.baseline, measured_peak=m.measured_peak,
-        estimated_peak=m.estimated_peak, nu=m.nu, abs_nu=m.abs_nu, peak_lag=m.peak_lag,
-        half_width=m.half_width, integral_error=m.integral_error,
-        measured_peak_raw=m.measured_peak_raw, estimated_peak_raw=m.estimated_peak_raw,
-        nu_raw=m.nu_raw,
-    )
-
-
 # --------------------------------------------------------------------------- aggregation
 
 
@@ -236,15 +225,7 @@ def _mode(impacts: Sequence[ImpactResult], mode: str, filtering: str) -> Observe
     paired = [i for i in impacts if {m.observer for m in metrics_of(i)} >= set(OBSERVERS)]
     by_name = {name: [next(m for m in metrics_of(i) if m.observer == name) for i in paired]
                for name in OBSERVERS}
-    aggregates = []
-    for name in OBSERVERS:
-        a = om.aggregate(by_name[name])
-        aggregates.append(ObserverAggregate(
-            observer=name, n_impacts=a.n_impacts, mean_abs_nu=a.mean_abs_nu,
-            std_abs_nu=a.std_abs_nu, mean_nu=a.mean_nu, n_half_width=a.n_half_width,
-            mean_half_width=a.mean_half_width, mean_peak_lag=a.mean_peak_lag,
-            mean_integral_error=a.mean_integral_error,
-        ))
+    aggregates = [om.aggregate(name, by_name[name]) for name in OBSERVERS]
     value, n = om.paired_gamma(by_name["hosm"], by_name["simple"])
     absolute, _ = om.paired_gamma(by_name["hosm"], by_name["simple"], absolute=True)
     return ObserverMode(filtering, tuple(aggregates),

@@ -31,11 +31,12 @@ Every function takes numpy arrays and floats.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, Protocol, Sequence
+from typing import Literal, Sequence
 
 import numpy as np
 
 from ..defaults import BASELINE_WINDOW, QUASI_STATIC_DELAY, TAIL_WINDOW
+from ..record import ObserverAggregate, ObserverImpactMetrics
 from .metrics import Impact, baseline, gamma, half_width, integral_error, relative_peak_error
 
 
@@ -150,45 +151,17 @@ def impact_basis(t: np.ndarray, measured_torque: np.ndarray, impact: Impact, *,
     return ImpactBasis("rest", (start, stop), None, n, n * dt, note)
 
 
-@dataclass(frozen=True)
-class EstimateMetrics:
-    """How an estimate followed the measured torque over one impact.
-
-    Attributes
-    ----------
-    baseline : float
-        [N m] the estimate's median before onset (subtracted for every number below).
-    measured_peak, estimated_peak : float
-        [N m] A_meas and A_est, after the moving average (raw when ``smoothing_samples`` is 1).
-    nu, abs_nu : float
-        [-] signed and absolute relative peak error of the smoothed peaks.
-    peak_lag : float
-        [s] time of the estimate's peak minus time of the measured peak (smoothed signals).
-    half_width : float or None
-        [s] t_peak of the smoothed estimate.
-    integral_error : float or None
-        [-] Eq. 25 over the impact window (smoothed signals).
-    window : tuple of int
-        (start, stop) indices of the impact window, stop exclusive.
-    measured_peak_raw, estimated_peak_raw, nu_raw : float or None
-        The same peaks and error without the moving average.
-    smoothing_samples : int
-        Moving-average length used (1: none).
-    """
-
-    baseline: float
-    measured_peak: float
-    estimated_peak: float
-    nu: float
-    abs_nu: float
-    peak_lag: float
-    half_width: float | None
-    integral_error: float | None
-    window: tuple[int, int]
-    measured_peak_raw: float | None = None
-    estimated_peak_raw: float | None = None
-    nu_raw: float | None = None
-    smoothing_samples: int = 1
+def scoring_window(t: np.ndarray, impact: Impact, next_onset: int | None = None,
+                   tail: float = TAIL_WINDOW,
+                   transient_duration: float | None = None) -> tuple[int, int]:
+    """(start, stop) indices, stop exclusive, an estimate is scored over: the
+    :func:`transient_window`, and without a cap (``transient_duration`` None) at least up to the
+    impact's end (and never past ``next_onset``)."""
+    start, stop = transient_window(t, impact, next_onset, tail, transient_duration)
+    if transient_duration is None:
+        hi = len(t) if next_onset is None else next_onset
+        stop = max(stop, min(impact.end + 1, hi))
+    return start, stop
 
 
 def estimate_metrics(
@@ -197,6 +170,7 @@ def estimate_metrics(
     estimate: np.ndarray,
     impact: Impact,
     *,
+    observer: str,
     previous_end: int | None = None,
     next_onset: int | None = None,
     baseline_window: float = BASELINE_WINDOW,
@@ -204,8 +178,9 @@ def estimate_metrics(
     baseline_value: float | None = None,
     smoothing_samples: int = 1,
     transient_duration: float | None = None,
-) -> EstimateMetrics:
-    """nu, peak lag, half-width and Eq. 25 of one estimate over one impact.
+) -> ObserverImpactMetrics:
+    """nu, peak lag, half-width and Eq. 25 of one estimate over one impact, over the
+    :func:`scoring_window`.
 
     Parameters
     ----------
@@ -217,6 +192,8 @@ def estimate_metrics(
         [N m] observer estimate on the same clock.
     impact : Impact
         From :func:`~iso15066_report.analysis.metrics.segment_impacts` on the same clock.
+    observer : str
+        The observer whose estimate it is (``"simple"`` or ``"hosm"``), named in the result.
     previous_end, next_onset : int, optional
         Indices of neighbouring impacts; the window and the half-width search stay between them.
     baseline_window, tail : float
@@ -229,12 +206,18 @@ def estimate_metrics(
     transient_duration : float, optional
         [s] cap the window at onset + this (:func:`transient_window`); None: no cap.
 
+    Returns
+    -------
+    ObserverImpactMetrics
+        Peaks [N m], nu [-], peak lag and half-width [s] and Eq. 25 [-] after the moving
+        average (raw when ``smoothing_samples`` is 1), the raw peaks and nu beside them.
+
     >>> from iso15066_report.analysis.metrics import segment_impacts
     >>> t = np.arange(0.0, 2.0, 0.001)
     >>> tau = np.where((t > 0.5) & (t < 0.8), 20 * np.sin(np.pi * (t - 0.5) / 0.3), 0.0)
     >>> est = 0.5 + 0.9 * np.interp(t - 0.02, t, tau)        # offset 0.5, 10 % low, 20 ms late
     >>> imp = segment_impacts(t, tau, noise_std=0.01)[0]
-    >>> m = estimate_metrics(t, tau, est, imp, smoothing_samples=21)
+    >>> m = estimate_metrics(t, tau, est, imp, observer="hosm", smoothing_samples=21)
     >>> round(m.baseline, 3), round(m.nu, 3), round(m.peak_lag, 3), round(m.half_width, 2)
     (0.5, -0.1, 0.02, 0.2)
     """
@@ -245,8 +228,7 @@ def estimate_metrics(
             if baseline_value is None else float(baseline_value))
     lo = 0 if previous_end is None else previous_end + 1
     hi = estimate.size if next_onset is None else next_onset
-    start, stop = transient_window(t, impact, next_onset, tail, transient_duration)
-    stop = max(stop, min(impact.end + 1, hi)) if transient_duration is None else stop
+    start, stop = scoring_window(t, impact, next_onset, tail, transient_duration)
     # Smooth the stretch between the neighbouring impacts only (cheap, and no neighbour leaks in).
     raw_measured = measured_torque[lo:hi]
     raw_corrected = estimate[lo:hi] - base
@@ -261,7 +243,8 @@ def estimate_metrics(
     a_meas_raw = float(np.max(raw_measured[a:b]))
     a_est_raw = float(np.max(raw_corrected[a:b]))
     tt = t[lo:hi]
-    return EstimateMetrics(
+    return ObserverImpactMetrics(
+        observer=observer,
         baseline=base,
         measured_peak=a_meas,
         estimated_peak=a_est,
@@ -270,11 +253,9 @@ def estimate_metrics(
         peak_lag=float(tt[estimated_peak] - tt[measured_peak]),
         half_width=half_width(tt, corrected_s, estimated_peak),
         integral_error=integral_error(tt[a:b], measured_s[a:b], corrected_s[a:b]),
-        window=(start, stop),
         measured_peak_raw=a_meas_raw,
         estimated_peak_raw=a_est_raw,
         nu_raw=relative_peak_error(a_est_raw, a_meas_raw),
-        smoothing_samples=int(max(1, smoothing_samples)),
     )
 
 
@@ -295,56 +276,28 @@ def max_torque_rate(t: np.ndarray, measured_torque: np.ndarray, window: tuple[in
     return float(np.max(slope[a:max(a + 1, b - 1)])) if slope.size else 0.0
 
 
-class ImpactEstimate(Protocol):
-    """Anything with an impact's estimate metrics (:class:`EstimateMetrics`, or the report's
-    ``ObserverImpactMetrics``)."""
-
-    @property
-    def nu(self) -> float: ...
-    @property
-    def abs_nu(self) -> float: ...
-    @property
-    def peak_lag(self) -> float: ...
-    @property
-    def half_width(self) -> float | None: ...
-    @property
-    def integral_error(self) -> float | None: ...
-
-
-@dataclass(frozen=True)
-class Aggregate:
-    """Mean and spread of an observer's metrics over impacts, with the counts behind them."""
-
-    n_impacts: int
-    mean_abs_nu: float | None
-    std_abs_nu: float | None
-    mean_nu: float | None
-    n_half_width: int
-    mean_half_width: float | None
-    mean_peak_lag: float | None
-    mean_integral_error: float | None
-
-
 def _mean(values: Sequence[float | None]) -> tuple[float | None, int]:
     kept = [v for v in values if v is not None]
     return (float(np.mean(kept)) if kept else None), len(kept)
 
 
-def aggregate(metrics: Sequence[ImpactEstimate]) -> Aggregate:
-    """Aggregate :class:`EstimateMetrics` (one observer, several impacts).
+def aggregate(observer: str, metrics: Sequence[ObserverImpactMetrics]) -> ObserverAggregate:
+    """Mean and spread of one observer's metrics over several impacts, with the counts behind
+    them.
 
     ``std_abs_nu`` is the sample standard deviation (ddof 1), None for fewer than 2 impacts.
 
-    >>> ms = [EstimateMetrics(0, 1, 1 + nu, nu, abs(nu), 0.01, 0.3, 0.1, (0, 1))
+    >>> ms = [ObserverImpactMetrics("hosm", 0, 1, 1 + nu, nu, abs(nu), 0.01, 0.3, 0.1)
     ...       for nu in (-0.1, -0.3)]
-    >>> a = aggregate(ms)
+    >>> a = aggregate("hosm", ms)
     >>> a.n_impacts, round(a.mean_abs_nu, 3), round(a.std_abs_nu, 4), a.mean_half_width
     (2, 0.2, 0.1414, 0.3)
     """
     n = len(metrics)
     abs_nu = np.array([m.abs_nu for m in metrics], dtype=np.float64)
     mean_hw, n_hw = _mean([m.half_width for m in metrics])
-    return Aggregate(
+    return ObserverAggregate(
+        observer=observer,
         n_impacts=n,
         mean_abs_nu=float(abs_nu.mean()) if n else None,
         std_abs_nu=float(abs_nu.std(ddof=1)) if n >= 2 else None,
@@ -357,7 +310,7 @@ def aggregate(metrics: Sequence[ImpactEstimate]) -> Aggregate:
 
 
 def paired_gamma(
-    hosm: Sequence[ImpactEstimate], simple: Sequence[ImpactEstimate], *,
+    hosm: Sequence[ObserverImpactMetrics], simple: Sequence[ObserverImpactMetrics], *,
     absolute: bool = False,
 ) -> tuple[float | None, int]:
     """gamma over paired impacts (same impacts, both observers), and how many it stands on.
@@ -384,7 +337,7 @@ def paired_gamma(
     if not pairs:
         return None, 0
 
-    def amplitude(m: ImpactEstimate) -> float:
+    def amplitude(m: ObserverImpactMetrics) -> float:
         return 1.0 - abs(m.nu) if absolute else 1.0 + m.nu
 
     amp_h = float(np.mean([amplitude(h) for h, _ in pairs]))

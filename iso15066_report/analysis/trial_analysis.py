@@ -233,7 +233,7 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
             warnings.append(f"impact {position} at {imp.onset_time:.3f} s (device clock) lies "
                             "outside the control record: no observer metrics")
         else:
-            per_mode = {mode: tuple(oe.impact_metrics_record(name, by_name[name][position])  # type: ignore[arg-type]
+            per_mode = {mode: tuple(by_name[name][position]  # type: ignore[misc]
                                     for name in OBSERVERS)
                         for mode, by_name in scored.items()}
             levant = oe.levant_check(t, measured, basis, actuator.reflected_inertia,

@@ -61,7 +61,7 @@ scan did not read): small reads come from it, a chunk's data is read past it."""
 
 @dataclass(frozen=True)
 class ChannelInfo:
-    """A topic's channel and schema description."""
+    """A topic's channel and schema description: one read from a file, or one to write."""
 
     topic: str
     message_encoding: str
@@ -324,22 +324,11 @@ def describe_error(error: BaseException) -> str:
     return _describe(error)
 
 
-@dataclass(frozen=True)
-class OutChannel:
-    """A channel to write: topic, schema and encodings."""
-
-    topic: str
-    message_encoding: str
-    schema_name: str
-    schema_encoding: str
-    schema_data: bytes
-
-
 def write_mcap(
     profile: str,
     metadata: dict[str, str],
     metadata_name: str,
-    channels: list[OutChannel],
+    channels: list[ChannelInfo],
     messages: Iterable[tuple[int, int, bytes]],
     chunk_size: int = CHUNK_SIZE,
     enable_crcs: bool = True,

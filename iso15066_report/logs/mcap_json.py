@@ -25,7 +25,7 @@ from .decoded import optional_signal
 from .field_path import FieldPath, FieldPathError, check_json_number, json_value
 from .mapping import Mapping, force_from_fields
 from .columns import BatchSink, GrowingColumn
-from .mcap_io import (CHUNK_SIZE, ChannelInfo, Compression, OutChannel, ScanResult, TopicSink,
+from .mcap_io import (CHUNK_SIZE, ChannelInfo, Compression, ScanResult, TopicSink,
                       merge_streams, write_mcap)
 from .metadata import METADATA_NAME, metadata_record
 from .trial import Trial
@@ -89,8 +89,8 @@ def write_json_mcap(
                 yield 1, force_list[k], dumps(dict(zip(force_keys, force_rows[k]))).encode()
 
     channels = [
-        OutChannel(mapping.control_topic, "json", CONTROL_SCHEMA, "jsonschema", _schema(CONTROL_SCHEMA, keys)),
-        OutChannel(mapping.force_topic, "json", FORCE_SCHEMA, "jsonschema", _schema(FORCE_SCHEMA, list(force_keys))),
+        ChannelInfo(mapping.control_topic, "json", CONTROL_SCHEMA, "jsonschema", _schema(CONTROL_SCHEMA, keys)),
+        ChannelInfo(mapping.force_topic, "json", FORCE_SCHEMA, "jsonschema", _schema(FORCE_SCHEMA, list(force_keys))),
     ]
     record = metadata_record(trial.meta, origin, trial.actuator, trial.controller)
     return write_mcap("", record, METADATA_NAME, channels, messages(), chunk_size, enable_crcs,

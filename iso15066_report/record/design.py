@@ -13,7 +13,8 @@ from .serialisation import _Serialisable
 class BandwidthGrid(_Serialisable):
     """Figure 3: both drive bandwidths over gear ratios for several inertia ratios.
 
-    J_L and K_s are held fixed and J_M = J_L / alpha^2 (``actuator.bandwidth_table``).
+    J_L and K_s are held fixed and J_M = J_L / alpha^2
+    (``analysis.actuator_design.bandwidth_grid``).
 
     Attributes
     ----------
