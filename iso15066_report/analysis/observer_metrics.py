@@ -165,18 +165,10 @@ def scoring_window(t: np.ndarray, impact: Impact, next_onset: int | None = None,
 
 
 def estimate_metrics(
-    t: np.ndarray,
-    measured_torque: np.ndarray,
-    estimate: np.ndarray,
-    impact: Impact,
-    *,
-    observer: str,
-    previous_end: int | None = None,
-    next_onset: int | None = None,
-    baseline_window: float = BASELINE_WINDOW,
-    tail: float = TAIL_WINDOW,
-    baseline_value: float | None = None,
-    smoothing_samples: int = 1,
+    t: np.ndarray, measured_torque: np.ndarray, estimate: np.ndarray, impact: Impact, *,
+    observer: str, previous_end: int | None = None, next_onset: int | None = None,
+    baseline_window: float = BASELINE_WINDOW, tail: float = TAIL_WINDOW,
+    baseline_value: float | None = None, smoothing_samples: int = 1,
     transient_duration: float | None = None,
 ) -> ObserverImpactMetrics:
     """nu, peak lag, half-width and Eq. 25 of one estimate over one impact, over the
@@ -184,12 +176,9 @@ def estimate_metrics(
 
     Parameters
     ----------
-    t : ndarray
-        [s] control-clock times.
-    measured_torque : ndarray
-        [N m] measured contact torque (force x lever arm) on the same clock.
-    estimate : ndarray
-        [N m] observer estimate on the same clock.
+    t, measured_torque, estimate : ndarray
+        [s] control-clock times; [N m] the measured contact torque (force x lever arm) and
+        the observer's estimate on the same clock.
     impact : Impact
         From :func:`~iso15066_report.analysis.metrics.segment_impacts` on the same clock.
     observer : str
@@ -209,8 +198,7 @@ def estimate_metrics(
     Returns
     -------
     ObserverImpactMetrics
-        Peaks [N m], nu [-], peak lag and half-width [s] and Eq. 25 [-] after the moving
-        average (raw when ``smoothing_samples`` is 1), the raw peaks and nu beside them.
+        The numbers after the moving average (raw when ``smoothing_samples`` is 1), and raw.
 
     >>> from iso15066_report.analysis.metrics import segment_impacts
     >>> t = np.arange(0.0, 2.0, 0.001)
@@ -244,17 +232,11 @@ def estimate_metrics(
     a_est_raw = float(np.max(raw_corrected[a:b]))
     tt = t[lo:hi]
     return ObserverImpactMetrics(
-        observer=observer,
-        baseline=base,
-        measured_peak=a_meas,
-        estimated_peak=a_est,
-        nu=nu,
-        abs_nu=abs(nu),
-        peak_lag=float(tt[estimated_peak] - tt[measured_peak]),
+        observer=observer, baseline=base, measured_peak=a_meas, estimated_peak=a_est, nu=nu,
+        abs_nu=abs(nu), peak_lag=float(tt[estimated_peak] - tt[measured_peak]),
         half_width=half_width(tt, corrected_s, estimated_peak),
         integral_error=integral_error(tt[a:b], measured_s[a:b], corrected_s[a:b]),
-        measured_peak_raw=a_meas_raw,
-        estimated_peak_raw=a_est_raw,
+        measured_peak_raw=a_meas_raw, estimated_peak_raw=a_est_raw,
         nu_raw=relative_peak_error(a_est_raw, a_meas_raw),
     )
 
