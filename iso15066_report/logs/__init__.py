@@ -4,7 +4,9 @@ Modules: :mod:`.trial` (the record), :mod:`.campaign` (``campaign.toml``), :mod:
 :mod:`.units` (which field is which signal, conversion to SI), :mod:`.mcap_io` (one pass over
 an MCAP file), :mod:`.mcap_ros2` + :mod:`.cdr` (ROS 2 JointState/WrenchStamped),
 :mod:`.mcap_json`, :mod:`.csv_format`, :mod:`.metadata` (the ``iso15066`` record),
-:mod:`.validate`, :mod:`.align` (device clock offset), :mod:`.reader` (``read_trial``),
+:mod:`.validate`, :mod:`.align` (device clock offset), :mod:`.reader` (``read_trial``;
+a file's signals by format :mod:`.file_signals`, its parameters :mod:`.trial_params`, its
+metadata :mod:`.trial_meta`),
 :mod:`.writer` (``write_trial``), :mod:`.discover` (campaign folders),
 :mod:`.pressure_map` (a trial's pressure-film or sensor-matrix map: reader, writer, its
 figures), :mod:`.settings_table` (campaign.toml's settings as the report's table rows).

@@ -1,11 +1,11 @@
 """``read_trial``: any trial file -> validated, clock-aligned :class:`Trial` (or our error).
 
 Order of work: stream the file (SHA-256 as the bytes pass; MCAP messages decoded batch by
-batch into column arrays, never the whole file in memory), decode by format (:mod:`.mcap_ros2`,
-:mod:`.mcap_json`, :mod:`.csv_format`), convert times, attach metadata (the MCAP record
-``iso15066``, else the ``[trials]`` table, else an error naming what is missing), choose the
-parameters (an explicit ``campaign.toml`` section wins over the file's, with a warning when they
-differ), validate (:mod:`.validate`), salvage or reject a truncated MCAP, align the clocks
+batch into column arrays, never the whole file in memory), decode by format
+(:mod:`.file_signals`: :mod:`.mcap_ros2`, :mod:`.mcap_json`, :mod:`.csv_format`), choose the
+parameters (:mod:`.trial_params`: an explicit ``campaign.toml`` section wins over the file's,
+with a warning when they differ), convert times, attach metadata (:mod:`.trial_meta`: the MCAP
+record ``iso15066``, else the ``[trials]`` table, else an error naming what is missing), validate (:mod:`.validate`), salvage or reject a truncated MCAP, align the clocks
 (:mod:`.align`).
 
 Salvage policy: only a genuinely truncated MCAP (cut at its end: no checksum failed, no
@@ -21,108 +21,25 @@ warning on ``Trial.warnings``; otherwise it is rejected naming the low-level err
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import ValidationError
 
-from ..actuator.model import ActuatorParams, ControllerParams
 from ..errors import LogFormatError, ReportError
 from ..standard.speed_axis import CONTACT_SPEED_MM_S
 from .align import estimate_clock_offset
-from .campaign import CampaignConfig, check_params, trial_stem
-from .campaign_sections import TrialEntry
-from .csv_format import FORCE_SUFFIX, decode_csv, decode_force_csv, force_csv_path
+from .campaign import CampaignConfig
+from .csv_format import FORCE_SUFFIX
 from .decoded import DecodedLog
-from .mapping import Mapping
-from .mcap_io import (ChannelInfo, ScanResult, SinkFactory, TopicSink, describe_error, read_bytes,
-                      scan_mcap)
-from .mcap_json import decode_json, json_sink
-from .mcap_ros2 import Decoder, decode_ros2, decode_ros2_force, ros2_sink
-from .rosbag2_bag import scan_bag
-from .metadata import METADATA_NAME, meta_from_record, params_from_record, time_origin_from_record
-from .trial import Trial, TrialMeta
+from .file_signals import read_signals
+from .mcap_io import describe_error
+from .mcap_ros2 import Decoder
+from .metadata import time_origin_from_record
+from .trial import Trial
+from .trial_meta import assign_contact_point, row_conflicts, trial_meta
 from .units import NS_PER_UNIT, WALL_CLOCK_MIN_NS, time_to_seconds
 from .validate import check_decoded, impact_is_complete
-
-
-def _stem(path: Path) -> str:
-    return trial_stem(path.name)
-
-
-def _params_diff(embedded: Any, configured: Any) -> list[str]:
-    return [f"{f.name} {getattr(embedded, f.name)!r} -> {getattr(configured, f.name)!r}"
-            for f in dataclasses.fields(type(configured))
-            if getattr(embedded, f.name) != getattr(configured, f.name)]
-
-
-def _named_actuator(path: Path, record: dict[str, str] | None, config: CampaignConfig) -> str | None:
-    """The actuator a trial file names: its ``[trials]`` row's ``actuator`` (which wins), else
-    its record's (None: it names none). Read before the signals are decoded, so it raises
-    nothing: a missing or bad metadata record is named later, after the format's errors."""
-    row = config.trial_entry(path.name)
-    if row is not None and row.actuator is not None:
-        return row.actuator
-    return (record.get("actuator") or None) if record else None
-
-
-def _choose_params(
-    config: CampaignConfig, record: dict[str, str] | None, path: str, named: str | None
-) -> tuple[str | None, ActuatorParams, ControllerParams, list[str], str]:
-    """The trial's actuator (name, parameters), controller, warnings and actuator mismatch.
-
-    The actuator is the one the trial names (``named``, from its ``[trials]`` row or its
-    record) among ``[actuators.NAME]``, else the single ``[actuator]``. An explicit
-    section wins over the file's embedded parameters; when the file's record names another
-    actuator or other actuator parameters than the trial is analysed with, the mismatch is
-    returned (the trial is flagged: a trial analysed with another actuator's parameters never
-    passes silently); a controller difference is a warning.
-    """
-    warnings: list[str] = []
-    mismatch = ""
-    recorded_name = None if record is None else (record.get("actuator") or None)
-    try:
-        # A record's actuator name assigns the trial only among named actuators; with the
-        # single unnamed [actuator] it is analysed with that (its parameters still compared).
-        name, configured_actuator = config.actuator_for(
-            named if config.actuators else None, path)
-    except ValueError as error:  # CampaignConfigError: names the trial and the known ones
-        raise LogFormatError(str(error)) from error
-    chosen: list[Any] = []
-    for section, cls in (("actuator", ActuatorParams), ("controller", ControllerParams)):
-        configured = configured_actuator if section == "actuator" else config.controller
-        explicit = section in config.explicit_sections or (
-            section == "actuator" and bool(config.actuators))
-        embedded = None
-        if record:
-            try:  # the file's own parameters pass the checks of campaign.toml's
-                embedded = params_from_record(record, section, cls)
-                if embedded is not None and not explicit:
-                    check_params(section, embedded, f"'{METADATA_NAME}' metadata record")
-            except (ValueError, TypeError) as error:  # CampaignConfigError is a ValueError
-                raise LogFormatError(f"{path}: bad {error}") from error
-        if explicit or embedded is None:
-            if embedded is not None and embedded != configured:
-                diffs = ", ".join(_params_diff(embedded, configured))
-                where = (f"[actuators.{name}]" if section == "actuator" and name is not None
-                         else f"[{section}]")
-                if section == "actuator":
-                    mismatch = (f"the file's '{METADATA_NAME}' record holds other actuator "
-                                f"parameters than {where} of campaign.toml it is analysed "
-                                f"with: {diffs} (recorded -> analysed): is it this "
-                                "actuator's trial?")
-                else:
-                    warnings.append(f"{path}: {where} of campaign.toml overrides the file's "
-                                    f"values: {diffs}")
-            chosen.append(configured)
-        else:
-            chosen.append(embedded)
-    if recorded_name is not None and name is not None and recorded_name != name and not mismatch:
-        mismatch = (f"the file's '{METADATA_NAME}' record names actuator {recorded_name!r}, "
-                    f"but it is analysed with [actuators.{name}]: is it this actuator's trial?")
-    return name, chosen[0], chosen[1], warnings, mismatch
 
 
 def _seconds(decoded: dict[str, Any], origin_ns: int | None, time_unit: str) -> tuple[np.ndarray, np.ndarray, int | None]:
@@ -143,20 +60,6 @@ def _seconds(decoded: dict[str, Any], origin_ns: int | None, time_unit: str) -> 
     else:
         origin, start = 0, None
     return time_to_seconds(control, time_unit, origin), time_to_seconds(force, time_unit, origin), start
-
-
-def _sink_factory(path: str, mapping: Mapping, decoder: Decoder) -> SinkFactory:
-    """Sinks for the mapped topics: decode by each channel's message encoding as it streams."""
-
-    def make(info: ChannelInfo, expected: int | None) -> TopicSink:
-        role = "control" if info.topic == mapping.control_topic else "force"
-        if info.message_encoding == "cdr":
-            return ros2_sink(info, expected, path=path, mapping=mapping, decoder=decoder, role=role)
-        if info.message_encoding == "json":
-            return json_sink(info, expected, path=path, mapping=mapping, role=role)
-        return TopicSink(info, expected)  # decode_file names the encoding
-
-    return make
 
 
 def force_source(path: Path, mapping: Any, encoding: str | None) -> str:
@@ -183,32 +86,6 @@ def force_source(path: Path, mapping: Any, encoding: str | None) -> str:
             "selects another field, [mapping] force_field a nested one (e.g. 'wrench.force.x')")
 
 
-def check_scan_integrity(path: Path, scan: ScanResult, wanted: tuple[str, ...]) -> None:
-    """Reject a corrupt MCAP, and one whose summary counts other messages than were read.
-
-    Only a genuine truncation (:attr:`ScanResult.truncated`) may be salvaged; a checksum or
-    record failure before the end of the file is corruption, and then neither the data nor the
-    metadata record read before it is trusted. An intact file whose summary statistics list
-    more (or fewer) messages on a wanted topic than the pass read has lost records silently
-    (inner lengths that skip messages)."""
-    if scan.error is not None and not scan.truncated:
-        size = path.stat().st_size if path.exists() else 0
-        raise LogFormatError(
-            f"{path}: corrupt MCAP ({describe_error(scan.error)}) at byte {scan.error_offset} of "
-            f"{size}: a checksum or a record fails before the end of the file, so neither its "
-            "data nor its metadata is trusted (only a file cut at its end is salvaged)"
-        ) from scan.error
-    if scan.error is None and scan.summary_counts is not None:
-        for topic in wanted:
-            listed = scan.summary_counts.get(topic)
-            read = scan.message_counts.get(topic, 0)
-            if listed is not None and listed != read:
-                raise LogFormatError(
-                    f"{path}: the file's summary lists {listed} messages on '{topic}' but "
-                    f"{read} were read: records inside the file are cut or corrupt"
-                )
-
-
 def decode_file(
     path: Path, config: CampaignConfig | None = None, decoder: Decoder = "fast"
 ) -> DecodedLog:
@@ -216,71 +93,11 @@ def decode_file(
     path = Path(path)
     config = config or CampaignConfig()
     mapping = config.mapping
-    record: dict[str, str] | None = None
-    scan_error: Exception | None = None
     name = str(path)
-    motor_signals = True
-    if path.name.endswith(FORCE_SUFFIX):  # NAME.force.csv alone: a device-only trial
-        control_path = path.with_name(path.name[: -len(FORCE_SUFFIX)] + ".csv")
-        if control_path.exists():
-            raise LogFormatError(f"{path}: a device file; read its control file "
-                                 f"{control_path.name} instead")
-        data = read_bytes(path)
-        sha = hashlib.sha256(data).hexdigest()
-        actuator_name, actuator, controller, warnings, mismatch = _choose_params(
-            config, None, name, _named_actuator(path, None, config))
-        decoded = decode_force_csv(path, data, mapping)
-        motor_signals = False
-    elif path.name.endswith(".csv"):
-        force_path = force_csv_path(path)
-        data = read_bytes(path)
-        force_data = read_bytes(force_path)
-        sha = hashlib.sha256(data).hexdigest()
-        actuator_name, actuator, controller, warnings, mismatch = _choose_params(
-            config, None, name, _named_actuator(path, None, config))
-        decoded = decode_csv(path, data, force_path, force_data, mapping, actuator.torque_constant)
-    else:
-        wanted = (mapping.control_topic, mapping.force_topic)
-        scan = (scan_bag if path.is_dir() else scan_mcap)(
-            path, wanted, _sink_factory(name, mapping, decoder))
-        sha = scan.sha256
-        scan_error = scan.error
-        check_scan_integrity(path, scan, wanted)
-        missing = [topic for topic in wanted if topic not in scan.topics]
-        # The device's force without any control topic: a device-only trial (an intact file:
-        # a truncated one might have lost the control topic's first chunk).
-        motor_signals = not (missing == [mapping.control_topic] and scan_error is None)
-        if missing and motor_signals:
-            present = ", ".join(sorted(scan.message_counts)) or "none"
-            cut = f"; the file is truncated ({describe_error(scan_error)})" if scan_error else ""
-            raise LogFormatError(
-                f"{path}: missing topic{'s' if len(missing) > 1 else ''} "
-                f"{', '.join(repr(m) for m in missing)} (topics in the file: {present}){cut}"
-            )
-        record = scan.metadata.get(METADATA_NAME)
-        actuator_name, actuator, controller, warnings, mismatch = _choose_params(
-            config, record, name, _named_actuator(path, record, config))
-        encoding = scan.topics[mapping.force_topic if not motor_signals
-                               else mapping.control_topic].message_encoding
-        try:
-            if not motor_signals:
-                decoded = decode_ros2_force(scan, mapping)
-            elif encoding == "cdr":
-                decoded = decode_ros2(scan, mapping, actuator.torque_constant)
-            elif encoding == "json":
-                decoded = decode_json(scan, mapping, actuator.torque_constant)
-            else:
-                raise LogFormatError(
-                    f"{path}: topic '{mapping.control_topic}' has message encoding "
-                    f"{encoding!r}; expected cdr (ROS 2) or json"
-                )
-        except LogFormatError as error:
-            if scan_error is not None:
-                raise LogFormatError(
-                    f"{error}; the file is truncated ({describe_error(scan_error)})"
-                ) from scan_error
-            raise
-    source = force_source(path, mapping, None if path.name.endswith(".csv") else encoding)
+    read = read_signals(path, config, decoder)
+    record, decoded, sha = read.record, read.decoded, read.sha256
+    warnings = read.params.warnings
+    source = force_source(path, mapping, None if path.name.endswith(".csv") else read.encoding)
     if mapping.force_lever_arm is not None and not path.name.endswith(".csv"):
         warnings.append(
             f"{path}: force = {mapping.force_field} / {mapping.force_lever_arm:g} m ([mapping] "
@@ -289,10 +106,10 @@ def decode_file(
         )
     origin = time_origin_from_record(record) if record else None
     t, force_t, start = _seconds(decoded, origin, mapping.units.time)
-    meta = _meta(path, record, config)
+    meta = trial_meta(path, record, config)
     conflict = row_conflicts(meta, config.trial_entry(path.name)) if record else ""
     meta = assign_contact_point(path, meta, config)
-    meta = dataclasses.replace(meta, actuator=actuator_name)  # the one it is analysed with
+    meta = dataclasses.replace(meta, actuator=read.params.name)  # the one it is analysed with
     if meta.start_time_ns is None and start is not None:  # the log has a wall-clock start
         meta = dataclasses.replace(meta, start_time_ns=start)
     return DecodedLog(
@@ -307,112 +124,17 @@ def decode_file(
         load_position=decoded["load_position"],
         online_estimate=decoded["online_estimate"],
         meta=dataclasses.replace(meta, source_file=path.name, sha256=sha),
-        actuator=actuator,
-        controller=controller,
+        actuator=read.params.actuator,
+        controller=read.params.controller,
         start_time_ns=start,
-        error=scan_error,
+        error=read.error,
         warnings=warnings,
         force_source=source,
-        actuator_mismatch=mismatch,
+        actuator_mismatch=read.params.mismatch,
         record_conflict=conflict,
-        motor_signals=motor_signals,
+        motor_signals=read.motor_signals,
     )
 
-
-#: The ``[trials]`` fields a file's ``iso15066`` record also holds, compared when both give
-#: them (``actuator`` assigns a trial to an actuator and is compared by :func:`_choose_params`).
-_COMPARED = ("body_region", "speed_rpm", "repetition", "online_observer", "trial_id",
-             "start_time_ns", "contact_area", "location", "peak_pressure", "pressure_map",
-             "contact_point")
-
-
-def row_conflicts(recorded: TrialMeta, row: TrialEntry | None) -> str:
-    """The sentence naming every field a file's ``[trials]`` row sets to another value than
-    the file's own record states (empty when they agree, the record states none, or there is
-    no row): the trial is flagged,
-    never PASS, because which of the two is right is the lab's to say."""
-    if row is None:
-        return ""
-    listed = row.to_meta(recorded.trial_id)
-    differ = [f"{name.replace('_', ' ')}: [trials] row {getattr(listed, name)!r}, the file's "
-              f"record {getattr(recorded, name)!r}"
-              for name in _COMPARED if name in row.model_fields_set or name in ("body_region", "speed_rpm")
-              # a value the record does not state, the row assigns (a contact point, ...)
-              if getattr(recorded, name) is not None
-              and getattr(listed, name) != getattr(recorded, name)]
-    if not differ:
-        return ""
-    return ("the campaign.toml [trials] row contradicts the file's own record ("
-            + "; ".join(differ) + "): which one describes the trial?")
-
-
-def assign_contact_point(path: Path, meta: TrialMeta, config: CampaignConfig) -> TrialMeta:
-    """``meta`` with its contact point (the ``[trials]`` row's, else the file record's, else
-    the region's only one) and the contact point's Table A.2 location when the trial names
-    none.
-
-    Raises
-    ------
-    LogFormatError
-        An unknown contact point, one on another body region, or a trial of a region with
-        several contact points that names none (naming the known ones).
-    """
-    application = config.application
-    points = {} if application is None else application.contact_points
-    if not points:
-        return meta
-    row = config.trial_entry(path.name)
-    name = row.contact_point if row is not None and row.contact_point else meta.contact_point
-    on_region = [n for n, p in points.items() if p.body_region == meta.body_region]
-    known = ", ".join(on_region) or "none"
-    if name is None:
-        if not on_region:
-            return meta  # a region without contact points: its implicit one
-        if len(on_region) > 1:
-            raise LogFormatError(
-                f"{path}: names no contact point, and its body region {meta.body_region} has "
-                f"several ({known}): give [trials.\"{path.name}\"] contact_point = \"NAME\"")
-        name = on_region[0]
-    if name not in points:
-        raise LogFormatError(f"{path}: names contact point {name!r}, not in campaign.toml "
-                             f"[application.contact_points] (on {meta.body_region}: {known})")
-    point = points[name]
-    if point.body_region != meta.body_region:
-        raise LogFormatError(
-            f"{path}: a {meta.body_region} trial names contact point {name!r}, which is on "
-            f"{point.body_region} (on {meta.body_region}: {known})")
-    location = meta.location if meta.location is not None else point.location
-    return dataclasses.replace(meta, contact_point=name, location=location)
-
-
-def _meta(path: Path, record: dict[str, str] | None, config: CampaignConfig) -> TrialMeta:
-    if record is not None and config.speed_axis == CONTACT_SPEED_MM_S:
-        raise LogFormatError(
-            f"{path}: its '{METADATA_NAME}' record states a commanded motor speed "
-            f"({record.get('speed_rpm', '?')} rpm), but the campaign's [trials] rows give "
-            "contact speeds (speed_mm_s): a file recorded on an actuator rig does not belong "
-            "to a contact-speed campaign (no actuator converts one speed to the other)")
-    if record is not None:
-        try:
-            meta = meta_from_record(record, _stem(path))
-        except (ValueError, TypeError) as error:
-            raise LogFormatError(f"{path}: bad '{METADATA_NAME}' metadata record: {error}") from error
-        try:  # the same checks as a [trials] row: known body region, speed > 0, ...
-            entry = TrialEntry.from_meta(meta)
-        except ValidationError as error:
-            problems = "; ".join(
-                f"{'.'.join(str(p) for p in item['loc'])}: {item['msg']}" for item in error.errors()
-            )
-            raise LogFormatError(f"{path}: bad '{METADATA_NAME}' metadata record: {problems}") from error
-        return dataclasses.replace(meta, body_region=entry.body_region)
-    entry = config.trial_entry(path.name)
-    if entry is None:
-        raise LogFormatError(
-            f"{path}: no trial metadata: neither an MCAP metadata record '{METADATA_NAME}' nor a "
-            f"[trials.\"{path.name}\"] entry in campaign.toml (body_region, speed_rpm or "
-            "speed_mm_s, repetition)"
-        )
-    return entry.to_meta(_stem(path))
 
 
 def read_trial(
