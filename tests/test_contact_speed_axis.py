@@ -211,7 +211,8 @@ def test_mixed_axes_an_rpm_operating_speed_and_an_actuator_are_errors(tmp_path,
                                                                       capsys) -> None:
     folder = write_campaign(tmp_path / "c", (100.0, 150.0), repetitions=(1,))
     # the written campaign.toml loads back to an equal config, on the same axis (round trip)
-    from iso15066_report.logs.campaign import campaign_config_from_dict, campaign_toml_text
+    from iso15066_report.logs.campaign import campaign_config_from_dict
+    from iso15066_report.logs.campaign_text import campaign_toml_text
     config = load_campaign_config(folder / "campaign.toml")
     again = campaign_config_from_dict(tomllib.loads(campaign_toml_text(config)))
     assert again == config and again.speed_axis == "contact_speed_mm_s"

@@ -120,7 +120,7 @@ def test_param_sections_list_every_key_the_loader_accepts():
     # [actuator], [controller], [observer] are validated by models built from the parameter
     # dataclasses, possibly with keys of their own: the reference lists the loader's keys,
     # described by the dataclass's docstring.
-    from iso15066_report.logs import campaign as loader
+    from iso15066_report.logs import campaign_params as loader
 
     documented = {h: {k.key for k in section_keys(h, m)} for h, m, _ in _sections()}
     for section, model in loader._PARAM_SECTIONS.items():

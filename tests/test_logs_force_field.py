@@ -27,9 +27,8 @@ from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.errors import CampaignConfigError, LogFormatError  # noqa: E402
 from iso15066_report.logs import CampaignConfig, Mapping, read_trial  # noqa: E402
-from iso15066_report.logs.campaign import (  # noqa: E402
-    campaign_config_from_dict, campaign_toml_text, load_campaign_config,
-)
+from iso15066_report.logs.campaign import campaign_config_from_dict, load_campaign_config  # noqa: E402
+from iso15066_report.logs.campaign_text import campaign_toml_text  # noqa: E402
 from iso15066_report.logs.campaign_sections import TrialEntry  # noqa: E402
 from iso15066_report.logs.cdr import JOINT_STATE, MSGDEFS  # noqa: E402
 from iso15066_report.logs.cdr_field import FieldColumns, message_types  # noqa: E402

@@ -23,8 +23,8 @@ from iso15066_report.actuator.model import ActuatorParams
 from iso15066_report.cli import main
 from iso15066_report.errors import CampaignConfigError, LogFormatError
 from iso15066_report.logs import read_trial
-from iso15066_report.logs.campaign import (campaign_config_from_dict, campaign_toml_text,
-                                           load_campaign_config)
+from iso15066_report.logs.campaign import campaign_config_from_dict, load_campaign_config
+from iso15066_report.logs.campaign_text import campaign_toml_text
 from iso15066_report.analysis.pipeline import run_analysis
 from iso15066_report.analysis.plausibility import model_factor
 from iso15066_report.analysis import metrics

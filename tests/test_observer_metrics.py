@@ -229,7 +229,8 @@ def test_a_campaign_analysed_with_the_wrong_gear_ratio_cannot_pass(tmp_path: Pat
 
 def test_each_observer_gain_says_where_it_comes_from(tmp_path: Path) -> None:
     from iso15066_report.analysis.observer_sources import observer_sources
-    from iso15066_report.logs.campaign import CampaignConfig, campaign_toml_text
+    from iso15066_report.logs.campaign import CampaignConfig
+    from iso15066_report.logs.campaign_text import campaign_toml_text
 
     toml = tmp_path / "campaign.toml"
     toml.write_text("[observer]\nhosm_gain = 400.0\nluenberger_l1 = 10.0\n", encoding="utf-8")

@@ -201,8 +201,8 @@ def _stated_unit(name: str, text: str) -> tuple[str, str]:
 
 def _loader_key_comments() -> dict[str, str]:
     """Keys the loader accepts beyond a parameter dataclass's fields, documented where
-    :mod:`..logs.campaign` names them: a ``#:`` comment above ``NAME = "key"``."""
-    from ..logs import campaign as loader
+    :mod:`..logs.campaign_params` names them: a ``#:`` comment above ``NAME = "key"``."""
+    from ..logs import campaign_params as loader
 
     out: dict[str, str] = {}
     pending: list[str] = []
@@ -220,7 +220,7 @@ def _loader_key_comments() -> dict[str, str]:
 def param_section(section: str, params: type) -> type:
     """The model the loader validates ``[section]`` with (``actuator``, ``controller``,
     ``observer``: built from ``params``, possibly with keys of its own), else ``params``."""
-    from ..logs import campaign as loader
+    from ..logs import campaign_params as loader
 
     return getattr(loader, "_PARAM_SECTIONS", {}).get(section, params)
 

@@ -32,7 +32,7 @@ _HOMES = {
     "Alignment": "align", "estimate_clock_offset": "align",
     "CAMPAIGN_FILE": "campaign", "AnalysisSettings": "campaign", "CampaignConfig": "campaign",
     "CampaignInfo": "campaign", "TrialEntry": "campaign", "ValidationSettings": "campaign",
-    "campaign_toml_text": "campaign", "load_campaign_config": "campaign",
+    "campaign_toml_text": "campaign_text", "load_campaign_config": "campaign",
     "RejectedFile": "discover", "campaign_config": "discover",
     "discover_trial_files": "discover", "iter_campaign": "discover",
     "Columns": "mapping", "Mapping": "mapping", "Units": "mapping",
@@ -44,7 +44,8 @@ _HOMES = {
 
 if TYPE_CHECKING:
     from .align import Alignment, estimate_clock_offset
-    from .campaign import CAMPAIGN_FILE, CampaignConfig, campaign_toml_text, load_campaign_config
+    from .campaign import CAMPAIGN_FILE, CampaignConfig, load_campaign_config
+    from .campaign_text import campaign_toml_text
     from .campaign_sections import AnalysisSettings, CampaignInfo, TrialEntry, ValidationSettings
     from .discover import RejectedFile, campaign_config, discover_trial_files, iter_campaign
     from .mapping import Columns, Mapping, Units

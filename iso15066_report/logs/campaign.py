@@ -2,7 +2,7 @@
 
 Loaded with :func:`load_campaign_config` (validated with pydantic: unknown keys and values
 outside their physical range are :class:`~iso15066_report.errors.CampaignConfigError` naming
-the key) and written with :func:`campaign_toml_text` (deterministic text that loads back to an
+the key) and written with :func:`~.campaign_text.campaign_toml_text` (deterministic text that loads back to an
 equal config). Sections::
 
     [campaign]    id, device, operator, site, date, notes
@@ -25,8 +25,10 @@ equal config). Sections::
                   actuator (for files without an ``iso15066`` record; ``actuator`` also
                   assigns a file that has one)
 
-The sections' models are :mod:`.campaign_sections`; this module holds the whole file
-(:class:`CampaignConfig`), its reading and its writing.
+The sections' models are :mod:`.campaign_sections` and :mod:`.campaign_params` (the parameter
+sections), the ``[trials]`` table's rules :mod:`.campaign_trials`, the one-line validation
+messages :mod:`.config_messages`; this module holds the whole file (:class:`CampaignConfig`) and
+its reading, :mod:`.campaign_text` its writing (:func:`~.campaign_text.campaign_toml_text`).
 
 The rows' speeds set the campaign's speed axis (:mod:`~iso15066_report.standard.speed_axis`):
 ``speed_rpm`` the motor speed of an actuator rig, ``speed_mm_s`` the contact speed of a robot
@@ -37,54 +39,32 @@ rpm (nothing converts between the two).
 
 from __future__ import annotations
 
-import dataclasses
-import difflib
-import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import tomli_w
-from pydantic import BaseModel, ValidationError, create_model
+from pydantic import BaseModel, ValidationError
 
 from ..actuator.model import ActuatorParams, ControllerParams
 from ..errors import CampaignConfigError
 from ..input_files import MAX_TEXT_FILE, read_regular
 from ..observers.estimators import ObserverParams
-from ..standard.speed_axis import CONTACT_SPEED_MM_S, MOTOR_RPM
+from ..standard.speed_axis import MOTOR_RPM
 from .application import ApplicationSection
 from .simulation import SimulationSection
-# all public names of the split-off module: importable from here too
+from .campaign_params import (FROM_TUNE, _ActuatorSection, _ControllerSection, _ObserverSection,
+                              named_actuators, params_in_range)
 from .campaign_sections import (
     AnalysisSettings, CampaignInfo, ContactGeometry, DeviceSection, TrialEntry,
-    ValidationSettings, _bounded,
+    ValidationSettings,
 )
-from .mapping import DEFAULT_MAPPING, Mapping, StrictModel
-from .ranges import MAX_ACTUATOR_NAME, MAX_TRIALS, reason_suffix
+from .campaign_trials import check_contact_point, speed_axis, trial_rows
+from .config_messages import format_validation_error
+from .mapping import DEFAULT_MAPPING, Mapping
 
 
 CAMPAIGN_FILE = "campaign.toml"
-
-
-def _section_model(cls: type, section: str) -> type[BaseModel]:
-    """A strict pydantic model mirroring the frozen dataclass ``cls`` (same fields, defaults),
-    each number finite and inside its physical range (:data:`.ranges.RANGES`)."""
-    fields: dict[str, Any] = {}
-    for f in dataclasses.fields(cls):
-        kind = f.type if isinstance(f.type, type) else eval(str(f.type), {}, {})  # noqa: S307
-        fields[f.name] = (kind, _bounded(section, f.name, f.default))
-    return create_model(f"{cls.__name__}Section", __base__=StrictModel, **fields)
-
-
-_ActuatorSection = _section_model(ActuatorParams, "actuator")
-_ControllerSection = _section_model(ControllerParams, "controller")
-#: campaign.toml ``[observer] from_tune = true``: the gains were pasted from ``tune``'s
-#: observer.toml (the report then names tune as their source). Not an observer parameter.
-FROM_TUNE = "from_tune"
-_ObserverSection = create_model("ObserverParamsSection",
-                                __base__=_section_model(ObserverParams, "observer"),
-                                **{FROM_TUNE: (bool, False)})
 
 
 @dataclass(frozen=True)
@@ -191,85 +171,23 @@ _SECTIONS = (
 )
 
 
-def _known_keys(model: type[BaseModel] | None, loc: tuple[Any, ...]) -> list[str]:
-    """The keys a table at ``loc`` (the unknown key's location within ``model``, its last
-    part the unknown key) accepts: the fields of the (nested) model it belongs to."""
-    for part in loc[:-1]:
-        if model is None:
-            return []
-        info = model.model_fields.get(str(part))
-        kind = None if info is None else info.annotation
-        model = kind if isinstance(kind, type) and issubclass(kind, BaseModel) else None
-    return [] if model is None else list(model.model_fields)
-
-
-def unknown_key_message(key: str, unknown: str, known: list[str]) -> str:
-    """``unknown key 'mapping.laod_joint' (did you mean 'load_joint'?; known keys: ...)``.
-
-    >>> unknown_key_message("mapping.laod_joint", "laod_joint", ["load_joint", "motor_joint"])
-    "unknown key 'mapping.laod_joint' (did you mean 'load_joint'?; known keys: load_joint, motor_joint)"
-    """
-    if not known:
-        return f"unknown key '{key}'"
-    close = difflib.get_close_matches(unknown, known, n=1, cutoff=0.6)
-    hint = f"did you mean '{close[0]}'?; " if close else ""
-    return f"unknown key '{key}' ({hint}known keys: {', '.join(known)})"
-
-
-def _format_validation_error(path: Path | str, section: str, error: ValidationError,
-                             model: type[BaseModel] | None = None) -> str:
-    problems = []
-    for item in error.errors():
-        where = ".".join(str(part) for part in item["loc"])
-        key = f"{section}.{where}" if where else section
-        if item["type"] == "extra_forbidden":
-            problems.append(unknown_key_message(key, str(item["loc"][-1]),
-                                                _known_keys(model, tuple(item["loc"]))))
-        else:
-            got = item.get("input")
-            shown = repr(got) if len(repr(got)) <= 80 else repr(got)[:77] + "..."
-            where_section, _, field_name = key.rpartition(".")
-            problems.append(f"'{key}': {item['msg']} (got {shown})"
-                            + reason_suffix(where_section, field_name))
-    return f"{path}: " + "; ".join(problems)
-
-
-_PARAM_SECTIONS: dict[str, type[BaseModel]] = {
-    "actuator": _ActuatorSection, "controller": _ControllerSection, "observer": _ObserverSection,
+#: The sections every campaign has (their defaults when absent), by the model validating each.
+_SECTION_MODELS: dict[str, type[BaseModel]] = {
+    "campaign": CampaignInfo,
+    "actuator": _ActuatorSection,
+    "controller": _ControllerSection,
+    "observer": _ObserverSection,
+    "mapping": Mapping,
+    "analysis": AnalysisSettings,
+    "validation": ValidationSettings,
+    "device": DeviceSection,
 }
-
-
-def _params_in_range(section: str, params: Any, source: str) -> Any:
-    if section == "actuator" and not params.load_inertia < params.reflected_inertia:
-        raise CampaignConfigError(
-            f"{source}: 'actuator.load_inertia' ({params.load_inertia}) must be below "
-            f"'actuator.reflected_inertia' ({params.reflected_inertia})"
-        )
-    if section == "actuator" and not params.coulomb_friction < params.max_motor_torque:
-        raise CampaignConfigError(
-            f"{source}: 'actuator.coulomb_friction' ({params.coulomb_friction} N m) must be "
-            f"below 'actuator.max_motor_torque' ({params.max_motor_torque} N m): friction "
-            "that the motor cannot overcome holds the joint still"
-        )
-    return params
-
-
-def check_params(section: str, params: Any, source: str) -> Any:
-    """``params`` (the ``[actuator]``, ``[controller]`` or ``[observer]`` dataclass) checked
-    against the same finite values and physical ranges as ``campaign.toml``, so parameters
-    embedded in a trial file pass the checks of the campaign file (returned unchanged).
-
-    Raises
-    ------
-    CampaignConfigError
-        ``source`` and the key: ``'actuator.gear_ratio': Input should be ...``.
-    """
-    try:
-        _PARAM_SECTIONS[section].model_validate(dataclasses.asdict(params))
-    except ValidationError as error:
-        raise CampaignConfigError(_format_validation_error(source, section, error,
-                                                         _PARAM_SECTIONS[section])) from error
-    return _params_in_range(section, params, source)
+#: The parameter dataclass a parameter section becomes.
+_PARAMS = {"actuator": ActuatorParams, "controller": ControllerParams, "observer": ObserverParams}
+#: The sections a campaign may leave out (None then), by their model.
+_OPTIONAL_SECTIONS: tuple[tuple[str, type[BaseModel]], ...] = (
+    ("contact", ContactGeometry), ("application", ApplicationSection),
+    ("simulation", SimulationSection))
 
 
 def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml") -> CampaignConfig:
@@ -280,19 +198,35 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
             f"{source}: unknown section or key {', '.join(repr(k) for k in unknown)}; "
             f"known: {', '.join(_SECTIONS)}"
         )
+    values = _standing_sections(data, source)
+    actuators = named_actuators(data, source)
+    _check_sample_rates(values["validation"], source)
+    _check_force_filter(values["analysis"], source)
+    values.update(_optional_sections(data, source))
+    trials = trial_rows(data, source)
+    axis = speed_axis(data, trials, values.get("application"), source)
+    config = CampaignConfig(
+        **values, trials=trials, explicit_sections=frozenset(k for k in data if k != "trials"),
+        actuators=actuators, speed_axis=axis,
+    )
+    for name, entry in trials.items():  # every listed trial names a known actuator
+        config.actuator_for(entry.actuator, f"{source}: [trials.{name!r}]")
+        check_contact_point(config.application, name, entry, source)
+    return config
+
+
+def _standing_sections(data: dict[str, Any], source: str) -> dict[str, Any]:
+    """The :class:`CampaignConfig` values of the sections every campaign has: each validated,
+    a parameter section as its dataclass (with the ``[observer]`` keys given and whether they
+    come from ``tune``).
+
+    Raises
+    ------
+    CampaignConfigError
+        A section not a table, or its bad key or value (named).
+    """
     values: dict[str, Any] = {}
-    models = {
-        "campaign": CampaignInfo,
-        "actuator": _ActuatorSection,
-        "controller": _ControllerSection,
-        "observer": _ObserverSection,
-        "mapping": Mapping,
-        "analysis": AnalysisSettings,
-        "validation": ValidationSettings,
-        "device": DeviceSection,
-    }
-    targets = {"actuator": ActuatorParams, "controller": ControllerParams, "observer": ObserverParams}
-    for section, model in models.items():
+    for section, model in _SECTION_MODELS.items():
         raw = data.get(section, {})
         if not isinstance(raw, dict):
             raise CampaignConfigError(f"{source}: [{section}] must be a table")
@@ -300,23 +234,29 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
             parsed = model.model_validate(raw)
         except ValidationError as error:
             raise CampaignConfigError(
-                _format_validation_error(source, section, error, model)) from error
-        if section in targets:
+                format_validation_error(source, section, error, model)) from error
+        if section in _PARAMS:
             dumped = parsed.model_dump()
             if section == "observer":
                 values["observer_from_tune"] = bool(dumped.pop(FROM_TUNE))
                 values["observer_keys"] = frozenset(parsed.model_fields_set - {FROM_TUNE})
-            values[section] = _params_in_range(section, targets[section](**dumped), source)
+            values[section] = params_in_range(section, _PARAMS[section](**dumped), source)
         else:
             values[section] = parsed
-    actuators = _named_actuators(data, source)
-    limits = values["validation"]
+    return values
+
+
+def _check_sample_rates(limits: ValidationSettings, source: str) -> None:
+    """``[validation]``'s lowest plausible sample rate [Hz] is below its highest."""
     if not limits.min_rate < limits.max_rate:
         raise CampaignConfigError(
             f"{source}: 'validation.min_rate' ({limits.min_rate:g} Hz) must be below "
             f"'validation.max_rate' ({limits.max_rate:g} Hz)"
         )
-    analysis = values["analysis"]
+
+
+def _check_force_filter(analysis: AnalysisSettings, source: str) -> None:
+    """A Butterworth force filter has its cut-off [Hz]; no filter has no order or cut-off."""
     if analysis.force_filter == "butterworth" and analysis.force_filter_cutoff_hz is None:
         raise CampaignConfigError(
             f"{source}: 'analysis.force_filter' = 'butterworth' needs "
@@ -328,8 +268,19 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
             f"{source}: 'analysis.force_filter_order' / 'analysis.force_filter_cutoff_hz' "
             "given but 'analysis.force_filter' is 'none': set force_filter = 'butterworth' to "
             "filter the force, or remove them")
-    for section, optional in (("contact", ContactGeometry), ("application", ApplicationSection),
-                              ("simulation", SimulationSection)):
+
+
+def _optional_sections(data: dict[str, Any], source: str) -> dict[str, Any]:
+    """The sections a campaign may leave out that it gives (``[contact]``, ``[application]``,
+    ``[simulation]``), each validated.
+
+    Raises
+    ------
+    CampaignConfigError
+        A section not a table, or its bad key or value (named).
+    """
+    values: dict[str, Any] = {}
+    for section, optional in _OPTIONAL_SECTIONS:
         if section not in data:
             continue
         if not isinstance(data[section], dict):
@@ -338,122 +289,8 @@ def campaign_config_from_dict(data: dict[str, Any], source: str = "campaign.toml
             values[section] = optional.model_validate(data[section])
         except ValidationError as error:
             raise CampaignConfigError(
-                _format_validation_error(source, section, error, optional)) from error
-    trials_raw = data.get("trials", {})
-    if not isinstance(trials_raw, dict):
-        raise CampaignConfigError(f"{source}: [trials] must be a table of file names")
-    if len(trials_raw) > MAX_TRIALS:
-        raise CampaignConfigError(f"{source}: [trials] has {len(trials_raw)} rows, more than "
-                                  f"the {MAX_TRIALS} a campaign may list")
-    trials: dict[str, TrialEntry] = {}
-    for name, row in trials_raw.items():
-        if not isinstance(row, dict):
-            raise CampaignConfigError(f"{source}: [trials.{name!r}] must be a table")
-        try:
-            trials[name] = TrialEntry.model_validate(row)
-        except ValidationError as error:
-            raise CampaignConfigError(
-                _format_validation_error(source, f"trials.{name}", error, TrialEntry)
-            ) from error
-    axis = _speed_axis(data, trials, values.get("application"), source)
-    config = CampaignConfig(
-        **values, trials=trials, explicit_sections=frozenset(k for k in data if k != "trials"),
-        actuators=actuators, speed_axis=axis,
-    )
-    for name, entry in trials.items():  # every listed trial names a known actuator
-        config.actuator_for(entry.actuator, f"{source}: [trials.{name!r}]")
-        _known_contact_point(config, name, entry, source)
-    return config
-
-
-def _rows_words(names: list[str]) -> str:
-    shown = ", ".join(repr(n) for n in names[:6])
-    return shown + (f" and {len(names) - 6} more" if len(names) > 6 else "")
-
-
-def _speed_axis(data: dict[str, Any], trials: dict[str, TrialEntry],
-                application: ApplicationSection | None, source: str) -> str:
-    """The campaign's speed axis from its ``[trials]`` rows (``motor_rpm`` when they give
-    ``speed_rpm`` or there are none, ``contact_speed_mm_s`` when they give ``speed_mm_s``).
-
-    Raises
-    ------
-    CampaignConfigError
-        Rows mixing the two (naming both sets), or a contact-speed campaign with an
-        ``[actuator]`` / ``[actuators]`` section or an operating speed in rpm (no actuator
-        converts between motor and contact speed there).
-    """
-    by_rpm = [name for name, row in trials.items() if row.speed_rpm is not None]
-    by_mm_s = [name for name, row in trials.items() if row.speed_mm_s is not None]
-    if by_rpm and by_mm_s:
-        raise CampaignConfigError(
-            f"{source}: the [trials] rows mix two speed axes: {_rows_words(by_mm_s)} "
-            f"{'gives' if len(by_mm_s) == 1 else 'give'} speed_mm_s (contact speed), "
-            f"{_rows_words(by_rpm)} {'gives' if len(by_rpm) == 1 else 'give'} speed_rpm "
-            "(motor speed); a campaign's fit needs one axis: give every row the same one "
-            "(speed_mm_s for a robot arm without motor signals, speed_rpm for an actuator rig)")
-    if not by_mm_s:
-        return MOTOR_RPM
-    rig = [f"[{name}]" for name in ("actuator", "actuators") if name in data]
-    if rig:
-        raise CampaignConfigError(
-            f"{source}: the [trials] rows give contact speeds (speed_mm_s), but the campaign "
-            f"has {' and '.join(rig)}: a contact-speed campaign is a robot arm whose motor "
-            "signals are not recorded, its speeds are not converted with an actuator; remove "
-            f"{' and '.join(rig)}, or give the rows' motor speeds as speed_rpm")
-    rpm = [] if application is None else application.rpm_keys()
-    if rpm:
-        raise CampaignConfigError(
-            f"{source}: {', '.join(repr(k) for k in rpm)}: an operating speed in rpm on a "
-            "campaign whose [trials] rows give contact speeds (speed_mm_s): no actuator "
-            "converts a motor speed to the contact speed; give operating_contact_speed_mm_s "
-            "[mm/s] or operating_contact_speed [m/s]")
-    return CONTACT_SPEED_MM_S
-
-
-def _known_contact_point(config: CampaignConfig, name: str, entry: TrialEntry,
-                         source: str) -> None:
-    """A ``[trials]`` row's contact point is one of ``[application.contact_points]``, on the
-    row's body region."""
-    if entry.contact_point is None:
-        return
-    points = {} if config.application is None else config.application.contact_points
-    on_region = ", ".join(n for n, p in points.items() if p.body_region == entry.body_region)
-    point = points.get(entry.contact_point)
-    if point is None or point.body_region != entry.body_region:
-        where = "not in [application.contact_points]" if point is None else \
-            f"on {point.body_region}"
-        raise CampaignConfigError(
-            f"{source}: [trials.{name!r}] contact_point {entry.contact_point!r} is {where} "
-            f"(contact points on {entry.body_region}: {on_region or 'none'})")
-
-
-def _named_actuators(data: dict[str, Any], source: str) -> dict[str, ActuatorParams]:
-    """The ``[actuators.NAME]`` tables, each checked like ``[actuator]``."""
-    raw = data.get("actuators", {})
-    if not isinstance(raw, dict):
-        raise CampaignConfigError(f"{source}: [actuators] must hold [actuators.NAME] tables")
-    if raw and "actuator" in data:
-        raise CampaignConfigError(
-            f"{source}: give one unnamed [actuator] or named [actuators.NAME] tables "
-            f"({', '.join(sorted(raw))}), not both")
-    out: dict[str, ActuatorParams] = {}
-    for name, table in raw.items():
-        if not isinstance(table, dict):
-            raise CampaignConfigError(f"{source}: [actuators.{name}] must be a table of "
-                                      "[actuator] keys")
-        if not name.strip() or len(name) > MAX_ACTUATOR_NAME or not name.isprintable():
-            raise CampaignConfigError(f"{source}: actuator name {name[:60]!r} must be 1 to "
-                                      f"{MAX_ACTUATOR_NAME} printable characters")
-        try:
-            parsed = _ActuatorSection.model_validate(table)
-        except ValidationError as error:
-            raise CampaignConfigError(
-                _format_validation_error(source, f"actuators.{name}", error,
-                                         _ActuatorSection)) from error
-        out[name] = _params_in_range("actuator", ActuatorParams(**parsed.model_dump()),
-                                     f"{source}: [actuators.{name}]")
-    return out
+                format_validation_error(source, section, error, optional)) from error
+    return values
 
 
 def load_campaign_config(path_to_toml: Path) -> CampaignConfig:
@@ -478,58 +315,3 @@ def load_campaign_config(path_to_toml: Path) -> CampaignConfig:
     except RecursionError as error:  # tomllib and pydantic recurse per level of nesting
         raise CampaignConfigError(f"{path}: a value is nested too deeply (arrays or tables "
                                   "inside each other hundreds of levels deep)") from error
-
-
-def _finite_or_none(value: Any) -> Any:
-    if isinstance(value, float) and not math.isfinite(value):
-        raise CampaignConfigError(f"cannot write the non-finite value {value!r} to campaign.toml")
-    return value
-
-
-def _drop_none(data: dict[str, Any]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for key, value in data.items():
-        if value is None:
-            continue
-        out[key] = _drop_none(value) if isinstance(value, dict) else _finite_or_none(value)
-    return out
-
-
-def campaign_toml_text(config: CampaignConfig) -> str:
-    """The ``campaign.toml`` text of ``config`` (deterministic; loads back to an equal config).
-
-    Every section is written in full, so the written file is explicit about all parameters
-    (but ``[actuator]`` on a contact-speed campaign, which has none).
-    """
-    data: dict[str, Any] = {
-        "campaign": config.campaign.model_dump(),
-        **({"actuators": {name: dataclasses.asdict(params)
-                          for name, params in config.actuators.items()}}
-           if config.actuators else
-           # a contact-speed campaign has no actuator (an [actuator] there is an error)
-           {} if config.speed_axis == CONTACT_SPEED_MM_S else
-           {"actuator": dataclasses.asdict(config.actuator)}),
-        "controller": dataclasses.asdict(config.controller),
-        "observer": {**dataclasses.asdict(config.observer),
-                     **({FROM_TUNE: True} if config.observer_from_tune else {})},
-        # Unset, the force filter stays the package's default (the report names the source).
-        # (the validation rule likewise: the sample's campaign.toml stays byte for byte)
-        "analysis": config.analysis.model_dump(
-            exclude={name for name in ("force_filter", "validation_rule")
-                     if name not in config.analysis.model_fields_set} or None),
-        "validation": config.validation.model_dump(),
-        **({"device": config.device.model_dump()} if config.device != DeviceSection() else {}),
-        **({"contact": config.contact.model_dump()} if config.contact is not None else {}),
-        **({"application": config.application.model_dump(
-            exclude=None if config.application.contact_points else {"contact_points"})}
-           if config.application is not None else {}),
-        **({"simulation": config.simulation.model_dump()}
-           if config.simulation is not None else {}),
-        # force_field replaces force_axis (giving both is an error)
-        "mapping": config.mapping.model_dump(
-            exclude={"force_axis"} if config.mapping.force_field is not None else None),
-        "trials": {
-            name: entry.model_dump() for name, entry in sorted(config.trials.items())
-        },
-    }
-    return tomli_w.dumps(_drop_none(data))

@@ -15,7 +15,8 @@ from typing import Any, NamedTuple
 
 from ..actuator.model import ActuatorParams, ControllerParams
 from ..errors import LogFormatError
-from .campaign import CampaignConfig, check_params
+from .campaign import CampaignConfig
+from .campaign_params import check_params
 from .metadata import METADATA_NAME, params_from_record
 
 
