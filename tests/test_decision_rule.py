@@ -142,7 +142,7 @@ def test_the_report_states_coverage_rule_edition_device_and_method(tmp_path: Pat
     """What a lab signs, printed: the title page's "force: PASS, pressure: not assessed", the
     decision rule, the edition and SHA-256 of the limits, the Method section with its sources,
     and the trial table's pressure column."""
-    from iso15066_report.standard.limits import default_limits
+    from iso15066_report.standard.limits_file import default_limits
     from iso15066_report.report import render_html
 
     from iso15066_report.record import DeviceInfo

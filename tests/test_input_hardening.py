@@ -30,7 +30,8 @@ from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.errors import CampaignConfigError  # noqa: E402
 from iso15066_report.logs import load_campaign_config  # noqa: E402
 from iso15066_report.logs.campaign import campaign_config_from_dict  # noqa: E402
-from iso15066_report.standard.limits import LimitsFileError, load_limits  # noqa: E402
+from iso15066_report.standard.limits import LimitsFileError  # noqa: E402
+from iso15066_report.standard.limits_file import load_limits  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 SAMPLE = REPO / "sample_logs"

@@ -15,13 +15,8 @@ from pathlib import Path
 import pytest
 
 from iso15066_report.standard import iso
-from iso15066_report.standard.limits import (
-    DEFAULT_LIMITS_FILE,
-    REGION_KEYS,
-    LimitsFileError,
-    default_limits,
-    load_limits,
-)
+from iso15066_report.standard.limits import DEFAULT_LIMITS_FILE, REGION_KEYS, LimitsFileError
+from iso15066_report.standard.limits_file import default_limits, load_limits
 
 DATA = Path(iso.__file__).parent / "data" / DEFAULT_LIMITS_FILE
 

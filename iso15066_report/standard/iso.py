@@ -44,9 +44,8 @@ from .limits import (
     BodyRegion,
     LimitsFileError,
     LimitsTable,
-    default_limits,
-    load_limits,
 )
+from .limits_file import default_limits, load_limits
 
 __all__ = [
     "BODY_REGIONS", "BodyArea", "BodyRegion", "EnergyModelSpeed", "LIMITS", "LimitsFileError",

@@ -20,7 +20,8 @@ from dataclasses import dataclass
 
 from pathlib import Path
 
-from .limits import LimitsFileError, LimitsTable, default_limits, load_limits
+from .limits import LimitsFileError, LimitsTable
+from .limits_file import default_limits, load_limits
 
 #: Quantity codes of a :class:`LimitDeviation`.
 QUASI_STATIC_FORCE = "quasi_static_force"
@@ -184,6 +185,6 @@ def refuse_misnamed(table: LimitsTable) -> LimitsTable:
 
 
 def load_lab_limits(path: Path | str) -> LimitsTable:
-    """A lab's limits table (``--limits``, ``[analysis] limits``): :func:`~.limits.load_limits`,
+    """A lab's limits table (``--limits``, ``[analysis] limits``): :func:`~.limits_file.load_limits`,
     refused when it names the package's edition with other values (:func:`refuse_misnamed`)."""
     return refuse_misnamed(load_limits(path))
