@@ -71,8 +71,44 @@ def speed_axis_note(trials) -> str:
 
 
 def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionView:
-    level = band_level(analysis)
+    """The report section of ``region`` (``index``: its position, for anchors and figure ids)."""
     trials = analysis.trials_in(region)
+    speed_legend, fit_legend = _speed_legends(region, trials)
+    return RegionView(
+        # the section's anchor: one region per actuator shares the body region's key
+        key=region.key if region.actuator is None else f"{region.key}-{index}",
+        name=region.name,
+        verdict=region.verdict,
+        reason=f"Verdict {region.verdict}: {region.verdict_reason}",
+        notes=tuple(_region_notes(region, trials)),
+        limit_rows=_limit_rows(region, trials),
+        speed_rows=_speed_rows(analysis, region, trials),
+        trials=_trial_rows(region, trials),
+        fits=tuple(fit_row(f, f.model == region.chosen_model
+                            and region.permissible_speed.status != "not determined")
+                   for f in region.fits),
+        fit_caption=_fit_caption(analysis, region, fit_legend),
+        force_speed_svg=speed_figure(analysis, region, index),  # the certificate's figure
+        observers=observer_rows(region.observers, analysis.parameters.observer.lowpass_cutoff),
+        observer_caption=observer_caption(region.observers),
+        observer_notes=observer_notes(region.observers),
+        observer_svg=_observer_svg(region, index),
+        speed_legend=speed_legend,
+        basis=(f"Basis of the permissible speed: {tolerance_words(analysis)} of the chosen "
+               f"model ({MODEL_NAMES[region.chosen_model]}): "
+               f"{_sentence(region.chosen_model_reason)}"),
+        coverage=coverage_line(region.force_verdict, region.pressure_verdict),
+        flags=region.flags,
+        pressure_svg=_pressure_svg(region, trials, index),
+        pressure_caption=_pressure_caption(region, trials),
+        force_filter=_force_filter_note(analysis),
+    )
+
+
+def _region_notes(region: RegionResult, trials: tuple[TrialResult, ...]) -> list[str]:
+    """The notes above the region's tables: head contact advised against, the quasi-static
+    basis of the head's speeds, the bounds' notes, the speed axis, re-impacts above the first
+    impact, and why both energy-model speeds are printed."""
     notes: list[str] = []
     if region.transient_contact_advised_against:
         notes.append(ADVISED_AGAINST)
@@ -95,8 +131,15 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
             "again. Every impact is checked against the limits; each trial's first impact and "
             "its highest peak are fitted as two responses, and the lower of their speeds "
             "stands.")
+    if region.energy_model_lower:
+        notes.append(ENERGY_MODEL_NOTE)
+    return notes
 
-    limit_rows: tuple[Row, ...] = (
+
+def _limit_rows(region: RegionResult, trials: tuple[TrialResult, ...]) -> tuple[Row, ...]:
+    """The region's limits: forces [N], K [N/mm], m_H [kg] and the judged locations'
+    pressure limits."""
+    return (
         ("Quasi-static force limit", number(region.quasi_static_force_limit, 0, "N")),
         ("Transient force limit", number(region.transient_force_limit, 0, "N")),
         ("Effective spring constant K",
@@ -104,15 +147,20 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         ("Effective human mass m_H", number(region.human_mass, 1, "kg")),
         *_location_rows(trials),
     )
+
+
+def _speed_rows(analysis: Analysis, region: RegionResult,
+                trials: tuple[TrialResult, ...]) -> tuple[Row, ...]:
+    """The region's speeds: the permissible one and what limits it, each response's bound,
+    the operating speed, the fit's point estimate and one-sided bounds, the energy model's
+    speeds (J_d and J_hat, the lower marked) and the highest speed tested."""
     energy = region.energy_model
     reflected = region.energy_model_reflected
     lower_mark = {"J_hat": ("", " (lower)"), "J_d": (" (lower)", "")}.get(
                       region.energy_model_lower, ("", ""))
-    if region.energy_model_lower:
-        notes.append(ENERGY_MODEL_NOTE)
     tested = [t.speed_rpm for t in trials]
     one_sided = one_sided_level(analysis)
-    speed_rows: tuple[Row, ...] = (
+    return (
         ("Maximum permissible speed",
          ", ".join(filter(None, (speed(region.permissible_speed),
                                  rule_words(region.permissible_speed, analysis))))),
@@ -138,7 +186,12 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
              f"{number(reflected.contact_speed, 3, 'm/s')}{lower_mark[1]}"))),
         ("Highest speed tested", speed_number(max(tested)) if tested else MISSING),
     )
-    trial_rows = tuple(
+
+
+def _trial_rows(region: RegionResult, trials: tuple[TrialResult, ...]) -> tuple[TrialRow, ...]:
+    """One row per trial: speed, peaks and margin [N] (none without an impact), its role
+    (characterisation or confirmation), verdict, pressure, model ratio and filter change."""
+    return tuple(
         TrialRow(
             trial=t.trial_id,
             file=t.source_file,
@@ -161,7 +214,11 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         )
         for t in trials
     )
-    svg = speed_figure(analysis, region, index)  # the certificate's figure of the contact
+
+
+def _speed_legends(region: RegionResult, trials: tuple[TrialResult, ...]) -> tuple[str, str]:
+    """The legends under the speed table and the fit table: which bounds are extrapolated
+    beyond the tested speeds, unsupported, or provisional."""
     tested_assessed = tuple(t.speed_rpm for t in trials if t.peak_measured)  # the fit's data
     shown_bounds = [region.permissible_speed, region.allowed_speed, region.confidence_speed,
                     region.conservative_speed]
@@ -176,10 +233,17 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         extrapolated_legend(tested_assessed)
         if any(b.extrapolated and not b.unsupported for b in fit_bounds) else "",
         UNSUPPORTED_LEGEND if any(b.unsupported for b in fit_bounds) else "")))
+    return speed_legend, fit_legend
+
+
+def _fit_caption(analysis: Analysis, region: RegionResult, fit_legend: str) -> str:
+    """The fit table's caption: the bands' and bounds' levels, the lack-of-fit test, the
+    chosen model and why, the slope's unit, and the fit legend."""
     reason = _sentence(region.chosen_model_reason)
     alpha = analysis.parameters.settings.alpha
     fit_caption = (
-        f"Fitted on each trial's first impact. Bands two-sided {level} (the paper's level); "
+        f"Fitted on each trial's first impact. Bands two-sided {band_level(analysis)} (the "
+        f"paper's level); "
         f"the prediction bound of one new test is the upper end of its band, a one-sided "
         f"{one_sided_level(analysis)} bound. "
         f"Tolerance bound: {tolerance_words(analysis)}, the basis of the permissible speed. "
@@ -192,35 +256,7 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
     )
     if fit_legend:
         fit_caption += " " + fit_legend
-    return RegionView(
-        # the section's anchor: one region per actuator shares the body region's key
-        key=region.key if region.actuator is None else f"{region.key}-{index}",
-        name=region.name,
-        verdict=region.verdict,
-        reason=f"Verdict {region.verdict}: {region.verdict_reason}",
-        notes=tuple(notes),
-        limit_rows=limit_rows,
-        speed_rows=speed_rows,
-        trials=trial_rows,
-        fits=tuple(fit_row(f, f.model == region.chosen_model
-                            and region.permissible_speed.status != "not determined")
-                   for f in region.fits),
-        fit_caption=fit_caption,
-        force_speed_svg=svg,
-        observers=observer_rows(region.observers, analysis.parameters.observer.lowpass_cutoff),
-        observer_caption=observer_caption(region.observers),
-        observer_notes=observer_notes(region.observers),
-        observer_svg=_observer_svg(region, index),
-        speed_legend=speed_legend,
-        basis=(f"Basis of the permissible speed: {tolerance_words(analysis)} of the chosen "
-               f"model ({MODEL_NAMES[region.chosen_model]}): "
-               f"{_sentence(region.chosen_model_reason)}"),
-        coverage=coverage_line(region.force_verdict, region.pressure_verdict),
-        flags=region.flags,
-        pressure_svg=_pressure_svg(region, trials, index),
-        pressure_caption=_pressure_caption(region, trials),
-        force_filter=_force_filter_note(analysis),
-    )
+    return fit_caption
 
 
 def _force_filter_note(analysis: Analysis) -> str:

@@ -20,7 +20,7 @@ engineering report, read at a glance.
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Any, Sequence
 
 from .figure_pool import deferrable
 from .figures import VERDICT_COLOURS, _finite, _literal, _styled, _to_svg, fixed_figure
@@ -33,11 +33,13 @@ _GREY = "#4d4d4d"
 
 
 def _colour(verdict: str) -> str:
+    """The colour of a verdict's marker (NOT ASSESSED's for one without its own)."""
     return VERDICT_COLOURS.get(verdict, VERDICT_COLOURS["NOT ASSESSED"])
 
 
 def _x_range(first: Sequence[Point], highest: Sequence[Point],
              speeds: Sequence[float | None]) -> float:
+    """The x axis's right end: 8 % beyond the highest tested or marked speed."""
     shown = [p[0] for p in (*first, *highest)] + [s for s in speeds
                                                    if s is not None and math.isfinite(s)]
     return 1.08 * max(shown) if shown else 1.0
@@ -87,9 +89,6 @@ def contact_speed_svg(
     permissible, operating, energy_model : float or None
         Speeds marked by vertical lines (the energy model's by a number when off the axis).
     """
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
-
     right = _x_range(first, highest, (permissible, operating))
     rows = _label_rows(permissible, operating, right)
     # the speed lines are named above the axes, never over the data: one row of names, two
@@ -101,46 +100,12 @@ def contact_speed_svg(
     handles: list[object] = []
     labels: list[str] = []
     if xs and fit_mean:
-        if prediction_band is not None:
-            axes.fill_between(xs, _finite(prediction_band[0]), _finite(prediction_band[1]),
-                              color="#c6dbef", linewidth=0)
-        if confidence_band is not None:
-            axes.fill_between(xs, _finite(confidence_band[0]), _finite(confidence_band[1]),
-                              color="#6baed6", alpha=0.6, linewidth=0)
-        axes.plot(xs, _finite(fit_mean), color=_FIT, linewidth=1.2)
-        handles.append((Patch(color="#c6dbef"), Patch(color="#6baed6"),
-                        Line2D([], [], color=_FIT)))
-        labels.append(band_label or "fit")
-    solid = Line2D([], [], color=_BOUND, linewidth=1.0)
-    dashed = Line2D([], [], color=_BOUND, linewidth=1.0, linestyle=(0, (3, 2)))
-    drawn_first = bool(xs and tolerance_upper)
-    drawn_highest = bool(highest_grid and highest_tolerance_upper)
-    if drawn_first:
-        axes.plot(xs, _finite(tolerance_upper), color=_BOUND, linewidth=1.0)
-    if drawn_highest:
-        axes.plot(_finite(highest_grid), _finite(highest_tolerance_upper), color=_BOUND,
-                  linewidth=1.0, linestyle=(0, (3, 2)))
-    if drawn_first:
-        handles.append(solid)
-        labels.append(f"{tolerance_label or 'upper tolerance bound'}, first impacts")
-    if drawn_highest:
-        handles.append(dashed)
-        labels.append(f"{tolerance_label or 'upper tolerance bound'}, highest peaks")
-    axes.axhline(limit, color=VERDICT_COLOURS["FAIL"], linestyle="--", linewidth=1.0)
-    handles.append(Line2D([], [], color=VERDICT_COLOURS["FAIL"], linestyle="--"))
-    labels.append(f"{limit_label} {limit:.0f} N")
-    if first:
-        axes.scatter([p[0] for p in first], [p[1] for p in first], s=18, zorder=4,
-                     c=[_colour(p[2]) for p in first], marker="o", linewidths=0)
-        handles.append(Line2D([], [], marker="o", linestyle="", color=_GREY))
-        labels.append("first impact (fitted)")
-    if highest:
-        axes.scatter([p[0] for p in highest], [p[1] for p in highest], s=26, zorder=4,
-                     marker="^", facecolors="none",
-                     edgecolors=[_colour(p[2]) for p in highest], linewidths=1.0)
-        handles.append(Line2D([], [], marker="^", linestyle="", markerfacecolor="none",
-                              color=_GREY))
-        labels.append("highest re-impact of the trial")
+        _draw_fit(axes, xs, fit_mean, confidence_band, prediction_band, band_label or "fit",
+                  handles, labels)
+    _draw_tolerance_bounds(axes, xs, tolerance_upper, highest_grid, highest_tolerance_upper,
+                           tolerance_label or "upper tolerance bound", handles, labels)
+    _draw_limit(axes, limit, limit_label, handles, labels)
+    _draw_impacts(axes, first, highest, handles, labels)
     # the markers' colours (green passes, red fails its limit) are the caption's: the legend
     # stays at six entries
     _speed_lines(axes, permissible, permissible_label, permissible_suffix, operating,
@@ -155,6 +120,82 @@ def contact_speed_svg(
     figure.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, 0.0), ncols=2,
                   frameon=False, fontsize=6.5)
     return _to_svg(figure, figure_id, tight=False)
+
+
+def _draw_fit(axes: Any, xs: list[float], fit_mean: Sequence[float],
+              confidence_band: tuple[Sequence[float], Sequence[float]] | None,
+              prediction_band: tuple[Sequence[float], Sequence[float]] | None, label: str,
+              handles: list[object], labels: list[str]) -> None:
+    """The chosen fit's mean force [N] on its grid, over its prediction and confidence bands;
+    the three are one legend entry."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    if prediction_band is not None:
+        axes.fill_between(xs, _finite(prediction_band[0]), _finite(prediction_band[1]),
+                          color="#c6dbef", linewidth=0)
+    if confidence_band is not None:
+        axes.fill_between(xs, _finite(confidence_band[0]), _finite(confidence_band[1]),
+                          color="#6baed6", alpha=0.6, linewidth=0)
+    axes.plot(xs, _finite(fit_mean), color=_FIT, linewidth=1.2)
+    handles.append((Patch(color="#c6dbef"), Patch(color="#6baed6"),
+                    Line2D([], [], color=_FIT)))
+    labels.append(label)
+
+
+def _draw_tolerance_bounds(axes: Any, xs: list[float], tolerance_upper: Sequence[float],
+                           highest_grid: Sequence[float],
+                           highest_tolerance_upper: Sequence[float], label: str,
+                           handles: list[object], labels: list[str]) -> None:
+    """The upper tolerance bounds [N]: of the first impacts solid on the fit's grid, of the
+    highest peaks dashed on theirs (each drawn only when given)."""
+    from matplotlib.lines import Line2D
+
+    solid = Line2D([], [], color=_BOUND, linewidth=1.0)
+    dashed = Line2D([], [], color=_BOUND, linewidth=1.0, linestyle=(0, (3, 2)))
+    drawn_first = bool(xs and tolerance_upper)
+    drawn_highest = bool(highest_grid and highest_tolerance_upper)
+    if drawn_first:
+        axes.plot(xs, _finite(tolerance_upper), color=_BOUND, linewidth=1.0)
+    if drawn_highest:
+        axes.plot(_finite(highest_grid), _finite(highest_tolerance_upper), color=_BOUND,
+                  linewidth=1.0, linestyle=(0, (3, 2)))
+    if drawn_first:
+        handles.append(solid)
+        labels.append(f"{label}, first impacts")
+    if drawn_highest:
+        handles.append(dashed)
+        labels.append(f"{label}, highest peaks")
+
+
+def _draw_limit(axes: Any, limit: float, limit_label: str, handles: list[object],
+                labels: list[str]) -> None:
+    """The force limit [N] the contact point is judged against, dashed red."""
+    from matplotlib.lines import Line2D
+
+    axes.axhline(limit, color=VERDICT_COLOURS["FAIL"], linestyle="--", linewidth=1.0)
+    handles.append(Line2D([], [], color=VERDICT_COLOURS["FAIL"], linestyle="--"))
+    labels.append(f"{limit_label} {limit:.0f} N")
+
+
+def _draw_impacts(axes: Any, first: Sequence[Point], highest: Sequence[Point],
+                  handles: list[object], labels: list[str]) -> None:
+    """Each trial's first impact filled and its highest re-impact open, each marker in the
+    colour of its own impact's verdict."""
+    from matplotlib.lines import Line2D
+
+    if first:
+        axes.scatter([p[0] for p in first], [p[1] for p in first], s=18, zorder=4,
+                     c=[_colour(p[2]) for p in first], marker="o", linewidths=0)
+        handles.append(Line2D([], [], marker="o", linestyle="", color=_GREY))
+        labels.append("first impact (fitted)")
+    if highest:
+        axes.scatter([p[0] for p in highest], [p[1] for p in highest], s=26, zorder=4,
+                     marker="^", facecolors="none",
+                     edgecolors=[_colour(p[2]) for p in highest], linewidths=1.0)
+        handles.append(Line2D([], [], marker="^", linestyle="", markerfacecolor="none",
+                              color=_GREY))
+        labels.append("highest re-impact of the trial")
 
 
 def _label_rows(permissible: float | None, operating: float | None, right: float
