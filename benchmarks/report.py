@@ -13,11 +13,14 @@ What it measures, in one process, on one analysis of ``sample_logs`` (read once)
    with ``html,pdf`` (both reports), each round in the order html, pdf, pdf, html; CPU seconds of
    this process and of every child process (Chromium) that ended
    (``RUSAGE_CHILDREN``), and wall seconds. Chromium runs in one process (``--single-process``,
-   :data:`iso15066_report.report.pdf_engine.CHROMIUM_FLAGS`) so all of its CPU is counted.
+   :data:`iso15066_report.report.pdf_engine.CHROMIUM_FLAGS`), reaped, so all of its CPU is
+   counted.
    The analysis itself is the same in both runs and is measured apart (``analyze()``), so the
    ratio of whole ``analyze`` commands is printed too: (analysis + run) over (analysis + run).
-3. **The PDF engines** on the same two HTML texts: WeasyPrint and headless Chromium, CPU and
-   wall seconds and pages, and whether two prints give the same bytes.
+3. **The PDF engines** on the same two HTML texts: WeasyPrint, headless Chromium with a browser
+   per report (``--print-to-pdf``) and Chromium printing both in one browser over its DevTools
+   pipe (what ``analyze`` does): CPU and wall seconds and pages, and whether two prints give the
+   same bytes.
 
 The machine is shared (2 cores, other work running): wall seconds vary a lot, CPU seconds much
 less; the medians of the rounds are printed.
@@ -85,13 +88,17 @@ def _engines(analysis) -> dict[str, tuple[float, float, int, bool]]:  # type: ig
     views, fill = drawn_in_parallel(lambda: {r: _build(analysis, r) for r in REPORTS})
     texts = [fill(html_from_view(views[r], r), strip_controls) for r in REPORTS]
     out = {}
-    for name in ("weasyprint", "chromium"):
-        os.environ[pdf_engine.ENV] = name
+    for name in ("weasyprint", "chromium", "chromium, one browser"):
+        os.environ[pdf_engine.ENV] = name.split(",")[0]
         with tempfile.TemporaryDirectory() as folder:
             paths = [Path(folder) / f"{i}.pdf" for i in range(len(texts))]
 
             def print_all() -> None:
-                for text, path in zip(texts, paths):
+                if name == "chromium, one browser":  # both over the DevTools pipe, as analyze
+                    pdf_engine.write_pdfs(list(zip(texts, paths)), source_date_epoch=1_767_225_600,
+                                          base_url=str(REPO / "templates"))
+                    return
+                for text, path in zip(texts, paths):  # a browser per report: the baseline
                     pdf_engine.write_pdf(text, path, source_date_epoch=1_767_225_600,
                                          base_url=str(REPO / "templates"))
 
@@ -145,7 +152,7 @@ def main() -> None:
           f"(CPU), {(analysis_wall + p_wall) / (analysis_wall + h_wall):.2f} (wall)")
     print("PDF engines on the same HTML (certificate + engineering report):")
     for name, (cpu, wall, pages, same) in _engines(analysis).items():
-        print(f"  {name:10s} {cpu:6.2f} s CPU {wall:6.2f} s wall, {pages} pages, "
+        print(f"  {name:22s} {cpu:6.2f} s CPU {wall:6.2f} s wall, {pages} pages, "
               f"same bytes twice: {same}")
 
 
