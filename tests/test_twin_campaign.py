@@ -135,6 +135,22 @@ def test_cli_simulate_takes_the_parameters_of_an_existing_campaign(tmp_path):
     assert trial.controller.inertia_ratio == 1.5
 
 
+def test_start_angle_holds_beside_an_existing_campaign(tmp_path):
+    # --start-angle with --campaign: the campaign gives the actuator, controller and observer,
+    # the start angle stays the one asked for (it was dropped silently, the trials starting at
+    # the default 180 deg while the regeneration command said 210).
+    from iso15066_report.twin.command import parse_simulate, simulate_plan
+
+    source = tmp_path / "mine.toml"
+    source.write_text("[controller]\ninertia_ratio = 1.5\n")
+    plan = simulate_plan(parse_simulate(["simulate", str(tmp_path / "out"), "--speeds", "4000",
+                                         "--repetitions", "1", "--campaign", str(source),
+                                         "--start-angle", "210"]))
+    assert {s.start_angle_deg for s in plan.scenarios} == {210.0}
+    assert plan.controller.inertia_ratio == 1.5
+    assert "--start-angle 210" in plan.command
+
+
 @pytest.mark.parametrize("speeds", [[3000, 3000], [3000.2, 2999.9]])
 def test_speeds_that_name_the_same_trial_are_rejected(speeds):
     # Names carry the speed in whole rpm: both trials were written to one file with one seed,

@@ -227,9 +227,9 @@ def _points_or_grid(args: argparse.Namespace) -> None:
 
 
 def _model_parameters(args: argparse.Namespace) -> dict[str, object]:
-    """The plan's keyword arguments besides the trials: ``--start-angle``; or, with
-    ``--campaign``, that campaign's actuator, controller and observer (and no start angle);
-    then the ``--observer-*`` gains over the observer (or over Table 2's)."""
+    """The plan's keyword arguments besides the trials: ``--start-angle``; with
+    ``--campaign``, that campaign's actuator, controller and observer besides it; then the
+    ``--observer-*`` gains over the observer (or over Table 2's)."""
     parameters: dict[str, object] = {}
     if getattr(args, "start_angle", None) is not None:
         parameters["start_angle_deg"] = float(args.start_angle)
@@ -239,8 +239,8 @@ def _model_parameters(args: argparse.Namespace) -> dict[str, object]:
         from ..logs.campaign import load_campaign_config
 
         config = load_campaign_config(Path(args.campaign))
-        parameters = {"actuator": _campaign_actuator(config, args),
-                      "controller": config.controller, "observer": config.observer}
+        parameters.update(actuator=_campaign_actuator(config, args),
+                          controller=config.controller, observer=config.observer)
     gains = {field: getattr(args, f"observer_{field}") for _, field, _ in OBSERVER_OPTIONS
              if getattr(args, f"observer_{field}", None) is not None}
     if gains:  # --observer-*: over --campaign's [observer] (or Table 2)
