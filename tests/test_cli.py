@@ -182,7 +182,7 @@ def test_errors_are_one_line_and_debug_shows_the_exception(
 def _judged(analysis: Analysis, verdicts: Sequence[str],
             blockers: Sequence[Blocker] = ()) -> Analysis:
     """``analysis`` with these region verdicts and blockers, its overall verdict rederived the
-    way the pipeline derives it (``compliance.overall_verdict``)."""
+    way the pipeline derives it (``overall.overall_verdict``)."""
     regions = tuple(dataclasses.replace(r, verdict=v) for r, v in zip(analysis.regions, verdicts))
     overall = dataclasses.replace(analysis.overall, blockers=tuple(blockers),
                                   verdict=overall_verdict([r.verdict for r in regions], blockers))

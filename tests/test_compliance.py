@@ -10,7 +10,8 @@ import pytest
 
 from iso15066_report.analysis.head_contact import head_contact_rule
 
-from iso15066_report.analysis import compliance
+from iso15066_report.analysis import compliance, limit_checks
+from iso15066_report.analysis.overall import overall_result
 from iso15066_report.actuator.model import ActuatorParams, ControllerParams
 from iso15066_report.record import Gamma, ObserverComparison, SpeedBound, TrialResult
 from iso15066_report.standard.iso import BODY_REGIONS, body_region
@@ -22,11 +23,12 @@ NO_OBSERVERS = ObserverComparison((), Gamma(None, 0, ""), None)
 def _row(region: str, speed: float, peak: float, *, verdict: str | None = None,
          rep: int = 1) -> TrialResult:
     limit = body_region(region).transient_force_limit
-    check = compliance.force_check(compliance.TRANSIENT_FORCE, peak, limit)
+    check = limit_checks.force_check(limit_checks.TRANSIENT_FORCE, peak, limit)
     if verdict == "NOT ASSESSED":  # a trial without contact: no check made (as the pipeline)
-        check = compliance.not_assessed_check(compliance.TRANSIENT_FORCE, limit, "N", "no impact")
-    quasi = compliance.force_check(compliance.QUASI_STATIC_FORCE, None,
-                                   body_region(region).quasi_static_force_limit)
+        check = limit_checks.not_assessed_check(limit_checks.TRANSIENT_FORCE, limit, "N",
+                                                "no impact")
+    quasi = limit_checks.force_check(limit_checks.QUASI_STATIC_FORCE, None,
+                                     body_region(region).quasi_static_force_limit)
     return TrialResult(
         trial_id=f"{region}_{speed:g}_{rep}", source_file=f"{region}_{speed:g}_{rep}.mcap",
         sha256="", body_region=region, speed_rpm=speed, repetition=rep, online_observer="none",
@@ -44,11 +46,11 @@ def _region(key: str, rows: list[TrialResult]):
 
 
 def test_force_check_margin_in_newton_and_percent() -> None:
-    c = compliance.force_check("transient force", 198.0, 220.0)
+    c = limit_checks.force_check("transient force", 198.0, 220.0)
     assert (c.verdict, c.margin, c.margin_percent) == ("PASS", 22.0, pytest.approx(10.0))
     # Exactly at the limit passes: ISO/TS 15066 limits are maximum permissible values.
-    assert compliance.force_check("transient force", 220.0, 220.0).verdict == "PASS"
-    over = compliance.force_check("transient force", 231.0, 220.0)
+    assert limit_checks.force_check("transient force", 220.0, 220.0).verdict == "PASS"
+    over = limit_checks.force_check("transient force", 231.0, 220.0)
     assert over.verdict == "FAIL" and over.margin_percent == pytest.approx(-5.0)
 
 
@@ -56,16 +58,16 @@ def test_pressure_uses_the_most_conservative_location_of_the_region() -> None:
     # Hands: lowest Table A.2 quasi-static pressure is 190 N/cm^2 (back of the hand ND), so the
     # transient limit is 380 N/cm^2 = 3.8e6 Pa. 200 N on 0.5 cm^2 = 4e6 Pa fails it.
     hands = body_region("hands_and_fingers")
-    area, why = compliance.resolve_location(hands, None)
+    area, why = limit_checks.resolve_location(hands, None)
     assert area.number == 25 and "most conservative" in why
-    checks = compliance.pressure_checks(area, 200.0 / 0.5e-4, None)
+    checks = limit_checks.pressure_checks(area, 200.0 / 0.5e-4, None)
     transient = checks[0]
     assert transient.limit == pytest.approx(3.8e6)
     assert transient.value == pytest.approx(4.0e6)
     assert transient.verdict == "FAIL" and transient.unit == "Pa"
     assert checks[1].value is None and checks[1].verdict == "PASS"
     # Without any pressure input both checks are NOT ASSESSED, never a pass (issue 10).
-    missing = compliance.pressure_checks(area, None, None)
+    missing = limit_checks.pressure_checks(area, None, None)
     assert [c.verdict for c in missing] == ["NOT ASSESSED", "NOT ASSESSED"]
     assert "pressure not assessed" in missing[0].note
 
@@ -86,7 +88,7 @@ def test_region_with_only_trials_without_contact_is_not_assessed() -> None:
     assert region.verdict == "NOT ASSESSED"
     # No assessed trial, no fit: the speeds say so instead of giving a number.
     assert region.conservative_speed.status == "insufficient data"
-    overall = compliance.overall_result([region], ACTUATOR)
+    overall = overall_result([region], ACTUATOR)
     assert overall.verdict == "NOT ASSESSED" and overall.motor_speed_rpm is None
     assert "chest" in overall.regions_not_assessed  # not assessed is never pass
 
@@ -96,7 +98,7 @@ def test_overall_speed_is_the_minimum_over_regions_with_units() -> None:
                             for s in (1e3, 2e3, 3e3, 4e3) for r, d in ((1, -2.0), (2, 2.0))])
     b = _region("lower_legs", [_row("lower_legs", s, 0.02 * s + d, rep=r)
                                for s in (1e3, 2e3, 3e3, 4e3) for r, d in ((1, -2.0), (2, 2.0))])
-    overall = compliance.overall_result([a, b], ACTUATOR)
+    overall = overall_result([a, b], ACTUATOR)
     assert overall.limiting_region == "abdomen"
     # The basis is the tolerance bound's speed of each region's chosen model (issue 9).
     assert overall.basis == "tolerance_speed"
@@ -128,7 +130,7 @@ def test_a_region_without_a_speed_makes_the_maximum_not_determined() -> None:
     a = _region("abdomen", [_row("abdomen", s, 0.03 * s + d, rep=r)
                             for s in (1e3, 2e3, 3e3) for r, d in ((1, -1.0), (2, 1.0))])
     few = _region("neck", [_row("neck", 2000.0, 60.0), _row("neck", 3000.0, 90.0)])
-    overall = compliance.overall_result([a, few], ACTUATOR)
+    overall = overall_result([a, few], ACTUATOR)
     assert few.permissible_speed == SpeedBound(
         "insufficient data", None, few.permissible_speed.note, basis="not_determined",
         response="first_impact")
@@ -141,7 +143,7 @@ def test_a_region_without_a_speed_makes_the_maximum_not_determined() -> None:
     assert "insufficient data" in overall.blockers[0].message
     assert overall.verdict == "INCOMPLETE"
     # Without the neck the abdomen's speed is the maximum.
-    assert compliance.overall_result([a], ACTUATOR).motor_speed_rpm == pytest.approx(
+    assert overall_result([a], ACTUATOR).motor_speed_rpm == pytest.approx(
         a.permissible_speed.speed_rpm, rel=1e-12)
 
 
@@ -160,15 +162,15 @@ def test_skull_and_face_are_flagged_whatever_the_numbers() -> None:
         assert head_contact_rule(at_speed, None).verdict == "NOT PERMISSIBLE"
         info = head_contact_rule(at_speed, "a fixed guard")
         assert info.information_only and "for information" in info.verdict_reason
-        assert compliance.overall_result([info], ACTUATOR).verdict == "NOT ASSESSED"
+        assert overall_result([info], ACTUATOR).verdict == "NOT ASSESSED"
     assert not _region("chest", [_row("chest", s, 10.0) for s in (1e3, 2e3, 3e3)]
                        ).transient_contact_advised_against
 
 
 def test_combine_precedence() -> None:
-    assert compliance.combine(["PASS", "NOT ASSESSED", "FAIL"]) == "FAIL"
-    assert compliance.combine(["NOT ASSESSED", "PASS"]) == "PASS"
-    assert compliance.combine(["NOT ASSESSED"]) == "NOT ASSESSED"
+    assert limit_checks.combine(["PASS", "NOT ASSESSED", "FAIL"]) == "FAIL"
+    assert limit_checks.combine(["NOT ASSESSED", "PASS"]) == "PASS"
+    assert limit_checks.combine(["NOT ASSESSED"]) == "NOT ASSESSED"
 
 
 def test_region_result_holds_the_iso_table_values() -> None:

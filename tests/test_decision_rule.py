@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from iso15066_report.analysis import compliance
+from iso15066_report.analysis import limit_checks
 from iso15066_report.record import DeviceInfo
 from iso15066_report.standard.iso import body_region
 from iso15066_report.analysis.trial_analysis import analyze_trial
@@ -31,10 +31,10 @@ def test_guarded_acceptance_against_simple_acceptance(value: float, u: float, gu
                                                       simple: str, decision: str) -> None:
     """ILAC-G8:2019: guarded acceptance passes only F + U <= L and fails F - U > L; in
     between it is "not proven", counted as FAIL; simple acceptance compares F with L."""
-    g = compliance.force_check("transient force", value, 220.0, uncertainty=u,
-                               rule=compliance.GUARDED)
-    s = compliance.force_check("transient force", value, 220.0, uncertainty=u,
-                               rule=compliance.SIMPLE)
+    g = limit_checks.force_check("transient force", value, 220.0, uncertainty=u,
+                                 rule=limit_checks.GUARDED)
+    s = limit_checks.force_check("transient force", value, 220.0, uncertainty=u,
+                                 rule=limit_checks.SIMPLE)
     assert (g.verdict, g.decision) == (guarded, decision)
     assert s.verdict == simple
     # Margins after U under guarded acceptance (L - F - U), without it under simple.
@@ -91,10 +91,10 @@ def test_a_measured_peak_pressure_is_judged_at_the_named_location() -> None:
 
 def test_the_head_is_judged_at_the_quasi_static_limit_unless_asked() -> None:
     skull = body_region("skull_and_forehead")
-    assert compliance.speed_force_limit(skull) == (130.0, "quasi-static")
-    assert compliance.speed_force_limit(skull, "transient") == (260.0, "transient")
+    assert limit_checks.speed_force_limit(skull) == (130.0, "quasi-static")
+    assert limit_checks.speed_force_limit(skull, "transient") == (260.0, "transient")
     with pytest.raises(ValueError, match="head_transient_limit"):
-        compliance.speed_force_limit(skull, "half")
+        limit_checks.speed_force_limit(skull, "half")
 
 
 def _passing_campaign(peak_pressure: float | None, device=None):

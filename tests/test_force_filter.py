@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 import tomli_w
 
-from iso15066_report.analysis import compliance, force_filter
+from iso15066_report.analysis import force_filter
+from iso15066_report.analysis.overall import overall_verdict
 from iso15066_report.analysis.pipeline import analyze
 from iso15066_report.analysis.trial_analysis import analyze_trial
 from iso15066_report.errors import CampaignConfigError
@@ -118,7 +119,7 @@ def test_an_over_aggressive_cut_off_is_flagged_and_keeps_the_campaign_from_a_pas
     assert any("below 4 / half-width = 20 Hz" in f.message for f in row.force_filter_findings)
     blockers = force_filter.filter_blockers([row])
     assert {b.kind for b in blockers} == kinds
-    assert compliance.overall_verdict(["PASS"], blockers) == "INCOMPLETE"
+    assert overall_verdict(["PASS"], blockers) == "INCOMPLETE"
 
 
 def test_a_filter_that_alone_brings_a_peak_under_the_limit_keeps_the_campaign_from_a_pass(
@@ -138,7 +139,7 @@ def test_a_filter_that_alone_brings_a_peak_under_the_limit_keeps_the_campaign_fr
     assert "exceeds the 220 N limit" in row.force_filter_findings[0].message
     blockers = force_filter.filter_blockers([row])
     assert [b.kind for b in blockers] == [force_filter.HIDES_EXCEEDANCE]
-    assert compliance.overall_verdict(["PASS"], blockers) == "INCOMPLETE"
+    assert overall_verdict(["PASS"], blockers) == "INCOMPLETE"
     # Without the filter the same samples exceed the limit: the trial fails.
     plain = dataclasses.replace(simple, force_filter="none", force_filter_order=None,
                                 force_filter_cutoff=None)

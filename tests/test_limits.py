@@ -284,7 +284,7 @@ def test_a_lab_table_without_the_head_rule_keeps_it(tmp_path: Path, key: str) ->
     the format): the head regions keep the standard's rule, so the permissible speed stays
     derived against the quasi-static limit (130 N for the skull, 65 N for the face: Table A.2)
     and not twice it; the other regions keep none (chest: 280 N transient)."""
-    from iso15066_report.analysis.compliance import speed_force_limit
+    from iso15066_report.analysis.limit_checks import speed_force_limit
 
     path = tmp_path / "lab.toml"
     path.write_text(DATA.read_text(encoding="utf-8").replace(

@@ -13,7 +13,8 @@ from pathlib import Path
 
 import pytest
 
-from iso15066_report.analysis import compliance
+from iso15066_report.analysis import compliance, limit_checks
+from iso15066_report.analysis.overall import overall_result
 from iso15066_report.actuator.model import ActuatorParams, ControllerParams
 from iso15066_report.record import Gamma, ObserverComparison, TrialResult
 from iso15066_report.cli import main
@@ -30,9 +31,9 @@ SAMPLE = Path(__file__).resolve().parent.parent / "sample_logs"
 def _row(speed: float, peak: float, rep: int) -> TrialResult:
     region = body_region("abdomen")
     limit = region.transient_force_limit
-    check = compliance.force_check(compliance.TRANSIENT_FORCE, peak, limit)
-    quasi = compliance.force_check(compliance.QUASI_STATIC_FORCE, None,
-                                   region.quasi_static_force_limit)
+    check = limit_checks.force_check(limit_checks.TRANSIENT_FORCE, peak, limit)
+    quasi = limit_checks.force_check(limit_checks.QUASI_STATIC_FORCE, None,
+                                     region.quasi_static_force_limit)
     tid = f"abdomen_{speed:.0f}_{rep}"
     return TrialResult(
         trial_id=tid, source_file=f"{tid}.mcap", sha256="", body_region="abdomen",
@@ -61,7 +62,7 @@ def test_bracketing_campaign_is_characterised_without_an_operating_speed() -> No
     # Neither PASS nor FAIL: "permissible up to X rpm", and the campaign is CHARACTERISED.
     assert region.verdict == "CHARACTERISED"
     assert f"permissible up to {permissible:.0f} rpm" in region.verdict_reason
-    overall = compliance.overall_result([region], ACTUATOR)
+    overall = overall_result([region], ACTUATOR)
     assert overall.verdict == "CHARACTERISED"
     assert [b.kind for b in overall.blockers] == ["no_operating_speed"]
     assert f"Abdomen permissible up to {permissible:.0f} rpm" in overall.blockers[0].message
@@ -79,7 +80,7 @@ def test_operating_speed_below_the_crossing_passes_and_trials_above_are_characte
     assert "4 trials above it are characterisation" in region.verdict_reason
     assert "all 2 trials at it pass" in region.verdict_reason
     # ... and do not fail the campaign: PASS with no blocker.
-    overall = compliance.overall_result([region], ACTUATOR)
+    overall = overall_result([region], ACTUATOR)
     assert overall.verdict == "PASS" and overall.blockers == ()
 
 
@@ -90,7 +91,7 @@ def test_operating_speed_above_the_permissible_speed_fails_naming_both_speeds() 
     assert region.verdict == "FAIL"
     assert (f"the operating speed 7200 rpm is above the maximum permissible speed "
             f"{permissible:.0f} rpm") in region.verdict_reason
-    assert compliance.overall_result([region], ACTUATOR).verdict == "FAIL"
+    assert overall_result([region], ACTUATOR).verdict == "FAIL"
 
 
 def test_a_failing_trial_at_or_below_the_operating_speed_fails_the_region() -> None:
@@ -122,7 +123,7 @@ def test_fit_speeds_at_or_above_a_failing_tested_speed_are_marked_unsupported() 
     for fit in region.fits:  # both models' rows in the fit table
         assert fit.allowed_speed.unsupported
     assert not region.permissible_speed.unsupported  # 2000 rpm < 4000 rpm
-    overall = compliance.overall_result([region], ACTUATOR, rows)
+    overall = overall_result([region], ACTUATOR, rows)
     assert overall.point_motor_speed_rpm == region.allowed_speed.speed_rpm
     assert overall.point_unsupported
     assert overall.point_note.startswith("Abdomen: trials fail at 4000 rpm")
@@ -136,7 +137,7 @@ def test_an_operating_speed_no_trial_confirms_is_not_a_pass() -> None:
     # 500 rpm is below every tested speed: permissible, but no trial at or below it.
     region = _region(500.0)
     assert region.verdict == "CHARACTERISED"
-    overall = compliance.overall_result([region], ACTUATOR)
+    overall = overall_result([region], ACTUATOR)
     assert overall.verdict == "INCOMPLETE"
     assert [b.kind for b in overall.blockers] == ["operating_speed_not_confirmed"]
 
@@ -153,7 +154,7 @@ def test_an_operating_speed_above_every_tested_speed_is_not_a_pass() -> None:
     assert region.verdict == "CHARACTERISED"
     # (issue 22: no trial at 6500 rpm confirms it; the lower ones do not)
     assert "no assessed trial at the operating speed confirms it" in region.verdict_reason
-    overall = compliance.overall_result([region], ACTUATOR)
+    overall = overall_result([region], ACTUATOR)
     assert overall.verdict == "INCOMPLETE"
     assert [b.kind for b in overall.blockers] == ["operating_speed_not_confirmed"]
     # At the highest tested speed itself the trials confirm it: PASS.

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from iso15066_report.analysis import aggregate, compliance, trial_analysis
+from iso15066_report.analysis import aggregate, limit_checks, trial_analysis
 from iso15066_report.actuator.model import ActuatorParams, ControllerParams
 from iso15066_report.record import AnalysisSettings, CampaignInfo, DeviceInfo, TrialResult
 from iso15066_report.standard.iso import body_region
@@ -32,9 +32,9 @@ LEGEND = "* The speed lies outside the tested speeds"
 def _row(speed: float, peak: float, rep: int) -> TrialResult:
     region = body_region(REGION)
     limit = region.transient_force_limit
-    check = compliance.force_check(compliance.TRANSIENT_FORCE, peak, limit)
-    quasi = compliance.force_check(compliance.QUASI_STATIC_FORCE, None,
-                                   region.quasi_static_force_limit)
+    check = limit_checks.force_check(limit_checks.TRANSIENT_FORCE, peak, limit)
+    quasi = limit_checks.force_check(limit_checks.QUASI_STATIC_FORCE, None,
+                                     region.quasi_static_force_limit)
     tid = f"skull_{speed:.0f}_{rep}"
     return TrialResult(
         trial_id=tid, source_file=f"{tid}.mcap", sha256="ab" * 32, body_region=REGION,

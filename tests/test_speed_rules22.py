@@ -15,7 +15,7 @@ import pytest
 from scipy import optimize, stats
 
 from iso15066_report.actuator.model import ActuatorParams, ControllerParams
-from iso15066_report.analysis import compliance
+from iso15066_report.analysis import compliance, limit_checks
 from iso15066_report.record import Gamma, ObserverComparison, TrialResult
 from iso15066_report.standard.iso import body_region
 
@@ -28,10 +28,10 @@ def row(speed: float, first: float, highest: float, rep: int, *, limit: float = 
         uncertainty: float = 0.0, contact_speed: float | None = None) -> TrialResult:
     """An abdomen trial at ``speed`` [rpm] with first-impact and highest peak [N], judged
     against ``limit`` [N] under guarded acceptance with U = ``uncertainty`` [N]."""
-    rule = compliance.GUARDED if uncertainty else compliance.SIMPLE
-    check = compliance.force_check(compliance.TRANSIENT_FORCE, highest, limit,
-                                   uncertainty=uncertainty, rule=rule)
-    quasi = compliance.force_check(compliance.QUASI_STATIC_FORCE, None, limit / 2)
+    rule = limit_checks.GUARDED if uncertainty else limit_checks.SIMPLE
+    check = limit_checks.force_check(limit_checks.TRANSIENT_FORCE, highest, limit,
+                                     uncertainty=uncertainty, rule=rule)
+    quasi = limit_checks.force_check(limit_checks.QUASI_STATIC_FORCE, None, limit / 2)
     tid = f"abdomen_{speed:.0f}_{rep}"
     return TrialResult(
         trial_id=tid, source_file=f"{tid}.mcap", sha256="", body_region="abdomen",

@@ -17,7 +17,7 @@ import pytest
 import tomli_w
 
 
-from iso15066_report.analysis import compliance  # noqa: E402
+from iso15066_report.analysis import limit_checks  # noqa: E402
 from iso15066_report.analysis.pipeline import analyze  # noqa: E402
 from iso15066_report.analysis.validation import validation_result  # noqa: E402
 from iso15066_report.cli import main  # noqa: E402
@@ -109,10 +109,10 @@ def test_a_mixed_campaign_says_which_kind_each_region_is(tmp_path, capsys) -> No
 def _row(peak: float, rep: int, speed: float = 2450.0) -> TrialResult:
     region = body_region("chest")
     limit = region.transient_force_limit
-    check = compliance.force_check(compliance.TRANSIENT_FORCE, peak, limit, uncertainty=5.0,
-                                   rule="guarded acceptance")
-    quasi = compliance.force_check(compliance.QUASI_STATIC_FORCE, None,
-                                   region.quasi_static_force_limit)
+    check = limit_checks.force_check(limit_checks.TRANSIENT_FORCE, peak, limit, uncertainty=5.0,
+                                     rule="guarded acceptance")
+    quasi = limit_checks.force_check(limit_checks.QUASI_STATIC_FORCE, None,
+                                     region.quasi_static_force_limit)
     return TrialResult(
         trial_id=f"chest_{rep}", source_file=f"chest_{rep}.mcap", sha256="",
         body_region="chest", speed_rpm=speed, repetition=rep, online_observer="none",
