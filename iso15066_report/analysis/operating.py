@@ -109,19 +109,47 @@ def operating_verdict(
     above = tuple(t.trial_id for t in trials if t.speed_rpm > v_op + tolerance)
     marked = (f"; {len(above)} trials above it are characterisation, not failing the verdict"
               if above else "")
-    # The permissible speed is on the fit's axis, the speed really driven (the lower of the
-    # commanded and the measured contact speed): v_op is compared on it too,
-    # scaled as its confirmation trials were driven (their setting is the application's).
-    driven = min((axis_speed(t) / t.speed_rpm for t in at_speed if t.speed_rpm), default=1.0)
-    v_axis = v_op * min(driven, 1.0)
-    as_driven = (f" (driven at {_rpm(v_axis)} at contact, as its trials were)"
-                 if round(v_axis) < round(v_op) else "")
+    v_axis = _driven_operating_speed(v_op, at_speed)
     failing = [t for t in confirming if t.verdict == FAIL]
     if failing:
         worst = min(failing, key=lambda t: t.margin)
         return FAIL, (f"{len(failing)} of {len(confirming)} trials at or below the operating "
                       f"speed {_rpm(v_op)} exceed a limit (worst: {worst.trial_id} at "
                       f"{_rpm(worst.speed_rpm)}){marked}"), above
+    exceeded = _above_permissible(v_op, v_axis, permissible, present, unanalysed, unassessed)
+    if exceeded is not None:
+        return FAIL, exceeded + marked, above
+    if (unanalysed or unassessed) and (permissible.speed_rpm is None
+                                      or v_axis > permissible.speed_rpm):
+        return CHARACTERISED_REGION, _pending_reason(v_op, permissible, unanalysed,
+                                                     unassessed) + marked, above
+    verdict, reason = _confirmation(v_op, v_axis, permissible, trials, confirming, at_speed)
+    return verdict, reason + marked, above
+
+
+def _driven_operating_speed(v_op: float, at_speed: Sequence[TrialResult]) -> float:
+    """[rpm] v_op on the fit's axis, the speed really driven.
+
+    The permissible speed is on the axis of the lower of the commanded and the measured contact
+    speed: v_op is compared on it too, scaled as its confirmation trials ``at_speed`` were
+    driven (their setting is the application's); never above v_op.
+    """
+    driven = min((axis_speed(t) / t.speed_rpm for t in at_speed if t.speed_rpm), default=1.0)
+    return v_op * min(driven, 1.0)
+
+
+def _as_driven(v_op: float, v_axis: float) -> str:
+    """The words for v_op driven slower at contact (``v_axis`` [rpm]), empty otherwise."""
+    return (f" (driven at {_rpm(v_axis)} at contact, as its trials were)"
+            if round(v_axis) < round(v_op) else "")
+
+
+def _above_permissible(v_op: float, v_axis: float, permissible: SpeedBound,
+                       present: SpeedBound | None, unanalysed: Sequence[tuple[str, float]],
+                       unassessed: Sequence[tuple[str, float]]) -> str | None:
+    """Why v_op [rpm] (``v_axis`` [rpm] as driven) FAILs: it is above the permissible speed
+    the analysed and assessed trials already give (``present`` while trials are pending);
+    None when it is not, or when a pending trial may still settle a rejected tested speed."""
     pending = bool(unanalysed or unassessed)
     established = present if pending and present is not None else permissible
     # A tested speed the one-sample bound rejected while one of its listed trials is missing
@@ -132,29 +160,47 @@ def operating_verdict(
     if established.speed_rpm is not None and v_axis > established.speed_rpm and not unsettled:
         given = (" the analysed trials give" if unanalysed else
                  " the assessed trials give" if unassessed else "")
-        return FAIL, (f"the operating speed {_rpm(v_op)}{as_driven} is above the maximum "
-                      f"permissible speed{given} {_rpm(established.speed_rpm)}{marked}"), above
-    if pending and (permissible.speed_rpm is None or v_axis > permissible.speed_rpm):
-        capped = (f"the region is provisionally {up_to}, below the operating speed"
-                  if permissible.speed_rpm is not None else
-                  "no permissible speed is given for now")
-        why = []
-        if unanalysed:
-            names = sorted(name for name, _ in unanalysed)
-            why.append(f"{', '.join(names)} {'is' if len(names) == 1 else 'are'} listed in "
-                       "campaign.toml [trials] but not analysed (absent or rejected)")
-        if unassessed:
-            names = sorted(name for name, _ in unassessed)
-            why.append(f"{', '.join(names)} {'is' if len(names) == 1 else 'are'} not assessed "
-                       "(a check could not be made)")
-        todo = ("run the missing trials" if not unassessed else "repeat the trials not assessed"
-                if not unanalysed else "run the missing trials and repeat those not assessed")
-        return CHARACTERISED_REGION, (
-            f"the operating speed {_rpm(v_op)} cannot be validated: {' and '.join(why)} and "
-            f"might have failed, so {capped}; {todo}{marked}"), above
+        return (f"the operating speed {_rpm(v_op)}{_as_driven(v_op, v_axis)} is above the "
+                f"maximum permissible speed{given} {_rpm(established.speed_rpm)}")
+    return None
+
+
+def _pending_reason(v_op: float, permissible: SpeedBound,
+                    unanalysed: Sequence[tuple[str, float]],
+                    unassessed: Sequence[tuple[str, float]]) -> str:
+    """Why v_op [rpm] cannot be validated while the trials listed but not analysed, or not
+    assessed, are pending: they might have failed, and cap the permissible speed below v_op
+    (or leave none)."""
+    capped = (f"the region is provisionally {permissible_words(permissible)}, below the "
+              "operating speed" if permissible.speed_rpm is not None else
+              "no permissible speed is given for now")
+    why = []
+    if unanalysed:
+        names = sorted(name for name, _ in unanalysed)
+        why.append(f"{', '.join(names)} {'is' if len(names) == 1 else 'are'} listed in "
+                   "campaign.toml [trials] but not analysed (absent or rejected)")
+    if unassessed:
+        names = sorted(name for name, _ in unassessed)
+        why.append(f"{', '.join(names)} {'is' if len(names) == 1 else 'are'} not assessed "
+                   "(a check could not be made)")
+    todo = ("run the missing trials" if not unassessed else "repeat the trials not assessed"
+            if not unanalysed else "run the missing trials and repeat those not assessed")
+    return (f"the operating speed {_rpm(v_op)} cannot be validated: {' and '.join(why)} and "
+            f"might have failed, so {capped}; {todo}")
+
+
+def _confirmation(v_op: float, v_axis: float, permissible: SpeedBound,
+                  trials: Sequence[TrialResult], confirming: Sequence[TrialResult],
+                  at_speed: Sequence[TrialResult]) -> tuple[RegionVerdict, str]:
+    """PASS when v_op [rpm] (``v_axis`` [rpm] as driven) is at or below the permissible speed
+    and confirmed: trials at v_op, every one assessed and passing, within the tested speeds.
+    CHARACTERISED, and why, otherwise (no permissible speed, no assessed trial at v_op, one of
+    them not assessed, or v_op above the highest assessed tested speed)."""
     if permissible.speed_rpm is None:
         return CHARACTERISED_REGION, (
-            f"the operating speed {_rpm(v_op)} cannot be validated: {up_to}{marked}"), above
+            f"the operating speed {_rpm(v_op)} cannot be validated: "
+            f"{permissible_words(permissible)}")
+    as_driven = _as_driven(v_op, v_axis)
     passed = [t for t in at_speed if t.verdict == PASS]
     if not passed:
         lower = (f" (the {len(confirming)} trials below it do not confirm it)"
@@ -162,14 +208,14 @@ def operating_verdict(
         return CHARACTERISED_REGION, (
             f"the operating speed {_rpm(v_op)}{as_driven} is at or below the maximum permissible "
             f"speed {_rpm(permissible.speed_rpm)}, but no assessed trial at the operating speed "
-            f"confirms it{lower}: test at the operating speed{marked}"), above
+            f"confirms it{lower}: test at the operating speed")
     unmade = [t for t in at_speed if t.verdict != PASS]
     if unmade:
         return CHARACTERISED_REGION, (
             f"the operating speed {_rpm(v_op)} is at or below the maximum permissible speed "
             f"{_rpm(permissible.speed_rpm)}, but {len(unmade)} of the {len(at_speed)} "
             f"confirmation trials at it are not assessed ({', '.join(t.trial_id for t in unmade)})"
-            f": a check could not be made, so they might have failed; repeat them{marked}"), above
+            f": a check could not be made, so they might have failed; repeat them")
     # The permissible speed above the highest assessed tested speed rests on the fit's
     # extrapolation ("confirm by a test at this speed"): an operating speed there is no more
     # confirmed than one below every tested speed.
@@ -179,7 +225,7 @@ def operating_verdict(
             f"the operating speed {_rpm(v_op)} is at or below the maximum permissible speed "
             f"{_rpm(permissible.speed_rpm)}, but above the highest assessed tested speed "
             f"{_rpm(tested)}: the fit is extrapolated there and no trial confirms it; test at "
-            f"or above the operating speed{marked}"), above
+            f"or above the operating speed")
     return PASS, (f"the operating speed {_rpm(v_op)}{as_driven} is at or below the maximum "
                   f"permissible speed {_rpm(permissible.speed_rpm)} and all {len(passed)} "
-                  f"trials at it pass{marked}"), above
+                  f"trials at it pass")
