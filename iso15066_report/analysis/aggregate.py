@@ -24,8 +24,8 @@ from ..logs.discover import ListedTrial
 from ..observers.estimators import ObserverParams
 from ..record import (
     ActuatorAssessment, NOT_ASSESSED, SCHEMA_VERSION, Analysis, AnalysisParameters, AnalysisSettings,
-    ApplicationInfo, CampaignInfo, DeviceInfo, InputFile, PackageVersion, PressureHeatMap,
-    RegionResult, RejectedInput, SkippedInput, Trace, TrialResult,
+    ApplicationInfo, Blocker, CampaignInfo, DeviceInfo, InputFile, OverallResult, PackageVersion,
+    PressureHeatMap, RegionResult, RejectedInput, SkippedInput, Trace, TrialResult,
 )
 from ..standard import speed_axis
 from ..standard.iso import BODY_REGIONS, LIMITS, BodyRegion, LimitsTable
@@ -94,12 +94,12 @@ class _RegionTask:
     head_prevented: str | None = None
 
 
-def _assess_region(task: _RegionTask, context: tuple[ObserverParams, AnalysisSettings,
-                                                     ControllerParams,
-                                                     DeviceInfo]) -> RegionResult:
+def _assess_region(task: _RegionTask, parameters: AnalysisParameters) -> RegionResult:
     """A region's result: observer comparison, fits and speeds, verdict, lab rules (with the
-    task's actuator: the energy model; a named one ends the region's printed name)."""
-    observer, settings, controller, device = context
+    task's actuator, not the campaign's of ``parameters``: the energy model; a named one ends
+    the region's printed name)."""
+    observer, settings = parameters.observer, parameters.settings
+    controller, device = parameters.controller, parameters.device
     actuator = task.actuator
     region, rows = task.region, list(task.rows)
     comparison = oe.observer_comparison(rows, task.trace, observer)
@@ -191,9 +191,7 @@ def assemble(
     actuator" for the speed (motor speeds of different actuators are not comparable).
     """
     table = limits if limits is not None else LIMITS
-    if not settings.limits_edition:
-        settings = dataclasses.replace(settings, limits_edition=table.edition,
-                                       limits_file=table.file, limits_sha256=table.sha256)
+    settings = _naming_limits(settings, table)
     outcomes = sorted(outcomes, key=lambda o: _table_order(o.result))
     rejected = tuple(sorted(rejected, key=lambda r: r.path))
     listed = listed or {}
@@ -201,46 +199,148 @@ def assemble(
         listed.get(name) for name in (*missing_trials, *(r.path for r in rejected)))
     unlisted_rejected = [r.path for r in rejected if listed.get(r.path) is None]
     trials = tuple(o.result for o in outcomes)
-    traces = {o.result.source_file: o.trace for o in outcomes}
-    heat_maps = {o.result.source_file: o.heat_map for o in outcomes}
     # Never pool actuators: one set of regions (fits, speeds, verdicts) per actuator.
     groups: list[tuple[str | None, ActuatorParams]] = (
         sorted(actuators.items()) if actuators else [(None, actuator)])
-    operating: dict[str, float] = {}
+    # the campaign's parameters: the first named actuator's (name order), else the one given
+    parameters = AnalysisParameters(groups[0][1], controller, observer, settings, device)
+    tasks = _region_tasks(outcomes, groups, table, application, unanalysed)
+    assessed = [_assess_region(task, parameters) for task in tasks]  # independent regions
+    observers = oe.observer_comparison(trials, None, observer)
+    versions = package_versions()
+    keys = tuple(r.key for r in table.regions)  # the lab's table with --limits
+    regions = provisional.mark_regions(assessed, trials, unlisted_rejected)
+    ratio = model_ratio.campaign_ratio(trials, settings.force_model_tolerance)
+    blockers = (*rejected_input_blockers(rejected),
+                *model_ratio.ratio_blockers(ratio),
+                *missing_trial_blockers(sorted(missing_trials)),
+                *_trial_blockers(outcomes),
+                *_region_blockers(regions, trials, parameters, application, skipped))
+    overall, per_actuator = _campaign_overall(regions, trials, groups, blockers, keys,
+                                              parameters, table)
+    return Analysis(
+        schema_version=SCHEMA_VERSION,
+        campaign=_dated(campaign, trials),
+        parameters=parameters,
+        inputs=tuple(sorted(inputs, key=lambda f: f.path)),
+        rejected=rejected,
+        trials=trials,
+        regions=tuple(regions),
+        observers=observers,
+        overall=with_coverage(regions, overall),
+        versions=versions,
+        # no actuator on a contact-speed axis: no design, no actuator section
+        actuator_design=None if speed_axis.is_contact() else actuator_design(
+            parameters.actuator, controller),
+        skipped=tuple(sorted(skipped, key=lambda f: f.path)),
+        missing_trials=tuple(sorted(missing_trials)),
+        application=_application_info(application, groups, tasks),
+        actuators=tuple(per_actuator),
+        force_model_ratio=ratio,
+    )
+
+
+def _naming_limits(settings: AnalysisSettings, table: LimitsTable) -> AnalysisSettings:
+    """``settings`` naming the limits table the analysis used (edition, file, SHA-256), unless
+    they name one already."""
+    if settings.limits_edition:
+        return settings
+    return dataclasses.replace(settings, limits_edition=table.edition, limits_file=table.file,
+                               limits_sha256=table.sha256)
+
+
+def _region_tasks(outcomes: Sequence[TrialOutcome],
+                  groups: Sequence[tuple[str | None, ActuatorParams]], table: LimitsTable,
+                  application: ApplicationSection | None,
+                  unanalysed: dict[tuple[str | None, str], tuple[tuple[str, float], ...]]
+                  ) -> list[_RegionTask]:
+    """The campaign's regions to assess: per actuator (``groups``, name and parameters), body
+    region in the table's order and contact point, its trials, representative trace, heat
+    maps, operating speed [rpm] and its listed trials not analysed (``unanalysed``, by
+    actuator and region key)."""
+    trials = [o.result for o in outcomes]
+    traces = {o.result.source_file: o.trace for o in outcomes}
+    heat_maps = {o.result.source_file: o.heat_map for o in outcomes}
+    prevented = None if application is None else application.head_contact_prevented_by_design
     tasks = []
-    motor_rpms = set()
     for name, params in groups:
         group_trials = [t for t in trials if t.actuator == name]
         for region in table.regions:
             region_rows = [t for t in group_trials if t.body_region == region.key]
             for point, rows in _by_contact_point(region_rows, application, region.key):
-                v_op = _operating_rpm(application, point, region.key, params)
-                if v_op is not None and len(groups) == 1 and point is None:
-                    operating[region.key] = v_op
                 tasks.append(_RegionTask(
                     region, tuple(rows), representative_trace(rows, traces),
-                    {t.source_file: heat_maps.get(t.source_file) for t in rows}, v_op, params,
-                    name, unanalysed.get((name, region.key), ()), point,
-                    None if application is None
-                    else application.head_contact_prevented_by_design))
-        if application is not None:
-            motor_rpms.add(application.axis_speed(speed_axis.current(), params.gear_ratio,
-                                                  params.lever_arm))
-    context = (observer, settings, controller, device)
-    assessed = [_assess_region(task, context) for task in tasks]  # independent regions
-    observers = oe.observer_comparison(trials, None, observer)
-    trial_blockers = (*oe.model_mismatch_blockers(trials),
-                      *plausibility_verdicts.implausible_blockers(trials),
-                      *recording_coverage.recording_blockers(trials),
-                      *recording_coverage.not_assessed_blockers(trials),
-                      *duplicate_evidence.duplicate_blockers(
-                          [o.recording for o in outcomes if o.recording is not None]),
-                      *duplicate_evidence.shared_pressure_map_blockers(trials),
-                      *force_filter.filter_blockers(trials))
-    versions = package_versions()
-    keys = tuple(r.key for r in table.regions)  # the lab's table with --limits
-    regions: list[RegionResult] = provisional.mark_regions(assessed, trials,
-                                                          unlisted_rejected)
+                    {t.source_file: heat_maps.get(t.source_file) for t in rows},
+                    _operating_rpm(application, point, region.key, params), params,
+                    name, unanalysed.get((name, region.key), ()), point, prevented))
+    return tasks
+
+
+def _application_info(application: ApplicationSection | None,
+                      groups: Sequence[tuple[str | None, ActuatorParams]],
+                      tasks: Sequence[_RegionTask]) -> ApplicationInfo | None:
+    """The application's record: its description, its operating speed on the campaign's axis
+    [rpm] (one only when every actuator converts it to the same), each region's [rpm] (one
+    actuator, the regions' implicit contact point only), the head-contact statement."""
+    if application is None:
+        return None
+    operating: dict[str, float] = {}
+    for task in tasks:
+        if task.operating_speed_rpm is not None and len(groups) == 1 and (
+                task.contact_point is None):
+            operating[task.region.key] = task.operating_speed_rpm
+    motor_rpms = {application.axis_speed(speed_axis.current(), params.gear_ratio,
+                                         params.lever_arm) for _, params in groups}
+    return ApplicationInfo(
+        description=application.description,
+        operating_speed_rpm=(next(iter(motor_rpms)) if len(motor_rpms) == 1 else None),
+        region_speeds_rpm=tuple(operating.items()),
+        head_contact_prevented_by_design=application.head_contact_prevented_by_design or "")
+
+
+def _trial_blockers(outcomes: Sequence[TrialOutcome]) -> tuple[Blocker, ...]:
+    """The blockers the trials raise themselves: model mismatch, implausible measurements,
+    recording coverage, trials not assessed, duplicate recordings and pressure maps, and the
+    force filter's findings."""
+    trials = [o.result for o in outcomes]
+    return (*oe.model_mismatch_blockers(trials),
+            *plausibility_verdicts.implausible_blockers(trials),
+            *recording_coverage.recording_blockers(trials),
+            *recording_coverage.not_assessed_blockers(trials),
+            *duplicate_evidence.duplicate_blockers(
+                [o.recording for o in outcomes if o.recording is not None]),
+            *duplicate_evidence.shared_pressure_map_blockers(trials),
+            *force_filter.filter_blockers(trials))
+
+
+def _region_blockers(regions: Sequence[RegionResult], trials: Sequence[TrialResult],
+                     parameters: AnalysisParameters, application: ApplicationSection | None,
+                     skipped: Sequence[SkippedInput]) -> tuple[Blocker, ...]:
+    """The blockers about what the regions' verdicts rest on: pressure not assessed, the
+    validation rule, the device's uncertainty, application regions without trials, unread
+    look-alike files and too few repetitions."""
+    return (*pressure_blockers(regions),
+            *validation_blockers(regions),
+            *uncertainty_blockers(parameters.settings, parameters.device),
+            *completeness.untested_application_regions(
+                () if application is None else application.regions, regions),
+            *completeness.unread_look_alike_blockers(skipped),
+            *completeness.few_repetitions_blockers(regions, trials))
+
+
+def _campaign_overall(regions: Sequence[RegionResult], trials: Sequence[TrialResult],
+                      groups: Sequence[tuple[str | None, ActuatorParams]],
+                      blockers: Sequence[Blocker], keys: tuple[str, ...],
+                      parameters: AnalysisParameters, table: LimitsTable
+                      ) -> tuple[OverallResult, list[ActuatorAssessment]]:
+    """The campaign's overall result and, with named actuators, each one's assessment.
+
+    One actuator: the maximum permissible speed over its regions. Several: the verdict and
+    every blocker for the campaign, each actuator's maximum beside it (motor speeds of
+    different actuators are not comparable). The regions not assessed carry the force limit
+    [N] of the table used (the lab's with --limits, not the package's).
+    """
+    controller, settings = parameters.controller, parameters.settings
     per_actuator = [ActuatorAssessment(
         name=name, parameters=params, design=actuator_design(params, controller),
         overall=with_coverage(mine, overall_result(
@@ -248,23 +348,6 @@ def assemble(
         n_trials=sum(1 for t in trials if t.actuator == name))
         for name, params in groups if name is not None
         for mine in [[r for r in regions if r.actuator == name]]]
-    starts = [t.start_time_ns for t in trials if t.start_time_ns is not None]
-    if starts:
-        date = _dt.datetime.fromtimestamp(min(starts) / 1e9, tz=_dt.timezone.utc).date()
-        campaign = dataclasses.replace(campaign, start_time_ns=min(starts),
-                                       end_time_ns=max(starts), date=date.isoformat())
-    ratio = model_ratio.campaign_ratio(trials, settings.force_model_tolerance)
-    blockers = (*rejected_input_blockers(rejected),
-                *model_ratio.ratio_blockers(ratio),
-                *missing_trial_blockers(sorted(missing_trials)),
-                *trial_blockers,
-                *pressure_blockers(regions),
-                *validation_blockers(regions),
-                *uncertainty_blockers(settings, device),
-                *completeness.untested_application_regions(
-                    () if application is None else application.regions, regions),
-                *completeness.unread_look_alike_blockers(skipped),
-                *completeness.few_repetitions_blockers(regions, trials))
     if len(groups) == 1:
         overall = overall_result(regions, groups[0][1], trials, blockers=blockers,
                                  region_keys=keys)
@@ -274,38 +357,21 @@ def assemble(
         per_actuator = [dataclasses.replace(a, overall=provisional.label_maximum(
             a.overall, [r for r in regions if r.actuator == a.name], overall.verdict))
             for a in per_actuator]
-    # the regions not assessed with the limits of the table used (the lab's
-    # with --limits, not the package's)
     overall = dataclasses.replace(overall, not_assessed_limits=tuple(
         (key, speed_force_limit(table.region(key), settings.head_transient_limit)[0])
         for key in overall.regions_not_assessed))
-    if actuators:  # the campaign's parameters: the first named actuator's (name order)
-        actuator = groups[0][1]
-    return Analysis(
-        schema_version=SCHEMA_VERSION,
-        campaign=campaign,
-        parameters=AnalysisParameters(actuator, controller, observer, settings, device),
-        inputs=tuple(sorted(inputs, key=lambda f: f.path)),
-        rejected=rejected,
-        trials=trials,
-        regions=tuple(regions),
-        observers=observers,
-        overall=with_coverage(regions, overall),
-        versions=versions,
-        # no actuator on a contact-speed axis: no design, no actuator section
-        actuator_design=None if speed_axis.is_contact() else actuator_design(actuator,
-                                                                              controller),
-        skipped=tuple(sorted(skipped, key=lambda f: f.path)),
-        missing_trials=tuple(sorted(missing_trials)),
-        application=None if application is None else ApplicationInfo(
-            description=application.description,
-            # one motor speed only when every actuator converts the application's to the same
-            operating_speed_rpm=(next(iter(motor_rpms)) if len(motor_rpms) == 1 else None),
-            region_speeds_rpm=tuple(operating.items()),
-            head_contact_prevented_by_design=application.head_contact_prevented_by_design or ""),
-        actuators=tuple(per_actuator),
-        force_model_ratio=ratio,
-    )
+    return overall, per_actuator
+
+
+def _dated(campaign: CampaignInfo, trials: Sequence[TrialResult]) -> CampaignInfo:
+    """``campaign`` with its start and end [ns] and date (UTC) from the trials' start times
+    (unchanged when no trial has one)."""
+    starts = [t.start_time_ns for t in trials if t.start_time_ns is not None]
+    if not starts:
+        return campaign
+    date = _dt.datetime.fromtimestamp(min(starts) / 1e9, tz=_dt.timezone.utc).date()
+    return dataclasses.replace(campaign, start_time_ns=min(starts), end_time_ns=max(starts),
+                               date=date.isoformat())
 
 
 def package_versions() -> tuple[PackageVersion, ...]:
