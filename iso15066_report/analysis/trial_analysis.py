@@ -3,6 +3,9 @@ out, so it runs in worker processes): segment the measured force into impacts on
 clock, re-run both observers offline on the recorded motor position and torque, compare each
 estimate with the measured contact torque (force x lever arm on the control clock), check the
 limits (force, pressure), flag implausible measurements.
+
+The force the verdict is judged on (a chosen low-pass, the impacts) is :mod:`.trial_force`,
+the limit checks of the contacts :mod:`.contact_checks`.
 """
 
 from __future__ import annotations
@@ -10,30 +13,30 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import math
-import warnings
 from dataclasses import dataclass
+from typing import Mapping
 
 import numpy as np
 
-from . import contact_speed, force_filter, plausibility, plausibility_verdicts, recording_coverage
+from . import contact_speed, plausibility, plausibility_verdicts, recording_coverage
 from . import metrics
 from . import observer_evaluation as oe
 from ..actuator.model import ActuatorParams, ControllerParams
-from ..errors import CampaignConfigError, UnknownBodyRegionError
-from ..logs.pressure_map import PressureMap, heat_map, pressure_map_figures
+from ..logs.pressure_map import PressureMap, heat_map
 from ..logs.trial import Trial
 from ..observers.estimators import OBSERVERS, ObserverParams
 from ..record import (
-    NOT_ASSESSED, AnalysisSettings, Check, DeviceInfo, FilterFinding, ImpactResult,
+    AnalysisSettings, DeviceInfo, FilterFinding, FreeMotionResidual, ImpactResult, LevantCheck,
     ObserverImpactMetrics, PressureHeatMap, Trace, TrialResult,
 )
 from ..standard.iso import LimitsTable, body_region
-from .limit_checks import (
-    QUASI_STATIC_FORCE, TRANSIENT_FORCE, combine_checks, force_check, judged_area,
-    not_assessed_check, pressure_checks, resolve_location, worst_check,
-)
+from .contact_checks import (ContactJudging, TrialChecks, contact_judging, impact_checks,
+                             no_impact_checks, trial_checks)
 from .duplicate_evidence import RecordingPrint, recording_print
-from .lab_rules import correction_note, energy_model_correction
+from .limit_checks import combine_checks
+from .observer_metrics import ImpactBasis
+from .trial_force import (JudgedForce, filter_findings, judged_force, median_rate,
+                          no_impact_note)
 
 
 #: Points a representative trace keeps at most (JSON size).
@@ -55,12 +58,6 @@ class TrialOutcome:
     heat_map: PressureHeatMap | None = None
     #: What the near-duplicate comparison across trials needs (:mod:`.duplicate_evidence`).
     recording: RecordingPrint | None = None
-
-
-def _median_rate(t: np.ndarray) -> float:
-    if t.size < 2:
-        return 0.0
-    return float(1.0 / np.median(np.diff(t)))
 
 
 def _to_control(t: np.ndarray, measured: np.ndarray, impact: metrics.Impact,
@@ -124,249 +121,218 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
         The trial's pressure map (read by :func:`process_file`).
     """
     region = body_region(trial.meta.body_region, limits)
-    try:
-        area, location_note = resolve_location(region, trial.meta.location)
-    except UnknownBodyRegionError as error:
-        raise CampaignConfigError(f"{trial.meta.source_file}: {error}") from None
-    # Head regions: the checks use the same (quasi-static) limit as the permissible speed.
-    area, head_note = judged_area(region, area, settings.head_transient_limit)
-    rule = settings.decision_rule
-    correction = energy_model_correction(region, device, settings.energy_model_correction)
-    map_figures = (pressure_map_figures(pressure_map, settings.pressure_smoothing_area)
-                   if pressure_map is not None else None)
-    if map_figures is not None:
-        peak_pressure: float | None = map_figures.smoothed_peak
-        pressure_source = f"pressure map {map_figures.file} (peak over 1 cm^2)"
-    elif trial.meta.peak_pressure is not None:
-        peak_pressure, pressure_source = trial.meta.peak_pressure, "[trials] peak_pressure"
-    else:
-        peak_pressure, pressure_source = None, ""
-    contact_area = trial.meta.contact_area if peak_pressure is None else None
-    if contact_area is not None:
-        pressure_source = "force / contact area"
-    actuator = trial.actuator
-    offset = 0.0 if trial.clock_offset is None else float(trial.clock_offset)
-    t = trial.t
-    dt = oe.sample_period(trial)
-    raw_force = trial.force
-    noise = metrics.device_noise_std(raw_force)  # the device's noise, whatever the filter
-    device_rate = _median_rate(trial.force_t)
-    filtered = settings.force_filter != force_filter.NONE
-    if filtered:
-        # The chosen low-pass replaces the measured force for everything below (segmentation,
-        # peaks, quasi-static force, fit, observers' reference); zero phase keeps every time.
-        assert settings.force_filter_order is not None and settings.force_filter_cutoff is not None
-        force_filter.check_cutoff(settings.force_filter_cutoff, device_rate,
-                                  trial.meta.source_file)
-        trial = dataclasses.replace(trial, force=force_filter.lowpass(
-            raw_force, device_rate, settings.force_filter_order, settings.force_filter_cutoff))
-    findings: list[FilterFinding] = []
-    device_impacts = metrics.segment_impacts(
-        trial.force_t, trial.force, noise_std=noise,
-        threshold_fraction=settings.threshold_fraction, noise_factor=settings.noise_factor,
-        merge_gap=settings.merge_gap, min_duration=settings.min_impact_duration,
-    )
-    # The contacts in the device's own samples: what the device resolved (its rate against
-    # the rise, the cut-off against each contact's half-width) is judged on these, because a
-    # low-pass widens and merges contacts.
-    recorded_impacts = (metrics.segment_impacts(
-        trial.force_t, raw_force, noise_std=noise,
-        threshold_fraction=settings.threshold_fraction, noise_factor=settings.noise_factor,
-        merge_gap=settings.merge_gap, min_duration=settings.min_impact_duration,
-    ) if filtered else device_impacts)
-    measured = trial.force_on_control_clock * actuator.lever_arm
-    if trial.motor_signals:
-        estimates = oe.observer_estimates(trial, observer)
-        control = [_to_control(t, measured, imp, offset) for imp in device_impacts]
-        bases = oe.impact_bases(t, measured, control, settings)
-        scored = {
-            oe.AS_CONFIGURED: oe.score_estimates(t, measured, estimates, control, bases,
-                                                 settings),
-            oe.IDENTICAL: oe.score_estimates(t, measured,
-                                             oe.identically_filtered(estimates, observer, dt),
-                                             control, bases, settings),
-        }
-    else:  # device-only: the verdict from the force; no observers, no control clock
-        estimates, scored = {}, {oe.AS_CONFIGURED: {}, oe.IDENTICAL: {}}
-        control, bases = [None] * len(device_impacts), [None] * len(device_impacts)
+    judging = contact_judging(trial, region, settings, device, pressure_map)
+    trial, force = judged_force(trial, settings)
+    measured = trial.force_on_control_clock * trial.actuator.lever_arm
+    scoring = _observer_scoring(trial, observer, settings, measured, force.impacts)
     warnings: list[str] = list(trial.warnings)
+    impacts, trace = _impact_results(trial, judging, force, scoring, measured, observer,
+                                     settings, warnings)
+    findings = filter_findings(force, impacts, settings, judging.area.transient_force_limit)
+    warnings.extend(f.message for f in findings)
+    first_force, reimpact = _first_and_reimpact(impacts)
+    if first_force is not None and reimpact is not None and reimpact > first_force:
+        # The fit takes the first impact; a harder re-impact is checked and said in words.
+        warnings.append(f"re-impact of {reimpact:.1f} N above the first impact's "
+                        f"{first_force:.1f} N: the controller drives into the body again")
+    if impacts:
+        checks = trial_checks(judging, impacts)
+    else:
+        checks = no_impact_checks(judging, float(np.max(trial.force)) if trial.force.size
+                                  else 0.0, no_impact_note(trial, force.noise, settings))
+        warnings.append(checks.note)
+    free_motion = _free_motion(trial, scoring, force.noise, impacts, settings)
+    if free_motion is not None and free_motion.flagged:
+        warnings.append(f"model fit: {free_motion.note}")
+    result = _trial_row(trial, region.key, judging, checks, force, scoring, impacts,
+                        findings, free_motion, warnings)
+    result = dataclasses.replace(result, model_force_ratio=_model_ratio(trial, impacts))
+    result = plausibility_verdicts.apply_flags(
+        dataclasses.replace(result, alignment_correlation=trial.alignment_correlation),
+        plausibility.trial_flags(trial, force.impacts, scoring.control,
+                                  recorded_force=force.raw,
+                                  recorded_impacts=force.recorded_impacts)
+        + tuple(f for f in [plausibility.pressure_map_flag(
+            judging.map_figures.force if judging.map_figures is not None else None,
+            checks.peak_force)] if f)
+        + recording_coverage.recording_flags(trial, impacts[0].onset_time if impacts else None))
+    return TrialOutcome(result=result, trace=trace, actuator=trial.actuator,
+                        controller=trial.controller,
+                        force_sha256=hashlib.sha256(force.raw.tobytes()).hexdigest(),
+                        heat_map=(heat_map(trial.meta.trial_id, pressure_map)
+                                  if pressure_map is not None else None),
+                        recording=recording_print(trial, force.raw))
+
+
+def _clock_offset(trial: Trial) -> float:
+    """[s] the control clock minus the device clock (0 when the clocks are equal)."""
+    return 0.0 if trial.clock_offset is None else float(trial.clock_offset)
+
+
+@dataclass(frozen=True)
+class _ObserverScoring:
+    """Both observers re-run offline on a trial and scored per impact (:func:`_observer_scoring`).
+
+    Attributes
+    ----------
+    estimates : Estimates or dict
+        [N m] the observers' estimates by name (empty for a device-only trial).
+    scored : dict
+        Per filtering mode (as configured, identical), per observer, the metrics of each
+        impact (None outside the control record).
+    control : list of metrics.Impact or None
+        Each impact on the control clock (None outside the control record, or device-only).
+    bases : list of ImpactBasis or None
+        Each impact's kind, window and smoothing (None where ``control`` is).
+    """
+
+    estimates: Mapping[str, np.ndarray]
+    scored: dict[str, dict[str, list[ObserverImpactMetrics | None]]]
+    control: list[metrics.Impact | None]
+    bases: list[ImpactBasis | None]
+
+
+def _observer_scoring(trial: Trial, observer: ObserverParams, settings: AnalysisSettings,
+                      measured: np.ndarray, impacts: list[metrics.Impact]) -> _ObserverScoring:
+    """Both observers' estimates of ``trial`` compared with the ``measured`` contact torque
+    [N m] (force x lever arm on the control clock) over each impact, as configured and under
+    identical filtering; device-only: no observers, no control clock (the verdict from the
+    force)."""
+    if not trial.motor_signals:
+        return _ObserverScoring({}, {oe.AS_CONFIGURED: {}, oe.IDENTICAL: {}},
+                                [None] * len(impacts), [None] * len(impacts))
+    t = trial.t
+    estimates = oe.observer_estimates(trial, observer)
+    control = [_to_control(t, measured, imp, _clock_offset(trial)) for imp in impacts]
+    bases = oe.impact_bases(t, measured, control, settings)
+    scored = {
+        oe.AS_CONFIGURED: oe.score_estimates(t, measured, estimates, control, bases, settings),
+        oe.IDENTICAL: oe.score_estimates(t, measured,
+                                         oe.identically_filtered(estimates, observer,
+                                                                 oe.sample_period(trial)),
+                                         control, bases, settings),
+    }
+    return _ObserverScoring(estimates, scored, control, bases)
+
+
+def _impact_observers(trial: Trial, scoring: _ObserverScoring, position: int,
+                      measured: np.ndarray, observer: ObserverParams
+                      ) -> tuple[dict[str, tuple[ObserverImpactMetrics, ...]], LevantCheck] | None:
+    """Both observers' metrics of impact ``position`` per filtering mode, and its Levant
+    check; None when the impact has none (device-only, or outside the control record)."""
+    basis = scoring.bases[position]
+    if not trial.motor_signals or scoring.control[position] is None or basis is None:
+        return None
+    per_mode = {mode: tuple(by_name[name][position]  # type: ignore[misc]
+                            for name in OBSERVERS)
+                for mode, by_name in scoring.scored.items()}
+    levant = oe.levant_check(trial.t, measured, basis, trial.actuator.reflected_inertia,
+                             observer.hosm_gain)
+    return per_mode, levant
+
+
+def _impact_results(trial: Trial, judging: ContactJudging, force: JudgedForce,
+                    scoring: _ObserverScoring, measured: np.ndarray, observer: ObserverParams,
+                    settings: AnalysisSettings, warnings: list[str]
+                    ) -> tuple[list[ImpactResult], Trace | None]:
+    """Every impact's row (times on the control clock [s], checks, observer metrics) and the
+    trace of the largest transient impact with observer metrics; appends to ``warnings`` each
+    impact outside the control record."""
+    offset = _clock_offset(trial)
     impacts: list[ImpactResult] = []
     trace: Trace | None = None
     largest = -1.0
-    for position, (imp, ctl) in enumerate(zip(device_impacts, control)):
+    for position, (imp, ctl) in enumerate(zip(force.impacts, scoring.control)):
         qs = metrics.quasi_static_force(trial.force_t, trial.force, imp,
                                         settings.quasi_static_delay)
-        raw_peak = (float(np.max(raw_force[imp.onset : imp.end + 1])) if filtered else None)
-        judged_peak = imp.peak_force * correction
-        transient = force_check(TRANSIENT_FORCE, judged_peak, area.transient_force_limit,
-                                note="; ".join(n for n in (correction_note(
-                                    imp.peak_force, correction), head_note) if n),
-                                uncertainty=device.force_u(judged_peak), rule=rule)
-        qs_judged = None if qs is None else qs * correction
-        # No force after 0.5 s passes only when the contact ended; a force record that ends
-        # while still in contact has not measured it (a salvaged truncated file).
-        measured_qs = qs is not None or imp.end < trial.force.size - 1
-        qs_note = ("contact ended within 0.5 s of onset" if measured_qs else
-                   f"the force record ends in contact {imp.duration:.3f} s after onset: the "
-                   "force after 0.5 s is not measured")
-        quasi = (force_check(QUASI_STATIC_FORCE, qs_judged, area.quasi_static_force_limit,
-                             note=(correction_note(qs, correction) if qs is not None
-                                   else qs_note),
-                             uncertainty=device.force_u(qs_judged) if qs_judged is not None
-                             else 0.0, rule=rule) if measured_qs else
-                 not_assessed_check(QUASI_STATIC_FORCE, area.quasi_static_force_limit, "N",
-                                    qs_note))
-        # Per impact only from a contact area; a map or a peak pressure is one per trial.
-        pressures: tuple[Check, ...] = ()
-        if contact_area is not None:
-            pressures = pressure_checks(
-                area, imp.peak_force / contact_area,
-                None if qs is None else qs / contact_area, source=pressure_source,
-                quasi_static_note=qs_note, quasi_static_measured=measured_qs,
-                uncertainty=device.pressure_u, rule=rule)
-        per_mode: dict[str, tuple[ObserverImpactMetrics, ...]] = {mode: () for mode in scored}
-        basis = bases[position]
-        levant = None
-        if not trial.motor_signals:
-            pass  # said once for the campaign: "not assessed: no motor signals"
-        elif ctl is None or basis is None:
+        raw_peak = float(np.max(force.raw[imp.onset : imp.end + 1])) if force.filtered else None
+        transient, quasi, pressures = impact_checks(judging, imp, qs, trial.force.size)
+        basis = scoring.bases[position]
+        observed = _impact_observers(trial, scoring, position, measured, observer)
+        per_mode: dict[str, tuple[ObserverImpactMetrics, ...]] = (
+            observed[0] if observed is not None else {mode: () for mode in scoring.scored})
+        # device-only: said once for the campaign ("not assessed: no motor signals")
+        if observed is None and trial.motor_signals:
             warnings.append(f"impact {position} at {imp.onset_time:.3f} s (device clock) lies "
                             "outside the control record: no observer metrics")
-        else:
-            per_mode = {mode: tuple(by_name[name][position]  # type: ignore[misc]
-                                    for name in OBSERVERS)
-                        for mode, by_name in scored.items()}
-            levant = oe.levant_check(t, measured, basis, actuator.reflected_inertia,
-                                     observer.hosm_gain)
-            if basis.kind == "transient" and imp.peak_force > largest:
-                largest = imp.peak_force
-                corrected = {m.observer: estimates[m.observer] - m.baseline
-                             for m in per_mode[oe.AS_CONFIGURED]}
-                trace = _trace(trial, measured, corrected, ctl, position)
-        checks = [transient, quasi, *pressures]
+        if observed is not None and basis is not None and ctl is not None and (
+                basis.kind == "transient" and imp.peak_force > largest):
+            largest = imp.peak_force
+            corrected = {m.observer: scoring.estimates[m.observer] - m.baseline
+                         for m in per_mode[oe.AS_CONFIGURED]}
+            trace = _trace(trial, measured, corrected, ctl, position)
         impacts.append(ImpactResult(
             index=position, onset_time=ctl.onset_time if ctl else imp.onset_time + offset,
             peak_time=ctl.peak_time if ctl else imp.peak_time + offset,
             end_time=ctl.end_time if ctl else imp.end_time + offset, duration=imp.duration,
             threshold=imp.threshold, peak_force=imp.peak_force, quasi_static_force=qs,
             transient=transient, quasi_static=quasi, pressures=pressures,
-            verdict=combine_checks([c.verdict for c in checks]),
+            verdict=combine_checks([c.verdict for c in (transient, quasi, *pressures)]),
             observers=per_mode[oe.AS_CONFIGURED],
             kind=basis.kind if basis is not None else "transient",
             kind_note=basis.note if basis is not None else "",
             smoothing_window=basis.smoothing_window if basis is not None else None,
-            levant=levant, identical_filtering=per_mode[oe.IDENTICAL],
-            raw_peak_force=raw_peak,
+            levant=observed[1] if observed is not None else None,
+            identical_filtering=per_mode[oe.IDENTICAL], raw_peak_force=raw_peak,
         ))
-    if filtered and impacts:
-        findings = list(force_filter.trial_findings(
-            [(i.raw_peak_force or 0.0, i.peak_force) for i in impacts],
-            [force_filter.recorded_half_width(raw_force, device_rate, d.onset, d.end,
-                                              [(r.onset, r.end) for r in recorded_impacts])
-             for d in device_impacts],
-            [f"impact {i.index} at {d.onset_time:.3f} s (device clock)"
-             for i, d in zip(impacts, device_impacts)],
-            float(settings.force_filter_cutoff or 0.0), device_rate,
-            area.transient_force_limit))
-    warnings.extend(f.message for f in findings)
-    note = ""
-    first_force = impacts[0].peak_force if impacts else None
-    reimpact = max((i.peak_force for i in impacts[1:]), default=None)
-    if first_force is not None and reimpact is not None and reimpact > first_force:
-        # The fit takes the first impact; a harder re-impact is checked and said in words.
-        warnings.append(f"re-impact of {reimpact:.1f} N above the first impact's "
-                        f"{first_force:.1f} N: the controller drives into the body again")
-    if impacts:
-        peak_force = max(i.peak_force for i in impacts)
-        qs_values = [i.quasi_static_force for i in impacts if i.quasi_static_force is not None]
-        quasi_static = max(qs_values) if qs_values else None
-        transient = worst_check([i.transient for i in impacts], TRANSIENT_FORCE,
-                                area.transient_force_limit, "N")
-        quasi = worst_check([i.quasi_static for i in impacts], QUASI_STATIC_FORCE,
-                            area.quasi_static_force_limit, "N")
-        measured_qs = all(i.quasi_static.verdict != NOT_ASSESSED for i in impacts)
-        if contact_area is not None:
-            trial_peak: float | None = peak_force / contact_area
-            trial_qs = None if quasi_static is None else quasi_static / contact_area
-        else:
-            # A map (or a measured peak) holds the highest pressure of the whole contact: the
-            # same value is compared with the quasi-static limit when the contact lasted
-            # beyond 0.5 s (conservative).
-            trial_peak = peak_pressure
-            trial_qs = None if quasi_static is None else peak_pressure
-        pressures = pressure_checks(area, trial_peak, trial_qs, source=pressure_source,
-                                    quasi_static_note=quasi.note,
-                                    quasi_static_measured=measured_qs,
-                                    uncertainty=device.pressure_u, rule=rule)
-        force_verdict = combine_checks([combine_checks([i.transient.verdict,
-                                                        i.quasi_static.verdict])
-                                        for i in impacts])
-        pressure_verdict = combine_checks([c.verdict for c in pressures])
-        # Without any pressure input the verdict covers force only (pressure_verdict says
-        # NOT ASSESSED, and the campaign cannot PASS); otherwise both.
-        verdict = (combine_checks([force_verdict, pressure_verdict]) if pressure_source
-                   else force_verdict)
-    else:
-        peak_force = float(np.max(trial.force)) if trial.force.size else 0.0
-        quasi_static = None
-        threshold = metrics.impact_threshold(trial.force, noise=noise,
-                                             threshold_fraction=settings.threshold_fraction,
-                                             noise_factor=settings.noise_factor)
-        note = (f"no impact detected: the force never stays above {threshold:.3g} N for "
-                f"{settings.min_impact_duration * 1000:g} ms")
-        warnings.append(note)
-        transient = not_assessed_check(TRANSIENT_FORCE, area.transient_force_limit, "N", note)
-        quasi = not_assessed_check(QUASI_STATIC_FORCE, area.quasi_static_force_limit, "N",
-                                   note)
-        pressures = ()
-        verdict = force_verdict = pressure_verdict = NOT_ASSESSED
+    return impacts, trace
+
+
+def _first_and_reimpact(impacts: list[ImpactResult]) -> tuple[float | None, float | None]:
+    """[N] the first impact's peak force (the fit's) and the highest of the later ones."""
+    first = impacts[0].peak_force if impacts else None
+    return first, max((i.peak_force for i in impacts[1:]), default=None)
+
+
+def _free_motion(trial: Trial, scoring: _ObserverScoring, noise: float,
+                 impacts: list[ImpactResult], settings: AnalysisSettings
+                 ) -> FreeMotionResidual | None:
+    """The model-fit diagnostic against the mean measured peak torque [N m] of the transient
+    impacts (HOSM's metrics); None without any."""
     transient_peaks = [m.measured_peak for i in impacts if i.kind == "transient"
                        for m in i.observers if m.observer == "hosm"]
-    free_motion = (oe.free_motion_residual(trial, control, noise, estimates,
-                                           float(np.mean(transient_peaks)), settings)
-                   if transient_peaks else None)
-    if free_motion is not None and free_motion.flagged:
-        warnings.append(f"model fit: {free_motion.note}")
-    limit = area.transient_force_limit
-    # The margin column: after U under guarded acceptance (the transient check's margin).
-    margin = transient.margin if transient.margin is not None else limit - peak_force
-    result = TrialResult(
-        trial_id=trial.meta.trial_id, source_file=trial.meta.source_file,
-        sha256=trial.meta.sha256, body_region=region.key, speed_rpm=float(trial.meta.speed_rpm),
-        repetition=int(trial.meta.repetition), online_observer=trial.meta.online_observer,
-        start_time_ns=trial.meta.start_time_ns, clock_offset=trial.clock_offset,
-        sample_rate=_median_rate(t), device_sample_rate=_median_rate(trial.force_t),
-        noise_std=noise, peak_force=peak_force, quasi_static_force=quasi_static,
-        transient=transient, quasi_static=quasi, pressures=pressures,
+    return (oe.free_motion_residual(trial, scoring.control, noise, scoring.estimates,
+                                    float(np.mean(transient_peaks)), settings)
+            if transient_peaks else None)
+
+
+def _trial_row(trial: Trial, region_key: str, judging: ContactJudging, checks: TrialChecks,
+               force: JudgedForce, scoring: _ObserverScoring, impacts: list[ImpactResult],
+               findings: list[FilterFinding], free_motion: FreeMotionResidual | None,
+               warnings: list[str]) -> TrialResult:
+    """The trial's row before its plausibility flags (margin [N] and [%] after U under guarded
+    acceptance: the transient check's; else the limit minus the peak force)."""
+    limit = judging.area.transient_force_limit
+    transient = checks.transient
+    margin = transient.margin if transient.margin is not None else limit - checks.peak_force
+    first_force, reimpact = _first_and_reimpact(impacts)
+    control = scoring.control
+    meta = trial.meta
+    return TrialResult(
+        trial_id=meta.trial_id, source_file=meta.source_file,
+        sha256=meta.sha256, body_region=region_key, speed_rpm=float(meta.speed_rpm),
+        repetition=int(meta.repetition), online_observer=meta.online_observer,
+        start_time_ns=meta.start_time_ns, clock_offset=trial.clock_offset,
+        sample_rate=median_rate(trial.t), device_sample_rate=force.rate,
+        noise_std=force.noise, peak_force=checks.peak_force,
+        quasi_static_force=checks.quasi_static_force,
+        transient=transient, quasi_static=checks.quasi_static, pressures=checks.pressures,
         margin=margin, margin_percent=100.0 * margin / limit,
-        verdict=verdict, impacts=tuple(impacts), warnings=tuple(warnings), note=note,
-        free_motion=free_motion,
-        location=area.number, location_name=area.name, location_note=location_note,
-        force_verdict=force_verdict, pressure_verdict=pressure_verdict,
-        pressure_source=pressure_source, pressure_map=map_figures,
+        verdict=checks.verdict, impacts=tuple(impacts), warnings=tuple(warnings),
+        note=checks.note, free_motion=free_motion,
+        location=judging.area.number, location_name=judging.area.name,
+        location_note=judging.location_note,
+        force_verdict=checks.force_verdict, pressure_verdict=checks.pressure_verdict,
+        pressure_source=judging.pressure_source, pressure_map=judging.map_figures,
         first_impact_force=first_force, reimpact_force=reimpact,
-        actuator=trial.meta.actuator,
-        raw_peak_force=(None if not filtered else
+        actuator=meta.actuator,
+        raw_peak_force=(None if not force.filtered else
                         max((i.raw_peak_force or 0.0 for i in impacts),
-                            default=float(np.max(raw_force)) if raw_force.size else 0.0)),
+                            default=float(np.max(force.raw)) if force.raw.size else 0.0)),
         force_filter_findings=tuple(findings),
         motor_signals=trial.motor_signals,
-        contact_point=trial.meta.contact_point,
+        contact_point=meta.contact_point,
         contact_speed_rpm=(contact_speed.contact_speed_rpm(trial, control[0].onset_time)
                            if trial.motor_signals and control and control[0] is not None
                            else None),
     )
-    result = dataclasses.replace(result, model_force_ratio=_model_ratio(trial, impacts))
-    result = plausibility_verdicts.apply_flags(
-        dataclasses.replace(result, alignment_correlation=trial.alignment_correlation),
-        plausibility.trial_flags(trial, device_impacts, control,
-                                  recorded_force=raw_force, recorded_impacts=recorded_impacts)
-        + tuple(f for f in [plausibility.pressure_map_flag(
-            map_figures.force if map_figures is not None else None, peak_force)] if f)
-        + recording_coverage.recording_flags(trial, impacts[0].onset_time if impacts else None))
-    return TrialOutcome(result=result, trace=trace, actuator=trial.actuator,
-                        controller=trial.controller,
-                        force_sha256=hashlib.sha256(raw_force.tobytes()).hexdigest(),
-                        heat_map=(heat_map(trial.meta.trial_id, pressure_map)
-                                  if pressure_map is not None else None),
-                        recording=recording_print(trial, raw_force))
