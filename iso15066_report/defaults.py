@@ -92,6 +92,18 @@ MIN_ALIGNMENT_CORRELATION = 0.5
 #: scores 0: below half, a correlation stands on too few samples to be trusted.
 MIN_ALIGNMENT_OVERLAP = 0.5
 
+# --- The plan of the next tests -----------------------------------------------------------
+
+#: Design trials per region beyond the bracket and the confirmation (``plan --budget``): six,
+#: two design points of three repetitions.
+DEFAULT_BUDGET = 6
+#: Trials per bracket and design point (``plan --repetitions``): three per point, what labs do
+#: and the fewest a measuring point is assessed on without a flag.
+DEFAULT_REPETITIONS = 3
+#: Trials of the confirmation set (``plan --confirmation-repetitions``), the default and the
+#: least: a validation at the operating speed needs three assessed repetitions.
+MIN_CONFIRMATION = 3
+
 # --- Cross-validation (tune, calibrate) -----------------------------------------------------
 
 #: Folds of the cross-validation by trial of ``tune`` and ``calibrate``: five, so that each fold

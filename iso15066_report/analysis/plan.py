@@ -45,7 +45,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
+from ..defaults import (DEFAULT_BUDGET, DEFAULT_CONFIDENCE, DEFAULT_COVERAGE, DEFAULT_REPETITIONS,
+                        MIN_CONFIRMATION)
 from ..standard import speed_axis
 from ..standard.speed_axis import speed_text
 from ..record import Analysis, NextTests, PlannedPoint, RegionPlan, RegionResult
@@ -66,12 +67,6 @@ from .plan_design import (
     worst_crossing,
 )
 
-#: Design trials per region when the caller gives no budget.
-DEFAULT_BUDGET = 6
-#: Trials per measuring point (three per point is what labs do).
-DEFAULT_REPETITIONS = 3
-#: The confirmation set has at least this many trials.
-MIN_CONFIRMATION = 3
 #: Bracket points: this fraction below the bound speed, above the point estimate.
 BRACKET_BELOW, BRACKET_ABOVE = 0.85, 1.15
 #: The design's candidate window, as fractions of the point estimate.

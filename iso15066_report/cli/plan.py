@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..arguments import bounded_int
+from ..defaults import DEFAULT_BUDGET, DEFAULT_REPETITIONS, MIN_CONFIRMATION
 from .options import add_debug_option, add_jobs_option, band_alpha
 
 _PLAN_EXAMPLES = """\
@@ -25,10 +26,12 @@ MAX_PLANNED = 200
 
 
 def confirmation_size(text: str) -> int:
-    """The trials of a confirmation set: at least 3, at most :data:`MAX_PLANNED`."""
+    """The trials of a confirmation set: at least ``defaults.MIN_CONFIRMATION``, at most
+    :data:`MAX_PLANNED`."""
     value = bounded_int(1, MAX_PLANNED, "trials a lab can run")(text)
-    if value < 3:
-        raise argparse.ArgumentTypeError(f"a confirmation set needs at least 3 trials, got {value}")
+    if value < MIN_CONFIRMATION:
+        raise argparse.ArgumentTypeError(
+            f"a confirmation set needs at least {MIN_CONFIRMATION} trials, got {value}")
     return value
 
 
@@ -53,12 +56,15 @@ def register(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None
     p.add_argument("logdir", metavar="LOGDIR", help="campaign folder")
     p.add_argument("--budget", type=bounded_int(0, MAX_PLANNED, "trials a lab can run"),
                    default=None, metavar="N",
-                   help="design trials per region beyond bracket and confirmation (default 6)")
+                   help="design trials per region beyond bracket and confirmation "
+                        f"(default {DEFAULT_BUDGET})")
     p.add_argument("--repetitions", type=bounded_int(1, MAX_PLANNED, "trials a lab can run"),
-                   default=3, metavar="N",
-                   help="trials per bracket and design point (default 3, what labs do)")
-    p.add_argument("--confirmation-repetitions", type=confirmation_size, default=3, metavar="N",
-                   help="trials of the confirmation set (default and minimum 3)")
+                   default=DEFAULT_REPETITIONS, metavar="N",
+                   help=f"trials per bracket and design point (default {DEFAULT_REPETITIONS}, "
+                        "what labs do)")
+    p.add_argument("--confirmation-repetitions", type=confirmation_size,
+                   default=MIN_CONFIRMATION, metavar="N",
+                   help=f"trials of the confirmation set (default and minimum {MIN_CONFIRMATION})")
     p.add_argument("-o", "--output", default="plan", metavar="DIR",
                    help="folder the plan table plan.csv is written into (default plan/)")
     p.add_argument("--csv", default=None, metavar="FILE",

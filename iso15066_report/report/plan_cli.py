@@ -65,7 +65,8 @@ def run_plan(args: argparse.Namespace) -> int:
 
 def _plan(analysis: Analysis, args: argparse.Namespace, logdir: Path, name: str,
           csv_path: Path) -> int:
-    from ..analysis.plan import DEFAULT_BUDGET, plan_tests
+    from ..analysis.plan import plan_tests
+    from ..defaults import DEFAULT_BUDGET
 
     plan = plan_tests(analysis, folder=logdir, name=name,
                       budget=DEFAULT_BUDGET if args.budget is None else args.budget,
