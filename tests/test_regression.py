@@ -9,7 +9,7 @@ import pytest
 import statsmodels.api as sm
 from scipy import stats
 
-from iso15066_report.analysis import regression
+from iso15066_report.analysis import regression, speed_basis
 
 # A small campaign like the paper's Figure 8: abdomen, 220 N limit, 5 speeds x 3 repetitions.
 SPEEDS = np.repeat([1000.0, 2000.0, 3000.0, 4000.0, 5000.0], 3)
@@ -324,7 +324,7 @@ def test_model_choice_is_the_lower_tolerance_speed_among_models_passing_lack_of_
     assert both[0].band.speed_rpm == both[1].band.speed_rpm  # one grid for one plot
     assert both[0].intercept_p_value > 0.1  # seed 17: p = 0.59, intercept -2.5 N
     assert all(f.lack_of_fit.passed for f in both)
-    model, speed, reason = regression.choose_model(*both)
+    model, speed, reason = speed_basis.choose_model(*both)
     lower = min(both, key=lambda f: f.tolerance_speed.speed_rpm)
     assert (model, speed) == (lower.model, lower.tolerance_speed)
     assert "lower" in reason and "passes lack of fit" in reason
@@ -333,7 +333,7 @@ def test_model_choice_is_the_lower_tolerance_speed_among_models_passing_lack_of_
     offset = 60.0 + 0.02 * SPEEDS + np.tile([1.0, -1.0, 0.0], 5)
     both = regression.fit_both(SPEEDS, offset, limit=LIMIT)
     assert both[0].lack_of_fit.passed and both[1].lack_of_fit.passed is False
-    model, speed, reason = regression.choose_model(*both)
+    model, speed, reason = speed_basis.choose_model(*both)
     assert (model, speed) == ("intercept", both[0].tolerance_speed)
     assert "through the origin left out" in reason
     # Strongly bent (a parabola): both fail, no straight line describes the data, so the
@@ -341,7 +341,7 @@ def test_model_choice_is_the_lower_tolerance_speed_among_models_passing_lack_of_
     parabola = 1e-5 * SPEEDS**2 + np.tile([1.0, -1.0, 0.0], 5)
     both = regression.fit_both(SPEEDS, parabola, limit=LIMIT)
     assert [f.lack_of_fit.passed for f in both] == [False, False]
-    model, speed, reason = regression.choose_model(*both)
+    model, speed, reason = speed_basis.choose_model(*both)
     assert speed.status == "not determined" and speed.speed_rpm is None
     assert "no straight line describes these data" in speed.note
     assert "no line is used" in reason  # issue 22: the general line failing decides

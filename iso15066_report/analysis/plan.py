@@ -150,7 +150,7 @@ def force_uncertainty(analysis: Analysis, limit: float) -> float:
     """[N] what a confirmation trial's force must stay below ``limit`` by: the device's expanded
     uncertainty U (k = 2) at the limit under guarded acceptance (ILAC-G8), 0 under
     simple acceptance or when the device gives none. The analysis derives the permissible speed
-    against ``limit - U`` (:func:`~.compliance.guarded_speed_limit`), so the design aims there."""
+    against ``limit - U`` (:func:`~.limit_checks.guarded_speed_limit`), so the design aims there."""
     from .limit_checks import guarded_speed_limit  # the analysis's own guard band
 
     guarded, _ = guarded_speed_limit(limit, analysis.parameters.device,

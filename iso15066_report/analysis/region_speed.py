@@ -17,7 +17,8 @@ from typing import Sequence
 from ..record import NOT_ASSESSED, ForceSpeedFit, ModelName, SpeedBound, TrialResult
 from .permissible import lower_of_responses
 from .recording_coverage import cap_at_unassessed_trials
-from .regression import choose_model, fit_both
+from .regression import fit_both
+from .speed_basis import choose_model
 from .speed_basis import (cap_at_failing_trials, cap_at_missing_trials, mark_unsupported,
                           refuting_failure_speed)
 

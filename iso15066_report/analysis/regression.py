@@ -51,27 +51,18 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..standard import speed_axis
-from ..record import Band, Diagnostic, ForceSpeedFit, ModelName, SpeedBound
+from ..record import Band, ForceSpeedFit, ModelName, SpeedBound
 from .fit_diagnostics import lack_of_fit, residual_diagnostics
 from .limit_crossing import band_crossing_speed, point_speed
-from .speed_basis import choose_model
 from ..defaults import ALPHA, DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 from .tolerance import (
     check_levels,
     design_inverse,
-    first_crossing,
-    leverage,
     tolerance_bound,
     tolerance_bound_speed,
-    tolerance_factor,
 )
 
-__all__ = [
-    "choose_model", "design_inverse", "extrapolation_note", "first_crossing",
-    "fit_both", "fit_force_speed", "lack_of_fit", "leverage", "mark_extrapolation",
-    "residual_diagnostics", "speed_grid", "tolerance_bound", "tolerance_bound_speed",
-    "tolerance_factor",
-]
+__all__ = ["extrapolation_note", "fit_both", "fit_force_speed", "mark_extrapolation", "speed_grid"]
 
 #: Fewer distinct speeds than this give "insufficient data".
 MIN_DISTINCT_SPEEDS = 3

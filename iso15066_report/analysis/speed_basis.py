@@ -15,7 +15,7 @@ import math
 from typing import Sequence
 
 from ..standard.speed_axis import speed_text
-from ..record import (FAIL, NOT_DETERMINED_BASIS, PASS, ForceSpeedFit, ModelName, SpeedBound,
+from ..record import (FAIL, NOT_DETERMINED_BASIS, ForceSpeedFit, ModelName, SpeedBound,
                       TrialResult)
 from .tested_cap import axis_speed, cap_words, rejected_words, cap_at_tested_speed
 from ..defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE

@@ -189,7 +189,7 @@ class Blocker(_Serialisable):
     kind : str
         A stable key (``"rejected_input"``, ``"missing_trial"``, ``"pressure_not_assessed"``,
         ``"implausible_measurement"``, ``"speed_not_determined"``, ``"no_operating_speed"``, ...):
-        :func:`iso15066_report.analysis.compliance.overall_verdict` and the exit code depend on it.
+        :func:`iso15066_report.analysis.overall.overall_verdict` and the exit code depend on it.
     message : str
         The sentence printed on the title page, in the terminal summary and in metrics.json.
     """
@@ -205,7 +205,7 @@ class OverallResult(_Serialisable):
     Attributes
     ----------
     verdict : str
-        :func:`iso15066_report.analysis.compliance.overall_verdict` of the region verdicts and the
+        :func:`iso15066_report.analysis.overall.overall_verdict` of the region verdicts and the
         ``blockers``: NOT ASSESSED if no region is assessed, FAIL if any assessed region fails,
         else INCOMPLETE if a blocker says something a PASS needs is missing, CHARACTERISED if the
         only blocker is the missing operating speed, else PASS.

@@ -28,7 +28,6 @@ from .speed_words import (
     one_sided_level,
     rule_words,
     speed,
-    tolerance_level,
     tolerance_words,
 )
 from .table_cells import (

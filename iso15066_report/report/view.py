@@ -1,7 +1,7 @@
 """What the report templates print: plain, already formatted rows (the "view").
 
 The templates never format a number or look anything up: :func:`build_view` in
-:mod:`iso15066_report.report.assemble` turns an :class:`~iso15066_report.analysis.compliance.Analysis`
+:mod:`iso15066_report.report.assemble` turns an :class:`~iso15066_report.record.Analysis`
 into a :class:`ReportView` whose every number is a string with its unit. Keeping the view flat
 keeps the templates readable and makes the HTML and the PDF print exactly the same text.
 """
