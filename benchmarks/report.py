@@ -2,7 +2,8 @@
 
 Run from the repository root::
 
-    python3 benchmarks/report.py            # --rounds 3 for the median of three rounds
+    python3 benchmarks/report.py            # --rounds 3 for the median of three rounds,
+                                            # --whole 5 for five rounds of the whole command
 
 What it measures, in one process, on one analysis of ``sample_logs`` (read once):
 
@@ -17,6 +18,10 @@ What it measures, in one process, on one analysis of ``sample_logs`` (read once)
    counted.
    The analysis itself is the same in both runs and is measured apart (``analyze()``), so the
    ratio of whole ``analyze`` commands is printed too: (analysis + run) over (analysis + run).
+4. **The whole command as a user runs it** (``--whole N``): ``analyze sample_logs`` in a fresh
+   process with ``--format html``, with ``html,pdf`` (both PDFs in one browser) and with
+   ``html,pdf`` printed by a browser per PDF (the baseline), N rounds interleaved; the CPU of
+   the process and its children and the wall time, medians, and the ratios to the HTML run.
 3. **The PDF engines** on the same two HTML texts: WeasyPrint, headless Chromium with a browser
    per report (``--print-to-pdf``) and Chromium printing both in one browser over its DevTools
    pipe (what ``analyze`` does): CPU and wall seconds and pages, and whether two prints give the
@@ -112,10 +117,49 @@ def _engines(analysis) -> dict[str, tuple[float, float, int, bool]]:  # type: ig
     return out
 
 
+_WHOLE = """
+import sys
+from iso15066_report.report import pdf_engine
+if sys.argv[1] == "each":  # the baseline: a browser per PDF
+    pdf_engine._print_in_one_browser = lambda *args, **kwargs: False
+from iso15066_report.cli import main
+sys.exit(main(["analyze", sys.argv[2], "-o", sys.argv[3], "--quiet", "--format", sys.argv[4]]))
+"""
+
+
+def _whole(rounds: int) -> None:
+    import subprocess
+
+    def run(mode: str, formats: str) -> tuple[float, float]:
+        with tempfile.TemporaryDirectory() as folder:
+            env = dict(os.environ, PYTHONPATH=str(REPO))
+            return _timed(lambda: subprocess.run(
+                [sys.executable, "-c", _WHOLE, mode, str(REPO / "sample_logs"),
+                 str(Path(folder) / "out"), formats], env=env, check=True,
+                stdout=subprocess.DEVNULL))
+
+    kinds = {"HTML": ("one", "html"), "HTML + PDF, one browser": ("one", "html,pdf"),
+             "HTML + PDF, a browser per PDF": ("each", "html,pdf")}
+    times: dict[str, list[tuple[float, float]]] = {k: [] for k in kinds}
+    for _ in range(rounds):
+        for kind, (mode, formats) in kinds.items():
+            times[kind].append(run(mode, formats))
+    med = statistics.median
+    h_cpu, h_wall = med(t[0] for t in times["HTML"]), med(t[1] for t in times["HTML"])
+    print(f"whole analyze command, a fresh process each, {rounds} round(s) (medians):")
+    for kind, values in times.items():
+        cpu, wall = med(t[0] for t in values), med(t[1] for t in values)
+        print(f"  {kind:30s} {cpu:6.2f} s CPU {wall:6.2f} s wall, "
+              f"{cpu / h_cpu:.2f}x / {wall / h_wall:.2f}x the HTML run")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=1)
-    rounds = parser.parse_args().rounds
+    parser.add_argument("--whole", type=int, default=0, metavar="N",
+                        help="also time N rounds of the whole command in fresh processes")
+    parsed = parser.parse_args()
+    rounds = parsed.rounds
 
     import matplotlib.backends.backend_svg  # noqa: F401  (imported before the clocks start)
     import matplotlib.figure  # noqa: F401
@@ -154,6 +198,8 @@ def main() -> None:
     for name, (cpu, wall, pages, same) in _engines(analysis).items():
         print(f"  {name:22s} {cpu:6.2f} s CPU {wall:6.2f} s wall, {pages} pages, "
               f"same bytes twice: {same}")
+    if parsed.whole:
+        _whole(parsed.whole)
 
 
 if __name__ == "__main__":
