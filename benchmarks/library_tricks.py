@@ -82,8 +82,8 @@ TRICKS = {
         "from iso15066_report.observers import run_hosm\n"
         "run_hosm(np.zeros(10), np.zeros(10), 1e-3, ActuatorParams())"),
     "compiling the report's templates": (
-        "from iso15066_report.report.render import _environment\n"
-        "_environment().get_template('report.html.j2')"),
+        "from iso15066_report.report.render import report_environment\n"
+        "report_environment().get_template('report.html.j2')"),
 }
 
 

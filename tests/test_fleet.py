@@ -29,7 +29,7 @@ from campaign_subset import subset_campaign  # noqa: E402
 from iso15066_report.record import Analysis  # noqa: E402
 from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.analysis.pipeline import analyze  # noqa: E402
-from iso15066_report.fleet.summary import fleet_rows  # noqa: E402
+from iso15066_report.fleet.summary import fleet_html, fleet_rows  # noqa: E402
 from iso15066_report.fleet.runner import (  # noqa: E402
     CampaignOutcome,
     find_campaigns,
@@ -255,3 +255,19 @@ def test_a_provisional_speed_is_marked_in_the_fleet_summary(tmp_path):
     # the chest's 2450 rpm (the skull is for information).
     assert skull["campaign_max_speed_rpm"] == "2450.0"
     assert skull["campaign_max_speed_provisional"] == "true"
+
+
+def test_fleet_page_escapes_campaign_text_as_the_reports_do():
+    # The page is the template fleet.html.j2 in the reports' environment: a campaign id (it
+    # reaches the link's href) and an error are escaped, and the controls and bidi overrides
+    # the reports strip are stripped here too.
+    outcomes = [CampaignOutcome('a"><script>x</script>', "f", "", "skipped", 0),
+                CampaignOutcome("<b>c</b>", "g", "", "failed", 3,
+                                error="he said \"<i>no</i>\" & \u202eexe.txt\x00")]
+    page = fleet_html(outcomes, fleet_rows(outcomes))
+    assert "<script>" not in page and "<b>" not in page and "<i>" not in page
+    assert 'href="a&#34;&gt;&lt;script&gt;x&lt;/script&gt;/report.html"' in page
+    assert "<td>&lt;b&gt;c&lt;/b&gt;</td>" in page  # a failed campaign: no link
+    assert "he said &#34;&lt;i&gt;no&lt;/i&gt;&#34; &amp; exe.txt" in page
+    assert "\u202e" not in page and "\x00" not in page
+    assert "2 campaigns: 0 analysed, 1 unchanged" in page and "No campaign with a date." in page

@@ -17,11 +17,14 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import html
 import io
 from pathlib import Path
-from typing import TYPE_CHECKING, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
+from markupsafe import Markup
+
+from ..report.figures import figure_svg, in_report_style
+from ..report.render import report_environment
 from ..report.text import csv_cell
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -177,34 +180,32 @@ def series(outcomes: Sequence["CampaignOutcome"]) -> dict[tuple[str, str], list[
     return {k: sorted(v, key=lambda p: (p.date, p.campaign_id)) for k, v in groups.items()}
 
 
+@in_report_style
 def trend_svg(points: Sequence[SeriesPoint], title: str, figure_id: str) -> str:
     """Maximum permissible speed [rpm] and mean |nu| per observer against campaign date."""
     import datetime as dt
 
-    from ..report.figures import _RC, _rc_context, _to_svg
+    from matplotlib.figure import Figure
 
-    with _rc_context(_RC):
-        from matplotlib.figure import Figure
-
-        figure = Figure(figsize=(6.6, 4.2), layout="constrained")
-        speed_axes, nu_axes = figure.subplots(2, 1, sharex=True)
-        dates = [dt.date.fromisoformat(p.date) for p in points]
-        speeds = [p.max_speed_rpm for p in points]
-        known = [(d, s) for d, s in zip(dates, speeds) if s is not None]
-        if known:
-            speed_axes.plot(*zip(*known), marker="o", color="#1b7837", label="maximum permissible speed")
-        speed_axes.set_ylabel("max speed [mm/s]" if CONTACT_SPEED_ACTUATOR in title
-                              else "max speed [rpm]")
-        speed_axes.set_title(title, fontsize=8)
-        for name, colour in (("hosm", "#2166ac"), ("simple", "#e08214")):
-            values = [(d, p.abs_nu.get(name)) for d, p in zip(dates, points) if p.abs_nu.get(name) is not None]
-            if values:
-                nu_axes.plot(*zip(*values), marker="s", color=colour, label=f"{name} mean |nu|")
-        nu_axes.set_ylabel("observer error |nu| [-]")
-        nu_axes.set_xlabel("campaign date")
-        nu_axes.legend(loc="best", frameon=False)
-        figure.autofmt_xdate()
-    return _to_svg(figure, figure_id)
+    figure = Figure(figsize=(6.6, 4.2), layout="constrained")
+    speed_axes, nu_axes = figure.subplots(2, 1, sharex=True)
+    dates = [dt.date.fromisoformat(p.date) for p in points]
+    speeds = [p.max_speed_rpm for p in points]
+    known = [(d, s) for d, s in zip(dates, speeds) if s is not None]
+    if known:
+        speed_axes.plot(*zip(*known), marker="o", color="#1b7837", label="maximum permissible speed")
+    speed_axes.set_ylabel("max speed [mm/s]" if CONTACT_SPEED_ACTUATOR in title
+                          else "max speed [rpm]")
+    speed_axes.set_title(title, fontsize=8)
+    for name, colour in (("hosm", "#2166ac"), ("simple", "#e08214")):
+        values = [(d, p.abs_nu.get(name)) for d, p in zip(dates, points) if p.abs_nu.get(name) is not None]
+        if values:
+            nu_axes.plot(*zip(*values), marker="s", color=colour, label=f"{name} mean |nu|")
+    nu_axes.set_ylabel("observer error |nu| [-]")
+    nu_axes.set_xlabel("campaign date")
+    nu_axes.legend(loc="best", frameon=False)
+    figure.autofmt_xdate()
+    return figure_svg(figure, figure_id)
 
 
 def _csv_safe(cell: str) -> str:
@@ -237,37 +238,35 @@ def _shown(column: str, text: str) -> str:
     return text
 
 
-def fleet_html(outcomes: Sequence["CampaignOutcome"], rows: Sequence[dict[str, str]]) -> str:
-    """The self-contained fleet page: counts, the table, one trend figure per series."""
-    counts = {s: sum(o.status == s for o in outcomes) for s in ("analysed", "skipped", "failed")}
-    e = html.escape
-    head = "".join(f"<th>{e(c)}</th>" for c in COLUMNS if c not in ("folder",))
-    body = []
-    for row in rows:
-        link = (f'<a href="{e(row["campaign_id"])}/report.html">{e(row["campaign_id"])}</a>'
-                if row["status"] != "failed" else e(row["campaign_id"]))
-        cells = [link] + [e(_shown(c, row[c])) for c in COLUMNS[1:] if c != "folder"]
-        body.append(f'<tr class="{e(row["status"])}">' + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+def _page_rows(rows: Sequence[dict[str, str]]) -> list[dict[str, Any]]:
+    """The table rows as the page prints them: each row's status, campaign id (linked to its
+    report unless the campaign failed) and the other cells (:func:`_shown`), without the
+    folder."""
+    return [{"status": row["status"], "campaign_id": row["campaign_id"],
+             "linked": row["status"] != "failed",
+             "cells": [_shown(c, row[c]) for c in COLUMNS[1:] if c != "folder"]}
+            for row in rows]
+
+
+def _trend_figures(outcomes: Sequence["CampaignOutcome"]) -> list[dict[str, Any]]:
+    """One trend figure per series, in label order: its title, whether it has a single
+    campaign (no trend yet) and its SVG (markup the package drew)."""
     figures = []
     for k, ((actuator, controller), points) in enumerate(sorted(series(outcomes).items())):
         title = f"{actuator}; {controller}"
-        note = "" if len(points) > 1 else "<p>One campaign so far: no trend yet.</p>"
-        figures.append(f"<h3>{e(title)}</h3>{note}" + trend_svg(points, title, f"fleet-trend-{k}"))
-    return (
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Fleet summary"
-        "</title><style>body{font-family:'DejaVu Sans',sans-serif;font-size:13px;margin:1.5em}"
-        "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;text-align:left}"
-        "tr.failed td{background:#fbe3e3}tr.skipped td{color:#555}svg{max-width:760px;height:auto}</style></head><body>\n"
-        f"<h1>Fleet summary</h1><p>{len(outcomes)} campaigns: {counts['analysed']} analysed, "
-        f"{counts['skipped']} unchanged since their last report (skipped), {counts['failed']} "
-        "failed. Maximum speeds are each region's maximum permissible speed as its campaign's "
-        "report gives it (the one-sided upper tolerance bound of the conservatively chosen fit, "
-        "capped below a tested speed where trials fail; the note says when); a failed "
-        "campaign has no numbers.</p>\n"
-        f"<table><thead><tr>{head}</tr></thead><tbody>\n" + "\n".join(body) + "\n</tbody></table>\n"
-        "<h2>Trends between re-validations (same actuator and controller)</h2>\n"
-        + ("\n".join(figures) or "<p>No campaign with a date.</p>") + "\n</body></html>\n"
-    )
+        figures.append({"title": title, "single": len(points) <= 1,
+                        "svg": Markup(trend_svg(points, title, f"fleet-trend-{k}"))})
+    return figures
+
+
+def fleet_html(outcomes: Sequence["CampaignOutcome"], rows: Sequence[dict[str, str]]) -> str:
+    """The self-contained fleet page (``templates/fleet.html.j2``, the reports' environment):
+    counts, the table, one trend figure per series."""
+    counts = {s: sum(o.status == s for o in outcomes) for s in ("analysed", "skipped", "failed")}
+    template = report_environment().get_template("fleet.html.j2")
+    return template.render(counts={**counts, "total": len(outcomes)},
+                           columns=[c for c in COLUMNS if c != "folder"],
+                           rows=_page_rows(rows), figures=_trend_figures(outcomes))
 
 
 def write_summary(outcomes: Sequence["CampaignOutcome"], outdir: Path) -> list[Path]:

@@ -56,7 +56,7 @@ _RC = {
 }
 
 
-def _to_svg(figure: Figure, figure_id: str, *, tight: bool = True) -> str:
+def figure_svg(figure: Figure, figure_id: str, *, tight: bool = True) -> str:
     """Serialise ``figure`` to deterministic SVG text without the XML prologue.
 
     ``tight=False`` for a figure laid out by hand (:func:`fixed_figure`): the tight bounding
@@ -85,7 +85,7 @@ def _to_svg(figure: Figure, figure_id: str, *, tight: bool = True) -> str:
 def fixed_figure(width_in: float, height_in: float, margins_in: tuple[float, float, float,
                                                                     float]) -> Figure:
     """A figure of one axes with fixed margins (left, right, bottom, top) [in]: no layout
-    engine, drawn once (see :func:`_to_svg`)."""
+    engine, drawn once (see :func:`figure_svg`)."""
     from matplotlib.figure import Figure
 
     left, right, bottom, top = margins_in
@@ -104,7 +104,7 @@ def _figure(height_in: float) -> Figure:
 _F = TypeVar("_F", bound=Callable[..., str])
 
 
-def _styled(function: _F) -> _F:
+def in_report_style(function: _F) -> _F:
     """Build the whole figure under the report's rcParams (axes read them when created)."""
 
     @functools.wraps(function)
@@ -125,7 +125,7 @@ def _finite(values: Sequence[float | None]) -> list[float]:
 
 
 @deferrable
-@_styled
+@in_report_style
 def observer_comparison_svg(
     *,
     figure_id: str,
@@ -157,7 +157,7 @@ def observer_comparison_svg(
     axes.set_ylabel("load-side torque [N m]")
     axes.set_title(_literal(title))
     axes.legend(loc="upper right", frameon=True, framealpha=0.9)
-    return _to_svg(figure, figure_id, tight=False)
+    return figure_svg(figure, figure_id, tight=False)
 
 
 def bandwidth_figure(
@@ -229,7 +229,7 @@ def bandwidth_svg(
     design_gear_ratio: float | None = None,
 ) -> str:
     """:func:`bandwidth_figure` as inline SVG text (``figure_id`` salts its ids)."""
-    return _to_svg(bandwidth_figure(gear_ratios=gear_ratios, curves=curves,
+    return figure_svg(bandwidth_figure(gear_ratios=gear_ratios, curves=curves,
                                     design_gear_ratio=design_gear_ratio), figure_id, tight=False)
 
 

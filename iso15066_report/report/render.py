@@ -37,7 +37,10 @@ def templates_dir() -> Path:
     )
 
 
-def _environment() -> jinja2.Environment:
+def report_environment() -> jinja2.Environment:
+    """The jinja2 environment of every page the package writes (the reports, the fleet
+    summary): templates from :func:`templates_dir`, autoescape on, every ``{{ ... }}`` through
+    :func:`_finalize`."""
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates_dir())),
         autoescape=True,  # every string from a log is escaped (XSS test)
@@ -72,7 +75,7 @@ REPORTS = {
 def html_from_view(view: "ReportView | CertificateView", report: str = "engineering") -> str:
     """The HTML text of one report (``"certificate"`` or ``"engineering"``) for its view."""
     template_name, sheets, _ = REPORTS[report]
-    env = _environment()
+    env = report_environment()
     css = "\n".join((templates_dir() / name).read_text(encoding="utf-8") for name in sheets)
     template = env.get_template(template_name)
     return template.render(view=view, css=jinja2.utils.markupsafe.Markup(css))

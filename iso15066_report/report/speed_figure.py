@@ -23,7 +23,8 @@ import math
 from typing import Any, Sequence
 
 from .figure_pool import deferrable
-from .figures import VERDICT_COLOURS, _finite, _literal, _styled, _to_svg, fixed_figure
+from .figures import (VERDICT_COLOURS, _finite, _literal, figure_svg, fixed_figure,
+                      in_report_style)
 
 Point = tuple[float, float, str]  # speed [rpm or the campaign's unit], force [N], verdict
 
@@ -46,7 +47,7 @@ def _x_range(first: Sequence[Point], highest: Sequence[Point],
 
 
 @deferrable
-@_styled
+@in_report_style
 def contact_speed_svg(
     *,
     figure_id: str,
@@ -119,7 +120,7 @@ def contact_speed_svg(
     axes.set_title(_literal(title), pad=4.0 + 9.5 * (max(rows.values(), default=-1) + 1))
     figure.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, 0.0), ncols=2,
                   frameon=False, fontsize=6.5)
-    return _to_svg(figure, figure_id, tight=False)
+    return figure_svg(figure, figure_id, tight=False)
 
 
 def _draw_fit(axes: Any, xs: list[float], fit_mean: Sequence[float],
