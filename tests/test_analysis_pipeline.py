@@ -20,7 +20,8 @@ import pytest
 from iso15066_report import defaults
 from iso15066_report.analysis import metrics, observer_metrics, regression
 from iso15066_report.actuator.model import ActuatorParams, ControllerParams
-from iso15066_report.record import Analysis, AnalysisSettings, CampaignInfo, RejectedInput
+from iso15066_report.record import (Analysis, AnalysisParameters, AnalysisSettings, CampaignInfo,
+                                    RejectedInput)
 from iso15066_report.analysis.pipeline import analyze
 from iso15066_report.standard.iso import BODY_REGIONS, body_region
 from iso15066_report.logs import Trial, TrialMeta, write_trial
@@ -151,8 +152,8 @@ def test_trial_without_contact_is_not_assessed_and_kept_out_of_the_fit() -> None
 def _campaign(trials: list[Trial]) -> Analysis:
     outcomes = [analyze_trial(t) for t in trials]
     return assemble(outcomes, [RejectedInput("broken.mcap", "truncated MCAP")],
-                    actuator=ACTUATOR, controller=ControllerParams(), observer=ObserverParams(),
-                    settings=AnalysisSettings(),
+                    parameters=AnalysisParameters(ACTUATOR, ControllerParams(), ObserverParams(),
+                                                  AnalysisSettings()),
                     campaign=CampaignInfo("C", "dev", (), "logs", None, None, None))
 
 

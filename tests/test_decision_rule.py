@@ -99,7 +99,7 @@ def test_the_head_is_judged_at_the_quasi_static_limit_unless_asked() -> None:
 
 def _passing_campaign(peak_pressure: float | None, device=None):
     from iso15066_report.actuator.model import ActuatorParams, ControllerParams
-    from iso15066_report.record import AnalysisSettings, CampaignInfo, DeviceInfo
+    from iso15066_report.record import AnalysisParameters, AnalysisSettings, CampaignInfo, DeviceInfo
     from iso15066_report.observers.estimators import ObserverParams
     from iso15066_report.analysis.aggregate import assemble
 
@@ -109,14 +109,13 @@ def _passing_campaign(peak_pressure: float | None, device=None):
             trial = make_trial("abdomen", speed, rep, 0.03 * speed, seed=rep)
             trials.append(trial.replace(meta=dataclasses.replace(trial.meta,
                                                                  peak_pressure=peak_pressure)))
-    return assemble([analyze_trial(t) for t in trials], [], actuator=ActuatorParams(),
-                    controller=ControllerParams(), observer=ObserverParams(),
-                    settings=AnalysisSettings(),
-                    campaign=CampaignInfo("C", "dev", (), "logs", None, None, None),
-                    # hand-made forces are exact: U = 0 stated (issue 21: never silently 0)
-                    device=device if device is not None else DeviceInfo(
-                        force_uncertainty=0.0,
-                        force_uncertainty_reason="hand-made trials, exact forces"))
+    # hand-made forces are exact: U = 0 stated (issue 21: never silently 0)
+    device = device if device is not None else DeviceInfo(
+        force_uncertainty=0.0, force_uncertainty_reason="hand-made trials, exact forces")
+    return assemble([analyze_trial(t) for t in trials], [],
+                    parameters=AnalysisParameters(ActuatorParams(), ControllerParams(),
+                                                  ObserverParams(), AnalysisSettings(), device),
+                    campaign=CampaignInfo("C", "dev", (), "logs", None, None, None))
 
 
 def test_a_campaign_without_pressure_is_never_pass() -> None:

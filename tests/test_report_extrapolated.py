@@ -17,7 +17,8 @@ import pytest
 
 from iso15066_report.analysis import aggregate, limit_checks, trial_analysis
 from iso15066_report.actuator.model import ActuatorParams, ControllerParams
-from iso15066_report.record import AnalysisSettings, CampaignInfo, DeviceInfo, TrialResult
+from iso15066_report.record import (AnalysisParameters, AnalysisSettings, CampaignInfo,
+                                    DeviceInfo, TrialResult)
 from iso15066_report.standard.iso import body_region
 from iso15066_report.observers.estimators import ObserverParams
 from iso15066_report.report import render_html, render_pdf
@@ -45,17 +46,22 @@ def _row(speed: float, peak: float, rep: int) -> TrialResult:
         verdict=check.verdict, impacts=())
 
 
+def _parameters(device: DeviceInfo = DeviceInfo()) -> AnalysisParameters:
+    """The default actuator, controller and observer; the head at its transient limit."""
+    return AnalysisParameters(ActuatorParams(), ControllerParams(), ObserverParams(),
+                              AnalysisSettings(head_transient_limit="transient"), device)
+
+
 @pytest.fixture(scope="module")
 def analysis():
     rows = [_row(s, 0.125 * s + d, r) for s in (2000.0, 3000.0, 4000.0)
             for r, d in ((1, -5.0), (2, 5.0))]
     return aggregate.assemble(
         [trial_analysis.TrialOutcome(row, None) for row in rows], [],
-        actuator=ActuatorParams(), controller=ControllerParams(), observer=ObserverParams(),
-        settings=AnalysisSettings(head_transient_limit="transient"), campaign=CampaignInfo("EXTRAP", "bench", (), "logs",
-                                                           None, None, None),
         # hand-made forces are exact: U = 0 stated (issue 21: never silently 0)
-        device=DeviceInfo(force_uncertainty=0.0, force_uncertainty_reason="hand-made rows"))
+        parameters=_parameters(DeviceInfo(force_uncertainty=0.0,
+                                          force_uncertainty_reason="hand-made rows")),
+        campaign=CampaignInfo("EXTRAP", "bench", (), "logs", None, None, None))
 
 
 def test_maximum_from_an_extrapolated_bound_is_flagged_with_the_tested_speed(analysis) -> None:
@@ -77,8 +83,7 @@ def test_maximum_from_an_extrapolated_bound_is_flagged_with_the_tested_speed(ana
     inside = aggregate.assemble(
         [trial_analysis.TrialOutcome(_row(s, 0.05 * s + d, r), None) for s in (2000.0, 4000.0, 6000.0)
          for r, d in ((1, -5.0), (2, 5.0))], [],
-        actuator=ActuatorParams(), controller=ControllerParams(), observer=ObserverParams(),
-        settings=AnalysisSettings(head_transient_limit="transient"), campaign=analysis.campaign)
+        parameters=_parameters(), campaign=analysis.campaign)
     # 260 / 0.05 = 5200 rpm, inside [2000, 6000]: no flag, no sentence.
     assert not inside.overall.extrapolated and inside.overall.note == ""
 
@@ -91,9 +96,8 @@ def test_point_estimate_beyond_the_tested_speeds_is_marked_and_explained_too() -
             for r, d in ((1, -5.0), (2, 5.0))]
     analysis = aggregate.assemble(
         [trial_analysis.TrialOutcome(row, None) for row in rows], [],
-        actuator=ActuatorParams(), controller=ControllerParams(), observer=ObserverParams(),
-        settings=AnalysisSettings(head_transient_limit="transient"), campaign=CampaignInfo("EXTRAP", "bench", (), "logs",
-                                                           None, None, None))
+        parameters=_parameters(), campaign=CampaignInfo("EXTRAP", "bench", (), "logs",
+                                                        None, None, None))
     overall = analysis.overall
     assert overall.point_motor_speed_rpm == pytest.approx(260 / 0.14, rel=1e-9)
     assert overall.point_extrapolated and overall.point_note == SENTENCE

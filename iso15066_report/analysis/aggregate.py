@@ -10,7 +10,7 @@ import dataclasses
 import datetime as _dt
 import importlib.metadata
 from dataclasses import dataclass
-from typing import Iterable, Sequence
+from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -18,13 +18,12 @@ from . import (completeness, contact_speed, duplicate_evidence, force_filter, mo
                plausibility_verdicts, recording_coverage)
 from . import observer_evaluation as oe
 from .. import __version__
-from ..actuator.model import ActuatorParams, ControllerParams
+from ..actuator.model import ActuatorParams
 from ..logs.application import ApplicationSection
 from ..logs.discover import ListedTrial
-from ..observers.estimators import ObserverParams
 from ..record import (
     ActuatorAssessment, NOT_ASSESSED, SCHEMA_VERSION, Analysis, AnalysisParameters, AnalysisSettings,
-    ApplicationInfo, Blocker, CampaignInfo, DeviceInfo, InputFile, OverallResult, PackageVersion,
+    ApplicationInfo, Blocker, CampaignInfo, InputFile, OverallResult, PackageVersion,
     PressureHeatMap, RegionResult, RejectedInput, SkippedInput, Trace, TrialResult,
 )
 from ..standard import speed_axis
@@ -160,69 +159,76 @@ def _operating_rpm(application: ApplicationSection | None, point: str | None, ke
     return application.region_motor_rpm(key, params.gear_ratio, params.lever_arm, axis)
 
 
+@dataclass(frozen=True)
+class CampaignFiles:
+    """What the campaign folder holds besides the trials read: every input with its SHA-256,
+    the look-alike files not read, the ``[trials]`` files absent (``missing_trials``) and the
+    ``[trials]`` row of each absent or rejected file (``listed``; None: not listed)."""
+
+    inputs: Sequence[InputFile] = ()
+    skipped: Sequence[SkippedInput] = ()
+    missing_trials: Sequence[str] = ()
+    listed: Mapping[str, ListedTrial | None] = dataclasses.field(default_factory=dict)
+
+
 def assemble(
     outcomes: Iterable[TrialOutcome],
     rejected: Iterable[RejectedInput],
     *,
-    actuator: ActuatorParams,
-    controller: ControllerParams,
-    observer: ObserverParams,
-    settings: AnalysisSettings,
+    parameters: AnalysisParameters,
     campaign: CampaignInfo,
-    inputs: Sequence[InputFile] = (),
-    skipped: Sequence[SkippedInput] = (),
-    missing_trials: Sequence[str] = (),
+    files: CampaignFiles = CampaignFiles(),
     limits: LimitsTable | None = None,
-    device: DeviceInfo = DeviceInfo(),
     application: ApplicationSection | None = None,
     actuators: dict[str, ActuatorParams] | None = None,
-    listed: dict[str, ListedTrial | None] | None = None,
 ) -> Analysis:
     """The :class:`Analysis` from per-trial outcomes (any order in, one fixed order out).
 
+    ``parameters`` are the ones the trials were analysed with (``parameters.actuator``: the
+    campaign's unnamed actuator; the settings name ``limits``, the table used).
     ``application`` (campaign.toml ``[application]``) gives each region's operating speed, the
     speed its verdict is about; without it every region is characterised.
-    ``listed`` gives the campaign.toml ``[trials]`` row of each missing or rejected file (None:
-    not listed): such a trial might have failed, so its region's permissible speed is capped
-    below its speed and provisional (:mod:`.provisional`).
+    ``files.listed`` gives the campaign.toml ``[trials]`` row of each missing or rejected file
+    (None: not listed): such a trial might have failed, so its region's permissible speed is
+    capped below its speed and provisional (:mod:`.provisional`).
     ``actuators`` (``[actuators.NAME]``) are assessed separately: a region per actuator and
     body region, a maximum permissible speed per actuator (``Analysis.actuators``); with
     several, the campaign's ``overall`` has the verdict and every blocker and says "per
     actuator" for the speed (motor speeds of different actuators are not comparable).
     """
     table = limits if limits is not None else LIMITS
-    settings = _naming_limits(settings, table)
     outcomes = sorted(outcomes, key=lambda o: _table_order(o.result))
     rejected = tuple(sorted(rejected, key=lambda r: r.path))
-    listed = listed or {}
+    listed, missing_trials = files.listed, files.missing_trials
     unanalysed = provisional.unanalysed_by_region(
         listed.get(name) for name in (*missing_trials, *(r.path for r in rejected)))
     unlisted_rejected = [r.path for r in rejected if listed.get(r.path) is None]
     trials = tuple(o.result for o in outcomes)
     # Never pool actuators: one set of regions (fits, speeds, verdicts) per actuator.
     groups: list[tuple[str | None, ActuatorParams]] = (
-        sorted(actuators.items()) if actuators else [(None, actuator)])
+        sorted(actuators.items()) if actuators else [(None, parameters.actuator)])
     # the campaign's parameters: the first named actuator's (name order), else the one given
-    parameters = AnalysisParameters(groups[0][1], controller, observer, settings, device)
+    parameters = dataclasses.replace(parameters, actuator=groups[0][1],
+                                     settings=_naming_limits(parameters.settings, table))
     tasks = _region_tasks(outcomes, groups, table, application, unanalysed)
     assessed = [_assess_region(task, parameters) for task in tasks]  # independent regions
-    observers = oe.observer_comparison(trials, None, observer)
+    observers = oe.observer_comparison(trials, None, parameters.observer)
     versions = package_versions()
     keys = tuple(r.key for r in table.regions)  # the lab's table with --limits
     regions = provisional.mark_regions(assessed, trials, unlisted_rejected)
-    ratio = model_ratio.campaign_ratio(trials, settings.force_model_tolerance)
+    ratio = model_ratio.campaign_ratio(trials, parameters.settings.force_model_tolerance)
     blockers = (*rejected_input_blockers(rejected),
                 *model_ratio.ratio_blockers(ratio),
                 *missing_trial_blockers(sorted(missing_trials)),
                 *_trial_blockers(outcomes),
-                *_region_blockers(regions, trials, parameters, application, skipped))
+                *_region_blockers(regions, trials, parameters, application, files.skipped))
     overall, per_actuator = _campaign_overall(regions, trials, groups, blockers, keys,
                                               parameters, table)
     return Analysis(
         schema_version=SCHEMA_VERSION,
         campaign=_dated(campaign, trials),
         parameters=parameters,
-        inputs=tuple(sorted(inputs, key=lambda f: f.path)),
+        inputs=tuple(sorted(files.inputs, key=lambda f: f.path)),
         rejected=rejected,
         trials=trials,
         regions=tuple(regions),
@@ -231,8 +237,8 @@ def assemble(
         versions=versions,
         # no actuator on a contact-speed axis: no design, no actuator section
         actuator_design=None if speed_axis.is_contact() else actuator_design(
-            parameters.actuator, controller),
-        skipped=tuple(sorted(skipped, key=lambda f: f.path)),
+            parameters.actuator, parameters.controller),
+        skipped=tuple(sorted(files.skipped, key=lambda f: f.path)),
         missing_trials=tuple(sorted(missing_trials)),
         application=_application_info(application, groups, tasks),
         actuators=tuple(per_actuator),

@@ -23,7 +23,7 @@ from ..logs.discover import discover_trial_files, listed_trial, missing_trials, 
 from ..logs.settings_table import settings_rows
 from ..observers.estimators import ObserverParams
 from ..record import (
-    Analysis, AnalysisSettings, CampaignInfo, DeviceInfo, InputFile,
+    Analysis, AnalysisParameters, AnalysisSettings, CampaignInfo, DeviceInfo, InputFile,
     RejectedInput, SkippedInput,
 )
 from ..input_files import inside_folder
@@ -31,7 +31,7 @@ from ..standard import speed_axis
 from ..standard.iso import LIMITS, LimitsTable
 from ..standard.limits import LimitsFileError
 from ..standard.limits_compare import laxer_values, load_lab_limits
-from .aggregate import _table_order, assemble
+from .aggregate import CampaignFiles, _table_order, assemble
 from .photos import checked_photos
 from .trial_analysis import TrialOutcome
 from .trial_files import _relative, reject_duplicates
@@ -258,13 +258,13 @@ def _analyse(folder: Path, given: Path, toml: Path, config: CampaignConfig, *, j
         missing = missing_trials(config, files)
         # whose region (and actuator) each trial not analysed concerns: its [trials] row
         listed = {name: listed_trial(config, name) for name in (*missing, *rejected_paths)}
-        return assemble(kept, out, actuator=actuator, controller=controller,
-                        observer=observer, settings=settings,
+        return assemble(kept, out,
+                        parameters=AnalysisParameters(actuator, controller, observer, settings,
+                                                      device),
                         campaign=_campaign_info(config, folder,
                                                 tuple(name for name, _ in photos)),
-                        inputs=inputs,
-                        skipped=skipped, missing_trials=missing, listed=listed,
-                        limits=table, device=device,
+                        files=CampaignFiles(inputs, skipped, missing, listed),
+                        limits=table,
                         application=getattr(config, "application", None),
                         actuators=getattr(config, "actuators", None) or None)
 
