@@ -30,9 +30,10 @@ from typing import TYPE_CHECKING, Any
 #: readers, pydantic and numpy first.
 _HOMES = {
     "Alignment": "align", "estimate_clock_offset": "align",
-    "CAMPAIGN_FILE": "campaign", "AnalysisSettings": "campaign", "CampaignConfig": "campaign",
-    "CampaignInfo": "campaign", "TrialEntry": "campaign", "ValidationSettings": "campaign",
-    "campaign_toml_text": "campaign_text", "load_campaign_config": "campaign",
+    "CAMPAIGN_FILE": "campaign", "CampaignConfig": "campaign", "load_campaign_config": "campaign",
+    "AnalysisSettings": "campaign_sections", "CampaignInfo": "campaign_sections",
+    "TrialEntry": "campaign_sections", "ValidationSettings": "campaign_sections",
+    "campaign_toml_text": "campaign_text",
     "RejectedFile": "discover", "campaign_config": "discover",
     "discover_trial_files": "discover", "iter_campaign": "discover",
     "Columns": "mapping", "Mapping": "mapping", "Units": "mapping",

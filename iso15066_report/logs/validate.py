@@ -2,7 +2,7 @@
 
 Each failure is a :class:`~iso15066_report.errors.LogFormatError` naming the file, the signal
 and the first bad index and time. Limits come from ``[validation]`` of ``campaign.toml``
-(:class:`~.campaign.ValidationSettings`).
+(:class:`~.campaign_sections.ValidationSettings`).
 """
 
 from __future__ import annotations

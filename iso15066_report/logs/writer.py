@@ -39,7 +39,7 @@ def write_trial(
     """Write ``trial`` into ``folder`` as ``NAME.mcap`` or ``NAME.csv`` + ``NAME.force.csv``.
 
     MCAP files embed the trial metadata and parameters as the metadata record ``iso15066``;
-    CSV files carry none (put :meth:`.campaign.TrialEntry.from_meta` into ``[trials]``).
+    CSV files carry none (put :meth:`.campaign_sections.TrialEntry.from_meta` into ``[trials]``).
     Times are written with 1 ns resolution in MCAP stamps (see :func:`.writer_common.stamps_ns`).
     MCAP chunks of ``chunk_size`` [bytes], compressed with ``compression`` ("none", "zstd",
     "lz4"); ``ros2 bag record -s mcap`` writes zstd chunks of :data:`.mcap_io.ROSBAG2_CHUNK_SIZE`
