@@ -34,9 +34,9 @@ from __future__ import annotations
 
 from pydantic import Field, field_validator, model_validator
 
-from ..errors import UnknownBodyRegionError
-from ..standard.iso import RAD_PER_S_PER_RPM, region_key
+from ..standard.iso import RAD_PER_S_PER_RPM
 from ..standard.speed_axis import CONTACT_SPEED_MM_S
+from .campaign_sections import known_region_key
 from .mapping import StrictModel
 
 #: Longest description printed on the title page.
@@ -142,10 +142,7 @@ class ContactPoint(OperatingSpeed):
     @field_validator("body_region")
     @classmethod
     def _known_region(cls, value: str) -> str:
-        try:
-            return region_key(value)
-        except UnknownBodyRegionError as error:
-            raise ValueError(str(error)) from None
+        return known_region_key(value)
 
 
 
@@ -217,10 +214,7 @@ class ApplicationSection(OperatingSpeed):
         out: dict[str, OperatingSpeed] = {}
         given: dict[str, str] = {}
         for name, speed in value.items():
-            try:
-                key = region_key(name)
-            except UnknownBodyRegionError as error:
-                raise ValueError(str(error)) from None
+            key = known_region_key(name)
             if key in out:  # "Chest" and "chest": which speed holds would depend on the order
                 raise ValueError(f"body region {key!r} given twice ({given[key]!r} and "
                                  f"{name!r}): give each region's operating speed once")

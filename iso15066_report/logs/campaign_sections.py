@@ -20,6 +20,16 @@ from .ranges import (MAX_ACTUATOR_NAME, MAX_NOTES_CHARS, MAX_PHOTOS, MAX_TEXT_CH
 from .trial import TrialMeta
 
 
+def known_region_key(name: str) -> str:
+    """The ISO/TS 15066 key of a body region a section names (key, printed name or alias),
+    for the sections' validators: an unknown name is a ``ValueError`` whose message lists the
+    known ones (pydantic reports it as the key's error)."""
+    try:
+        return region_key(name)
+    except UnknownBodyRegionError as error:
+        raise ValueError(str(error)) from None
+
+
 def _bounded(section: str, key: str, default: Any) -> Any:
     """A pydantic ``Field`` with the physical range of ``section.key`` (:mod:`.ranges`)."""
     found = range_of(section, key)
@@ -173,10 +183,7 @@ class DeviceSection(StrictModel):
     def _known_regions(cls, value: dict[str, Any]) -> dict[str, Any]:
         out = {}
         for name, item in value.items():
-            try:
-                key = region_key(name)
-            except UnknownBodyRegionError as error:
-                raise ValueError(str(error)) from None
+            key = known_region_key(name)
             if isinstance(item, float) and not (math.isfinite(item) and item > 0):
                 raise ValueError(f"spring rate of {name!r} must be a positive number, got {item}")
             out[key] = item
@@ -309,10 +316,7 @@ class TrialEntry(StrictModel):
     @field_validator("body_region")
     @classmethod
     def _known_region(cls, value: str) -> str:
-        try:
-            return region_key(value)
-        except UnknownBodyRegionError as error:
-            raise ValueError(str(error)) from None
+        return known_region_key(value)
 
     @model_validator(mode="after")
     def _one_speed(self) -> "TrialEntry":
