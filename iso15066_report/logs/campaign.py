@@ -55,10 +55,7 @@ from .application import ApplicationSection
 from .simulation import SimulationSection
 from .campaign_params import (FROM_TUNE, _ActuatorSection, _ControllerSection, _ObserverSection,
                               named_actuators, params_in_range)
-from .campaign_sections import (
-    AnalysisSettings, CampaignInfo, ContactGeometry, DeviceSection, TrialEntry,
-    ValidationSettings,
-)
+from . import campaign_sections as sections
 from .campaign_trials import check_contact_point, speed_axis, trial_rows
 from .config_messages import format_validation_error
 from .mapping import DEFAULT_MAPPING, Mapping
@@ -81,18 +78,18 @@ class CampaignConfig:
     (:meth:`actuator_for`) and the regions are assessed per actuator.
     """
 
-    campaign: CampaignInfo = CampaignInfo()
+    campaign: sections.CampaignInfo = sections.CampaignInfo()
     actuator: ActuatorParams = ActuatorParams()
     controller: ControllerParams = ControllerParams()
     observer: ObserverParams = ObserverParams()
     mapping: Mapping = DEFAULT_MAPPING
-    analysis: AnalysisSettings = AnalysisSettings()
-    validation: ValidationSettings = ValidationSettings()
-    device: DeviceSection = DeviceSection()
-    contact: ContactGeometry | None = None
+    analysis: sections.AnalysisSettings = sections.AnalysisSettings()
+    validation: sections.ValidationSettings = sections.ValidationSettings()
+    device: sections.DeviceSection = sections.DeviceSection()
+    contact: sections.ContactGeometry | None = None
     application: ApplicationSection | None = None
     simulation: SimulationSection | None = None
-    trials: dict[str, TrialEntry] = field(default_factory=dict)
+    trials: dict[str, sections.TrialEntry] = field(default_factory=dict)
     explicit_sections: frozenset[str] = field(default=frozenset(), compare=False)
     actuators: dict[str, ActuatorParams] = field(default_factory=dict)
     #: the ``[observer]`` keys the file gave, and whether it says they come from ``tune``
@@ -131,7 +128,7 @@ class CampaignConfig:
                 f"{trial}: names actuator {name!r}, not in campaign.toml (known actuators: {known})")
         return name, self.actuators[name]
 
-    def trial_entry(self, file_name: str) -> TrialEntry | None:
+    def trial_entry(self, file_name: str) -> sections.TrialEntry | None:
         """The ``[trials]`` row of a file, looked up by file name, then by stem
         (:func:`trial_stem`: the name without ``.force.csv``, ``.csv`` or ``.mcap``); a
         rosbag2 bag's row may also be keyed by its storage file's relative path
@@ -173,20 +170,20 @@ _SECTIONS = (
 
 #: The sections every campaign has (their defaults when absent), by the model validating each.
 _SECTION_MODELS: dict[str, type[BaseModel]] = {
-    "campaign": CampaignInfo,
+    "campaign": sections.CampaignInfo,
     "actuator": _ActuatorSection,
     "controller": _ControllerSection,
     "observer": _ObserverSection,
     "mapping": Mapping,
-    "analysis": AnalysisSettings,
-    "validation": ValidationSettings,
-    "device": DeviceSection,
+    "analysis": sections.AnalysisSettings,
+    "validation": sections.ValidationSettings,
+    "device": sections.DeviceSection,
 }
 #: The parameter dataclass a parameter section becomes.
 _PARAMS = {"actuator": ActuatorParams, "controller": ControllerParams, "observer": ObserverParams}
 #: The sections a campaign may leave out (None then), by their model.
 _OPTIONAL_SECTIONS: tuple[tuple[str, type[BaseModel]], ...] = (
-    ("contact", ContactGeometry), ("application", ApplicationSection),
+    ("contact", sections.ContactGeometry), ("application", ApplicationSection),
     ("simulation", SimulationSection))
 
 
@@ -246,7 +243,7 @@ def _standing_sections(data: dict[str, Any], source: str) -> dict[str, Any]:
     return values
 
 
-def _check_sample_rates(limits: ValidationSettings, source: str) -> None:
+def _check_sample_rates(limits: sections.ValidationSettings, source: str) -> None:
     """``[validation]``'s lowest plausible sample rate [Hz] is below its highest."""
     if not limits.min_rate < limits.max_rate:
         raise CampaignConfigError(
@@ -255,7 +252,7 @@ def _check_sample_rates(limits: ValidationSettings, source: str) -> None:
         )
 
 
-def _check_force_filter(analysis: AnalysisSettings, source: str) -> None:
+def _check_force_filter(analysis: sections.AnalysisSettings, source: str) -> None:
     """A Butterworth force filter has its cut-off [Hz]; no filter has no order or cut-off."""
     if analysis.force_filter == "butterworth" and analysis.force_filter_cutoff_hz is None:
         raise CampaignConfigError(
