@@ -20,7 +20,8 @@ cache). Printed: the median and the fastest of each, and this tree / baseline of
 Issue 24's bounds: at most 1.1x (sample) and 1.5x (one trial).
 
 Then what each removed trick cost, in this tree, median of the same number of fresh processes:
-the one-trial command ended by ``os._exit`` right after ``main`` against the normal shutdown;
+the one-trial command ended by ``os._exit`` right after ``main`` against the normal shutdown
+(the console script's, after ``gc.freeze``), and that shutdown without the freeze;
 ``import scipy.signal``; ``import numba`` plus the first call of the compiled HOSM step (from
 numba's on-disk cache); compiling the report's templates (what jinja2's bytecode cache saved).
 """
@@ -97,6 +98,14 @@ def tricks(one_trial: list[str], runs: int, cwd: Path) -> None:
     print(f"  interpreter shutdown after the one-trial command (os._exit saved): "
           f"{statistics.median(w for w, _ in normal) - statistics.median(w for w, _ in skipped):+.2f} s"
           f" / {statistics.median(c for _, c in normal) - statistics.median(c for _, c in skipped):+.2f} s")
+    # the console script freezes the heap out of the collector before the normal shutdown
+    # (cli.run); without that the last collections traverse it
+    unfrozen = ["-c", "import sys\nfrom iso15066_report.cli import main\n"
+                f"code = main({one_trial[2:]!r})\nsys.stdout.flush()\nsys.exit(code)"]
+    plain = [timed(REPO, unfrozen, cwd) for _ in range(runs)]
+    print(f"  the same shutdown without gc.freeze (what the freeze saves): "
+          f"{statistics.median(w for w, _ in plain) - statistics.median(w for w, _ in normal):+.2f} s"
+          f" / {statistics.median(c for _, c in plain) - statistics.median(c for _, c in normal):+.2f} s")
     bare = [timed(REPO, ["-c", "import numpy"], cwd) for _ in range(runs)]
     for name, code in TRICKS.items():
         with_it = [timed(REPO, ["-c", "import numpy\n" + code], cwd) for _ in range(runs)]

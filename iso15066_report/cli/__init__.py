@@ -89,8 +89,18 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def run() -> None:
     """The console script: :func:`main`; its exit code is the process's (the interpreter
-    shuts down normally: atexit handlers run, buffers are flushed)."""
+    shuts down normally: atexit handlers run, buffers are flushed).
+
+    Before the shutdown every object is frozen out of the cyclic garbage collector
+    (``gc.freeze``): the interpreter's last collections then skip the heap that numba, scipy
+    and matplotlib left (0.5 s of a 3.6 s one-trial command on the 2-core machine,
+    ``benchmarks/library_tricks.py``); the modules are still torn down and the atexit handlers
+    still run, unlike ``os._exit``.
+    """
+    import gc
+
     code = main()
+    gc.freeze()
     try:
         sys.stdout.flush()
     except BrokenPipeError:  # output piped into `head`: no "Exception ignored" at shutdown
