@@ -34,7 +34,8 @@ from mcap_ros2.decoder import DecoderFactory as Ros2DecoderFactory  # noqa: E402
 
 from iso15066_report.logs import CampaignConfig, iter_campaign, read_trial, write_trial  # noqa: E402
 from iso15066_report.logs.mcap_io import TopicSink, scan_mcap  # noqa: E402
-from iso15066_report.logs.mcap_ros2 import _typestore, decode_topic  # noqa: E402
+from iso15066_report.logs.cdr_stream import _typestore  # noqa: E402
+from iso15066_report.logs.mcap_ros2 import decode_topic  # noqa: E402
 
 
 def best(function, repeats: int) -> float:

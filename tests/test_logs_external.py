@@ -127,7 +127,7 @@ def test_zstd_chunked_talker_recording_decodes_through_the_library_path():
     path = next(p for p in BAGS if p.name == "talker.mcap")
     scan = scan_mcap(path, ["/topic"])
     raw = scan.topics["/topic"]
-    from iso15066_report.logs.mcap_ros2 import _typestore
+    from iso15066_report.logs.cdr_stream import _typestore
 
     store = _typestore(raw.schema_name, raw.schema_data.decode())
     texts = [store.deserialize_cdr(d, raw.schema_name).data for d in raw.data]

@@ -45,7 +45,8 @@ def test_a_later_batch_with_another_layout_falls_back_for_that_batch_only(tmp_pa
     # rosbags, the others through the vectorised decoder; the values are the same.
     import dataclasses
 
-    from iso15066_report.logs.mcap_ros2 import _typestore, decode_topic
+    from iso15066_report.logs.cdr_stream import _typestore
+    from iso15066_report.logs.mcap_ros2 import decode_topic
 
     trial = synth_trial(duration=0.2)
     path = write_trial(trial, tmp_path, "x", "ros2-mcap")[0]
@@ -66,7 +67,8 @@ def test_joint_names_that_change_in_a_later_batch_name_the_message(tmp_path, mon
     import dataclasses
 
     from iso15066_report.errors import LogFormatError
-    from iso15066_report.logs.mcap_ros2 import _typestore, decode_topic
+    from iso15066_report.logs.cdr_stream import _typestore
+    from iso15066_report.logs.mcap_ros2 import decode_topic
 
     trial = synth_trial(duration=0.2)
     path = write_trial(trial, tmp_path, "x", "ros2-mcap")[0]

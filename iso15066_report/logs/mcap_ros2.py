@@ -24,7 +24,7 @@ from mcap_ros2.writer import Writer as Ros2Writer
 from ..errors import LogFormatError
 from .cdr import JOINT_STATE, MSGDEFS, WRENCH_STAMPED
 from .cdr_field import FieldColumns
-from .cdr_stream import CdrColumns, Decoder, _typestore  # noqa: F401 - _typestore: tests, benchmarks
+from .cdr_stream import CdrColumns, Decoder
 from .csv_format import device_only_placeholders
 from .decoded import optional_signal
 from .mapping import Mapping, force_from_fields

@@ -129,12 +129,11 @@ def print_pdfs(binary: str, flags: tuple[str, ...], pages: list[Path], profile: 
 
     to_browser, from_us = map(above_four, os.pipe())
     to_us, from_browser = map(above_four, os.pipe())
-    log = os.open(profile.parent / "chromium.log", os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
     # the browser reads fd 3 and writes fd 4; posix_spawn places them (no preexec_fn, which is
     # unsafe in a process with threads); dup2 clears close-on-exec on the copies only
     actions = [(os.POSIX_SPAWN_OPEN, 0, os.devnull, os.O_RDONLY, 0),
                (os.POSIX_SPAWN_OPEN, 1, os.devnull, os.O_WRONLY, 0),
-               (os.POSIX_SPAWN_DUP2, log, 2),
+               (os.POSIX_SPAWN_OPEN, 2, os.devnull, os.O_WRONLY, 0),
                (os.POSIX_SPAWN_DUP2, to_browser, 3),
                (os.POSIX_SPAWN_DUP2, from_browser, 4)]
     argv = [binary, *flags, "--remote-debugging-pipe", f"--user-data-dir={profile}",
@@ -145,8 +144,6 @@ def print_pdfs(binary: str, flags: tuple[str, ...], pages: list[Path], profile: 
         for fd in (to_browser, from_us, to_us, from_browser):
             os.close(fd)
         raise DevToolsError(f"cannot start {binary}: {error}") from None
-    finally:
-        os.close(log)
     os.close(to_browser)
     os.close(from_browser)
     process = _Child(pid)

@@ -238,7 +238,7 @@ def pressure_heat_map_svg(*, figure_id: str, title: str, values: Sequence[Sequen
                           cell_size_mm: float, limit_n_per_cm2: float | None = None,
                           limit_label: str = "transient limit") -> str:
     """A pressure map [N/cm^2] as a heat map: the map one embedded PNG image, the colour bar
-    vector in :data:`PRESSURE_LEVELS` steps up to the pressure limit the contact is judged at
+    vector in :data:`.heat_map_svg.PRESSURE_LEVELS` steps up to the pressure limit the contact is judged at
     when given (the darkest step means at the limit and above it); ``limit_label`` names that
     limit on the colour bar (``"quasi-static limit"`` for the head). Written as SVG text by
     :mod:`.heat_map_svg`, without matplotlib (a twentieth of its time)."""
@@ -248,5 +248,3 @@ def pressure_heat_map_svg(*, figure_id: str, title: str, values: Sequence[Sequen
                         cell_size_mm=cell_size_mm, limit_n_per_cm2=limit_n_per_cm2,
                         limit_label=limit_label)
 
-
-from .heat_map_svg import PRESSURE_LEVELS  # noqa: E402  (re-exported)

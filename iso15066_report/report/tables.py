@@ -182,7 +182,6 @@ def regions_csv(analysis: Analysis) -> str:
     Both models with their lack of fit and tolerance speed, the permissible speed (the basis of
     the maximum), the chosen model and why.
     """
-    settings = analysis.parameters.settings
     rows: list[list[Any]] = []
     names: list[str | None] = []
     points: list[str | None] = []
