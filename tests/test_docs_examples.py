@@ -155,7 +155,8 @@ def test_annotated_campaign_toml_documents_every_mapping_key() -> None:
 
 
 def test_pressure_map_example_reads_as_the_page_says(tmp_path: Path) -> None:
-    from iso15066_report.logs.pressure_map import pressure_map_figures, read_pressure_map
+    from iso15066_report.analysis.pressure_figures import pressure_map_figures
+    from iso15066_report.logs.pressure_map import read_pressure_map
 
     (example,) = [b for b in blocks(FOLDER, "text") if b.startswith("# pressure map;")]
     path = tmp_path / "chest_r1.pressure.csv"

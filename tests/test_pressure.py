@@ -8,12 +8,8 @@ import numpy as np
 import pytest
 
 from iso15066_report.logs.campaign_sections import ContactGeometry
-from iso15066_report.logs.pressure_map import (
-    PressureMapError,
-    pressure_map_figures,
-    read_pressure_map,
-    window_cells,
-)
+from iso15066_report.analysis.pressure_figures import pressure_map_figures, window_cells
+from iso15066_report.logs.pressure_map import PressureMapError, read_pressure_map
 from iso15066_report.twin.pressure import contact_pressure_map
 
 #: A 4 x 5 map in N/cm^2 with 5 mm cells: 2 x 2 cells make the 1 cm^2 smoothing window.

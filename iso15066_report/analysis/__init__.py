@@ -17,7 +17,8 @@ Modules, in the order the data flows (every module of the folder is named here;
   :mod:`.model_ratio` and :mod:`.plausibility` (is the measurement plausible) with
   :mod:`.plausibility_verdicts` (what a finding does to the verdicts),
   :mod:`.trial_analysis` (one trial, pure), :mod:`.trial_files` (read or reject one file),
-  :mod:`.trial_pool` (every file, in this process or workers), :mod:`.photos`;
+  :mod:`.trial_pool` (every file, in this process or workers), :mod:`.photos`,
+  :mod:`.pressure_figures` (a pressure map's peaks, mean, area and force);
 - one region: :mod:`.regression` with :mod:`.fit_diagnostics`, :mod:`.tolerance`,
   :mod:`.limit_crossing`, :mod:`.speed_basis`, :mod:`.tested_cap`, :mod:`.permissible` and
   :mod:`.region_speed` (fits, bands, tolerance bounds, caps, the permissible speed),

@@ -18,9 +18,11 @@ from typing import Sequence
 
 from . import metrics
 from ..errors import CampaignConfigError, UnknownBodyRegionError
-from ..logs.pressure_map import PressureMap, PressureMapResult, pressure_map_figures
+from ..logs.pressure_map import PressureMap
+from .pressure_figures import pressure_map_figures
 from ..logs.trial import Trial
-from ..record import NOT_ASSESSED, AnalysisSettings, Check, DeviceInfo, ImpactResult, Verdict
+from ..record import (NOT_ASSESSED, AnalysisSettings, Check, DeviceInfo, ImpactResult,
+                      PressureMapResult, Verdict)
 from ..standard.iso import BodyArea, BodyRegion
 from .lab_rules import correction_note, energy_model_correction
 from .limit_checks import (

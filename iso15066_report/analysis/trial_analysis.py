@@ -22,7 +22,8 @@ from . import contact_speed, plausibility, plausibility_verdicts, recording_cove
 from . import metrics
 from . import observer_evaluation as oe
 from ..actuator.model import ActuatorParams, ControllerParams
-from ..logs.pressure_map import PressureMap, heat_map
+from ..logs.pressure_map import PressureMap
+from .pressure_figures import heat_map
 from ..logs.trial import Trial
 from ..observers.estimators import OBSERVERS, ObserverParams
 from ..record import (

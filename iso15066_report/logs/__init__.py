@@ -8,8 +8,8 @@ an MCAP file), :mod:`.mcap_ros2` + :mod:`.cdr` (ROS 2 JointState/WrenchStamped),
 a file's signals by format :mod:`.file_signals`, its parameters :mod:`.trial_params`, its
 metadata :mod:`.trial_meta`),
 :mod:`.writer` (``write_trial``), :mod:`.discover` (campaign folders),
-:mod:`.pressure_map` (a trial's pressure-film or sensor-matrix map: reader, writer, its
-figures), :mod:`.settings_table` (campaign.toml's settings as the report's table rows).
+:mod:`.pressure_map` (a trial's pressure-film or sensor-matrix map: reader, writer),
+:mod:`.settings_table` (campaign.toml's settings as the report's table rows).
 
 May import: standard, actuator, observers (the parameters campaign.toml holds),
 record (the record types a pressure map and the settings table become); never the twin,
