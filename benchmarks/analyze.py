@@ -53,7 +53,7 @@ def _cli(args: list[str]) -> float:
 
 def _read_only(folder: Path) -> tuple[float, int]:
     """Seconds to read and validate every trial of ``folder`` in this process, and the count."""
-    from iso15066_report.logs.discover import iter_campaign
+    from iso15066_report.io.campaign.discover import iter_campaign
 
     start = time.perf_counter()
     count = sum(1 for _ in iter_campaign(folder))
@@ -62,7 +62,7 @@ def _read_only(folder: Path) -> tuple[float, int]:
 
 def _in_process(folder: Path, jobs: int, out: Path) -> tuple[float, float]:
     """Seconds of ``pipeline.analyze`` and of the HTML+PDF rendering, in this process."""
-    from iso15066_report.analysis.pipeline import analyze
+    from iso15066_report.assessment.campaign.pipeline import analyze
     from iso15066_report.report.render import render_reports
 
     start = time.perf_counter()

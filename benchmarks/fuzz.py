@@ -52,7 +52,7 @@ from campaign_fuzz import (  # noqa: E402
 )
 
 from iso15066_report.errors import CampaignConfigError  # noqa: E402
-from iso15066_report.logs import load_campaign_config  # noqa: E402
+from iso15066_report.io import load_campaign_config  # noqa: E402
 
 
 def main() -> int:

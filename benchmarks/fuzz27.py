@@ -71,7 +71,7 @@ def _warm_up(bases: dict[str, Path]) -> None:
     """One analysis of the whole sample and of the CSV base in this process before any fork:
     the children inherit the imported modules and the kernels numba compiled (else every
     child pays the imports and numba's first call, seconds, instead of its analysis)."""
-    from iso15066_report.analysis.pipeline import analyze
+    from iso15066_report.assessment.campaign.pipeline import analyze
     from iso15066_report.cli import main  # noqa: F401 - imported once, for every child
 
     start = time.process_time()

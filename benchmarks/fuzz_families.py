@@ -37,7 +37,7 @@ from campaign_subset import subset_campaign  # noqa: E402
 from mcap_bombs import with_extra_chunk  # noqa: E402
 
 SAMPLE = ROOT / "sample_logs"
-LIMITS = ROOT / "iso15066_report" / "standard" / "data" / "iso_ts_15066_2016.toml"
+LIMITS = ROOT / "iso15066_report" / "core" / "standard" / "data" / "iso_ts_15066_2016.toml"
 SECRET = "SECRET-TOKEN-27-never-echoed"
 SPEEDS = {"pelvis": (3850, 5500, 7200), "chest": (2450, 3500, 4550)}
 
@@ -73,7 +73,7 @@ def _only_region(folder: Path, region: str, speed: float) -> None:
 
 def build_bases(root: Path) -> dict[str, Path]:
     """The four base campaigns (see the module docstring) under ``root``."""
-    from iso15066_report.logs import TrialEntry, load_campaign_config, read_trial, write_trial
+    from iso15066_report.io import TrialEntry, load_campaign_config, read_trial, write_trial
 
     bases = {}
     for name, region, speed in (("pass", "pelvis", 3850), ("fail", "pelvis", 5500),
@@ -167,7 +167,7 @@ def _message_count(path: Path) -> int:
 
 def map_trial(folder: Path, stem: str, change: Callable) -> None:
     """Rewrite ``stem``.mcap through the package's reader and writer with ``change(trial)``."""
-    from iso15066_report.logs import load_campaign_config, read_trial, write_trial
+    from iso15066_report.io import load_campaign_config, read_trial, write_trial
 
     config = load_campaign_config(folder / "campaign.toml")
     trial = read_trial(folder / f"{stem}.mcap", config, align=False)
@@ -180,7 +180,7 @@ def as_bag(folder: Path, stem: str) -> Path:
     MCAP storage) of the same recording; its [trials] row is found by the bag's name."""
     from bag_writer import write_bag
 
-    from iso15066_report.logs import load_campaign_config, read_trial
+    from iso15066_report.io import load_campaign_config, read_trial
 
     config = load_campaign_config(folder / "campaign.toml")
     trial = read_trial(folder / f"{stem}.mcap", config, align=False)

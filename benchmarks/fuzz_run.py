@@ -27,7 +27,7 @@ from fuzz_families import SECRET, Variant, lab_table
 
 
 def _analyze(folder: Path) -> dict[str, Any]:
-    from iso15066_report.analysis.pipeline import analyze
+    from iso15066_report.assessment.campaign.pipeline import analyze
     from iso15066_report.report.terminal import exit_code
 
     analysis = analyze(folder)

@@ -11,7 +11,7 @@ and on stiffer regions. This script measures, per body region of the sample camp
 (``sample_logs/``: same trial seeds, repetition 1), commanded speed, online observer and N:
 
 - ``nu_hosm``, ``nu_simple``: signed relative peak error on the FIRST impact of both observers
-  re-run offline, exactly as ``analyze`` computes it (:func:`iso15066_report.analysis.trial_analysis.analyze_trial`
+  re-run offline, exactly as ``analyze`` computes it (:func:`iso15066_report.assessment.impacts.trial_analysis.analyze_trial`
   on the trial aligned with the twin's true clock offset), so the numbers are the report's;
 - ``levant``: ``max |d tau_contact / dt| / J_hat`` [rad/s^3] over the first contact, from the
   twin's true contact torque at 1 kHz (the device force carries 0.5 N of white noise, whose
@@ -30,7 +30,7 @@ changes the offline HOSM estimate.
 
 Part 2 simulates the whole sample campaign (30 trials, the documented command with
 ``--hosm-gain N``) into a temporary folder for each N of ``--campaign-gains`` and runs
-:func:`iso15066_report.analysis.pipeline.analyze` on it: per region the report's mean |nu| of both
+:func:`iso15066_report.assessment.campaign.pipeline.analyze` on it: per region the report's mean |nu| of both
 observers over all impacts (re-impacts included), gamma (Eq. 26, positive: HOSM better), the
 allowed speed (point estimate) and the largest peak force.
 
@@ -56,10 +56,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 
-from iso15066_report.actuator.model import ActuatorParams, ControllerParams
-from iso15066_report.standard.iso import body_region
-from iso15066_report.observers.estimators import ObserverParams, run_observer
-from iso15066_report.analysis.trial_analysis import analyze_trial
+from iso15066_report.core.actuator.model import ActuatorParams, ControllerParams
+from iso15066_report.core.standard.iso import body_region
+from iso15066_report.core.observers.estimators import ObserverParams, run_observer
+from iso15066_report.assessment.impacts.trial_analysis import analyze_trial
 from iso15066_report.twin.scenario import TwinScenario
 from iso15066_report.twin.trial import simulate_trial
 from iso15066_report.twin.campaign_plan import plan_campaign
@@ -179,7 +179,7 @@ def summary(rows: list[Row]) -> None:
 
 def campaign_study(gains: list[float], jobs: int) -> None:
     """Part 2: the sample campaign regenerated with each N and analysed as the report does."""
-    from iso15066_report.analysis.pipeline import analyze
+    from iso15066_report.assessment.campaign.pipeline import analyze
     from iso15066_report.twin.campaign import write_campaign
 
     print("\npart 2: the whole sample campaign (30 trials) per N, analysed (report's aggregates)")

@@ -32,10 +32,10 @@ sys.path.insert(0, str(ROOT))
 from mcap.reader import NonSeekingReader, make_reader  # noqa: E402
 from mcap_ros2.decoder import DecoderFactory as Ros2DecoderFactory  # noqa: E402
 
-from iso15066_report.logs import CampaignConfig, iter_campaign, read_trial, write_trial  # noqa: E402
-from iso15066_report.logs.mcap_io import TopicSink, scan_mcap  # noqa: E402
-from iso15066_report.logs.cdr_stream import _typestore  # noqa: E402
-from iso15066_report.logs.mcap_ros2 import decode_topic  # noqa: E402
+from iso15066_report.io import CampaignConfig, iter_campaign, read_trial, write_trial  # noqa: E402
+from iso15066_report.io.recordings.mcap_io import TopicSink, scan_mcap  # noqa: E402
+from iso15066_report.io.recordings.cdr_stream import _typestore  # noqa: E402
+from iso15066_report.io.recordings.mcap_ros2 import decode_topic  # noqa: E402
 
 
 def best(function, repeats: int) -> float:

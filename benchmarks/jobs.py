@@ -84,7 +84,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args()
     sys.path.insert(0, str(REPO))
-    from iso15066_report.analysis.pipeline import analyze
+    from iso15066_report.assessment.campaign.pipeline import analyze
 
     temporary = args.folder is None
     folder = args.folder or Path(tempfile.mkdtemp(prefix="jobs-bench-")) / "campaign"

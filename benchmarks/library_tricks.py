@@ -79,8 +79,8 @@ TRICKS = {
     "import scipy.signal": "import scipy.signal",
     "import numba, first compiled HOSM step (cached)": (
         "import numpy as np\n"
-        "from iso15066_report.actuator.model import ActuatorParams\n"
-        "from iso15066_report.observers import run_hosm\n"
+        "from iso15066_report.core.actuator.model import ActuatorParams\n"
+        "from iso15066_report.core.observers import run_hosm\n"
         "run_hosm(np.zeros(10), np.zeros(10), 1e-3, ActuatorParams())"),
     "compiling the report's templates": (
         "from iso15066_report.report.render import report_environment\n"

@@ -24,7 +24,7 @@ sys.path.insert(0, str(ROOT))
 
 from campaign_fuzz import BASE_TRIALS, copy_trial, sample_config  # noqa: E402
 
-from iso15066_report.analysis.pipeline import analyze  # noqa: E402
+from iso15066_report.assessment.campaign.pipeline import analyze  # noqa: E402
 from iso15066_report.report.render import render_pdf  # noqa: E402
 
 

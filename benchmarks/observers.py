@@ -7,7 +7,7 @@ a soft half-sine contact every 5 s, the encoder quantised to 16384 counts/rev on
 2 mN m of current noise. The kernels are timed on the whole log after a warm-up call (numba
 compile and cache load excluded, best of 3, rates from the thread's CPU time so that other
 processes on a shared machine do not count). The baseline is the streaming step objects
-(:class:`~iso15066_report.observers.streaming.SimpleObserver`, ``HosmObserver``: one call of the
+(:class:`~iso15066_report.core.observers.streaming.SimpleObserver`, ``HosmObserver``: one call of the
 same compiled step per sample from a Python loop, what a controller loop pays): they are timed
 on a shorter slice and their rate is extrapolated to the hour, which the output says.
 """
@@ -23,9 +23,9 @@ from typing import Callable
 
 import numpy as np
 
-from iso15066_report.actuator.model import ActuatorParams
-from iso15066_report.observers.streaming import HosmObserver, SimpleObserver
-from iso15066_report.observers.estimators import ObserverParams, run_hosm, run_simple
+from iso15066_report.core.actuator.model import ActuatorParams
+from iso15066_report.core.observers.streaming import HosmObserver, SimpleObserver
+from iso15066_report.core.observers.estimators import ObserverParams, run_hosm, run_simple
 
 DT = 1e-3
 

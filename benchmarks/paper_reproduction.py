@@ -7,7 +7,7 @@ What it prints, each beside the paper's number (seed Section 5, Table 2, DESIGN.
 from the paper"):
 
 1. Figure 7 (Section 5.3): three abdomen impacts, both observers re-run offline exactly as
-   ``analyze`` scores them (:func:`iso15066_report.analysis.trial_analysis.analyze_trial`):
+   ``analyze`` scores them (:func:`iso15066_report.assessment.impacts.trial_analysis.analyze_trial`):
    nu of the simple DOB and of the HOSM, their half-widths t_peak, gamma (Eq. 26) on the
    paper's signed amplitude and on 1 - |nu|, Levant's condition N >= max |d tau/dt| / J_hat.
    Both comparisons: as configured (HOSM on the unfiltered signals) and identical filtering
@@ -39,10 +39,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 
-from iso15066_report.actuator.model import ActuatorParams, ControllerParams  # noqa: E402
-from iso15066_report.analysis import observer_metrics as om  # noqa: E402
-from iso15066_report.analysis.trial_analysis import analyze_trial  # noqa: E402
-from iso15066_report.observers.estimators import ObserverParams  # noqa: E402
+from iso15066_report.core.actuator.model import ActuatorParams, ControllerParams  # noqa: E402
+from iso15066_report.assessment.observer_scores import observer_metrics as om  # noqa: E402
+from iso15066_report.assessment.impacts.trial_analysis import analyze_trial  # noqa: E402
+from iso15066_report.core.observers.estimators import ObserverParams  # noqa: E402
 from iso15066_report.twin.scenario import TwinScenario  # noqa: E402
 from iso15066_report.twin.release import simulate_release  # noqa: E402
 from iso15066_report.twin.trial import simulate_trial  # noqa: E402
@@ -114,7 +114,7 @@ def observer_figures(trials, observer: ObserverParams) -> dict[str, float | int 
 
 
 def _control_impact(trial):
-    from iso15066_report.analysis.metrics import segment_impacts
+    from iso15066_report.assessment.impacts.metrics import segment_impacts
 
     torque = trial.force_on_control_clock * trial.actuator.lever_arm
     return segment_impacts(trial.t, torque, noise_std=0.5 * trial.actuator.lever_arm)[0]

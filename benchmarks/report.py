@@ -164,7 +164,7 @@ def main() -> None:
     import matplotlib.backends.backend_svg  # noqa: F401  (imported before the clocks start)
     import matplotlib.figure  # noqa: F401
 
-    from iso15066_report.analysis.pipeline import analyze
+    from iso15066_report.assessment.campaign.pipeline import analyze
 
     analysis_cpu, analysis_wall = 0.0, 0.0
     holder = {}

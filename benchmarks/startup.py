@@ -66,9 +66,9 @@ def import_seconds(tree: Path, cwd: Path) -> float:
     """[s] cumulative import time of the analyze command (``-X importtime``)."""
     env = dict(os.environ, PYTHONPATH=str(tree))
     done = subprocess.run([sys.executable, "-X", "importtime", "-c",
-                           "import iso15066_report.report.analyze_cli"],
+                           "import iso15066_report.cli.analyze_run"],
                           env=env, cwd=cwd, capture_output=True, text=True, check=True)
-    line = [x for x in done.stderr.splitlines() if x.endswith("iso15066_report.report.analyze_cli")][-1]
+    line = [x for x in done.stderr.splitlines() if x.endswith("iso15066_report.cli.analyze_run")][-1]
     return int(line.split("|")[1]) / 1e6
 
 

@@ -40,8 +40,8 @@ import json, sys, time, tempfile
 from pathlib import Path
 sys.path.insert(0, sys.argv[3] + "/tests")
 from logs_synth import synth_trial
-from iso15066_report.logs import read_trial, write_trial
-from iso15066_report.logs.reader import decode_file
+from iso15066_report.io import read_trial, write_trial
+from iso15066_report.io.recordings.reader import decode_file
 
 def status(key):
     for line in open("/proc/self/status"):
@@ -97,7 +97,7 @@ def main() -> None:
         sys.path.insert(0, str(ROOT))
         from logs_synth import synth_trial
 
-        from iso15066_report.logs import write_trial
+        from iso15066_report.io import write_trial
 
         start = time.perf_counter()
         trial = synth_trial(duration=args.seconds, contact_time=args.seconds / 3)

@@ -3,7 +3,7 @@
 Run: ``python3 benchmarks/tune.py [LOGDIR]`` (default ``sample_logs``).
 
 One campaign evaluation is one gain set scored on every trial: the HOSM kernel over the whole
-trial, then the report's metrics on its transient impacts (:func:`iso15066_report.analysis.tune_scoring._score`:
+trial, then the report's metrics on its transient impacts (:func:`iso15066_report.assessment.tune.tune_scoring._score`:
 baseline, moving average, peaks, half-width, Eq. 25, the chattering RMS). The baseline in the
 same run is the HOSM kernel alone over the same trials (what the metrics cost on top of it).
 Best of 5 wall-clock repeats after a warm-up (numba compile and cache load excluded). The
@@ -18,11 +18,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 
-from iso15066_report.record import AnalysisSettings  # noqa: E402
-from iso15066_report.logs import CAMPAIGN_FILE, load_campaign_config, read_trial  # noqa: E402
-from iso15066_report.logs.discover import discover_trial_files  # noqa: E402
-from iso15066_report.observers.estimators import run_observer  # noqa: E402
-from iso15066_report.analysis.tune_scoring import _score, prepare  # noqa: E402
+from iso15066_report.assessment.record import AnalysisSettings  # noqa: E402
+from iso15066_report.io import CAMPAIGN_FILE, load_campaign_config, read_trial  # noqa: E402
+from iso15066_report.io.campaign.discover import discover_trial_files  # noqa: E402
+from iso15066_report.core.observers.estimators import run_observer  # noqa: E402
+from iso15066_report.assessment.tune.tune_scoring import _score, prepare  # noqa: E402
 
 
 def _best(fn, repeats: int = 5) -> float:

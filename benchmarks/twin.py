@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from iso15066_report.actuator.model import ActuatorParams
+from iso15066_report.core.actuator.model import ActuatorParams
 from iso15066_report.twin.scenario import TwinScenario
 from iso15066_report.twin.trial import simulate_trial
 from iso15066_report.twin.campaign import write_campaign

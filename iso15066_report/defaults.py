@@ -1,11 +1,11 @@
 """The analysis defaults: each number or choice the analysis takes when neither campaign.toml
 nor the command line gives one, defined here once with its unit and its reason.
 
-The campaign.toml sections (:mod:`iso15066_report.logs.campaign_sections`), the settings
-recorded in metrics.json (:mod:`iso15066_report.record.campaign`), the analysis functions'
+The campaign.toml sections (:mod:`iso15066_report.io.campaign.campaign_sections`), the settings
+recorded in metrics.json (:mod:`iso15066_report.assessment.record.campaign`), the analysis functions'
 keyword defaults and the command line all import them from here, so a default changed here is
 changed everywhere. The allowed ranges of the campaign.toml keys are in
-:mod:`iso15066_report.logs.ranges`.
+:mod:`iso15066_report.io.campaign.ranges`.
 
 Imports nothing of the package: every layer may import it.
 """

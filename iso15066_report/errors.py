@@ -14,7 +14,7 @@ class ReportError(Exception):
 
 
 class LogFormatError(ReportError, ValueError):
-    """A trial file cannot be turned into a :class:`~iso15066_report.logs.trial.Trial`.
+    """A trial file cannot be turned into a :class:`~iso15066_report.io.recordings.trial.Trial`.
 
     Raised for truncated or corrupt files, missing topics or columns, NaN or infinite samples,
     non-monotonic or duplicated timestamps, drifting sample rates and force channels that never

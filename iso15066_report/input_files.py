@@ -17,7 +17,7 @@ The size caps say what the largest legitimate file of each kind is, with margin:
   this is over half an hour of recording for a collision trial of seconds.
 
 MCAP files are streamed, not read whole: they are only required to be regular files (their
-chunks are capped where they are decompressed, :mod:`iso15066_report.logs.mcap_limits`).
+chunks are capped where they are decompressed, :mod:`iso15066_report.io.recordings.mcap_limits`).
 
 Imports nothing of the package (every layer uses it): each function raises the error class
 its caller passes (``LogFormatError``, ``CampaignConfigError``, ...).

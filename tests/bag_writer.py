@@ -15,7 +15,7 @@ import numpy as np
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
-from iso15066_report.logs.trial import Trial
+from iso15066_report.io.recordings.trial import Trial
 
 TYPESTORE = get_typestore(Stores.ROS2_HUMBLE)
 STORAGE = {"mcap": StoragePlugin.MCAP, "sqlite3": StoragePlugin.SQLITE3}

@@ -1,4 +1,4 @@
-"""Mutated campaigns for the fuzz tests (tests/test_fuzz_campaigns.py) and the fuzz benchmark
+"""Mutated campaigns for the fuzz tests (tests/e2e/test_fuzz_campaigns.py) and the fuzz benchmark
 (benchmarks/fuzz.py): each mutation turns a clean, passing trial of ``sample_logs`` into a
 broken or implausible one that must end in a rejection, a plausibility flag, a FAIL or a
 NOT ASSESSED trial, never a silent PASS (issue 14).
@@ -18,11 +18,11 @@ from typing import Callable
 
 import numpy as np
 
-from iso15066_report.record import RejectedInput
-from iso15066_report.logs import campaign_toml_text, load_campaign_config
-from iso15066_report.logs.campaign import CampaignConfig
-from iso15066_report.analysis.pipeline import _settings
-from iso15066_report.analysis.trial_files import process_file
+from iso15066_report.assessment.record import RejectedInput
+from iso15066_report.io import campaign_toml_text, load_campaign_config
+from iso15066_report.io.campaign.campaign import CampaignConfig
+from iso15066_report.assessment.campaign.pipeline import _settings
+from iso15066_report.assessment.impacts.trial_files import process_file
 
 SAMPLE = Path(__file__).resolve().parent / "csv_campaign"  # the CSV campaign (the twin, CSV pairs)
 #: Clean trials that pass on their own (abdomen, peaks 77-153 N below the 220 N limit).

@@ -82,9 +82,9 @@ def cut_trial(folder: Path, stem: str, end_time: float, chunk_size: int | None =
     ``chunk_size`` [bytes] the chunks are that small (so a cut file can be salvaged)."""
     import numpy as np
 
-    from iso15066_report.logs import load_campaign_config, read_trial
-    from iso15066_report.logs.mcap_io import ROSBAG2_CHUNK_SIZE
-    from iso15066_report.logs.writer import write_trial
+    from iso15066_report.io import load_campaign_config, read_trial
+    from iso15066_report.io.recordings.mcap_io import ROSBAG2_CHUNK_SIZE
+    from iso15066_report.io.recordings.writer import write_trial
 
     path = folder / f"{stem}.mcap"
     trial = read_trial(path, load_campaign_config(folder / "campaign.toml"))

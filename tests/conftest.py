@@ -17,7 +17,7 @@ REPO = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="session")
 def sample_analysis():
     """The committed sample campaign (``sample_logs``) analysed once for the session: an
-    immutable :class:`~iso15066_report.record.Analysis` that tests read, never change."""
-    from iso15066_report.analysis.pipeline import analyze
+    immutable :class:`~iso15066_report.assessment.record.Analysis` that tests read, never change."""
+    from iso15066_report.assessment.campaign.pipeline import analyze
 
     return analyze(REPO / "sample_logs")

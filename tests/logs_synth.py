@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
-from iso15066_report.actuator.model import ActuatorParams
-from iso15066_report.logs import Trial, TrialMeta
+from iso15066_report.core.actuator.model import ActuatorParams
+from iso15066_report.io import Trial, TrialMeta
 
 RPM = 2.0 * math.pi / 60.0
 

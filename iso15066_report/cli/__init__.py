@@ -2,8 +2,11 @@
 
 Each subcommand's module has a ``register`` function (adds its argparse sub-parser) and a
 ``run`` function (does the work, returns the exit code): :mod:`.analyze`, :mod:`.bandwidth`,
-:mod:`.plan`, :mod:`.fleet` here, the options they share in :mod:`.options`; ``simulate``,
-``tune`` and ``calibrate`` register themselves next to their work. Exit codes:
+:mod:`.plan`, :mod:`.fleet`, :mod:`.tune`, :mod:`.calibrate`; the options they share in
+:mod:`.options`. The work of ``analyze``, ``bandwidth`` and ``plan`` is in their ``*_run``
+module (:mod:`.analyze_run`, :mod:`.bandwidth_run`, :mod:`.plan_run`), imported only once the
+arguments are good, so that ``--help`` stays light; ``simulate`` is the twin's
+(:mod:`iso15066_report.twin.command`: the planner writes the same command line). Exit codes:
 :mod:`iso15066_report.exit_codes` (0 PASS, 1 FAIL, 2 input/usage, 3 internal, 4 INCOMPLETE,
 5 CHARACTERISED). Errors print as one line; ``--debug`` shows the traceback.
 
@@ -17,7 +20,7 @@ import os
 import sys
 from typing import Sequence
 
-from .. import __version__
+from ..version import __version__
 from ..errors import ReportError
 from ..exit_codes import EXIT_INPUT, EXIT_INTERNAL
 from ..exit_codes import EXIT_PASS as EXIT_OK
@@ -46,13 +49,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _register_tune(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
-    from ..report.tune_cli import register
+    from .tune import register
 
     register(sub)
 
 
 def _register_calibrate(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
-    from ..report.calibrate_cli import register
+    from .calibrate import register
 
     register(sub)
 

@@ -1,4 +1,4 @@
-"""The ``analyze`` subcommand's options (its work: :mod:`iso15066_report.report.analyze_cli`)."""
+"""The ``analyze`` subcommand's options (its work: :mod:`iso15066_report.cli.analyze_run`)."""
 
 from __future__ import annotations
 
@@ -78,7 +78,7 @@ def register(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None
 
 def run(args: argparse.Namespace) -> int:
     """Analyse the campaign (the PDF engine checked first, before the analysis)."""
-    from ..report.analyze_cli import run_analyze
+    from .analyze_run import run_analyze
 
     if "pdf" in args.formats:  # before the analysis, not after it
         from ..report.pdf_engine import require_engine

@@ -1,4 +1,4 @@
-"""The ``bandwidth`` subcommand's options (its work: :mod:`iso15066_report.report.bandwidth_cli`)."""
+"""The ``bandwidth`` subcommand's options (its work: :mod:`iso15066_report.cli.bandwidth_run`)."""
 
 from __future__ import annotations
 
@@ -60,6 +60,6 @@ def register(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None
 
 def run(args: argparse.Namespace) -> int:
     """Print the bandwidths (and write the chart)."""
-    from ..report.bandwidth_cli import run_bandwidth
+    from .bandwidth_run import run_bandwidth
 
     return run_bandwidth(args)

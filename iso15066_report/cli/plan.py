@@ -1,4 +1,4 @@
-"""The ``plan`` subcommand's options (its work: :mod:`iso15066_report.report.plan_cli`)."""
+"""The ``plan`` subcommand's options (its work: :mod:`iso15066_report.cli.plan_run`)."""
 
 from __future__ import annotations
 
@@ -88,6 +88,6 @@ def register(sub: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None
 
 def run(args: argparse.Namespace) -> int:
     """Plan the next tests of the campaign."""
-    from ..report.plan_cli import run_plan
+    from .plan_run import run_plan
 
     return run_plan(args)

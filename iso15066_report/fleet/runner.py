@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Sequence
 
-from .. import __version__
+from ..version import __version__
 from ..errors import CampaignConfigError, ReportError
 from ..input_files import MAX_TEXT_FILE, open_regular, read_regular
 
@@ -199,7 +199,7 @@ def run_campaign(task: CampaignTask) -> CampaignOutcome:
 
 def _analyze_into(task: CampaignTask) -> int:
     """What ``iso15066-report analyze`` does for the campaign, quietly; its exit code."""
-    from ..analysis.pipeline import analyze
+    from ..assessment.campaign.pipeline import analyze
     from ..report.outputs import write_outputs
     from ..report.terminal import exit_code
 

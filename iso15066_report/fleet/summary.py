@@ -28,7 +28,7 @@ from ..report.render import report_environment
 from ..report.text import csv_cell
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..record import Analysis, OverallResult, SpeedBound
+    from ..assessment.record import Analysis, OverallResult, SpeedBound
     from .runner import CampaignOutcome
 
 COLUMNS = (
@@ -48,7 +48,7 @@ region's speed provisional, or the campaign INCOMPLETE: :attr:`OverallResult.pro
 
 
 def _load(outcome: "CampaignOutcome") -> "Analysis | None":
-    from ..record import Analysis
+    from ..assessment.record import Analysis
 
     path = Path(outcome.outdir) / "metrics.json" if outcome.outdir else None
     if outcome.status == "failed" or path is None or not path.is_file():
@@ -88,7 +88,7 @@ def speed_basis(overall_basis: str, bound: "SpeedBound") -> str:
     """The basis column: which speed, its status, the rule that set it and its
     marks.
 
-    >>> from iso15066_report.record import SpeedBound
+    >>> from iso15066_report.assessment.record import SpeedBound
     >>> speed_basis("tolerance_speed", SpeedBound("bounded", 300.0, provisional=True))
     'tolerance_speed (bounded, provisional)'
     >>> speed_basis("tolerance_speed", SpeedBound("bounded", 400.0,

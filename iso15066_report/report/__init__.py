@@ -1,13 +1,12 @@
 """The compliance report: view assembly, matplotlib figures, jinja2 HTML, WeasyPrint PDF, CSVs.
 
 ``render_html(analysis, path)`` and ``render_pdf(analysis, path)`` print what an
-:class:`~iso15066_report.record.Analysis` holds; they never recompute it.
+:class:`~iso15066_report.assessment.record.Analysis` holds; they never recompute it.
 ``write_outputs(analysis, folder)`` writes everything ``analyze`` writes (metrics.json,
 impacts.csv, regions.csv, report.html, report.pdf) through a staging folder.
-The ``*_cli`` modules print and write what the subcommands found (the CLI parses, they print).
+:mod:`.docs` writes the documentation generated from the code.
 
-May import: every layer below (standard, actuator, observers, record, logs, twin, analysis);
-never the fleet or the CLI.
+May import: every layer below (core, io, twin, assessment); never the fleet or the CLI.
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 Prints what the analysis holds: the parameters (``Analysis.parameters``) and the numbers derived
 from them once by the pipeline (``Analysis.actuator_design``, see
-:mod:`iso15066_report.analysis.actuator_design`). Nothing here evaluates a model.
+:mod:`iso15066_report.assessment.campaign.actuator_design`). Nothing here evaluates a model.
 """
 
 from __future__ import annotations
@@ -11,9 +11,9 @@ import math
 
 from markupsafe import Markup
 
-from ..actuator.model import ActuatorParams, ControllerParams
-from ..analysis.actuator_design import figure3_curves
-from ..record import ActuatorDesign, Analysis
+from ..core.actuator.model import ActuatorParams, ControllerParams
+from ..assessment.campaign.actuator_design import figure3_curves
+from ..assessment.record import ActuatorDesign, Analysis
 from . import figures
 from .view import MISSING, NBSP, ActuatorView, Row, number, percent
 

@@ -1,4 +1,4 @@
-"""Turn an :class:`~iso15066_report.record.Analysis` into the report's :class:`ReportView`.
+"""Turn an :class:`~iso15066_report.assessment.record.Analysis` into the report's :class:`ReportView`.
 
 This module and its section modules (:mod:`.region_view`, :mod:`.actuator_view`,
 :mod:`.max_speed_view`, ...) are the only places that decide how a number is printed (digits,
@@ -13,9 +13,9 @@ import shlex
 from pathlib import PurePosixPath
 
 
-from ..standard import iso, speed_axis
-from ..actuator import ActuatorParams
-from ..record import Analysis, RegionResult
+from ..core.standard import iso, speed_axis
+from ..core.actuator import ActuatorParams
+from ..assessment.record import Analysis, RegionResult
 from .actuator_view import actuator_views
 from .plan_view import plan_view
 from .max_speed_view import basis_words, max_speed_notes, max_speed_rows

@@ -1,6 +1,6 @@
 """The reasons a campaign cannot pass, as the certificate prints them.
 
-A :class:`~iso15066_report.record.Blocker`'s message is written for the lab: it names the
+A :class:`~iso15066_report.assessment.record.Blocker`'s message is written for the lab: it names the
 campaign.toml key to change, the model equation a check uses, the observer that found it. The
 certificate speaks to the lab's customer in the standard's words: what is missing or not shown,
 and that the campaign therefore cannot pass. The lab's message stays in metrics.json, the
@@ -12,7 +12,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable
 
-from ..record import Blocker
+from ..assessment.record import Blocker
 
 #: Blocker kinds whose message the certificate rewords; every other kind's message is already
 #: in a safety engineer's words and is printed as it is (after :func:`plain_words`).

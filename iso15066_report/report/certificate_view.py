@@ -1,4 +1,4 @@
-"""Turn an :class:`~iso15066_report.record.Analysis` into the certificate's view.
+"""Turn an :class:`~iso15066_report.assessment.record.Analysis` into the certificate's view.
 
 The certificate is what a lab hands its customer (``report.html`` / ``report.pdf``): page 1
 the verdict, the maximum permissible speed with its basis in one sentence, the contact points,
@@ -15,16 +15,16 @@ from pathlib import Path, PurePosixPath
 
 from markupsafe import Markup
 
-from ..analysis.uncertainty import guard_band_words
-from ..record import Analysis
+from ..assessment.impacts.uncertainty import guard_band_words
+from ..assessment.record import Analysis
 from .assemble import application_rows, utc_time
 from .certificate_blockers import certificate_blockers, plain_words
 from .certificate_types import ApprovalRow, CertificateView, Photo
 from .contact_page import basis_words, contact_page, contact_row
 from .max_speed_view import holds_at_words, max_speed_notes, not_determined_words
 from .method_view import RULES, STANDARD, VALIDATION_RULES, device_rows, filter_text
-from ..standard.limits_compare import deviation_words
-from ..standard import speed_axis
+from ..core.standard.limits_compare import deviation_words
+from ..core.standard import speed_axis
 from .speed_words import (ENERGY_MODEL_NOT_AVAILABLE, EXTRAPOLATED_MARK, PROVISIONAL_WORDS,
                           region_name, tolerance_level)
 from .view import MISSING, Row, number, speed_number
@@ -204,7 +204,7 @@ def _not_assessed(analysis: Analysis) -> str:
 
 
 def _photos(analysis: Analysis, campaign_folder: Path | None) -> tuple[Photo, ...]:
-    from ..analysis.photos import media_type
+    from ..assessment.impacts.photos import media_type
 
     sha = {f.path: f.sha256 for f in analysis.inputs if f.status == "photo"}
     photos = []

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from markupsafe import Markup
 
-from ..record import Analysis, RegionResult
-from ..standard import speed_axis
+from ..assessment.record import Analysis, RegionResult
+from ..core.standard import speed_axis
 from .speed_figure import contact_speed_svg
 from .speed_words import band_level
 

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from markupsafe import Markup
 
-from ..record import Analysis, RegionResult, TrialResult
-from ..standard import iso, speed_axis
+from ..assessment.record import Analysis, RegionResult, TrialResult
+from ..core.standard import iso, speed_axis
 from .certificate_blockers import plain_words
 from .certificate_types import ContactPage, ContactRow, RepetitionRow
 from .region_view import _location_rows, _speed_basis
@@ -157,7 +157,7 @@ def _speed_rows(analysis: Analysis, region: RegionResult) -> tuple[Row, ...]:
 def speed_axis_note(trials: tuple[TrialResult, ...] | list[TrialResult]) -> str:
     """The trials whose encoder speed before contact is more than 3 % from the commanded
     speed, in one sentence (the engineering report lists each); empty when there are none."""
-    from ..analysis.contact_speed import SPEED_DIFFERENCE_FLAG, speed_difference
+    from ..assessment.impacts.contact_speed import SPEED_DIFFERENCE_FLAG, speed_difference
 
     apart = [(t, d) for t in trials
              for d in [speed_difference(t.speed_rpm, t.contact_speed_rpm)]
@@ -196,7 +196,7 @@ def basis_words(analysis: Analysis, region: RegionResult) -> str:
     """What the contact point's permissible speed stands on, in the certificate's words:
     the rule with its numbers (a cap says the tested speed and the speed really driven, issue
     22) and why; the analysis's note where the rule has no words of its own here."""
-    from ..analysis.tested_cap import cap_words, rejected_words
+    from ..assessment.bounds.tested_cap import cap_words, rejected_words
 
     bound = region.permissible_speed
     if bound.speed_rpm is None:

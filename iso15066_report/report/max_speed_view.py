@@ -6,7 +6,7 @@ summary prints the same words. Selects and formats; never recomputes.
 
 from __future__ import annotations
 
-from ..record import Analysis, OverallResult
+from ..assessment.record import Analysis, OverallResult
 from .speed_words import (
     EXTRAPOLATED_MARK,
     PROVISIONAL_WORDS,
@@ -15,7 +15,7 @@ from .speed_words import (
     rule_words,
     tolerance_words,
 )
-from ..standard import speed_axis
+from ..core.standard import speed_axis
 from .view import Row, number, speed_number
 
 

@@ -3,16 +3,16 @@
 What an ISO/IEC 17025 lab signs: which rule turned measurements into verdicts, which edition's
 limits, which device with which uncertainty, and every measurement choice with where it comes
 from (the standard, ISO/PAS 5672:2023 for the measuring method, or this package's default).
-Formats what :class:`~iso15066_report.record.Analysis` holds; decides nothing.
+Formats what :class:`~iso15066_report.assessment.record.Analysis` holds; decides nothing.
 """
 
 from __future__ import annotations
 
-from ..analysis.force_filter import HALF_WIDTH_CYCLES, MAX_PEAK_REDUCTION, describe
-from ..analysis.uncertainty import guard_band_words
-from ..record import Analysis, AnalysisSettings, DeviceInfo
-from ..standard.limits_compare import deviation_words
-from ..standard import speed_axis
+from ..assessment.impacts.force_filter import HALF_WIDTH_CYCLES, MAX_PEAK_REDUCTION, describe
+from ..assessment.impacts.uncertainty import guard_band_words
+from ..assessment.record import Analysis, AnalysisSettings, DeviceInfo
+from ..core.standard.limits_compare import deviation_words
+from ..core.standard import speed_axis
 from .view import MISSING, NBSP, Row, number
 
 STANDARD = "ISO/TS 15066:2016"

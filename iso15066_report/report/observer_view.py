@@ -1,6 +1,6 @@
 """The report's observer comparison of one region (or the campaign): rows, notes, caption.
 
-Formats what :class:`~iso15066_report.record.ObserverComparison` holds: both filtering modes
+Formats what :class:`~iso15066_report.assessment.record.ObserverComparison` holds: both filtering modes
 side by side (as configured, and identical filtering, the paper's condition), the basis of the
 peaks (smoothed), the rest segments kept out, Levant's condition and the free-motion model fit.
 Never recomputes a metric.
@@ -8,8 +8,8 @@ Never recomputes a metric.
 
 from __future__ import annotations
 
-from ..observers.estimators import ObserverParams
-from ..record import Gamma, ObserverAggregate, ObserverComparison, ObserverSetting
+from ..core.observers.estimators import ObserverParams
+from ..assessment.record import Gamma, ObserverAggregate, ObserverComparison, ObserverSetting
 from .view import MISSING, NBSP, ObserverRow, Row, number, percent
 
 OBSERVER_NAMES = {"simple": "Simple DOB (Eq. 18)", "hosm": "HOSM DOB (Eq. 19-20)"}

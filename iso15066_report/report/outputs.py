@@ -28,8 +28,8 @@ import shutil
 from pathlib import Path
 from typing import Callable, Iterable
 
-from ..record import Analysis
-from ..standard import speed_axis
+from ..assessment.record import Analysis
+from ..core.standard import speed_axis
 from ..errors import ReportError
 from .render import render_reports
 from .swap import output_lock, remove_stale_staging, replace_files, staging_dir, terminate_cleanly

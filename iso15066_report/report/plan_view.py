@@ -1,10 +1,10 @@
 """The "Next tests" section and the terminal table of ``iso15066-report plan``: the
-:class:`~iso15066_report.record.NextTests` record as formatted text (nothing recomputed)."""
+:class:`~iso15066_report.assessment.record.NextTests` record as formatted text (nothing recomputed)."""
 
 from __future__ import annotations
 
-from ..record import NextTests, PlannedPoint, RegionPlan
-from ..standard import speed_axis
+from ..assessment.record import NextTests, PlannedPoint, RegionPlan
+from ..core.standard import speed_axis
 from .view import (MISSING, NBSP, PlanPointRow, PlanRegionRow, PlanView, number, percent,
                    speed_number)
 

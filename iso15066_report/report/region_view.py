@@ -1,6 +1,6 @@
 """The report's section of one body region: limits, trials, fits, observer comparison.
 
-Formats what :class:`~iso15066_report.record.RegionResult` holds (see :mod:`.assemble` for the
+Formats what :class:`~iso15066_report.assessment.record.RegionResult` holds (see :mod:`.assemble` for the
 rest of the report); never fits or filters anything.
 """
 
@@ -8,11 +8,11 @@ from __future__ import annotations
 
 from markupsafe import Markup
 
-from ..standard import speed_axis
-from ..analysis.force_filter import HALF_WIDTH_CYCLES, MAX_PEAK_REDUCTION
-from ..analysis.force_filter import describe as describe_filter
-from ..standard import iso
-from ..record import Analysis, RegionResult, TrialResult
+from ..core.standard import speed_axis
+from ..assessment.impacts.force_filter import HALF_WIDTH_CYCLES, MAX_PEAK_REDUCTION
+from ..assessment.impacts.force_filter import describe as describe_filter
+from ..core.standard import iso
+from ..assessment.record import Analysis, RegionResult, TrialResult
 from . import figures
 from .contact_figure import speed_figure
 from .method_view import coverage_line

@@ -20,7 +20,7 @@ from .text import display_text, strip_controls
 from .view import ReportView, verdict_class
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..record import Analysis
+    from ..assessment.record import Analysis
     from .certificate_types import CertificateView
 
 _PACKAGE_DIR = Path(__file__).resolve().parent.parent
@@ -113,7 +113,7 @@ def render_html(analysis: "Analysis", path: Path, report: str = "certificate") -
     Parameters
     ----------
     analysis : Analysis
-        What :func:`iso15066_report.analysis.pipeline.analyze` returned.
+        What :func:`iso15066_report.assessment.campaign.pipeline.analyze` returned.
     path : Path
         Output file.
     report : str

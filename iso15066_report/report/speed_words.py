@@ -6,8 +6,8 @@ page and the terminal.
 
 from __future__ import annotations
 
-from ..record import Analysis, RegionResult, SpeedBound
-from ..standard import iso, speed_axis
+from ..assessment.record import Analysis, RegionResult, SpeedBound
+from ..core.standard import iso, speed_axis
 from .view import NBSP, number, speed_number
 
 #: Appended to a speed that lies outside the tested speeds; every table that can show it is

@@ -5,8 +5,8 @@ what the record holds.
 
 from __future__ import annotations
 
-from ..standard import speed_axis
-from ..record import ForceSpeedFit, TrialResult
+from ..core.standard import speed_axis
+from ..assessment.record import ForceSpeedFit, TrialResult
 from .speed_words import speed
 from .view import MISSING, NBSP, FitRow, number
 

@@ -1,7 +1,7 @@
 """The per-impact and per-region CSV tables written beside the report.
 
 Columns carry their unit in the name (``peak_force_N``; a speed's ``_rpm``, or ``_mm_s`` on a
-contact-speed campaign, :mod:`~iso15066_report.standard.speed_axis`, where the energy-model
+contact-speed campaign, :mod:`~iso15066_report.core.standard.speed_axis`, where the energy-model
 columns, which need an actuator, are empty); missing values are empty cells; floats
 are written with Python's shortest round-trip repr, so the CSVs are as exact as ``metrics.json``
 and byte-identical for the same analysis.
@@ -15,9 +15,9 @@ import re
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from ..standard import iso, speed_axis
-from ..record import Analysis, ForceSpeedFit, ModelName, NextTests, RegionResult
-from ..observers.estimators import OBSERVERS
+from ..core.standard import iso, speed_axis
+from ..assessment.record import Analysis, ForceSpeedFit, ModelName, NextTests, RegionResult
+from ..core.observers.estimators import OBSERVERS
 from .text import csv_cell
 
 IMPACT_COLUMNS: tuple[str, ...] = (

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from ..record import Analysis
-from ..analysis.overall import INPUT_BLOCKERS
+from ..assessment.record import Analysis
+from ..assessment.verdicts.overall import INPUT_BLOCKERS
 from ..exit_codes import (EXIT_CHARACTERISED, EXIT_FAIL, EXIT_INCOMPLETE, EXIT_INPUT,
                           EXIT_PASS)
 from .assemble import application_rows, judged_limit
@@ -11,7 +11,7 @@ from .max_speed_view import basis_words, limiting_rule, max_speed_notes, not_det
 from .speed_words import (EXTRAPOLATED_MARK, PROVISIONAL_LEGEND, PROVISIONAL_WORDS,
                           UNSUPPORTED_LEGEND, extrapolated_legend, region_name, rule_tag,
                           speed)
-from ..standard import speed_axis
+from ..core.standard import speed_axis
 from .view import NBSP, number, speed_number
 
 _HEADER = ("Body region", "Trials", "Max force", "Limit", "Permissible speed", "Fit at limit",

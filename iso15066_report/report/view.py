@@ -1,7 +1,7 @@
 """What the report templates print: plain, already formatted rows (the "view").
 
 The templates never format a number or look anything up: :func:`build_view` in
-:mod:`iso15066_report.report.assemble` turns an :class:`~iso15066_report.record.Analysis`
+:mod:`iso15066_report.report.assemble` turns an :class:`~iso15066_report.assessment.record.Analysis`
 into a :class:`ReportView` whose every number is a string with its unit. Keeping the view flat
 keeps the templates readable and makes the HTML and the PDF print exactly the same text.
 """
@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 from markupsafe import Markup
 
-from ..standard import speed_axis
+from ..core.standard import speed_axis
 
 NBSP = "\u00a0"
 MISSING = "\u2014"  # em dash: no value
@@ -35,7 +35,7 @@ def number(value: float | None, digits: int = 1, unit: str = "") -> str:
 
 def speed_number(value: float | None, digits: int = 0) -> str:
     """A speed with the campaign's unit (``"2450 rpm"``, or ``"239 mm/s"`` on a contact-speed
-    axis, :mod:`~iso15066_report.standard.speed_axis`): every printed speed goes through it.
+    axis, :mod:`~iso15066_report.core.standard.speed_axis`): every printed speed goes through it.
 
     >>> speed_number(2450.0), speed_number(None)
     ('2450\\xa0rpm', '—')

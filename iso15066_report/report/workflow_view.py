@@ -1,12 +1,12 @@
 """The lab workflow on the title page and the terminal: which regions are
 validations (with the statistical margin) and which characterisations, the worst contact point
 of each body region that has several, and the one sentence on device-only trials. Selects and
-formats what :class:`~iso15066_report.record.Analysis` holds; decides nothing.
+formats what :class:`~iso15066_report.assessment.record.Analysis` holds; decides nothing.
 """
 
 from __future__ import annotations
 
-from ..record import Analysis, RegionResult
+from ..assessment.record import Analysis, RegionResult
 from .view import Row
 
 #: Worst first: the order a region's contact points are summarised in.

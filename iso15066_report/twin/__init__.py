@@ -3,6 +3,7 @@ rig's sensors, LSPB move, one trial and its scenario, the open-loop release test
 plan and the whole campaign written in the real log formats, its pressure maps, and the
 ``simulate`` command's arguments (:mod:`.command`, also read by the planner).
 
-May import: standard, actuator, observers, record, logs; never the analysis, report
-or fleet.
+May import: :mod:`iso15066_report.core`, :mod:`iso15066_report.io`; never the assessment,
+the report or the fleet (the assessment imports the twin: the planner's command, the
+calibration's simulations).
 """

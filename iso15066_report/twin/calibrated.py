@@ -87,7 +87,7 @@ def _number(path: Path, key: str, value: Any, bounds: tuple[float, float]) -> fl
 
 def load_twin(path: Path | str) -> TwinCalibration:
     """Read the ``[twin]`` block of ``path`` (one line naming the file and key on a problem)."""
-    from ..standard.iso import region_key
+    from ..core.standard.iso import region_key
 
     path = Path(path)
     try:

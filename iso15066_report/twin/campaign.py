@@ -17,10 +17,10 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Collection, Sequence
 
-from ..actuator.model import ActuatorParams, ControllerParams
-from ..standard.iso import body_region
-from ..observers.estimators import ObserverName, ObserverParams
-from ..logs.campaign_sections import ContactGeometry
+from ..core.actuator.model import ActuatorParams, ControllerParams
+from ..core.standard.iso import body_region
+from ..core.observers.estimators import ObserverName, ObserverParams
+from ..io.campaign.campaign_sections import ContactGeometry
 from .campaign_plan import CampaignPlan, plan_campaign
 from .scenario import TwinScenario
 from .trial import simulate_trial
@@ -45,10 +45,10 @@ def _trial_file(name: str, fmt: str) -> str:
 
 def campaign_toml(plan: CampaignPlan, fmt: str) -> str:
     """The text of ``campaign.toml`` for a plan (deterministic), the command as a comment."""
-    from ..logs import CampaignConfig, CampaignInfo, TrialEntry, campaign_toml_text
-    from ..logs.campaign_sections import DeviceSection
-    from ..logs.simulation import SimulationSection
-    from ..logs.trial import TrialMeta
+    from ..io import CampaignConfig, CampaignInfo, TrialEntry, campaign_toml_text
+    from ..io.campaign.campaign_sections import DeviceSection
+    from ..io.campaign.simulation import SimulationSection
+    from ..io.recordings.trial import TrialMeta
 
     regions = []
     for s in plan.scenarios:
@@ -117,9 +117,9 @@ def _simulate_and_write(
     contact: ContactGeometry | None = None,
     actuator_name: str | None = None,
 ) -> list[str]:
-    from ..logs import write_trial
+    from ..io import write_trial
 
-    from ..logs.mcap_io import ROSBAG2_CHUNK_SIZE
+    from ..io.recordings.mcap_io import ROSBAG2_CHUNK_SIZE
 
     trial = simulate_trial(scenario, actuator, controller, observer)
     if actuator_name is not None:  # the record names the actuator it was run with
@@ -128,7 +128,7 @@ def _simulate_and_write(
     paths = [str(p) for p in write_trial(trial, Path(folder), scenario.name, fmt,  # type: ignore[arg-type]
                                          compression="zstd", chunk_size=ROSBAG2_CHUNK_SIZE)]
     if contact is not None:
-        from ..logs.pressure_map import PRESSURE_SUFFIX, pressure_map_text
+        from ..io.recordings.pressure_map import PRESSURE_SUFFIX, pressure_map_text
 
         assert trial.truth is not None
         peak = float(trial.truth.contact_torque.max()) / actuator.lever_arm  # [N] true contact
@@ -253,7 +253,7 @@ def _replace_campaign_files(
     """Move the staged campaign.toml and trial files into ``folder``, after removing the
     ``existing`` files they replace (a partial run, ``only``, replaces only its own trials'
     files and campaign.toml); returns campaign.toml, then the trial files in name order."""
-    from ..logs.campaign import trial_stem
+    from ..io.campaign.campaign import trial_stem
 
     for old in existing:  # a partial run replaces only its own trials' files
         if only is None or old.name == "campaign.toml" or trial_stem(old.name) in only:

@@ -15,11 +15,11 @@ import zlib
 from dataclasses import dataclass
 from typing import Sequence
 
-from ..actuator.model import ActuatorParams, ControllerParams
-from ..standard.iso import region_key
-from ..observers.estimators import ObserverName, ObserverParams
-from ..logs.application import ApplicationSection
-from ..logs.campaign_sections import ContactGeometry
+from ..core.actuator.model import ActuatorParams, ControllerParams
+from ..core.standard.iso import region_key
+from ..core.observers.estimators import ObserverName, ObserverParams
+from ..io.campaign.application import ApplicationSection
+from ..io.campaign.campaign_sections import ContactGeometry
 from .scenario import TwinScenario
 
 

@@ -1,6 +1,6 @@
 """The ``simulate`` subcommand: its arguments, the canonical command line that regenerates a
 campaign (written at the top of its campaign.toml), the :class:`~.campaign_plan.CampaignPlan` the
-arguments describe, and the run. The planner (:mod:`iso15066_report.analysis.plan`) reads and
+arguments describe, and the run. The planner (:mod:`iso15066_report.assessment.plan.plan`) reads and
 extends the same command, so it lives here in the twin layer rather than in :mod:`.cli`.
 
 Light to import (argparse, shlex): the twin itself is imported when a plan is made.
@@ -15,8 +15,8 @@ from ..arguments import OBSERVER_OPTIONS, positive_float, positive_int
 from ..exit_codes import EXIT_PASS
 
 if TYPE_CHECKING:
-    from ..actuator.model import ActuatorParams
-    from ..logs.campaign import CampaignConfig
+    from ..core.actuator.model import ActuatorParams
+    from ..io.campaign.campaign import CampaignConfig
 
 SIMULATE_EXAMPLES = """\
 examples:
@@ -49,7 +49,7 @@ def measuring_point(text: str) -> tuple[str, float, int]:
     except argparse.ArgumentTypeError as error:
         raise argparse.ArgumentTypeError(f"{text!r}: {error}") from None
     try:
-        from ..standard.iso import region_key
+        from ..core.standard.iso import region_key
 
         key = region_key(region)
     except (KeyError, ValueError) as error:
@@ -64,7 +64,7 @@ def operating_point(text: str) -> tuple[str, float]:
         raise argparse.ArgumentTypeError(f"expected REGION:RPM, got {text!r}")
     try:
         value = positive_float(parts[1])
-        from ..standard.iso import region_key
+        from ..core.standard.iso import region_key
 
         key = region_key(parts[0])
     except (argparse.ArgumentTypeError, KeyError, ValueError) as error:
@@ -236,7 +236,7 @@ def _model_parameters(args: argparse.Namespace) -> dict[str, object]:
     if args.campaign is not None:
         from pathlib import Path
 
-        from ..logs.campaign import load_campaign_config
+        from ..io.campaign.campaign import load_campaign_config
 
         config = load_campaign_config(Path(args.campaign))
         parameters.update(actuator=_campaign_actuator(config, args),
@@ -246,7 +246,7 @@ def _model_parameters(args: argparse.Namespace) -> dict[str, object]:
     if gains:  # --observer-*: over --campaign's [observer] (or Table 2)
         import dataclasses
 
-        from ..observers.estimators import ObserverParams
+        from ..core.observers.estimators import ObserverParams
 
         base = parameters.get("observer", ObserverParams())
         parameters["observer"] = dataclasses.replace(base, **gains)  # type: ignore[arg-type]
@@ -279,7 +279,7 @@ def _with_application(plan: "object", args: argparse.Namespace) -> "object":
     ``--operating-speed`` (one per region) and ``--head-contact-prevented``."""
     import dataclasses
 
-    from ..logs.application import ApplicationSection, OperatingSpeed
+    from ..io.campaign.application import ApplicationSection, OperatingSpeed
 
     regions = {key: OperatingSpeed(operating_speed_rpm=rpm)
                for key, rpm in (args.operating_speeds or ())}
@@ -292,10 +292,10 @@ def _with_application(plan: "object", args: argparse.Namespace) -> "object":
 
 def _with_actuator_name(plan: "object", name: str) -> "object":
     """``plan`` naming its actuator ``name`` (``--actuator-name``: 1 to
-    :data:`~iso15066_report.logs.ranges.MAX_ACTUATOR_NAME` printable characters)."""
+    :data:`~iso15066_report.io.campaign.ranges.MAX_ACTUATOR_NAME` printable characters)."""
     import dataclasses
 
-    from ..logs.ranges import MAX_ACTUATOR_NAME
+    from ..io.campaign.ranges import MAX_ACTUATOR_NAME
 
     if not name.strip() or len(name) > MAX_ACTUATOR_NAME or not name.isprintable():
         raise ValueError(f"--actuator-name {name[:60]!r} must be 1 to "

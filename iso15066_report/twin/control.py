@@ -15,9 +15,9 @@ from typing import Callable
 
 import numpy as np
 
-from ..actuator.model import ActuatorParams, ControllerParams
-from ..observers.streaming import HosmObserver, SimpleObserver
-from ..observers.estimators import ObserverName, ObserverParams
+from ..core.actuator.model import ActuatorParams, ControllerParams
+from ..core.observers.streaming import HosmObserver, SimpleObserver
+from ..core.observers.estimators import ObserverName, ObserverParams
 from .plant import NO_PAD, PlantParams, gearbox_damping, integrate_period
 from .sensors import current_sensor, drive_speed_filter, encoder_reader
 

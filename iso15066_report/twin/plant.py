@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from ..actuator.model import ActuatorParams
+from ..core.actuator.model import ActuatorParams
 
 #: Indices of the state vector.
 MOTOR_ANGLE, MOTOR_SPEED, LOAD_ANGLE, LOAD_SPEED = 0, 1, 2, 3

@@ -14,7 +14,7 @@ film image with the right total):
 ``d`` is the signed distance to the nearer side of the square (positive inside). With
 ``r = 0`` the edge is sharp (no rounded band) and the concentration acts over one cell.
 
->>> from iso15066_report.logs.campaign_sections import ContactGeometry
+>>> from iso15066_report.io.campaign.campaign_sections import ContactGeometry
 >>> m = contact_pressure_map(100.0, ContactGeometry(face_area_cm2=4.0, edge_radius_mm=2.0,
 ...                                                 cell_size_mm=1.0))
 >>> round(float(m.sum()) * 0.01, 9)  # N/cm^2 x (0.1 cm)^2 per cell = the 100 N force
@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from ..logs.campaign_sections import ContactGeometry
+from ..io.campaign.campaign_sections import ContactGeometry
 
 #: [-] extra pressure at the rim of the flat face relative to its centre region.
 EDGE_CONCENTRATION = 0.6

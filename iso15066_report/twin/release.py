@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..actuator.model import ActuatorParams, ControllerParams
-from ..observers.estimators import ObserverName, ObserverParams
+from ..core.actuator.model import ActuatorParams, ControllerParams
+from ..core.observers.estimators import ObserverName, ObserverParams
 from .control import plant_params, run_closed_loop
 
 

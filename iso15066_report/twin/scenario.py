@@ -10,9 +10,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..actuator.model import RPM, ActuatorParams
-from ..standard.iso import region_key
-from ..observers.estimators import ObserverName
+from ..core.actuator.model import RPM, ActuatorParams
+from ..core.standard.iso import region_key
+from ..core.observers.estimators import ObserverName
 from .control import plant_params
 from .plant import PlantParams
 from .trajectory import LspbMove
@@ -25,7 +25,7 @@ class TwinScenario:
     Attributes
     ----------
     body_region : str
-        Body region (key, name or alias of :data:`iso15066_report.standard.iso.BODY_REGIONS`); its spring
+        Body region (key, name or alias of :data:`iso15066_report.core.standard.iso.BODY_REGIONS`); its spring
         constant K is the pad's.
     speed_rpm : float
         [rpm] commanded MOTOR speed of the move (load speed ``speed_rpm / i``).

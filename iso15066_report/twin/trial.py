@@ -7,7 +7,7 @@ the package's own:
   contact pad with the body region's spring constant (:mod:`iso15066_report.twin.plant`);
 - controller: the impedance law Eq. 21 in its corrected form (an erratum of the paper) at 1 kHz,
   fed by the online observer of the trial (simple DOB Eq. 18 or HOSM DOB Eq. 19-20, the
-  streaming objects of :mod:`iso15066_report.observers.estimators`);
+  streaming objects of :mod:`iso15066_report.core.observers.estimators`);
 - reference: the LSPB move 180 deg -> 270 deg at the commanded motor speed
   (:mod:`iso15066_report.twin.trajectory`), the pad inside its constant-speed part;
 - sensors: a motor encoder with a count per revolution, a current measurement with noise and a
@@ -41,10 +41,10 @@ import math
 
 import numpy as np
 
-from ..actuator.model import ActuatorParams, ControllerParams
-from ..standard.iso import body_region
-from ..logs.trial import GroundTruth, Trial, TrialMeta
-from ..observers.estimators import ObserverParams
+from ..core.actuator.model import ActuatorParams, ControllerParams
+from ..core.standard.iso import body_region
+from ..io.recordings.trial import GroundTruth, Trial, TrialMeta
+from ..core.observers.estimators import ObserverParams
 from .control import run_closed_loop
 from .scenario import TwinScenario
 from .sensors import device_force

@@ -1,0 +1,299 @@
+"""Which fit the maximum permissible speed of a body region stands on, and why.
+
+The choice is conservative: both straight lines are fitted (with intercept and through the
+origin, Eq. 27), no pre-test picks the less conservative one, and the speed is the lower of the
+two models' tolerance speeds among the models the lack-of-fit test does not reject. A model the
+test cannot be run on (no repeated speed) is kept: keeping more candidates can only lower the
+minimum. When both models fail lack of fit, no straight line describes the data and the speed
+is "not determined": the report says so instead of printing a number from a wrong model.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Sequence
+
+from ...core.standard.speed_axis import speed_text
+from ..record import (FAIL, NOT_DETERMINED_BASIS, ForceSpeedFit, ModelName, SpeedBound,
+                      TrialResult)
+from .tested_cap import axis_speed, cap_words, rejected_words, cap_at_tested_speed
+from ...defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
+
+#: The models in words, as the reasons print them.
+MODEL_WORDS = {"intercept": "with intercept", "origin": "through the origin"}
+
+
+def _order(bound: SpeedBound) -> float:
+    """Sort key of a speed for the conservative choice: the number, infinity for a bound that
+    never reaches the limit ("not bounded")."""
+    return bound.speed_rpm if bound.speed_rpm is not None else math.inf
+
+
+def _lof_words(fit: ForceSpeedFit) -> str:
+    lof = fit.lack_of_fit
+    if lof is None or lof.passed is None:
+        return f"{MODEL_WORDS[fit.model]}: lack of fit {lof.note if lof else 'not tested'}"
+    p = f"p = {lof.p_value:.3g}"
+    verdict = "passes" if lof.passed else "fails"
+    return f"{MODEL_WORDS[fit.model]} {verdict} lack of fit ({p})"
+
+
+def choose_model(intercept_fit: ForceSpeedFit,
+                 origin_fit: ForceSpeedFit) -> tuple[ModelName, SpeedBound, str]:
+    """The model the region's permissible speed comes from, that speed, and why (issues 9, 22).
+
+    The models are nested: F = b1 x is F = b0 + b1 x with b0 = 0. When the general line (with
+    intercept) fails the lack-of-fit test, no straight line describes the data and the
+    restricted one cannot either (its F statistic spreads the same misfit over two more
+    degrees of freedom, so it can pass where the general line fails: in simulation 0.3-4.3 %
+    of such campaigns, non-conservative in most of them): the speed is "not determined",
+    whatever the origin line gives. Otherwise, conservative: of the models
+    not contradicted by the test (failed: left out; not testable: kept), the one whose
+    tolerance speed is lower (a bound that never reaches the limit counts as infinite).
+    """
+    fits = [f for f in (intercept_fit, origin_fit) if f.status == "fitted"]
+    if not fits:
+        return "origin", origin_fit.tolerance_speed, (
+            "through the origin (Eq. 27); too few distinct speeds for a fit")
+    general_fails = (intercept_fit.status == "fitted" and intercept_fit.lack_of_fit is not None
+                     and intercept_fit.lack_of_fit.passed is False)
+    candidates = [] if general_fails else [
+        f for f in fits if f.lack_of_fit is None or f.lack_of_fit.passed is not False]
+    tests = "; ".join(_lof_words(f) for f in fits)
+    level = (f"upper tolerance bound ({100 * fits[0].coverage:g} % of contacts, "
+             f"{100 * fits[0].confidence:g} % confidence)")
+    if not candidates:
+        lower = min(fits, key=lambda f: _order(f.tolerance_speed))
+        lof = intercept_fit.lack_of_fit
+        p = f"p = {lof.p_value:.3g}" if lof and lof.p_value is not None else "p not given"
+        why = (f"no straight line describes these data: the line with intercept fails the "
+               f"lack-of-fit test at {lower.alpha:g} ({p}), and the line through the origin, "
+               "a special case of it, cannot rescue it; so no permissible speed is given from a "
+               "line; test at more speeds or model the curvature")
+        return lower.model, SpeedBound("not determined", None, why,
+                                       basis=NOT_DETERMINED_BASIS), (
+            f"{tests}: no line is used; {MODEL_WORDS[lower.model]} is drawn, it has the lower "
+            f"{level} speed")
+    chosen = min(candidates, key=lambda f: _order(f.tolerance_speed))
+    speeds = ", ".join(f"{MODEL_WORDS[f.model]} "
+                       f"{_speed_words(f.tolerance_speed)}" for f in candidates)
+    if len(candidates) == 2:
+        why = (f"the lower {level} speed of the two models ({speeds}); {tests}")
+    else:
+        left_out = next(f for f in fits if f not in candidates)
+        why = (f"{MODEL_WORDS[chosen.model]}: the only model not contradicted by the data "
+               f"({tests}; {MODEL_WORDS[left_out.model]} left out); its {level} speed "
+               f"{_speed_words(chosen.tolerance_speed)}")
+    return chosen.model, chosen.tolerance_speed, why
+
+
+def _speed_words(bound: SpeedBound) -> str:
+    if bound.speed_rpm is None:
+        return bound.status
+    return f"{speed_text(bound.speed_rpm)}"
+
+
+def cap_at_failing_trials(permissible: SpeedBound, trials: Sequence[TrialResult],
+                          limit: float, coverage: float = DEFAULT_COVERAGE,
+                          confidence: float = DEFAULT_CONFIDENCE) -> SpeedBound:
+    """The permissible speed no higher than the data allows: never at or above a tested speed
+    where an assessed trial fails.
+
+    A trial can fail below the lines' bound: on the quasi-static force, on pressure, or on a
+    re-impact at a tested speed. Then the line's number is not supported by the data: the
+    permissible speed becomes the highest tested speed below the lowest failing one where every
+    trial passes and the one-sample tolerance bound of the highest peaks is at or under
+    ``limit`` [N] (:func:`~.tested_cap.cap_at_tested_speed`), or "not
+    determined" when there is none. Conservative; the note says why.
+
+    Examples
+    --------
+    Only a row's ``speed_rpm``, ``verdict``, ``margin``, ``trial_id`` and ``peak_force`` are
+    read:
+
+    >>> from types import SimpleNamespace
+    >>> def row(speed, verdict, force=100.0):
+    ...     return SimpleNamespace(speed_rpm=speed, verdict=verdict, margin=-1.0,
+    ...                            trial_id=f"skull_{speed:g}", peak_force=force)
+    >>> rows = [row(300.0, "PASS", 90.0), row(300.0, "PASS", 91.0), row(420.0, "PASS", 110.0),
+    ...         row(420.0, "PASS", 111.0), row(500.0, "FAIL", 140.0)]
+    >>> capped = cap_at_failing_trials(SpeedBound("bounded", 631.0), rows, 125.0)
+    >>> capped.status, capped.speed_rpm, capped.basis
+    ('bounded', 420.0, 'capped_at_tested_speed')
+    >>> cap_at_failing_trials(SpeedBound("bounded", 631.0),
+    ...     [row(500.0, "FAIL"), row(700.0, "FAIL")], 125.0).status
+    'not determined'
+    >>> cap_at_failing_trials(SpeedBound("bounded", 450.0), [row(500.0, "FAIL")], 125.0).speed_rpm
+    450.0
+    """
+    lowest_fail = refuting_failure_speed(permissible, trials)
+    if lowest_fail is None or permissible.speed_rpm is None:
+        return permissible
+    failing = [t for t in trials if t.verdict == FAIL]
+    worst = min((t for t in failing if t.speed_rpm == lowest_fail), key=lambda t: t.margin)
+    why = (f"trials fail at {speed_text(lowest_fail)} (worst: {worst.trial_id}), below the lines' "
+           f"bound of {speed_text(permissible.speed_rpm)} (a re-impact, the quasi-static force or "
+           "the pressure can fail below it)")
+    cap = cap_at_tested_speed(lowest_fail, trials, limit, coverage, confidence,
+                           reason="failing_trial")
+    skipped = rejected_words(cap)
+    if skipped:
+        why = f"{why}; {skipped}"
+    cap = dataclasses.replace(cap, response=permissible.response)
+    if cap.speed_rpm is None:
+        return dataclasses.replace(cap, note=f"{why}; no lower tested speed where every trial "
+                                             "passes within the one-sample tolerance bound: "
+                                             "test lower")
+    return dataclasses.replace(cap, note=f"{why}; so it is {cap_words(cap)}, the highest "
+                                         "tested speed below them that meets both "
+                                         "(conservative)")
+
+
+def _files_words(names: Sequence[str]) -> str:
+    shown = ", ".join(names[:5]) + (f" and {len(names) - 5} more" if len(names) > 5 else "")
+    return f"{shown} {'is' if len(names) == 1 else 'are'}"
+
+
+def cap_at_missing_trials(permissible: SpeedBound, trials: Sequence[TrialResult],
+                          missing: Sequence[tuple[str, float]], limit: float = math.inf,
+                          coverage: float = DEFAULT_COVERAGE,
+                          confidence: float = DEFAULT_CONFIDENCE) -> SpeedBound:
+    """The permissible speed when trials listed in campaign.toml ``[trials]`` were not analysed
+    (the file absent or rejected): ``missing`` holds their (file, speed [rpm]).
+
+    A trial that was not analysed might have failed. It is treated as a failing trial is by
+    :func:`cap_at_failing_trials`: when the lowest missing speed v_m lies at or below the
+    speed, the speed is capped at the highest tested speed below v_m where every assessed
+    trial passes and the one-sample tolerance bound of the highest peaks is at or under
+    ``limit`` [N] (at those speeds every listed trial is present), or "not determined" when
+    there is none. Below v_m the speed is not capped (a failure there would not refute it),
+    but the fit stands on fewer trials than listed. Either way the result is marked
+    :attr:`~SpeedBound.provisional`: the note names the files and says that running them may
+    raise the speed back (to the speed the trials present give, when they pass).
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> rows = [SimpleNamespace(speed_rpm=s, verdict="PASS", peak_force=f)
+    ...         for s, f in ((300.0, 80.0), (300.0, 81.0), (400.0, 100.0), (400.0, 102.0))]
+    >>> capped = cap_at_missing_trials(SpeedBound("bounded", 400.0), rows, [("r2.mcap", 400.0)])
+    >>> capped.speed_rpm, capped.provisional
+    (300.0, True)
+    >>> cap_at_missing_trials(SpeedBound("bounded", 350.0), rows, [("r.mcap", 500.0)]).speed_rpm
+    350.0
+    >>> cap_at_missing_trials(SpeedBound("bounded", 400.0), rows, [("r.mcap", 300.0)]).status
+    'not determined'
+    >>> cap_at_missing_trials(SpeedBound("bounded", 400.0), rows, []).provisional
+    False
+    """
+    if not missing:
+        return permissible
+    names = sorted(name for name, _ in missing)
+    lowest = min(speed for _, speed in missing)
+    at_lowest = sorted(name for name, speed in missing if speed == lowest)
+    listed = (f"provisional: {_files_words(names)} listed in campaign.toml [trials] but not "
+              "analysed (absent or rejected), and might have failed")
+    present = _speed_words(permissible)
+    if permissible.speed_rpm is None or permissible.speed_rpm < lowest:
+        gives = (f"which give {present}" if permissible.speed_rpm is not None else
+                 f"which give no permissible speed ({permissible.status})")
+        why = (f"{listed}; the speed stands on the trials present, {gives}; running the "
+               "missing trials settles it (their forces may move the fit)")
+        return provisional(permissible, why)
+    why = (f"{listed}; the lowest at {speed_text(lowest)} ({', '.join(at_lowest)}), at or below "
+           f"the {present} the trials present give")
+    if permissible.note:  # why the trials present give that speed (e.g. failing trials' cap)
+        why = f"{permissible.note}; {why}"
+    cap = cap_at_tested_speed(lowest, trials, limit, coverage, confidence, reason="missing_trial")
+    skipped = rejected_words(cap)
+    if skipped:
+        why = f"{why}; {skipped}"
+    cap = dataclasses.replace(cap, response=permissible.response, provisional=True)
+    if cap.speed_rpm is None:
+        return dataclasses.replace(cap, note=(
+            f"{why}; no lower tested speed where every trial is present and passes within the "
+            "one-sample tolerance bound, so no permissible speed is given; running the missing "
+            f"trials may raise it back to {present}"))
+    return dataclasses.replace(cap, note=(
+        f"{why}; so it is {cap_words(cap)}, the highest tested speed below {speed_text(lowest)} "
+        "where every trial is present and that meets both (conservative); running the missing "
+        f"trials may raise it back to {present}"))
+
+
+def provisional(bound: SpeedBound, why: str) -> SpeedBound:
+    """``bound`` marked :attr:`~SpeedBound.provisional`, ``why`` added to its note (once).
+
+    >>> b = provisional(SpeedBound("bounded", 3408.0), "provisional: pressure not assessed")
+    >>> b.provisional, b.speed_rpm, b.note
+    (True, 3408.0, 'provisional: pressure not assessed')
+    """
+    note = bound.note if why in bound.note else "; ".join(p for p in (bound.note, why) if p)
+    return dataclasses.replace(bound, note=note, provisional=True)
+
+
+def lowest_failing_speed(trials: Sequence[TrialResult]) -> float | None:
+    """[rpm] the lowest tested speed at which an assessed trial fails, or None.
+
+    >>> from types import SimpleNamespace
+    >>> lowest_failing_speed([SimpleNamespace(speed_rpm=s, verdict=v) for s, v in
+    ...                       ((300.0, "PASS"), (700.0, "FAIL"), (500.0, "FAIL"))])
+    500.0
+    """
+    failing = [t.speed_rpm for t in trials if t.verdict == FAIL]
+    return float(min(failing)) if failing else None
+
+
+def refuting_failure_speed(permissible: SpeedBound,
+                           trials: Sequence[TrialResult]) -> float | None:
+    """[rpm] the lowest tested speed where a trial fails, when it lies at or below the
+    ``permissible`` (tolerance) bound: the data refute the first-impact fit there (a re-impact,
+    the quasi-static force or the pressure fails first). None when no trial fails or every
+    failure lies above the bound (the fit explains it).
+
+    >>> from types import SimpleNamespace
+    >>> rows = [SimpleNamespace(speed_rpm=s, verdict=v) for s, v in ((400.0, "PASS"),
+    ...                                                              (500.0, "FAIL"))]
+    >>> refuting_failure_speed(SpeedBound("bounded", 645.0), rows)
+    500.0
+    >>> refuting_failure_speed(SpeedBound("bounded", 450.0), rows) is None
+    True
+    """
+    lowest = lowest_failing_speed(trials)
+    if lowest is None or permissible.speed_rpm is None:
+        return None
+    # compared on the fit's axis: a failing trial driven below its commanded speed refutes a
+    # line speed between the two
+    driven = min([lowest, *(axis_speed(t) for t in trials
+                            if t.verdict == FAIL and t.speed_rpm == lowest)])
+    if permissible.speed_rpm < driven:
+        return None
+    return lowest
+
+
+def mark_unsupported(bound: SpeedBound, failing_rpm: float | None,
+                     region_name: str = "") -> SpeedBound:
+    """``bound`` marked :attr:`~SpeedBound.unsupported` when it lies at or above
+    ``failing_rpm`` [rpm], the lowest tested speed where a trial fails.
+
+    A point estimate or prediction bound of the first-impact fit can lie above a tested speed
+    where trials already fail (on a re-impact, the quasi-static force or pressure): printed
+    bare with "confirm by a test at this speed" it would invite a test the data have already
+    failed. The note says why it is not supported; the number stays (it is the fit's).
+
+    >>> b = mark_unsupported(SpeedBound("bounded", 673.0, "extrapolated above 500 rpm: confirm",
+    ...                                 extrapolated=True), 500.0, "Skull")
+    >>> b.unsupported, b.note
+    (True, 'Skull: trials fail at 500 rpm, at or below this speed (the fit takes first impacts only): not supported by the data, not a speed to test')
+    >>> mark_unsupported(SpeedBound("bounded", 450.0), 500.0).unsupported
+    False
+    """
+    if (bound.unsupported or failing_rpm is None or bound.speed_rpm is None
+            or bound.speed_rpm < failing_rpm):
+        return bound
+    who = f"{region_name}: trials" if region_name else "trials"
+    why = (f"{who} fail at {speed_text(failing_rpm)}, at or below this speed (the fit takes first "
+           "impacts only): not supported by the data, not a speed to test")
+    # An "extrapolated ...: confirm by a test" part would contradict it: dropped.
+    kept = [part for part in bound.note.split("; ") if part and not part.startswith("extrapolated")]
+    return dataclasses.replace(bound, note="; ".join([*kept, why]), unsupported=True)

@@ -1,0 +1,339 @@
+"""One trial, pure (a :class:`~iso15066_report.io.recordings.trial.Trial` in, a :class:`TrialOutcome`
+out, so it runs in worker processes): segment the measured force into impacts on the device
+clock, re-run both observers offline on the recorded motor position and torque, compare each
+estimate with the measured contact torque (force x lever arm on the control clock), check the
+limits (force, pressure), flag implausible measurements.
+
+The force the verdict is judged on (a chosen low-pass, the impacts) is :mod:`.trial_force`,
+the limit checks of the contacts :mod:`.contact_checks`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import math
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from . import contact_speed, plausibility, plausibility_verdicts, recording_coverage
+from . import metrics
+from ..observer_scores import observer_evaluation as oe
+from ...core.actuator.model import ActuatorParams, ControllerParams
+from ...io.recordings.pressure_map import PressureMap
+from .pressure_figures import heat_map
+from ...io.recordings.trial import Trial
+from ...core.observers.estimators import OBSERVERS, ObserverParams
+from ..record import (
+    AnalysisSettings, DeviceInfo, FilterFinding, FreeMotionResidual, ImpactResult, LevantCheck,
+    ObserverImpactMetrics, PressureHeatMap, Trace, TrialResult,
+)
+from ...core.standard.iso import LimitsTable, body_region
+from .contact_checks import (ContactJudging, TrialChecks, contact_judging, impact_checks,
+                             no_impact_checks, trial_checks)
+from ..verdicts.duplicate_evidence import RecordingPrint, recording_print
+from .limit_checks import combine_checks
+from ..observer_scores.observer_metrics import ImpactBasis
+from .trial_force import (JudgedForce, filter_findings, judged_force, median_rate,
+                          no_impact_note)
+
+
+#: Points a representative trace keeps at most (JSON size).
+TRACE_POINTS = 400
+#: [s] a trace starts this long before onset and ends this long after the impact's end.
+TRACE_BEFORE, TRACE_AFTER = 0.2, 0.5
+
+
+@dataclass(frozen=True)
+class TrialOutcome:
+    """What :func:`analyze_trial` returns: the trial's row, its largest impact's trace, and the
+    actuator and controller parameters it was analysed with."""
+
+    result: TrialResult
+    trace: Trace | None
+    actuator: ActuatorParams = ActuatorParams()
+    controller: ControllerParams = ControllerParams()
+    force_sha256: str = ""  # SHA-256 of the force samples: duplicates under other names
+    heat_map: PressureHeatMap | None = None
+    #: What the near-duplicate comparison across trials needs (:mod:`.duplicate_evidence`).
+    recording: RecordingPrint | None = None
+
+
+def _to_control(t: np.ndarray, measured: np.ndarray, impact: metrics.Impact,
+                offset: float) -> metrics.Impact | None:
+    """The same impact as indices on the control clock (None when outside its record)."""
+    onset = int(np.searchsorted(t, impact.onset_time + offset, side="left"))
+    end = int(np.searchsorted(t, impact.end_time + offset, side="right")) - 1
+    if onset >= t.size or end < 0 or end < onset:
+        return None
+    peak = onset + int(np.argmax(measured[onset : end + 1]))
+    return metrics.Impact(onset, peak, end, float(t[onset]), float(t[peak]), float(t[end]),
+                          float(measured[peak]), impact.threshold)
+
+
+def _trace(trial: Trial, measured: np.ndarray, corrected: dict[str, np.ndarray],
+           impact: metrics.Impact, index: int) -> Trace:
+    t = trial.t
+    start = int(np.searchsorted(t, impact.onset_time - TRACE_BEFORE))
+    stop = int(np.searchsorted(t, impact.end_time + TRACE_AFTER, side="right"))
+    step = max(1, math.ceil((stop - start) / TRACE_POINTS))
+    sl = slice(start, stop, step)
+
+    def pack(a: np.ndarray) -> tuple[float, ...]:
+        return tuple(float(v) for v in a[sl])
+
+    return Trace(trial_id=trial.meta.trial_id, source_file=trial.meta.source_file,
+                 impact_index=index, time=pack(t), measured_torque=pack(measured),
+                 simple_estimate=pack(corrected["simple"]), hosm_estimate=pack(corrected["hosm"]),
+                 decimation=step)
+
+
+def _model_ratio(trial: Trial, impacts: list[ImpactResult]) -> float | None:
+    """[-] measured over model contact torque (Eq. 16) on the largest impact inside the
+    control record (:func:`.plausibility.model_factor`), None without one."""
+    inside = [i for i in impacts if trial.t[0] <= i.onset_time <= trial.t[-1]]
+    if not inside:
+        return None
+    largest = max(inside, key=lambda i: i.peak_force)
+    return plausibility.model_factor(trial, largest.onset_time, largest.end_time)
+
+
+def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
+                  settings: AnalysisSettings = AnalysisSettings(),
+                  limits: LimitsTable | None = None, device: DeviceInfo = DeviceInfo(),
+                  pressure_map: PressureMap | None = None) -> TrialOutcome:
+    """Impacts, observer metrics and limit checks of one trial (no files, no plotting).
+
+    Parameters
+    ----------
+    trial : Trial
+        A validated, clock-aligned trial (``clock_offset`` None means equal clocks).
+    observer : ObserverParams
+        Gains of both observers, re-run offline on the recorded motor signals.
+    settings : AnalysisSettings
+        Segmentation and window settings, the decision rule.
+    limits : LimitsTable, optional
+        The limits table (default: the package's ISO/TS 15066:2016 table).
+    device : DeviceInfo
+        The measuring device: its expanded uncertainties are the guard band.
+    pressure_map : PressureMap, optional
+        The trial's pressure map (read by :func:`process_file`).
+    """
+    region = body_region(trial.meta.body_region, limits)
+    judging = contact_judging(trial, region, settings, device, pressure_map)
+    trial, force = judged_force(trial, settings)
+    measured = trial.force_on_control_clock * trial.actuator.lever_arm
+    scoring = _observer_scoring(trial, observer, settings, measured, force.impacts)
+    warnings: list[str] = list(trial.warnings)
+    impacts, trace = _impact_results(trial, judging, force, scoring, measured, observer,
+                                     settings, warnings)
+    findings = filter_findings(force, impacts, settings, judging.area.transient_force_limit)
+    warnings.extend(f.message for f in findings)
+    first_force, reimpact = _first_and_reimpact(impacts)
+    if first_force is not None and reimpact is not None and reimpact > first_force:
+        # The fit takes the first impact; a harder re-impact is checked and said in words.
+        warnings.append(f"re-impact of {reimpact:.1f} N above the first impact's "
+                        f"{first_force:.1f} N: the controller drives into the body again")
+    if impacts:
+        checks = trial_checks(judging, impacts)
+    else:
+        checks = no_impact_checks(judging, float(np.max(trial.force)) if trial.force.size
+                                  else 0.0, no_impact_note(trial, force.noise, settings))
+        warnings.append(checks.note)
+    free_motion = _free_motion(trial, scoring, force.noise, impacts, settings)
+    if free_motion is not None and free_motion.flagged:
+        warnings.append(f"model fit: {free_motion.note}")
+    result = _trial_row(trial, region.key, judging, checks, force, scoring, impacts,
+                        findings, free_motion, warnings)
+    result = dataclasses.replace(result, model_force_ratio=_model_ratio(trial, impacts))
+    result = plausibility_verdicts.apply_flags(
+        dataclasses.replace(result, alignment_correlation=trial.alignment_correlation),
+        plausibility.trial_flags(trial, force.impacts, scoring.control,
+                                  recorded_force=force.raw,
+                                  recorded_impacts=force.recorded_impacts)
+        + tuple(f for f in [plausibility.pressure_map_flag(
+            judging.map_figures.force if judging.map_figures is not None else None,
+            checks.peak_force)] if f)
+        + recording_coverage.recording_flags(trial, impacts[0].onset_time if impacts else None))
+    return TrialOutcome(result=result, trace=trace, actuator=trial.actuator,
+                        controller=trial.controller,
+                        force_sha256=hashlib.sha256(force.raw.tobytes()).hexdigest(),
+                        heat_map=(heat_map(trial.meta.trial_id, pressure_map)
+                                  if pressure_map is not None else None),
+                        recording=recording_print(trial, force.raw))
+
+
+def _clock_offset(trial: Trial) -> float:
+    """[s] the control clock minus the device clock (0 when the clocks are equal)."""
+    return 0.0 if trial.clock_offset is None else float(trial.clock_offset)
+
+
+@dataclass(frozen=True)
+class _ObserverScoring:
+    """Both observers re-run offline on a trial and scored per impact (:func:`_observer_scoring`).
+
+    Attributes
+    ----------
+    estimates : Estimates or dict
+        [N m] the observers' estimates by name (empty for a device-only trial).
+    scored : dict
+        Per filtering mode (as configured, identical), per observer, the metrics of each
+        impact (None outside the control record).
+    control : list of metrics.Impact or None
+        Each impact on the control clock (None outside the control record, or device-only).
+    bases : list of ImpactBasis or None
+        Each impact's kind, window and smoothing (None where ``control`` is).
+    """
+
+    estimates: Mapping[str, np.ndarray]
+    scored: dict[str, dict[str, list[ObserverImpactMetrics | None]]]
+    control: list[metrics.Impact | None]
+    bases: list[ImpactBasis | None]
+
+
+def _observer_scoring(trial: Trial, observer: ObserverParams, settings: AnalysisSettings,
+                      measured: np.ndarray, impacts: list[metrics.Impact]) -> _ObserverScoring:
+    """Both observers' estimates of ``trial`` compared with the ``measured`` contact torque
+    [N m] (force x lever arm on the control clock) over each impact, as configured and under
+    identical filtering; device-only: no observers, no control clock (the verdict from the
+    force)."""
+    if not trial.motor_signals:
+        return _ObserverScoring({}, {oe.AS_CONFIGURED: {}, oe.IDENTICAL: {}},
+                                [None] * len(impacts), [None] * len(impacts))
+    t = trial.t
+    estimates = oe.observer_estimates(trial, observer)
+    control = [_to_control(t, measured, imp, _clock_offset(trial)) for imp in impacts]
+    bases = oe.impact_bases(t, measured, control, settings)
+    scored = {
+        oe.AS_CONFIGURED: oe.score_estimates(t, measured, estimates, control, bases, settings),
+        oe.IDENTICAL: oe.score_estimates(t, measured,
+                                         oe.identically_filtered(estimates, observer,
+                                                                 oe.sample_period(trial)),
+                                         control, bases, settings),
+    }
+    return _ObserverScoring(estimates, scored, control, bases)
+
+
+def _impact_observers(trial: Trial, scoring: _ObserverScoring, position: int,
+                      measured: np.ndarray, observer: ObserverParams
+                      ) -> tuple[dict[str, tuple[ObserverImpactMetrics, ...]], LevantCheck] | None:
+    """Both observers' metrics of impact ``position`` per filtering mode, and its Levant
+    check; None when the impact has none (device-only, or outside the control record)."""
+    basis = scoring.bases[position]
+    if not trial.motor_signals or scoring.control[position] is None or basis is None:
+        return None
+    per_mode = {mode: tuple(by_name[name][position]  # type: ignore[misc]
+                            for name in OBSERVERS)
+                for mode, by_name in scoring.scored.items()}
+    levant = oe.levant_check(trial.t, measured, basis, trial.actuator.reflected_inertia,
+                             observer.hosm_gain)
+    return per_mode, levant
+
+
+def _impact_results(trial: Trial, judging: ContactJudging, force: JudgedForce,
+                    scoring: _ObserverScoring, measured: np.ndarray, observer: ObserverParams,
+                    settings: AnalysisSettings, warnings: list[str]
+                    ) -> tuple[list[ImpactResult], Trace | None]:
+    """Every impact's row (times on the control clock [s], checks, observer metrics) and the
+    trace of the largest transient impact with observer metrics; appends to ``warnings`` each
+    impact outside the control record."""
+    offset = _clock_offset(trial)
+    impacts: list[ImpactResult] = []
+    trace: Trace | None = None
+    largest = -1.0
+    for position, (imp, ctl) in enumerate(zip(force.impacts, scoring.control)):
+        qs = metrics.quasi_static_force(trial.force_t, trial.force, imp,
+                                        settings.quasi_static_delay)
+        raw_peak = float(np.max(force.raw[imp.onset : imp.end + 1])) if force.filtered else None
+        transient, quasi, pressures = impact_checks(judging, imp, qs, trial.force.size)
+        basis = scoring.bases[position]
+        observed = _impact_observers(trial, scoring, position, measured, observer)
+        per_mode: dict[str, tuple[ObserverImpactMetrics, ...]] = (
+            observed[0] if observed is not None else {mode: () for mode in scoring.scored})
+        # device-only: said once for the campaign ("not assessed: no motor signals")
+        if observed is None and trial.motor_signals:
+            warnings.append(f"impact {position} at {imp.onset_time:.3f} s (device clock) lies "
+                            "outside the control record: no observer metrics")
+        if observed is not None and basis is not None and ctl is not None and (
+                basis.kind == "transient" and imp.peak_force > largest):
+            largest = imp.peak_force
+            corrected = {m.observer: scoring.estimates[m.observer] - m.baseline
+                         for m in per_mode[oe.AS_CONFIGURED]}
+            trace = _trace(trial, measured, corrected, ctl, position)
+        impacts.append(ImpactResult(
+            index=position, onset_time=ctl.onset_time if ctl else imp.onset_time + offset,
+            peak_time=ctl.peak_time if ctl else imp.peak_time + offset,
+            end_time=ctl.end_time if ctl else imp.end_time + offset, duration=imp.duration,
+            threshold=imp.threshold, peak_force=imp.peak_force, quasi_static_force=qs,
+            transient=transient, quasi_static=quasi, pressures=pressures,
+            verdict=combine_checks([c.verdict for c in (transient, quasi, *pressures)]),
+            observers=per_mode[oe.AS_CONFIGURED],
+            kind=basis.kind if basis is not None else "transient",
+            kind_note=basis.note if basis is not None else "",
+            smoothing_window=basis.smoothing_window if basis is not None else None,
+            levant=observed[1] if observed is not None else None,
+            identical_filtering=per_mode[oe.IDENTICAL], raw_peak_force=raw_peak,
+        ))
+    return impacts, trace
+
+
+def _first_and_reimpact(impacts: list[ImpactResult]) -> tuple[float | None, float | None]:
+    """[N] the first impact's peak force (the fit's) and the highest of the later ones."""
+    first = impacts[0].peak_force if impacts else None
+    return first, max((i.peak_force for i in impacts[1:]), default=None)
+
+
+def _free_motion(trial: Trial, scoring: _ObserverScoring, noise: float,
+                 impacts: list[ImpactResult], settings: AnalysisSettings
+                 ) -> FreeMotionResidual | None:
+    """The model-fit diagnostic against the mean measured peak torque [N m] of the transient
+    impacts (HOSM's metrics); None without any."""
+    transient_peaks = [m.measured_peak for i in impacts if i.kind == "transient"
+                       for m in i.observers if m.observer == "hosm"]
+    return (oe.free_motion_residual(trial, scoring.control, noise, scoring.estimates,
+                                    float(np.mean(transient_peaks)), settings)
+            if transient_peaks else None)
+
+
+def _trial_row(trial: Trial, region_key: str, judging: ContactJudging, checks: TrialChecks,
+               force: JudgedForce, scoring: _ObserverScoring, impacts: list[ImpactResult],
+               findings: list[FilterFinding], free_motion: FreeMotionResidual | None,
+               warnings: list[str]) -> TrialResult:
+    """The trial's row before its plausibility flags (margin [N] and [%] after U under guarded
+    acceptance: the transient check's; else the limit minus the peak force)."""
+    limit = judging.area.transient_force_limit
+    transient = checks.transient
+    margin = transient.margin if transient.margin is not None else limit - checks.peak_force
+    first_force, reimpact = _first_and_reimpact(impacts)
+    control = scoring.control
+    meta = trial.meta
+    return TrialResult(
+        trial_id=meta.trial_id, source_file=meta.source_file,
+        sha256=meta.sha256, body_region=region_key, speed_rpm=float(meta.speed_rpm),
+        repetition=int(meta.repetition), online_observer=meta.online_observer,
+        start_time_ns=meta.start_time_ns, clock_offset=trial.clock_offset,
+        sample_rate=median_rate(trial.t), device_sample_rate=force.rate,
+        noise_std=force.noise, peak_force=checks.peak_force,
+        quasi_static_force=checks.quasi_static_force,
+        transient=transient, quasi_static=checks.quasi_static, pressures=checks.pressures,
+        margin=margin, margin_percent=100.0 * margin / limit,
+        verdict=checks.verdict, impacts=tuple(impacts), warnings=tuple(warnings),
+        note=checks.note, free_motion=free_motion,
+        location=judging.area.number, location_name=judging.area.name,
+        location_note=judging.location_note,
+        force_verdict=checks.force_verdict, pressure_verdict=checks.pressure_verdict,
+        pressure_source=judging.pressure_source, pressure_map=judging.map_figures,
+        first_impact_force=first_force, reimpact_force=reimpact,
+        actuator=meta.actuator,
+        raw_peak_force=(None if not force.filtered else
+                        max((i.raw_peak_force or 0.0 for i in impacts),
+                            default=float(np.max(force.raw)) if force.raw.size else 0.0)),
+        force_filter_findings=tuple(findings),
+        motor_signals=trial.motor_signals,
+        contact_point=meta.contact_point,
+        contact_speed_rpm=(contact_speed.contact_speed_rpm(trial, control[0].onset_time)
+                           if trial.motor_signals and control and control[0] is not None
+                           else None),
+    )

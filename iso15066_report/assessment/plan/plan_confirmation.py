@@ -1,0 +1,77 @@
+"""The confirmation set of a region's next tests (:mod:`.plan`, step 3): where it runs, why,
+and the probability that every one of its trials stays at or below the limit less the device's
+expanded uncertainty U (guarded acceptance)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ...core.standard import speed_axis
+from ...core.standard.speed_axis import speed_text
+from ..record import Analysis, PlannedPoint, RegionResult
+from .plan_design import LineFit, round_down
+from ..bounds.tolerance import design_inverse, leverage
+
+
+def pass_probability(fit: LineFit, x: np.ndarray, speed: float, allowed: float,
+                     trials: int) -> float | None:
+    """[-] P(every one of ``trials`` new tests at ``speed`` stays at or below ``allowed`` [N]),
+    with the normal prediction distribution of today's fit: mean b0 + b1 x, variance
+    s^2 (1 + h(x)) (the trials taken as independent)."""
+    from scipy import stats  # lazy: start-up time
+
+    if np.unique(x).size < fit.parameters or not np.any(x):
+        return None
+    h = float(leverage(speed, design_inverse(x, fit.model)))
+    spread = fit.residual_std * math.sqrt(1.0 + h)
+    mean = fit.mean(speed)
+    if spread == 0.0:
+        return 1.0 if mean <= allowed else 0.0
+    return float(stats.norm.cdf((allowed - mean) / spread)) ** trials
+
+
+def confirmation_set(analysis: Analysis, region: RegionResult, chosen: LineFit, x: np.ndarray,
+                     bound: float, target: float | None, confirmation_repetitions: int, u: float,
+                     planned: list[PlannedPoint], limit: float
+                     ) -> tuple[float, str, float | None, str]:
+    """Where the confirmation set runs, why, its pass probability and a note; appends the
+    confirmation point to ``planned`` unless it is done already (every trial there passes).
+
+    Parameters
+    ----------
+    chosen : LineFit
+        Today's fit of the chosen model.
+    x : ndarray
+        [rpm] the speeds the fit stands on.
+    bound : float
+        [rpm] today's bound speed (the basis of the permissible speed).
+    target : float or None
+        [rpm] the application's operating speed; None when the campaign gives none.
+    u : float
+        [N] the device's expanded uncertainty U at the limit (0 under simple acceptance).
+    limit : float
+        [N] the limit the region's permissible speed is derived against.
+    """
+    if target is not None:
+        confirm, basis = target, "the application's operating speed"
+    else:
+        confirm, basis = round_down(bound), "today's bound speed, rounded down"
+    note = ""
+    if target is not None and target > bound:
+        note = (f"the operating speed {target:g} {speed_axis.unit()} is above today's bound speed "
+                f"{speed_text(bound)}: the confirmation is not expected to pass")
+    probability = None
+    done = [t for t in analysis.trials_in(region) if abs(t.speed_rpm - confirm) < 0.5]
+    if confirm > 0 and len(done) >= confirmation_repetitions and all(
+            t.verdict == "PASS" for t in done):
+        basis += f"; done: {len(done)} trials at {confirm:g} {speed_axis.unit()}, all PASS"
+    elif confirm > 0:
+        planned.append(PlannedPoint(
+            confirm, confirmation_repetitions, "confirmation", chosen.mean(confirm),
+            f"each trial at or below {limit - u:g} N (limit {limit:g} N less U = {u:g} N)"))
+        probability = pass_probability(chosen, x, confirm, limit - u, confirmation_repetitions)
+    else:
+        note = note or "no speed to confirm: the bound is at zero speed"
+    return confirm, basis, probability, note

@@ -1,0 +1,85 @@
+"""The ``Analysis`` record: frozen dataclasses holding every number a report prints, their
+JSON (pydantic ``TypeAdapter``) and the published ``metrics.schema.json``. Pure data: no
+computation, no file reading beyond JSON. Import the types from this package
+(``from iso15066_report.assessment.record import Analysis``), not from its modules.
+
+Modules: :mod:`.analysis` (the root and the schema), :mod:`.trial`, :mod:`.measurement`,
+:mod:`.fit`, :mod:`.observer`, :mod:`.region` (and the overall result), :mod:`.design`,
+:mod:`.campaign`, :mod:`.plan`, :mod:`.validation`, :mod:`.verdicts`, :mod:`.serialisation`.
+
+May import: :mod:`iso15066_report.core.standard`,
+:mod:`iso15066_report.core.actuator`, :mod:`iso15066_report.core.observers` (the parameter types the record
+embeds; pydantic).
+
+``python3 -m iso15066_report.assessment.record`` regenerates ``iso15066_report/metrics.schema.json``.
+"""
+
+from .serialisation import SCHEMA_VERSION
+from .verdicts import (
+    Verdict,
+    PASS,
+    FAIL,
+    NOT_ASSESSED,
+    OverallVerdict,
+    RegionVerdict,
+    INCOMPLETE,
+    CHARACTERISED,
+    NOT_PERMISSIBLE,
+    BoundStatus,
+    ModelName,
+    SpeedBound,
+    Check,
+    SpeedBasis,
+    TOLERANCE_BOUND,
+    CAPPED_AT_TESTED_SPEED,
+    NOT_DETERMINED_BASIS,
+)
+from .trial import (
+    ObserverImpactMetrics, LevantCheck, FreeMotionResidual, ImpactResult, TrialResult,
+)
+from .measurement import (PlausibilityFlag, PressureMapResult, PressureHeatMap, FilterFinding,
+                          ForceModelRatio)
+from .fit import Band, Diagnostic, LackOfFit, ForceSpeedFit
+from .observer import (
+    ObserverAggregate,
+    Gamma,
+    Trace,
+    ObserverMode,
+    RestSegment,
+    LevantSummary,
+    FreeMotionSummary,
+    ObserverComparison,
+)
+from .validation import CampaignKind, ValidationResult, ValidationRule
+from .region import RegionResult, Blocker, OverallResult
+from .design import BandwidthGrid, ActuatorDesign
+from .campaign import (
+    CampaignInfo,
+    AnalysisSettings,
+    DeviceInfo,
+    AnalysisParameters,
+    ObserverSetting,
+    InputFile,
+    RejectedInput,
+    SettingRow,
+    SkippedInput,
+    PackageVersion,
+    ApplicationInfo,
+)
+from .plan import PlannedPoint, RegionPlan, NextTests
+from .analysis import ActuatorAssessment, Analysis, SCHEMA_FILE, write_json_schema, json_schema
+
+__all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "NOT_ASSESSED", "OverallVerdict",
+           "RegionVerdict", "INCOMPLETE", "CHARACTERISED", "NOT_PERMISSIBLE", "BoundStatus", "ModelName",
+           "SpeedBasis", "TOLERANCE_BOUND", "CAPPED_AT_TESTED_SPEED", "NOT_DETERMINED_BASIS",
+           "SpeedBound", "Check", "ObserverImpactMetrics", "LevantCheck", "FreeMotionResidual",
+           "ImpactResult", "ForceModelRatio", "PlausibilityFlag", "PressureMapResult", "PressureHeatMap",
+           "FilterFinding", "TrialResult", "Band", "Diagnostic", "LackOfFit", "ForceSpeedFit",
+           "ObserverAggregate", "Gamma", "Trace", "ObserverMode", "RestSegment",
+           "LevantSummary", "FreeMotionSummary", "ObserverComparison", "RegionResult",
+           "CampaignKind", "ValidationResult", "ValidationRule",
+           "Blocker", "OverallResult", "BandwidthGrid", "ActuatorDesign", "CampaignInfo",
+           "AnalysisSettings", "DeviceInfo", "AnalysisParameters", "ObserverSetting", "InputFile", "RejectedInput",
+           "SettingRow", "SkippedInput", "PlannedPoint", "RegionPlan", "NextTests",
+           "PackageVersion", "ApplicationInfo", "Analysis", "SCHEMA_FILE", "write_json_schema",
+           "json_schema"]

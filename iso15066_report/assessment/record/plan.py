@@ -1,0 +1,146 @@
+"""The next tests per body region (:func:`iso15066_report.assessment.plan.plan.plan_tests`): bracket,
+design points, confirmation set and the twin command that rehearses them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from .serialisation import _Serialisable
+
+
+@dataclass(frozen=True)
+class PlannedPoint(_Serialisable):
+    """One measuring point of the next tests: a speed and how many trials to run there.
+
+    Attributes
+    ----------
+    speed_rpm : float
+        [rpm] commanded motor speed.
+    repetitions : int
+        Trials at this speed.
+    purpose : {"missing", "bracket", "design", "confirmation"}
+        A trial listed in campaign.toml ``[trials]`` but not analysed (absent or rejected),
+        to run first; bracketing the limit crossing, the design that shrinks the bound at the
+        limit, or the confirmation set at the chosen speed.
+    predicted_force : float or None
+        [N] today's fit at this speed (None without a fit).
+    note : str
+        Why this point (in words).
+    """
+
+    speed_rpm: float
+    repetitions: int
+    purpose: Literal["missing", "bracket", "design", "confirmation"]
+    predicted_force: float | None
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class RegionPlan(_Serialisable):
+    """The next tests of one body region (:mod:`iso15066_report.assessment.plan.plan`).
+
+    Attributes
+    ----------
+    key, name : str
+        Body region.
+    status : {"planned", "starting design", "capped", "validation"}
+        "starting design" when the data give no usable fit yet (the speeds then come from the
+        prior estimate, ``note`` says which); "capped" when trials fail at a tested speed at
+        or below the fit's point estimate, so the permissible speed is capped below it and the
+        only useful new test lies between the cap and the failing speed; "validation" for a
+        contact point validated at its operating speed (no sweep: more repetitions there only
+        when it has too few or a small margin).
+    limit : float
+        [N] the force limit the permissible speed is derived against.
+    limit_name : str
+    n_trials : int
+        Trials in today's fit.
+    tested_speeds_rpm : tuple of float
+        [rpm] distinct tested speeds of the fit.
+    point_speed_rpm, bound_speed_rpm : float or None
+        [rpm] today's point estimate and bound speed (the basis of the permissible speed).
+    bracketed : bool
+        Whether the tested speeds already bracket the crossing (one at or below the bound
+        speed, one at or above the point estimate).
+    bracket_note : str
+    expected_bound_speed_rpm : float or None
+        [rpm] the bound speed predicted after the bracket and design trials (today's
+        coefficients and residual spread, the planned design's leverage and degrees of freedom).
+    window_rpm : tuple of float
+        [rpm] (lowest, highest) speed of the design's candidate grid; empty without one.
+    confirmation_speed_rpm : float or None
+        [rpm] where the confirmation set runs.
+    confirmation_basis : str
+        Why that speed (the application's operating speed, or the bound rounded down).
+    force_uncertainty : float
+        [N] expanded uncertainty U of the device at the limit; each confirmation trial must
+        stay at or below ``limit - U``.
+    confirmation_pass_probability : float or None
+        [-] probability that every confirmation trial stays at or below ``limit - U``, from
+        today's fit (normal prediction distribution); None without a fit.
+    points : tuple of PlannedPoint
+        In the order to run them: bracket, design, confirmation.
+    note : str
+    actuator : str or None
+        The named actuator (``[actuators.NAME]``) whose region this is; None for the
+        campaign's single unnamed ``[actuator]``. Its tests run on that actuator only.
+    """
+
+    key: str
+    name: str
+    status: Literal["planned", "starting design", "capped", "validation"]
+    limit: float
+    limit_name: str
+    n_trials: int
+    tested_speeds_rpm: tuple[float, ...]
+    point_speed_rpm: float | None
+    bound_speed_rpm: float | None
+    bracketed: bool
+    bracket_note: str
+    expected_bound_speed_rpm: float | None
+    window_rpm: tuple[float, ...]
+    confirmation_speed_rpm: float | None
+    confirmation_basis: str
+    force_uncertainty: float
+    confirmation_pass_probability: float | None
+    points: tuple[PlannedPoint, ...]
+    note: str = ""
+    actuator: str | None = None
+
+
+@dataclass(frozen=True)
+class NextTests(_Serialisable):
+    """The planner's proposal for a campaign (``iso15066-report plan``, the report's "Next
+    tests").
+
+    Attributes
+    ----------
+    budget : int
+        Design trials per region (beyond the bracket and the confirmation).
+    repetitions : int
+        Trials per bracket and design point.
+    confirmation_repetitions : int
+        Trials of the confirmation set (at least 3).
+    basis : str
+        The bound the plan shrinks, in words.
+    criterion : str
+        How the design was chosen, in words.
+    regions : tuple of RegionPlan
+    simulate_command : str
+        The ``iso15066-report simulate`` command that runs the campaign with the plan on the
+        virtual twin (the tested points plus the planned ones).
+    twin_file : str
+        The calibrated twin's file the command rehearses on (``--twin``); empty: the twin at
+        the campaign's parameters, not calibrated to the rig.
+    """
+
+    budget: int
+    repetitions: int
+    confirmation_repetitions: int
+    basis: str
+    criterion: str
+    regions: tuple[RegionPlan, ...]
+    simulate_command: str
+    twin_file: str = ""

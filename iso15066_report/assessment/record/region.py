@@ -1,0 +1,293 @@
+"""A body region's result (fits, permissible speed, verdict about the operating speed) and the
+campaign's verdict with every reason it is not a plain PASS (:class:`Blocker`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ...core.standard.iso import EnergyModelSpeed
+from .fit import ForceSpeedFit
+from .observer import ObserverComparison
+from .serialisation import _Serialisable
+from .measurement import PressureHeatMap
+from .validation import CampaignKind, ValidationResult
+from .verdicts import BoundStatus, ModelName, OverallVerdict, RegionVerdict, SpeedBound, Verdict
+
+
+@dataclass(frozen=True)
+class RegionResult(_Serialisable):
+    """The assessment of one body region.
+
+    Attributes
+    ----------
+    key, name : str
+        Canonical key and printed name (ISO/TS 15066 Table A.2).
+    quasi_static_force_limit, transient_force_limit : float
+        [N]
+    spring_constant : float
+        [N/m] K (Table A.3).
+    human_mass : float
+        [kg] m_H (Table A.3).
+    transient_contact_advised_against : bool
+        True for skull/forehead and face: the report says so whatever the numbers.
+    n_trials : int
+    trial_ids : tuple of str
+        In table order (speed, repetition, file).
+    max_peak_force : float
+        [N] highest peak force of the region's trials.
+    max_quasi_static_force : float or None
+        [N]
+    fits : tuple of ForceSpeedFit
+        ``("intercept", "origin")`` in that order.
+    chosen_model : str
+        Model the speeds below come from: of the models that pass the lack-of-fit test, the
+        one with the lower tolerance speed (the conservative choice); when both fail,
+        the one with the lower tolerance speed, shown but not used (``permissible_speed``
+        "not determined").
+    chosen_model_reason : str
+        Why, in words (the basis of the permissible speed and the lack-of-fit results).
+    allowed_speed, confidence_speed, conservative_speed, tolerance_speed : SpeedBound
+        Copied from the chosen fit.
+    energy_model : EnergyModelSpeed or None
+        Eq. 1-3 with the controller's virtual inertia J_d (m_R = J_d / l^2); None without an
+        actuator (a contact-speed campaign, ``Analysis.speed_axis``): the energy model needs
+        the robot's effective mass, which such a campaign does not state.
+    energy_model_reflected : EnergyModelSpeed or None
+        Eq. 1-3 with the reflected inertia J_hat (for reference: no inertia shaping); None
+        without an actuator.
+    verdict : str
+        FAIL when any trial fails; PASS when at least one trial is assessed and every assessed
+        trial passes; NOT ASSESSED otherwise (no trial could be assessed).
+    verdict_reason : str
+    observers : ObserverComparison
+    speed_force_limit : float or None
+        [N] the force limit the permissible speeds (fits, energy model) are derived against:
+        the transient limit, or the quasi-static one for skull, forehead and face by default.
+    speed_limit_basis : str
+        ``"transient"`` or ``"quasi-static"``: which limit ``speed_force_limit`` is, and why.
+    force_verdict, pressure_verdict : str
+        The region's verdict on force alone and on pressure alone (NOT ASSESSED when no trial
+        had a pressure input).
+    flags : tuple of str
+        Findings a lab must see: fewer than 3 repetitions at a measuring point, the device
+        spring rate more than 10 % from the region's K, an energy-model correction applied.
+    energy_model_lower : str
+        ``"J_hat"`` or ``"J_d"``: which energy-model speed is the lower, the one set beside the
+        measured speed (empty without an actuator).
+    pressure_heat_map : PressureHeatMap or None
+        The map of the region's trial with the highest smoothed peak pressure.
+    permissible_speed : SpeedBound
+        [rpm, or mm/s on a contact-speed campaign: ``Analysis.speed_axis``, as every speed of
+        this record] the region's maximum permissible speed: the chosen fit's tolerance speed, or
+        "not determined" (no model passes lack of fit) / the tolerance speed's own status.
+    operating_speed_rpm : float or None
+        [rpm] the application's operating motor speed for this region (campaign.toml
+        ``[application]``; the contact speed [mm/s] on a contact-speed campaign); None:
+        characterised, not validated.
+    trials_verdict : str
+        The verdict of every trial at its own speed (FAIL if any exceeds a limit): the
+        characterisation; ``verdict`` is about the operating speed.
+    characterisation_trials : tuple of str
+        Trials above the operating speed: characterisation, shown but not failing the verdict.
+    unanalysed_trials : tuple of (str, float)
+        (file, commanded speed [rpm]) of the trials listed for this region (and actuator) in
+        campaign.toml ``[trials]`` that were not analysed: absent or rejected. Each might have
+        failed, so ``permissible_speed`` is capped below the lowest of their speeds and marked
+        provisional.
+    peak_fits : tuple of ForceSpeedFit
+        The same two models fitted to each trial's highest peak (first impact and
+        re-impacts), ``("intercept", "origin")``.
+    peak_chosen_model : str
+        The highest-peak model chosen as for ``chosen_model``.
+    peak_chosen_model_reason : str
+    first_impact_speed, highest_peak_speed : SpeedBound
+        [rpm] the chosen tolerance speed of each response (before any cap).
+    response_reason : str
+        Which response limits ``permissible_speed`` and why, in words.
+    information_only : bool
+        True for a head contact point (skull, forehead, face) of an application that states
+        transient head contact is prevented by design: characterisation only, reported for
+        information; never sets the campaign's maximum, and its verdict does not enter the
+        campaign's.
+    speed_without_unanalysed : SpeedBound or None
+        [rpm] the permissible speed the analysed trials alone give (before that cap): what
+        running the missing trials may raise it back to when they pass. None when no listed
+        trial of the region is missing.
+    """
+
+    key: str
+    name: str
+    quasi_static_force_limit: float
+    transient_force_limit: float
+    spring_constant: float
+    human_mass: float
+    transient_contact_advised_against: bool
+    n_trials: int
+    trial_ids: tuple[str, ...]
+    max_peak_force: float
+    max_quasi_static_force: float | None
+    fits: tuple[ForceSpeedFit, ...]
+    chosen_model: ModelName
+    chosen_model_reason: str
+    allowed_speed: SpeedBound
+    confidence_speed: SpeedBound
+    conservative_speed: SpeedBound
+    energy_model: EnergyModelSpeed | None
+    energy_model_reflected: EnergyModelSpeed | None
+    verdict: RegionVerdict
+    verdict_reason: str
+    observers: ObserverComparison
+    speed_force_limit: float | None = None
+    speed_limit_basis: str = ""
+    force_verdict: Verdict = "NOT ASSESSED"
+    pressure_verdict: Verdict = "NOT ASSESSED"
+    flags: tuple[str, ...] = ()
+    energy_model_lower: str = ""
+    pressure_heat_map: PressureHeatMap | None = None
+    tolerance_speed: SpeedBound = SpeedBound("insufficient data", None)
+    permissible_speed: SpeedBound = SpeedBound("insufficient data", None)
+    operating_speed_rpm: float | None = None
+    trials_verdict: Verdict = "NOT ASSESSED"
+    characterisation_trials: tuple[str, ...] = ()
+    #: The named actuator whose trials these are (never pooled with another actuator's: the
+    #: permissible speed depends on it); ``name`` then ends with it ("Chest, actuator A").
+    #: None for the campaign's single unnamed ``[actuator]``.
+    actuator: str | None = None
+    unanalysed_trials: tuple[tuple[str, float], ...] = ()
+    speed_without_unanalysed: SpeedBound | None = None
+    #: "validation" (every trial at the operating speed: the repetitions decide, no fit) or
+    #: "characterisation" (a speed sweep), and why.
+    campaign_kind: CampaignKind = "characterisation"
+    campaign_kind_reason: str = ""
+    validation: ValidationResult | None = None
+    #: The application's contact point this result is about (``[application.contact_points]``;
+    #: ``name`` then ends with it); None: the implicit one of (actuator, body region).
+    contact_point: str | None = None
+    peak_fits: tuple[ForceSpeedFit, ...] = ()
+    peak_chosen_model: ModelName = "intercept"
+    peak_chosen_model_reason: str = ""
+    first_impact_speed: SpeedBound = SpeedBound("insufficient data", None)
+    highest_peak_speed: SpeedBound = SpeedBound("insufficient data", None)
+    response_reason: str = ""
+    information_only: bool = False
+
+    def fit(self, model: ModelName) -> ForceSpeedFit:
+        """The fit of one model (``"intercept"`` or ``"origin"``)."""
+        for candidate in self.fits:
+            if candidate.model == model:
+                return candidate
+        raise KeyError(model)
+
+
+@dataclass(frozen=True)
+class Blocker(_Serialisable):
+    """One reason the campaign is not a plain PASS, in words a certification body reads.
+
+    Attributes
+    ----------
+    kind : str
+        A stable key (``"rejected_input"``, ``"missing_trial"``, ``"pressure_not_assessed"``,
+        ``"implausible_measurement"``, ``"speed_not_determined"``, ``"no_operating_speed"``, ...):
+        :func:`iso15066_report.assessment.verdicts.overall.overall_verdict` and the exit code depend on it.
+    message : str
+        The sentence printed on the title page, in the terminal summary and in metrics.json.
+    """
+
+    kind: str
+    message: str
+
+
+@dataclass(frozen=True)
+class OverallResult(_Serialisable):
+    """The campaign's verdict and maximum permissible speed.
+
+    Attributes
+    ----------
+    verdict : str
+        :func:`iso15066_report.assessment.verdicts.overall.overall_verdict` of the region verdicts and the
+        ``blockers``: NOT ASSESSED if no region is assessed, FAIL if any assessed region fails,
+        else INCOMPLETE if a blocker says something a PASS needs is missing, CHARACTERISED if the
+        only blocker is the missing operating speed, else PASS.
+    basis : str
+        Which speed the maximum stands on (``"tolerance_speed"``: the one-sided upper
+        (p, 1 - alpha) tolerance bound of each region's conservatively chosen model,
+        :attr:`RegionResult.permissible_speed`).
+    status : str
+        ``"bounded"`` when every assessed region gives a number, ``"not determined"`` when any
+        does not (``"insufficient data"`` when none has enough distinct speeds).
+    motor_speed_rpm, load_speed_rpm : float or None
+        [rpm] minimum of the assessed regions' permissible speeds, None unless every assessed
+        region has one (no region drops out of the maximum); load = motor / i. On a
+        contact-speed campaign (``Analysis.speed_axis``) ``motor_speed_rpm`` is the contact
+        speed [mm/s] and ``load_speed_rpm`` and ``contact_speed`` are None (no actuator).
+    contact_speed : float or None
+        [m/s] at the contact point, ``l * load speed``.
+    limiting_region : str or None
+        Key of the region that sets the minimum.
+    point_motor_speed_rpm : float or None
+        [rpm] the same minimum over the chosen fits' point estimates (the paper's kind of
+        number, not a permissible speed); None when the maximum is not determined.
+    point_limiting_region : str or None
+    regions_not_assessed : tuple of str
+        Keys of ISO regions without any trial, or whose trials could not be assessed (no
+        impact): "not assessed", never "pass".
+    regions_without_bound : tuple of str
+        Assessed regions without a permissible speed ("not determined", "not bounded",
+        "insufficient data"): because of them the maximum is not determined (each also adds a
+        ``speed_not_determined`` blocker).
+    extrapolated : bool
+        True when ``motor_speed_rpm`` comes from an extrapolated bound (outside the limiting
+        region's tested speeds, :attr:`SpeedBound.extrapolated`): a test at that speed must
+        confirm it.
+    note : str
+        The sentence the report prints beside the maximum when ``extrapolated``, e.g.
+        "extrapolated below the lowest tested speed of Skull and forehead (2000 rpm): confirm
+        by a test at this speed"; empty otherwise.
+    point_extrapolated : bool
+        The same for ``point_motor_speed_rpm`` (the point-estimate minimum).
+    point_unsupported : bool
+        True when the point estimate lies at or above a tested speed where a trial of its
+        region fails (:attr:`SpeedBound.unsupported`): the data refute it.
+    point_note : str
+        The sentence for the point estimate when ``point_extrapolated`` or
+        ``point_unsupported`` (then it says where trials fail); empty otherwise.
+    blockers : tuple of Blocker
+        Every reason the campaign is not a plain PASS (empty for a PASS).
+    force_verdict, pressure_verdict : str
+        What the verdict covers: the assessed regions' force verdicts combined, and
+        their pressure verdicts (NOT ASSESSED when any assessed region's pressure was not).
+    provisional : bool
+        True when ``motor_speed_rpm`` is given but not established: an assessed region's
+        permissible speed is provisional (:attr:`SpeedBound.provisional`), or the campaign is
+        INCOMPLETE. Every output prints the maximum as provisional then.
+    provisional_note : str
+        Why, in one sentence (printed under the maximum); empty otherwise.
+    not_assessed_limits : tuple of (str, float)
+        ([N]) per region in ``regions_not_assessed``, the force limit its contacts would be
+        judged against, from the limits table the analysis used (a lab's with ``--limits``):
+        the transient limit, the quasi-static one for the head under the default rule.
+    """
+
+    verdict: OverallVerdict
+    basis: str
+    status: BoundStatus
+    motor_speed_rpm: float | None
+    load_speed_rpm: float | None
+    contact_speed: float | None
+    limiting_region: str | None
+    point_motor_speed_rpm: float | None
+    point_limiting_region: str | None
+    regions_not_assessed: tuple[str, ...]
+    regions_without_bound: tuple[str, ...]
+    extrapolated: bool = False
+    note: str = ""
+    point_extrapolated: bool = False
+    point_unsupported: bool = False
+    point_note: str = ""
+    blockers: tuple[Blocker, ...] = ()
+    force_verdict: Verdict = "NOT ASSESSED"
+    pressure_verdict: Verdict = "NOT ASSESSED"
+    provisional: bool = False
+    provisional_note: str = ""
+    not_assessed_limits: tuple[tuple[str, float], ...] = ()

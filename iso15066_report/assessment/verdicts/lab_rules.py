@@ -1,0 +1,182 @@
+"""What a test lab checks beside the limits: repetitions, the device spring, pressure coverage.
+
+Per body region (:func:`region_rules`, merged into the :class:`RegionResult` by the runner):
+
+- the force verdict and the pressure verdict apart, so every verdict says what it covers
+  (the pressure verdict is PASS only when every measured trial's pressure checks passed);
+- fewer than :data:`MIN_REPETITIONS` repetitions at a measuring point (region and speed) is
+  flagged: three per point is what labs do (ISO/PAS 5672:2023 asks for repeated measurements);
+- the device's spring rate against the region's K of ISO/TS 15066 Table A.3: a difference over
+  :data:`SPRING_RATE_TOLERANCE` is flagged (the measured force then does not represent the
+  body region);
+- which energy-model speed (Eq. 1-3 with J_hat or with J_d) is the lower: that one is set
+  beside the measured speed, because inertia shaping does not act within a short stiff impact
+  (the twin's chest and skull peaks follow J_hat, the soft abdomen's J_d), so the lower is the
+  one that holds in both cases;
+- the heat map of the region's trial with the highest smoothed peak pressure.
+
+Campaign-wide (:func:`pressure_blockers`): a region whose pressure was not assessed keeps the
+campaign from a PASS (blocker kind ``"pressure_not_assessed"``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections import Counter
+from typing import Any, Mapping, Sequence
+
+from ...core.standard.speed_axis import speed_text
+from ..record import (
+    NOT_ASSESSED,
+    Blocker,
+    OverallResult,
+    DeviceInfo,
+    PressureHeatMap,
+    RegionResult,
+    TrialResult,
+)
+from ..impacts.limit_checks import combine, combine_checks
+from ...core.standard.iso import BodyRegion
+
+#: Repetitions per measuring point (region and speed) a lab makes.
+MIN_REPETITIONS = 3
+#: [-] largest relative difference of the device spring rate from the region's K not flagged.
+SPRING_RATE_TOLERANCE = 0.10
+
+
+def repetition_flags(trials: Sequence[TrialResult], region_name: str) -> tuple[str, ...]:
+    """One sentence naming the speeds with fewer than :data:`MIN_REPETITIONS` trials.
+
+    >>> from types import SimpleNamespace as T
+    >>> repetition_flags([T(speed_rpm=2000.0), T(speed_rpm=2000.0), T(speed_rpm=3000.0)], "Chest")
+    ('Chest: fewer than 3 repetitions at 2000 rpm (2), 3000 rpm (1): three per measuring point is what labs do',)
+    """
+    counts = Counter(round(t.speed_rpm, 6) for t in trials)
+    short = [(speed, n) for speed, n in sorted(counts.items()) if n < MIN_REPETITIONS]
+    if not short:
+        return ()
+    points = ", ".join(f"{speed_text(speed)} ({n})" for speed, n in short)
+    return (f"{region_name}: fewer than {MIN_REPETITIONS} repetitions at {points}: three per "
+            "measuring point is what labs do",)
+
+
+def spring_rate_flag(region: BodyRegion, device: DeviceInfo) -> str:
+    """The sentence flagging a device spring more than 10 % from the region's K (Table A.3),
+    empty when within or not given.
+
+    >>> from iso15066_report.core.standard.iso import body_region
+    >>> spring_rate_flag(body_region("chest"), DeviceInfo(spring_rates=(("chest", 30e3),)))
+    'Chest: the device spring rate 30 N/mm differs from K = 25 N/mm (Table A.3) by +20 %, more than 10 %: the measured force does not represent this body region'
+    >>> spring_rate_flag(body_region("chest"), DeviceInfo(spring_rates=(("chest", 26e3),)))
+    ''
+    """
+    rate = device.spring_rate(region.key)
+    if rate is None:
+        return ""
+    difference = (rate - region.spring_constant) / region.spring_constant
+    if abs(difference) <= SPRING_RATE_TOLERANCE:
+        return ""
+    return (f"{region.name}: the device spring rate {rate / 1e3:.3g} N/mm differs from "
+            f"K = {region.spring_constant_n_per_mm:.3g} N/mm (Table A.3) by "
+            f"{100 * difference:+.0f} %, more than {100 * SPRING_RATE_TOLERANCE:.0f} %: the "
+            "measured force does not represent this body region")
+
+
+def energy_model_correction(region: BodyRegion, device: DeviceInfo, enabled: bool) -> float:
+    """[-] factor ``sqrt(K / k_device)`` that takes a force measured on the device's spring to
+    the body region's K (energy model Eq. 3: F = v sqrt(mu k), same energy, other spring);
+    1 when the option is off (the default) or the device gives no spring rate for the region.
+
+    >>> from iso15066_report.core.standard.iso import body_region
+    >>> round(energy_model_correction(body_region("chest"),
+    ...                               DeviceInfo(spring_rates=(("chest", 30e3),)), True), 4)
+    0.9129
+    >>> energy_model_correction(body_region("chest"), DeviceInfo(), True)
+    1.0
+    """
+    rate = device.spring_rate(region.key)
+    if not enabled or rate is None:
+        return 1.0
+    return float((region.spring_constant / rate) ** 0.5)
+
+
+def correction_note(measured: float, factor: float) -> str:
+    """The check's note when the energy-model correction changed the value (else empty)."""
+    if factor == 1.0:
+        return ""
+    return (f"energy-model correction: {measured * factor:.1f} N = {measured:.1f} N measured "
+            f"x sqrt(K / k_device) = x {factor:.4f}")
+
+
+def region_rules(result: RegionResult, region: BodyRegion, trials: Sequence[TrialResult],
+                 device: DeviceInfo, speed_limit: float, speed_limit_basis: str,
+                 heat_maps: Mapping[str, PressureHeatMap | None],
+                 settings_correction: bool = False) -> dict[str, Any]:
+    """The lab's fields of a :class:`RegionResult` (see the module docstring), as keyword
+    arguments for ``dataclasses.replace``.
+
+    The force and pressure verdicts (what the region's verdict covers) are over the trials the
+    verdict is about: with an operating speed, those at or below it (the confirmation trials;
+    the ones above are characterisation); without one, every trial."""
+    judged = (trials if result.operating_speed_rpm is None else
+              [t for t in trials if t.speed_rpm <= result.operating_speed_rpm])
+    measured = [t for t in judged if t.peak_measured]
+    flags = list(repetition_flags(trials, region.name))
+    spring = spring_rate_flag(region, device)
+    if spring:
+        flags.append(spring)
+    if settings_correction:
+        factor = energy_model_correction(region, device, True)
+        flags.append(
+            f"{region.name}: energy-model correction applied to the limit checks, measured "
+            f"forces x sqrt(K / k_device) = x {factor:.4f} (the force-speed fit uses the "
+            "measured forces)" if factor != 1.0 else
+            f"{region.name}: energy-model correction asked for, but [device] gives no spring "
+            "rate for this region: not applied")
+    reflected, shaped = result.energy_model_reflected, result.energy_model
+    lower = ("" if reflected is None or shaped is None else  # no actuator: no energy model
+             "J_hat" if reflected.motor_speed_rpm <= shaped.motor_speed_rpm else "J_d")
+    with_map = [t for t in trials if t.pressure_map is not None and heat_maps.get(t.source_file)]
+    heat = None
+    if with_map:
+        worst = max(with_map, key=lambda t: t.pressure_map.smoothed_peak)  # type: ignore[union-attr]
+        heat = heat_maps[worst.source_file]
+    return {
+        "speed_force_limit": speed_limit,
+        "speed_limit_basis": speed_limit_basis,
+        "force_verdict": combine([t.force_verdict for t in judged]),
+        "pressure_verdict": (combine_checks([t.pressure_verdict for t in measured])
+                             if measured else NOT_ASSESSED),
+        "flags": tuple(flags),
+        "energy_model_lower": lower,
+        "pressure_heat_map": heat,
+    }
+
+
+#: Blocker kind of a campaign whose pressure was not assessed in an assessed region.
+PRESSURE_NOT_ASSESSED = "pressure_not_assessed"
+
+
+def pressure_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, ...]:
+    """The ``"pressure_not_assessed"`` blocker (INCOMPLETE, exit 4) when an assessed region's
+    pressure was not assessed; none otherwise. ISO/TS 15066 requires force and pressure below
+    their limits, so a force-only PASS is no PASS."""
+    missing = [r.name for r in regions
+               if r.verdict != NOT_ASSESSED and r.pressure_verdict == NOT_ASSESSED]
+    if not missing:
+        return ()
+    return (Blocker(PRESSURE_NOT_ASSESSED,
+                    f"pressure not assessed for {', '.join(missing)}: ISO/TS 15066 requires "
+                    "force and pressure below their limits; give a pressure map, a peak "
+                    "pressure or the contact area for every trial"),)
+
+
+def with_coverage(regions: Sequence[RegionResult], overall: OverallResult) -> OverallResult:
+    """``overall`` with what its verdict covers: force and pressure verdicts of the assessed
+    regions (pressure PASS only when every assessed region's pressure passed)."""
+    assessed = [r for r in regions if r.verdict != NOT_ASSESSED and not r.information_only]
+    return dataclasses.replace(
+        overall,
+        force_verdict=combine_checks([r.force_verdict for r in assessed]),
+        pressure_verdict=combine_checks([r.pressure_verdict for r in assessed]),
+    )
