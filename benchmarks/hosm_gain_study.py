@@ -11,7 +11,7 @@ and on stiffer regions. This script measures, per body region of the sample camp
 (``sample_logs/``: same trial seeds, repetition 1), commanded speed, online observer and N:
 
 - ``nu_hosm``, ``nu_simple``: signed relative peak error on the FIRST impact of both observers
-  re-run offline, exactly as ``analyze`` computes it (:func:`iso15066_report.assessment.impacts.trial_analysis.analyze_trial`
+  re-run offline, exactly as ``analyze`` computes it (:func:`iso15066_report.assessment.trials.trial_analysis.analyze_trial`
   on the trial aligned with the twin's true clock offset), so the numbers are the report's;
 - ``levant``: ``max |d tau_contact / dt| / J_hat`` [rad/s^3] over the first contact, from the
   twin's true contact torque at 1 kHz (the device force carries 0.5 N of white noise, whose
@@ -59,7 +59,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a ch
 from iso15066_report.core.actuator.model import ActuatorParams, ControllerParams
 from iso15066_report.core.standard.iso import body_region
 from iso15066_report.core.observers.estimators import ObserverParams, run_observer
-from iso15066_report.assessment.impacts.trial_analysis import analyze_trial
+from iso15066_report.assessment.trials.trial_analysis import analyze_trial
 from iso15066_report.twin.scenario import TwinScenario
 from iso15066_report.twin.trial import simulate_trial
 from iso15066_report.twin.campaign_plan import plan_campaign

@@ -7,7 +7,7 @@ What it prints, each beside the paper's number (seed Section 5, Table 2, DESIGN.
 from the paper"):
 
 1. Figure 7 (Section 5.3): three abdomen impacts, both observers re-run offline exactly as
-   ``analyze`` scores them (:func:`iso15066_report.assessment.impacts.trial_analysis.analyze_trial`):
+   ``analyze`` scores them (:func:`iso15066_report.assessment.trials.trial_analysis.analyze_trial`):
    nu of the simple DOB and of the HOSM, their half-widths t_peak, gamma (Eq. 26) on the
    paper's signed amplitude and on 1 - |nu|, Levant's condition N >= max |d tau/dt| / J_hat.
    Both comparisons: as configured (HOSM on the unfiltered signals) and identical filtering
@@ -41,7 +41,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a ch
 
 from iso15066_report.core.actuator.model import ActuatorParams, ControllerParams  # noqa: E402
 from iso15066_report.assessment.observer_scores import observer_metrics as om  # noqa: E402
-from iso15066_report.assessment.impacts.trial_analysis import analyze_trial  # noqa: E402
+from iso15066_report.assessment.trials.trial_analysis import analyze_trial  # noqa: E402
 from iso15066_report.core.observers.estimators import ObserverParams  # noqa: E402
 from iso15066_report.twin.scenario import TwinScenario  # noqa: E402
 from iso15066_report.twin.release import simulate_release  # noqa: E402

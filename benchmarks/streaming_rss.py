@@ -41,7 +41,7 @@ from pathlib import Path
 sys.path.insert(0, sys.argv[3] + "/tests")
 from logs_synth import synth_trial
 from iso15066_report.io import read_trial, write_trial
-from iso15066_report.io.recordings.reader import decode_file
+from iso15066_report.io.campaign.reader import decode_file
 
 def status(key):
     for line in open("/proc/self/status"):

@@ -5,7 +5,7 @@ The campaign.toml sections (:mod:`iso15066_report.io.campaign.campaign_sections`
 recorded in metrics.json (:mod:`iso15066_report.assessment.record.campaign`), the analysis functions'
 keyword defaults and the command line all import them from here, so a default changed here is
 changed everywhere. The allowed ranges of the campaign.toml keys are in
-:mod:`iso15066_report.io.campaign.ranges`.
+:mod:`iso15066_report.io.ranges`.
 
 Imports nothing of the package: every layer may import it.
 """

@@ -22,7 +22,7 @@ from iso15066_report.assessment.record import RejectedInput
 from iso15066_report.io import campaign_toml_text, load_campaign_config
 from iso15066_report.io.campaign.campaign import CampaignConfig
 from iso15066_report.assessment.campaign.pipeline import _settings
-from iso15066_report.assessment.impacts.trial_files import process_file
+from iso15066_report.assessment.trials.trial_files import process_file
 
 SAMPLE = Path(__file__).resolve().parent / "csv_campaign"  # the CSV campaign (the twin, CSV pairs)
 #: Clean trials that pass on their own (abdomen, peaks 77-153 N below the 220 N limit).

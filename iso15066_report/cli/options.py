@@ -41,7 +41,7 @@ def band_alpha(text: str) -> float:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    from ..io.campaign.ranges import RANGES  # the same bound as campaign.toml's [analysis] alpha
+    from ..io.ranges import RANGES  # the same bound as campaign.toml's [analysis] alpha
 
     bound = RANGES["analysis.alpha"]
     if not (math.isfinite(value) and bound.low <= value <= bound.high):
@@ -53,7 +53,7 @@ def band_alpha(text: str) -> float:
 def analysis_level(key: str):  # type: ignore[no-untyped-def]
     """An argparse type for ``[analysis] key`` (coverage, confidence) within the range
     campaign.toml allows (:mod:`..logs.ranges`), the range named in its error."""
-    from ..io.campaign.ranges import range_of
+    from ..io.ranges import range_of
 
     allowed = range_of("analysis", key)
 

@@ -1,7 +1,8 @@
-"""Files in and out: :mod:`.campaign` (``campaign.toml``, its sections, ranges and units, the
-application's contact points, the campaign folder) and :mod:`.recordings` (one :class:`Trial`
-type; MCAP, rosbag2 and CSV readers and writers, validation, the device clock's alignment,
-pressure maps).
+"""Files in and out, lowest first: :mod:`.ranges` (every ``campaign.toml`` key's range),
+:mod:`.recordings` (one :class:`Trial` type; the file formats: MCAP, rosbag2 and CSV readers and
+writers, which field is which signal, the device clock's alignment, pressure maps) and
+:mod:`.campaign` (``campaign.toml``, the application's contact points, the campaign folder and
+its trials read as campaign.toml says).
 
 May import: :mod:`iso15066_report.core` (the parameters campaign.toml holds) and the shared
 modules; never the twin, the assessment or the report.
@@ -17,7 +18,7 @@ import importlib
 from typing import TYPE_CHECKING, Any
 
 #: Where each public name lives. Imported on first use (PEP 562): ``import
-#: iso15066_report.io.campaign.ranges`` (the command line's option checks) must not import the
+#: iso15066_report.io.ranges`` (the command line's option checks) must not import the
 #: readers, pydantic and numpy first.
 _HOMES = {
     "Alignment": "recordings.align", "estimate_clock_offset": "recordings.align",
@@ -28,8 +29,8 @@ _HOMES = {
     "campaign_toml_text": "campaign.campaign_text",
     "RejectedFile": "campaign.discover", "campaign_config": "campaign.discover",
     "discover_trial_files": "campaign.discover", "iter_campaign": "campaign.discover",
-    "Columns": "campaign.mapping", "Mapping": "campaign.mapping", "Units": "campaign.mapping",
-    "decode_file": "recordings.reader", "read_trial": "recordings.reader",
+    "Columns": "recordings.mapping", "Mapping": "recordings.mapping", "Units": "recordings.mapping",
+    "decode_file": "campaign.reader", "read_trial": "campaign.reader",
     "GroundTruth": "recordings.trial", "Trial": "recordings.trial", "TrialMeta": "recordings.trial",
     "FORMATS": "recordings.writer", "TrialFormat": "recordings.writer", "write_trial": "recordings.writer",
     "sample_times": "recordings.writer_common",
@@ -43,8 +44,8 @@ if TYPE_CHECKING:
                                              ValidationSettings)
     from .campaign.discover import (RejectedFile, campaign_config, discover_trial_files,
                                     iter_campaign)
-    from .campaign.mapping import Columns, Mapping, Units
-    from .recordings.reader import decode_file, read_trial
+    from .recordings.mapping import Columns, Mapping, Units
+    from .campaign.reader import decode_file, read_trial
     from .recordings.trial import GroundTruth, Trial, TrialMeta
     from .recordings.writer import FORMATS, TrialFormat, write_trial
     from .recordings.writer_common import sample_times

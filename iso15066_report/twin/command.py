@@ -292,10 +292,10 @@ def _with_application(plan: "object", args: argparse.Namespace) -> "object":
 
 def _with_actuator_name(plan: "object", name: str) -> "object":
     """``plan`` naming its actuator ``name`` (``--actuator-name``: 1 to
-    :data:`~iso15066_report.io.campaign.ranges.MAX_ACTUATOR_NAME` printable characters)."""
+    :data:`~iso15066_report.io.ranges.MAX_ACTUATOR_NAME` printable characters)."""
     import dataclasses
 
-    from ..io.campaign.ranges import MAX_ACTUATOR_NAME
+    from ..io.ranges import MAX_ACTUATOR_NAME
 
     if not name.strip() or len(name) > MAX_ACTUATOR_NAME or not name.isprintable():
         raise ValueError(f"--actuator-name {name[:60]!r} must be 1 to "

@@ -28,7 +28,7 @@ from iso15066_report.assessment.campaign.pipeline import analyze
 from iso15066_report.core.standard.iso import BODY_REGIONS, body_region
 from iso15066_report.io import Trial, TrialMeta, write_trial
 from iso15066_report.core.observers.estimators import ObserverParams, run_observer
-from iso15066_report.assessment.impacts.trial_analysis import analyze_trial
+from iso15066_report.assessment.trials.trial_analysis import analyze_trial
 from iso15066_report.assessment.campaign.aggregate import assemble
 
 

@@ -15,7 +15,7 @@ import pytest
 from iso15066_report.assessment.impacts import limit_checks
 from iso15066_report.assessment.record import DeviceInfo
 from iso15066_report.core.standard.iso import body_region
-from iso15066_report.assessment.impacts.trial_analysis import analyze_trial
+from iso15066_report.assessment.trials.trial_analysis import analyze_trial
 
 from synthetic_trial import make_trial  # noqa: E402
 

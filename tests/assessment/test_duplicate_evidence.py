@@ -18,8 +18,8 @@ import pytest
 
 from chest_campaign import STEMS, chest_campaign, edit_config  # noqa: E402
 
-from iso15066_report.assessment.verdicts.duplicate_evidence import (MIN_DUPLICATE_CORRELATION,
-                                                                    force_correlation)
+from iso15066_report.assessment.trials.duplicate_evidence import (MIN_DUPLICATE_CORRELATION,
+                                                                  force_correlation)
 from iso15066_report.assessment.campaign.pipeline import analyze  # noqa: E402
 from iso15066_report.io import load_campaign_config, read_trial  # noqa: E402
 from iso15066_report.io.recordings.mcap_io import ROSBAG2_CHUNK_SIZE  # noqa: E402

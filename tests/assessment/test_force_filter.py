@@ -20,7 +20,7 @@ import tomli_w
 from iso15066_report.assessment.impacts import force_filter
 from iso15066_report.assessment.verdicts.overall import overall_verdict
 from iso15066_report.assessment.campaign.pipeline import analyze
-from iso15066_report.assessment.impacts.trial_analysis import analyze_trial
+from iso15066_report.assessment.trials.trial_analysis import analyze_trial
 from iso15066_report.errors import CampaignConfigError
 from iso15066_report.io.campaign.campaign import campaign_config_from_dict
 from iso15066_report.assessment.record import AnalysisSettings

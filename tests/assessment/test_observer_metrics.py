@@ -18,7 +18,7 @@ from iso15066_report.assessment.verdicts.overall import overall_verdict
 from iso15066_report.io import Trial, TrialMeta, load_campaign_config, read_trial
 from iso15066_report.assessment.impacts.metrics import segment_impacts
 from iso15066_report.core.observers.estimators import ObserverParams, lowpass, run_hosm, run_simple
-from iso15066_report.assessment.impacts.trial_analysis import analyze_trial
+from iso15066_report.assessment.trials.trial_analysis import analyze_trial
 
 DT = 0.001
 ACTUATOR = ActuatorParams()

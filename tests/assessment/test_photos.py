@@ -17,7 +17,7 @@ from PIL import Image
 
 from iso15066_report.assessment.impacts.photos import checked_photos, media_type
 from iso15066_report.errors import CampaignConfigError
-from iso15066_report.io.campaign.ranges import MAX_PHOTO_BYTES
+from iso15066_report.io.ranges import MAX_PHOTO_BYTES
 
 REPO = Path(__file__).resolve().parents[2]
 CSV_CAMPAIGN = REPO / "tests" / "csv_campaign"

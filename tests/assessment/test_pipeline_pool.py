@@ -10,7 +10,7 @@ import shutil
 from pathlib import Path
 
 from iso15066_report.assessment.campaign import pipeline
-from iso15066_report.assessment.impacts import trial_pool
+from iso15066_report.assessment.trials import trial_pool
 from iso15066_report.io.campaign.discover import discover_trial_files
 from iso15066_report.assessment.campaign.pipeline import analyze
 

@@ -94,7 +94,7 @@ def test_a_trial_with_its_map_is_judged_on_the_smoothed_peak(tmp_path: Path) -> 
     muscle's 280 N/cm^2 transient limit (2 x 140, Table A.2): pressure PASS, figures kept."""
     from synthetic_trial import make_trial
 
-    from iso15066_report.assessment.impacts.trial_analysis import analyze_trial
+    from iso15066_report.assessment.trials.trial_analysis import analyze_trial
 
     path = tmp_path / "t1.pressure.csv"
     path.write_text(HAND_MAP, encoding="utf-8")

@@ -17,7 +17,7 @@ from chest_campaign import (chest_campaign, cut_trial, first_impact,  # noqa: E4
                             region_campaign)
 
 from iso15066_report.assessment.campaign.pipeline import analyze  # noqa: E402
-from iso15066_report.assessment.impacts.recording_coverage import MIN_RECORD_AFTER_ONSET  # noqa: E402
+from iso15066_report.assessment.bounds.recording_coverage import MIN_RECORD_AFTER_ONSET  # noqa: E402
 from iso15066_report.io import load_campaign_config, read_trial  # noqa: E402
 
 AT_2450 = [f"chest_02450rpm_r{r}" for r in (1, 2, 3)]

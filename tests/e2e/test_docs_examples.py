@@ -136,7 +136,7 @@ def test_annotated_campaign_toml_is_valid(tmp_path: Path) -> None:
 
 
 def test_annotated_campaign_toml_documents_every_mapping_key() -> None:
-    from iso15066_report.io.campaign.mapping import Columns, Mapping, Units
+    from iso15066_report.io.recordings.mapping import Columns, Mapping, Units
 
     toml = _annotated()
     sections = {"mapping": Mapping, "mapping.columns": Columns, "mapping.units": Units}

@@ -16,7 +16,7 @@ from campaign_fuzz import MUTATIONS, outcome, toml_variant, variant  # noqa: E40
 
 from iso15066_report.errors import CampaignConfigError  # noqa: E402
 from iso15066_report.io import load_campaign_config  # noqa: E402
-from iso15066_report.io.campaign.ranges import range_of  # noqa: E402
+from iso15066_report.io.ranges import range_of  # noqa: E402
 
 SEEDS = 25  # per mutation: 11 x 25 = 275 trial variants
 

@@ -128,7 +128,7 @@ def test_sample_online_hosm_ran_with_the_campaigns_gain_and_meets_levants_bound(
 
     from iso15066_report.io import read_trial
     from iso15066_report.core.observers.estimators import run_observer
-    from iso15066_report.assessment.impacts.trial_analysis import analyze_trial
+    from iso15066_report.assessment.trials.trial_analysis import analyze_trial
 
     campaign, _ = plan
     config = load_campaign_config(SAMPLE / "campaign.toml")

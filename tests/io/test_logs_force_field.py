@@ -376,7 +376,7 @@ def test_a_force_read_off_by_a_factor_is_not_a_pass(tmp_path, field, lever, valu
     NOT ASSESSED (a factor of 2 let both PASS)."""
     import campaign_fuzz as cf
     from iso15066_report.assessment.campaign.pipeline import _settings
-    from iso15066_report.assessment.impacts.trial_files import process_file
+    from iso15066_report.assessment.trials.trial_files import process_file
 
     sample = cf.sample_config()
     name = "abdomen_04000rpm_r1.csv"

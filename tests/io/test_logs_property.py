@@ -21,7 +21,7 @@ from logs_synth import synth_trial  # noqa: E402
 
 from iso15066_report.errors import LogFormatError  # noqa: E402
 from iso15066_report.io import CampaignConfig, Trial, TrialEntry, read_trial, write_trial  # noqa: E402
-from iso15066_report.io.campaign.mapping import DEFAULT_MAPPING  # noqa: E402
+from iso15066_report.io.recordings.mapping import DEFAULT_MAPPING  # noqa: E402
 from iso15066_report.io.recordings.mcap_json import write_json_mcap  # noqa: E402
 from iso15066_report.io.recordings.mcap_ros2 import write_ros2_mcap  # noqa: E402
 

@@ -19,7 +19,7 @@ from iso15066_report.io import read_trial, write_trial  # noqa: E402
 from iso15066_report.io.recordings.columns import GrowingColumn  # noqa: E402
 from iso15066_report.io.recordings.mcap_io import CHUNK_SIZE, scan_mcap  # noqa: E402
 from iso15066_report.io.recordings.metadata import METADATA_NAME  # noqa: E402
-from iso15066_report.io.recordings.reader import decode_file  # noqa: E402
+from iso15066_report.io.campaign.reader import decode_file  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,7 @@ from logs_synth import synth_trial  # noqa: E402
 from iso15066_report.errors import AlignmentError, LogFormatError  # noqa: E402
 from iso15066_report.io import CampaignConfig, Mapping, TrialEntry, Units, read_trial, write_trial  # noqa: E402
 from iso15066_report.io.campaign.campaign_sections import ValidationSettings  # noqa: E402
-from iso15066_report.io.recordings.validate import check_times, force_noise  # noqa: E402
+from iso15066_report.io.campaign.validate import check_times, force_noise  # noqa: E402
 
 CHUNK = 1 << 16  # [samples] the faults below sit beyond the first 65,536 samples
 

@@ -18,8 +18,13 @@ PACKAGE = Path(__file__).resolve().parents[2] / "iso15066_report"
 #: its name starts with. The same order is in the package docstring and each folder's
 #: "May import:" line. The root package (``iso15066_report``: ``analyze`` and the notebook
 #: shortcuts) sits above them all: nothing imports it.
-LAYERS = ["core.standard", "core.actuator", "core.observers", "io", "twin", "assessment.record",
-          "assessment", "report", "fleet", "cli"]
+LAYERS = ["core.standard", "core.actuator", "core.observers",
+          "io", "io.recordings", "io.campaign",
+          "twin",
+          "assessment.record", "assessment.impacts", "assessment.observer_scores",
+          "assessment.bounds", "assessment.verdicts", "assessment.trials", "assessment.plan",
+          "assessment.tune", "assessment.calibration", "assessment.campaign",
+          "report", "fleet", "cli"]
 ALLOWED = {layer: set(LAYERS[:i]) for i, layer in enumerate(LAYERS)}
 #: The folders under the package root.
 FOLDERS = {"core", "io", "twin", "assessment", "report", "fleet", "cli"}
@@ -160,6 +165,8 @@ def test_each_layer_imports_only_the_layers_below_it(layer: str) -> None:
             tlayer = layer_of(target)
             if tlayer == layer or tlayer in COMMON or tlayer in ALLOWED[layer]:
                 continue
+            if target.startswith(module + "."):  # a package's lazy names from its own modules
+                continue
             bad.append(f"{module} -> {target}")
     assert not bad, f"{layer} imports outside its layers: {bad}"
 
@@ -197,8 +204,10 @@ def test_a_layer_importing_upwards_is_found() -> None:
     io is not, and a module's layer is the longest folder its name starts with."""
     assert "assessment" not in ALLOWED["io"] and "cli" not in ALLOWED["fleet"]
     assert "assessment" not in ALLOWED["assessment.record"]
-    assert "io" in ALLOWED["assessment"] and "core.observers" in ALLOWED["io"]
+    assert "io" in ALLOWED["assessment.impacts"] and "core.observers" in ALLOWED["io"]
     assert layer_of("iso15066_report.assessment.record.trial") == "assessment.record"
-    assert layer_of("iso15066_report.assessment.bounds.regression") == "assessment"
+    assert layer_of("iso15066_report.assessment.bounds.regression") == "assessment.bounds"
+    assert "assessment.trials" not in ALLOWED["assessment.bounds"]
+    assert layer_of("iso15066_report.io.ranges") == "io"
     assert layer_of("iso15066_report.core.standard.iso") == "core.standard"
     assert layer_of("iso15066_report") == "root" and layer_of("iso15066_report.errors") == "errors"

@@ -18,6 +18,7 @@ PACKAGE = Path(__file__).resolve().parents[2] / "iso15066_report"
 MAPPED = ["core", "io", "io/campaign", "io/recordings", "assessment", "assessment/impacts",
           "assessment/observer_scores", "assessment/bounds", "assessment/verdicts",
           "assessment/campaign", "assessment/plan", "assessment/tune", "assessment/calibration",
+          "assessment/trials",
           "assessment/record"]
 
 

@@ -22,7 +22,7 @@ from pydantic import BaseModel
 
 from iso15066_report.cli import main
 from iso15066_report.io.campaign import campaign as campaign_module  # noqa: F401  (every section)
-from iso15066_report.io.campaign.mapping import StrictModel
+from iso15066_report.io.recordings.mapping import StrictModel
 
 REPO = Path(__file__).resolve().parents[2]
 SAMPLE = REPO / "sample_logs"

@@ -9,8 +9,8 @@ from pathlib import Path
 
 from iso15066_report.report.docs.reference import _sections, reference_markdown, section_keys
 from iso15066_report.io.campaign import campaign
-from iso15066_report.io.campaign.mapping import StrictModel
-from iso15066_report.io.campaign.ranges import RANGES
+from iso15066_report.io.recordings.mapping import StrictModel
+from iso15066_report.io.ranges import RANGES
 from pydantic import Field
 
 PAGE = Path(__file__).resolve().parents[2] / "docs" / "campaign-toml.md"

@@ -16,7 +16,8 @@ from pathlib import Path
 import pytest
 
 from iso15066_report.assessment.campaign import aggregate
-from iso15066_report.assessment.impacts import limit_checks, trial_analysis
+from iso15066_report.assessment.impacts import limit_checks
+from iso15066_report.assessment.trials import trial_analysis
 from iso15066_report.core.actuator.model import ActuatorParams, ControllerParams
 from iso15066_report.assessment.record import (AnalysisParameters, AnalysisSettings, CampaignInfo,
                                                DeviceInfo, TrialResult)

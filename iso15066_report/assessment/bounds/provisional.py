@@ -25,7 +25,7 @@ from typing import Iterable, Sequence
 
 from ...io.campaign.discover import ListedTrial
 from ..record import INCOMPLETE, NOT_ASSESSED, OverallResult, RegionResult, TrialResult
-from ..impacts.recording_coverage import RECORDING_KINDS
+from .recording_coverage import RECORDING_KINDS
 from .speed_basis import provisional
 
 

@@ -16,7 +16,7 @@ from typing import Sequence
 
 from ..record import NOT_ASSESSED, ForceSpeedFit, ModelName, SpeedBound, TrialResult
 from .permissible import lower_of_responses
-from ..impacts.recording_coverage import cap_at_unassessed_trials
+from .recording_coverage import cap_at_unassessed_trials
 from .regression import fit_both
 from .speed_basis import choose_model
 from .speed_basis import (cap_at_failing_trials, cap_at_missing_trials, mark_unsupported,

@@ -14,9 +14,11 @@ from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
-from ..verdicts import completeness, duplicate_evidence
-from ..impacts import (contact_speed, force_filter, model_ratio, plausibility_verdicts,
-                       recording_coverage)
+from ..verdicts import completeness
+from ..trials import duplicate_evidence
+from ..impacts import contact_speed, force_filter, model_ratio
+from ..verdicts import plausibility_verdicts
+from ..bounds import recording_coverage
 from ..observer_scores import observer_evaluation as oe
 from ...version import __version__
 from ...core.actuator.model import ActuatorParams
@@ -36,7 +38,7 @@ from ..verdicts.compliance import region_assessment
 from ..impacts.limit_checks import guarded_speed_limit, speed_force_limit
 from ..verdicts.lab_rules import pressure_blockers, region_rules, with_coverage
 from ..bounds import provisional
-from ..impacts.trial_analysis import TrialOutcome
+from ..trials.trial_analysis import TrialOutcome
 from ..impacts.uncertainty import uncertainty_blockers
 from ..verdicts.validation import validate_region, validation_blockers
 from ..verdicts.head_contact import head_contact_rule

@@ -34,9 +34,9 @@ from ...core.standard.limits import LimitsFileError
 from ...core.standard.limits_compare import laxer_values, load_lab_limits
 from .aggregate import CampaignFiles, _table_order, assemble
 from ..impacts.photos import checked_photos
-from ..impacts.trial_analysis import TrialOutcome
-from ..impacts.trial_files import _relative, reject_duplicates
-from ..impacts.trial_pool import Companions, process_files, sha256
+from ..trials.trial_analysis import TrialOutcome
+from ..trials.trial_files import _relative, reject_duplicates
+from ..trials.trial_pool import Companions, process_files, sha256
 
 
 #: The approval block's roles and the ``[campaign]`` keys of each role's name and date.

@@ -10,7 +10,7 @@ from pydantic import BaseModel
 
 from ..record import SettingRow
 from ...io.campaign.campaign import CampaignConfig
-from ...io.campaign.ranges import range_of
+from ...io.ranges import range_of
 
 SECTIONS = ("analysis", "validation", "mapping")
 

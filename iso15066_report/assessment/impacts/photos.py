@@ -3,7 +3,7 @@
 A photo is printed on the certificate and its SHA-256 listed with the inputs, so only a file
 the lab put in the campaign folder may be one: a relative path that stays inside the folder
 (after symbolic links are followed), a regular file of at most
-:data:`~iso15066_report.io.campaign.ranges.MAX_PHOTO_BYTES`, a PNG or JPEG by its first bytes (the
+:data:`~iso15066_report.io.ranges.MAX_PHOTO_BYTES`, a PNG or JPEG by its first bytes (the
 name's suffix is not trusted). Anything else is a one-line error naming the file and the
 problem, before any trial is read.
 """
@@ -16,7 +16,7 @@ from pathlib import Path, PurePosixPath
 from typing import Sequence
 
 from ...errors import CampaignConfigError
-from ...io.campaign.ranges import MAX_PHOTO_BYTES
+from ...io.ranges import MAX_PHOTO_BYTES
 
 #: First bytes of the image formats a certificate embeds, and their media types.
 SIGNATURES = ((b"\x89PNG\r\n\x1a\n", "image/png"), (b"\xff\xd8\xff", "image/jpeg"))

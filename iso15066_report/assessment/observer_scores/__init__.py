@@ -3,6 +3,6 @@
 :mod:`.observer_evaluation` (both observers over one trial), :mod:`.observer_sources` (where
 each gain comes from).
 
-May import: :mod:`iso15066_report.core`, :mod:`iso15066_report.io`,
-:mod:`iso15066_report.assessment.record`, :mod:`iso15066_report.assessment.impacts`.
+May import: :mod:`iso15066_report.core`, :mod:`iso15066_report.io`, and below it in
+:mod:`iso15066_report.assessment`: ``record``, ``impacts``.
 """

@@ -1,6 +1,6 @@
 """Both observers re-run offline on one trial and scored against the measured contact torque.
 
-What :func:`~iso15066_report.assessment.impacts.trial_analysis.analyze_trial` and
+What :func:`~iso15066_report.assessment.trials.trial_analysis.analyze_trial` and
 :mod:`iso15066_report.assessment.tune.tune` share:
 
 - :func:`observer_estimates`: the two estimates of a trial [N m] (also what a plausibility check

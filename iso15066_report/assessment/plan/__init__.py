@@ -3,6 +3,6 @@
 region) and :mod:`.plan_command` (the twin's ``simulate`` command that rehearses them).
 
 May import: :mod:`iso15066_report.core`, :mod:`iso15066_report.io`,
-:mod:`iso15066_report.twin`, :mod:`iso15066_report.assessment.record`,
-:mod:`iso15066_report.assessment.bounds`.
+:mod:`iso15066_report.twin`, and below it in :mod:`iso15066_report.assessment`: ``record``,
+``impacts``, ``observer_scores``, ``bounds``, ``verdicts``, ``trials``.
 """

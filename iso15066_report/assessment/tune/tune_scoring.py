@@ -92,7 +92,7 @@ def prepare(trial: Trial, settings: AnalysisSettings = AnalysisSettings()) -> _P
                              threshold_fraction=settings.threshold_fraction,
                              noise_factor=settings.noise_factor, merge_gap=settings.merge_gap,
                              min_duration=settings.min_impact_duration)
-    from ..impacts.trial_analysis import _to_control  # one mapping from the device to the control clock
+    from ..trials.trial_analysis import _to_control  # one mapping from the device to the control clock
 
     control = tuple(_to_control(t, measured, imp, offset) for imp in device)
     bases = tuple(oe.impact_bases(t, measured, control, settings))

@@ -37,7 +37,7 @@ from pydantic import Field, field_validator, model_validator
 from ...core.standard.iso import RAD_PER_S_PER_RPM
 from ...core.standard.speed_axis import CONTACT_SPEED_MM_S
 from .campaign_sections import known_region_key
-from .mapping import StrictModel
+from ..recordings.mapping import StrictModel
 
 #: Longest description printed on the title page.
 MAX_DESCRIPTION_CHARS = 2000

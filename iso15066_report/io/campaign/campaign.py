@@ -58,7 +58,7 @@ from .campaign_params import (FROM_TUNE, _ActuatorSection, _ControllerSection, _
 from . import campaign_sections as sections
 from .campaign_trials import check_contact_point, speed_axis, trial_rows
 from .config_messages import format_validation_error
-from .mapping import DEFAULT_MAPPING, Mapping
+from ..recordings.mapping import DEFAULT_MAPPING, Mapping
 
 
 CAMPAIGN_FILE = "campaign.toml"

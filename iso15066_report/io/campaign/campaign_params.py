@@ -18,8 +18,8 @@ from ...errors import CampaignConfigError
 from ...core.observers.estimators import ObserverParams
 from .campaign_sections import _bounded
 from .config_messages import format_validation_error
-from .mapping import StrictModel
-from .ranges import MAX_ACTUATOR_NAME
+from ..recordings.mapping import StrictModel
+from ..ranges import MAX_ACTUATOR_NAME
 
 
 def _section_model(cls: type, section: str) -> type[BaseModel]:

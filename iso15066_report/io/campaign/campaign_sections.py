@@ -14,9 +14,9 @@ from pydantic import Field, field_validator, model_validator
 from ... import defaults
 from ...errors import UnknownBodyRegionError
 from ...core.standard.iso import region_key
-from .mapping import StrictModel
-from .ranges import (MAX_ACTUATOR_NAME, MAX_NOTES_CHARS, MAX_PHOTOS, MAX_TEXT_CHARS, RANGES,
-                     range_of)
+from ..recordings.mapping import StrictModel
+from ..ranges import (MAX_ACTUATOR_NAME, MAX_NOTES_CHARS, MAX_PHOTOS, MAX_TEXT_CHARS, RANGES,
+                      range_of)
 from ..recordings.trial import TrialMeta
 
 

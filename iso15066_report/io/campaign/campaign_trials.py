@@ -14,7 +14,7 @@ from ...core.standard.speed_axis import CONTACT_SPEED_MM_S, MOTOR_RPM
 from .application import ApplicationSection
 from .campaign_sections import TrialEntry
 from .config_messages import format_validation_error
-from .ranges import MAX_TRIALS
+from ..ranges import MAX_TRIALS
 
 
 def trial_rows(data: dict[str, Any], source: str) -> dict[str, TrialEntry]:

@@ -11,7 +11,7 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from .ranges import reason_suffix
+from ..ranges import reason_suffix
 
 
 def _known_keys(model: type[BaseModel] | None, loc: tuple[Any, ...]) -> list[str]:

@@ -11,7 +11,7 @@ from typing import Iterator
 from ...errors import LogFormatError
 from .campaign import CAMPAIGN_FILE, CampaignConfig, load_campaign_config, trial_stem
 from ..recordings.csv_format import FORCE_SUFFIX
-from ..recordings.reader import read_trial
+from .reader import read_trial
 from ..recordings.rosbag2_bag import is_bag_folder, looks_like_unclosed_bag
 from ..recordings.trial import Trial
 

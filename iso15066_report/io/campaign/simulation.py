@@ -21,7 +21,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from .mapping import StrictModel
+from ..recordings.mapping import StrictModel
 
 
 class SimulationSection(StrictModel):

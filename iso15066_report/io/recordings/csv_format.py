@@ -17,9 +17,9 @@ import numpy as np
 
 from ...errors import LogFormatError
 from .decoded import optional_signal
-from ..campaign.mapping import Mapping
+from .mapping import Mapping
 from .trial import Trial
-from ..campaign.units import to_si
+from .units import to_si
 from .writer_common import signal_columns
 
 if TYPE_CHECKING:

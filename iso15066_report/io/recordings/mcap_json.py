@@ -23,13 +23,13 @@ from mcap.records import Schema
 from ...errors import LogFormatError
 from .decoded import optional_signal
 from .field_path import FieldPath, FieldPathError, check_json_number, json_value
-from ..campaign.mapping import Mapping, force_from_fields
+from .mapping import Mapping, force_from_fields
 from .columns import BatchSink, GrowingColumn
 from .mcap_io import (CHUNK_SIZE, ChannelInfo, Compression, ScanResult, TopicSink,
                       merge_streams, write_mcap)
 from .metadata import METADATA_NAME, metadata_record
 from .trial import Trial
-from ..campaign.units import to_si
+from .units import to_si
 from .writer_common import signal_columns, stamps_ns, time_origin
 
 CONTROL_SCHEMA = "iso15066/ControlSample"

@@ -27,12 +27,12 @@ from .cdr_field import FieldColumns
 from .cdr_stream import CdrColumns, Decoder
 from .csv_format import device_only_placeholders
 from .decoded import optional_signal
-from ..campaign.mapping import Mapping, force_from_fields
+from .mapping import Mapping, force_from_fields
 from .mcap_io import (CHUNK_SIZE, COMPRESSION_TYPES, LIBRARY, ChannelInfo, Compression, RawTopic,
                       ScanResult, TopicSink, merge_streams)
 from .metadata import METADATA_NAME, metadata_record
 from .trial import Trial
-from ..campaign.units import to_si
+from .units import to_si
 from .writer_common import signal_columns, wrench_rows, stamps_ns, time_origin
 
 class _DeterministicRos2Writer(Ros2Writer):

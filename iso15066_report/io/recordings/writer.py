@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Literal
 
 from .csv_format import write_csv_pair
-from ..campaign.mapping import DEFAULT_MAPPING, Mapping
+from .mapping import DEFAULT_MAPPING, Mapping
 from .mcap_io import CHUNK_SIZE, Compression
 from .mcap_json import write_json_mcap
 from .mcap_ros2 import write_ros2_mcap

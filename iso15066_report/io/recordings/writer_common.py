@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..campaign.mapping import Mapping
+from .mapping import Mapping
 from .trial import Trial
-from ..campaign.units import from_si
+from .units import from_si
 
 DEFAULT_ORIGIN_NS = 1_000_000_000_000
 """[ns] log time of ``t = 0`` when the trial has no wall-clock start (1000 s after the epoch:

@@ -22,7 +22,7 @@ from typing import Any, Literal
 from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
-from ...io.campaign.ranges import RANGES
+from ...io.ranges import RANGES
 
 #: A unit in brackets at the start of a description: ``[kg m^2] J_hat ...``.
 _UNIT = re.compile(r"^\[([^\]]+)\]\s*")
@@ -297,7 +297,8 @@ def _units_table() -> list[str]:
 def _sections() -> list[tuple[str, type, str]]:
     """(header, model, what the section is for), in the order of a campaign.toml."""
     from ...core.actuator.model import ActuatorParams, ControllerParams
-    from ...io.campaign import application, campaign_sections as cs, mapping
+    from ...io.campaign import application, campaign_sections as cs
+    from ...io.recordings import mapping
     from ...core.observers.estimators import ObserverParams
 
     out: list[tuple[str, type, str]] = [

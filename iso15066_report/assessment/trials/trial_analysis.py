@@ -18,12 +18,14 @@ from typing import Mapping
 
 import numpy as np
 
-from . import contact_speed, plausibility, plausibility_verdicts, recording_coverage
-from . import metrics
+from ..impacts import contact_speed, plausibility
+from ..verdicts import plausibility_verdicts
+from ..bounds import recording_coverage
+from ..impacts import metrics
 from ..observer_scores import observer_evaluation as oe
 from ...core.actuator.model import ActuatorParams, ControllerParams
 from ...io.recordings.pressure_map import PressureMap
-from .pressure_figures import heat_map
+from ..impacts.pressure_figures import heat_map
 from ...io.recordings.trial import Trial
 from ...core.observers.estimators import OBSERVERS, ObserverParams
 from ..record import (
@@ -33,11 +35,11 @@ from ..record import (
 from ...core.standard.iso import LimitsTable, body_region
 from .contact_checks import (ContactJudging, TrialChecks, contact_judging, impact_checks,
                              no_impact_checks, trial_checks)
-from ..verdicts.duplicate_evidence import RecordingPrint, recording_print
-from .limit_checks import combine_checks
+from .duplicate_evidence import RecordingPrint, recording_print
+from ..impacts.limit_checks import combine_checks
 from ..observer_scores.observer_metrics import ImpactBasis
-from .trial_force import (JudgedForce, filter_findings, judged_force, median_rate,
-                          no_impact_note)
+from ..impacts.trial_force import (JudgedForce, filter_findings, judged_force, median_rate,
+                                   no_impact_note)
 
 
 #: Points a representative trace keeps at most (JSON size).

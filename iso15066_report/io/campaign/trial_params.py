@@ -17,7 +17,7 @@ from ...core.actuator.model import ActuatorParams, ControllerParams
 from ...errors import LogFormatError
 from ..campaign.campaign import CampaignConfig
 from ..campaign.campaign_params import check_params
-from .metadata import METADATA_NAME, params_from_record
+from ..recordings.metadata import METADATA_NAME, params_from_record
 
 
 class ChosenParams(NamedTuple):

@@ -28,17 +28,17 @@ import numpy as np
 
 from ...errors import LogFormatError, ReportError
 from ...core.standard.speed_axis import CONTACT_SPEED_MM_S
-from .align import estimate_clock_offset
+from ..recordings.align import estimate_clock_offset
 from ..campaign.campaign import CampaignConfig
-from .csv_format import FORCE_SUFFIX
-from .decoded import DecodedLog
+from ..recordings.csv_format import FORCE_SUFFIX
+from ..recordings.decoded import DecodedLog
 from .file_signals import read_signals
-from .mcap_io import describe_error
-from .mcap_ros2 import Decoder
-from .metadata import time_origin_from_record
-from .trial import Trial
+from ..recordings.mcap_io import describe_error
+from ..recordings.mcap_ros2 import Decoder
+from ..recordings.metadata import time_origin_from_record
+from ..recordings.trial import Trial
 from .trial_meta import assign_contact_point, row_conflicts, trial_meta
-from ..campaign.units import NS_PER_UNIT, WALL_CLOCK_MIN_NS, time_to_seconds
+from ..recordings.units import NS_PER_UNIT, WALL_CLOCK_MIN_NS, time_to_seconds
 from .validate import check_decoded, impact_is_complete
 
 

@@ -15,14 +15,14 @@ from typing import Any, NamedTuple
 
 from ...errors import LogFormatError
 from ..campaign.campaign import CampaignConfig
-from .csv_format import FORCE_SUFFIX, decode_csv, decode_force_csv, force_csv_path
-from ..campaign.mapping import Mapping
-from .mcap_io import (ChannelInfo, ScanResult, SinkFactory, TopicSink, describe_error, read_bytes,
-                      scan_mcap)
-from .mcap_json import decode_json, json_sink
-from .mcap_ros2 import Decoder, decode_ros2, decode_ros2_force, ros2_sink
-from .metadata import METADATA_NAME
-from .rosbag2_bag import scan_bag
+from ..recordings.csv_format import FORCE_SUFFIX, decode_csv, decode_force_csv, force_csv_path
+from ..recordings.mapping import Mapping
+from ..recordings.mcap_io import (ChannelInfo, ScanResult, SinkFactory, TopicSink, describe_error,
+                                  read_bytes, scan_mcap)
+from ..recordings.mcap_json import decode_json, json_sink
+from ..recordings.mcap_ros2 import Decoder, decode_ros2, decode_ros2_force, ros2_sink
+from ..recordings.metadata import METADATA_NAME
+from ..recordings.rosbag2_bag import scan_bag
 from .trial_params import ChosenParams, choose_params, named_actuator
 
 

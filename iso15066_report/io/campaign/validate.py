@@ -12,7 +12,7 @@ import numpy as np
 from ...defaults import NOISE_FACTOR, THRESHOLD_FRACTION
 from ...errors import LogFormatError
 from ..campaign.campaign_sections import ValidationSettings
-from .decoded import DecodedLog
+from ..recordings.decoded import DecodedLog
 
 MIN_SAMPLES = 10
 """Fewer samples than this on either clock cannot hold an impact."""

@@ -16,19 +16,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Sequence
 
-from . import metrics
+from ..impacts import metrics
 from ...errors import CampaignConfigError, UnknownBodyRegionError
 from ...io.recordings.pressure_map import PressureMap
-from .pressure_figures import pressure_map_figures
+from ..impacts.pressure_figures import pressure_map_figures
 from ...io.recordings.trial import Trial
 from ..record import (NOT_ASSESSED, AnalysisSettings, Check, DeviceInfo, ImpactResult,
                       PressureMapResult, Verdict)
 from ...core.standard.iso import BodyArea, BodyRegion
 from ..verdicts.lab_rules import correction_note, energy_model_correction
-from .limit_checks import (
-    QUASI_STATIC_FORCE, TRANSIENT_FORCE, combine_checks, force_check, judged_area,
-    not_assessed_check, pressure_checks, resolve_location, worst_check,
-)
+from ..impacts.limit_checks import (QUASI_STATIC_FORCE, TRANSIENT_FORCE, combine_checks,
+                                    force_check, judged_area, not_assessed_check, pressure_checks,
+                                    resolve_location, worst_check)
 
 
 @dataclass(frozen=True)

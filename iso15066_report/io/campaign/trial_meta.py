@@ -14,8 +14,8 @@ from ...errors import LogFormatError
 from ...core.standard.speed_axis import CONTACT_SPEED_MM_S
 from ..campaign.campaign import CampaignConfig, trial_stem
 from ..campaign.campaign_sections import TrialEntry
-from .metadata import METADATA_NAME, meta_from_record
-from .trial import TrialMeta
+from ..recordings.metadata import METADATA_NAME, meta_from_record
+from ..recordings.trial import TrialMeta
 
 
 #: The ``[trials]`` fields a file's ``iso15066`` record also holds, compared when both give

@@ -36,7 +36,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ..recordings.field_path import FieldPath, axis_path, parse_field_path
-from .ranges import RANGES
+from ..ranges import RANGES
 from .units import AngleUnit, ForceUnit, SpeedUnit, TimeUnit, TorqueUnit, to_si
 
 

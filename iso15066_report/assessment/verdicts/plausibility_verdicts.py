@@ -14,9 +14,9 @@ import dataclasses
 from typing import Sequence
 
 from ..record import NOT_ASSESSED, PASS, Blocker, Check, ImpactResult, PlausibilityFlag, TrialResult
-from .limit_checks import combine_checks
-from .plausibility import RECORD_CONFLICT
-from .recording_coverage import RECORDING_KINDS
+from ..impacts.limit_checks import combine_checks
+from ..impacts.plausibility import RECORD_CONFLICT
+from ..bounds.recording_coverage import RECORDING_KINDS
 
 #: Flag kinds that leave the quasi-static checks alone would be listed here; every kind makes
 #: the trial's passing checks NOT ASSESSED, except :data:`QUASI_STATIC_ONLY`.
