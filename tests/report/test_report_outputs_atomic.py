@@ -199,7 +199,6 @@ def test_exchange_is_one_atomic_step_on_linux(tmp_path):
 
 _KILLED_WRITER = """
 import dataclasses, sys
-sys.path.insert(0, sys.argv[2])
 from example_analysis import example_analysis
 from iso15066_report.report.outputs import write_outputs
 first = example_analysis()
@@ -234,13 +233,14 @@ def test_sigkill_while_replacing_leaves_the_old_set_or_the_new_one(tmp_path, ana
     out = tmp_path / "out"
     write_outputs(analyses[0], out, formats=HTML)
     rng = random.Random(15066)
+    # the package of this checkout and the tests' helpers (example_analysis) on the child's path
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(
-        [str(Path(outputs.__file__).parents[2]), os.environ.get("PYTHONPATH", "")]))
+        [str(Path(outputs.__file__).parents[2]), str(Path(__file__).parents[1]),
+         os.environ.get("PYTHONPATH", "")]))
     seen = set()
     for _ in range(6):
-        child = subprocess.Popen([sys.executable, "-c", _KILLED_WRITER, str(out),
-                                  str(Path(__file__).parents[1])], env=env, stdout=subprocess.PIPE,
-                                 text=True)
+        child = subprocess.Popen([sys.executable, "-c", _KILLED_WRITER, str(out)], env=env,
+                                 stdout=subprocess.PIPE, text=True)
         assert child.stdout.readline().strip() == "ready"
         time.sleep(rng.uniform(0.0, 1.5))
         child.send_signal(signal.SIGKILL)
