@@ -101,11 +101,11 @@ def _engines(analysis) -> dict[str, tuple[float, float, int, bool]]:  # type: ig
             def print_all() -> None:
                 if name == "chromium, one browser":  # both over the DevTools pipe, as analyze
                     pdf_engine.write_pdfs(list(zip(texts, paths)), source_date_epoch=1_767_225_600,
-                                          base_url=str(REPO / "templates"))
+                                          base_url=str(REPO / "iso15066_report" / "report" / "templates"))
                     return
                 for text, path in zip(texts, paths):  # a browser per report: the baseline
                     pdf_engine.write_pdf(text, path, source_date_epoch=1_767_225_600,
-                                         base_url=str(REPO / "templates"))
+                                         base_url=str(REPO / "iso15066_report" / "report" / "templates"))
 
             cpu, wall = _timed(print_all)
             first = [p.read_bytes() for p in paths]

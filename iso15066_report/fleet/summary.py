@@ -260,7 +260,7 @@ def _trend_figures(outcomes: Sequence["CampaignOutcome"]) -> list[dict[str, Any]
 
 
 def fleet_html(outcomes: Sequence["CampaignOutcome"], rows: Sequence[dict[str, str]]) -> str:
-    """The self-contained fleet page (``templates/fleet.html.j2``, the reports' environment):
+    """The self-contained fleet page (``report/templates/fleet.html.j2``, the reports' environment):
     counts, the table, one trend figure per series."""
     counts = {s: sum(o.status == s for o in outcomes) for s in ("analysed", "skipped", "failed")}
     template = report_environment().get_template("fleet.html.j2")

@@ -1,4 +1,4 @@
-"""What the certificate's template prints (``templates/certificate.html.j2``): flat rows of
+"""What the certificate's template prints (``report/templates/certificate.html.j2``): flat rows of
 formatted text, built by :mod:`.certificate_view` and :mod:`.contact_page`.
 
 The certificate is the customer's report: the verdict and its basis on page 1, one page per

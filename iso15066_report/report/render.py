@@ -1,4 +1,4 @@
-"""HTML and PDF rendering of the report from the jinja2 templates in ``templates/``.
+"""HTML and PDF rendering of the report from the jinja2 templates in ``report/templates/``.
 
 Two reports from one analysis (:data:`REPORTS`): the certificate (``report.*``, the customer's)
 and the engineering report (``engineering.*``). Each HTML is one self-contained file: the CSS is
@@ -23,18 +23,18 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..assessment.record import Analysis
     from .certificate_types import CertificateView
 
-_PACKAGE_DIR = Path(__file__).resolve().parent.parent
+#: The report templates and style sheets, package data beside this module (in a checkout and
+#: in an installed wheel alike).
+TEMPLATES = Path(__file__).resolve().parent / "templates"
 
 
 def templates_dir() -> Path:
-    """Folder of the report templates: inside the installed package, else the repository's."""
-    for candidate in (_PACKAGE_DIR / "templates", _PACKAGE_DIR.parent / "templates"):
-        if (candidate / "report.html.j2").is_file():
-            return candidate
-    raise FileNotFoundError(
-        f"report templates not found in {_PACKAGE_DIR / 'templates'} or "
-        f"{_PACKAGE_DIR.parent / 'templates'}; reinstall iso15066-report"
-    )
+    """Folder of the report templates (:data:`TEMPLATES`); a clear error when an incomplete
+    installation lost them."""
+    if not (TEMPLATES / "report.html.j2").is_file():
+        raise FileNotFoundError(f"report templates not found in {TEMPLATES}; reinstall "
+                                "iso15066-report")
+    return TEMPLATES
 
 
 def report_environment() -> jinja2.Environment:

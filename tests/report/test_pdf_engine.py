@@ -76,7 +76,7 @@ def test_chromium_prints_the_certificate_to_the_same_bytes_alone_or_beside_anoth
     monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
     golden = Path(__file__).parents[1] / "golden"
     certificate = (golden / "sample_report.html").read_text(encoding="utf-8")
-    templates = str(Path(__file__).resolve().parents[2] / "templates")
+    templates = str(Path(__file__).resolve().parents[2] / "iso15066_report" / "report" / "templates")
     alone, beside = tmp_path / "alone.pdf", tmp_path / "beside.pdf"
     pdf_engine.write_pdf(certificate, alone, source_date_epoch=EPOCH, base_url=templates)
     pdf_engine.write_pdfs([(certificate, beside), (HTML, tmp_path / "other.pdf")],
