@@ -8,13 +8,15 @@ map's smoothed peak, a measured peak pressure, or force over a contact area). Th
 of each impact (:func:`impact_checks`: transient and quasi-static force, the pressure from a
 contact area) and of the trial (:func:`trial_checks`: the worst of its impacts, the pressure of
 a map or a measured peak once per trial, the verdict; NOT ASSESSED without any impact,
-:func:`no_impact_checks`).
+:func:`no_impact_checks`). The trial's checks are computed straight into its
+:class:`~iso15066_report.assessment.record.TrialResult` (with its margin and where its limits
+and pressure come from), so a check field is declared once, on the record.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Any, Sequence
 
 from ..impacts import metrics
 from ...errors import CampaignConfigError, UnknownBodyRegionError
@@ -22,7 +24,7 @@ from ...io.recordings.pressure_map import PressureMap
 from ..impacts.pressure_figures import pressure_map_figures
 from ...io.recordings.trial import Trial
 from ..record import (NOT_ASSESSED, AnalysisSettings, Check, DeviceInfo, ImpactResult,
-                      PressureMapResult, Verdict)
+                      PressureMapResult, TrialResult)
 from ...core.standard.iso import BodyArea, BodyRegion
 from ..verdicts.lab_rules import correction_note, energy_model_correction
 from ..impacts.limit_checks import (QUASI_STATIC_FORCE, TRANSIENT_FORCE, combine_checks,
@@ -155,42 +157,12 @@ def impact_checks(judging: ContactJudging, impact: metrics.Impact, quasi_static:
     return transient, quasi, pressures
 
 
-@dataclass(frozen=True)
-class TrialChecks:
-    """A trial's checks and verdicts from its impacts (:func:`trial_checks`).
-
-    Attributes
-    ----------
-    peak_force : float
-        [N] the highest peak force (of the whole record without an impact).
-    quasi_static_force : float or None
-        [N] the highest quasi-static force of the impacts.
-    transient, quasi_static : Check
-        The worst check of the impacts (NOT ASSESSED without an impact).
-    pressures : tuple of Check
-        The trial's transient and quasi-static pressure checks.
-    verdict, force_verdict, pressure_verdict : str
-        The trial's verdict, the force checks' and the pressure checks' (the verdict covers
-        force only without any pressure input).
-    note : str
-        Why the trial is NOT ASSESSED (no impact); empty otherwise.
-    """
-
-    peak_force: float
-    quasi_static_force: float | None
-    transient: Check
-    quasi_static: Check
-    pressures: tuple[Check, ...]
-    verdict: Verdict
-    force_verdict: Verdict
-    pressure_verdict: Verdict
-    note: str = ""
-
-
-def trial_checks(judging: ContactJudging, impacts: Sequence[ImpactResult]) -> TrialChecks:
-    """The checks of a trial with impacts: the worst force check of its impacts; the pressure
+def trial_checks(judging: ContactJudging, impacts: Sequence[ImpactResult], /,
+                 **row: Any) -> TrialResult:
+    """The row of a trial with impacts: the worst force check of its impacts; the pressure
     from a contact area at the highest forces, or the map's (or measured) peak once for the
-    trial; the verdict of both."""
+    trial; the verdict of both. ``row``: the row's other fields (identity, rates, the
+    observers' findings), as :class:`TrialResult` names them."""
     area, contact_area, peak_pressure = (judging.area, judging.contact_area,
                                          judging.peak_pressure)
     peak_force = max(i.peak_force for i in impacts)
@@ -222,20 +194,38 @@ def trial_checks(judging: ContactJudging, impacts: Sequence[ImpactResult]) -> Tr
     # NOT ASSESSED, and the campaign cannot PASS); otherwise both.
     verdict = (combine_checks([force_verdict, pressure_verdict]) if judging.pressure_source
                else force_verdict)
-    return TrialChecks(peak_force=peak_force, quasi_static_force=quasi_static,
-                       transient=transient, quasi_static=quasi, pressures=pressures,
-                       verdict=verdict, force_verdict=force_verdict,
-                       pressure_verdict=pressure_verdict)
+    return _checked_row(judging, row, peak_force=peak_force, quasi_static_force=quasi_static,
+                        transient=transient, quasi_static=quasi, pressures=pressures,
+                        verdict=verdict, force_verdict=force_verdict,
+                        pressure_verdict=pressure_verdict)
 
 
-def no_impact_checks(judging: ContactJudging, peak_force: float, note: str) -> TrialChecks:
-    """The checks of a trial without any impact: NOT ASSESSED (no contact happened, so it
-    demonstrates nothing), ``note`` saying why; ``peak_force`` [N] of the whole record."""
+def no_impact_checks(judging: ContactJudging, peak_force: float, note: str, /,
+                     **row: Any) -> TrialResult:
+    """The row of a trial without any impact: NOT ASSESSED (no contact happened, so it
+    demonstrates nothing), ``note`` saying why; ``peak_force`` [N] of the whole record;
+    ``row`` as in :func:`trial_checks`."""
     area = judging.area
-    return TrialChecks(
-        peak_force=peak_force, quasi_static_force=None,
+    return _checked_row(
+        judging, row, peak_force=peak_force, quasi_static_force=None,
         transient=not_assessed_check(TRANSIENT_FORCE, area.transient_force_limit, "N", note),
         quasi_static=not_assessed_check(QUASI_STATIC_FORCE, area.quasi_static_force_limit,
                                         "N", note),
         pressures=(), verdict=NOT_ASSESSED, force_verdict=NOT_ASSESSED,
         pressure_verdict=NOT_ASSESSED, note=note)
+
+
+def _checked_row(judging: ContactJudging, row: dict[str, Any], *, peak_force: float,
+                 transient: Check, **checks: Any) -> TrialResult:
+    """The trial's :class:`TrialResult`: ``row``, the ``checks``, the margin [N] and [%] (after
+    U under guarded acceptance: the transient check's; else the limit minus the peak force)
+    and where the limits and the pressure come from (``judging``)."""
+    area = judging.area
+    limit = area.transient_force_limit
+    margin = transient.margin if transient.margin is not None else limit - peak_force
+    return TrialResult(**row, **checks, peak_force=peak_force, transient=transient,
+                       margin=margin, margin_percent=100.0 * margin / limit,
+                       location=area.number, location_name=area.name,
+                       location_note=judging.location_note,
+                       pressure_source=judging.pressure_source,
+                       pressure_map=judging.map_figures)

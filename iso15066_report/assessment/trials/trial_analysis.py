@@ -10,11 +10,10 @@ the limit checks of the contacts :mod:`.contact_checks`.
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import math
 from dataclasses import dataclass
-from typing import Mapping
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -33,8 +32,8 @@ from ..record import (
     ObserverImpactMetrics, PressureHeatMap, Trace, TrialResult,
 )
 from ...core.standard.iso import LimitsTable, body_region
-from .contact_checks import (ContactJudging, TrialChecks, contact_judging, impact_checks,
-                             no_impact_checks, trial_checks)
+from .contact_checks import (ContactJudging, contact_judging, impact_checks, no_impact_checks,
+                             trial_checks)
 from .duplicate_evidence import RecordingPrint, recording_print
 from ..impacts.limit_checks import combine_checks
 from ..observer_scores.observer_metrics import ImpactBasis
@@ -138,26 +137,25 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
         # The fit takes the first impact; a harder re-impact is checked and said in words.
         warnings.append(f"re-impact of {reimpact:.1f} N above the first impact's "
                         f"{first_force:.1f} N: the controller drives into the body again")
-    if impacts:
-        checks = trial_checks(judging, impacts)
-    else:
-        checks = no_impact_checks(judging, float(np.max(trial.force)) if trial.force.size
-                                  else 0.0, no_impact_note(trial, force.noise, settings))
-        warnings.append(checks.note)
+    note = "" if impacts else no_impact_note(trial, force.noise, settings)
+    if not impacts:
+        warnings.append(note)
     free_motion = _free_motion(trial, scoring, force.noise, impacts, settings)
     if free_motion is not None and free_motion.flagged:
         warnings.append(f"model fit: {free_motion.note}")
-    result = _trial_row(trial, region.key, judging, checks, force, scoring, impacts,
-                        findings, free_motion, warnings)
-    result = dataclasses.replace(result, model_force_ratio=_model_ratio(trial, impacts))
+    row = _row_fields(trial, region.key, force, scoring, impacts, findings, free_motion,
+                      warnings)
+    result = (trial_checks(judging, impacts, **row) if impacts else
+              no_impact_checks(judging, float(np.max(trial.force)) if trial.force.size
+                               else 0.0, note, **row))
     result = plausibility_verdicts.apply_flags(
-        dataclasses.replace(result, alignment_correlation=trial.alignment_correlation),
+        result,
         plausibility.trial_flags(trial, force.impacts, scoring.control,
                                   recorded_force=force.raw,
                                   recorded_impacts=force.recorded_impacts)
         + tuple(f for f in [plausibility.pressure_map_flag(
             judging.map_figures.force if judging.map_figures is not None else None,
-            checks.peak_force)] if f)
+            result.peak_force)] if f)
         + recording_coverage.recording_flags(trial, impacts[0].onset_time if impacts else None))
     return TrialOutcome(result=result, trace=trace, actuator=trial.actuator,
                         controller=trial.controller,
@@ -299,35 +297,22 @@ def _free_motion(trial: Trial, scoring: _ObserverScoring, noise: float,
             if transient_peaks else None)
 
 
-def _trial_row(trial: Trial, region_key: str, judging: ContactJudging, checks: TrialChecks,
-               force: JudgedForce, scoring: _ObserverScoring, impacts: list[ImpactResult],
-               findings: list[FilterFinding], free_motion: FreeMotionResidual | None,
-               warnings: list[str]) -> TrialResult:
-    """The trial's row before its plausibility flags (margin [N] and [%] after U under guarded
-    acceptance: the transient check's; else the limit minus the peak force)."""
-    limit = judging.area.transient_force_limit
-    transient = checks.transient
-    margin = transient.margin if transient.margin is not None else limit - checks.peak_force
+def _row_fields(trial: Trial, region_key: str, force: JudgedForce, scoring: _ObserverScoring,
+                impacts: list[ImpactResult], findings: list[FilterFinding],
+                free_motion: FreeMotionResidual | None, warnings: list[str]) -> dict[str, Any]:
+    """The fields of the trial's :class:`TrialResult` that its checks do not set
+    (:func:`.contact_checks.trial_checks` sets those), before its plausibility flags."""
     first_force, reimpact = _first_and_reimpact(impacts)
     control = scoring.control
     meta = trial.meta
-    return TrialResult(
+    return dict(
         trial_id=meta.trial_id, source_file=meta.source_file,
         sha256=meta.sha256, body_region=region_key, speed_rpm=float(meta.speed_rpm),
         repetition=int(meta.repetition), online_observer=meta.online_observer,
         start_time_ns=meta.start_time_ns, clock_offset=trial.clock_offset,
         sample_rate=median_rate(trial.t), device_sample_rate=force.rate,
-        noise_std=force.noise, peak_force=checks.peak_force,
-        quasi_static_force=checks.quasi_static_force,
-        transient=transient, quasi_static=checks.quasi_static, pressures=checks.pressures,
-        margin=margin, margin_percent=100.0 * margin / limit,
-        verdict=checks.verdict, impacts=tuple(impacts), warnings=tuple(warnings),
-        note=checks.note, free_motion=free_motion,
-        location=judging.area.number, location_name=judging.area.name,
-        location_note=judging.location_note,
-        force_verdict=checks.force_verdict, pressure_verdict=checks.pressure_verdict,
-        pressure_source=judging.pressure_source, pressure_map=judging.map_figures,
-        first_impact_force=first_force, reimpact_force=reimpact,
+        noise_std=force.noise, impacts=tuple(impacts), warnings=tuple(warnings),
+        free_motion=free_motion, first_impact_force=first_force, reimpact_force=reimpact,
         actuator=meta.actuator,
         raw_peak_force=(None if not force.filtered else
                         max((i.raw_peak_force or 0.0 for i in impacts),
@@ -338,4 +323,6 @@ def _trial_row(trial: Trial, region_key: str, judging: ContactJudging, checks: T
         contact_speed_rpm=(contact_speed.contact_speed_rpm(trial, control[0].onset_time)
                            if trial.motor_signals and control and control[0] is not None
                            else None),
+        model_force_ratio=_model_ratio(trial, impacts),
+        alignment_correlation=trial.alignment_correlation,
     )
