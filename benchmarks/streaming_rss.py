@@ -63,7 +63,7 @@ path, what = Path(sys.argv[1]), sys.argv[2]
 before = status("VmRSS")
 start, cpu = time.perf_counter(), time.process_time()
 if what == "decode_file":
-    log = decode_file(path)
+    log = decode_file(path).trial
 else:
     log = read_trial(path)
 seconds, cpu = time.perf_counter() - start, time.process_time() - cpu

@@ -150,8 +150,9 @@ def test_reading_holds_the_decoded_arrays_not_the_file(tmp_path):
         _, peak = tracemalloc.get_traced_memory()
     finally:
         tracemalloc.stop()
-    arrays = [log.t, log.force_t, log.motor_position, log.motor_torque, log.force,
-              log.motor_velocity, log.load_position, log.online_estimate]
+    arrays = [log.trial.t, log.trial.force_t, log.trial.motor_position, log.trial.motor_torque,
+              log.trial.force, log.trial.motor_velocity, log.trial.load_position,
+              log.trial.online_estimate]
     decoded = sum(a.nbytes for a in arrays if a is not None)
     largest_message = 200  # [bytes] a 2-joint JointState record is 160 bytes
     allowance = 2 * columns.BATCH * largest_message + 6 * CHUNK_SIZE

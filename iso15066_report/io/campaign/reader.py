@@ -112,9 +112,7 @@ def decode_file(
     meta = dataclasses.replace(meta, actuator=read.params.name)  # the one it is analysed with
     if meta.start_time_ns is None and start is not None:  # the log has a wall-clock start
         meta = dataclasses.replace(meta, start_time_ns=start)
-    return DecodedLog(
-        path=name,
-        sha256=sha,
+    trial = Trial(
         t=t,
         force_t=force_t,
         motor_position=decoded["motor_position"],
@@ -126,14 +124,13 @@ def decode_file(
         meta=dataclasses.replace(meta, source_file=path.name, sha256=sha),
         actuator=read.params.actuator,
         controller=read.params.controller,
-        start_time_ns=start,
-        error=read.error,
-        warnings=warnings,
-        force_source=source,
+        warnings=tuple(warnings),
         actuator_mismatch=read.params.mismatch,
         record_conflict=conflict,
         motor_signals=read.motor_signals,
+        salvaged=read.error is not None,
     )
+    return DecodedLog(path=name, trial=trial, error=read.error, force_source=source)
 
 
 
@@ -171,25 +168,26 @@ def read_trial(
 
 def _read_trial(path: Path, config: CampaignConfig, align: bool, decoder: Decoder) -> Trial:
     log = decode_file(path, config, decoder)
+    trial = log.trial
     settings = config.validation
-    warnings = list(log.warnings)
+    warnings = list(trial.warnings)
     if log.error is not None:
         analysis = config.analysis  # the impact threshold the metrics will use
-        complete = log.force.size > 0 and impact_is_complete(
-            log.force, analysis.force_threshold_fraction, analysis.noise_multiple
+        complete = trial.force.size > 0 and impact_is_complete(
+            trial.force, analysis.force_threshold_fraction, analysis.noise_multiple
         )
         if not complete:
             raise LogFormatError(
                 f"{path}: truncated MCAP ({describe_error(log.error)}); the intact part "
-                f"({log.t.size} control and {log.force.size} force samples) does not hold a "
+                f"({trial.t.size} control and {trial.force.size} force samples) does not hold a "
                 f"complete impact"
             ) from log.error
         warnings.append(
             f"{path}: truncated MCAP ({describe_error(log.error)}); salvaged the intact "
-            f"part ({log.t.size} control and {log.force.size} force samples, the impact is complete)"
+            f"part ({trial.t.size} control and {trial.force.size} force samples, the impact is complete)"
         )
     check_decoded(log, settings)
-    if log.motor_signals and config.speed_axis == CONTACT_SPEED_MM_S:
+    if trial.motor_signals and config.speed_axis == CONTACT_SPEED_MM_S:
         # Conservative: the fit's x is the lower of the commanded and the measured speed
         #; a motor encoder cannot be compared with a contact speed without
         # an actuator, so the trial would lose that check. Its axis is the motor speed.
@@ -198,33 +196,15 @@ def _read_trial(path: Path, config: CampaignConfig, align: bool, decoder: Decode
             "[trials] rows give contact speeds (speed_mm_s): a trial with motor signals is "
             "on the motor-speed axis (give speed_rpm and the [actuator]), or record the "
             "contact-speed campaign with the measuring device's force alone")
-    assert log.meta is not None and log.actuator is not None and log.controller is not None
     offset = correlation = None
-    if align and log.motor_signals:  # a device-only trial has one clock: nothing to align
+    if align and trial.motor_signals:  # a device-only trial has one clock: nothing to align
         alignment = estimate_clock_offset(
-            log.t, log.motor_position, log.motor_torque, log.force_t, log.force, log.actuator,
+            trial.t, trial.motor_position, trial.motor_torque, trial.force_t, trial.force,
+            trial.actuator,
             max_offset=settings.max_clock_offset,
             min_correlation=settings.min_alignment_correlation,
             path=str(path),
         )
         offset, correlation = alignment.offset, alignment.correlation
-    return Trial(
-        t=log.t,
-        motor_position=log.motor_position,
-        motor_torque=log.motor_torque,
-        force_t=log.force_t,
-        force=log.force,
-        meta=log.meta,
-        actuator=log.actuator,
-        controller=log.controller,
-        motor_velocity=log.motor_velocity,
-        load_position=log.load_position,
-        online_estimate=log.online_estimate,
-        clock_offset=offset,
-        warnings=tuple(warnings),
-        alignment_correlation=correlation,
-        actuator_mismatch=log.actuator_mismatch,
-        record_conflict=log.record_conflict,
-        motor_signals=log.motor_signals,
-        salvaged=log.error is not None,
-    )
+    return trial.replace(clock_offset=offset, warnings=tuple(warnings),
+                         alignment_correlation=correlation)

@@ -95,34 +95,34 @@ def force_noise(force: np.ndarray) -> float:
 
 def check_decoded(log: DecodedLog, settings: ValidationSettings) -> None:
     """Validate the signals of a decoded trial (raises ``LogFormatError``)."""
-    path = log.path
-    check_times(path, "control clock 't'", log.t, settings)
-    check_times(path, "force clock 'force_t'", log.force_t, settings)
+    path, trial = log.path, log.trial
+    check_times(path, "control clock 't'", trial.t, settings)
+    check_times(path, "force clock 'force_t'", trial.force_t, settings)
     signals = {
-        "motor_position": log.motor_position,
-        "motor_torque": log.motor_torque,
-        "motor_velocity": log.motor_velocity,
-        "load_position": log.load_position,
-        "online_estimate": log.online_estimate,
+        "motor_position": trial.motor_position,
+        "motor_torque": trial.motor_torque,
+        "motor_velocity": trial.motor_velocity,
+        "load_position": trial.load_position,
+        "online_estimate": trial.online_estimate,
     }
     for name, values in signals.items():
         if values is None:
             continue
-        if values.shape != log.t.shape:
+        if values.shape != trial.t.shape:
             raise LogFormatError(
-                f"{path}: signal '{name}' has {values.size} samples, the control clock {log.t.size}"
+                f"{path}: signal '{name}' has {values.size} samples, the control clock {trial.t.size}"
             )
-        _check_finite(path, name, values, log.t)
-    if log.force.shape != log.force_t.shape:
+        _check_finite(path, name, values, trial.t)
+    if trial.force.shape != trial.force_t.shape:
         raise LogFormatError(
-            f"{path}: signal 'force' has {log.force.size} samples, its clock {log.force_t.size}"
+            f"{path}: signal 'force' has {trial.force.size} samples, its clock {trial.force_t.size}"
         )
-    _check_finite(path, "force", log.force, log.force_t)
-    _check_range(path, "force", log.force, log.force_t, settings.max_abs_force, "N")
-    _check_range(path, "motor_torque", log.motor_torque, log.t, settings.max_abs_motor_torque, "N m")
-    baseline = float(np.median(log.force))
-    rise = float(np.max(log.force)) - baseline
-    sigma = force_noise(log.force)
+    _check_finite(path, "force", trial.force, trial.force_t)
+    _check_range(path, "force", trial.force, trial.force_t, settings.max_abs_force, "N")
+    _check_range(path, "motor_torque", trial.motor_torque, trial.t, settings.max_abs_motor_torque, "N m")
+    baseline = float(np.median(trial.force))
+    rise = float(np.max(trial.force)) - baseline
+    sigma = force_noise(trial.force)
     needed = max(settings.force_noise_multiple * sigma, settings.min_force_rise)
     if not rise > needed:
         raise LogFormatError(

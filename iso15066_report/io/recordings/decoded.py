@@ -1,48 +1,39 @@
-"""What a format reader hands over before validation: :class:`DecodedLog` (SI arrays)."""
+"""What a format reader hands over before validation: :class:`DecodedLog`, the file's
+:class:`~.trial.Trial` (SI arrays, metadata, parameters) not yet validated nor clock-aligned,
+with what only the reading knows (the file's path, the low-level error that cut a truncated
+file short, where the force was read).
+"""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from ...core.actuator.model import ActuatorParams, ControllerParams
-from .trial import TrialMeta
+from .trial import Trial
 
 
-@dataclass
+@dataclass(frozen=True)
 class DecodedLog:
-    """Signals of one trial file in SI units, times in seconds from the log's start.
+    """One trial file as decoded, times in seconds from the log's start.
 
-    ``meta``, ``actuator`` and ``controller`` are what the file itself carries (None when it
-    carries nothing); ``error`` is the low-level error that cut a truncated file short.
+    Attributes
+    ----------
+    path : str
+        The file as given (messages name it).
+    trial : Trial
+        Its signals, metadata and parameters; ``clock_offset`` None (not aligned yet),
+        ``salvaged`` when ``error`` cut the file short.
+    error : Exception or None
+        The low-level error that cut a truncated file short.
+    force_source : str
+        Where the force was read and which mapping key selects another (for messages).
     """
 
     path: str
-    sha256: str
-    t: np.ndarray
-    motor_position: np.ndarray
-    motor_torque: np.ndarray
-    force_t: np.ndarray
-    force: np.ndarray
-    motor_velocity: np.ndarray | None = None
-    load_position: np.ndarray | None = None
-    online_estimate: np.ndarray | None = None
-    meta: TrialMeta | None = None
-    actuator: ActuatorParams | None = None
-    controller: ControllerParams | None = None
-    start_time_ns: int | None = None
+    trial: Trial
     error: Exception | None = None
-    warnings: list[str] = field(default_factory=list)
     force_source: str = ""
-    """Where the force was read and which mapping key selects another (for messages)."""
-    actuator_mismatch: str = ""
-    """The file's record names another actuator than the one it is analysed with."""
-    record_conflict: str = ""
-    motor_signals: bool = True
-    """False for a device-only trial (force, and pressure, but no control log): ``t`` is the
-    device clock and the motor arrays are placeholders that nothing reads."""
-    """The campaign's ``[trials]`` row contradicts the file's record (both values named)."""
 
 
 def optional_signal(values: np.ndarray | None) -> np.ndarray | None:

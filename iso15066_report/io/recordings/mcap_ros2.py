@@ -194,8 +194,9 @@ def decode_ros2_force(scan: ScanResult, mapping: Mapping) -> dict[str, Any]:
 def decode_ros2(
     scan: ScanResult, mapping: Mapping, torque_constant: float
 ) -> dict[str, Any]:
-    """Signals (SI) and integer times of a ROS 2 MCAP scan: keys of :class:`DecodedLog`
-    plus ``control_ns`` / ``force_ns`` (stamps or log times per ``mapping.time_source``)."""
+    """Signals (SI) and integer times of a ROS 2 MCAP scan: the array fields of
+    :class:`~.trial.Trial` plus ``control_ns`` / ``force_ns`` (stamps or log times per
+    ``mapping.time_source``)."""
     path = scan.path
     joint_raw = scan.topics[mapping.control_topic]
     force_raw = scan.topics[mapping.force_topic]
