@@ -2,6 +2,15 @@
 number finite and inside its physical range, :mod:`.ranges`): ``[campaign]``, ``[analysis]``,
 ``[device]`` (uncertainties [N], [N/cm^2] or [%], spring rates [N/mm]), ``[contact]``,
 ``[validation]`` and one ``[trials."FILE"]`` row. The whole file is :mod:`.campaign`.
+
+A ``[trials]`` row (:class:`TrialEntry`) and the trial's resolved record
+(:class:`~iso15066_report.io.recordings.trial.TrialMeta`) are two types on purpose: the row is
+the input as the lab writes it (its units, optional fields, ``speed_rpm`` or ``speed_mm_s``,
+aliases of body regions, each value checked against its range), the record what every reader
+returns and an MCAP file's ``iso15066`` record stores (SI units, one speed on the campaign's
+axis, a trial id always, the file read and its hash), in a lower layer that knows no
+``campaign.toml``. What differs is named once (:data:`RESOLVED_INTO_META`, :data:`META_ONLY`);
+the rest is copied by name (:data:`COPIED_TO_META`).
 """
 
 from __future__ import annotations
@@ -339,35 +348,31 @@ class TrialEntry(StrictModel):
 
     @classmethod
     def from_meta(cls, meta: TrialMeta) -> "TrialEntry":
-        """The table row that reproduces ``meta`` (source file and hash are not stored)."""
-        return cls(
-            body_region=meta.body_region,
-            speed_rpm=meta.speed_rpm,
-            repetition=meta.repetition,
-            online_observer=meta.online_observer,  # type: ignore[arg-type]
-            trial_id=meta.trial_id,
-            start_time_ns=meta.start_time_ns,
-            contact_area=meta.contact_area,
-            location=meta.location,
-            peak_pressure=None if meta.peak_pressure is None else meta.peak_pressure / 1.0e4,
-            pressure_map=meta.pressure_map,
-            actuator=meta.actuator,
-            contact_point=meta.contact_point,
-        )
+        """The table row that reproduces ``meta`` (source file and hash are not stored), checked
+        as a row written in ``campaign.toml`` is."""
+        return cls(**{name: getattr(meta, name) for name in COPIED_TO_META},
+                   trial_id=meta.trial_id, speed_rpm=meta.speed_rpm,
+                   peak_pressure=None if meta.peak_pressure is None else meta.peak_pressure / 1.0e4)
 
     def to_meta(self, default_trial_id: str) -> TrialMeta:
         """The :class:`TrialMeta` of this row (``trial_id`` defaults to the file stem)."""
         return TrialMeta(
+            **{name: getattr(self, name) for name in COPIED_TO_META},
             trial_id=self.trial_id if self.trial_id is not None else default_trial_id,
-            body_region=self.body_region,
             speed_rpm=self.speed,  # the axis's value (rpm or mm/s: CampaignConfig.speed_axis)
-            repetition=self.repetition,
-            online_observer=self.online_observer,
-            start_time_ns=self.start_time_ns,
-            contact_area=self.contact_area,
-            location=self.location,
             peak_pressure=None if self.peak_pressure is None else self.peak_pressure * 1.0e4,
-            pressure_map=self.pressure_map,
-            actuator=self.actuator,
-            contact_point=self.contact_point,
         )
+
+
+#: The :class:`TrialEntry` fields :meth:`~TrialEntry.to_meta` converts, each to the
+#: :class:`TrialMeta` field it resolves into (:meth:`~TrialEntry.from_meta` the other way):
+#: a default (the file stem), a unit (N/cm^2 to Pa), one speed of two alternatives.
+RESOLVED_INTO_META = {"trial_id": "trial_id", "speed_rpm": "speed_rpm",
+                      "speed_mm_s": "speed_rpm", "peak_pressure": "peak_pressure"}
+#: The :class:`TrialMeta` fields no ``[trials]`` row gives: the reader sets them from the file.
+META_ONLY = ("source_file", "sha256")
+#: Every other :class:`TrialEntry` field: the same name, value and unit in its
+#: :class:`TrialMeta`, copied as it is both ways (a field added to both is copied with no
+#: further edit; one added to one of them only fails the test of this split).
+COPIED_TO_META = tuple(name for name in TrialEntry.model_fields
+                       if name not in RESOLVED_INTO_META)

@@ -1,4 +1,11 @@
-"""The one record every reader returns: :class:`Trial` (SI units, float64 arrays)."""
+"""The one record every reader returns: :class:`Trial` (SI units, float64 arrays).
+
+:class:`TrialMeta` is what a trial is, resolved: SI units, the speed on the campaign's axis,
+its id, the file it was read from. A ``campaign.toml`` ``[trials]`` row
+(:class:`~iso15066_report.io.campaign.campaign_sections.TrialEntry`) is the lab's input it is
+resolved from, a separate type (its units, optional and alternative fields, ranges) whose
+module names every field that differs between the two.
+"""
 
 from __future__ import annotations
 
