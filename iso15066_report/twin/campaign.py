@@ -48,7 +48,6 @@ def campaign_toml(plan: CampaignPlan, fmt: str) -> str:
     from ..io import CampaignConfig, CampaignInfo, TrialEntry, campaign_toml_text
     from ..io.campaign.campaign_sections import DeviceSection
     from ..io.campaign.simulation import SimulationSection
-    from ..io.recordings.trial import TrialMeta
 
     regions = []
     for s in plan.scenarios:
@@ -62,18 +61,7 @@ def campaign_toml(plan: CampaignPlan, fmt: str) -> str:
         f"{first.pad_angle_deg:g} deg; device clock offsets drawn in +-{first.max_clock_offset:g} s."
     )
     trials = {
-        _trial_file(s.name, fmt): TrialEntry.from_meta(
-            TrialMeta(
-                trial_id=s.name,
-                body_region=s.body_region,
-                speed_rpm=s.speed_rpm,
-                repetition=s.repetition,
-                online_observer=s.online_observer,
-                start_time_ns=s.start_time_ns,
-                contact_area=s.contact_area,
-                actuator=plan.actuator_name,
-            )
-        )
+        _trial_file(s.name, fmt): TrialEntry.from_meta(s.meta(plan.actuator_name))
         for s in plan.scenarios
     }
     config = CampaignConfig(

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from ..core.actuator.model import RPM, ActuatorParams
 from ..core.standard.iso import region_key
 from ..core.observers.estimators import ObserverName
+from ..io.recordings.trial import TrialMeta
 from .control import plant_params
 from .plant import PlantParams
 from .trajectory import LspbMove
@@ -178,6 +179,21 @@ class TwinScenario:
         if self.trial_id is not None:
             return self.trial_id
         return f"{region_key(self.body_region)}_{int(round(self.speed_rpm)):05d}rpm_r{self.repetition}"
+
+    def meta(self, actuator: str | None = None) -> TrialMeta:
+        """What the simulated trial is (its file's ``iso15066`` record and its ``[trials]``
+        row): region key, speed, repetition, online observer, start, contact area, and the
+        name of the ``[actuators.NAME]`` it runs on (None: the single ``[actuator]``)."""
+        return TrialMeta(
+            trial_id=self.name,
+            body_region=region_key(self.body_region),
+            speed_rpm=float(self.speed_rpm),
+            repetition=int(self.repetition),
+            online_observer=self.online_observer,
+            start_time_ns=self.start_time_ns,
+            contact_area=self.contact_area,
+            actuator=actuator,
+        )
 
     def move(self, actuator: ActuatorParams) -> LspbMove:
         """The reference move at the commanded speed (load speed = motor speed / i)."""

@@ -43,7 +43,7 @@ import numpy as np
 
 from ..core.actuator.model import ActuatorParams, ControllerParams
 from ..core.standard.iso import body_region
-from ..io.recordings.trial import GroundTruth, Trial, TrialMeta
+from ..io.recordings.trial import GroundTruth, Trial
 from ..core.observers.estimators import ObserverParams
 from .control import run_closed_loop
 from .scenario import TwinScenario
@@ -161,15 +161,7 @@ def simulate_trial(
         scenario.force_sample_rate, offset, force_noise, scenario.force_decimals,
     )
     log = slice(0, n_log)
-    meta = TrialMeta(
-        trial_id=scenario.name,
-        body_region=region.key,
-        speed_rpm=float(scenario.speed_rpm),
-        repetition=int(scenario.repetition),
-        online_observer=scenario.online_observer,
-        start_time_ns=scenario.start_time_ns,
-        contact_area=scenario.contact_area,
-    )
+    meta = scenario.meta()
     truth = GroundTruth(
         contact_torque=loop.contact_force[log] * actuator.lever_arm,
         load_position=loop.load_position[log],
