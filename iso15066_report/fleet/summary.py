@@ -25,6 +25,7 @@ from markupsafe import Markup
 
 from ..report.figures import figure_svg, in_report_style
 from ..report.render import report_environment
+from ..report.speed_reasons import note_words
 from ..report.text import csv_cell
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -152,7 +153,7 @@ def fleet_rows(outcomes: Sequence["CampaignOutcome"]) -> list[dict[str, str]]:
                          "region_verdict": region.verdict,
                          "max_speed_rpm": _number(bound.speed_rpm if bound.is_number else None),
                          "max_speed_basis": speed_basis(mine.basis, bound),
-                         "max_speed_note": bound.note, **_maximum(mine)})
+                         "max_speed_note": note_words(bound), **_maximum(mine)})
     return rows
 
 

@@ -23,6 +23,7 @@ from .observer_view import observer_setting_rows
 from .method_view import coverage_line, device_rows, method_rows, rule_rows
 from .workflow_view import workflow_rows
 from .region_view import region_view
+from .speed_reasons import blocker_words
 from .speed_words import (
     PROVISIONAL_LEGEND,
     UNSUPPORTED_LEGEND,
@@ -85,7 +86,7 @@ def build_view(analysis: Analysis) -> ReportView:
         campaign_rows=_campaign_rows(analysis),
         overall_verdict=overall.verdict,
         overall_statement=_overall_statement(analysis),
-        overall_blockers=tuple(b.message for b in overall.blockers),
+        overall_blockers=tuple(blocker_words(b) for b in overall.blockers),
         max_speed_rows=max_speed_rows(analysis, level),
         limiting_region=limiting_words(analysis),
         not_assessed=tuple(region_name(k) for k in overall.regions_not_assessed),

@@ -13,6 +13,7 @@ import re
 from collections.abc import Callable
 
 from ..assessment.record import Blocker
+from .speed_reasons import blocker_words
 
 #: Blocker kinds whose message the certificate rewords; every other kind's message is already
 #: in a safety engineer's words and is printed as it is (after :func:`plain_words`).
@@ -135,7 +136,7 @@ def plain_words(text: str) -> str:
 
 def certificate_blocker(blocker: Blocker) -> str:
     """One blocker's sentence on the certificate, with a capital and a full stop."""
-    words = _WORDS.get(blocker.kind, plain_words)(blocker.message)
+    words = _WORDS.get(blocker.kind, plain_words)(blocker_words(blocker))
     words = words[:1].upper() + words[1:]
     return words if words.endswith(".") else words + "."
 

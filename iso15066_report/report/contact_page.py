@@ -16,6 +16,7 @@ from .certificate_blockers import plain_words
 from .certificate_types import ContactPage, ContactRow, RepetitionRow
 from .region_view import _location_rows, _speed_basis
 from .contact_figure import judged_limit, speed_figure
+from .speed_reasons import cap_words, note_words, rejected_words
 from .speed_words import energy_speed_words, rule_tag, speed, tolerance_level
 from .table_cells import pressure_cell, quasi_static_cell, reimpact_cell
 from .view import MISSING, NBSP, Row, number, speed_number
@@ -195,14 +196,13 @@ _CAP_BECAUSE = {
 def basis_words(analysis: Analysis, region: RegionResult) -> str:
     """What the contact point's permissible speed stands on, in the certificate's words:
     the rule with its numbers (a cap says the tested speed and the speed really driven, issue
-    22) and why; the analysis's note where the rule has no words of its own here."""
-    from ..assessment.bounds.tested_cap import cap_words, rejected_words
-
+    22) and why; the speed's reasons where the rule has no words of its own here."""
     bound = region.permissible_speed
+    note = note_words(bound)
     if bound.speed_rpm is None:
-        return bound.note.rstrip(".") or bound.status
+        return note.rstrip(".") or bound.status
     if bound.provisional or bound.basis not in ("capped_at_tested_speed", "tolerance_bound"):
-        return bound.note.rstrip(".") or (
+        return note.rstrip(".") or (
             f"where the one-sided upper tolerance bound ({tolerance_level(analysis)}) of the "
             f"first-impact peak force reaches {number(judged_limit(region), 0, 'N')}")
     if bound.basis == "tolerance_bound":
@@ -222,7 +222,7 @@ def basis_words(analysis: Analysis, region: RegionResult) -> str:
 def basis_sentence(analysis: Analysis, region: RegionResult) -> str:
     """What the contact point's permissible speed stands on, in one sentence."""
     bound = region.permissible_speed
-    if bound.speed_rpm is None and not bound.note:
+    if bound.speed_rpm is None and not bound.reasons:
         return f"Maximum permissible speed: {bound.status}."
     return plain_words(f"Basis of the permissible speed: {basis_words(analysis, region)}.")
 

@@ -17,6 +17,7 @@ from .speed_words import (
 )
 from ..core.standard import speed_axis
 from .view import Row, number, speed_number
+from .speed_reasons import note_words, provisional_words, reasons_words
 
 
 def basis_words(analysis: Analysis) -> str:
@@ -36,7 +37,7 @@ def basis_words(analysis: Analysis) -> str:
 
         if limiting is not None and limiting.permissible_speed.speed_rpm is not None and (
                 limiting.tolerance_speed.speed_rpm != limiting.permissible_speed.speed_rpm):
-            words += f". {limiting.name}: {limiting.permissible_speed.note}"
+            words += f". {limiting.name}: {note_words(limiting.permissible_speed)}"
         return words
     return analysis.overall.basis
 
@@ -126,9 +127,9 @@ def _point_rows(analysis: Analysis, overall: OverallResult, actuator: str | None
         region = next((r for r in analysis.regions if r.key == key
                        and (actuator is None or r.actuator == actuator)), None)
         if region is not None:
-            bound = region.permissible_speed
+            bound, note = region.permissible_speed, note_words(region.permissible_speed)
             rows.append((f"{region.name}: no permissible speed",
-                         f"{bound.status}" + (f": {bound.note}" if bound.note else "")))
+                         f"{bound.status}" + (f": {note}" if note else "")))
     return rows
 
 
@@ -153,7 +154,7 @@ def max_speed_notes(analysis: Analysis, *, point: bool = True) -> tuple[str, ...
     point estimate printed beside it) is extrapolated and so marked *.
 
     The same words on the title page and the terminal summary (which prints no point estimate:
-    ``point=False``), from ``OverallResult.note`` and ``point_note`` (of each actuator's
+    ``point=False``), from ``OverallResult.reasons`` and ``point_reasons`` (of each actuator's
     maximum when the campaign has several).
     """
     if analysis.actuators:
@@ -167,12 +168,13 @@ def _notes(overall: OverallResult, point: bool) -> tuple[str, ...]:
     notes = []
     if overall.extrapolated and overall.motor_speed_rpm is not None:
         notes.append(f"{EXTRAPOLATED_MARK} The maximum permissible speed is "
-                     f"{overall.note or fallback}.")
+                     f"{reasons_words(overall.reasons) or fallback}.")
     if overall.provisional and overall.motor_speed_rpm is not None:
-        notes.append(overall.provisional_note)
+        notes.append(provisional_words(overall))
     if point and overall.point_unsupported and overall.point_motor_speed_rpm is not None:
-        notes.append(f"{UNSUPPORTED_MARK} The point estimate: {overall.point_note}.")
+        notes.append(f"{UNSUPPORTED_MARK} The point estimate: "
+                     f"{reasons_words(overall.point_reasons)}.")
     elif point and overall.point_extrapolated and overall.point_motor_speed_rpm is not None:
         notes.append(f"{EXTRAPOLATED_MARK} The point estimate is "
-                     f"{overall.point_note or fallback}.")
+                     f"{reasons_words(overall.point_reasons) or fallback}.")
     return tuple(notes)

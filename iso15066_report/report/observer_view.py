@@ -8,6 +8,7 @@ Never recomputes a metric.
 
 from __future__ import annotations
 
+from ..assessment.observer_scores.free_motion import MODEL_MISMATCH
 from ..core.observers.estimators import ObserverParams
 from ..assessment.record import Gamma, ObserverAggregate, ObserverComparison, ObserverSetting
 from .view import MISSING, NBSP, ObserverRow, Row, number, percent
@@ -152,7 +153,7 @@ def observer_notes(comparison: ObserverComparison) -> tuple[str, ...]:
                 f"{percent(free.threshold, 0)}).")
         if free.flagged:
             text = (f"FLAGGED: {text} Flagged trials: {', '.join(free.flagged)}: "
-                    f"{free.note.split(': ', 1)[-1]}.")
+                    f"{MODEL_MISMATCH}.")
         else:
             text += " No trial flagged."
         notes.append(text)

@@ -38,6 +38,7 @@ from .table_cells import (
     quasi_static_cell,
     reimpact_cell,
 )
+from .speed_reasons import note_words
 
 ADVISED_AGAINST = (
     "Transient contact with the skull, forehead and face is not permissible (ISO/TS 15066 "
@@ -119,8 +120,9 @@ def _region_notes(region: RegionResult, trials: tuple[TrialResult, ...]) -> list
             f"limit), not the transient {number(region.transient_force_limit, 0, 'N')} "
             "([analysis] head_transient_limit = \"quasi-static\", the default).")
     for bound in (region.permissible_speed, region.allowed_speed, region.conservative_speed):
-        if bound.note and bound.note not in notes:
-            notes.append(bound.note)
+        note = note_words(bound)
+        if note and note not in notes:
+            notes.append(note)
     notes.append(speed_axis_note(trials))
     above = [t for t in trials if t.reimpact_above_first]
     if above:

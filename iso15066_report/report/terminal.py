@@ -12,6 +12,7 @@ from .speed_words import (EXTRAPOLATED_MARK, PROVISIONAL_LEGEND, PROVISIONAL_WOR
                           UNSUPPORTED_LEGEND, extrapolated_legend, region_name, rule_tag,
                           speed)
 from ..core.standard import speed_axis
+from .speed_reasons import blocker_words
 from .view import NBSP, number, speed_number
 
 _HEADER = ("Body region", "Trials", "Max force", "Limit", "Permissible speed", "Fit at limit",
@@ -67,7 +68,7 @@ def summary_table(analysis: Analysis) -> str:
     overall = analysis.overall
     lines.append("")
     lines.append(f"Overall verdict: {overall.verdict}")
-    lines += [_plain(f"  not a plain PASS: {b.message}") for b in overall.blockers]
+    lines += [_plain(f"  not a plain PASS: {blocker_words(b)}") for b in overall.blockers]
     maxima = ([(f"actuator {a.name}", a.overall, a.name) for a in analysis.actuators]
               if analysis.actuators else [("", overall, None)])
     for label, maximum, name in maxima:  # one per actuator: motor speeds are not comparable

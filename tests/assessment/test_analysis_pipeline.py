@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from iso15066_report.report.speed_reasons import note_words, provisional_words, reasons_words
 from iso15066_report import defaults
 from iso15066_report.assessment.impacts import metrics
 from iso15066_report.assessment.observer_scores import observer_metrics
@@ -152,9 +153,11 @@ def test_region_fit_speeds_and_overall_minimum() -> None:
         chosen.tolerance_speed.status, chosen.tolerance_speed.speed_rpm,
         chosen.tolerance_speed.extrapolated)
     assert permissible.provisional and not chosen.tolerance_speed.provisional
-    assert permissible.note.startswith(chosen.tolerance_speed.note)
-    assert "broken.mcap" in permissible.note and "pressure of this region is not assessed" \
-        in permissible.note
+    assert permissible.reasons[:len(chosen.tolerance_speed.reasons)] == \
+        chosen.tolerance_speed.reasons
+    assert note_words(permissible).startswith(note_words(chosen.tolerance_speed))
+    assert "broken.mcap" in note_words(permissible) and \
+        "pressure of this region is not assessed" in note_words(permissible)
     # Face has one speed: insufficient data, so the campaign's maximum is not determined
     # (issue 9 point 2: no region drops out of it), and the face is named.
     overall = analysis.overall

@@ -47,7 +47,8 @@ def example_analysis() -> an.Analysis:
     fits = (
         an.ForceSpeedFit("intercept", "insufficient data", 2, 2, 0.1, None, None, None, None,
                          None, (), None, None, None, None, None, (), None,
-                         an.SpeedBound("insufficient data", None, "2 distinct speeds"),
+                         an.SpeedBound("insufficient data", None, (an.SpeedReason(
+                             "too_few_speeds", distinct_speeds=2, needed_speeds=3),)),
                          an.SpeedBound("insufficient data", None),
                          an.SpeedBound("insufficient data", None)),
         an.ForceSpeedFit("origin", "fitted", 5, 3, 0.1, 0.0, None, 0.05, 0.001, None,
@@ -110,7 +111,12 @@ def test_analysis_json_is_standard_json_without_nan() -> None:
     assert "NaN" not in text and "Infinity" not in text
     data = json.loads(text)
     assert data["regions"][0]["fits"][0]["allowed_speed"] == {
-        "status": "insufficient data", "speed_rpm": None, "note": "2 distinct speeds",
+        "status": "insufficient data", "speed_rpm": None,
+        # schema 10: codes and numbers, not a sentence (the report words them)
+        "reasons": [{"code": "too_few_speeds", "speed_rpm": None, "line_speed_rpm": None,
+                     "status": "", "names": [], "names_at_speed": [], "region": "", "side": "",
+                     "force": None, "limit": None, "alpha": None, "p_value": None,
+                     "distinct_speeds": 2, "needed_speeds": 3, "cap": None}],
         "extrapolated": False, "unsupported": False, "provisional": False,
         # issue 22: the codes of a permissible speed (empty for a fit's speed)
         "basis": "", "response": "", "one_sample_bound": None, "limit": None, "cap_reason": "",

@@ -8,6 +8,7 @@ import dataclasses
 
 import pytest
 
+from iso15066_report.report.speed_reasons import blocker_words
 from iso15066_report.assessment.verdicts.head_contact import head_contact_rule
 
 from iso15066_report.assessment.verdicts import compliance
@@ -133,7 +134,7 @@ def test_a_region_without_a_speed_makes_the_maximum_not_determined() -> None:
     few = _region("neck", [_row("neck", 2000.0, 60.0), _row("neck", 3000.0, 90.0)])
     overall = overall_result([a, few], ACTUATOR)
     assert few.permissible_speed == SpeedBound(
-        "insufficient data", None, few.permissible_speed.note, basis="not_determined",
+        "insufficient data", None, few.permissible_speed.reasons, basis="not_determined",
         response="first_impact")
     assert a.permissible_speed.speed_rpm is not None
     assert overall.motor_speed_rpm is None and overall.limiting_region is None
@@ -141,7 +142,9 @@ def test_a_region_without_a_speed_makes_the_maximum_not_determined() -> None:
     assert overall.regions_without_bound == ("neck",)
     assert [b.kind for b in overall.blockers] == ["speed_not_determined", "no_operating_speed"]
     assert "Neck" in overall.blockers[0].message
-    assert "insufficient data" in overall.blockers[0].message
+    # the words come from the blocker's speed (its status and reasons), in the report layer
+    assert overall.blockers[0].speed == few.permissible_speed
+    assert "insufficient data (2 distinct speeds" in blocker_words(overall.blockers[0])
     assert overall.verdict == "INCOMPLETE"
     # Without the neck the abdomen's speed is the maximum.
     assert overall_result([a], ACTUATOR).motor_speed_rpm == pytest.approx(

@@ -37,7 +37,14 @@ from iso15066_report.assessment.verdicts.operating import operating_verdict  # n
 from iso15066_report.assessment.bounds.provisional import data_concerns, label_maximum  # noqa: E402
 from iso15066_report.assessment.bounds.speed_basis import cap_at_missing_trials  # noqa: E402
 from iso15066_report.cli import main  # noqa: E402
-from iso15066_report.assessment.record import OverallResult, SpeedBound  # noqa: E402
+from iso15066_report.assessment.record import OverallResult, SpeedBound, SpeedReason  # noqa: E402
+from iso15066_report.report.speed_reasons import (note_words, provisional_words,  # noqa: E402
+                                                  reason_words)
+
+
+def _note(bound: dict) -> str:
+    """The note the report prints for a permissible speed of metrics.json."""
+    return note_words(SpeedBound.from_dict(bound))
 
 REPO = Path(__file__).resolve().parents[2]
 SAMPLE = REPO / "sample_logs"
@@ -103,8 +110,16 @@ def test_skull_speed_is_capped_below_the_missing_trial_at_300_rpm(missing):
     assert region["speed_without_unanalysed"]["rejected_caps"][0][0] == 400.0
     assert region["speed_without_unanalysed"]["rejected_caps"][0][1] > 125.0
     assert not region["speed_without_unanalysed"]["provisional"]
-    assert GONE in bound["note"] and "running the missing trials settles it" in bound["note"]
-    assert "capped at the tested speed 300 rpm, driven at 298 rpm (the lowest measured contact speed there) (all trials pass" in bound["note"]
+    note = _note(bound)
+    assert GONE in note and "running the missing trials settles it" in note
+    assert "capped at the tested speed 300 rpm, driven at 298 rpm (the lowest measured contact speed there) (all trials pass" in note
+    # the codes: the highest-peak line fails lack of fit, so the speed is the 300 rpm cap; the
+    # missing 400 rpm trial lies above it (no second cap), named with the speed it leaves
+    codes = [r["code"] for r in bound["reasons"]]
+    assert codes == ["highest_peak_lack_of_fit_cap", "missing_trials"]
+    assert bound["reasons"][0]["cap"]["tested_speed_rpm"] == 300.0
+    assert bound["reasons"][1]["names"] == [GONE]
+    assert bound["reasons"][1]["line_speed_rpm"] == driven
 
 
 def test_campaign_stays_incomplete_exit_2_and_its_maximum_is_provisional(missing):
@@ -116,7 +131,9 @@ def test_campaign_stays_incomplete_exit_2_and_its_maximum_is_provisional(missing
     # the maximum); the chest's 2450 rpm lies below abdomen ~5223, pelvis ~4753
     assert overall["motor_speed_rpm"] == 2450.0
     assert overall["limiting_region"] == "chest"
-    assert overall["provisional"] and "INCOMPLETE" in overall["provisional_note"]
+    assert overall["provisional"] and "INCOMPLETE" in provisional_words(
+        OverallResult.from_dict(overall))
+    assert "campaign_incomplete" in [r["code"] for r in overall["provisional_reasons"]]
     kinds = sorted(b["kind"] for b in overall["blockers"])
     # the missing trial's pressure map, left without its trial, is an unread look-alike
     # (issue 27 point 6); nothing else keeps the campaign from a PASS
@@ -237,9 +254,11 @@ def test_rejected_trials_make_the_speed_provisional_without_a_cap_above_it(rejec
     assert bound["status"] == "bounded" and bound["speed_rpm"] < 4550.0
     assert bound["speed_rpm"] == chest["speed_without_unanalysed"]["speed_rpm"]
     assert bound["provisional"]
-    assert "chest_04550rpm_r1.mcap" in bound["note"]
+    assert "chest_04550rpm_r1.mcap" in _note(bound)
     # the unlisted rejected file may be a trial of any region: named in the note too
-    assert "stray.mcap" in bound["note"] and "body region is not known" in bound["note"]
+    assert "stray.mcap" in _note(bound) and "body region is not known" in _note(bound)
+    assert [r["code"] for r in bound["reasons"]] == [
+        "highest_peak_lack_of_fit_cap", "missing_trials", "unlisted_rejected_files"]
     assert m["overall"]["provisional"]
     assert "(provisional)" in rejected["stdout"]
 
@@ -258,11 +277,13 @@ def test_cap_at_missing_trials_treats_a_missing_trial_as_a_possible_failure():
     # missing at 3000 rpm, bound 3500: strictly below 3000, at 2000 (every trial passes)
     capped = cap_at_missing_trials(SpeedBound("bounded", 3500.0), rows, [("x_r3.csv", 3000.0)])
     assert (capped.speed_rpm, capped.provisional, capped.extrapolated) == (2000.0, True, False)
-    assert "may raise it back to 3500 rpm" in capped.note
+    assert "may raise it back to 3500 rpm" in note_words(capped)
+    assert [(r.code, r.speed_rpm, r.line_speed_rpm) for r in capped.reasons] == [
+        ("missing_trial_cap", 3000.0, 3500.0)]
     # two missing: the lowest decides (4000 rpm would cap at 3000)
     two = cap_at_missing_trials(SpeedBound("bounded", 3500.0), rows,
                                 [("y.csv", 4000.0), ("x.csv", 3000.0)])
-    assert two.speed_rpm == 2000.0 and "x.csv, y.csv are listed" in two.note
+    assert two.speed_rpm == 2000.0 and "x.csv, y.csv are listed" in note_words(two)
     # a speed with a failing trial below the missing one is not a passing speed
     failing = [_row(2000.0, "FAIL"), _row(3000.0)]
     assert cap_at_missing_trials(SpeedBound("bounded", 3500.0), failing,
@@ -271,7 +292,8 @@ def test_cap_at_missing_trials_treats_a_missing_trial_as_a_possible_failure():
     above = cap_at_missing_trials(SpeedBound("bounded", 3500.0), rows, [("z.csv", 5000.0)])
     assert (above.speed_rpm, above.provisional) == (3500.0, True)
     # "not determined" stays not determined, marked
-    nd = cap_at_missing_trials(SpeedBound("not determined", None, "lack of fit"), rows,
+    nd = cap_at_missing_trials(SpeedBound("not determined", None, (SpeedReason(
+        "lack_of_fit_failed", alpha=0.1, p_value=0.01),)), rows,
                                [("z.csv", 5000.0)])
     assert nd.speed_rpm is None and nd.provisional
 
@@ -298,7 +320,10 @@ def test_data_concerns_name_each_blocker_that_concerns_the_regions_data():
     flagged = SimpleNamespace(source_file="b.mcap", flags=("x",), force_filter_findings=("y",),
                               free_motion=SimpleNamespace(flagged=True))
     concerns = data_concerns(region, [clean, flagged], ["stray.mcap"])  # type: ignore[arg-type]
-    words = " | ".join(concerns)
+    words = " | ".join(reason_words(c) for c in concerns)
+    assert [c.code for c in concerns] == ["implausible_measurement", "force_filter_findings",
+                                          "model_mismatch", "pressure_not_assessed",
+                                          "unlisted_rejected_files"]
     assert len(concerns) == 5
     for part in ("implausible measurement in b.mcap", "force filter fails its rules on b.mcap",
                  "model mismatch in b.mcap", "pressure of this region is not assessed",
@@ -313,7 +338,8 @@ def test_a_maximum_beside_incomplete_is_labelled_even_when_no_region_is_provisio
     overall = OverallResult("INCOMPLETE", "tolerance_speed", "bounded", 3408.0, 15.4, 0.23,
                             "chest", 3508.0, "chest", (), ())
     labelled = label_maximum(overall, [])
-    assert labelled.provisional and "INCOMPLETE" in labelled.provisional_note
+    assert labelled.provisional and "INCOMPLETE" in provisional_words(labelled)
+    assert [r.code for r in labelled.provisional_reasons] == ["campaign_incomplete"]
     assert not label_maximum(overall, [], "PASS").provisional  # a PASS's speed: established
     nothing = OverallResult("INCOMPLETE", "tolerance_speed", "not determined", None, None,
                             None, None, None, None, (), ("chest",))

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import pytest
 
+from iso15066_report.report.speed_reasons import note_words, provisional_words, reasons_words
 from iso15066_report.core.actuator.model import ActuatorParams
 from iso15066_report.cli import main
 from iso15066_report.errors import CampaignConfigError, LogFormatError
@@ -340,9 +341,9 @@ def test_a_missing_trial_caps_only_its_own_actuators_region(campaigns, analyses,
     assert (b.permissible_speed.status, b.permissible_speed.speed_rpm) == ("bounded", driven)
     assert b.permissible_speed.tested_speed_rpm == 1000.0
     assert not b.permissible_speed.extrapolated  # a tested speed now
-    assert gone in b.permissible_speed.note
+    assert gone in note_words(b.permissible_speed)
     assert analysis.overall.verdict == "INCOMPLETE"
     # each actuator's maximum is printed beside INCOMPLETE: provisional, B's from its cap
     maxima = {x.name: x.overall for x in analysis.actuators}
     assert maxima["B"].motor_speed_rpm == driven and maxima["B"].provisional
-    assert maxima["A"].provisional and "INCOMPLETE" in maxima["A"].provisional_note
+    assert maxima["A"].provisional and "INCOMPLETE" in provisional_words(maxima["A"])

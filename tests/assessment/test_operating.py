@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+from iso15066_report.report.speed_reasons import note_words, provisional_words, reasons_words
 from iso15066_report.assessment.verdicts import compliance
 from iso15066_report.assessment.impacts import limit_checks
 from iso15066_report.assessment.verdicts.overall import overall_result
@@ -119,15 +120,18 @@ def test_fit_speeds_at_or_above_a_failing_tested_speed_are_marked_unsupported() 
     for bound in (region.allowed_speed, region.confidence_speed, region.conservative_speed):
         assert bound.speed_rpm is not None and bound.speed_rpm > 4000.0
         assert bound.unsupported
-        assert "trials fail at 4000 rpm, at or below this speed" in bound.note
-        assert "confirm" not in bound.note
+        assert "trials fail at 4000 rpm, at or below this speed" in note_words(bound)
+        assert "confirm" not in note_words(bound)
+        assert "extrapolated" not in [r.code for r in bound.reasons]
     for fit in region.fits:  # both models' rows in the fit table
         assert fit.allowed_speed.unsupported
     assert not region.permissible_speed.unsupported  # 2000 rpm < 4000 rpm
     overall = overall_result([region], ACTUATOR, rows)
     assert overall.point_motor_speed_rpm == region.allowed_speed.speed_rpm
     assert overall.point_unsupported
-    assert overall.point_note.startswith("Abdomen: trials fail at 4000 rpm")
+    assert reasons_words(overall.point_reasons).startswith("Abdomen: trials fail at 4000 rpm")
+    assert [(r.code, r.speed_rpm) for r in overall.point_reasons] == [
+        ("refuted_by_failing_trials", 4000.0)]
     # Without the failing trial nothing is refuted: the line's 8000 rpm trials fail above it.
     plain = _region(None)
     assert not any(b.unsupported for b in (plain.allowed_speed, plain.confidence_speed,
@@ -242,7 +246,7 @@ def test_a_trial_failing_below_the_fitted_bound_caps_the_permissible_speed(tmp_p
     assert skull.permissible_speed.speed_rpm == driven == pytest.approx(391.846, abs=1e-3)
     assert ("capped at the tested speed 400 rpm, driven at 392 rpm (the lowest measured contact "
             "speed there) (all trials pass; one-sample tolerance bound 115.2 N <= 125 N)"
-            ) in skull.permissible_speed.note
+            ) in note_words(skull.permissible_speed)
     assert skull.operating_speed_rpm == 400.0 and skull.information_only
     assert skull.verdict == "CHARACTERISED"
     chest = analysis.region("chest")

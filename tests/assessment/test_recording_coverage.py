@@ -16,6 +16,7 @@ import pytest
 from chest_campaign import (chest_campaign, cut_trial, first_impact,  # noqa: E402
                             region_campaign)
 
+from iso15066_report.report.speed_reasons import note_words, provisional_words, reasons_words
 from iso15066_report.assessment.campaign.pipeline import analyze  # noqa: E402
 from iso15066_report.assessment.bounds.recording_coverage import MIN_RECORD_AFTER_ONSET  # noqa: E402
 from iso15066_report.io import load_campaign_config, read_trial  # noqa: E402
@@ -112,7 +113,7 @@ def test_trials_ending_inside_their_re_impact_cap_the_speed_like_missing_ones(tm
         assert row.quasi_static.verdict == "NOT ASSESSED"
     abdomen = analysis.regions[0]
     assert abdomen.permissible_speed.speed_rpm is None and abdomen.permissible_speed.provisional
-    assert "trials not assessed at 4000 rpm" in abdomen.permissible_speed.note
+    assert "trials not assessed at 4000 rpm" in note_words(abdomen.permissible_speed)
     # the operating speed's confirmation trials might have failed: neither PASS nor FAIL
     assert abdomen.verdict == "CHARACTERISED"
     assert "not assessed" in abdomen.verdict_reason

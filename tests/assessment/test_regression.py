@@ -9,6 +9,7 @@ import pytest
 import statsmodels.api as sm
 from scipy import stats
 
+from iso15066_report.report.speed_reasons import note_words, provisional_words, reasons_words
 from iso15066_report.assessment.bounds import regression, speed_basis
 
 # A small campaign like the paper's Figure 8: abdomen, 220 N limit, 5 speeds x 3 repetitions.
@@ -343,7 +344,8 @@ def test_model_choice_is_the_lower_tolerance_speed_among_models_passing_lack_of_
     assert [f.lack_of_fit.passed for f in both] == [False, False]
     model, speed, reason = speed_basis.choose_model(*both)
     assert speed.status == "not determined" and speed.speed_rpm is None
-    assert "no straight line describes these data" in speed.note
+    assert "no straight line describes these data" in note_words(speed)
+    assert [r.code for r in speed.reasons] == ["lack_of_fit_failed"]
     assert "no line is used" in reason  # issue 22: the general line failing decides
 
 
@@ -354,9 +356,9 @@ def test_speed_beyond_the_tested_range_is_flagged_extrapolated() -> None:
                                      model="origin",
                           limit=220.0)
     assert fit.allowed_speed.extrapolated and fit.conservative_speed.extrapolated
-    assert "above the highest tested speed (4000 rpm)" in fit.allowed_speed.note
+    assert "above the highest tested speed (4000 rpm)" in note_words(fit.allowed_speed)
     # The same data with a 100 N limit: 100 / 0.030333 = 3297 rpm lies inside 1000-4000 rpm.
     inside = regression.fit_force_speed([1000, 2000, 3000, 4000], [31.0, 62.0, 89.0, 122.0],
                              model="origin", limit=100.0)
     assert round(inside.allowed_speed.speed_rpm) == 3297
-    assert not inside.allowed_speed.extrapolated and inside.allowed_speed.note == ""
+    assert not inside.allowed_speed.extrapolated and inside.allowed_speed.reasons == ()

@@ -12,6 +12,7 @@ import pytest
 
 from speed_rules22_cases import assess, independent_tolerance_speed, row  # noqa: E402
 
+from iso15066_report.report.speed_reasons import note_words, provisional_words, reasons_words
 from iso15066_report.assessment.impacts.contact_speed import speed_axis_flags  # noqa: E402
 
 SPEEDS = (2000.0, 4000.0, 6000.0)
@@ -139,7 +140,7 @@ def test_a_cap_stands_at_the_speed_really_driven_and_relabelled_speeds_do_not_ra
     # tested 400 rpm, 388 rpm, and says both.
     slow = assess(_cap_rows(1.0, (0.98, 0.97, 0.99)), speed_limit=125.0).permissible_speed
     assert slow.speed_rpm == pytest.approx(388.0, rel=1e-12) and slow.tested_speed_rpm == 400.0
-    assert "capped at the tested speed 400 rpm, driven at 388 rpm" in slow.note
+    assert "capped at the tested speed 400 rpm, driven at 388 rpm" in note_words(slow)
     # Issue 27 point 9: the same trials with their commanded speeds relabelled x 1.07 (the
     # encoder still measuring the true speed): the cap stays at the speed really driven.
     relabelled = assess(_cap_rows(1.07), speed_limit=125.0).permissible_speed

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 
+from iso15066_report.report.speed_reasons import note_words, provisional_words, reasons_words
 from iso15066_report.assessment.campaign import aggregate
 from iso15066_report.assessment.impacts import limit_checks
 from iso15066_report.assessment.trials import trial_analysis
@@ -79,15 +80,17 @@ def test_maximum_from_an_extrapolated_bound_is_flagged_with_the_tested_speed(ana
     assert region.chosen_model == min(region.fits,
                                       key=lambda f: f.tolerance_speed.speed_rpm).model
     assert overall.motor_speed_rpm == region.permissible_speed.speed_rpm < 2000.0
-    assert overall.extrapolated and overall.note == SENTENCE
-    assert not overall.point_extrapolated and overall.point_note == ""  # 2080 rpm is inside
+    assert overall.extrapolated and reasons_words(overall.reasons) == SENTENCE
+    assert [(r.code, r.side, r.speed_rpm) for r in overall.reasons] == [
+        ("extrapolated", "below", 2000.0)]
+    assert not overall.point_extrapolated and overall.point_reasons == ()  # 2080 rpm is inside
     # Inside the tested range nothing is flagged (same data shifted to lower forces).
     inside = aggregate.assemble(
         [trial_analysis.TrialOutcome(_row(s, 0.05 * s + d, r), None) for s in (2000.0, 4000.0, 6000.0)
          for r, d in ((1, -5.0), (2, 5.0))], [],
         parameters=_parameters(), campaign=analysis.campaign)
     # 260 / 0.05 = 5200 rpm, inside [2000, 6000]: no flag, no sentence.
-    assert not inside.overall.extrapolated and inside.overall.note == ""
+    assert not inside.overall.extrapolated and inside.overall.reasons == ()
 
 
 def test_point_estimate_beyond_the_tested_speeds_is_marked_and_explained_too() -> None:
@@ -102,7 +105,7 @@ def test_point_estimate_beyond_the_tested_speeds_is_marked_and_explained_too() -
                                                         None, None, None))
     overall = analysis.overall
     assert overall.point_motor_speed_rpm == pytest.approx(260 / 0.14, rel=1e-9)
-    assert overall.point_extrapolated and overall.point_note == SENTENCE
+    assert overall.point_extrapolated and reasons_words(overall.point_reasons) == SENTENCE
     view = build_view(analysis)
     rows_ = dict(view.max_speed_rows)
     assert (rows_["Point estimate (fit reaches the limit; not a permissible speed)"]
@@ -111,9 +114,9 @@ def test_point_estimate_beyond_the_tested_speeds_is_marked_and_explained_too() -
     # the maximum is provisional and says so between the two extrapolation sentences.
     assert analysis.overall.verdict == "INCOMPLETE" and analysis.overall.provisional
     assert view.max_speed_notes == (f"* The maximum permissible speed is {SENTENCE}.",
-                                    analysis.overall.provisional_note,
+                                    provisional_words(analysis.overall),
                                     f"* The point estimate is {SENTENCE}.")
-    assert "the campaign is INCOMPLETE" in analysis.overall.provisional_note
+    assert "the campaign is INCOMPLETE" in provisional_words(analysis.overall)
     # The terminal prints no point estimate, so not its sentence either.
     assert "point estimate" not in summary_table(analysis)
 

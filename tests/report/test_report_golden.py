@@ -213,7 +213,7 @@ def test_sample_speeds_are_established_not_provisional(sample_report: dict[str, 
     # provisional (tests/assessment/test_missing_trial_speed.py deletes one trial to see the mark).
     m = sample_report["metrics"]
     assert m["overall"]["verdict"] == "PASS" and m["missing_trials"] == []
-    assert not m["overall"]["provisional"] and m["overall"]["provisional_note"] == ""
+    assert not m["overall"]["provisional"] and m["overall"]["provisional_reasons"] == []
     for region in m["regions"]:
         assert not region["permissible_speed"]["provisional"]
         assert region["unanalysed_trials"] == [] and region["speed_without_unanalysed"] is None

@@ -270,8 +270,9 @@ def test_speeds_without_a_bound_print_the_reason_never_a_number(analysis: an.Ana
                                                                  tmp_path: Path) -> None:
     # DESIGN.md: when the band cannot bound the speed, say so, never print a number.
     chest = analysis.region("chest")
-    none = an.SpeedBound("not bounded", None, "the prediction band widens faster than the fit")
-    short = an.SpeedBound("insufficient data", None, "2 distinct speeds")
+    none = an.SpeedBound("not bounded", None, (an.SpeedReason("band_not_rising"),))
+    short = an.SpeedBound("insufficient data", None, (an.SpeedReason(
+        "too_few_speeds", distinct_speeds=2, needed_speeds=3),))
     fits = tuple(dataclasses.replace(f, status="insufficient data", slope=None, intercept=None,
                                      r_squared=None, residual_std_error=None, band=None,
                                      allowed_speed=short, confidence_speed=short,
@@ -286,7 +287,8 @@ def test_speeds_without_a_bound_print_the_reason_never_a_number(analysis: an.Ana
     # Summary row: permissible speed and point estimate "insufficient data", prediction bound
     # "not bounded".
     assert "Chest 6 289.0 N 280 N insufficient data insufficient data not bounded" in text
-    assert "the prediction band widens faster than the fit" in text  # the note, on the page
+    # the reason's words (report layer), on the page
+    assert "the upper bound falls with speed (b1 + t sqrt(V11) <= 0)" in text
     assert "7777" not in text and "7778" not in text  # the old numbers are gone everywhere
 
 

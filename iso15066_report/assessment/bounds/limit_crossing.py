@@ -15,15 +15,13 @@ import math
 
 import numpy as np
 
-from ...core.standard.speed_axis import speed_text
-from ..record import SpeedBound
+from ..record import SpeedBound, SpeedReason
 from .tolerance import first_crossing
 
-_NOT_BOUNDED_SLOPE = "the fitted force does not rise with speed, so no speed reaches the limit"
-_NOT_BOUNDED_BAND = (
-    "the upper bound falls with speed (b1 + t sqrt(V11) <= 0): it never reaches the limit, so "
-    "the data give no speed"
-)
+#: The fitted force does not rise with speed; the upper band falls with speed
+#: (b1 + t sqrt(V11) <= 0): neither reaches the limit.
+_NOT_BOUNDED_SLOPE = (SpeedReason("fit_not_rising"),)
+_NOT_BOUNDED_BAND = (SpeedReason("band_not_rising"),)
 
 
 def upper_band(
@@ -115,10 +113,8 @@ def band_crossing_speed(
     t2 = t_quantile**2
     at_zero = intercept + t_quantile * math.sqrt(max(v00 + q * residual_variance, 0.0))
     if at_zero >= limit:
-        return SpeedBound(
-            "exceeded at zero speed", 0.0,
-            f"the upper band is {at_zero:.1f} N at {speed_text(0)}, above the {limit:g} N limit",
-        )
+        return SpeedBound("exceeded at zero speed", 0.0, (SpeedReason(
+            "band_exceeded_at_zero", force=float(at_zero), limit=float(limit)),))
     if slope + t_quantile * math.sqrt(max(v11, 0.0)) <= 0:
         return SpeedBound("not bounded", None, _NOT_BOUNDED_BAND)
     d = limit - intercept
@@ -151,7 +147,6 @@ def point_speed(intercept: float, slope: float, limit: float) -> SpeedBound:
     if slope <= 0:
         return SpeedBound("not bounded", None, _NOT_BOUNDED_SLOPE)
     if intercept >= limit:
-        return SpeedBound("exceeded at zero speed", 0.0,
-                          f"the fit is {intercept:.1f} N at {speed_text(0)}, above the "
-                          f"{limit:g} N limit")
+        return SpeedBound("exceeded at zero speed", 0.0, (SpeedReason(
+            "fit_exceeded_at_zero", force=float(intercept), limit=float(limit)),))
     return SpeedBound("bounded", float((limit - intercept) / slope))

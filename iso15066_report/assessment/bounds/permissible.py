@@ -18,8 +18,8 @@ from typing import Sequence
 
 from ...core.standard.speed_axis import speed_text
 from ..record import (NOT_DETERMINED_BASIS, TOLERANCE_BOUND, ForceSpeedFit, SpeedBasis,
-                      SpeedBound, TrialResult)
-from .tested_cap import cap_words, rejected_words, cap_at_tested_speed
+                      SpeedBound, SpeedReason, TrialResult)
+from .tested_cap import cap_at_tested_speed, rejected_words
 from ...defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 
 
@@ -73,9 +73,10 @@ def lower_of_responses(first: SpeedBound, peak: SpeedBound,
         if skipped:
             why = f"{why}; {skipped}"
         if cap.speed_rpm is None:
-            return dataclasses.replace(cap, basis=NOT_DETERMINED_BASIS, note=(
-                f"{why}; no such tested speed meets the one-sample tolerance bound")), why
-        return dataclasses.replace(cap, note=f"{why}: {cap_words(cap)}"), why
+            cap = dataclasses.replace(cap, basis=NOT_DETERMINED_BASIS)
+        reason = SpeedReason("highest_peak_lack_of_fit_cap", line_speed_rpm=first.speed_rpm,
+                             cap=cap)
+        return dataclasses.replace(cap, reasons=(reason,)), why
     if peak.speed_rpm is None:
         return first, (f"the first-impact line limits it ({_rpm(first)}); the highest-peak line "
                        f"gives no speed ({peak.status})")

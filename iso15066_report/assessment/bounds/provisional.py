@@ -11,7 +11,7 @@ A permissible speed is established only by a complete campaign. Two ways it is n
   implausible measurement or a force-filter finding on one of its trials, a flagged
   free-motion residual (model mismatch), its pressure not assessed, or a rejected file that
   ``[trials]`` does not list (its region is unknown: it may be any region's trial). The speed
-  keeps its number (the verdict rules are unchanged) but is provisional, the note says why.
+  keeps its number (the verdict rules are unchanged) but is provisional, a reason says why.
 
 The campaign's maximum is provisional when any assessed region's speed is, or when the
 campaign is INCOMPLETE whatever the reason (:func:`label_maximum`): a speed printed beside
@@ -24,7 +24,8 @@ import dataclasses
 from typing import Iterable, Sequence
 
 from ...io.campaign.discover import ListedTrial
-from ..record import INCOMPLETE, NOT_ASSESSED, OverallResult, RegionResult, TrialResult
+from ..record import (INCOMPLETE, NOT_ASSESSED, OverallResult, RegionResult, SpeedReason,
+                      TrialResult)
 from .recording_coverage import RECORDING_KINDS
 from .speed_basis import provisional
 
@@ -44,44 +45,33 @@ def unanalysed_by_region(listed: Iterable[ListedTrial | None]
     return {key: tuple(sorted(rows)) for key, rows in out.items()}
 
 
-def _named(items: Sequence[str]) -> str:
-    return ", ".join(items[:5]) + (f" and {len(items) - 5} more" if len(items) > 5 else "")
-
-
 def data_concerns(region: RegionResult, trials: Sequence[TrialResult],
-                  unlisted_rejected: Sequence[str] = ()) -> tuple[str, ...]:
-    """Why ``region``'s data are incomplete or untrusted, one sentence each (empty: none).
+                  unlisted_rejected: Sequence[str] = ()) -> tuple[SpeedReason, ...]:
+    """Why ``region``'s data are incomplete or untrusted, one reason each (empty: none).
 
     ``trials`` are the region's trial rows; ``unlisted_rejected`` the rejected files that
     campaign.toml ``[trials]`` does not list (their region is unknown).
     """
     out = []
-    implausible = [t.source_file for t in trials
-                   if any(getattr(f, "kind", "") not in RECORDING_KINDS for f in t.flags)]
-    cut_short = [t.source_file for t in trials
-                 if any(getattr(f, "kind", "") in RECORDING_KINDS for f in t.flags)]
+    implausible = tuple(t.source_file for t in trials
+                        if any(getattr(f, "kind", "") not in RECORDING_KINDS for f in t.flags))
+    cut_short = tuple(t.source_file for t in trials
+                      if any(getattr(f, "kind", "") in RECORDING_KINDS for f in t.flags))
     if cut_short:
-        out.append(f"provisional: the recording of {_named(cut_short)} is incomplete (a "
-                   "later contact may be missing, so the trial supports no speed)")
+        out.append(SpeedReason("recording_incomplete", names=cut_short))
     if implausible:
-        out.append(f"provisional: implausible measurement in {_named(implausible)} (until it "
-                   "is explained, the trial's forces and so this speed are not trusted)")
-    filtered = [t.source_file for t in trials if t.force_filter_findings]
+        out.append(SpeedReason("implausible_measurement", names=implausible))
+    filtered = tuple(t.source_file for t in trials if t.force_filter_findings)
     if filtered:
-        out.append(f"provisional: the chosen force filter fails its rules on "
-                   f"{_named(filtered)} (a filtered peak may understate the contact force)")
-    mismatch = [t.source_file for t in trials if t.free_motion is not None
-                and t.free_motion.flagged]
+        out.append(SpeedReason("force_filter_findings", names=filtered))
+    mismatch = tuple(t.source_file for t in trials if t.free_motion is not None
+                     and t.free_motion.flagged)
     if mismatch:
-        out.append(f"provisional: model mismatch in {_named(mismatch)} (the campaign's "
-                   "parameters may not describe the tested actuator)")
+        out.append(SpeedReason("model_mismatch", names=mismatch))
     if region.verdict != NOT_ASSESSED and region.pressure_verdict == NOT_ASSESSED:
-        out.append("provisional: the pressure of this region is not assessed (a pressure "
-                   "failure below this speed could not be seen)")
+        out.append(SpeedReason("pressure_not_assessed"))
     if unlisted_rejected:
-        out.append(f"provisional: rejected file(s) {_named(list(unlisted_rejected))} not listed "
-                   "in campaign.toml [trials]: their body region is not known, they may be "
-                   "trials of this region and might have failed")
+        out.append(SpeedReason("unlisted_rejected_files", names=tuple(unlisted_rejected)))
     return tuple(out)
 
 
@@ -108,20 +98,17 @@ def label_maximum(overall: OverallResult, regions: Sequence[RegionResult],
                   verdict: str | None = None) -> OverallResult:
     """``overall`` marked :attr:`~OverallResult.provisional` when it gives a maximum and an
     assessed region's permissible speed is provisional, or the campaign's ``verdict`` (default
-    ``overall.verdict``) is INCOMPLETE; ``provisional_note`` says which and why."""
+    ``overall.verdict``) is INCOMPLETE; ``provisional_reasons`` say which and why."""
     verdict = overall.verdict if verdict is None else verdict
     if overall.motor_speed_rpm is None:
         return overall
-    shaky = [r.name for r in regions
-             if r.verdict != NOT_ASSESSED and r.permissible_speed.provisional]
-    parts = []
+    shaky = tuple(r.name for r in regions
+                  if r.verdict != NOT_ASSESSED and r.permissible_speed.provisional)
+    reasons = []
     if shaky:
-        parts.append(f"the permissible speed of {_named(shaky)} stands on incomplete data "
-                     "(the region pages say what is missing)")
+        reasons.append(SpeedReason("provisional_regions", names=shaky))
     if verdict == INCOMPLETE:
-        parts.append("the campaign is INCOMPLETE: the maximum is not established until every "
-                     "reason listed with the verdict is resolved")
-    if not parts:
+        reasons.append(SpeedReason("campaign_incomplete"))
+    if not reasons:
         return overall
-    return dataclasses.replace(overall, provisional=True,
-                               provisional_note="Provisional: " + "; ".join(parts) + ".")
+    return dataclasses.replace(overall, provisional=True, provisional_reasons=tuple(reasons))

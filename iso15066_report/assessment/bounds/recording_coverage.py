@@ -39,12 +39,11 @@ import dataclasses
 import math
 from typing import Sequence
 
-from ...core.standard.speed_axis import speed_text
 from ...io.recordings.trial import Trial
 from ...defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
-from ..record import NOT_ASSESSED, Blocker, PlausibilityFlag, SpeedBound, TrialResult
+from ..record import NOT_ASSESSED, Blocker, PlausibilityFlag, SpeedBound, SpeedReason, TrialResult
 from ..bounds.speed_basis import provisional
-from ..bounds.tested_cap import cap_at_tested_speed, cap_words
+from ..bounds.tested_cap import cap_at_tested_speed
 
 #: [s] shortest record after the first impact's onset that supports a verdict (module doc).
 MIN_RECORD_AFTER_ONSET = 0.6
@@ -143,23 +142,14 @@ def cap_at_unassessed_trials(permissible: SpeedBound, trials: Sequence[TrialResu
     if not unassessed or permissible.speed_rpm is None:
         return permissible
     lowest = min(t.speed_rpm for t in unassessed)
-    names = ", ".join(sorted(t.source_file for t in unassessed if t.speed_rpm == lowest)[:5])
-    why = (f"provisional: trials not assessed at {speed_text(lowest)} ({names}) might have "
-           "failed")
+    names = tuple(sorted(t.source_file for t in unassessed if t.speed_rpm == lowest)[:5])
     if permissible.speed_rpm < lowest:
-        return provisional(permissible, why)
+        return provisional(permissible, SpeedReason("unassessed_trials", speed_rpm=lowest,
+                                                    names=names))
     assessed = [t for t in trials if t.verdict != NOT_ASSESSED]
-    if permissible.note:
-        why = f"{permissible.note}; {why}"
     cap = cap_at_tested_speed(lowest, assessed, limit, coverage, confidence,
                               reason="unassessed_trial")
     cap = dataclasses.replace(cap, response=permissible.response, provisional=True)
-    if cap.speed_rpm is None:
-        return dataclasses.replace(cap, note=(
-            f"{why}, at or below the {speed_text(permissible.speed_rpm)} the others give, and no "
-            "lower tested speed has every trial assessed and passing within the one-sample "
-            "tolerance bound"))
-    return dataclasses.replace(cap, note=(
-        f"{why}, at or below the {speed_text(permissible.speed_rpm)} the others give: "
-        f"{cap_words(cap)}, the highest tested speed below them where every trial is assessed "
-        "and passes (conservative)"))
+    why = SpeedReason("unassessed_trial_cap", speed_rpm=lowest, names=names,
+                      line_speed_rpm=permissible.speed_rpm, cap=cap)
+    return dataclasses.replace(cap, reasons=(*permissible.reasons, why))

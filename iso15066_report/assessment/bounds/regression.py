@@ -50,8 +50,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ...core.standard import speed_axis
-from ..record import Band, ForceSpeedFit, ModelName, SpeedBound
+from ..record import EXTRAPOLATED, Band, ForceSpeedFit, ModelName, SpeedBound, SpeedReason
 from .fit_diagnostics import lack_of_fit, residual_diagnostics
 from .limit_crossing import band_crossing_speed, point_speed
 from ...defaults import ALPHA, DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
@@ -62,7 +61,7 @@ from .tolerance import (
     tolerance_bound_speed,
 )
 
-__all__ = ["extrapolation_note", "fit_both", "fit_force_speed", "mark_extrapolation", "speed_grid"]
+__all__ = ["extrapolation_reason", "fit_both", "fit_force_speed", "mark_extrapolation", "speed_grid"]
 
 #: Fewer distinct speeds than this give "insufficient data".
 MIN_DISTINCT_SPEEDS = 3
@@ -70,49 +69,46 @@ MIN_DISTINCT_SPEEDS = 3
 GRID_POINTS = 101
 
 
-def extrapolation_note(speed_rpm: float, lowest_rpm: float, highest_rpm: float,
-                       region: str = "") -> str:
-    """The sentence for a speed outside the tested range [``lowest_rpm``, ``highest_rpm``]
-    (empty inside it); ``region`` names whose tested speeds they are.
+def extrapolation_reason(speed_rpm: float, lowest_rpm: float, highest_rpm: float,
+                         region: str = "") -> SpeedReason | None:
+    """The ``"extrapolated"`` reason of a speed outside the tested range [``lowest_rpm``,
+    ``highest_rpm``] (None inside it); ``region`` names whose tested speeds they are.
 
-    >>> extrapolation_note(1500.0, 2000.0, 6000.0, "Skull and forehead")
-    'extrapolated below the lowest tested speed of Skull and forehead (2000 rpm): confirm by a test at this speed'
-    >>> extrapolation_note(3000.0, 2000.0, 6000.0)
-    ''
+    >>> r = extrapolation_reason(1500.0, 2000.0, 6000.0, "Skull and forehead")
+    >>> r.code, r.side, r.speed_rpm, r.region
+    ('extrapolated', 'below', 2000.0, 'Skull and forehead')
+    >>> extrapolation_reason(3000.0, 2000.0, 6000.0) is None
+    True
     """
-    of = f" of {region}" if region else ""
     if speed_rpm < lowest_rpm:
-        where = f"below the lowest tested speed{of} ({lowest_rpm:g} {speed_axis.unit()})"
-    elif speed_rpm > highest_rpm:
-        where = f"above the highest tested speed{of} ({highest_rpm:g} {speed_axis.unit()})"
-    else:
-        return ""
-    return f"extrapolated {where}: confirm by a test at this speed"
+        return SpeedReason(EXTRAPOLATED, speed_rpm=lowest_rpm, side="below", region=region)
+    if speed_rpm > highest_rpm:
+        return SpeedReason(EXTRAPOLATED, speed_rpm=highest_rpm, side="above", region=region)
+    return None
 
 
 def mark_extrapolation(bound: SpeedBound, lowest_rpm: float, highest_rpm: float) -> SpeedBound:
-    """``bound`` flagged ``extrapolated`` (with a note) when its speed lies outside the tested
-    range [``lowest_rpm``, ``highest_rpm``].
+    """``bound`` flagged ``extrapolated`` (with an ``"extrapolated"`` reason) when its speed
+    lies outside the tested range [``lowest_rpm``, ``highest_rpm``].
 
-    >>> mark_extrapolation(SpeedBound("bounded", 7253.0), 1000.0, 4000.0).note
-    'extrapolated above the highest tested speed (4000 rpm): confirm by a test at this speed'
+    >>> [r.side for r in mark_extrapolation(SpeedBound("bounded", 7253.0), 1000.0,
+    ...                                     4000.0).reasons]
+    ['above']
     >>> mark_extrapolation(SpeedBound("bounded", 3000.0), 1000.0, 4000.0).extrapolated
     False
     """
     if bound.status != "bounded" or bound.speed_rpm is None:
         return bound
-    note = extrapolation_note(bound.speed_rpm, lowest_rpm, highest_rpm)
-    if not note:
+    reason = extrapolation_reason(bound.speed_rpm, lowest_rpm, highest_rpm)
+    if reason is None:
         return bound
-    return dataclasses.replace(bound, extrapolated=True,
-                               note=f"{bound.note}; {note}" if bound.note else note)
+    return dataclasses.replace(bound, extrapolated=True, reasons=(*bound.reasons, reason))
 
 
 def _insufficient(model: ModelName, n: int, distinct: int, alpha: float, coverage: float,
                   confidence: float) -> ForceSpeedFit:
-    note = (f"{distinct} distinct speed{'s' if distinct != 1 else ''} (at least "
-            f"{MIN_DISTINCT_SPEEDS} needed for a fit with a band)")
-    bound = SpeedBound("insufficient data", None, note)
+    bound = SpeedBound("insufficient data", None, (SpeedReason(
+        "too_few_speeds", distinct_speeds=distinct, needed_speeds=MIN_DISTINCT_SPEEDS),))
     return ForceSpeedFit(
         model=model, status="insufficient data", n=n, distinct_speeds=distinct, alpha=alpha,
         intercept=None, intercept_se=None, slope=None, slope_se=None, intercept_p_value=None,

@@ -15,9 +15,9 @@ import math
 from typing import Sequence
 
 from ...core.standard.speed_axis import speed_text
-from ..record import (FAIL, NOT_DETERMINED_BASIS, ForceSpeedFit, ModelName, SpeedBound,
-                      TrialResult)
-from .tested_cap import axis_speed, cap_words, rejected_words, cap_at_tested_speed
+from ..record import (EXTRAPOLATED, FAIL, NOT_DETERMINED_BASIS, REFUTED_BY_FAILING_TRIALS,
+                      ForceSpeedFit, ModelName, SpeedBound, SpeedReason, TrialResult)
+from .tested_cap import axis_speed, cap_at_tested_speed
 from ...defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 
 #: The models in words, as the reasons print them.
@@ -66,12 +66,9 @@ def choose_model(intercept_fit: ForceSpeedFit,
     if not candidates:
         lower = min(fits, key=lambda f: _order(f.tolerance_speed))
         lof = intercept_fit.lack_of_fit
-        p = f"p = {lof.p_value:.3g}" if lof and lof.p_value is not None else "p not given"
-        why = (f"no straight line describes these data: the line with intercept fails the "
-               f"lack-of-fit test at {lower.alpha:g} ({p}), and the line through the origin, "
-               "a special case of it, cannot rescue it; so no permissible speed is given from a "
-               "line; test at more speeds or model the curvature")
-        return lower.model, SpeedBound("not determined", None, why,
+        why = SpeedReason("lack_of_fit_failed", alpha=lower.alpha,
+                          p_value=lof.p_value if lof else None)
+        return lower.model, SpeedBound("not determined", None, (why,),
                                        basis=NOT_DETERMINED_BASIS), (
             f"{tests}: no line is used; {MODEL_WORDS[lower.model]} is drawn, it has the lower "
             f"{level} speed")
@@ -105,7 +102,7 @@ def cap_at_failing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
     permissible speed becomes the highest tested speed below the lowest failing one where every
     trial passes and the one-sample tolerance bound of the highest peaks is at or under
     ``limit`` [N] (:func:`~.tested_cap.cap_at_tested_speed`), or "not
-    determined" when there is none. Conservative; the note says why.
+    determined" when there is none. Conservative; a ``"failing_trial_cap"`` reason says why.
 
     Examples
     --------
@@ -132,27 +129,12 @@ def cap_at_failing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
         return permissible
     failing = [t for t in trials if t.verdict == FAIL]
     worst = min((t for t in failing if t.speed_rpm == lowest_fail), key=lambda t: t.margin)
-    why = (f"trials fail at {speed_text(lowest_fail)} (worst: {worst.trial_id}), below the lines' "
-           f"bound of {speed_text(permissible.speed_rpm)} (a re-impact, the quasi-static force or "
-           "the pressure can fail below it)")
     cap = cap_at_tested_speed(lowest_fail, trials, limit, coverage, confidence,
                            reason="failing_trial")
-    skipped = rejected_words(cap)
-    if skipped:
-        why = f"{why}; {skipped}"
     cap = dataclasses.replace(cap, response=permissible.response)
-    if cap.speed_rpm is None:
-        return dataclasses.replace(cap, note=f"{why}; no lower tested speed where every trial "
-                                             "passes within the one-sample tolerance bound: "
-                                             "test lower")
-    return dataclasses.replace(cap, note=f"{why}; so it is {cap_words(cap)}, the highest "
-                                         "tested speed below them that meets both "
-                                         "(conservative)")
-
-
-def _files_words(names: Sequence[str]) -> str:
-    shown = ", ".join(names[:5]) + (f" and {len(names) - 5} more" if len(names) > 5 else "")
-    return f"{shown} {'is' if len(names) == 1 else 'are'}"
+    why = SpeedReason("failing_trial_cap", speed_rpm=lowest_fail, names=(worst.trial_id,),
+                      line_speed_rpm=permissible.speed_rpm, cap=cap)
+    return dataclasses.replace(cap, reasons=(why,))
 
 
 def cap_at_missing_trials(permissible: SpeedBound, trials: Sequence[TrialResult],
@@ -169,8 +151,9 @@ def cap_at_missing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
     ``limit`` [N] (at those speeds every listed trial is present), or "not determined" when
     there is none. Below v_m the speed is not capped (a failure there would not refute it),
     but the fit stands on fewer trials than listed. Either way the result is marked
-    :attr:`~SpeedBound.provisional`: the note names the files and says that running them may
-    raise the speed back (to the speed the trials present give, when they pass).
+    :attr:`~SpeedBound.provisional`: a ``"missing_trial_cap"`` or ``"missing_trials"`` reason
+    names the files and the speed the trials present give (which running them may give back,
+    when they pass).
 
     Examples
     --------
@@ -189,47 +172,32 @@ def cap_at_missing_trials(permissible: SpeedBound, trials: Sequence[TrialResult]
     """
     if not missing:
         return permissible
-    names = sorted(name for name, _ in missing)
+    names = tuple(sorted(name for name, _ in missing))
     lowest = min(speed for _, speed in missing)
-    at_lowest = sorted(name for name, speed in missing if speed == lowest)
-    listed = (f"provisional: {_files_words(names)} listed in campaign.toml [trials] but not "
-              "analysed (absent or rejected), and might have failed")
-    present = _speed_words(permissible)
+    at_lowest = tuple(sorted(name for name, speed in missing if speed == lowest))
     if permissible.speed_rpm is None or permissible.speed_rpm < lowest:
-        gives = (f"which give {present}" if permissible.speed_rpm is not None else
-                 f"which give no permissible speed ({permissible.status})")
-        why = (f"{listed}; the speed stands on the trials present, {gives}; running the "
-               "missing trials settles it (their forces may move the fit)")
-        return provisional(permissible, why)
-    why = (f"{listed}; the lowest at {speed_text(lowest)} ({', '.join(at_lowest)}), at or below "
-           f"the {present} the trials present give")
-    if permissible.note:  # why the trials present give that speed (e.g. failing trials' cap)
-        why = f"{permissible.note}; {why}"
+        return provisional(permissible, SpeedReason(
+            "missing_trials", names=names, line_speed_rpm=permissible.speed_rpm,
+            status="" if permissible.speed_rpm is not None else permissible.status))
     cap = cap_at_tested_speed(lowest, trials, limit, coverage, confidence, reason="missing_trial")
-    skipped = rejected_words(cap)
-    if skipped:
-        why = f"{why}; {skipped}"
     cap = dataclasses.replace(cap, response=permissible.response, provisional=True)
-    if cap.speed_rpm is None:
-        return dataclasses.replace(cap, note=(
-            f"{why}; no lower tested speed where every trial is present and passes within the "
-            "one-sample tolerance bound, so no permissible speed is given; running the missing "
-            f"trials may raise it back to {present}"))
-    return dataclasses.replace(cap, note=(
-        f"{why}; so it is {cap_words(cap)}, the highest tested speed below {speed_text(lowest)} "
-        "where every trial is present and that meets both (conservative); running the missing "
-        f"trials may raise it back to {present}"))
+    why = SpeedReason("missing_trial_cap", speed_rpm=lowest, names=names,
+                      names_at_speed=at_lowest, line_speed_rpm=permissible.speed_rpm, cap=cap)
+    # after why the trials present give that speed (e.g. failing trials' cap)
+    return dataclasses.replace(cap, reasons=(*permissible.reasons, why))
 
 
-def provisional(bound: SpeedBound, why: str) -> SpeedBound:
-    """``bound`` marked :attr:`~SpeedBound.provisional`, ``why`` added to its note (once).
+def provisional(bound: SpeedBound, why: SpeedReason) -> SpeedBound:
+    """``bound`` marked :attr:`~SpeedBound.provisional`, ``why`` added to its reasons (once).
 
-    >>> b = provisional(SpeedBound("bounded", 3408.0), "provisional: pressure not assessed")
-    >>> b.provisional, b.speed_rpm, b.note
-    (True, 3408.0, 'provisional: pressure not assessed')
+    >>> b = provisional(SpeedBound("bounded", 3408.0), SpeedReason("pressure_not_assessed"))
+    >>> b.provisional, b.speed_rpm, [r.code for r in b.reasons]
+    (True, 3408.0, ['pressure_not_assessed'])
+    >>> len(provisional(b, SpeedReason("pressure_not_assessed")).reasons)
+    1
     """
-    note = bound.note if why in bound.note else "; ".join(p for p in (bound.note, why) if p)
-    return dataclasses.replace(bound, note=note, provisional=True)
+    reasons = bound.reasons if why in bound.reasons else (*bound.reasons, why)
+    return dataclasses.replace(bound, reasons=reasons, provisional=True)
 
 
 def lowest_failing_speed(trials: Sequence[TrialResult]) -> float | None:
@@ -279,21 +247,21 @@ def mark_unsupported(bound: SpeedBound, failing_rpm: float | None,
     A point estimate or prediction bound of the first-impact fit can lie above a tested speed
     where trials already fail (on a re-impact, the quasi-static force or pressure): printed
     bare with "confirm by a test at this speed" it would invite a test the data have already
-    failed. The note says why it is not supported; the number stays (it is the fit's).
+    failed. A ``"refuted_by_failing_trials"`` reason says why it is not supported (an
+    ``"extrapolated"`` one, which would ask for that test, is dropped); the number stays (it is
+    the fit's).
 
-    >>> b = mark_unsupported(SpeedBound("bounded", 673.0, "extrapolated above 500 rpm: confirm",
-    ...                                 extrapolated=True), 500.0, "Skull")
-    >>> b.unsupported, b.note
-    (True, 'Skull: trials fail at 500 rpm, at or below this speed (the fit takes first impacts only): not supported by the data, not a speed to test')
+    >>> b = mark_unsupported(SpeedBound("bounded", 673.0, (SpeedReason(
+    ...     "extrapolated", speed_rpm=500.0, side="above"),), extrapolated=True), 500.0, "Skull")
+    >>> b.unsupported, [(r.code, r.speed_rpm, r.region) for r in b.reasons]
+    (True, [('refuted_by_failing_trials', 500.0, 'Skull')])
     >>> mark_unsupported(SpeedBound("bounded", 450.0), 500.0).unsupported
     False
     """
     if (bound.unsupported or failing_rpm is None or bound.speed_rpm is None
             or bound.speed_rpm < failing_rpm):
         return bound
-    who = f"{region_name}: trials" if region_name else "trials"
-    why = (f"{who} fail at {speed_text(failing_rpm)}, at or below this speed (the fit takes first "
-           "impacts only): not supported by the data, not a speed to test")
-    # An "extrapolated ...: confirm by a test" part would contradict it: dropped.
-    kept = [part for part in bound.note.split("; ") if part and not part.startswith("extrapolated")]
-    return dataclasses.replace(bound, note="; ".join([*kept, why]), unsupported=True)
+    why = SpeedReason(REFUTED_BY_FAILING_TRIALS, speed_rpm=failing_rpm, region=region_name)
+    # An "extrapolated: confirm by a test" reason would contradict it: dropped.
+    kept = tuple(r for r in bound.reasons if r.code != EXTRAPOLATED)
+    return dataclasses.replace(bound, reasons=(*kept, why), unsupported=True)

@@ -79,8 +79,8 @@ def cap_at_tested_speed(ceiling_rpm: float, trials: Sequence[TrialResult], limit
     relabelled upwards cannot raise it past what the encoder measured); ``tested_speed_rpm``
     the commanded one. ``basis`` is ``"capped_at_tested_speed"`` (``"not_determined"``
     without one), ``one_sample_bound`` and ``limit`` the numbers; ``rejected_caps`` the higher
-    tested speeds where every trial passes but the bound exceeds the limit. ``note`` is left
-    empty: the caller says why the speed is capped.
+    tested speeds where every trial passes but the bound exceeds the limit. ``reasons`` is
+    left empty: the caller says why the speed is capped.
     """
     groups = by_tested_speed(trials)
     rejected: list[tuple[float, float | None]] = []
@@ -102,7 +102,8 @@ def cap_at_tested_speed(ceiling_rpm: float, trials: Sequence[TrialResult], limit
 
 
 def rejected_words(cap: SpeedBound) -> str:
-    """Why higher passing tested speeds are no cap, or empty.
+    """Why higher passing tested speeds are no cap, or empty (in the response's reason and, in
+    the report, the cap's).
 
     >>> rejected_words(SpeedBound("bounded", 300.0, rejected_caps=((400.0, 127.47),),
     ...                           limit=125.0))
@@ -117,20 +118,3 @@ def rejected_words(cap: SpeedBound) -> str:
             parts.append(f"at {speed_text(speed)} every trial passes but the one-sample tolerance "
                          f"bound of the highest peaks is {bound:.1f} N, above {cap.limit:g} N")
     return "; ".join(parts)
-
-
-def cap_words(cap: SpeedBound) -> str:
-    """The cap in words, with its numbers (every printed cap says what it is).
-
-    >>> cap_words(SpeedBound("bounded", 400.0, basis="capped_at_tested_speed",
-    ...                      one_sample_bound=115.2, limit=125.0))
-    'capped at the tested speed 400 rpm (all trials pass; one-sample tolerance bound 115.2 N <= 125 N)'
-    >>> cap_words(SpeedBound("bounded", 387.2, basis="capped_at_tested_speed",
-    ...                      one_sample_bound=115.2, limit=125.0, tested_speed_rpm=400.0))[:95]
-    'capped at the tested speed 400 rpm, driven at 387 rpm (the lowest measured contact speed there)'
-    """
-    tested = cap.tested_speed_rpm if cap.tested_speed_rpm is not None else cap.speed_rpm
-    driven = (f", driven at {speed_text(cap.speed_rpm)} (the lowest measured contact speed there)"
-              if round(cap.speed_rpm) < round(tested) else "")
-    return (f"capped at the tested speed {speed_text(tested)}{driven} (all trials pass; one-sample "
-            f"tolerance bound {cap.one_sample_bound:.1f} N <= {cap.limit:g} N)")

@@ -45,17 +45,16 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ...core.standard.speed_axis import speed_text
 from ...defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
-from ..record import ModelName, SpeedBound
+from ..record import ModelName, SpeedBound, SpeedReason
 
 #: Below this noncentrality the noncentral t quantile is used; above, its h0 -> 0 limit.
 _MAX_NONCENTRALITY = 1e4
 #: Points of the scan for the first crossing of the tolerance bound.
 _SCAN_POINTS = 129
 
-_NOT_BOUNDED = ("the upper tolerance bound never reaches the limit (it does not rise with "
-                "speed), so the data give no speed")
+#: The upper tolerance bound never reaches the limit (it does not rise with speed).
+_NOT_BOUNDED = (SpeedReason("tolerance_bound_not_rising"),)
 
 
 def check_levels(coverage: float, confidence: float) -> None:
@@ -277,9 +276,8 @@ def tolerance_bound_speed(intercept: float, slope: float, inverse: np.ndarray,
 
     at_zero = float(bound(0.0))
     if at_zero >= limit:
-        return SpeedBound("exceeded at zero speed", 0.0,
-                          f"the upper tolerance bound is {at_zero:.1f} N at {speed_text(0)}, "
-                          f"above the {limit:g} N limit")
+        return SpeedBound("exceeded at zero speed", 0.0, (SpeedReason(
+            "tolerance_bound_exceeded_at_zero", force=at_zero, limit=float(limit)),))
     m = np.atleast_2d(np.asarray(inverse, dtype=np.float64))
     t_q = float(stats.t.ppf(confidence, df))
     if slope + t_q * residual_std_error * math.sqrt(max(float(m[-1, -1]), 0.0)) <= 0:

@@ -257,13 +257,11 @@ def observer_comparison(trials: Sequence[TrialResult], trace: Trace | None,
     flagged = tuple(t.trial_id for t in trials if t.free_motion is not None
                     and t.free_motion.flagged)
     relative = [r.hosm_relative for r in residuals]
-    free_note = (f"{len(flagged)} of {len(residuals)} trials flagged: "
-                 f"{fm.MODEL_MISMATCH}" if flagged else "")
     free = FreeMotionSummary(
         n_trials=len(residuals), threshold=fm.FREE_MOTION_THRESHOLD,
         min_relative=min(relative) if relative else None,  # type: ignore[type-var]
         max_relative=max(relative) if relative else None,  # type: ignore[type-var]
-        flagged=flagged, note=free_note)
+        flagged=flagged)
     return ObserverComparison(
         aggregates=configured.aggregates, gamma=configured.gamma, trace=trace,
         filtering=configured.filtering, identical_filtering=identical,

@@ -33,9 +33,9 @@ None, never NaN, so the JSON is standard JSON.
 
 Examples
 --------
->>> from iso15066_report.assessment.record import SpeedBound
+>>> from iso15066_report.assessment.record import SpeedBound, SpeedReason
 >>> bound = SpeedBound(status="not bounded", speed_rpm=None,
-...                    note="the upper bound falls with speed")
+...                    reasons=(SpeedReason("band_not_rising"),))
 >>> SpeedBound.from_dict(bound.to_dict()) == bound
 True
 >>> bound.is_number

@@ -175,9 +175,7 @@ class FreeMotionSummary(_Serialisable):
     min_relative, max_relative : float or None
         [-] range of the HOSM relative residual over those trials.
     flagged : tuple of str
-        Trial ids flagged.
-    note : str
-        The sentence the report prints (the probable cause when any is flagged).
+        Trial ids flagged (the report names the probable cause when any is).
     """
 
     n_trials: int
@@ -185,7 +183,6 @@ class FreeMotionSummary(_Serialisable):
     min_relative: float | None
     max_relative: float | None
     flagged: tuple[str, ...] = ()
-    note: str = ""
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,8 @@ from .observer import ObserverComparison
 from .serialisation import _Serialisable
 from .measurement import PressureHeatMap
 from .validation import CampaignKind, ValidationResult
-from .verdicts import BoundStatus, ModelName, OverallVerdict, RegionVerdict, SpeedBound, Verdict
+from .verdicts import (BoundStatus, ModelName, OverallVerdict, RegionVerdict, SpeedBound,
+                       SpeedReason, Verdict)
 
 
 @dataclass(frozen=True)
@@ -191,11 +192,16 @@ class Blocker(_Serialisable):
         ``"implausible_measurement"``, ``"speed_not_determined"``, ``"no_operating_speed"``, ...):
         :func:`iso15066_report.assessment.verdicts.overall.overall_verdict` and the exit code depend on it.
     message : str
-        The sentence printed on the title page, in the terminal summary and in metrics.json.
+        The sentence printed on the title page, in the terminal summary and in metrics.json
+        (for ``"speed_not_determined"`` the report adds the status and reasons of ``speed``).
+    speed : SpeedBound or None
+        ``"speed_not_determined"``: the region's permissible speed (its status and reasons say
+        why there is no number); None for the other kinds.
     """
 
     kind: str
     message: str
+    speed: SpeedBound | None = None
 
 
 @dataclass(frozen=True)
@@ -240,18 +246,19 @@ class OverallResult(_Serialisable):
         True when ``motor_speed_rpm`` comes from an extrapolated bound (outside the limiting
         region's tested speeds, :attr:`SpeedBound.extrapolated`): a test at that speed must
         confirm it.
-    note : str
-        The sentence the report prints beside the maximum when ``extrapolated``, e.g.
-        "extrapolated below the lowest tested speed of Skull and forehead (2000 rpm): confirm
-        by a test at this speed"; empty otherwise.
+    reasons : tuple of SpeedReason
+        When ``extrapolated``: why, printed beside the maximum (an ``"extrapolated"``
+        :class:`SpeedReason` naming the limiting region and the tested speed it lies beyond,
+        e.g. below the lowest tested speed of Skull and forehead, 2000 rpm: to confirm by a
+        test at this speed); empty otherwise.
     point_extrapolated : bool
         The same for ``point_motor_speed_rpm`` (the point-estimate minimum).
     point_unsupported : bool
         True when the point estimate lies at or above a tested speed where a trial of its
         region fails (:attr:`SpeedBound.unsupported`): the data refute it.
-    point_note : str
-        The sentence for the point estimate when ``point_extrapolated`` or
-        ``point_unsupported`` (then it says where trials fail); empty otherwise.
+    point_reasons : tuple of SpeedReason
+        The same for the point estimate when ``point_extrapolated`` or ``point_unsupported``
+        (then a ``"refuted_by_failing_trials"`` reason: where trials fail); empty otherwise.
     blockers : tuple of Blocker
         Every reason the campaign is not a plain PASS (empty for a PASS).
     force_verdict, pressure_verdict : str
@@ -261,8 +268,9 @@ class OverallResult(_Serialisable):
         True when ``motor_speed_rpm`` is given but not established: an assessed region's
         permissible speed is provisional (:attr:`SpeedBound.provisional`), or the campaign is
         INCOMPLETE. Every output prints the maximum as provisional then.
-    provisional_note : str
-        Why, in one sentence (printed under the maximum); empty otherwise.
+    provisional_reasons : tuple of SpeedReason
+        Why (printed under the maximum): ``"provisional_regions"`` and/or
+        ``"campaign_incomplete"``; empty otherwise.
     not_assessed_limits : tuple of (str, float)
         ([N]) per region in ``regions_not_assessed``, the force limit its contacts would be
         judged against, from the limits table the analysis used (a lab's with ``--limits``):
@@ -281,13 +289,13 @@ class OverallResult(_Serialisable):
     regions_not_assessed: tuple[str, ...]
     regions_without_bound: tuple[str, ...]
     extrapolated: bool = False
-    note: str = ""
+    reasons: tuple[SpeedReason, ...] = ()
     point_extrapolated: bool = False
     point_unsupported: bool = False
-    point_note: str = ""
+    point_reasons: tuple[SpeedReason, ...] = ()
     blockers: tuple[Blocker, ...] = ()
     force_verdict: Verdict = "NOT ASSESSED"
     pressure_verdict: Verdict = "NOT ASSESSED"
     provisional: bool = False
-    provisional_note: str = ""
+    provisional_reasons: tuple[SpeedReason, ...] = ()
     not_assessed_limits: tuple[tuple[str, float], ...] = ()

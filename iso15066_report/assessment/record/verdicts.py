@@ -57,6 +57,111 @@ CapReason = Literal["", "failing_trial", "missing_trial", "unassessed_trial",
                     "highest_peak_lack_of_fit"]
 
 
+#: Why a speed is what it is, a short code the report puts in words (one sentence each,
+#: :mod:`iso15066_report.report.speed_reasons`); :class:`SpeedReason` lists each code's meaning
+#: and the numbers it needs. No program logic reads the words: it reads these codes.
+SpeedReasonCode = Literal[
+    "too_few_speeds", "tolerance_bound_not_rising", "band_not_rising", "fit_not_rising",
+    "tolerance_bound_exceeded_at_zero", "band_exceeded_at_zero", "fit_exceeded_at_zero",
+    "lack_of_fit_failed", "extrapolated", "refuted_by_failing_trials", "failing_trial_cap",
+    "highest_peak_lack_of_fit_cap", "unassessed_trial_cap", "missing_trial_cap",
+    "unassessed_trials", "missing_trials", "recording_incomplete", "implausible_measurement",
+    "force_filter_findings", "model_mismatch", "pressure_not_assessed",
+    "unlisted_rejected_files", "provisional_regions", "campaign_incomplete"]
+EXTRAPOLATED: SpeedReasonCode = "extrapolated"
+REFUTED_BY_FAILING_TRIALS: SpeedReasonCode = "refuted_by_failing_trials"
+
+
+@dataclass(frozen=True)
+class SpeedReason(_Serialisable):
+    """One reason a speed is what it is: a :data:`SpeedReasonCode` and the numbers it needs.
+
+    Attributes
+    ----------
+    code : str
+        :data:`SpeedReasonCode`, one of (the fields each uses; the others keep their defaults):
+
+        A fit's speed without a number: ``"too_few_speeds"`` (``distinct_speeds`` distinct tested
+        speeds, ``needed_speeds`` needed for a fit with a band); ``"tolerance_bound_not_rising"``
+        (the upper tolerance bound does not rise with speed), ``"band_not_rising"`` (the upper band
+        falls with speed, b1 + t sqrt(V11) <= 0), ``"fit_not_rising"`` (the fitted force does not
+        rise with speed); ``"tolerance_bound_exceeded_at_zero"``, ``"band_exceeded_at_zero"``,
+        ``"fit_exceeded_at_zero"`` (that curve is ``force`` [N] at zero speed, above ``limit`` [N]);
+        ``"lack_of_fit_failed"`` (no straight line describes the data: the line with intercept fails
+        the lack-of-fit test at ``alpha`` with ``p_value``, None when not given).
+
+        Where a fit's speed lies: ``"extrapolated"`` (``side`` ``"below"`` the lowest or ``"above"``
+        the highest tested speed ``speed_rpm``, of ``region`` when named: a test at this speed must
+        confirm it); ``"refuted_by_failing_trials"`` (trials of ``region`` fail at ``speed_rpm``, at
+        or below this speed: not supported by the data, not a speed to test).
+
+        A permissible speed capped at a tested speed (``cap`` is the cap: its speed, commanded
+        speed, one-sample bound, limit and the passing tested speeds above it that miss the bound;
+        ``cap.speed_rpm`` None when no tested speed qualifies): ``"failing_trial_cap"`` (trials fail
+        at ``speed_rpm``, the worst ``names[0]``, below the lines' bound ``line_speed_rpm``);
+        ``"highest_peak_lack_of_fit_cap"`` (the highest-peak line fails lack of fit: only tested
+        speeds at or below the first-impact line's ``line_speed_rpm``); ``"unassessed_trial_cap"``
+        (trials ``names`` not assessed at ``speed_rpm`` might have failed, at or below the
+        ``line_speed_rpm`` the others give); ``"missing_trial_cap"`` (files ``names`` listed in
+        campaign.toml [trials] but not analysed, the lowest at ``speed_rpm`` (``names_at_speed``),
+        at or below the ``line_speed_rpm`` the trials present give).
+
+        A speed on incomplete data (provisional): ``"unassessed_trials"`` (trials ``names`` not
+        assessed at ``speed_rpm``, above the speed: no cap); ``"missing_trials"`` (files ``names``
+        listed but not analysed, all above the speed the trials present give, ``line_speed_rpm`` or,
+        without a number, ``status``); ``"recording_incomplete"``, ``"implausible_measurement"``,
+        ``"force_filter_findings"``, ``"model_mismatch"`` (in trials of files ``names``);
+        ``"pressure_not_assessed"`` (the region's pressure); ``"unlisted_rejected_files"`` (rejected
+        files ``names`` not listed in [trials]: their body region is unknown).
+
+        The campaign's maximum on incomplete data (:attr:`OverallResult.provisional_reasons`):
+        ``"provisional_regions"`` (the permissible speed of regions ``names`` is provisional),
+        ``"campaign_incomplete"`` (the campaign is INCOMPLETE).
+    speed_rpm : float or None
+        [rpm] the tested speed the reason names (where trials fail, are not assessed or are
+        missing; the lowest or highest tested speed of an extrapolation).
+    line_speed_rpm : float or None
+        [rpm] the speed the reason compares with (the lines' bound, the speed the trials
+        present give, the first-impact line's speed).
+    status : str
+        :data:`BoundStatus` of that speed when it has no number; empty otherwise.
+    names : tuple of str
+        The trials, files or regions the reason names.
+    names_at_speed : tuple of str
+        Those of ``names`` at ``speed_rpm`` (missing trials).
+    region : str
+        The printed name of the region whose tested speeds or trials are meant; empty: the
+        region of the speed itself.
+    side : str
+        ``"below"`` or ``"above"`` the tested speeds (``"extrapolated"``); empty otherwise.
+    force, limit : float or None
+        [N] a curve's value at zero speed and the limit it exceeds.
+    alpha, p_value : float or None
+        [-] the lack-of-fit test's level and p value (None: not given).
+    distinct_speeds, needed_speeds : int or None
+        The distinct tested speeds and how many a fit with a band needs.
+    cap : SpeedBound or None
+        The cap a ``..._cap`` code made (its ``speed_rpm`` None when no tested speed
+        qualifies).
+    """
+
+    code: SpeedReasonCode
+    speed_rpm: float | None = None
+    line_speed_rpm: float | None = None
+    status: str = ""
+    names: tuple[str, ...] = ()
+    names_at_speed: tuple[str, ...] = ()
+    region: str = ""
+    side: Literal["", "below", "above"] = ""
+    force: float | None = None
+    limit: float | None = None
+    alpha: float | None = None
+    p_value: float | None = None
+    distinct_speeds: int | None = None
+    needed_speeds: int | None = None
+    cap: SpeedBound | None = None
+
+
 @dataclass(frozen=True)
 class SpeedBound(_Serialisable):
     """A speed derived from a fit, or the reason there is none.
@@ -70,11 +175,12 @@ class SpeedBound(_Serialisable):
         ``"insufficient data"`` (fewer than three distinct speeds), ``"exceeded at zero speed"``
         (the curve is above the limit already at 0 rpm; ``speed_rpm`` is 0.0), ``"not
         determined"`` (a region's permissible speed when no straight line describes its data:
-        both models fail the lack-of-fit test; ``note`` says so).
+        both models fail the lack-of-fit test; ``reasons`` says so).
     speed_rpm : float or None
         [rpm] motor speed at which the curve reaches the limit.
-    note : str
-        One sentence for the report explaining the status (and the extrapolation, if any).
+    reasons : tuple of SpeedReason
+        Why the speed is what it is (the status, the extrapolation, a cap, what is missing), in
+        order: codes and numbers, one sentence each in the report.
     extrapolated : bool
         True when ``speed_rpm`` lies outside the range of tested speeds: the number rests on
         the straight-line model beyond the data, and ISO/TS 15066 verification still needs a
@@ -83,7 +189,7 @@ class SpeedBound(_Serialisable):
         True when ``speed_rpm`` lies at or above a tested speed where a trial of the region
         fails: the fit takes first impacts only, and the data refute this speed (a re-impact,
         the quasi-static force or the pressure fails below it). Never a speed to confirm by a
-        test; ``note`` names the failing speed. The permissible speed itself is capped instead
+        test; ``reasons`` names the failing speed. The permissible speed itself is capped instead
         (:func:`~iso15066_report.assessment.bounds.speed_basis.cap_at_failing_trials`).
     provisional : bool
         True when the speed stands on data known to be incomplete for its region: a trial
@@ -92,7 +198,7 @@ class SpeedBound(_Serialisable):
         cap_at_missing_trials`), or a blocker concerns the region's data (an implausible
         measurement, a force-filter finding, the pressure not assessed, a model mismatch, a
         rejected file of unknown region). Not an established speed: every output prints it
-        as provisional; ``note`` names what is missing and what settles it.
+        as provisional; ``reasons`` name what is missing and what settles it.
     basis : str
         :data:`SpeedBasis` code of a permissible speed (empty for other speeds).
     response : str
@@ -117,7 +223,7 @@ class SpeedBound(_Serialisable):
 
     status: BoundStatus
     speed_rpm: float | None
-    note: str = ""
+    reasons: tuple[SpeedReason, ...] = ()
     extrapolated: bool = False
     unsupported: bool = False
     provisional: bool = False

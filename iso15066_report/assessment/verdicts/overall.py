@@ -11,14 +11,14 @@ from typing import Sequence
 from ...core.actuator.model import ActuatorParams
 from ..record import (
     ActuatorAssessment, CHARACTERISED, FAIL, INCOMPLETE, Blocker, NOT_ASSESSED, NOT_PERMISSIBLE, PASS,
-    OverallResult, OverallVerdict,
-    RegionResult, RejectedInput, SpeedBound, TrialResult, Verdict,
+    EXTRAPOLATED, REFUTED_BY_FAILING_TRIALS, OverallResult, OverallVerdict,
+    RegionResult, RejectedInput, SpeedBound, SpeedReason, TrialResult, Verdict,
 )
 from ...core.standard import speed_axis
 from ...core.standard.iso import BODY_REGIONS, RAD_PER_S_PER_RPM
 from .operating import CHARACTERISED_REGION, OPERATING_SPEED_NOT_CONFIRMED, permissible_words
 from ..bounds.provisional import label_maximum
-from ..bounds.regression import extrapolation_note
+from ..bounds.regression import extrapolation_reason
 
 
 def _minimum(regions: Sequence[RegionResult], attribute: str
@@ -32,22 +32,23 @@ def _minimum(regions: Sequence[RegionResult], attribute: str
 
 
 def _extrapolation(regions: Sequence[RegionResult], key: str | None, attribute: str,
-                   trials: Sequence[TrialResult]) -> tuple[bool, str]:
-    """Whether region ``key``'s speed ``attribute`` is extrapolated, and the sentence naming the
+                   trials: Sequence[TrialResult]) -> tuple[bool, tuple[SpeedReason, ...]]:
+    """Whether region ``key``'s speed ``attribute`` is extrapolated, and the reason naming the
     region and the tested speed it lies beyond (from the region's assessed ``trials``; without
-    them, from the bound's own note)."""
+    them, the bound's own ``"extrapolated"`` reason, or all its reasons when it has none)."""
     region = next((r for r in regions if r.key == key), None)
     if region is None:
-        return False, ""
+        return False, ()
     bound: SpeedBound = getattr(region, attribute)
     if not bound.extrapolated:
-        return False, ""
+        return False, ()
     tested = [t.speed_rpm for t in trials if t.body_region == key and t.peak_measured]
-    note = ""
     if tested and bound.speed_rpm is not None:
-        note = extrapolation_note(bound.speed_rpm, min(tested), max(tested), region.name)
-    return True, note or next((part for part in bound.note.split("; ")
-                               if part.startswith("extrapolated")), bound.note)
+        reason = extrapolation_reason(bound.speed_rpm, min(tested), max(tested), region.name)
+        if reason is not None:
+            return True, (reason,)
+    own = tuple(r for r in bound.reasons if r.code == EXTRAPOLATED)
+    return True, own[:1] or bound.reasons
 
 
 #: Blocker kinds that mean an input of the campaign could not be used (exit code 2).
@@ -139,12 +140,16 @@ def speed_not_determined_blockers(regions: Sequence[RegionResult]) -> tuple[Bloc
     """One ``speed_not_determined`` blocker per assessed region whose permissible speed is not
     a number: the campaign's maximum cannot be signed without it.
 
+    The blocker carries the region's permissible speed (``speed``): the report adds its status
+    and reasons to the message.
+
     >>> from iso15066_report.assessment.record import SpeedBound
     >>> region = type("R", (), {"name": "Chest", "verdict": "PASS",
     ...     "campaign_kind": "characterisation",
-    ...     "permissible_speed": SpeedBound("insufficient data", None, "2 distinct speeds")})
-    >>> speed_not_determined_blockers([region])[0].message
-    'maximum permissible speed not determined for Chest: insufficient data (2 distinct speeds)'
+    ...     "permissible_speed": SpeedBound("insufficient data", None)})
+    >>> blocker = speed_not_determined_blockers([region])[0]
+    >>> blocker.message, blocker.speed.status
+    ('maximum permissible speed not determined for Chest', 'insufficient data')
     """
     out = []
     for region in regions:
@@ -152,12 +157,9 @@ def speed_not_determined_blockers(regions: Sequence[RegionResult]) -> tuple[Bloc
         if region.verdict == NOT_ASSESSED or bound.speed_rpm is not None \
                 or region.campaign_kind == "validation":  # no sweep, no speed needed
             continue
-        if bound.status == "not determined":
-            why = bound.note or bound.status
-        else:
-            why = f"{bound.status} ({bound.note})" if bound.note else bound.status
         out.append(Blocker(SPEED_NOT_DETERMINED,
-                           f"maximum permissible speed not determined for {region.name}: {why}"))
+                           f"maximum permissible speed not determined for {region.name}",
+                           speed=bound))
     return tuple(out)
 
 
@@ -198,9 +200,9 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
     exit code 4). Load speed is motor speed / i; contact speed is ``l * load speed`` [m/s].
     The maximum is marked provisional when a region's speed is or the campaign is INCOMPLETE
     (:func:`~.provisional.label_maximum`).
-    When the maximum comes from an extrapolated bound, ``extrapolated`` is set and ``note``
-    says beyond which tested speed of the limiting region (its assessed ``trials``, the
-    regression's data; without them, the bound's own note). ``blockers`` are the reasons found
+    When the maximum comes from an extrapolated bound, ``extrapolated`` is set and ``reasons``
+    say beyond which tested speed of the limiting region (its assessed ``trials``, the
+    regression's data; without them, the bound's own reason). ``blockers`` are the reasons found
     elsewhere (readers, plausibility checks) that the campaign cannot be a plain PASS;
     :func:`overall_verdict` combines them with the region verdicts. Regions
     :attr:`~RegionResult.information_only` (head contact prevented by design) are left out of
@@ -232,13 +234,14 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
     # a contact-speed axis has no actuator: the maximum is the contact speed [mm/s] itself,
     # no load or contact speed is converted from it
     load = None if speed is None or speed_axis.is_contact() else speed / actuator.gear_ratio
-    extrapolated, note = _extrapolation(assessed, limiting, "permissible_speed", trials)
-    point_extrapolated, point_note = _extrapolation(assessed, point_region, "allowed_speed",
-                                                    trials)
+    extrapolated, reasons = _extrapolation(assessed, limiting, "permissible_speed", trials)
+    point_extrapolated, point_reasons = _extrapolation(assessed, point_region, "allowed_speed",
+                                                       trials)
     point_bound = next((r.allowed_speed for r in assessed if r.key == point_region), None)
     point_unsupported = point is not None and point_bound is not None and point_bound.unsupported
     if point_unsupported:  # the data refute it: no "confirm by a test" advice
-        point_note = point_bound.note.split("; ")[-1]  # type: ignore[union-attr]
+        point_reasons = tuple(r for r in point_bound.reasons  # type: ignore[union-attr]
+                              if r.code == REFUTED_BY_FAILING_TRIALS)
     blockers = (*blockers, *speed_not_determined_blockers(assessed),
                 *operating_speed_blockers(assessed))
     assessed = every  # the verdict and the coverage are over every assessed region
@@ -255,10 +258,10 @@ def overall_result(regions: Sequence[RegionResult], actuator: ActuatorParams,
         regions_not_assessed=tuple(k for k in region_keys if k not in present),
         regions_without_bound=without,
         extrapolated=extrapolated,
-        note=note,
+        reasons=reasons,
         point_extrapolated=point_extrapolated,
         point_unsupported=point_unsupported,
-        point_note=point_note,
+        point_reasons=point_reasons,
         blockers=tuple(blockers),
     ), assessed)
 
