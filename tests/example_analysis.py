@@ -90,10 +90,7 @@ def _region(key: str, trials: list[an.TrialResult], slope: float, allowed: float
     verdict = an.FAIL if any(t.verdict == an.FAIL for t in trials) else an.PASS
     actuator = ActuatorParams()
     return an.RegionResult(
-        key=key, name=region.name, quasi_static_force_limit=region.quasi_static_force_limit,
-        transient_force_limit=region.transient_force_limit,
-        spring_constant=region.spring_constant, human_mass=region.human_mass,
-        transient_contact_advised_against=region.transient_contact_advised_against,
+        key=key, name=region.name, body_region=region,
         n_trials=len(trials), trial_ids=tuple(t.trial_id for t in trials),
         max_peak_force=max(t.peak_force for t in trials), max_quasi_static_force=None,
         fits=fits, chosen_model="origin",

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
 
 from iso15066_report.assessment import record as an
 from iso15066_report.core.actuator.model import ActuatorParams, ControllerParams
-from iso15066_report.core.standard.iso import energy_model_speed
+from iso15066_report.core.standard.iso import BODY_REGIONS, energy_model_speed
 from iso15066_report.core.observers.estimators import ObserverParams
 
 
@@ -64,9 +65,10 @@ def example_analysis() -> an.Analysis:
                      (0.0, 1.5), (0.0, 1.0), (0.0, 1.2), 5)
     comparison = an.ObserverComparison(agg, an.Gamma(0.35, 1, "positive"), trace)
     region = an.RegionResult(
-        key="abdomen", name="Abdomen", quasi_static_force_limit=110.0,
-        transient_force_limit=220.0, spring_constant=10_000.0, human_mass=40.0,
-        transient_contact_advised_against=False, n_trials=1, trial_ids=(trial.trial_id,),
+        key="abdomen", name="Abdomen",
+        body_region=dataclasses.replace(BODY_REGIONS["abdomen"], quasi_static_force_limit=110.0,
+                                        transient_force_limit=220.0, spring_constant=10_000.0,
+                                        human_mass=40.0), n_trials=1, trial_ids=(trial.trial_id,),
         max_peak_force=150.0, max_quasi_static_force=None, fits=fits, chosen_model="origin",
         chosen_model_reason="Eq. 27", allowed_speed=bound, confidence_speed=bound,
         conservative_speed=an.SpeedBound("not bounded", None),

@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ...core.standard.iso import EnergyModelSpeed
+from ...core.standard.limits import BodyRegion
 from .fit import ForceSpeedFit
 from .observer import ObserverComparison
 from .serialisation import _Serialisable
@@ -22,16 +23,20 @@ class RegionResult(_Serialisable):
 
     Attributes
     ----------
-    key, name : str
-        Canonical key and printed name (ISO/TS 15066 Table A.2).
-    quasi_static_force_limit, transient_force_limit : float
-        [N]
-    spring_constant : float
-        [N/m] K (Table A.3).
-    human_mass : float
-        [kg] m_H (Table A.3).
-    transient_contact_advised_against : bool
-        True for skull/forehead and face: the report says so whatever the numbers.
+    key : str
+        The body region's key (``body_region.key``): how trials, plans and the campaign's
+        result name this result.
+    name : str
+        The printed name: the body region's (ISO/TS 15066 Table A.2), followed by the
+        contact point and the named actuator when there are any ("Chest, actuator A").
+    body_region : BodyRegion
+        The body region of the limits table the analysis used (the package's ISO/TS 15066
+        Annex A values or a lab's ``--limits`` table): its force limits [N], spring constant
+        K [N/m] and mass m_H [kg] (Table A.3), whether transient contact is advised against
+        (skull/forehead and face: the report says so whatever the numbers), its locations
+        with their pressure limits [Pa] and the source of the values. Its limits are also
+        readable as this record's ``quasi_static_force_limit``, ``transient_force_limit``,
+        ``spring_constant``, ``human_mass`` and ``transient_contact_advised_against``.
     n_trials : int
     trial_ids : tuple of str
         In table order (speed, repetition, file).
@@ -119,11 +124,7 @@ class RegionResult(_Serialisable):
 
     key: str
     name: str
-    quasi_static_force_limit: float
-    transient_force_limit: float
-    spring_constant: float
-    human_mass: float
-    transient_contact_advised_against: bool
+    body_region: BodyRegion
     n_trials: int
     trial_ids: tuple[str, ...]
     max_peak_force: float
@@ -172,6 +173,31 @@ class RegionResult(_Serialisable):
     highest_peak_speed: SpeedBound = SpeedBound("insufficient data", None)
     response_reason: str = ""
     information_only: bool = False
+
+    @property
+    def quasi_static_force_limit(self) -> float:
+        """[N] the body region's quasi-static force limit."""
+        return self.body_region.quasi_static_force_limit
+
+    @property
+    def transient_force_limit(self) -> float:
+        """[N] the body region's transient force limit."""
+        return self.body_region.transient_force_limit
+
+    @property
+    def spring_constant(self) -> float:
+        """[N/m] the body region's spring constant K (Table A.3)."""
+        return self.body_region.spring_constant
+
+    @property
+    def human_mass(self) -> float:
+        """[kg] the body region's effective mass m_H (Table A.3)."""
+        return self.body_region.human_mass
+
+    @property
+    def transient_contact_advised_against(self) -> bool:
+        """True where transient contact is advised against (skull/forehead, face)."""
+        return self.body_region.transient_contact_advised_against
 
     def fit(self, model: ModelName) -> ForceSpeedFit:
         """The fit of one model (``"intercept"`` or ``"origin"``)."""

@@ -84,11 +84,7 @@ def region_assessment(
     return RegionResult(
         key=region.key,
         name=region.name,
-        quasi_static_force_limit=region.quasi_static_force_limit,
-        transient_force_limit=region.transient_force_limit,
-        spring_constant=region.spring_constant,
-        human_mass=region.human_mass,
-        transient_contact_advised_against=region.transient_contact_advised_against,
+        body_region=region,
         n_trials=len(trials),
         trial_ids=tuple(t.trial_id for t in trials),
         max_peak_force=max((t.peak_force for t in trials), default=0.0),

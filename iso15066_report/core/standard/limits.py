@@ -72,6 +72,9 @@ class BodyArea:
         Table and row the values reproduce.
     """
 
+    #: Unknown keys are errors when a record carrying it is read back from JSON.
+    __pydantic_config__ = {"extra": "forbid"}
+
     number: int
     name: str
     quasi_static_pressure_limit: float
@@ -114,6 +117,9 @@ class BodyRegion:
     source : str
         Table and row the region's values reproduce.
     """
+
+    #: Unknown keys are errors when a record carrying it is read back from JSON.
+    __pydantic_config__ = {"extra": "forbid"}
 
     key: str
     name: str
