@@ -22,7 +22,8 @@ from iso15066_report.assessment.bounds.recording_coverage import cap_at_unassess
 from iso15066_report.assessment.bounds.regression import mark_extrapolation
 from iso15066_report.assessment.bounds.speed_basis import (
     cap_at_failing_trials, cap_at_missing_trials, mark_unsupported, provisional)
-from iso15066_report.assessment.record import SCHEMA_FILE, SpeedBound, SpeedReason, SpeedReasonCode
+from iso15066_report.assessment.record import (SCHEMA_FILE, SPEED_REASON_CODES, SpeedBound,
+                                               SpeedReason, SpeedReasonCode)
 from iso15066_report.report import speed_reasons
 from iso15066_report.report.speed_reasons import blocker_words, note_words, reasons_words
 
@@ -174,12 +175,15 @@ def test_a_reason_is_added_once_and_the_speed_not_determined_blocker_carries_the
 
 
 def test_every_code_has_words_and_a_nested_cap_round_trips_through_the_schema():
-    # one sentence per code, no code without one
-    assert set(typing.get_args(SpeedReasonCode)) == set(speed_reasons.WORDS)
+    # one sentence per code and one published meaning, no code without both
+    assert set(typing.get_args(SpeedReasonCode)) == set(speed_reasons.WORDS) == set(
+        SPEED_REASON_CODES)
     capped = cap_at_failing_trials(SpeedBound("bounded", 631.0), ROWS, 125.0)  # type: ignore[arg-type]
     data = capped.to_dict()
     assert SpeedBound.from_dict(data) == capped
     schema = json.loads(Path(SCHEMA_FILE).read_text(encoding="utf-8"))
+    published = schema["$defs"]["SpeedReason"]["properties"]["code"]["oneOf"]
+    assert [c["const"] for c in published] == list(SPEED_REASON_CODES)
     bound_schema = {**schema["$defs"]["SpeedBound"], "$defs": schema["$defs"]}
     jsonschema.Draft202012Validator(bound_schema).validate(data)
     with pytest.raises(ValueError, match="code"):

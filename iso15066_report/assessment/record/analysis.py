@@ -60,6 +60,7 @@ from .plan import NextTests
 from .region import OverallResult, RegionResult
 from .serialisation import SCHEMA_VERSION, _Serialisable, _adapter, _dump_json, _load_json
 from .trial import TrialResult
+from .verdicts import SPEED_REASON_CODES
 from ...core.actuator.model import ActuatorParams
 
 
@@ -218,6 +219,11 @@ def json_schema() -> dict[str, Any]:
     """JSON Schema (draft 2020-12) of ``metrics.json``, generated from :class:`Analysis`
     (committed as ``metrics.schema.json``; a test fails when the two differ)."""
     schema = _adapter(Analysis).json_schema(mode="serialization")
+    # each reason code with its meaning (the same values as the enum pydantic writes)
+    code = schema["$defs"]["SpeedReason"]["properties"]["code"]
+    assert set(code.pop("enum")) == set(SPEED_REASON_CODES)
+    code["oneOf"] = [{"const": key, "description": meaning}
+                     for key, meaning in SPEED_REASON_CODES.items()]
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["$id"] = f"https://iso15066-report/metrics.schema.v{SCHEMA_VERSION}.json"
     return schema

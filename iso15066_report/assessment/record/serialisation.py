@@ -33,7 +33,16 @@ from pydantic import TypeAdapter, ValidationError
 #: the input status "photo". 9: the speed axis (``Analysis.speed_axis``: every ``..._rpm``
 #: speed is in its unit, rpm or the contact speed in mm/s), ``RegionResult.energy_model`` and
 #: ``energy_model_reflected`` None without an actuator (a contact-speed campaign).
-SCHEMA_VERSION = 9
+#: 10: codes and numbers instead of sentences: ``SpeedBound.note`` replaced by ``reasons``
+#: (:class:`SpeedReason`, a code and the numbers it needs, the report words them),
+#: ``OverallResult.note``, ``point_note`` and ``provisional_note`` by ``reasons``,
+#: ``point_reasons`` and ``provisional_reasons``, ``Blocker.speed`` (the region's permissible
+#: speed of a ``speed_not_determined`` blocker, whose ``message`` no longer repeats its
+#: status and note), ``FreeMotionSummary.note`` removed; ``RegionResult.body_region`` (the
+#: :class:`BodyRegion` used) replaces its copied ``quasi_static_force_limit``,
+#: ``transient_force_limit``, ``spring_constant``, ``human_mass`` and
+#: ``transient_contact_advised_against``.
+SCHEMA_VERSION = 10
 
 
 _T = TypeVar("_T", bound="_Serialisable")

@@ -58,8 +58,8 @@ CapReason = Literal["", "failing_trial", "missing_trial", "unassessed_trial",
 
 
 #: Why a speed is what it is, a short code the report puts in words (one sentence each,
-#: :mod:`iso15066_report.report.speed_reasons`); :class:`SpeedReason` lists each code's meaning
-#: and the numbers it needs. No program logic reads the words: it reads these codes.
+#: :mod:`iso15066_report.report.speed_reasons`); :data:`SPEED_REASON_CODES` gives each code's
+#: meaning and the numbers it needs. No program logic reads the words: it reads these codes.
 SpeedReasonCode = Literal[
     "too_few_speeds", "tolerance_bound_not_rising", "band_not_rising", "fit_not_rising",
     "tolerance_bound_exceeded_at_zero", "band_exceeded_at_zero", "fit_exceeded_at_zero",
@@ -68,6 +68,66 @@ SpeedReasonCode = Literal[
     "unassessed_trials", "missing_trials", "recording_incomplete", "implausible_measurement",
     "force_filter_findings", "model_mismatch", "pressure_not_assessed",
     "unlisted_rejected_files", "provisional_regions", "campaign_incomplete"]
+#: What each :data:`SpeedReasonCode` means and which fields of :class:`SpeedReason` it uses
+#: (published in metrics.schema.json and docs/metrics-json.md; the report's sentence of each
+#: is in :mod:`iso15066_report.report.speed_reasons`).
+SPEED_REASON_CODES: dict[str, str] = {
+    # a fit's speed without a number
+    "too_few_speeds": "too few distinct tested speeds for a fit with a band: `distinct_speeds` "
+                      "of the `needed_speeds`",
+    "tolerance_bound_not_rising": "the upper tolerance bound does not rise with speed: it never "
+                                  "reaches the limit",
+    "band_not_rising": "the upper band falls with speed (b1 + t sqrt(V11) <= 0): it never "
+                       "reaches the limit",
+    "fit_not_rising": "the fitted force does not rise with speed: no speed reaches the limit",
+    "tolerance_bound_exceeded_at_zero": "the upper tolerance bound is `force` [N] at zero speed, "
+                                        "above the `limit` [N]",
+    "band_exceeded_at_zero": "the upper band is `force` [N] at zero speed, above the `limit` [N]",
+    "fit_exceeded_at_zero": "the fitted line is `force` [N] at zero speed, above the `limit` [N]",
+    "lack_of_fit_failed": "no straight line describes the data: the line with intercept fails "
+                          "the lack-of-fit test at level `alpha` with `p_value` (null: not "
+                          "given), so no permissible speed is given from a line",
+    # where a fit's speed lies
+    "extrapolated": "the speed lies `side` (below or above) the lowest or highest tested speed "
+                    "`speed_rpm` (of `region` when named): a test at this speed must confirm it",
+    "refuted_by_failing_trials": "trials (of `region` when named) fail at the tested speed "
+                                 "`speed_rpm`, at or below this speed (the fit takes first "
+                                 "impacts only): not supported by the data, not a speed to test",
+    # a permissible speed capped at a tested speed; `cap` is the cap made (its speed_rpm null
+    # when no tested speed qualifies, its rejected_caps the passing speeds that miss the bound)
+    "failing_trial_cap": "trials fail at `speed_rpm` (the worst `names[0]`), below the lines' "
+                         "bound `line_speed_rpm`: capped at the highest tested speed below it "
+                         "where every trial passes within the one-sample tolerance bound (`cap`)",
+    "highest_peak_lack_of_fit_cap": "the highest-peak line fails lack of fit, so no line bounds "
+                                    "the re-impacts: the speed stands only on tested speeds at "
+                                    "or below the first-impact line's `line_speed_rpm` (`cap`)",
+    "unassessed_trial_cap": "trials `names` not assessed at `speed_rpm` might have failed, at or "
+                            "below the `line_speed_rpm` the others give: capped below them "
+                            "(`cap`); provisional",
+    "missing_trial_cap": "files `names` listed in campaign.toml [trials] but not analysed might "
+                         "have failed, the lowest at `speed_rpm` (`names_at_speed`), at or below "
+                         "the `line_speed_rpm` the trials present give: capped below them "
+                         "(`cap`); provisional, running them may raise it back",
+    # a speed on incomplete data (provisional), its number unchanged
+    "unassessed_trials": "trials `names` not assessed at `speed_rpm`, above the speed, might "
+                         "have failed",
+    "missing_trials": "files `names` listed in campaign.toml [trials] but not analysed, all "
+                      "above the speed the trials present give (`line_speed_rpm`, or without a "
+                      "number its `status`), might have failed",
+    "recording_incomplete": "the recordings of `names` are incomplete (a later contact may be "
+                            "missing)",
+    "implausible_measurement": "implausible measurement in `names`",
+    "force_filter_findings": "the chosen force filter fails its rules on `names`",
+    "model_mismatch": "model mismatch in `names` (the campaign's parameters may not describe "
+                      "the tested actuator)",
+    "pressure_not_assessed": "the pressure of the region is not assessed",
+    "unlisted_rejected_files": "rejected files `names` not listed in campaign.toml [trials]: "
+                               "their body region is not known",
+    # the campaign's maximum on incomplete data (OverallResult.provisional_reasons)
+    "provisional_regions": "the permissible speed of the regions `names` is provisional",
+    "campaign_incomplete": "the campaign is INCOMPLETE: the maximum is not established",
+}
+
 EXTRAPOLATED: SpeedReasonCode = "extrapolated"
 REFUTED_BY_FAILING_TRIALS: SpeedReasonCode = "refuted_by_failing_trials"
 
@@ -79,44 +139,8 @@ class SpeedReason(_Serialisable):
     Attributes
     ----------
     code : str
-        :data:`SpeedReasonCode`, one of (the fields each uses; the others keep their defaults):
-
-        A fit's speed without a number: ``"too_few_speeds"`` (``distinct_speeds`` distinct tested
-        speeds, ``needed_speeds`` needed for a fit with a band); ``"tolerance_bound_not_rising"``
-        (the upper tolerance bound does not rise with speed), ``"band_not_rising"`` (the upper band
-        falls with speed, b1 + t sqrt(V11) <= 0), ``"fit_not_rising"`` (the fitted force does not
-        rise with speed); ``"tolerance_bound_exceeded_at_zero"``, ``"band_exceeded_at_zero"``,
-        ``"fit_exceeded_at_zero"`` (that curve is ``force`` [N] at zero speed, above ``limit`` [N]);
-        ``"lack_of_fit_failed"`` (no straight line describes the data: the line with intercept fails
-        the lack-of-fit test at ``alpha`` with ``p_value``, None when not given).
-
-        Where a fit's speed lies: ``"extrapolated"`` (``side`` ``"below"`` the lowest or ``"above"``
-        the highest tested speed ``speed_rpm``, of ``region`` when named: a test at this speed must
-        confirm it); ``"refuted_by_failing_trials"`` (trials of ``region`` fail at ``speed_rpm``, at
-        or below this speed: not supported by the data, not a speed to test).
-
-        A permissible speed capped at a tested speed (``cap`` is the cap: its speed, commanded
-        speed, one-sample bound, limit and the passing tested speeds above it that miss the bound;
-        ``cap.speed_rpm`` None when no tested speed qualifies): ``"failing_trial_cap"`` (trials fail
-        at ``speed_rpm``, the worst ``names[0]``, below the lines' bound ``line_speed_rpm``);
-        ``"highest_peak_lack_of_fit_cap"`` (the highest-peak line fails lack of fit: only tested
-        speeds at or below the first-impact line's ``line_speed_rpm``); ``"unassessed_trial_cap"``
-        (trials ``names`` not assessed at ``speed_rpm`` might have failed, at or below the
-        ``line_speed_rpm`` the others give); ``"missing_trial_cap"`` (files ``names`` listed in
-        campaign.toml [trials] but not analysed, the lowest at ``speed_rpm`` (``names_at_speed``),
-        at or below the ``line_speed_rpm`` the trials present give).
-
-        A speed on incomplete data (provisional): ``"unassessed_trials"`` (trials ``names`` not
-        assessed at ``speed_rpm``, above the speed: no cap); ``"missing_trials"`` (files ``names``
-        listed but not analysed, all above the speed the trials present give, ``line_speed_rpm`` or,
-        without a number, ``status``); ``"recording_incomplete"``, ``"implausible_measurement"``,
-        ``"force_filter_findings"``, ``"model_mismatch"`` (in trials of files ``names``);
-        ``"pressure_not_assessed"`` (the region's pressure); ``"unlisted_rejected_files"`` (rejected
-        files ``names`` not listed in [trials]: their body region is unknown).
-
-        The campaign's maximum on incomplete data (:attr:`OverallResult.provisional_reasons`):
-        ``"provisional_regions"`` (the permissible speed of regions ``names`` is provisional),
-        ``"campaign_incomplete"`` (the campaign is INCOMPLETE).
+        :data:`SpeedReasonCode`: which reason (:data:`SPEED_REASON_CODES` gives each code's
+        meaning and the fields it uses; the others keep their defaults).
     speed_rpm : float or None
         [rpm] the tested speed the reason names (where trials fail, are not assessed or are
         missing; the lowest or highest tested speed of an extrapolation).

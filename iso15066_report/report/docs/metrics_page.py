@@ -13,8 +13,9 @@ import inspect
 import re
 import typing
 
-from ...assessment.record import (Analysis, Blocker, OverallResult, RegionResult, SpeedBound,
-                                  TrialResult)
+from ...assessment.record import (SPEED_REASON_CODES, Analysis, Blocker, OverallResult,
+                                  RegionResult, SpeedBound, SpeedReason, TrialResult)
+from ...core.standard.limits import BodyRegion
 from ...assessment.record import serialisation
 from ...assessment.record.serialisation import SCHEMA_VERSION
 from .reference import _cell, _docstring_attributes
@@ -25,7 +26,9 @@ RECORDS: tuple[tuple[str, type], ...] = (
     ("`overall`", OverallResult),
     ("`overall.blockers[]`", Blocker),
     ("`regions[]`", RegionResult),
+    ("`regions[].body_region`", BodyRegion),
     ("`regions[].permissible_speed` (and every other speed)", SpeedBound),
+    ("`regions[].permissible_speed.reasons[]` (and every other speed's)", SpeedReason),
     ("`trials[]`", TrialResult),
 )
 
@@ -114,6 +117,10 @@ def metrics_markdown() -> str:
         lines += ["", f"## {where}", "", _cell(_summary(record)), "", "| key | type | meaning |", "|---|---|---|"]
         lines += [f"| `{key}` | {_cell(kind)} | {_cell(meaning)} |"
                   for key, kind, meaning in record_rows(record)]
+        if record is SpeedReason:  # the codes and their meaning
+            lines += ["", "| `code` | meaning |", "|---|---|"]
+            lines += [f"| `{code}` | {_cell(meaning)} |"
+                      for code, meaning in SPEED_REASON_CODES.items()]
     lines += ["", "## Schema versions", "",
               "`schema_version` is raised whenever a field is added, removed or changes meaning. "
               "Version 1 is the first published layout.", ""]
