@@ -34,7 +34,7 @@ from mcap_ros2.decoder import DecoderFactory as Ros2DecoderFactory  # noqa: E402
 
 from iso15066_report.io import CampaignConfig, iter_campaign, read_trial, write_trial  # noqa: E402
 from iso15066_report.io.recordings.mcap_io import TopicSink, scan_mcap  # noqa: E402
-from iso15066_report.io.recordings.cdr_stream import _typestore  # noqa: E402
+from iso15066_report.io.recordings.cdr_stream import schema_typestore  # noqa: E402
 from iso15066_report.io.recordings.mcap_ros2 import decode_topic  # noqa: E402
 
 
@@ -97,7 +97,7 @@ def main() -> None:
         def rosbags_decode() -> None:
             for topic in ("/joint_states", "/force"):
                 raw = scan.topics[topic]
-                store = _typestore(raw.schema_name, raw.schema_data.decode())
+                store = schema_typestore(raw.schema_name, raw.schema_data.decode())
                 for message in raw.data:
                     store.deserialize_cdr(message, raw.schema_name)
 

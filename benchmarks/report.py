@@ -60,12 +60,12 @@ def _timed(function) -> tuple[float, float]:  # type: ignore[no-untyped-def]
 
 def _figures_cpu(analysis) -> float:  # type: ignore[no-untyped-def]
     from iso15066_report.report import figure_pool
-    from iso15066_report.report.render import REPORTS, _build
+    from iso15066_report.report.render import REPORTS, report_view
 
     figure_pool._recording = {}
     try:
         for report in REPORTS:
-            _build(analysis, report)
+            report_view(analysis, report)
         calls = list(figure_pool._recording.values())
     finally:
         figure_pool._recording = None
@@ -87,10 +87,10 @@ def _engines(analysis) -> dict[str, tuple[float, float, int, bool]]:  # type: ig
 
     from iso15066_report.report import pdf_engine
     from iso15066_report.report.figure_pool import drawn_in_parallel
-    from iso15066_report.report.render import REPORTS, _build, html_from_view
+    from iso15066_report.report.render import REPORTS, html_from_view, report_view
     from iso15066_report.report.text import strip_controls
 
-    views, fill = drawn_in_parallel(lambda: {r: _build(analysis, r) for r in REPORTS})
+    views, fill = drawn_in_parallel(lambda: {r: report_view(analysis, r) for r in REPORTS})
     texts = [fill(html_from_view(views[r], r), strip_controls) for r in REPORTS]
     out = {}
     for name in ("weasyprint", "chromium", "chromium, one browser"):

@@ -3,7 +3,8 @@
 Run: ``python3 benchmarks/tune.py [LOGDIR]`` (default ``sample_logs``).
 
 One campaign evaluation is one gain set scored on every trial: the HOSM kernel over the whole
-trial, then the report's metrics on its transient impacts (:func:`iso15066_report.assessment.tune.tune_scoring._score`:
+trial, then the report's metrics on its transient impacts
+(:func:`iso15066_report.assessment.tune.tune_scoring.score_trial`:
 baseline, moving average, peaks, half-width, Eq. 25, the chattering RMS). The baseline in the
 same run is the HOSM kernel alone over the same trials (what the metrics cost on top of it).
 Best of 5 wall-clock repeats after a warm-up (numba compile and cache load excluded). The
@@ -22,7 +23,7 @@ from iso15066_report.assessment.record import AnalysisSettings  # noqa: E402
 from iso15066_report.io import CAMPAIGN_FILE, load_campaign_config, read_trial  # noqa: E402
 from iso15066_report.io.campaign.discover import discover_trial_files  # noqa: E402
 from iso15066_report.core.observers.estimators import run_observer  # noqa: E402
-from iso15066_report.assessment.tune.tune_scoring import _score, prepare  # noqa: E402
+from iso15066_report.assessment.tune.tune_scoring import prepare, score_trial  # noqa: E402
 
 
 def _best(fn, repeats: int = 5) -> float:
@@ -51,7 +52,7 @@ def main() -> None:
 
     def evaluation() -> None:
         for p in prepared:
-            _score(p, "hosm", params, settings)
+            score_trial(p, "hosm", params, settings)
 
     kernel_s = _best(kernels)
     evaluation_s = _best(evaluation)

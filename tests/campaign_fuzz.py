@@ -21,7 +21,7 @@ import numpy as np
 from iso15066_report.assessment.record import RejectedInput
 from iso15066_report.io import campaign_toml_text, load_campaign_config
 from iso15066_report.io.campaign.campaign import CampaignConfig
-from iso15066_report.assessment.campaign.pipeline import _settings
+from iso15066_report.assessment.campaign.pipeline import analysis_settings
 from iso15066_report.assessment.trials.trial_files import process_file
 
 SAMPLE = Path(__file__).resolve().parent / "csv_campaign"  # the CSV campaign (the twin, CSV pairs)
@@ -247,7 +247,7 @@ class Outcome:
 def outcome(folder: Path, name: str) -> Outcome:
     """Analyse the trial ``name`` of the variant ``folder`` as the campaign runner does."""
     config = load_campaign_config(folder / "campaign.toml")
-    item = process_file(folder / name, config, config.observer, _settings(config, None))
+    item = process_file(folder / name, config, config.observer, analysis_settings(config, None))
     if isinstance(item, RejectedInput):
         return Outcome(True, "", (), item.reason)
     result = item.result

@@ -8,13 +8,11 @@ included), and a maximum over characterisation trials is labelled as such.
 
 from __future__ import annotations
 
-from markupsafe import Markup
-
 from ..assessment.record import Analysis, RegionResult, TrialResult
 from ..core.standard import iso, speed_axis
 from .certificate_blockers import plain_words
 from .certificate_types import ContactPage, ContactRow, RepetitionRow
-from .region_view import _location_rows, _speed_basis
+from .contact_rows import location_rows, pressure_heat_map_figure, speed_force_limit_text
 from .contact_figure import judged_limit, speed_figure
 from .speed_reasons import cap_words, note_words, rejected_words
 from .speed_words import energy_speed_words, rule_tag, speed, tolerance_level
@@ -136,10 +134,10 @@ def _limit_rows(region: RegionResult, trials: tuple[TrialResult, ...] | list[Tri
         ("Transient force limit", number(region.transient_force_limit, 0, "N")
          if region.speed_limit_basis != "quasi-static"
          else "none given: judged at the quasi-static limit"),
-        ("Force limit judged against", _speed_basis(region)),
+        ("Force limit judged against", speed_force_limit_text(region)),
         ("Effective spring constant K (Table A.3)",
          number(region.spring_constant / iso.N_PER_M_PER_N_PER_MM, 0, "N/mm")),
-        *_location_rows(trials),
+        *location_rows(trials),
     )
 
 
@@ -254,16 +252,9 @@ def contact_page(analysis: Analysis, region: RegionResult, index: int) -> Contac
         figure_caption=(
             "Filled: first impacts; open: each trial's highest re-impact; green passes, red "
             f"fails its limit. Tolerance bounds: {tolerance_level(analysis)}."),
-        pressure_figure=None if heat is None else _pressure_figure(region, trials, index),
+        pressure_figure=None if heat is None else pressure_heat_map_figure(region, trials, index),
         pressure_caption="" if heat is None else pressure_caption(region, trials),
     )
-
-
-def _pressure_figure(region: RegionResult, trials: tuple[TrialResult, ...] | list[TrialResult],
-                     index: int) -> Markup | None:
-    from .region_view import _pressure_svg
-
-    return _pressure_svg(region, trials, index)
 
 
 def pressure_caption(region: RegionResult, trials: tuple[TrialResult, ...] | list[TrialResult]

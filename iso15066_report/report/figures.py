@@ -115,12 +115,41 @@ def in_report_style(function: _F) -> _F:
     return wrapper  # type: ignore[return-value]
 
 
-def _literal(text: str) -> str:
-    """Text from a log printed as it is: a ``$`` would otherwise start matplotlib mathtext."""
+def mathtext_literal(text: str) -> str:
+    """Text from a log printed as it is: a ``$`` would otherwise start matplotlib mathtext.
+
+    Parameters
+    ----------
+    text : str
+        A title or label taken from the inputs (a trial id, a region's name).
+
+    Returns
+    -------
+    str
+        ``text`` with every ``$`` escaped.
+
+    >>> print(mathtext_literal("cost $5"))
+    cost \\$5
+    """
     return text.replace("$", r"\$")
 
 
-def _finite(values: Sequence[float | None]) -> list[float]:
+def none_as_nan(values: Sequence[float | None]) -> list[float]:
+    """A series with missing values (None) as matplotlib draws it: a gap at each NaN.
+
+    Parameters
+    ----------
+    values : sequence of float or None
+        The series, in its own unit.
+
+    Returns
+    -------
+    list of float
+        The same values as floats, None as NaN.
+
+    >>> none_as_nan([1, None, 2.5])
+    [1.0, nan, 2.5]
+    """
     return [math.nan if v is None else float(v) for v in values]
 
 
@@ -147,15 +176,16 @@ def observer_comparison_svg(
     """
     figure = fixed_figure(_FIGURE_WIDTH_IN, 2.2, (0.6, 0.15, 0.45, 0.3))
     axes = figure.add_subplot()
-    axes.plot(_finite(t), _finite(measured), color=_MEASURED, label="measured (force x lever arm)")
+    axes.plot(none_as_nan(t), none_as_nan(measured), color=_MEASURED,
+              label="measured (force x lever arm)")
     colours = {"simple": _SIMPLE, "hosm": _HOSM}
     labels = {"simple": "simple DOB, Eq. 18", "hosm": "HOSM DOB, Eq. 19-20"}
     for name, values in estimates.items():
-        axes.plot(_finite(t), _finite(values), color=colours.get(name, "#777777"),
+        axes.plot(none_as_nan(t), none_as_nan(values), color=colours.get(name, "#777777"),
                   linestyle="--" if name == "simple" else "-", label=labels.get(name, name))
     axes.set_xlabel("time [s]")
     axes.set_ylabel("load-side torque [N m]")
-    axes.set_title(_literal(title))
+    axes.set_title(mathtext_literal(title))
     axes.legend(loc="upper right", frameon=True, framealpha=0.9)
     return figure_svg(figure, figure_id, tight=False)
 
@@ -194,7 +224,7 @@ def _bandwidth_figure(gear_ratios: Sequence[float],
         palette = forward_colours if kind == "forward" else backward_colours
         colour = palette[counts[kind] % len(palette)]
         counts[kind] += 1
-        axes.plot(_finite(gear_ratios), _finite(bandwidth), linestyle=styles.get(kind, "-"),
+        axes.plot(none_as_nan(gear_ratios), none_as_nan(bandwidth), linestyle=styles.get(kind, "-"),
                   color=colour, label=f"{kind}, {label}")
     if design_gear_ratio is not None:
         axes.axvline(design_gear_ratio, color="#444444", linestyle=":", linewidth=0.9,

@@ -15,6 +15,7 @@ from ..core.standard import iso
 from ..assessment.record import Analysis, RegionResult, TrialResult
 from . import figures
 from .contact_figure import speed_figure
+from .contact_rows import location_rows, pressure_heat_map_figure, speed_force_limit_text
 from .method_view import coverage_line
 from .observer_view import observer_caption, observer_notes, observer_rows
 from .view import MISSING, NBSP, RegionView, Row, TrialRow, number, speed_number
@@ -99,7 +100,7 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
                f"{_sentence(region.chosen_model_reason)}"),
         coverage=coverage_line(region.force_verdict, region.pressure_verdict),
         flags=region.flags,
-        pressure_svg=_pressure_svg(region, trials, index),
+        pressure_svg=pressure_heat_map_figure(region, trials, index),
         pressure_caption=_pressure_caption(region, trials),
         force_filter=_force_filter_note(analysis),
     )
@@ -146,7 +147,7 @@ def _limit_rows(region: RegionResult, trials: tuple[TrialResult, ...]) -> tuple[
         ("Effective spring constant K",
          number(region.spring_constant / iso.N_PER_M_PER_N_PER_MM, 0, "N/mm")),
         ("Effective human mass m_H", number(region.human_mass, 1, "kg")),
-        *_location_rows(trials),
+        *location_rows(trials),
     )
 
 
@@ -172,7 +173,7 @@ def _speed_rows(analysis: Analysis, region: RegionResult,
         ("Operating speed ([application])",
          speed_number(region.operating_speed_rpm) if region.operating_speed_rpm is not None
          else "not given: characterised"),
-        ("Speeds derived against", _speed_basis(region)),
+        ("Speeds derived against", speed_force_limit_text(region)),
         ("Point estimate (fit reaches the limit)", speed(region.allowed_speed)),
         (f"One-sided {one_sided} confidence bound of the mean", speed(region.confidence_speed)),
         (f"One-sided {one_sided} prediction bound of one new test",
@@ -276,24 +277,6 @@ def _force_filter_note(analysis: Analysis) -> str:
             "(region flags) keeps the campaign from a PASS.")
 
 
-def _pressure_svg(region: RegionResult, trials: list[TrialResult] | tuple[TrialResult, ...],
-                  index: int) -> Markup | None:
-    heat = region.pressure_heat_map
-    if heat is None:
-        return None
-    row = next((t for t in trials if t.trial_id == heat.trial_id), None)
-    check = next((c for c in row.pressures if c.name == "transient pressure"), None) \
-        if row is not None else None
-    limit = check.limit / 1e4 if check is not None and check.limit is not None else None
-    return Markup(figures.pressure_heat_map_svg(
-        figure_id=f"pressure-{index}", title=f"{region.name}: trial {heat.trial_id}",
-        values=heat.values, cell_size_mm=heat.cell_size * 1e3, limit_n_per_cm2=limit,
-        # The contact's pressure check (named "transient pressure") holds the limit it was
-        # judged at: for the head under the default rule, the quasi-static one.
-        limit_label=("quasi-static limit" if region.speed_limit_basis == "quasi-static"
-                     else "transient limit")))
-
-
 def _pressure_caption(region: RegionResult, trials: list[TrialResult] | tuple[TrialResult, ...]
                       ) -> str:
     heat = region.pressure_heat_map
@@ -326,25 +309,6 @@ ENERGY_MODEL_NOTE = (
     "surface: it lies above a test against a grounded pad.")
 
 
-def _location_rows(trials: tuple[TrialResult, ...] | list[TrialResult]) -> tuple[Row, ...]:
-    """The Table A.2 location(s) the region's trials were judged at, with their pressure limit
-    (and, once, why: named or the region's most conservative)."""
-    seen: dict[int, TrialResult] = {}
-    for t in trials:
-        if t.location is not None and t.location not in seen:
-            seen[t.location] = t
-    rows: list[Row] = []
-    for number_, t in sorted(seen.items()):
-        limit = next((c.limit for c in t.pressures if c.name == "quasi-static pressure"), None)
-        named = not t.location_note.startswith("no location named")
-        rows.append(("Table A.2 location", f"{number_} {t.location_name}"
-                     + ("" if named else " (most conservative)")))
-        if limit is not None:
-            rows.append((f"Quasi-static pressure limit ({number_})",
-                         number(limit / 1e4, 0, "N/cm²")))
-    return tuple(rows)
-
-
 def _unanalysed_rows(region: RegionResult) -> tuple[Row, ...]:
     """The region's trials listed in campaign.toml [trials] but not analysed, and the speed
     the analysed trials alone give (what running them may raise the provisional one back to)."""
@@ -359,15 +323,6 @@ def _unanalysed_rows(region: RegionResult) -> tuple[Row, ...]:
         rows.append(("Permissible speed of the analysed trials alone (not established)",
                      speed(region.speed_without_unanalysed)))
     return tuple(rows)
-
-
-def _speed_basis(region: RegionResult) -> str:
-    """Which force limit the permissible speeds are derived against, and why."""
-    limit = (region.speed_force_limit if region.speed_force_limit is not None
-             else region.transient_force_limit)
-    if region.speed_limit_basis == "quasi-static":
-        return f"{number(limit, 0, 'N')} (quasi-static limit: head)"
-    return f"{number(limit, 0, 'N')} (transient limit)"
 
 
 def _sentence(text: str) -> str:

@@ -81,8 +81,24 @@ def html_from_view(view: "ReportView | CertificateView", report: str = "engineer
     return template.render(view=view, css=jinja2.utils.markupsafe.Markup(css))
 
 
-def _build(analysis: "Analysis", report: str, campaign_folder: Path | None = None
-           ) -> "ReportView | CertificateView":
+def report_view(analysis: "Analysis", report: str, campaign_folder: Path | None = None
+                ) -> "ReportView | CertificateView":
+    """What one report shows, ready for its template (figures drawn or deferred).
+
+    Parameters
+    ----------
+    analysis : Analysis
+        The campaign's analysis.
+    report : str
+        One of :data:`REPORTS`: ``"certificate"`` or the full report.
+    campaign_folder : Path, optional
+        The campaign folder (the certificate's photos are read from it).
+
+    Returns
+    -------
+    ReportView or CertificateView
+        The certificate's view for ``"certificate"``, else the full report's.
+    """
     if report == "certificate":
         from .certificate_view import build_certificate
 
@@ -119,7 +135,7 @@ def render_html(analysis: "Analysis", path: Path, report: str = "certificate") -
     report : str
         ``"certificate"`` (the customer's report, default) or ``"engineering"``.
     """
-    text = html_from_view(_build(analysis, report), report)
+    text = html_from_view(report_view(analysis, report), report)
     Path(path).write_bytes(text.encode("utf-8"))
 
 
@@ -135,7 +151,7 @@ def render_reports(analysis: "Analysis", folder: Path, formats: Iterable[str],
     # The figures are recorded, then drawn (figure_pool); the templates' filter of markup
     # (strip_controls, _finalize) is applied to each SVG as to its placeholder.
     views, fill = drawn_in_parallel(
-        lambda: {r: _build(analysis, r, campaign_folder) for r in chosen})
+        lambda: {r: report_view(analysis, r, campaign_folder) for r in chosen})
     written, printing = [], []
     for report in chosen:
         stem = REPORTS[report][2]
@@ -158,5 +174,5 @@ def render_pdf(analysis: "Analysis", path: Path, report: str = "certificate") ->
     """Write one A4 PDF report of ``analysis`` to ``path`` (same templates as the HTML)."""
     from .assemble import campaign_epoch
 
-    pdf_from_view(_build(analysis, report), Path(path),
+    pdf_from_view(report_view(analysis, report), Path(path),
                   source_date_epoch=campaign_epoch(analysis), report=report)

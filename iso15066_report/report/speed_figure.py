@@ -23,7 +23,7 @@ import math
 from typing import Any, Sequence
 
 from .figure_pool import deferrable
-from .figures import (VERDICT_COLOURS, _finite, _literal, figure_svg, fixed_figure,
+from .figures import (VERDICT_COLOURS, none_as_nan, mathtext_literal, figure_svg, fixed_figure,
                       in_report_style)
 
 Point = tuple[float, float, str]  # speed [rpm or the campaign's unit], force [N], verdict
@@ -97,7 +97,7 @@ def contact_speed_svg(
     top_margin = 0.25 + 0.13 * max(rows.values(), default=-1) + 0.13
     figure = fixed_figure(4.6, 2.5 + top_margin - 0.25, (0.5, 0.12, 0.86, top_margin))
     axes = figure.add_subplot()
-    xs = _finite(grid)
+    xs = none_as_nan(grid)
     handles: list[object] = []
     labels: list[str] = []
     if xs and fit_mean:
@@ -117,7 +117,7 @@ def contact_speed_svg(
     axes.set_ylim(0.0, top)
     axes.set_xlabel(axis_label)
     axes.set_ylabel("peak contact force [N]")
-    axes.set_title(_literal(title), pad=4.0 + 9.5 * (max(rows.values(), default=-1) + 1))
+    axes.set_title(mathtext_literal(title), pad=4.0 + 9.5 * (max(rows.values(), default=-1) + 1))
     figure.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, 0.0), ncols=2,
                   frameon=False, fontsize=6.5)
     return figure_svg(figure, figure_id, tight=False)
@@ -133,12 +133,12 @@ def _draw_fit(axes: Any, xs: list[float], fit_mean: Sequence[float],
     from matplotlib.patches import Patch
 
     if prediction_band is not None:
-        axes.fill_between(xs, _finite(prediction_band[0]), _finite(prediction_band[1]),
+        axes.fill_between(xs, none_as_nan(prediction_band[0]), none_as_nan(prediction_band[1]),
                           color="#c6dbef", linewidth=0)
     if confidence_band is not None:
-        axes.fill_between(xs, _finite(confidence_band[0]), _finite(confidence_band[1]),
+        axes.fill_between(xs, none_as_nan(confidence_band[0]), none_as_nan(confidence_band[1]),
                           color="#6baed6", alpha=0.6, linewidth=0)
-    axes.plot(xs, _finite(fit_mean), color=_FIT, linewidth=1.2)
+    axes.plot(xs, none_as_nan(fit_mean), color=_FIT, linewidth=1.2)
     handles.append((Patch(color="#c6dbef"), Patch(color="#6baed6"),
                     Line2D([], [], color=_FIT)))
     labels.append(label)
@@ -157,9 +157,9 @@ def _draw_tolerance_bounds(axes: Any, xs: list[float], tolerance_upper: Sequence
     drawn_first = bool(xs and tolerance_upper)
     drawn_highest = bool(highest_grid and highest_tolerance_upper)
     if drawn_first:
-        axes.plot(xs, _finite(tolerance_upper), color=_BOUND, linewidth=1.0)
+        axes.plot(xs, none_as_nan(tolerance_upper), color=_BOUND, linewidth=1.0)
     if drawn_highest:
-        axes.plot(_finite(highest_grid), _finite(highest_tolerance_upper), color=_BOUND,
+        axes.plot(none_as_nan(highest_grid), none_as_nan(highest_tolerance_upper), color=_BOUND,
                   linewidth=1.0, linestyle=(0, (3, 2)))
     if drawn_first:
         handles.append(solid)

@@ -89,7 +89,8 @@ def test_every_file_is_delivered_once_whatever_the_number_of_jobs(tmp_path):
         path.write_text("t,current\n")
         files.append(path)
     shared = (pipeline.CampaignConfig(), pipeline.CampaignConfig().observer,
-              pipeline._settings(pipeline.CampaignConfig(), None), None, pipeline.DeviceInfo())
+              pipeline.analysis_settings(pipeline.CampaignConfig(), None), None,
+              pipeline.DeviceInfo())
     for jobs in (1, 2, 3, 4):
         got = []
         trial_pool.process_files(files, folder, shared, jobs,

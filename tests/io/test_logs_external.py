@@ -127,9 +127,9 @@ def test_zstd_chunked_talker_recording_decodes_through_the_library_path():
     path = next(p for p in BAGS if p.name == "talker.mcap")
     scan = scan_mcap(path, ["/topic"])
     raw = scan.topics["/topic"]
-    from iso15066_report.io.recordings.cdr_stream import _typestore
+    from iso15066_report.io.recordings.cdr_stream import schema_typestore
 
-    store = _typestore(raw.schema_name, raw.schema_data.decode())
+    store = schema_typestore(raw.schema_name, raw.schema_data.decode())
     texts = [store.deserialize_cdr(d, raw.schema_name).data for d in raw.data]
     assert texts and all(text.startswith("Hello, world! ") for text in texts)
     numbers = [int(text.rsplit(" ", 1)[1]) for text in texts]

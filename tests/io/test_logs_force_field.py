@@ -375,7 +375,7 @@ def test_a_force_read_off_by_a_factor_is_not_a_pass(tmp_path, field, lever, valu
     of the force reads about 95 N. Eq. 16's model torque says 0.6 x: force_model_mismatch,
     NOT ASSESSED (a factor of 2 let both PASS)."""
     import campaign_fuzz as cf
-    from iso15066_report.assessment.campaign.pipeline import _settings
+    from iso15066_report.assessment.campaign.pipeline import analysis_settings
     from iso15066_report.assessment.trials.trial_files import process_file
 
     sample = cf.sample_config()
@@ -390,7 +390,7 @@ def test_a_force_read_off_by_a_factor_is_not_a_pass(tmp_path, field, lever, valu
     config = dataclasses.replace(sample, mapping=mapping, trials={"t.mcap": sample.trials[name]})
     (tmp_path / "campaign.toml").write_text(campaign_toml_text(config), encoding="utf-8")
     config = load_campaign_config(tmp_path / "campaign.toml")
-    item = process_file(path, config, config.observer, _settings(config, None))
+    item = process_file(path, config, config.observer, analysis_settings(config, None))
     result = item.result
     assert result.peak_force == pytest.approx(0.6 * source.force.max(), rel=0.05)
     assert [f.kind for f in result.flags] == ["force_model_mismatch"]

@@ -155,9 +155,9 @@ def test_rosbags_decoder_reads_the_same_trial(tmp_path, trial):
 
 def _reencode(raw, index, change):
     """Message ``index`` of ``raw`` decoded with rosbags, changed, and encoded again."""
-    from iso15066_report.io.recordings.cdr_stream import _typestore
+    from iso15066_report.io.recordings.cdr_stream import schema_typestore
 
-    store = _typestore(raw.schema_name, raw.schema_data.decode())
+    store = schema_typestore(raw.schema_name, raw.schema_data.decode())
     message = store.deserialize_cdr(raw.data[index], raw.schema_name)
     raw.data[index] = store.serialize_cdr(change(message), raw.schema_name)
 

@@ -46,14 +46,14 @@ def test_a_later_batch_with_another_layout_falls_back_for_that_batch_only(tmp_pa
     # rosbags, the others through the vectorised decoder; the values are the same.
     import dataclasses
 
-    from iso15066_report.io.recordings.cdr_stream import _typestore
+    from iso15066_report.io.recordings.cdr_stream import schema_typestore
     from iso15066_report.io.recordings.mcap_ros2 import decode_topic
 
     trial = synth_trial(duration=0.2)
     path = write_trial(trial, tmp_path, "x", "ros2-mcap")[0]
     raw = scan_mcap(path, ["/joint_states"]).topics["/joint_states"]
     before = decode_topic(str(path), raw, "fast")
-    store = _typestore(raw.schema_name, raw.schema_data.decode())
+    store = schema_typestore(raw.schema_name, raw.schema_data.decode())
     message = store.deserialize_cdr(raw.data[9], raw.schema_name)
     changed = dataclasses.replace(message, header=dataclasses.replace(message.header, frame_id="base_link"))
     raw.data[9] = store.serialize_cdr(changed, raw.schema_name)
@@ -68,13 +68,13 @@ def test_joint_names_that_change_in_a_later_batch_name_the_message(tmp_path, mon
     import dataclasses
 
     from iso15066_report.errors import LogFormatError
-    from iso15066_report.io.recordings.cdr_stream import _typestore
+    from iso15066_report.io.recordings.cdr_stream import schema_typestore
     from iso15066_report.io.recordings.mcap_ros2 import decode_topic
 
     trial = synth_trial(duration=0.2)
     path = write_trial(trial, tmp_path, "x", "ros2-mcap")[0]
     raw = scan_mcap(path, ["/joint_states"]).topics["/joint_states"]
-    store = _typestore(raw.schema_name, raw.schema_data.decode())
+    store = schema_typestore(raw.schema_name, raw.schema_data.decode())
     message = store.deserialize_cdr(raw.data[11], raw.schema_name)
     raw.data[11] = store.serialize_cdr(dataclasses.replace(message, name=["motor", "elbow"]), raw.schema_name)
     _small_batches(monkeypatch, 4)

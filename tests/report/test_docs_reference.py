@@ -7,7 +7,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from iso15066_report.report.docs.reference import _sections, reference_markdown, section_keys
+from iso15066_report.report.docs.reference import (reference_markdown, reference_sections,
+                                                   section_keys)
 from iso15066_report.io.campaign import campaign
 from iso15066_report.io.recordings.mapping import StrictModel
 from iso15066_report.io.ranges import RANGES
@@ -23,7 +24,7 @@ def test_committed_reference_equals_the_generated_one():
 
 
 def test_every_section_the_loader_accepts_is_documented():
-    headers = {h.split(".")[0].split('"')[0].rstrip() for h, _, _ in _sections()}
+    headers = {h.split(".")[0].split('"')[0].rstrip() for h, _, _ in reference_sections()}
     # [actuators.NAME] has [actuator]'s keys, documented once under [actuator].
     accepted = set(campaign._SECTIONS) - {"actuators"}
     assert accepted <= headers | {"trials"}, accepted - headers
@@ -31,7 +32,7 @@ def test_every_section_the_loader_accepts_is_documented():
 
 def test_every_model_key_has_a_row_and_every_range_is_shown():
     text = reference_markdown()
-    for header, model, _ in _sections():
+    for header, model, _ in reference_sections():
         for key in section_keys(header, model):
             assert f"| `{key.key}` |" in text
     # gear_ratio's range from ranges.py, [1, 10000], with its reason.
@@ -48,7 +49,7 @@ def test_every_model_key_has_a_row_and_every_range_is_shown():
 def test_every_key_says_what_it_means():
     # A reader of docs/campaign-toml.md must not need the code: each key has a meaning (its
     # `#:` comment or its entry in the model's docstring "Attributes"; a range's reason counts).
-    empty = [f"[{header}] {key.key}" for header, model, _ in _sections()
+    empty = [f"[{header}] {key.key}" for header, model, _ in reference_sections()
              for key in section_keys(header, model) if not key.meaning]
     assert empty == [], ("add a `#:` comment above each of these fields (or an Attributes "
                          f"entry in the model's docstring): {empty}")
@@ -57,7 +58,7 @@ def test_every_key_says_what_it_means():
 def test_one_unit_per_key_and_every_unit_a_known_quantity():
     from iso15066_report.report.docs.reference import QUANTITIES, units_by_quantity
 
-    for header, model, _ in _sections():
+    for header, model, _ in reference_sections():
         for key in section_keys(header, model):
             # The unit a description or a name states is the one the loader's range enforces
             # (luenberger_l2 was printed in 1/s beside its (0, 1e9] 1/s^2 range).
@@ -122,6 +123,6 @@ def test_param_sections_list_every_key_the_loader_accepts():
     # described by the dataclass's docstring.
     from iso15066_report.io.campaign import campaign_params as loader
 
-    documented = {h: {k.key for k in section_keys(h, m)} for h, m, _ in _sections()}
+    documented = {h: {k.key for k in section_keys(h, m)} for h, m, _ in reference_sections()}
     for section, model in loader._PARAM_SECTIONS.items():
         assert documented[section] == set(model.model_fields), section

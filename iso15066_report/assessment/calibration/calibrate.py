@@ -49,7 +49,7 @@ from ...defaults import FOLDS
 from ...io.recordings.trial import Trial
 from ...core.observers.estimators import ObserverParams
 from ...twin.calibrated import TwinCalibration
-from .calibrate_fit import _Layout, _reference, _Simulator, fit_rig
+from .calibrate_fit import ImpactSimulator, ParameterLayout, fit_rig
 from .calibrate_impact import RigParameters, first_impact
 
 
@@ -152,14 +152,14 @@ def calibrate_trials(trials: Sequence[Trial], observer: ObserverParams, *, folds
     if folds < 2:
         raise ValueError(f"calibrate needs at least 2 trials with a contact, got {len(impacts)}")
     regions = tuple(sorted({i.region for i in impacts}))
-    layout = _Layout(regions, fit_reaction, fit_offsets=fit_offsets)
+    layout = ParameterLayout(regions, fit_reaction, fit_offsets=fit_offsets)
     from ...core.standard.iso import body_region
 
     if start is None:
         start = RigParameters(tuple((r, body_region(r).spring_constant) for r in regions),
                               tuple((r, 0.5) for r in regions), 1.0,
                               impacts[0].trial.controller.inertia_ratio if fit_reaction else None)
-    simulate = _Simulator(observer)
+    simulate = ImpactSimulator(observer)
     rig, _ = fit_rig(impacts, start, layout, simulate)
     assignment = fold_of_trials([i.trial for i in impacts], folds, seed)
     fold_rigs, held = [], []
@@ -181,7 +181,7 @@ def calibrate_trials(trials: Sequence[Trial], observer: ObserverParams, *, folds
         log = name.startswith(("pad_stiffness", "plant_inertia", "reaction"))
         lo, hi = _jackknife(full[j], [v[j] for v in fold_rigs])
         if name.startswith("pad_stiffness"):
-            reference = _reference(name.split(".", 1)[1]) / 1e3
+            reference = body_region(name.split(".", 1)[1]).spring_constant / 1e3
             show = (lambda v, ref=reference: ref * math.exp(v))  # [N/mm]
         else:
             show = math.exp if log else float

@@ -39,10 +39,22 @@ def _reference(region: str) -> float:
 
 
 @dataclass(frozen=True)
-class _Layout:
+class ParameterLayout:
     """How the parameter vector x maps to a :class:`RigParameters`: every entry of order 1
     around 0 at the nominal rig (K as log(K / Table A.3's), the inertia scale as its log, the
-    damping in s/m, the clock offsets in 0.1 s), so one finite-difference step suits them all."""
+    damping in s/m, the clock offsets in 0.1 s), so one finite-difference step suits them all.
+
+    Attributes
+    ----------
+    regions : tuple of str
+        The body regions fitted, each with its pad stiffness and damping.
+    fit_reaction : bool
+        Whether the reaction (inertia ratio) is fitted too.
+    trials : tuple of str
+        The trial ids whose clock offsets are fitted (with ``fit_offsets``).
+    fit_offsets : bool
+        Whether each trial's clock offset is fitted.
+    """
 
     regions: tuple[str, ...]
     fit_reaction: bool
@@ -91,9 +103,26 @@ class _Layout:
         return np.array(lo), np.array(hi)
 
 
-class _Simulator:
+class ImpactSimulator:
     """Simulates impacts, each (trial, the parameters it depends on) once (the finite
-    differences of one region's parameters re-run only that region's trials)."""
+    differences of one region's parameters re-run only that region's trials).
+
+    Called with a :class:`FirstImpact` and a :class:`RigParameters`, it returns
+    :func:`simulate_impact`'s (simulated force at the measured window's times [N], simulated
+    first peak [N]).
+
+    Parameters
+    ----------
+    observer : ObserverParams
+        The gains that ran online (the campaign's).
+
+    Attributes
+    ----------
+    cache : dict
+        The simulations done, by (impact, the parameters it depends on).
+    runs : int
+        How many simulations ran (cache misses).
+    """
 
     def __init__(self, observer: ObserverParams) -> None:
         self.observer = observer
@@ -110,8 +139,8 @@ class _Simulator:
         return self.cache[key]
 
 
-def _residuals(x: np.ndarray, layout: _Layout, impacts: Sequence[FirstImpact],
-               simulate: _Simulator) -> np.ndarray:
+def _residuals(x: np.ndarray, layout: ParameterLayout, impacts: Sequence[FirstImpact],
+               simulate: ImpactSimulator) -> np.ndarray:
     rig = layout.rig(x)
     parts = []
     for impact in impacts:
@@ -120,8 +149,8 @@ def _residuals(x: np.ndarray, layout: _Layout, impacts: Sequence[FirstImpact],
     return np.concatenate(parts)
 
 
-def fit_rig(impacts: Sequence[FirstImpact], start: RigParameters, layout: _Layout,
-            simulate: _Simulator, max_nfev: int = 30) -> tuple[RigParameters, float]:
+def fit_rig(impacts: Sequence[FirstImpact], start: RigParameters, layout: ParameterLayout,
+            simulate: ImpactSimulator, max_nfev: int = 30) -> tuple[RigParameters, float]:
     """Least squares (soft_l1) from ``start``; (fitted rig, robust cost)."""
     from scipy.optimize import least_squares  # lazy: start-up time
 

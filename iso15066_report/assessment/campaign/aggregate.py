@@ -60,10 +60,16 @@ def representative_trace(trials: Sequence[TrialResult],
     return traces[best.source_file]
 
 
-def _table_order(result: TrialResult) -> tuple[str, int, float, int, str]:
+def table_order(result: TrialResult) -> tuple[str, int, float, int, str]:
+    """The sort key of a campaign's trials wherever they are listed (tables, the first named).
+
+    Returns
+    -------
+    tuple
+        Actuator ("" unnamed), region's place in Table A.2, speed [rpm], repetition, file.
+    """
     return (result.actuator or "", list(BODY_REGIONS).index(result.body_region),
-            result.speed_rpm, result.repetition,
-            result.source_file)  # the 12 regions' order is fixed (limits.REGION_KEYS)
+            result.speed_rpm, result.repetition, result.source_file)
 
 
 def actuator_label(name: str | None) -> str:
@@ -200,7 +206,7 @@ def assemble(
     actuator" for the speed (motor speeds of different actuators are not comparable).
     """
     table = limits if limits is not None else LIMITS
-    outcomes = sorted(outcomes, key=lambda o: _table_order(o.result))
+    outcomes = sorted(outcomes, key=lambda o: table_order(o.result))
     rejected = tuple(sorted(rejected, key=lambda r: r.path))
     listed, missing_trials = files.listed, files.missing_trials
     unanalysed = provisional.unanalysed_by_region(

@@ -20,7 +20,7 @@ from ... import defaults
 from ...errors import CampaignConfigError
 from ...io import CAMPAIGN_FILE, CampaignConfig, load_campaign_config
 from ...io.campaign.discover import (discover_trial_files, listed_trial, missing_trials,
-                                     skipped_files)
+                                     path_in_campaign, skipped_files)
 from .settings_table import settings_rows
 from ...core.observers.estimators import ObserverParams
 from ..record import (
@@ -32,10 +32,10 @@ from ...core.standard import speed_axis
 from ...core.standard.iso import LIMITS, LimitsTable
 from ...core.standard.limits import LimitsFileError
 from ...core.standard.limits_compare import laxer_values, load_lab_limits
-from .aggregate import CampaignFiles, _table_order, assemble
+from .aggregate import CampaignFiles, assemble, table_order
 from ..impacts.photos import checked_photos
 from ..trials.trial_analysis import TrialOutcome
-from ..trials.trial_files import _relative, reject_duplicates
+from ..trials.trial_files import reject_duplicates
 from ..trials.trial_pool import Companions, process_files, sha256
 
 
@@ -62,11 +62,29 @@ def _campaign_info(config: CampaignConfig, folder: Path,
                         approvals=approvals, photos=photos)
 
 
-def _settings(config: CampaignConfig, alpha: float | None,
-              limits: LimitsTable | None = None, coverage: float | None = None,
-              confidence: float | None = None) -> AnalysisSettings:
+def analysis_settings(config: CampaignConfig, alpha: float | None,
+                      limits: LimitsTable | None = None, coverage: float | None = None,
+                      confidence: float | None = None) -> AnalysisSettings:
     """The analysis settings: the arguments where given, else campaign.toml ``[analysis]``;
-    the tolerance bound's confidence defaults to 1 - alpha."""
+    the tolerance bound's confidence defaults to 1 - alpha.
+
+    Parameters
+    ----------
+    config : CampaignConfig
+        The campaign's configuration (its ``[analysis]`` section, when present).
+    alpha : float or None
+        [-] significance level of the fits (None: the campaign's, else the default).
+    limits : LimitsTable, optional
+        A laboratory's limits table (None: ISO/TS 15066's Table A.2).
+    coverage, confidence : float, optional
+        [-] the tolerance bound's coverage and confidence (None: the campaign's, else the
+        defaults; the confidence then 1 - alpha).
+
+    Returns
+    -------
+    AnalysisSettings
+        The settings recorded in metrics.json and used by every trial's analysis.
+    """
     section = getattr(config, "analysis", None)
     table = limits if limits is not None else LIMITS
     alpha = float(alpha if alpha is not None else getattr(section, "alpha", defaults.ALPHA))
@@ -218,7 +236,7 @@ def _analyse(folder: Path, given: Path, toml: Path, config: CampaignConfig, *, j
     """The body of :func:`run_analysis`, on the campaign's speed axis."""
     observer = config.observer if observer is None else observer
     table = campaign_limits(config, folder, limits)
-    settings = _settings(config, alpha, table, coverage, confidence)
+    settings = analysis_settings(config, alpha, table, coverage, confidence)
     device = device_info(config)
     # Photos are checked before any trial is read: a bad one fails in a second.
     photos = checked_photos(getattr(config.campaign, "photos", None) or (), folder, toml)
@@ -242,15 +260,15 @@ def _analyse(folder: Path, given: Path, toml: Path, config: CampaignConfig, *, j
             inputs.append(InputFile(toml.name, sha256(toml), "configuration"))
         inputs.extend(InputFile(name, sha, "photo") for name, sha in photos)
         if table is not None:  # a lab's limits table: an input the verdicts depend on
-            inputs.append(InputFile(_relative(os.path.abspath(table.file), folder),
+            inputs.append(InputFile(path_in_campaign(os.path.abspath(table.file), folder),
                                     table.sha256, "limits"))
         sha_of = {o.result.source_file: o.result.sha256 for o in kept}
         for path in files:
-            rel = _relative(path, folder)
+            rel = path_in_campaign(path, folder)
             status = "rejected" if rel in rejected_paths else "analysed"
             inputs.append(InputFile(rel, sha_of.get(rel) or sha256(folder / rel), status))
             inputs.extend(InputFile(name, sha, status) for name, sha in companions[path])
-        first = min(kept, key=lambda o: _table_order(o.result), default=None)
+        first = min(kept, key=lambda o: table_order(o.result), default=None)
         # The parameters the trials were analysed with (the reader resolves campaign.toml
         # against the file's own), from the first trial in table order; else campaign.toml's.
         actuator, controller = config.actuator, config.controller

@@ -185,6 +185,47 @@ def segment_impacts(
     return tuple(impacts)
 
 
+def impact_on_control_clock(t: np.ndarray, measured: np.ndarray, impact: Impact,
+                            offset: float) -> Impact | None:
+    """An impact found on the force device's clock, as indices on the control loop's clock.
+
+    Its span is moved by the clock offset and cut to the control samples inside it; the peak
+    is the highest ``measured`` sample of that span.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        [s] the control loop's sample times, increasing.
+    measured : numpy.ndarray
+        [N m] the measured contact torque on the control clock (force x lever arm), same
+        length as ``t``.
+    impact : Impact
+        The impact on the device clock (its times are used, not its indices).
+    offset : float
+        [s] the control clock minus the device clock.
+
+    Returns
+    -------
+    Impact or None
+        Indices and times on the control clock, the peak of ``measured`` [N m] as its
+        ``peak_force``, the device's ``threshold`` [N] kept; None when no control sample lies
+        inside the moved span (the impact is outside the control record).
+
+    >>> t = np.arange(0.0, 1.0, 0.1)  # control samples every 0.1 s
+    >>> on_device = Impact(0, 0, 0, 0.2, 0.3, 0.6, 9.0, 1.0)  # 0.2 s to 0.6 s
+    >>> moved = impact_on_control_clock(t, t * (1.0 - t), on_device, offset=0.05)
+    >>> moved.onset, moved.peak, moved.end, round(moved.peak_force, 2)  # 0.3 s, 0.5 s, 0.6 s
+    (3, 5, 6, 0.25)
+    """
+    onset = int(np.searchsorted(t, impact.onset_time + offset, side="left"))
+    end = int(np.searchsorted(t, impact.end_time + offset, side="right")) - 1
+    if onset >= t.size or end < 0 or end < onset:
+        return None
+    peak = onset + int(np.argmax(measured[onset : end + 1]))
+    return Impact(onset, peak, end, float(t[onset]), float(t[peak]), float(t[end]),
+                  float(measured[peak]), impact.threshold)
+
+
 def quasi_static_force(
     t: np.ndarray, force: np.ndarray, impact: Impact, delay: float = QUASI_STATIC_DELAY
 ) -> float | None:

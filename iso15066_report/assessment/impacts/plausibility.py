@@ -25,7 +25,7 @@ import numpy as np
 
 from . import metrics
 from ..record import PlausibilityFlag
-from ...io.recordings.align import _smooth, model_contact_torque
+from ...io.recordings.align import model_contact_torque, zero_phase_low_pass
 from ...io.recordings.trial import Trial
 
 #: Consecutive samples equal to the record's maximum that make a flat top (clipping): two equal
@@ -192,9 +192,10 @@ def model_factor(trial: Trial, onset_time: float, end_time: float) -> float | No
     sign of the motion is dropped. None when the model torque is zero over the impact."""
     t = trial.t
     period = float(np.median(np.diff(t)))
-    reference = _smooth(model_contact_torque(t, trial.motor_position, trial.motor_torque,
-                                             trial.actuator), period)
-    measured = _smooth(trial.force_on_control_clock * trial.actuator.lever_arm, period)
+    model = model_contact_torque(t, trial.motor_position, trial.motor_torque, trial.actuator)
+    reference = zero_phase_low_pass(model, period)
+    measured = zero_phase_low_pass(trial.force_on_control_clock * trial.actuator.lever_arm,
+                                   period)
     before = (t > onset_time - TARE_WINDOW[0]) & (t < onset_time - TARE_WINDOW[1])
     base = float(np.median(reference[before])) if np.any(before) else 0.0
     during = (t >= onset_time) & (t <= end_time)

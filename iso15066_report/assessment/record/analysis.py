@@ -58,14 +58,14 @@ from .measurement import ForceModelRatio
 from .observer import ObserverComparison
 from .plan import NextTests
 from .region import OverallResult, RegionResult
-from .serialisation import SCHEMA_VERSION, _Serialisable, _adapter, _dump_json, _load_json
+from .serialisation import SCHEMA_VERSION, Serialisable, dump_json, load_json, type_adapter
 from .trial import TrialResult
 from .verdicts import SPEED_REASON_CODES
 from ...core.actuator.model import ActuatorParams
 
 
 @dataclass(frozen=True)
-class ActuatorAssessment(_Serialisable):
+class ActuatorAssessment(Serialisable):
     """One named actuator of a campaign (``[actuators.NAME]``) and what its trials give.
 
     The permissible speed depends on the actuator (reflected inertia, gear ratio, lever arm),
@@ -96,7 +96,7 @@ class ActuatorAssessment(_Serialisable):
 
 
 @dataclass(frozen=True)
-class Analysis(_Serialisable):
+class Analysis(Serialisable):
     """Everything :func:`~iso15066_report.assessment.campaign.pipeline.analyze` found for one campaign.
 
     Attributes
@@ -171,7 +171,7 @@ class Analysis(_Serialisable):
 
     def to_json(self, indent: int | None = 1) -> str:
         """JSON text; lossless (floats by shortest repr), keys in field order, no NaN."""
-        return _dump_json(self, indent)
+        return dump_json(self, indent)
 
     @classmethod
     def from_json(cls, text: str) -> "Analysis":
@@ -182,7 +182,7 @@ class Analysis(_Serialisable):
             raise ValueError(
                 f"metrics JSON has schema_version {version!r}; this package reads {SCHEMA_VERSION}"
             )
-        return _load_json(cls, text)
+        return load_json(cls, text)
 
     def region(self, key: str) -> RegionResult:
         """The result of one assessed region by canonical key."""
@@ -218,7 +218,7 @@ def write_json_schema(path: Path = SCHEMA_FILE) -> Path:
 def json_schema() -> dict[str, Any]:
     """JSON Schema (draft 2020-12) of ``metrics.json``, generated from :class:`Analysis`
     (committed as ``metrics.schema.json``; a test fails when the two differ)."""
-    schema = _adapter(Analysis).json_schema(mode="serialization")
+    schema = type_adapter(Analysis).json_schema(mode="serialization")
     # each reason code with its meaning (the same values as the enum pydantic writes)
     code = schema["$defs"]["SpeedReason"]["properties"]["code"]
     assert set(code.pop("enum")) == set(SPEED_REASON_CODES)

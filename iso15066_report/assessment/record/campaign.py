@@ -12,11 +12,11 @@ from ... import defaults
 from ...core.actuator.model import ActuatorParams, ControllerParams
 from ...core.observers.estimators import ObserverParams
 from ...core.standard.limits_compare import LimitDeviation
-from .serialisation import _Serialisable
+from .serialisation import Serialisable
 
 
 @dataclass(frozen=True)
-class CampaignInfo(_Serialisable):
+class CampaignInfo(Serialisable):
     """Who, what and when, from ``campaign.toml`` and the logs (never from the wall clock).
 
     Attributes
@@ -55,7 +55,7 @@ class CampaignInfo(_Serialisable):
 
 
 @dataclass(frozen=True)
-class AnalysisSettings(_Serialisable):
+class AnalysisSettings(Serialisable):
     """Settings of the analysis itself.
 
     Attributes
@@ -140,7 +140,7 @@ class AnalysisSettings(_Serialisable):
 
 
 @dataclass(frozen=True)
-class DeviceInfo(_Serialisable):
+class DeviceInfo(Serialisable):
     """The force/pressure measuring device of the campaign (``campaign.toml [device]``).
 
     Attributes
@@ -198,7 +198,7 @@ class DeviceInfo(_Serialisable):
 
 
 @dataclass(frozen=True)
-class ObserverSetting(_Serialisable):
+class ObserverSetting(Serialisable):
     """One observer gain or cut-off as the analysis used it, and where it comes from.
 
     Attributes
@@ -222,7 +222,7 @@ class ObserverSetting(_Serialisable):
 
 
 @dataclass(frozen=True)
-class AnalysisParameters(_Serialisable):
+class AnalysisParameters(Serialisable):
     """Every parameter the numbers depend on; ``observer_sources`` says where each observer
     gain and cut-off comes from."""
 
@@ -235,7 +235,7 @@ class AnalysisParameters(_Serialisable):
 
 
 @dataclass(frozen=True)
-class InputFile(_Serialisable):
+class InputFile(Serialisable):
     """An input file with its SHA-256 (the report's traceability appendix).
 
     Attributes
@@ -257,7 +257,7 @@ class InputFile(_Serialisable):
 
 
 @dataclass(frozen=True)
-class RejectedInput(_Serialisable):
+class RejectedInput(Serialisable):
     """A file that could not be analysed and why (one line, names the problem)."""
 
     path: str
@@ -265,7 +265,7 @@ class RejectedInput(_Serialisable):
 
 
 @dataclass(frozen=True)
-class SettingRow(_Serialisable):
+class SettingRow(Serialisable):
     """One ``[analysis]``, ``[validation]`` or ``[mapping]`` setting as the analysis used it.
 
     Attributes
@@ -288,7 +288,7 @@ class SettingRow(_Serialisable):
 
 
 @dataclass(frozen=True)
-class SkippedInput(_Serialisable):
+class SkippedInput(Serialisable):
     """A file that looks like a trial file (``.MCAP``, a subfolder, an unpaired
     ``.force.csv``) but was not read, and why (named in the report and on the terminal)."""
 
@@ -297,7 +297,7 @@ class SkippedInput(_Serialisable):
 
 
 @dataclass(frozen=True)
-class PackageVersion(_Serialisable):
+class PackageVersion(Serialisable):
     """A package name and its installed version."""
 
     name: str
@@ -305,7 +305,7 @@ class PackageVersion(_Serialisable):
 
 
 @dataclass(frozen=True)
-class ApplicationInfo(_Serialisable):
+class ApplicationInfo(Serialisable):
     """What the verdict is about (campaign.toml ``[application]``).
 
     Attributes

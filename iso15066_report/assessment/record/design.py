@@ -6,11 +6,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .serialisation import _Serialisable
+from .serialisation import Serialisable
 
 
 @dataclass(frozen=True)
-class BandwidthGrid(_Serialisable):
+class BandwidthGrid(Serialisable):
     """Figure 3: both drive bandwidths over gear ratios for several inertia ratios.
 
     J_L and K_s are held fixed and J_M = J_L / alpha^2
@@ -40,7 +40,7 @@ class BandwidthGrid(_Serialisable):
 
 
 @dataclass(frozen=True)
-class ActuatorDesign(_Serialisable):
+class ActuatorDesign(Serialisable):
     """The actuator section's numbers, closed-form in the parameters (computed once, printed).
 
     Attributes

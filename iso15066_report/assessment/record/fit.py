@@ -8,12 +8,12 @@ from dataclasses import dataclass
 from typing import Literal
 
 from ...defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
-from .serialisation import _Serialisable
+from .serialisation import Serialisable
 from .verdicts import ModelName, SpeedBound
 
 
 @dataclass(frozen=True)
-class Band(_Serialisable):
+class Band(Serialisable):
     """A fit's mean and bands over a speed grid (statsmodels ``summary_frame``).
 
     Attributes
@@ -40,7 +40,7 @@ class Band(_Serialisable):
 
 
 @dataclass(frozen=True)
-class Diagnostic(_Serialisable):
+class Diagnostic(Serialisable):
     """A residual test: flagged, not hidden, when it fails.
 
     Attributes
@@ -62,7 +62,7 @@ class Diagnostic(_Serialisable):
 
 
 @dataclass(frozen=True)
-class LackOfFit(_Serialisable):
+class LackOfFit(Serialisable):
     """Lack-of-fit F test of a straight line against the means at the repeated speeds.
 
     ``F = (SS_LOF / (m - p)) / (SS_PE / (n - m))`` with SS_PE the pure error (scatter of the
@@ -94,7 +94,7 @@ class LackOfFit(_Serialisable):
 
 
 @dataclass(frozen=True)
-class ForceSpeedFit(_Serialisable):
+class ForceSpeedFit(Serialisable):
     """OLS of peak force [N] against motor speed [rpm] for one region and one model.
 
     Attributes

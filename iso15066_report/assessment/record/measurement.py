@@ -7,11 +7,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .serialisation import _Serialisable
+from .serialisation import Serialisable
 
 
 @dataclass(frozen=True)
-class PlausibilityFlag(_Serialisable):
+class PlausibilityFlag(Serialisable):
     """One implausible-measurement finding on a trial, with the figure that shows it.
 
     Attributes
@@ -33,7 +33,7 @@ class PlausibilityFlag(_Serialisable):
 
 
 @dataclass(frozen=True)
-class PressureMapResult(_Serialisable):
+class PressureMapResult(Serialisable):
     """The figures of one pressure map (a CSV matrix of N/cm^2, :mod:`iso15066_report.io.recordings.pressure_map`).
 
     Attributes
@@ -73,7 +73,7 @@ class PressureMapResult(_Serialisable):
 
 
 @dataclass(frozen=True)
-class PressureHeatMap(_Serialisable):
+class PressureHeatMap(Serialisable):
     """The map a region page draws (the region's trial with the highest smoothed peak).
 
     Attributes
@@ -94,7 +94,7 @@ class PressureHeatMap(_Serialisable):
 
 
 @dataclass(frozen=True)
-class FilterFinding(_Serialisable):
+class FilterFinding(Serialisable):
     """A rule a chosen force filter breaks on one impact (:mod:`iso15066_report.assessment.impacts.force_filter`).
 
     Attributes
@@ -111,7 +111,7 @@ class FilterFinding(_Serialisable):
 
 
 @dataclass(frozen=True)
-class ForceModelRatio(_Serialisable):
+class ForceModelRatio(Serialisable):
     """The campaign's measured-to-model force ratio
     (:mod:`iso15066_report.assessment.impacts.model_ratio`).
 

@@ -6,11 +6,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .serialisation import _Serialisable
+from .serialisation import Serialisable
 
 
 @dataclass(frozen=True)
-class ObserverAggregate(_Serialisable):
+class ObserverAggregate(Serialisable):
     """Accuracy of one observer over a set of impacts (a region or the whole campaign).
 
     Attributes
@@ -44,7 +44,7 @@ class ObserverAggregate(_Serialisable):
 
 
 @dataclass(frozen=True)
-class Gamma(_Serialisable):
+class Gamma(Serialisable):
     """gamma of Eq. 26 in the positive convention: HOSM's amplitude-per-width over simple's, - 1.
 
     Attributes
@@ -70,7 +70,7 @@ class Gamma(_Serialisable):
 
 
 @dataclass(frozen=True)
-class Trace(_Serialisable):
+class Trace(Serialisable):
     """Signals of one representative impact, downsampled for the observer-comparison plot.
 
     Attributes
@@ -98,7 +98,7 @@ class Trace(_Serialisable):
 
 
 @dataclass(frozen=True)
-class ObserverMode(_Serialisable):
+class ObserverMode(Serialisable):
     """Aggregates and gamma of both observers under one filtering of their estimates.
 
     Attributes
@@ -115,7 +115,7 @@ class ObserverMode(_Serialisable):
 
 
 @dataclass(frozen=True)
-class RestSegment(_Serialisable):
+class RestSegment(Serialisable):
     """An impact kept out of the observer averages: a quasi-static rest on the pad.
 
     Attributes
@@ -140,7 +140,7 @@ class RestSegment(_Serialisable):
 
 
 @dataclass(frozen=True)
-class LevantSummary(_Serialisable):
+class LevantSummary(Serialisable):
     """Levant's condition over the transient impacts of a comparison.
 
     Attributes
@@ -163,7 +163,7 @@ class LevantSummary(_Serialisable):
 
 
 @dataclass(frozen=True)
-class FreeMotionSummary(_Serialisable):
+class FreeMotionSummary(Serialisable):
     """The free-motion model-fit diagnostic over the trials of a comparison.
 
     Attributes
@@ -186,7 +186,7 @@ class FreeMotionSummary(_Serialisable):
 
 
 @dataclass(frozen=True)
-class ObserverComparison(_Serialisable):
+class ObserverComparison(Serialisable):
     """Both observers on the same transient impacts (paired): aggregates, gamma and a trace.
 
     Attributes

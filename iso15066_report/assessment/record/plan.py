@@ -7,11 +7,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from .serialisation import _Serialisable
+from .serialisation import Serialisable
 
 
 @dataclass(frozen=True)
-class PlannedPoint(_Serialisable):
+class PlannedPoint(Serialisable):
     """One measuring point of the next tests: a speed and how many trials to run there.
 
     Attributes
@@ -38,7 +38,7 @@ class PlannedPoint(_Serialisable):
 
 
 @dataclass(frozen=True)
-class RegionPlan(_Serialisable):
+class RegionPlan(Serialisable):
     """The next tests of one body region (:mod:`iso15066_report.assessment.plan.plan`).
 
     Attributes
@@ -111,7 +111,7 @@ class RegionPlan(_Serialisable):
 
 
 @dataclass(frozen=True)
-class NextTests(_Serialisable):
+class NextTests(Serialisable):
     """The planner's proposal for a campaign (``iso15066-report plan``, the report's "Next
     tests").
 

@@ -10,7 +10,7 @@ from ...core.standard.iso import EnergyModelSpeed
 from ...core.standard.limits import BodyRegion
 from .fit import ForceSpeedFit
 from .observer import ObserverComparison
-from .serialisation import _Serialisable
+from .serialisation import Serialisable
 from .measurement import PressureHeatMap
 from .validation import CampaignKind, ValidationResult
 from .verdicts import (BoundStatus, ModelName, OverallVerdict, RegionVerdict, SpeedBound,
@@ -18,7 +18,7 @@ from .verdicts import (BoundStatus, ModelName, OverallVerdict, RegionVerdict, Sp
 
 
 @dataclass(frozen=True)
-class RegionResult(_Serialisable):
+class RegionResult(Serialisable):
     """The assessment of one body region.
 
     Attributes
@@ -208,7 +208,7 @@ class RegionResult(_Serialisable):
 
 
 @dataclass(frozen=True)
-class Blocker(_Serialisable):
+class Blocker(Serialisable):
     """One reason the campaign is not a plain PASS, in words a certification body reads.
 
     Attributes
@@ -231,7 +231,7 @@ class Blocker(_Serialisable):
 
 
 @dataclass(frozen=True)
-class OverallResult(_Serialisable):
+class OverallResult(Serialisable):
     """The campaign's verdict and maximum permissible speed.
 
     Attributes

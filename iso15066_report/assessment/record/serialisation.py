@@ -45,10 +45,10 @@ from pydantic import TypeAdapter, ValidationError
 SCHEMA_VERSION = 10
 
 
-_T = TypeVar("_T", bound="_Serialisable")
+_T = TypeVar("_T", bound="Serialisable")
 
 
-class _Serialisable:
+class Serialisable:
     """Mixin: ``to_dict``/``from_dict`` through a pydantic ``TypeAdapter`` of the dataclass.
 
     Decoding is strict (a number is not a string or a boolean, a status is one of its literals)
@@ -60,32 +60,80 @@ class _Serialisable:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON-able dict (tuples become lists, nested dataclasses dicts)."""
-        return json.loads(_dump_json(self))  # type: ignore[no-any-return]
+        return json.loads(dump_json(self))  # type: ignore[no-any-return]
 
     @classmethod
     def from_dict(cls: type[_T], data: dict[str, Any]) -> _T:
         """Inverse of :meth:`to_dict`; unknown keys and wrong types are errors."""
-        return _load_json(cls, json.dumps(data, allow_nan=False))
+        return load_json(cls, json.dumps(data, allow_nan=False))
 
 
 @functools.cache
-def _adapter(cls: type) -> TypeAdapter[Any]:
+def type_adapter(cls: type) -> TypeAdapter[Any]:
+    """The pydantic ``TypeAdapter`` of a record class, built once per class (cached).
+
+    Parameters
+    ----------
+    cls : type
+        A record dataclass (a :class:`Serialisable`).
+
+    Returns
+    -------
+    pydantic.TypeAdapter
+        Validates, dumps and gives the JSON schema of ``cls``.
+    """
     return TypeAdapter(cls)
 
 
-def _dump_json(value: Any, indent: int | None = None) -> str:
-    """JSON text of a record: fields in order, floats by shortest repr, no NaN."""
-    data = _adapter(type(value)).dump_python(value, mode="python")
+def dump_json(value: Any, indent: int | None = None) -> str:
+    """JSON text of a record: fields in order, floats by shortest repr, no NaN.
+
+    Parameters
+    ----------
+    value : Serialisable
+        The record.
+    indent : int, optional
+        Spaces per level (None: one line).
+
+    Returns
+    -------
+    str
+        The JSON text, non-ASCII characters as they are.
+
+    Raises
+    ------
+    ValueError
+        A float of the record is NaN or infinite (a missing value must be None).
+    """
+    data = type_adapter(type(value)).dump_python(value, mode="python")
     try:
         return json.dumps(data, indent=indent, allow_nan=False, ensure_ascii=False)
     except ValueError as error:  # json's "Out of range float values are not JSON compliant"
         raise ValueError(f"non-finite float in a {type(value).__name__}; use None") from error
 
 
-def _load_json(cls: type[_T], text: str) -> _T:
-    """The record of type ``cls`` from JSON ``text``; one-line error naming the field."""
+def load_json(cls: type[_T], text: str) -> _T:
+    """The record of type ``cls`` from JSON ``text``, decoded strictly.
+
+    Parameters
+    ----------
+    cls : type
+        The record class (a :class:`Serialisable`).
+    text : str
+        JSON text, e.g. of :func:`dump_json`.
+
+    Returns
+    -------
+    cls
+        The record.
+
+    Raises
+    ------
+    ValueError
+        One line naming ``cls`` and up to five faulty fields (a wrong type, an unknown key).
+    """
     try:
-        return _adapter(cls).validate_json(text, strict=True)  # type: ignore[no-any-return]
+        return type_adapter(cls).validate_json(text, strict=True)  # type: ignore[no-any-return]
     except ValidationError as error:
         problems = "; ".join(
             f"{'.'.join(str(p) for p in e['loc']) or cls.__name__}: "

@@ -8,12 +8,12 @@ from dataclasses import dataclass
 from typing import Literal
 
 from .measurement import FilterFinding, PlausibilityFlag, PressureMapResult
-from .serialisation import _Serialisable
+from .serialisation import Serialisable
 from .verdicts import Check, NOT_ASSESSED, Verdict
 
 
 @dataclass(frozen=True)
-class ObserverImpactMetrics(_Serialisable):
+class ObserverImpactMetrics(Serialisable):
     """How one observer estimated one impact.
 
     Attributes
@@ -58,7 +58,7 @@ class ObserverImpactMetrics(_Serialisable):
 
 
 @dataclass(frozen=True)
-class LevantCheck(_Serialisable):
+class LevantCheck(Serialisable):
     """Levant's condition of the HOSM differentiator (Eq. 19) for one impact.
 
     Exact differentiation needs N at least the bound of the third derivative of the output
@@ -83,7 +83,7 @@ class LevantCheck(_Serialisable):
 
 
 @dataclass(frozen=True)
-class FreeMotionResidual(_Serialisable):
+class FreeMotionResidual(Serialisable):
     """Model-fit diagnostic of one trial: the estimates in free motion, where tau_d = 0.
 
     Attributes
@@ -122,7 +122,7 @@ class FreeMotionResidual(_Serialisable):
 
 
 @dataclass(frozen=True)
-class ImpactResult(_Serialisable):
+class ImpactResult(Serialisable):
     """One impact of a trial: timing, forces, checks and observer metrics.
 
     Attributes
@@ -189,7 +189,7 @@ class ImpactResult(_Serialisable):
 
 
 @dataclass(frozen=True)
-class TrialResult(_Serialisable):
+class TrialResult(Serialisable):
     """One row of a region's trial table, with its impacts.
 
     Attributes

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from .serialisation import _Serialisable
+from .serialisation import Serialisable
 from .verdicts import RegionVerdict
 
 #: Which result decides a validation: every repetition under the decision rule (the measuring
@@ -17,7 +17,7 @@ CampaignKind = Literal["characterisation", "validation"]
 
 
 @dataclass(frozen=True)
-class ValidationResult(_Serialisable):
+class ValidationResult(Serialisable):
     """Repetitions of one contact at its operating speed, and the statistical margin.
 
     Attributes

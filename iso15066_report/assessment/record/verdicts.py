@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from .serialisation import _Serialisable
+from .serialisation import Serialisable
 
 
 Verdict = Literal["PASS", "FAIL", "NOT ASSESSED"]
@@ -133,7 +133,7 @@ REFUTED_BY_FAILING_TRIALS: SpeedReasonCode = "refuted_by_failing_trials"
 
 
 @dataclass(frozen=True)
-class SpeedReason(_Serialisable):
+class SpeedReason(Serialisable):
     """One reason a speed is what it is: a :data:`SpeedReasonCode` and the numbers it needs.
 
     Attributes
@@ -187,7 +187,7 @@ class SpeedReason(_Serialisable):
 
 
 @dataclass(frozen=True)
-class SpeedBound(_Serialisable):
+class SpeedBound(Serialisable):
     """A speed derived from a fit, or the reason there is none.
 
     Attributes
@@ -266,7 +266,7 @@ class SpeedBound(_Serialisable):
 
 
 @dataclass(frozen=True)
-class Check(_Serialisable):
+class Check(Serialisable):
     """One limit check of ISO/TS 15066 (transient force, quasi-static force, pressure).
 
     Attributes

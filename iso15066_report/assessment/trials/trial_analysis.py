@@ -62,18 +62,6 @@ class TrialOutcome:
     recording: RecordingPrint | None = None
 
 
-def _to_control(t: np.ndarray, measured: np.ndarray, impact: metrics.Impact,
-                offset: float) -> metrics.Impact | None:
-    """The same impact as indices on the control clock (None when outside its record)."""
-    onset = int(np.searchsorted(t, impact.onset_time + offset, side="left"))
-    end = int(np.searchsorted(t, impact.end_time + offset, side="right")) - 1
-    if onset >= t.size or end < 0 or end < onset:
-        return None
-    peak = onset + int(np.argmax(measured[onset : end + 1]))
-    return metrics.Impact(onset, peak, end, float(t[onset]), float(t[peak]), float(t[end]),
-                          float(measured[peak]), impact.threshold)
-
-
 def _trace(trial: Trial, measured: np.ndarray, corrected: dict[str, np.ndarray],
            impact: metrics.Impact, index: int) -> Trace:
     t = trial.t
@@ -204,7 +192,8 @@ def _observer_scoring(trial: Trial, observer: ObserverParams, settings: Analysis
                                 [None] * len(impacts), [None] * len(impacts))
     t = trial.t
     estimates = oe.observer_estimates(trial, observer)
-    control = [_to_control(t, measured, imp, _clock_offset(trial)) for imp in impacts]
+    control = [metrics.impact_on_control_clock(t, measured, imp, _clock_offset(trial))
+               for imp in impacts]
     bases = oe.impact_bases(t, measured, control, settings)
     scored = {
         oe.AS_CONFIGURED: oe.score_estimates(t, measured, estimates, control, bases, settings),

@@ -12,6 +12,7 @@ from typing import Sequence
 
 from ...errors import CampaignConfigError, ReportError
 from ...io import CampaignConfig, read_trial
+from ...io.campaign.discover import path_in_campaign
 from ...input_files import inside_folder
 from ...io.recordings.pressure_map import PressureMapError, pressure_map_path, read_pressure_map
 from ...core.observers.estimators import ObserverParams
@@ -75,7 +76,7 @@ def _process_file(path: Path, config: CampaignConfig, observer: ObserverParams,
     try:
         map_path = trial_pressure_map(path, trial.meta.pressure_map)
         if map_path is not None:
-            pressure_map = read_pressure_map(map_path, _relative(map_path, path.parent))
+            pressure_map = read_pressure_map(map_path, path_in_campaign(map_path, path.parent))
     except ReportError as error:
         return RejectedInput(path.name, f"{path.name}: {error}".replace(prefix, ""))
     try:
@@ -117,11 +118,3 @@ def reject_duplicates(outcomes: Sequence[TrialOutcome], rejected: Sequence[Rejec
                                        f"{', '.join(twins)}; each label is rejected"))
     return keep, out
 
-
-def _relative(path: str | Path, folder: Path) -> str:
-    """``path`` relative to the (absolute) campaign ``folder``, POSIX separators."""
-    p = Path(path)
-    try:
-        return p.relative_to(folder).as_posix()
-    except ValueError:
-        return p.name

@@ -42,7 +42,8 @@ from ..record import AnalysisSettings, DeviceInfo, RejectedInput, Trace
 from ...core.standard.iso import LimitsTable
 from ...core.standard import speed_axis
 from .trial_analysis import TrialOutcome
-from .trial_files import _relative, process_file
+from ...io.campaign.discover import path_in_campaign
+from .trial_files import process_file
 
 #: What every trial of a campaign shares: campaign.toml, observer gains, analysis settings,
 #: limits table (None: the package's), device (:func:`process_file`'s arguments after the path).
@@ -79,7 +80,7 @@ def companions(path: Path, folder: Path) -> Companions:
     (path relative to ``folder``, SHA-256): inputs the report lists beside the trial."""
     found = [force_csv_path(path)] if path.suffix == ".csv" else []
     found.append(pressure_map_path(path))
-    return [(_relative(c, folder), sha256(c)) for c in found if c.exists()]
+    return [(path_in_campaign(c, folder), sha256(c)) for c in found if c.exists()]
 
 
 def batch_size(remaining: int, jobs: int) -> int:

@@ -57,7 +57,8 @@ from ...io.recordings.trial import Trial
 from ...core.observers.estimators import ObserverParams
 from ..record import AnalysisSettings
 from .tune_decision import Decision, decide
-from .tune_scoring import CHATTER_LIMIT, Figures, _Prepared, _Score, _figures, _score, prepare
+from .tune_scoring import (CHATTER_LIMIT, Figures, PreparedTrial, TrialScore, accuracy_figures,
+                           prepare, score_trial)
 from .tune_search import TuneGrid, choose_cutoff, choose_hosm, hosm_candidates
 
 
@@ -195,7 +196,7 @@ class _HeldOut:
 
 
 def _prepared_trials(trials: Sequence[Trial], settings: AnalysisSettings, rejected: list[str],
-                     folds: int) -> tuple[list[Trial], list[_Prepared]]:
+                     folds: int) -> tuple[list[Trial], list[PreparedTrial]]:
     """The trials with a transient impact and each one prepared for scoring
     (:func:`~.tune_scoring.prepare`); a trial that cannot be prepared is appended to
     ``rejected`` as analyze rejects it. ``ReportError`` with fewer than ``folds`` left."""
@@ -214,9 +215,9 @@ def _prepared_trials(trials: Sequence[Trial], settings: AnalysisSettings, reject
     return [t for t, _ in kept], [p for _, p in kept]
 
 
-def _cross_validate(trials: Sequence[Trial], prepared: Sequence[_Prepared],
-                    candidates: Sequence[ObserverParams], table: dict[int, list[_Score]],
-                    configured: ObserverParams, configured_scores: dict[str, list[_Score]],
+def _cross_validate(trials: Sequence[Trial], prepared: Sequence[PreparedTrial],
+                    candidates: Sequence[ObserverParams], table: dict[int, list[TrialScore]],
+                    configured: ObserverParams, configured_scores: dict[str, list[TrialScore]],
                     settings: AnalysisSettings, grid: TuneGrid, folds: int, seed: int,
                     chatter_limit: float, runs: list[int]) -> _HeldOut:
     """The k-fold cross-validation by trial (module notes): per fold the gains are chosen on
@@ -226,13 +227,13 @@ def _cross_validate(trials: Sequence[Trial], prepared: Sequence[_Prepared],
     everyone = list(range(len(prepared)))
     assignment = fold_of_trials(trials, folds, seed)
     fold_results = []
-    held_hosm: list[_Score] = []
-    held_simple: list[_Score] = []
+    held_hosm: list[TrialScore] = []
+    held_simple: list[TrialScore] = []
     held_required: list[np.ndarray] = []
     held_gains: list[float] = []
     per_fold_hosm: list[tuple[Figures, Figures]] = []
     per_fold_simple: list[tuple[Figures, Figures]] = []
-    curve: dict[int, list[_Score]] = {k: [] for k in range(len(grid.hosm_gains))}
+    curve: dict[int, list[TrialScore]] = {k: [] for k in range(len(grid.hosm_gains))}
     per_gain = len(grid.alpha_scales) * len(grid.luenberger)
     for k in range(folds):
         test = [i for i in everyone if assignment[i] == k]
@@ -240,7 +241,8 @@ def _cross_validate(trials: Sequence[Trial], prepared: Sequence[_Prepared],
         best, _, _ = choose_hosm(candidates, table, train, prepared, chatter_limit)
         cutoff = choose_cutoff(prepared, train, configured, grid, settings, chatter_limit, runs)
         simple_params = dataclasses.replace(configured, lowpass_cutoff=cutoff)
-        simple_scores = [_score(prepared[i], "simple", simple_params, settings) for i in test]
+        simple_scores = [score_trial(prepared[i], "simple", simple_params, settings)
+                         for i in test]
         runs[0] += len(test)
         hosm_scores = [table[best][i] for i in test]
         required = np.concatenate([prepared[i].required_gains for i in test])
@@ -248,11 +250,12 @@ def _cross_validate(trials: Sequence[Trial], prepared: Sequence[_Prepared],
         fold_results.append(Fold(
             index=k, held_out=tuple(trials[i].meta.trial_id for i in test),
             hosm=dataclasses.replace(candidates[best], lowpass_cutoff=cutoff), cutoff=cutoff,
-            hosm_figures=_figures(hosm_scores, required, gain),
-            simple_figures=_figures(simple_scores)))
-        per_fold_hosm.append((_figures([configured_scores["hosm"][i] for i in test]),
+            hosm_figures=accuracy_figures(hosm_scores, required, gain),
+            simple_figures=accuracy_figures(simple_scores)))
+        per_fold_hosm.append((accuracy_figures([configured_scores["hosm"][i] for i in test]),
                               fold_results[-1].hosm_figures))
-        per_fold_simple.append((_figures([configured_scores["simple"][i] for i in test]),
+        per_fold_simple.append((accuracy_figures([configured_scores["simple"][i]
+                                                  for i in test]),
                                 fold_results[-1].simple_figures))
         held_hosm += hosm_scores
         held_simple += simple_scores
@@ -260,15 +263,17 @@ def _cross_validate(trials: Sequence[Trial], prepared: Sequence[_Prepared],
         held_gains += [gain] * required.size
         for g in range(len(grid.hosm_gains)):  # the curve: alpha and l chosen in-fold per N
             block = range(g * per_gain, (g + 1) * per_gain)
-            inner = min(block, key=lambda c: _figures([table[c][m] for m in train]).objective)
+            inner = min(block,
+                        key=lambda c: accuracy_figures([table[c][m] for m in train]).objective)
             curve[g] += [table[inner][i] for i in test]
     violations = int(np.count_nonzero(np.concatenate(held_required) > np.array(held_gains)))
     return _HeldOut(
         folds=tuple(fold_results),
-        hosm=dataclasses.replace(_figures(held_hosm), levant_violations=violations),
-        simple=_figures(held_simple), per_fold_hosm=per_fold_hosm,
+        hosm=dataclasses.replace(accuracy_figures(held_hosm), levant_violations=violations),
+        simple=accuracy_figures(held_simple), per_fold_hosm=per_fold_hosm,
         per_fold_simple=per_fold_simple,
-        curve_hosm=tuple(_figures(curve[g]).mean_abs_nu for g in range(len(grid.hosm_gains))))
+        curve_hosm=tuple(accuracy_figures(curve[g]).mean_abs_nu
+                         for g in range(len(grid.hosm_gains))))
 
 
 def _recommended(configured: ObserverParams, tuned: ObserverParams, hosm: Decision,
@@ -297,10 +302,10 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
     n = len(prepared)
     everyone = list(range(n))
     candidates = hosm_candidates(configured, grid)
-    table = {c: [_score(p, "hosm", params, settings) for p in prepared]
+    table = {c: [score_trial(p, "hosm", params, settings) for p in prepared]
              for c, params in enumerate(candidates)}
     runs = [len(candidates) * n]
-    configured_scores = {name: [_score(p, name, configured, settings) for p in prepared]
+    configured_scores = {name: [score_trial(p, name, configured, settings) for p in prepared]
                          for name in ("hosm", "simple")}
     runs[0] += 2 * n
     held = _cross_validate(trials, prepared, candidates, table, configured, configured_scores,
@@ -312,13 +317,14 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
     curve_cutoffs = []
     for f_c in grid.cutoffs:
         params = dataclasses.replace(configured, lowpass_cutoff=f_c)
-        curve_cutoffs.append(_figures([_score(p, "simple", params, settings)
-                                       for p in prepared]).mean_abs_nu)
+        curve_cutoffs.append(accuracy_figures([score_trial(p, "simple", params, settings)
+                                               for p in prepared]).mean_abs_nu)
         runs[0] += n
-    simple_final = [_score(p, "simple", tuned, settings) for p in prepared]
+    simple_final = [score_trial(p, "simple", tuned, settings) for p in prepared]
     runs[0] += n
-    configured_hosm = _figures(configured_scores["hosm"], required_every, configured.hosm_gain)
-    configured_simple = _figures(configured_scores["simple"])
+    configured_hosm = accuracy_figures(configured_scores["hosm"], required_every,
+                                       configured.hosm_gain)
+    configured_simple = accuracy_figures(configured_scores["simple"])
     hosm_decision = decide(configured_hosm, held.hosm, held.per_fold_hosm, levant=True)
     simple_decision = decide(configured_simple, held.simple, held.per_fold_simple)
     return TuneResult(
@@ -326,8 +332,8 @@ def tune_trials(trials: Sequence[Trial], *, configured: ObserverParams = Observe
         folds=held.folds, held_out_hosm=held.hosm, held_out_simple=held.simple,
         configured=configured, configured_hosm=configured_hosm,
         configured_simple=configured_simple, tuned=tuned,
-        tuned_hosm=_figures(table[best], required_every, tuned.hosm_gain),
-        tuned_simple=_figures(simple_final), hosm_decision=hosm_decision,
+        tuned_hosm=accuracy_figures(table[best], required_every, tuned.hosm_gain),
+        tuned_simple=accuracy_figures(simple_final), hosm_decision=hosm_decision,
         simple_decision=simple_decision,
         recommended=_recommended(configured, tuned, hosm_decision, simple_decision),
         levant_bound=bound, chatter_max_gain=n_max, chatter_limit=chatter_limit,

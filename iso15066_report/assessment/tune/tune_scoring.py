@@ -18,7 +18,7 @@ from ..observer_scores import observer_metrics as om
 from ...io.recordings.trial import Trial
 from ...core.observers.estimators import ObserverParams, run_observer
 from ..record import AnalysisSettings
-from ..impacts.metrics import device_noise_std, segment_impacts
+from ..impacts.metrics import device_noise_std, impact_on_control_clock, segment_impacts
 
 
 #: [-] chattering RMS at most this fraction of the smallest transient peak.
@@ -28,8 +28,36 @@ LAG_WEIGHT = 1.0
 
 
 @dataclass(frozen=True)
-class _Prepared:
-    """What does not depend on the gains (one trial)."""
+class PreparedTrial:
+    """One trial prepared for scoring: everything that does not depend on the gains
+    (:func:`prepare`), computed once for the whole search.
+
+    Attributes
+    ----------
+    trial : Trial
+        The trial.
+    t : numpy.ndarray
+        [s] the control loop's sample times.
+    dt : float
+        [s] the control loop's sample period.
+    measured : numpy.ndarray
+        [N m] the measured contact torque on the control clock (force x lever arm).
+    control : tuple of Impact or None
+        The device's impacts on the control clock (None: outside the control record).
+    bases : tuple of ImpactBasis or None
+        Each impact's basis of comparison (transient or quasi-static, its window).
+    transient : tuple of int
+        Indices into ``control`` of the transient impacts, the ones scored.
+    half_widths : numpy.ndarray
+        [s] the measured torque's half-width of each transient impact.
+    peaks : numpy.ndarray
+        [N m] the smoothed measured peak of each transient impact.
+    required_gains : numpy.ndarray
+        [rad/s^3] the HOSM gain N each transient impact needs by Levant's condition
+        (largest torque rate over the reflected inertia).
+    approach : numpy.ndarray
+        Boolean mask of the control samples in free motion before the first contact.
+    """
 
     trial: Trial
     t: np.ndarray
@@ -45,8 +73,22 @@ class _Prepared:
 
 
 @dataclass(frozen=True)
-class _Score:
-    """One observer with one gain set on one trial (per transient impact)."""
+class TrialScore:
+    """One observer with one gain set on one trial, per transient impact
+    (:func:`score_trial`; aggregated over trials by :func:`accuracy_figures`).
+
+    Attributes
+    ----------
+    abs_nu : numpy.ndarray
+        [-] |nu| of each transient impact's smoothed peak.
+    abs_lag : numpy.ndarray
+        [s] |peak-time lag| of the estimate behind the measured torque.
+    lag_ratio : numpy.ndarray
+        [-] ``abs_lag`` over the impact's measured half-width.
+    chatter : float or None
+        [N m] RMS of the raw estimate in free motion before the first contact (None: no such
+        samples).
+    """
 
     abs_nu: np.ndarray
     abs_lag: np.ndarray
@@ -81,7 +123,7 @@ class Figures:
     levant_violations: int = 0
 
 
-def prepare(trial: Trial, settings: AnalysisSettings = AnalysisSettings()) -> _Prepared | None:
+def prepare(trial: Trial, settings: AnalysisSettings = AnalysisSettings()) -> PreparedTrial | None:
     """The gain-independent part of scoring one trial; None without a transient impact."""
     t = trial.t
     dt = oe.sample_period(trial)
@@ -92,9 +134,7 @@ def prepare(trial: Trial, settings: AnalysisSettings = AnalysisSettings()) -> _P
                              threshold_fraction=settings.threshold_fraction,
                              noise_factor=settings.noise_factor, merge_gap=settings.merge_gap,
                              min_duration=settings.min_impact_duration)
-    from ..trials.trial_analysis import _to_control  # one mapping from the device to the control clock
-
-    control = tuple(_to_control(t, measured, imp, offset) for imp in device)
+    control = tuple(impact_on_control_clock(t, measured, imp, offset) for imp in device)
     bases = tuple(oe.impact_bases(t, measured, control, settings))
     transient = tuple(i for i, b in enumerate(bases) if b is not None and b.kind == "transient")
     if not transient:
@@ -109,12 +149,31 @@ def prepare(trial: Trial, settings: AnalysisSettings = AnalysisSettings()) -> _P
     approach = fm.free_motion_mask(t, trial.force_on_control_clock,
                                    [c for c in control if c is not None], noise,
                                    noise_factor=settings.noise_factor)
-    return _Prepared(trial, t, dt, measured, control, bases, transient, half_widths, peaks,
+    return PreparedTrial(trial, t, dt, measured, control, bases, transient, half_widths, peaks,
                      required, approach)
 
 
-def _score(p: _Prepared, name: str, params: ObserverParams,
-           settings: AnalysisSettings) -> _Score:
+def score_trial(p: PreparedTrial, name: str, params: ObserverParams,
+                settings: AnalysisSettings) -> TrialScore:
+    """Run one observer with one gain set on a prepared trial and score its transient impacts
+    as the report does (:func:`.observer_evaluation.score_estimates`).
+
+    Parameters
+    ----------
+    p : PreparedTrial
+        The trial, prepared once (:func:`prepare`).
+    name : str
+        The observer: ``"hosm"`` or ``"simple"``.
+    params : ObserverParams
+        The gain set tried.
+    settings : AnalysisSettings
+        The analysis settings (smoothing and windows of the scoring).
+
+    Returns
+    -------
+    TrialScore
+        |nu|, |lag| and lag / half-width per transient impact, the chattering RMS [N m].
+    """
     trial = p.trial
     estimate = run_observer(name, trial.motor_position, trial.motor_torque, p.dt,  # type: ignore[arg-type]
                             trial.actuator, params).estimate
@@ -126,11 +185,29 @@ def _score(p: _Prepared, name: str, params: ObserverParams,
     chatter = None
     if np.any(p.approach):
         chatter = float(np.sqrt(np.mean(estimate[p.approach] ** 2)))
-    return _Score(abs_nu, abs_lag, abs_lag / p.half_widths, chatter)
+    return TrialScore(abs_nu, abs_lag, abs_lag / p.half_widths, chatter)
 
 
-def _figures(scores: Sequence[_Score], required: np.ndarray | None = None,
-             gain: float | None = None) -> Figures:
+def accuracy_figures(scores: Sequence[TrialScore], required: np.ndarray | None = None,
+                     gain: float | None = None) -> Figures:
+    """The accuracy of one observer with one gain set over the impacts of several trials.
+
+    Parameters
+    ----------
+    scores : sequence of TrialScore
+        One per trial (:func:`score_trial`), pooled impact by impact.
+    required : numpy.ndarray, optional
+        [rad/s^3] the Levant gain each impact needs (:attr:`PreparedTrial.required_gains`
+        of the same trials); with ``gain``, the impacts above it are counted.
+    gain : float, optional
+        [rad/s^3] the HOSM gain N the scores were run with.
+
+    Returns
+    -------
+    Figures
+        Means of |nu| and |lag|, the objective (mean |nu| + LAG_WEIGHT x mean lag ratio), the
+        mean chattering RMS, the Levant violations; all None (0 impacts) without scores.
+    """
     if not scores:
         return Figures(0, None, None, None, None)
     nu = np.concatenate([s.abs_nu for s in scores])

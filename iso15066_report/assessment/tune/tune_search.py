@@ -20,7 +20,7 @@ import numpy as np
 
 from ...core.observers.estimators import ObserverParams
 from ..record import AnalysisSettings
-from .tune_scoring import _Prepared, _Score, _figures, _score
+from .tune_scoring import PreparedTrial, TrialScore, accuracy_figures, score_trial
 
 
 @dataclass(frozen=True)
@@ -64,8 +64,8 @@ def hosm_candidates(base: ObserverParams, grid: TuneGrid) -> list[ObserverParams
     return out
 
 
-def choose_hosm(candidates: Sequence[ObserverParams], table: dict[int, list[_Score]],
-                members: Sequence[int], prepared: Sequence[_Prepared],
+def choose_hosm(candidates: Sequence[ObserverParams], table: dict[int, list[TrialScore]],
+                members: Sequence[int], prepared: Sequence[PreparedTrial],
                 chatter_limit: float) -> tuple[int, float, float | None]:
     """The best HOSM candidate on the trials ``members`` under the module's constraints.
 
@@ -73,11 +73,11 @@ def choose_hosm(candidates: Sequence[ObserverParams], table: dict[int, list[_Sco
     ----------
     candidates : sequence of ObserverParams
         :func:`hosm_candidates`.
-    table : dict of int to list of _Score
+    table : dict of int to list of TrialScore
         Each candidate's score on each prepared trial.
     members : sequence of int
         The trials the choice stands on (indices into ``prepared``).
-    prepared : sequence of _Prepared
+    prepared : sequence of PreparedTrial
     chatter_limit : float
         [-] chattering RMS at most this fraction of the smallest transient peak of ``members``.
 
@@ -93,7 +93,7 @@ def choose_hosm(candidates: Sequence[ObserverParams], table: dict[int, list[_Sco
     """
     limit = chatter_limit * min(float(prepared[m].peaks.min()) for m in members)
     required = np.concatenate([prepared[m].required_gains for m in members])
-    figures = [_figures([table[c][m] for m in members]) for c in range(len(candidates))]
+    figures = [accuracy_figures([table[c][m] for m in members]) for c in range(len(candidates))]
     quiet = [c for c, f in enumerate(figures) if f.chatter is None or f.chatter <= limit]
     if not quiet:  # nothing meets the chattering limit: the quietest, and say so via figures
         best = min(range(len(candidates)), key=lambda c: figures[c].chatter or math.inf)
@@ -106,7 +106,7 @@ def choose_hosm(candidates: Sequence[ObserverParams], table: dict[int, list[_Sco
     return best, bound, n_max
 
 
-def choose_cutoff(prepared: Sequence[_Prepared], members: Sequence[int], base: ObserverParams,
+def choose_cutoff(prepared: Sequence[PreparedTrial], members: Sequence[int], base: ObserverParams,
                   grid: TuneGrid, settings: AnalysisSettings, chatter_limit: float,
                   counter: list[int]) -> float:
     """[Hz] the simple DOB's cut-off f_c that minimises the objective on the trials ``members``
@@ -120,7 +120,8 @@ def choose_cutoff(prepared: Sequence[_Prepared], members: Sequence[int], base: O
     def objective(log_cutoff: float) -> float:
         params = dataclasses.replace(base, lowpass_cutoff=float(10.0 ** log_cutoff))
         counter[0] += len(members)
-        f = _figures([_score(prepared[m], "simple", params, settings) for m in members])
+        f = accuracy_figures([score_trial(prepared[m], "simple", params, settings)
+                              for m in members])
         penalty = 0.0 if f.chatter is None or f.chatter <= limit else 10.0 * f.chatter / limit
         return float(f.objective) + penalty  # type: ignore[arg-type]
 

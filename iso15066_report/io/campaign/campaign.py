@@ -53,7 +53,7 @@ from ...core.observers.estimators import ObserverParams
 from ...core.standard.speed_axis import MOTOR_RPM
 from .application import ApplicationSection
 from .simulation import SimulationSection
-from .campaign_params import (FROM_TUNE, _ActuatorSection, _ControllerSection, _ObserverSection,
+from .campaign_params import (FROM_TUNE, ActuatorSection, ControllerSection, ObserverSection,
                               named_actuators, params_in_range)
 from . import campaign_sections as sections
 from .campaign_trials import check_contact_point, speed_axis, trial_rows
@@ -171,9 +171,9 @@ _SECTIONS = (
 #: The sections every campaign has (their defaults when absent), by the model validating each.
 _SECTION_MODELS: dict[str, type[BaseModel]] = {
     "campaign": sections.CampaignInfo,
-    "actuator": _ActuatorSection,
-    "controller": _ControllerSection,
-    "observer": _ObserverSection,
+    "actuator": ActuatorSection,
+    "controller": ControllerSection,
+    "observer": ObserverSection,
     "mapping": Mapping,
     "analysis": sections.AnalysisSettings,
     "validation": sections.ValidationSettings,

@@ -16,7 +16,7 @@ from pydantic import BaseModel, ValidationError, create_model
 from ...core.actuator.model import ActuatorParams, ControllerParams
 from ...errors import CampaignConfigError
 from ...core.observers.estimators import ObserverParams
-from .campaign_sections import _bounded
+from .campaign_sections import ranged_field
 from .config_messages import format_validation_error
 from ..recordings.mapping import StrictModel
 from ..ranges import MAX_ACTUATOR_NAME
@@ -26,23 +26,28 @@ def _section_model(cls: type, section: str) -> type[BaseModel]:
     """A strict pydantic model mirroring the frozen dataclass ``cls`` (same fields, defaults),
     each number finite and inside its physical range (:data:`.ranges.RANGES`)."""
     kinds = typing.get_type_hints(cls)  # the annotations resolved in the dataclass's module
-    fields: dict[str, Any] = {f.name: (kinds[f.name], _bounded(section, f.name, f.default))
+    fields: dict[str, Any] = {f.name: (kinds[f.name], ranged_field(section, f.name, f.default))
                               for f in dataclasses.fields(cls)}
     return create_model(f"{cls.__name__}Section", __base__=StrictModel, **fields)
 
 
-_ActuatorSection = _section_model(ActuatorParams, "actuator")
-_ControllerSection = _section_model(ControllerParams, "controller")
+#: campaign.toml ``[actuator]`` (and each ``[actuators.NAME]``): the fields of
+#: :class:`ActuatorParams`, each inside its physical range.
+ActuatorSection = _section_model(ActuatorParams, "actuator")
+#: campaign.toml ``[controller]``: the fields of :class:`ControllerParams`, in range.
+ControllerSection = _section_model(ControllerParams, "controller")
 #: campaign.toml ``[observer] from_tune = true``: the gains were pasted from ``tune``'s
 #: observer.toml (the report then names tune as their source). Not an observer parameter.
 FROM_TUNE = "from_tune"
-_ObserverSection = create_model("ObserverParamsSection",
-                                __base__=_section_model(ObserverParams, "observer"),
-                                **{FROM_TUNE: (bool, False)})
+#: campaign.toml ``[observer]``: the fields of :class:`ObserverParams`, in range, and
+#: :data:`FROM_TUNE`.
+ObserverSection = create_model("ObserverParamsSection",
+                               __base__=_section_model(ObserverParams, "observer"),
+                               **{FROM_TUNE: (bool, False)})
 
 
 _PARAM_SECTIONS: dict[str, type[BaseModel]] = {
-    "actuator": _ActuatorSection, "controller": _ControllerSection, "observer": _ObserverSection,
+    "actuator": ActuatorSection, "controller": ControllerSection, "observer": ObserverSection,
 }
 
 
@@ -99,11 +104,11 @@ def named_actuators(data: dict[str, Any], source: str) -> dict[str, ActuatorPara
             raise CampaignConfigError(f"{source}: actuator name {name[:60]!r} must be 1 to "
                                       f"{MAX_ACTUATOR_NAME} printable characters")
         try:
-            parsed = _ActuatorSection.model_validate(table)
+            parsed = ActuatorSection.model_validate(table)
         except ValidationError as error:
             raise CampaignConfigError(
                 format_validation_error(source, f"actuators.{name}", error,
-                                        _ActuatorSection)) from error
+                                        ActuatorSection)) from error
         out[name] = params_in_range("actuator", ActuatorParams(**parsed.model_dump()),
                                     f"{source}: [actuators.{name}]")
     return out

@@ -39,8 +39,24 @@ def known_region_key(name: str) -> str:
         raise ValueError(str(error)) from None
 
 
-def _bounded(section: str, key: str, default: Any) -> Any:
-    """A pydantic ``Field`` with the physical range of ``section.key`` (:mod:`.ranges`)."""
+def ranged_field(section: str, key: str, default: Any) -> Any:
+    """A pydantic ``Field`` with the physical range of ``section.key`` (:mod:`.ranges`).
+
+    Parameters
+    ----------
+    section : str
+        The campaign.toml section (``"analysis"``, ``"actuator"``, ``"trials.FILE"``, ...).
+    key : str
+        The key in it.
+    default : Any
+        The key's default.
+
+    Returns
+    -------
+    pydantic.fields.FieldInfo
+        The field with its default and, when the key has a range, the bounds that reject a
+        value outside it (``ge``/``gt``, ``le``/``lt``).
+    """
     found = range_of(section, key)
     return Field(default, **(found.constraints() if found else {}))
 
@@ -110,10 +126,10 @@ class AnalysisSettings(StrictModel):
         [Hz] its cut-off frequency (-6 dB, forward and backward).
     """
 
-    force_threshold_fraction: float = _bounded("analysis", "force_threshold_fraction",
+    force_threshold_fraction: float = ranged_field("analysis", "force_threshold_fraction",
                                                 defaults.THRESHOLD_FRACTION)
-    noise_multiple: float = _bounded("analysis", "noise_multiple", defaults.NOISE_FACTOR)
-    alpha: float = _bounded("analysis", "alpha", defaults.ALPHA)
+    noise_multiple: float = ranged_field("analysis", "noise_multiple", defaults.NOISE_FACTOR)
+    alpha: float = ranged_field("analysis", "alpha", defaults.ALPHA)
     #: ILAC-G8:2019 decision rule: guarded acceptance (guard band U) or simple acceptance.
     decision_rule: Literal["guarded acceptance", "simple acceptance"] = defaults.DECISION_RULE
     #: Which force limit the permissible speed of skull, forehead and face is derived against.
@@ -123,20 +139,20 @@ class AnalysisSettings(StrictModel):
     #: Correct measured forces to the body's K: F sqrt(K / k_device) (off by default).
     energy_model_correction: bool = defaults.ENERGY_MODEL_CORRECTION
     #: p of the upper tolerance bound the permissible speed stands on; None: 0.95.
-    coverage: float | None = _bounded("analysis", "coverage", None)
+    coverage: float | None = ranged_field("analysis", "coverage", None)
     #: 1 - alpha of that bound; None: 1 - ``alpha``.
-    confidence: float | None = _bounded("analysis", "confidence", None)
+    confidence: float | None = ranged_field("analysis", "confidence", None)
     #: The measured force's low-pass: "none" (the samples as recorded) or a zero-phase
     #: "butterworth" of force_filter_order (default 2) and force_filter_cutoff_hz (needed).
     force_filter: Literal["none", "butterworth"] = defaults.FORCE_FILTER
-    force_filter_order: int | None = _bounded("analysis", "force_filter_order", None)
-    force_filter_cutoff_hz: float | None = _bounded("analysis", "force_filter_cutoff_hz", None)
+    force_filter_order: int | None = ranged_field("analysis", "force_filter_order", None)
+    force_filter_cutoff_hz: float | None = ranged_field("analysis", "force_filter_cutoff_hz", None)
     #: What decides a validation (every trial at the operating speed, >= 3 repetitions):
     #: every repetition under the decision rule (default, the measuring labs' practice), or
     #: the one-sided tolerance bound of the repetitions' highest peaks as well.
     validation_rule: Literal["each repetition", "tolerance bound"] = defaults.VALIDATION_RULE
     #: How far the mean measured-to-model force ratio (Eq. 16) may lie from 1.
-    force_model_tolerance: float = _bounded("analysis", "force_model_tolerance",
+    force_model_tolerance: float = ranged_field("analysis", "force_model_tolerance",
                                              defaults.FORCE_MODEL_TOLERANCE)
 
 
@@ -261,16 +277,17 @@ class ValidationSettings(StrictModel):
         [-] smallest normalised cross-correlation accepted by the alignment.
     """
 
-    max_period_deviation: float = _bounded("validation", "max_period_deviation", 0.5)
-    max_rate_drift: float = _bounded("validation", "max_rate_drift", 0.01)
-    min_rate: float = _bounded("validation", "min_rate", 10.0)
-    max_rate: float = _bounded("validation", "max_rate", 100_000.0)
-    force_noise_multiple: float = _bounded("validation", "force_noise_multiple", 10.0)
-    min_force_rise: float = _bounded("validation", "min_force_rise", 1.0)
-    max_abs_force: float = _bounded("validation", "max_abs_force", 20_000.0)
-    max_abs_motor_torque: float = _bounded("validation", "max_abs_motor_torque", 100.0)
-    max_clock_offset: float = _bounded("validation", "max_clock_offset", defaults.MAX_CLOCK_OFFSET)
-    min_alignment_correlation: float = _bounded("validation", "min_alignment_correlation",
+    max_period_deviation: float = ranged_field("validation", "max_period_deviation", 0.5)
+    max_rate_drift: float = ranged_field("validation", "max_rate_drift", 0.01)
+    min_rate: float = ranged_field("validation", "min_rate", 10.0)
+    max_rate: float = ranged_field("validation", "max_rate", 100_000.0)
+    force_noise_multiple: float = ranged_field("validation", "force_noise_multiple", 10.0)
+    min_force_rise: float = ranged_field("validation", "min_force_rise", 1.0)
+    max_abs_force: float = ranged_field("validation", "max_abs_force", 20_000.0)
+    max_abs_motor_torque: float = ranged_field("validation", "max_abs_motor_torque", 100.0)
+    max_clock_offset: float = ranged_field("validation", "max_clock_offset",
+                                           defaults.MAX_CLOCK_OFFSET)
+    min_alignment_correlation: float = ranged_field("validation", "min_alignment_correlation",
                                                defaults.MIN_ALIGNMENT_CORRELATION)
 
 
@@ -306,11 +323,11 @@ class TrialEntry(StrictModel):
     body_region: str
     speed_rpm: float | None = Field(None, **RANGES["trials.speed_rpm"].constraints())
     speed_mm_s: float | None = Field(None, **RANGES["trials.speed_mm_s"].constraints())
-    repetition: int = _bounded("trials", "repetition", 1)
+    repetition: int = ranged_field("trials", "repetition", 1)
     online_observer: Literal["simple", "hosm", "none"] = "none"
     trial_id: str | None = Field(None, max_length=MAX_TEXT_CHARS)
-    start_time_ns: int | None = _bounded("trials", "start_time_ns", None)
-    contact_area: float | None = _bounded("trials", "contact_area", None)
+    start_time_ns: int | None = ranged_field("trials", "start_time_ns", None)
+    contact_area: float | None = ranged_field("trials", "contact_area", None)
     #: ISO/TS 15066 Table A.2 location (number or name) within the body region.
     location: int | str | None = None
     #: [N/cm^2] peak pressure measured for the trial (when no pressure map is given).

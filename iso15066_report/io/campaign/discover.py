@@ -42,6 +42,33 @@ _LOOK_ALIKE = (".mcap", ".csv", ".db3")
 PRESSURE_SUFFIX = ".pressure.csv"
 
 
+def path_in_campaign(path: str | Path, folder: Path) -> str:
+    """How the package names a file of a campaign in its outputs: relative to the folder.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file, absolute (or relative to the same base as ``folder``).
+    folder : Path
+        The campaign folder, absolute.
+
+    Returns
+    -------
+    str
+        ``path`` relative to ``folder`` with POSIX separators (``"bags/t1.mcap"`` on every
+        system); the file name alone when ``path`` is not under ``folder``.
+
+    >>> folder = Path("/lab/c1")
+    >>> path_in_campaign("/lab/c1/bags/t1.mcap", folder), path_in_campaign("/x/t.csv", folder)
+    ('bags/t1.mcap', 't.csv')
+    """
+    p = Path(path)
+    try:
+        return p.relative_to(folder).as_posix()
+    except ValueError:
+        return p.name
+
+
 def _is_trial_name(name: str) -> bool:
     return name.endswith(".mcap") or (name.endswith(".csv") and not name.endswith(FORCE_SUFFIX)
                                       and not name.endswith(PRESSURE_SUFFIX))

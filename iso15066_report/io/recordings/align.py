@@ -31,7 +31,7 @@ from ...defaults import MAX_CLOCK_OFFSET, MIN_ALIGNMENT_CORRELATION, MIN_ALIGNME
 from ...errors import AlignmentError
 
 SMOOTHING_CUTOFF = 40.0
-"""[Hz] cutoff of the zero-phase low-pass applied to both signals."""
+"""[Hz] cutoff of the zero-phase low-pass (:func:`zero_phase_low_pass`) of both signals."""
 
 
 @dataclass(frozen=True)
@@ -71,8 +71,24 @@ def model_contact_torque(
             - actuator.gravity_torque * np.sin(theta_load) - i * friction)
 
 
-def _smooth(values: np.ndarray, period: float) -> np.ndarray:
-    """Zero-phase low-pass of ``values`` (second-order Butterworth, ``filtfilt``)."""
+def zero_phase_low_pass(values: np.ndarray, period: float) -> np.ndarray:
+    """Zero-phase low-pass of a sampled signal: second-order Butterworth run forwards and
+    backwards (``scipy.signal.filtfilt``), so peaks keep their time.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        The samples, evenly spaced (any unit; the result has the same).
+    period : float
+        [s] the sample period.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``values`` low-passed at :data:`SMOOTHING_CUTOFF` [Hz], or at 0.8 x the Nyquist
+        frequency when that is lower; ``values`` itself when too short for ``filtfilt``'s
+        padding (at most 9 samples).
+    """
     from scipy.signal import butter, filtfilt
 
     nyquist = 0.5 / period
@@ -84,8 +100,8 @@ def _smooth(values: np.ndarray, period: float) -> np.ndarray:
 
 
 def _centred_smooth(values: np.ndarray, period: float) -> np.ndarray:
-    """``_smooth(values - np.median(values), period)``."""
-    return _smooth(values - float(np.median(values)), period)
+    """``zero_phase_low_pass(values - np.median(values), period)``."""
+    return zero_phase_low_pass(values - float(np.median(values)), period)
 
 
 def _sample_period(t: np.ndarray) -> float:

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from ...errors import LogFormatError
-from .cdr_stream import Decoder, _typestore
+from .cdr_stream import Decoder, schema_typestore
 from .columns import BatchSink, GrowingColumn
 from .field_path import FieldPath, FieldPathError, render_parts
 from .mcap_io import ChannelInfo
@@ -335,7 +335,7 @@ class FieldColumns(BatchSink):
             self._stamps.extend(decoded[STAMP_SEC] * 1_000_000_000 + decoded[STAMP_NANOSEC])
 
     def _decode_with_rosbags(self, batch: list[bytes]) -> dict[tuple[str | int, ...], np.ndarray]:
-        store = _typestore(self.schema_name, self._schema_text)
+        store = schema_typestore(self.schema_name, self._schema_text)
         rows: list[list[Any]] = []
         for offset, data in enumerate(batch):
             index = self._decoded + offset

@@ -29,7 +29,22 @@ Wanted = Iterable[tuple[str, "str | int"]]
 
 
 @functools.lru_cache(maxsize=32)
-def _typestore(schema_name: str, schema_text: str) -> Any:
+def schema_typestore(schema_name: str, schema_text: str) -> Any:
+    """The rosbags typestore that decodes the messages of one schema as the file defines it.
+
+    Parameters
+    ----------
+    schema_name : str
+        The message type, e.g. ``"sensor_msgs/msg/JointState"``.
+    schema_text : str
+        The message definition (ROS 2 ``.msg`` text) the MCAP file carries for it.
+
+    Returns
+    -------
+    rosbags.typesys.store.Typestore
+        An empty store with that one definition (and the types it names) registered; the last
+        32 (name, text) pairs are cached. rosbags is imported on the first call only.
+    """
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore  # only when needed
 
     store = get_typestore(Stores.EMPTY)
@@ -128,7 +143,7 @@ class CdrColumns(BatchSink):
 
     def _deserialize(self, data: bytes, index: int) -> tuple[tuple[str, ...], dict[str, Any]]:
         try:
-            store = _typestore(self.schema_name, self._schema_text)
+            store = schema_typestore(self.schema_name, self._schema_text)
         except Exception as error:  # noqa: BLE001 - rosbags raises its own parse errors
             raise LogFormatError(
                 f"{self.path}: topic '{self.topic}': cannot parse the message definition of "

@@ -18,7 +18,7 @@ from ...assessment.record import (SPEED_REASON_CODES, Analysis, Blocker, Overall
 from ...core.standard.limits import BodyRegion
 from ...assessment.record import serialisation
 from ...assessment.record.serialisation import SCHEMA_VERSION
-from .reference import _cell, _docstring_attributes
+from .docstrings import docstring_attributes, markdown_cell
 
 #: (where the record sits in metrics.json, the record), in reading order.
 RECORDS: tuple[tuple[str, type], ...] = (
@@ -79,7 +79,7 @@ def record_rows(record: type) -> list[tuple[str, str, str]]:
     """(key, type, meaning) of every field of ``record``."""
     from ...assessment import record as records
 
-    documented = _docstring_attributes(record)
+    documented = docstring_attributes(record)
     out = []
     for f in dataclasses.fields(record):
         kind = _type_text(f.type)
@@ -114,8 +114,8 @@ def metrics_markdown() -> str:
     """The whole page (deterministic)."""
     lines = _INTRO.format(version=SCHEMA_VERSION).splitlines()
     for where, record in RECORDS:
-        lines += ["", f"## {where}", "", _cell(_summary(record)), "", "| key | type | meaning |", "|---|---|---|"]
-        lines += [f"| `{key}` | {_cell(kind)} | {_cell(meaning)} |"
+        lines += ["", f"## {where}", "", markdown_cell(_summary(record)), "", "| key | type | meaning |", "|---|---|---|"]
+        lines += [f"| `{key}` | {markdown_cell(kind)} | {markdown_cell(meaning)} |"
                   for key, kind, meaning in record_rows(record)]
         if record is SpeedReason:  # the codes and their meaning
             lines += ["", "| `code` | meaning |", "|---|---|"]
@@ -125,7 +125,7 @@ def metrics_markdown() -> str:
               "`schema_version` is raised whenever a field is added, removed or changes meaning. "
               "Version 1 is the first published layout.", ""]
     history = dict(schema_history())
-    lines += [f"- **{version}**: " + _cell(history.get(version, "(not described in the code: "
+    lines += [f"- **{version}**: " + markdown_cell(history.get(version, "(not described in the code: "
                                                      "see the commit that raised it)"))
               for version in range(2, SCHEMA_VERSION + 1)]
     return "\n".join(lines)

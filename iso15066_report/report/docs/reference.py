@@ -23,6 +23,7 @@ from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
 from ...io.ranges import RANGES
+from .docstrings import docstring_attributes, markdown_cell
 
 #: A unit in brackets at the start of a description: ``[kg m^2] J_hat ...``.
 _UNIT = re.compile(r"^\[([^\]]+)\]\s*")
@@ -91,35 +92,6 @@ def _attribute_comments(cls: type) -> tuple[dict[str, str], dict[str, str]]:
                 group = ""
             pending = []
     return direct, shared
-
-
-def _docstring_attributes(cls: type) -> dict[str, str]:
-    """The numpy-style ``Attributes`` section of ``cls``'s docstring: name -> text.
-
-    An entry of several names (``l1, l2 : float``) whose text starts with one bracketed unit
-    per name (``[1/s], [1/s^2] gains``) gives each name its own unit.
-    """
-    doc = inspect.getdoc(cls) or ""
-    if "Attributes\n" not in doc:
-        return {}
-    body = doc.split("Attributes\n", 1)[1].split("\n", 1)[1]  # skip the ---- line
-    entries: list[tuple[list[str], str]] = []
-    for line in body.splitlines():
-        if line and not line.startswith(" "):
-            if re.match(r"^[A-Z][a-z]+\n?$", line) or line.startswith("---"):
-                break
-            entries.append(([n.strip() for n in line.split(":", 1)[0].split(",")], ""))
-        elif line.strip() and entries:
-            names, text = entries[-1]
-            entries[-1] = (names, (text + " " + line.strip()).strip())
-    out: dict[str, str] = {}
-    for names, text in entries:
-        units = re.match(r"^((?:\[[^\]]+\],\s*)+\[[^\]]+\])\s*", text)
-        found = re.findall(r"\[([^\]]+)\]", units.group(1)) if units else []
-        for index, name in enumerate(names):
-            out[name] = f"[{found[index]}] {text[units.end():]}" \
-                if units and len(found) == len(names) else text
-    return out
 
 
 def _kind(annotation: Any) -> str:
@@ -246,7 +218,7 @@ def section_keys(section: str, cls: type, described_by: type | None = None) -> l
     classes = [*reversed(cls.__mro__), *((described_by,) if described_by else ())]
     for klass in classes:  # a base's Attributes, then the class's own
         if klass.__module__ not in ("builtins", "pydantic.main") and klass is not BaseModel:
-            documented.update({k: v for k, v in _docstring_attributes(klass).items() if v})
+            documented.update({k: v for k, v in docstring_attributes(klass).items() if v})
     direct, shared = _attribute_comments(described_by or cls)
     comments = {**_loader_key_comments(), **shared, **documented, **direct}
     range_section = section.split(".")[0].replace("actuators", "actuator")
@@ -271,7 +243,7 @@ def section_keys(section: str, cls: type, described_by: type | None = None) -> l
 def units_by_quantity() -> dict[str, dict[str, list[str]]]:
     """quantity -> unit -> the keys (``[section] key``) given in it, over the whole file."""
     out: dict[str, dict[str, list[str]]] = {}
-    for header, cls, _ in _sections():
+    for header, cls, _ in reference_sections():
         for key in section_keys(header, cls):
             if key.unit:
                 quantity = QUANTITIES.get(key.unit, f"unclassified unit {key.unit}")
@@ -294,8 +266,16 @@ def _units_table() -> list[str]:
     return lines + [""]
 
 
-def _sections() -> list[tuple[str, type, str]]:
-    """(header, model, what the section is for), in the order of a campaign.toml."""
+def reference_sections() -> list[tuple[str, type, str]]:
+    """The sections the reference documents, in the order of a campaign.toml.
+
+    Returns
+    -------
+    list of (str, type, str)
+        (header, the model or dataclass that validates it, what the section is for); nested
+        tables (``application.*``, ``mapping.*``) after their section, then every other
+        section :class:`~iso15066_report.io.campaign.campaign.CampaignConfig` holds.
+    """
     from ...core.actuator.model import ActuatorParams, ControllerParams
     from ...io.campaign import application, campaign_sections as cs
     from ...io.recordings import mapping
@@ -364,13 +344,6 @@ def _nested_models(cls: type[BaseModel], section: str) -> list[tuple[str, type, 
     return out
 
 
-def _cell(text: str) -> str:
-    """``text`` in one Markdown table cell: Sphinx roles and ````literals```` as code."""
-    text = re.sub(r":[a-z]+:`~?\.*([^`]+)`", r"`\1`", text)
-    text = re.sub(r"``([^`]+)``", r"`\1`", text)
-    return text.replace("|", "\\|").replace("\n", " ")
-
-
 def reference_markdown() -> str:
     """The whole reference page as Markdown (deterministic)."""
     lines = [
@@ -385,12 +358,12 @@ def reference_markdown() -> str:
         "`[contact]` areas in cm^2).",
         "",
     ]
-    for header, cls, purpose in _sections():
+    for header, cls, purpose in reference_sections():
         lines += [f"## [{header}]", "", purpose, "",
                   "| key | type | unit | default | allowed | meaning |",
                   "|---|---|---|---|---|---|"]
         for key in section_keys(header, cls):
-            lines.append("| " + " | ".join(_cell(v) for v in (
+            lines.append("| " + " | ".join(markdown_cell(v) for v in (
                 f"`{key.key}`", key.kind, key.unit, key.default, key.allowed,
                 key.meaning)) + " |")
         lines.append("")
