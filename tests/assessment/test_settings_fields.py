@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from iso15066_report.assessment.campaign.pipeline import _settings, device_info
+from iso15066_report.assessment.campaign.pipeline import analysis_settings, device_info
 from iso15066_report.io import CampaignConfig
 from iso15066_report.io.campaign import campaign_sections as sections
 
@@ -66,8 +66,9 @@ def test_an_analysis_key_reaches_the_record(key):
     # The record differs from the default's exactly where the key says (a forgotten key
     # would leave the default in metrics.json while the lab's campaign.toml says otherwise).
     values, field, expected = ANALYSIS[key]
-    default = _settings(CampaignConfig(), None)
-    record = _settings(CampaignConfig(analysis=sections.AnalysisSettings(**values)), None)
+    default = analysis_settings(CampaignConfig(), None)
+    record = analysis_settings(CampaignConfig(analysis=sections.AnalysisSettings(**values)),
+                               None)
     assert getattr(record, field) == pytest.approx(expected)
     assert getattr(default, field) != getattr(record, field)
 

@@ -12,8 +12,8 @@ import pytest
 
 from iso15066_report.io.campaign.campaign_sections import (COPIED_TO_META, META_ONLY,
                                                            RESOLVED_INTO_META, TrialEntry)
-from iso15066_report.io.campaign.trial_meta import _COMPARED, row_conflicts
-from iso15066_report.io.recordings.metadata import _META_FIELDS
+from iso15066_report.io.campaign.trial_meta import COMPARED_WITH_RECORD, row_conflicts
+from iso15066_report.io.recordings.metadata import RECORD_FIELDS
 from iso15066_report.io.recordings.trial import TrialMeta
 
 META = {f.name for f in dataclasses.fields(TrialMeta)}
@@ -60,9 +60,9 @@ def test_a_contact_speed_row_resolves_its_speed_and_the_file_stem_as_id():
 def test_a_row_is_compared_with_the_file_record_on_every_field_the_record_stores():
     # The record stores every TrialMeta field but the file's name and hash; all but the
     # actuator (compared with the parameters it names) are checked against the row.
-    assert set(_COMPARED) == set(_META_FIELDS) - {"actuator"}
+    assert set(COMPARED_WITH_RECORD) == set(RECORD_FIELDS) - {"actuator"}
     recorded = TrialEntry(**FULL_ROW).to_meta("stem")
-    for name in _COMPARED:
+    for name in COMPARED_WITH_RECORD:
         other = dict(FULL_ROW, **{name: {"body_region": "neck", "speed_rpm": 999.0,
                                          "repetition": 4, "online_observer": "simple",
                                          "trial_id": "other", "start_time_ns": 1,

@@ -20,9 +20,9 @@ from ..recordings.trial import TrialMeta
 
 #: The ``[trials]`` fields a file's ``iso15066`` record also holds, compared when both give
 #: them (``actuator`` assigns a trial to an actuator and is compared by :func:`_choose_params`).
-_COMPARED = ("body_region", "speed_rpm", "repetition", "online_observer", "trial_id",
-             "start_time_ns", "contact_area", "location", "peak_pressure", "pressure_map",
-             "contact_point")
+COMPARED_WITH_RECORD = ("body_region", "speed_rpm", "repetition", "online_observer",
+                        "trial_id", "start_time_ns", "contact_area", "location", "peak_pressure",
+                        "pressure_map", "contact_point")
 
 
 def row_conflicts(recorded: TrialMeta, row: TrialEntry | None) -> str:
@@ -35,7 +35,8 @@ def row_conflicts(recorded: TrialMeta, row: TrialEntry | None) -> str:
     listed = row.to_meta(recorded.trial_id)
     differ = [f"{name.replace('_', ' ')}: [trials] row {getattr(listed, name)!r}, the file's "
               f"record {getattr(recorded, name)!r}"
-              for name in _COMPARED if name in row.model_fields_set or name in ("body_region", "speed_rpm")
+              for name in COMPARED_WITH_RECORD
+              if name in row.model_fields_set or name in ("body_region", "speed_rpm")
               # a value the record does not state, the row assigns (a contact point, ...)
               if getattr(recorded, name) is not None
               and getattr(listed, name) != getattr(recorded, name)]

@@ -17,7 +17,9 @@ from .trial import TrialMeta
 METADATA_NAME = "iso15066"
 FORMAT_VERSION = "1"
 
-_META_FIELDS = {
+#: The :class:`TrialMeta` fields an ``iso15066`` record stores, by name (all but the file's
+#: name and hash, which describe the file, not the trial).
+RECORD_FIELDS = {
     f.name: f for f in dataclasses.fields(TrialMeta) if f.name not in ("source_file", "sha256")
 }
 
@@ -38,7 +40,7 @@ def metadata_record(
 ) -> dict[str, str]:
     """The ``iso15066`` metadata of a trial (sorted keys, so the bytes are deterministic)."""
     # an unnamed actuator, an implicit contact point: no key (older files stay byte-equal)
-    record = {name: _to_text(getattr(meta, name)) for name in _META_FIELDS
+    record = {name: _to_text(getattr(meta, name)) for name in RECORD_FIELDS
               if name not in ("actuator", "contact_point") or getattr(meta, name) is not None}
     record["time_origin_ns"] = str(int(time_origin_ns))
     record["format_version"] = FORMAT_VERSION
@@ -68,7 +70,7 @@ def _parse(kind: Any, text: str) -> Any:
 def meta_from_record(record: dict[str, str], default_trial_id: str) -> TrialMeta:
     """:class:`TrialMeta` from an ``iso15066`` record; raises ``ValueError`` naming the key."""
     values: dict[str, Any] = {}
-    for name, f in _META_FIELDS.items():
+    for name, f in RECORD_FIELDS.items():
         if name not in record:
             if f.default is dataclasses.MISSING:
                 if name == "trial_id":
