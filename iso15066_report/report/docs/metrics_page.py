@@ -119,7 +119,7 @@ def metrics_markdown() -> str:
                   for key, kind, meaning in record_rows(record)]
         if record is SpeedReason:  # the codes and their meaning
             lines += ["", "| `code` | meaning |", "|---|---|"]
-            lines += [f"| `{code}` | {_cell(meaning)} |"
+            lines += [f"| `{code}` | {markdown_cell(meaning)} |"
                       for code, meaning in SPEED_REASON_CODES.items()]
     lines += ["", "## Schema versions", "",
               "`schema_version` is raised whenever a field is added, removed or changes meaning. "
