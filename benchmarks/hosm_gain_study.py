@@ -4,7 +4,7 @@ Run: ``python3 benchmarks/hosm_gain_study.py`` (about 30 s on 2 cores; ``--speed
 ``--gains``, ``--online``, ``--campaign-gains`` to change the grids).
 
 Why: Levant's second-order differentiator is exact only when ``N >= sup |e1'''|``, about
-``max |tau_d'| / J_hat`` (observers.py, "Choice of N"). Table 2's N = 50 with J_hat = 1.2445
+``max |tau_d'| / J_hat`` (core/observers/estimators.py, "Choice of N"). Table 2's N = 50 with J_hat = 1.2445
 kg m^2 covers contact torques rising at up to 62 N m/s; the twin's abdomen contact at 2000 rpm
 rises at about ``K l^2 omega_L`` = 210 N m/rad x 0.94 rad/s = 200 N m/s, faster at higher speed
 and on stiffer regions. This script measures, per body region of the sample campaign

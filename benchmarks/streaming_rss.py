@@ -14,7 +14,7 @@ baseline, baseline, this, and the ratio of each tree's fastest run is printed (t
 slower; the order keeps the first-run slowness of a shared machine off either tree).
 
 ``read_trial`` stays above 1.5x by design of its clock alignment, which must keep its bits: the
-three FFT cross-correlations over the whole record (``logs/align.py``, ``OffsetGrid.scores``)
+three FFT cross-correlations over the whole record (``io/recordings/align.py``, ``OffsetGrid.scores``)
 transform at about twice the control-record length, and each numpy ``rfft``/``irfft`` of that
 length holds its output, its plan and its work buffer (about two control-record lengths
 each) besides the one spectrum the product needs: about nine control-record lengths at the

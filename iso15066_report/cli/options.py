@@ -52,7 +52,7 @@ def band_alpha(text: str) -> float:
 
 def analysis_level(key: str):  # type: ignore[no-untyped-def]
     """An argparse type for ``[analysis] key`` (coverage, confidence) within the range
-    campaign.toml allows (:mod:`..logs.ranges`), the range named in its error."""
+    campaign.toml allows (:mod:`iso15066_report.io.ranges`), the range named in its error."""
     from ..io.ranges import range_of
 
     allowed = range_of("analysis", key)

@@ -154,7 +154,7 @@ def test_identical_filtering_mode_is_recorded_beside_the_configured_one() -> Non
     configured = {m.observer: m for m in impact.observers}
     identical = {m.observer: m for m in impact.identical_filtering}
     assert identical["simple"] == configured["simple"]  # already low-passed
-    # A 2 Hz first-order lag lowers a 0.3 s half-sine's peak by about 20 % (observers.py,
+    # A 2 Hz first-order lag lowers a 0.3 s half-sine's peak by about 20 % (core/observers/estimators.py,
     # ObserverParams.lowpass_cutoff): the simple DOB is LP[tau_d] here.
     assert abs(configured["simple"].nu + 0.2) < 0.01
     assert abs(configured["hosm"].nu) < 0.10

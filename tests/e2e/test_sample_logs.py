@@ -120,7 +120,7 @@ def test_sample_online_hosm_ran_with_the_campaigns_gain_and_meets_levants_bound(
     # The [observer] table is what ran online: the offline HOSM with campaign.toml's gains
     # reproduces the logged online estimate to its rounding (4 decimals: 5e-5 N m, plus 1e-9
     # for float sums), and Table 2's N = 50 does not (it differs by newtons). Levant's
-    # condition (observers.py, "Choice of N"): N >= max |d tau_d / dt| / J_hat on the abdomen
+    # condition (core/observers/estimators.py, "Choice of N"): N >= max |d tau_d / dt| / J_hat on the abdomen
     # at 4000 rpm (the twin's true contact torque, about 355 rad/s^3,
     # benchmarks/hosm_gain_study.py), so the HOSM is exact there and closer than the simple
     # DOB's 2 Hz low-pass (the paper's headline, Section 5.3).

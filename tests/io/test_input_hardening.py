@@ -232,7 +232,7 @@ def test_mcap_chunks_that_declare_or_inflate_beyond_the_cap_are_refused(tmp_path
 def test_rosbag2_bags_with_a_bomb_a_fifo_or_a_storage_path_out_of_the_bag_are_refused(
         tmp_path):
     # rosbags inflates MCAP chunks and opens what metadata.yaml names without a bound: the
-    # bag folder is checked first (logs/bag_limits.py).
+    # bag folder is checked first (io/recordings/bag_limits.py).
     from bag_writer import write_bag
     from mcap_bombs import with_extra_chunk
 

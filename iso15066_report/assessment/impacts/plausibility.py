@@ -286,7 +286,7 @@ def coverage_flag(trial: Trial) -> PlausibilityFlag | None:
 
 def actuator_flag(trial: Trial) -> PlausibilityFlag | None:
     """The file's own record names another actuator (or other actuator parameters) than the
-    one the trial is analysed with (:attr:`.logs.trial.Trial.actuator_mismatch`): its permissible
+    one the trial is analysed with (:attr:`iso15066_report.io.recordings.trial.Trial.actuator_mismatch`): its permissible
     speed and its model torque (Eq. 16) would stand on another actuator's gear ratio and
     reflected inertia."""
     if not trial.actuator_mismatch:
@@ -296,7 +296,7 @@ def actuator_flag(trial: Trial) -> PlausibilityFlag | None:
 
 def record_conflict_flag(trial: Trial) -> PlausibilityFlag | None:
     """The campaign's ``[trials]`` row contradicts the file's own record
-    (:attr:`.logs.trial.Trial.record_conflict`, both values named): the region, speed or
+    (:attr:`iso15066_report.io.recordings.trial.Trial.record_conflict`, both values named): the region, speed or
     repetition the trial stands for is in doubt."""
     if not trial.record_conflict:
         return None

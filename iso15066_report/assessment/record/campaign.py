@@ -153,7 +153,7 @@ class DeviceInfo(Serialisable):
         [%] the same as a percentage of the reading (when given so instead).
     force_uncertainty_reason : str
         Why the lab states a force U of 0 (empty otherwise): guarded acceptance without a
-        stated U, or with U = 0 and no reason, is never a PASS (:mod:`.analysis.uncertainty`).
+        stated U, or with U = 0 and no reason, is never a PASS (:mod:`iso15066_report.assessment.impacts.uncertainty`).
     pressure_uncertainty : float or None
         [Pa] expanded uncertainty U (k = 2) of pressure, absolute.
     pressure_uncertainty_percent : float or None

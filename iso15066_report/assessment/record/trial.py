@@ -62,7 +62,7 @@ class LevantCheck(Serialisable):
     """Levant's condition of the HOSM differentiator (Eq. 19) for one impact.
 
     Exact differentiation needs N at least the bound of the third derivative of the output
-    error, about ``max |d tau_d / dt| / J_hat`` (observers.py, "Choice of N").
+    error, about ``max |d tau_d / dt| / J_hat`` (core/observers/estimators.py, "Choice of N").
 
     Attributes
     ----------

@@ -101,7 +101,7 @@ class CampaignInfo(StrictModel):
     approved_by: str | None = Field(None, max_length=MAX_TEXT_CHARS)
     approved_date: str | None = Field(None, max_length=MAX_TEXT_CHARS)
     #: Set-up photos: image files (PNG or JPEG) inside the campaign folder, paths relative to
-    #: it; embedded in the certificate, their SHA-256 in its appendix (:mod:`..analysis.photos`).
+    #: it; embedded in the certificate, their SHA-256 in its appendix (:mod:`iso15066_report.assessment.impacts.photos`).
     photos: list[str] | None = Field(None, max_length=MAX_PHOTOS)
 
 

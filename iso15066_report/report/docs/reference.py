@@ -1,9 +1,9 @@
 """The ``campaign.toml`` reference, generated from the models that validate the file.
 
 Every key of every section is listed with its type, unit, default, allowed range and meaning,
-read from the code itself: the pydantic models of :mod:`..logs.campaign_sections`,
-:mod:`..logs.application` and :mod:`..logs.mapping`, the parameter dataclasses (actuator,
-controller, observer) and the physical ranges of :mod:`..logs.ranges` with their reasons. The
+read from the code itself: the pydantic models of :mod:`iso15066_report.io.campaign.campaign_sections`,
+:mod:`iso15066_report.io.campaign.application` and :mod:`iso15066_report.io.recordings.mapping`, the parameter dataclasses (actuator,
+controller, observer) and the physical ranges of :mod:`iso15066_report.io.ranges` with their reasons. The
 meaning of a key is its ``#:`` comment in the class body or its entry in the class docstring's
 ``Attributes`` section (the convention Sphinx autodoc reads). ``python3 -m iso15066_report.report.docs``
 writes ``docs/campaign-toml.md``; a test fails when the committed file is stale.
@@ -41,7 +41,7 @@ class KeyDoc:
     meaning: str
     #: The unit the key's description states (``[N]``), its name (``_N``), or "".
     stated_unit: str = ""
-    #: The unit of its physical range in :mod:`..logs.ranges`, or "".
+    #: The unit of its physical range in :mod:`iso15066_report.io.ranges`, or "".
     range_unit: str = ""
 
 
@@ -173,7 +173,7 @@ def _stated_unit(name: str, text: str) -> tuple[str, str]:
 
 def _loader_key_comments() -> dict[str, str]:
     """Keys the loader accepts beyond a parameter dataclass's fields, documented where
-    :mod:`..logs.campaign_params` names them: a ``#:`` comment above ``NAME = "key"``."""
+    :mod:`iso15066_report.io.campaign.campaign_params` names them: a ``#:`` comment above ``NAME = "key"``."""
     from ...io.campaign import campaign_params as loader
 
     out: dict[str, str] = {}
@@ -211,7 +211,7 @@ def _params_of(section: str, cls: type) -> type | None:
 def section_keys(section: str, cls: type, described_by: type | None = None) -> list[KeyDoc]:
     """Every key of ``[section]`` validated by ``cls``, documented (by ``cls`` and
     ``described_by``, the dataclass a loader model is built from). The unit column is the
-    range's unit where :mod:`..logs.ranges` bounds the key (what the loader enforces), else
+    range's unit where :mod:`iso15066_report.io.ranges` bounds the key (what the loader enforces), else
     the one the description or the name states."""
     described_by = described_by or _params_of(section, cls)
     documented: dict[str, str] = {}
@@ -312,7 +312,7 @@ def reference_sections() -> list[tuple[str, type, str]]:
 
 
 def _other_sections(listed: set[str]) -> list[tuple[str, type, str]]:
-    """Sections :class:`~..logs.campaign.CampaignConfig` holds that the list above does not
+    """Sections :class:`~iso15066_report.io.campaign.campaign.CampaignConfig` holds that the list above does not
     name yet (a section added to the loader is documented at once), with their sub-tables."""
     from ...io.campaign.campaign import CampaignConfig
 
