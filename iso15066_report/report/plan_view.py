@@ -6,7 +6,7 @@ from __future__ import annotations
 from ..assessment.record import NextTests, PlannedPoint, RegionPlan
 from ..core.standard import speed_axis
 from .view import (MISSING, NBSP, PlanPointRow, PlanRegionRow, PlanView, number, percent,
-                   speed_number)
+                   plain, speed_number, text_table)
 
 #: Where the twin's command would print on a contact-speed campaign (no actuator to simulate).
 NO_TWIN = ("not available: the virtual twin simulates an actuator rig, and a contact-speed "
@@ -93,23 +93,6 @@ def plan_view(plan: NextTests) -> PlanView:
                         NO_TWIN if speed_axis.is_contact() else MISSING))
 
 
-def _plain(text: str) -> str:
-    return text.replace(NBSP, " ")
-
-
-def _table(header: tuple[str, ...], rows: list[tuple[str, ...]], right: set[int]) -> list[str]:
-    rows = [header] + [tuple(_plain(c) for c in row) for row in rows]
-    widths = [max(len(row[k]) for row in rows) for k in range(len(header))]
-    lines = []
-    for n, row in enumerate(rows):
-        cells = [c.rjust(w) if k in right else c.ljust(w)
-                 for k, (c, w) in enumerate(zip(row, widths))]
-        lines.append("  ".join(cells).rstrip())
-        if n == 0:
-            lines.append("  ".join("-" * w for w in widths))
-    return lines
-
-
 def rehearsal_line(plan: NextTests) -> str:
     """Which twin the plan rehearses on."""
     if not plan.twin_file:
@@ -129,17 +112,17 @@ def plan_table(plan: NextTests) -> str:
     view = plan_view(plan)
     lines = [f"Next tests (basis: {plan.basis}; design budget {plan.budget} trials per region, "
              f"{plan.repetitions} per point)", ""]
-    lines += _table(("Body region", "Purpose", "Speed", "Trials", "Predicted force", "Why"),
-                    [(p.region, p.purpose, p.speed, p.trials, p.predicted_force, p.note)
-                     for p in view.points], {2, 3, 4})
+    lines += text_table(("Body region", "Purpose", "Speed", "Trials", "Predicted force", "Why"),
+                        [(p.region, p.purpose, p.speed, p.trials, p.predicted_force, p.note)
+                         for p in view.points], {2, 3, 4})
     lines.append("")
-    lines += _table(("Body region", "Point estimate", "Bound now", "Bound after plan",
-                     "Bracketed"),
-                    [(r.region, r.point_speed, r.bound_speed, r.expected_bound, r.bracket)
-                     for r in view.regions], {1, 2, 3})
+    lines += text_table(("Body region", "Point estimate", "Bound now", "Bound after plan",
+                         "Bracketed"),
+                        [(r.region, r.point_speed, r.bound_speed, r.expected_bound, r.bracket)
+                         for r in view.regions], {1, 2, 3})
     lines.append("")
-    lines += [_plain(f"Confirmation, {r.region}: {r.confirmation}") for r in view.regions]
-    lines += [_plain(n) for n in view.notes]
+    lines += [plain(f"Confirmation, {r.region}: {r.confirmation}") for r in view.regions]
+    lines += [plain(n) for n in view.notes]
     if speed_axis.is_contact() and not plan.simulate_command:
         return "\n".join([*lines, "", f"Rehearsal on the virtual twin: {NO_TWIN}"])
     lines += ["", "Run the plan on the virtual twin (from the folder that holds the campaign):",

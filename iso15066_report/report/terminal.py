@@ -13,14 +13,10 @@ from .speed_words import (EXTRAPOLATED_MARK, PROVISIONAL_LEGEND, PROVISIONAL_WOR
                           speed)
 from ..core.standard import speed_axis
 from .speed_reasons import blocker_words
-from .view import NBSP, number, speed_number
+from .view import number, plain, speed_number, text_table
 
 _HEADER = ("Body region", "Trials", "Max force", "Limit", "Permissible speed", "Fit at limit",
            "Prediction bound", "Verdict")
-
-
-def _plain(text: str) -> str:
-    return text.replace(NBSP, " ")
 
 
 def summary_table(analysis: Analysis) -> str:
@@ -30,7 +26,7 @@ def summary_table(analysis: Analysis) -> str:
     (tolerance bound reaches the limit) [rpm], the point estimate where the fit reaches it
     [rpm], the one-sided prediction bound's speed [rpm], verdict.
     """
-    rows = [_HEADER]
+    rows = []
     for r in analysis.regions:
         # a validation has no sweep, so no speeds: say so instead of "insufficient data"
         speeds = (("validation",) * 3 if r.campaign_kind == "validation" else
@@ -38,26 +34,17 @@ def summary_table(analysis: Analysis) -> str:
                    speed(r.conservative_speed)))
         rows.append((r.name, str(r.n_trials), number(r.max_peak_force, 1, "N"),
                      number(judged_limit(r), 0, "N"), *speeds, r.verdict))
-    rows = [tuple(_plain(c) for c in row) for row in rows]
-    widths = [max(len(row[k]) for row in rows) for k in range(len(_HEADER))]
-    right = {1, 2, 3, 4, 5, 6}
-    lines = []
-    for n, row in enumerate(rows):
-        cells = [c.rjust(w) if k in right else c.ljust(w)
-                 for k, (c, w) in enumerate(zip(row, widths))]
-        lines.append("  ".join(cells).rstrip())
-        if n == 0:
-            lines.append("  ".join("-" * w for w in widths))
+    lines = text_table(_HEADER, rows, {1, 2, 3, 4, 5, 6})
     if not analysis.regions:
         lines.append("(no body region assessed)")
     shown = [b for r in analysis.regions
              for b in (r.allowed_speed, r.conservative_speed, r.permissible_speed)]
     if any(b.extrapolated and not b.unsupported for b in shown):
-        lines.append(_plain(extrapolated_legend()))
+        lines.append(plain(extrapolated_legend()))
     if any(b.unsupported for b in shown):
-        lines.append(_plain(UNSUPPORTED_LEGEND))
+        lines.append(plain(UNSUPPORTED_LEGEND))
     if any(b.provisional for b in shown):
-        lines.append(_plain(PROVISIONAL_LEGEND))
+        lines.append(plain(PROVISIONAL_LEGEND))
     if any(r.characterisation_trials for r in analysis.regions):
         lines.append("Max force: over all trials, characterisation trials above the operating "
                      "speed included; the verdict is about the operating speed.")
@@ -68,20 +55,20 @@ def summary_table(analysis: Analysis) -> str:
     overall = analysis.overall
     lines.append("")
     lines.append(f"Overall verdict: {overall.verdict}")
-    lines += [_plain(f"  not a plain PASS: {blocker_words(b)}") for b in overall.blockers]
+    lines += [plain(f"  not a plain PASS: {blocker_words(b)}") for b in overall.blockers]
     maxima = ([(f"actuator {a.name}", a.overall, a.name) for a in analysis.actuators]
               if analysis.actuators else [("", overall, None)])
     for label, maximum, name in maxima:  # one per actuator: motor speeds are not comparable
         head = f"Maximum permissible speed{', ' + label if label else ''}: "
         if maximum.motor_speed_rpm is not None and speed_axis.is_contact():
-            lines.append(_plain(  # a contact speed: no actuator, nothing to convert
+            lines.append(plain(  # a contact speed: no actuator, nothing to convert
                 f"{head}{speed_number(maximum.motor_speed_rpm)}"
                 f"{EXTRAPOLATED_MARK if maximum.extrapolated else ''}"
                 f"{PROVISIONAL_WORDS if maximum.provisional else ''} at the contact point "
                 f"(limited by {limiting_rule(analysis, maximum, name) or '?'})"))
         elif maximum.motor_speed_rpm is not None:
             limit_words = limiting_rule(analysis, maximum, name) or "?"
-            lines.append(_plain(
+            lines.append(plain(
                 f"{head}{speed_number(maximum.motor_speed_rpm)}"
                 f"{EXTRAPOLATED_MARK if maximum.extrapolated else ''}"
                 f"{PROVISIONAL_WORDS if maximum.provisional else ''} motor, "
@@ -89,10 +76,10 @@ def summary_table(analysis: Analysis) -> str:
                 f"{number(maximum.contact_speed, 3, 'm/s')} at the contact point "
                 f"(limited by {limit_words})"))
         else:  # never blank: why there is no number, the regions named (blockers above)
-            lines.append(_plain(f"{head}{not_determined_words(analysis, maximum, name)}"))
-    lines += [_plain(note) for note in max_speed_notes(analysis, point=False)]
-    lines.append(_plain(f"  basis: {basis_words(analysis)}"))
-    lines += [_plain(f"{label}: {value}") for label, value in application_rows(analysis)]
+            lines.append(plain(f"{head}{not_determined_words(analysis, maximum, name)}"))
+    lines += [plain(note) for note in max_speed_notes(analysis, point=False)]
+    lines.append(plain(f"  basis: {basis_words(analysis)}"))
+    lines += [plain(f"{label}: {value}") for label, value in application_rows(analysis)]
     if overall.regions_not_assessed:
         lines.append("Not assessed: " + ", ".join(region_name(k)
                                                   for k in overall.regions_not_assessed))

@@ -52,6 +52,27 @@ def percent(value: float | None, digits: int = 1) -> str:
     return MISSING if value is None else number(100.0 * value, digits, "%")
 
 
+def plain(text: str) -> str:
+    """``text`` for the terminal: no-break spaces as spaces."""
+    return text.replace(NBSP, " ")
+
+
+def text_table(header: tuple[str, ...], rows: list[tuple[str, ...]], right: set[int]
+               ) -> list[str]:
+    """A plain-text table: ``header``, a dashed line, ``rows``; every column as wide as its
+    widest cell, the columns numbered in ``right`` right-aligned, two spaces between."""
+    rows = [tuple(plain(c) for c in row) for row in [header, *rows]]
+    widths = [max(len(row[k]) for row in rows) for k in range(len(header))]
+    lines = []
+    for n, row in enumerate(rows):
+        cells = [c.rjust(w) if k in right else c.ljust(w)
+                 for k, (c, w) in enumerate(zip(row, widths))]
+        lines.append("  ".join(cells).rstrip())
+        if n == 0:
+            lines.append("  ".join("-" * w for w in widths))
+    return lines
+
+
 def verdict_class(verdict: str) -> str:
     """CSS class of a verdict cell (``verdict-pass``, ``verdict-fail``, ``verdict-na``);
     INCOMPLETE and CHARACTERISED are not a pass, so they take the neutral class.
