@@ -94,7 +94,7 @@ def _region(key: str, trials: list[an.TrialResult], slope: float, allowed: float
         n_trials=len(trials), trial_ids=tuple(t.trial_id for t in trials),
         max_peak_force=max(t.peak_force for t in trials), max_quasi_static_force=None,
         fits=fits, chosen_model="origin",
-        chosen_model_reason="the lower tolerance-bound speed; both pass lack of fit.",
+        chosen_model_reasons=(an.ModelReason("lower_of_two_models", model="origin"),),
         allowed_speed=bound, confidence_speed=bound, conservative_speed=cons,
         tolerance_speed=tol, permissible_speed=tol,
         energy_model=iso.energy_model_speed(key, actuator.reflected_inertia / 2, 0.145, 222),

@@ -39,6 +39,7 @@ from .table_cells import (
     quasi_static_cell,
     reimpact_cell,
 )
+from .region_reasons import model_words, response_words
 from .speed_reasons import note_words
 
 ADVISED_AGAINST = (
@@ -97,7 +98,7 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         speed_legend=speed_legend,
         basis=(f"Basis of the permissible speed: {tolerance_words(analysis)} of the chosen "
                f"model ({MODEL_NAMES[region.chosen_model]}): "
-               f"{_sentence(region.chosen_model_reason)}"),
+               f"{_sentence(model_words(region.chosen_model_reasons, region.fits))}"),
         coverage=coverage_line(region.force_verdict, region.pressure_verdict),
         flags=region.flags,
         pressure_svg=pressure_heat_map_figure(region, trials, index),
@@ -166,7 +167,7 @@ def _speed_rows(analysis: Analysis, region: RegionResult,
         ("Maximum permissible speed",
          ", ".join(filter(None, (speed(region.permissible_speed),
                                  rule_words(region.permissible_speed, analysis))))),
-        ("Which response limits it", region.response_reason or MISSING),
+        ("Which response limits it", response_words(region.response_reason) or MISSING),
         ("First-impact line (tolerance bound)", speed(region.first_impact_speed)),
         ("Highest-peak line (tolerance bound)", speed(region.highest_peak_speed)),
         *_unanalysed_rows(region),
@@ -241,7 +242,7 @@ def _speed_legends(region: RegionResult, trials: tuple[TrialResult, ...]) -> tup
 def _fit_caption(analysis: Analysis, region: RegionResult, fit_legend: str) -> str:
     """The fit table's caption: the bands' and bounds' levels, the lack-of-fit test, the
     chosen model and why, the slope's unit, and the fit legend."""
-    reason = _sentence(region.chosen_model_reason)
+    reason = _sentence(model_words(region.chosen_model_reasons, region.fits))
     alpha = analysis.parameters.settings.alpha
     fit_caption = (
         f"Fitted on each trial's first impact. Bands two-sided {band_level(analysis)} (the "

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 from typing import Callable, Sequence
 
-from ..assessment.bounds.tested_cap import rejected_words
 from ..assessment.record import Blocker, OverallResult, SpeedBound, SpeedReason
 from ..core.standard.speed_axis import speed_text, unit
 
@@ -44,6 +43,25 @@ def cap_words(cap: SpeedBound) -> str:
               if round(cap.speed_rpm) < round(tested) else "")
     return (f"capped at the tested speed {speed_text(tested)}{driven} (all trials pass; one-sample "
             f"tolerance bound {cap.one_sample_bound:.1f} N <= {cap.limit:g} N)")
+
+
+def rejected_words(cap: SpeedBound) -> str:
+    """Why higher passing tested speeds are no cap, or empty (in the response's reason and, in
+    the report, the cap's).
+
+    >>> rejected_words(SpeedBound("bounded", 300.0, rejected_caps=((400.0, 127.47),),
+    ...                           limit=125.0))
+    'at 400 rpm every trial passes but the one-sample tolerance bound of the highest peaks is 127.5 N, above 125 N'
+    """
+    parts = []
+    for speed, bound in cap.rejected_caps:
+        if bound is None:  # a single trial
+            parts.append(f"at {speed_text(speed)} a single trial passes (no tolerance bound from "
+                         "one trial)")
+        else:
+            parts.append(f"at {speed_text(speed)} every trial passes but the one-sample tolerance "
+                         f"bound of the highest peaks is {bound:.1f} N, above {cap.limit:g} N")
+    return "; ".join(parts)
 
 
 def _with_rejected(why: str, cap: SpeedBound | None) -> str:

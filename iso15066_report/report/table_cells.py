@@ -8,6 +8,7 @@ from __future__ import annotations
 from ..core.standard import speed_axis
 from ..assessment.record import ForceSpeedFit, TrialResult
 from .speed_words import speed
+from .region_reasons import diagnostic_words, lack_of_fit_words
 from .view import MISSING, NBSP, FitRow, number
 
 #: Marks a re-impact above its trial's first impact in the trial table (explained below it).
@@ -59,7 +60,7 @@ def lack_of_fit_cell(fit: ForceSpeedFit) -> str:
     if lof is None:
         return MISSING
     if lof.passed is None:
-        return lof.note or "not tested"
+        return lack_of_fit_words(lof) or "not tested"
     f = "F = \u221e" if lof.statistic is None else f"F{NBSP}={NBSP}{lof.statistic:.2f}"
     return (f"{f} ({lof.df_lack_of_fit}, {lof.df_pure_error}), p{NBSP}={NBSP}"
             f"{lof.p_value:.3g}: {'ok' if lof.passed else 'FLAGGED (line does not fit)'}")
@@ -89,7 +90,8 @@ def fit_row(fit: ForceSpeedFit, chosen: bool) -> FitRow:
     diagnostics = []
     for d in fit.diagnostics:
         if d.passed is None:
-            diagnostics.append(f"{d.name}: not run{(' (' + d.note + ')') if d.note else ''}")
+            note = diagnostic_words(d)
+            diagnostics.append(f"{d.name}: not run{(' (' + note + ')') if note else ''}")
         else:
             p = f"p{NBSP}={NBSP}{d.p_value:.3f}" if d.p_value is not None else ""
             diagnostics.append(f"{d.name} {p}: {'ok' if d.passed else 'FLAGGED'}")

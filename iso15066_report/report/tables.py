@@ -18,6 +18,7 @@ from typing import Any, Iterable, Sequence
 from ..core.standard import iso, speed_axis
 from ..assessment.record import Analysis, ForceSpeedFit, ModelName, NextTests, RegionResult
 from ..core.observers.estimators import OBSERVERS
+from .region_reasons import model_words
 from .speed_reasons import note_words
 from .text import csv_cell
 
@@ -218,7 +219,8 @@ def _region_row(analysis: Analysis, r: RegionResult) -> list[Any]:
         r.transient_contact_advised_against,
         r.permissible_speed.speed_rpm, r.permissible_speed.status,
         r.permissible_speed.provisional, note_words(r.permissible_speed),
-        ";".join(name for name, _ in r.unanalysed_trials), analysis.overall.basis, r.chosen_model_reason, settings.coverage,
+        ";".join(name for name, _ in r.unanalysed_trials), analysis.overall.basis,
+        model_words(r.chosen_model_reasons, r.fits), settings.coverage,
         settings.confidence,
         *_model_cells(_fit_of(r, "intercept")), *_model_cells(_fit_of(r, "origin")),
     ]

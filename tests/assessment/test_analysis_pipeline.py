@@ -18,6 +18,8 @@ import numpy as np
 import pytest
 
 from iso15066_report.report.speed_reasons import note_words, provisional_words, reasons_words
+from iso15066_report.report.region_reasons import (diagnostic_words, lack_of_fit_words,
+                                                  model_words, response_words)
 from iso15066_report import defaults
 from iso15066_report.assessment.impacts import metrics
 from iso15066_report.assessment.observer_scores import observer_metrics
@@ -392,6 +394,26 @@ def test_csv_campaign_end_to_end() -> None:
             r.key for r in analysis.regions if r.permissible_speed.speed_rpm is None}
     else:
         assert overall.motor_speed_rpm == min(permissible)
+    # The reasons' words, as the analysis wrote them into metrics.json before the codes.
+    chest, abdomen = analysis.region("chest"), analysis.region("abdomen")
+    level = "upper tolerance bound (95 % of contacts, 90 % confidence)"
+    assert model_words(chest.chosen_model_reasons, chest.fits) == (
+        f"the lower {level} speed of the two models (with intercept 3422 rpm, through the "
+        "origin 3443 rpm); with intercept passes lack of fit (p = 0.653); through the origin "
+        "passes lack of fit (p = 0.661); speeds derived against 275.0 N, the largest reading "
+        "that conforms to the 280 N limit under guarded acceptance (U = 5 N)")
+    assert [diagnostic_words(d) for d in chest.fit("intercept").diagnostics] == [
+        "", "residual variance changes with speed (p = 0.0188 < 0.05)"]
+    assert [r.code for r in abdomen.chosen_model_reasons] == ["no_line_fits",
+                                                               "guarded_acceptance"]
+    assert model_words(abdomen.peak_chosen_model_reasons, abdomen.peak_fits) == (
+        "with intercept fails lack of fit (p = 0.0485); through the origin fails lack of fit "
+        f"(p = 0.0226): no line is used; through the origin is drawn, it has the lower {level} "
+        "speed")
+    assert response_words(abdomen.response_reason) == (
+        "the first-impact line gives no permissible speed")
+    assert lack_of_fit_words(abdomen.fit("intercept").lack_of_fit) == (
+        "lack of fit (p = 0.0485 < 0.1): the straight line does not describe these data")
     assert Analysis.from_json(analysis.to_json()) == analysis
 
 

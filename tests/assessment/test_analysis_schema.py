@@ -56,7 +56,7 @@ def example_analysis() -> an.Analysis:
                          ((1e-6,),), 4.0, 2.0, 4.0, 2.131846786, 0.99,
                          (an.Diagnostic("Shapiro-Wilk normality", 0.9, 0.4, True),
                           an.Diagnostic("Breusch-Pagan heteroscedasticity", None, None, None,
-                                        "n < 6")),
+                                        "too_few_residuals", 5, 6)),
                          band, bound, bound, an.SpeedBound("not bounded", None)),
     )
     agg = tuple(an.ObserverAggregate(o, 1, 0.2, None, -0.2, 1, 0.3, 0.01, 0.1)
@@ -70,7 +70,8 @@ def example_analysis() -> an.Analysis:
                                         transient_force_limit=220.0, spring_constant=10_000.0,
                                         human_mass=40.0), n_trials=1, trial_ids=(trial.trial_id,),
         max_peak_force=150.0, max_quasi_static_force=None, fits=fits, chosen_model="origin",
-        chosen_model_reason="Eq. 27", allowed_speed=bound, confidence_speed=bound,
+        chosen_model_reasons=(an.ModelReason("too_few_speeds_for_fit", model="origin"),),
+        allowed_speed=bound, confidence_speed=bound,
         conservative_speed=an.SpeedBound("not bounded", None),
         energy_model=energy_model_speed("abdomen", 1.2445 / 2, 0.145, 222),
         energy_model_reflected=energy_model_speed("abdomen", 1.2445, 0.145, 222),

@@ -18,6 +18,7 @@ import pytest
 from iso15066_report.assessment.bounds import tolerance
 from iso15066_report.cli import main
 from iso15066_report.assessment.campaign.pipeline import analyze
+from iso15066_report.report.region_reasons import model_words
 
 
 @pytest.fixture(scope="module")
@@ -62,8 +63,11 @@ def test_guarded_acceptance_derives_the_permissible_speed_against_l_minus_u(ches
     assert bound_u20 == pytest.approx(260.0, abs=0.01)
     assert speed_u20 < speed_u0
     region = next(r for r in analysis.regions if r.key == "chest")
-    assert "260.0 N" in region.chosen_model_reason and "guarded acceptance" in \
-        region.chosen_model_reason
+    guard = region.chosen_model_reasons[-1]
+    assert (guard.code, guard.force, guard.limit, guard.uncertainty) == (
+        "guarded_acceptance", pytest.approx(260.0), 280.0, 20.0)
+    words = model_words(region.chosen_model_reasons, region.fits)
+    assert "260.0 N" in words and "guarded acceptance" in words
     assert analysis.overall.motor_speed_rpm == pytest.approx(
         region.permissible_speed.speed_rpm)
     assert region.permissible_speed.speed_rpm <= speed_u20

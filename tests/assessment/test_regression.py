@@ -10,6 +10,9 @@ import statsmodels.api as sm
 from scipy import stats
 
 from iso15066_report.report.speed_reasons import note_words, provisional_words, reasons_words
+from iso15066_report.report.region_reasons import (diagnostic_words, lack_of_fit_words,
+                                                  model_reason_words)
+from iso15066_report.assessment.record import ModelReason
 from iso15066_report.assessment.bounds import regression, speed_basis
 
 # A small campaign like the paper's Figure 8: abdomen, 220 N limit, 5 speeds x 3 repetitions.
@@ -268,12 +271,16 @@ def test_heteroscedastic_residuals_are_flagged_not_hidden() -> None:
     fit = regression.fit_force_speed(x, y, model="origin", limit=LIMIT)
     bp = {d.name: d for d in fit.diagnostics}["Breusch-Pagan heteroscedasticity"]
     assert bp.p_value < 0.05 and bp.passed is False
-    assert "variance" in bp.note
+    assert bp.code == "variance_changes" and bp.level == 0.05
+    assert diagnostic_words(bp) == (
+        f"residual variance changes with speed (p = {bp.p_value:.3g} < 0.05)")
     # With n = 4 the Breusch-Pagan test is not run, and says so.
     small = regression.fit_force_speed([1e3, 2e3, 3e3, 4e3], [30.0, 61.0, 89.0, 121.0],
                                        model="origin", limit=LIMIT)
     bp = {d.name: d for d in small.diagnostics}["Breusch-Pagan heteroscedasticity"]
-    assert bp.p_value is None and bp.passed is None and "n = 4" in bp.note
+    assert bp.p_value is None and bp.passed is None
+    assert (bp.code, bp.n, bp.n_needed) == ("too_few_residuals", 4, 6)
+    assert diagnostic_words(bp) == "not run: n = 4 < 6"
 
 
 def test_r_squared_and_residual_standard_error() -> None:
@@ -308,11 +315,16 @@ def test_lack_of_fit_f_is_statsmodels_anova_of_the_line_against_speed_as_a_facto
                 int(table["df_diff"].iloc[1]), int(table["df_resid"].iloc[1]))
             assert lof.passed == (lof.p_value >= 0.1)
     assert fit.lack_of_fit.passed is False  # the bent campaign, through the origin
-    assert "does not describe these data" in fit.lack_of_fit.note
+    lof = fit.lack_of_fit
+    assert lof.code == "lack_of_fit" and lack_of_fit_words(lof) == (
+        f"lack of fit (p = {lof.p_value:.3g} < 0.1): the straight line does not describe these "
+        "data")
     # Without a repeated speed there is no pure error: not tested, and said so.
     once = regression.fit_force_speed([1e3, 2e3, 3e3, 4e3], [30.0, 61.0, 89.0, 121.0],
                                       model="origin", limit=LIMIT)
-    assert once.lack_of_fit.passed is None and "no speed was repeated" in once.lack_of_fit.note
+    assert once.lack_of_fit.passed is None and once.lack_of_fit.code == "no_repeated_speed"
+    assert lack_of_fit_words(once.lack_of_fit) == (
+        "not tested: no speed was repeated, so there is no pure error")
 
 
 def test_model_choice_is_the_lower_tolerance_speed_among_models_passing_lack_of_fit() -> None:
@@ -328,7 +340,9 @@ def test_model_choice_is_the_lower_tolerance_speed_among_models_passing_lack_of_
     model, speed, reason = speed_basis.choose_model(*both)
     lower = min(both, key=lambda f: f.tolerance_speed.speed_rpm)
     assert (model, speed) == (lower.model, lower.tolerance_speed)
-    assert "lower" in reason and "passes lack of fit" in reason
+    assert reason == ModelReason("lower_of_two_models", model=lower.model)
+    words = model_reason_words(reason, both)
+    assert "lower" in words and "passes lack of fit" in words
     # A clear 60 N offset: the line through the origin misses the speed means and fails lack
     # of fit, so it is left out; the intercept model passes and gives the speed.
     offset = 60.0 + 0.02 * SPEEDS + np.tile([1.0, -1.0, 0.0], 5)
@@ -336,7 +350,9 @@ def test_model_choice_is_the_lower_tolerance_speed_among_models_passing_lack_of_
     assert both[0].lack_of_fit.passed and both[1].lack_of_fit.passed is False
     model, speed, reason = speed_basis.choose_model(*both)
     assert (model, speed) == ("intercept", both[0].tolerance_speed)
-    assert "through the origin left out" in reason
+    assert reason == ModelReason("only_model_not_contradicted", model="intercept",
+                                 left_out="origin")
+    assert "through the origin left out" in model_reason_words(reason, both)
     # Strongly bent (a parabola): both fail, no straight line describes the data, so the
     # permissible speed is not determined (the conservative side: no number from a wrong model).
     parabola = 1e-5 * SPEEDS**2 + np.tile([1.0, -1.0, 0.0], 5)
@@ -346,7 +362,8 @@ def test_model_choice_is_the_lower_tolerance_speed_among_models_passing_lack_of_
     assert speed.status == "not determined" and speed.speed_rpm is None
     assert "no straight line describes these data" in note_words(speed)
     assert [r.code for r in speed.reasons] == ["lack_of_fit_failed"]
-    assert "no line is used" in reason  # issue 22: the general line failing decides
+    assert reason.code == "no_line_fits"  # issue 22: the general line failing decides
+    assert "no line is used" in model_reason_words(reason, both)
 
 
 def test_speed_beyond_the_tested_range_is_flagged_extrapolated() -> None:

@@ -18,6 +18,7 @@ from iso15066_report.core.actuator.model import ActuatorParams, ControllerParams
 from iso15066_report.assessment.verdicts import compliance
 from iso15066_report.assessment.impacts import limit_checks
 from iso15066_report.assessment.record import Gamma, ObserverComparison, TrialResult
+from iso15066_report.report.region_reasons import response_words
 from iso15066_report.core.standard.iso import body_region
 
 ACTUATOR = ActuatorParams()
@@ -90,8 +91,9 @@ def test_reimpacts_crossing_the_limit_between_tested_speeds_set_the_lower_speed(
     bound = region.permissible_speed
     assert bound.speed_rpm == pytest.approx(peak, rel=1e-7)
     assert (bound.basis, bound.response) == ("tolerance_bound", "highest_peak")
-    assert "highest-peak line" in region.response_reason and "re-impacts" in \
-        region.response_reason
+    assert region.response_reason.code == "highest_peak_limits"
+    words = response_words(region.response_reason)
+    assert "highest-peak line" in words and "re-impacts" in words
 
 
 # -- point 3 ---------------------------------------------------------------------------------
@@ -123,7 +125,8 @@ def test_a_single_passing_trial_is_no_cap_and_the_record_stays_standard_json() -
     # One trial at 400 rpm gives no standard deviation, so no one-sample bound: no cap there;
     # the cap is 300 rpm (80 / 81 / 82 N: 86.3 N <= 125 N). The skipped speed is recorded with
     # None (JSON null), never NaN.
-    from iso15066_report.assessment.bounds.tested_cap import cap_at_tested_speed, rejected_words
+    from iso15066_report.assessment.bounds.tested_cap import cap_at_tested_speed
+    from iso15066_report.report.speed_reasons import rejected_words
     rows = [row(300.0, 30.0, p, r + 1, limit=130.0, uncertainty=5.0)
             for r, p in enumerate((80.0, 81.0, 82.0))]
     rows.append(row(400.0, 40.0, 100.0, 1, limit=130.0, uncertainty=5.0))

@@ -204,7 +204,11 @@ def test_regions_csv_has_every_iso_region(analysis: an.Analysis) -> None:
     # Issue 9: both models with lack of fit and tolerance speed, the basis and why.
     assert float(by_key["chest"]["permissible_speed_rpm"]) == 7100.0
     assert by_key["chest"]["basis"] == "tolerance_speed"
-    assert "both pass lack of fit" in by_key["chest"]["basis_reason"]
+    # worded from the reason's code and the two fits (both pass lack of fit, p = 0.52)
+    assert by_key["chest"]["basis_reason"] == (
+        "the lower upper tolerance bound (95 % of contacts, 90 % confidence) speed of the two "
+        "models (with intercept 7100 rpm, through the origin 7100 rpm); with intercept passes "
+        "lack of fit (p = 0.52); through the origin passes lack of fit (p = 0.52)")
     for model in ("intercept", "origin"):
         assert float(by_key["chest"][f"{model}_tolerance_speed_rpm"]) == 7100.0
         assert float(by_key["chest"][f"{model}_lack_of_fit_p"]) == 0.52
@@ -279,7 +283,8 @@ def test_speeds_without_a_bound_print_the_reason_never_a_number(analysis: an.Ana
                                      conservative_speed=short) for f in chest.fits)
     changed = dataclasses.replace(chest, fits=fits, allowed_speed=short, confidence_speed=none,
                                   conservative_speed=none, tolerance_speed=short,
-                                  permissible_speed=short)
+                                  permissible_speed=short, chosen_model_reasons=(
+                                      an.ModelReason("too_few_speeds_for_fit", model="origin"),))
     regions = tuple(changed if r.key == "chest" else r for r in analysis.regions)
     path = tmp_path / "report.html"
     render_html(dataclasses.replace(analysis, regions=regions), path, report="engineering")

@@ -24,7 +24,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..record import Diagnostic, LackOfFit
+from ..record import Diagnostic, LackOfFit, LackOfFitCode
 
 #: Residual tests run from these sample sizes on (below: reported as not run).
 MIN_N_NORMALITY = 3
@@ -74,33 +74,23 @@ def lack_of_fit(speed_rpm: Sequence[float] | np.ndarray, peak_force: Sequence[fl
     ssr = float(residual @ residual)
     df_lof, df_pe = m - n_params, n - m
     if df_pe <= 0:
-        return LackOfFit(None, None, df_lof, df_pe, alpha, None,
-                         "not tested: no speed was repeated, so there is no pure error")
+        return LackOfFit(None, None, df_lof, df_pe, alpha, None, "no_repeated_speed", n_params)
     if df_lof <= 0:
-        return LackOfFit(None, None, df_lof, df_pe, alpha, None,
-                         f"not tested: {m} distinct speeds leave no degrees of freedom for "
-                         f"lack of fit of a {n_params}-parameter line")
+        return LackOfFit(None, None, df_lof, df_pe, alpha, None, "no_lack_of_fit_df", n_params)
     ss_lof = max(ssr - ss_pe, 0.0)
     scale = max(1.0, float(np.max(np.abs(y))) ** 2) * n
     if ss_pe <= 1e-24 * scale:
         if ss_lof <= 1e-24 * scale:
-            return LackOfFit(None, None, df_lof, df_pe, alpha, None,
-                             "not tested: the line passes through every repeated value exactly")
+            return LackOfFit(None, None, df_lof, df_pe, alpha, None, "exact_fit", n_params)
         statistic, p_value = float("inf"), 0.0
     else:
         statistic = (ss_lof / df_lof) / (ss_pe / df_pe)
         p_value = float(stats.f.sf(statistic, df_lof, df_pe))
     passed = bool(p_value >= alpha)
-    if passed:
-        note = ""
-    elif np.isfinite(statistic):
-        note = (f"lack of fit (p = {p_value:.3g} < {alpha:g}): the straight line does not "
-                "describe these data")
-    else:
-        note = ("lack of fit: the repetitions agree exactly and the straight line misses their "
-                "means, so it does not describe these data")
+    code: LackOfFitCode = ("" if passed else "lack_of_fit" if np.isfinite(statistic) else
+                           "lack_of_fit_exact_repetitions")
     return LackOfFit(statistic if np.isfinite(statistic) else None, p_value, df_lof, df_pe,
-                     alpha, passed, note)
+                     alpha, passed, code, n_params)
 
 
 def residual_diagnostics(speed_rpm: np.ndarray, residuals: np.ndarray) -> tuple[Diagnostic, ...]:
@@ -123,27 +113,25 @@ def residual_diagnostics(speed_rpm: np.ndarray, residuals: np.ndarray) -> tuple[
     out = []
     name = "Shapiro-Wilk normality"
     if n < MIN_N_NORMALITY:
-        out.append(Diagnostic(name, None, None, None, f"not run: n = {n} < {MIN_N_NORMALITY}"))
+        out.append(Diagnostic(name, None, None, None, "too_few_residuals", n, MIN_N_NORMALITY))
     elif degenerate:
-        out.append(Diagnostic(name, None, None, None, "not run: residuals are all equal"))
+        out.append(Diagnostic(name, None, None, None, "residuals_all_equal"))
     else:
         w, p = stats.shapiro(r)
         out.append(Diagnostic(name, float(w), float(p), bool(p >= DIAGNOSTIC_LEVEL),
-                              "" if p >= DIAGNOSTIC_LEVEL else
-                              f"residuals not normal (p = {p:.3g} < {DIAGNOSTIC_LEVEL})"))
+                              "" if p >= DIAGNOSTIC_LEVEL else "not_normal",
+                              level=DIAGNOSTIC_LEVEL))
     name = "Breusch-Pagan heteroscedasticity"
     if n < MIN_N_HETEROSCEDASTICITY:
-        out.append(Diagnostic(name, None, None, None,
-                              f"not run: n = {n} < {MIN_N_HETEROSCEDASTICITY}"))
+        out.append(Diagnostic(name, None, None, None, "too_few_residuals", n,
+                              MIN_N_HETEROSCEDASTICITY))
     elif flat_squares:
-        out.append(Diagnostic(name, None, None, None,
-                              "not run: squared residuals are all equal"))
+        out.append(Diagnostic(name, None, None, None, "squared_residuals_all_equal"))
     else:
         lm, p, _, _ = het_breuschpagan(r, add_constant(x, has_constant="add"))
         out.append(Diagnostic(name, float(lm), float(p), bool(p >= DIAGNOSTIC_LEVEL),
-                              "" if p >= DIAGNOSTIC_LEVEL else
-                              f"residual variance changes with speed (p = {p:.3g} < "
-                              f"{DIAGNOSTIC_LEVEL})"))
+                              "" if p >= DIAGNOSTIC_LEVEL else "variance_changes",
+                              level=DIAGNOSTIC_LEVEL))
     return tuple(out)
 
 

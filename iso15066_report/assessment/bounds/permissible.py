@@ -16,10 +16,9 @@ from __future__ import annotations
 import dataclasses
 from typing import Sequence
 
-from ...core.standard.speed_axis import speed_text
-from ..record import (NOT_DETERMINED_BASIS, TOLERANCE_BOUND, ForceSpeedFit, SpeedBasis,
-                      SpeedBound, SpeedReason, TrialResult)
-from .tested_cap import cap_at_tested_speed, rejected_words
+from ..record import (NOT_DETERMINED_BASIS, TOLERANCE_BOUND, ForceSpeedFit, ResponseReason,
+                      SpeedBasis, SpeedBound, SpeedReason, TrialResult)
+from .tested_cap import cap_at_tested_speed
 from ...defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
 
 
@@ -34,15 +33,12 @@ def _basis(bound: SpeedBound) -> SpeedBasis:
     return TOLERANCE_BOUND if bound.speed_rpm is not None else NOT_DETERMINED_BASIS
 
 
-def _rpm(bound: SpeedBound) -> str:
-    return f"{speed_text(bound.speed_rpm)}" if bound.speed_rpm is not None else bound.status
-
-
 def lower_of_responses(first: SpeedBound, peak: SpeedBound,
                        peak_fits: Sequence[ForceSpeedFit], trials: Sequence[TrialResult],
                        limit: float, coverage: float = DEFAULT_COVERAGE,
-                       confidence: float = DEFAULT_CONFIDENCE) -> tuple[SpeedBound, str]:
-    """The permissible speed of the two responses and which one limits it, in words.
+                       confidence: float = DEFAULT_CONFIDENCE
+                       ) -> tuple[SpeedBound, ResponseReason]:
+    """The permissible speed of the two responses and which one limits it, and why.
 
     Parameters
     ----------
@@ -59,33 +55,25 @@ def lower_of_responses(first: SpeedBound, peak: SpeedBound,
     first = dataclasses.replace(first, response="first_impact", basis=_basis(first))
     peak = dataclasses.replace(peak, response="highest_peak", basis=_basis(peak))
     if first.speed_rpm is None:
-        return first, "the first-impact line gives no permissible speed"
+        return first, ResponseReason("first_impact_no_speed")
     if _general_line_fails(peak_fits):
         if first.speed_rpm == 0.0:
-            return first, f"the first-impact bound exceeds the limit at {speed_text(0)}"
+            return first, ResponseReason("first_impact_exceeded_at_zero",
+                                         first_speed_rpm=first.speed_rpm)
         cap = cap_at_tested_speed(first.speed_rpm, trials, limit, coverage, confidence,
                                inclusive=True, reason="highest_peak_lack_of_fit")
         cap = dataclasses.replace(cap, response="highest_peak")
-        why = ("the highest-peak line (first impact and re-impacts) fails the lack-of-fit test, "
-               "so no line bounds the re-impacts between tested speeds: the speed stands only "
-               f"on tested speeds at or below the first-impact line's {_rpm(first)}")
-        skipped = rejected_words(cap)
-        if skipped:
-            why = f"{why}; {skipped}"
         if cap.speed_rpm is None:
             cap = dataclasses.replace(cap, basis=NOT_DETERMINED_BASIS)
         reason = SpeedReason("highest_peak_lack_of_fit_cap", line_speed_rpm=first.speed_rpm,
                              cap=cap)
-        return dataclasses.replace(cap, reasons=(reason,)), why
+        return dataclasses.replace(cap, reasons=(reason,)), ResponseReason(
+            "highest_peak_lack_of_fit", first_speed_rpm=first.speed_rpm, cap=cap)
+    speeds = dict(first_speed_rpm=first.speed_rpm, peak_speed_rpm=peak.speed_rpm)
     if peak.speed_rpm is None:
-        return first, (f"the first-impact line limits it ({_rpm(first)}); the highest-peak line "
-                       f"gives no speed ({peak.status})")
+        return first, ResponseReason("highest_peak_no_speed", peak_status=peak.status, **speeds)
     if peak.speed_rpm < first.speed_rpm:
-        return peak, (f"the highest-peak line (first impact and re-impacts) limits it: "
-                      f"{_rpm(peak)}, below the first-impact line's {_rpm(first)}, because "
-                      "re-impacts reach higher forces than the first contact")
+        return peak, ResponseReason("highest_peak_limits", **speeds)
     if abs(peak.speed_rpm - first.speed_rpm) < 0.5:
-        return first, (f"the first-impact and highest-peak lines give the same speed, "
-                       f"{_rpm(first)} (no re-impact above its first impact)")
-    return first, (f"the first-impact line limits it: {_rpm(first)}, below the "
-                   f"highest-peak line's {_rpm(peak)}")
+        return first, ResponseReason("same_speed", **speeds)
+    return first, ResponseReason("first_impact_limits", **speeds)

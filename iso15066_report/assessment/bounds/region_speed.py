@@ -14,7 +14,8 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Sequence
 
-from ..record import NOT_ASSESSED, ForceSpeedFit, ModelName, SpeedBound, TrialResult
+from ..record import (NOT_ASSESSED, ForceSpeedFit, ModelName, ModelReason, ResponseReason,
+                      SpeedBound, TrialResult)
 from .permissible import lower_of_responses
 from .recording_coverage import cap_at_unassessed_trials
 from .regression import fit_both
@@ -35,11 +36,11 @@ class RegionSpeeds:
         them.
     chosen, peak_chosen : ModelName
         The model each response's speed comes from.
-    reason, peak_reason : str
+    reason, peak_reason : ModelReason
         Why each response's model was chosen.
     first_speed, peak_speed : SpeedBound
         [rpm] the tolerance speed of each response's chosen model.
-    response_reason : str
+    response_reason : ResponseReason
         Why the permissible speed comes from the response it comes from.
     permissible : SpeedBound
         [rpm] the lower response, capped at the failing, not-assessed and unanalysed trials.
@@ -52,12 +53,12 @@ class RegionSpeeds:
     fits: tuple[ForceSpeedFit, ForceSpeedFit]
     peak_fits: tuple[ForceSpeedFit, ForceSpeedFit]
     chosen: ModelName
-    reason: str
+    reason: ModelReason
     peak_chosen: ModelName
-    peak_reason: str
+    peak_reason: ModelReason
     first_speed: SpeedBound
     peak_speed: SpeedBound
-    response_reason: str
+    response_reason: ResponseReason
     permissible: SpeedBound
     established: SpeedBound
     present: SpeedBound

@@ -14,15 +14,11 @@ import dataclasses
 import math
 from typing import Sequence
 
-from ...core.standard.speed_axis import speed_text
 from ..record import (EXTRAPOLATED, FAIL, NOT_DETERMINED_BASIS, REFUTED_BY_FAILING_TRIALS,
-                      ForceSpeedFit, ModelName, SpeedBound, SpeedReason, TrialResult)
+                      ForceSpeedFit, ModelName, ModelReason, SpeedBound, SpeedReason,
+                      TrialResult)
 from .tested_cap import axis_speed, cap_at_tested_speed
 from ...defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE
-
-#: The models in words, as the reasons print them.
-MODEL_WORDS = {"intercept": "with intercept", "origin": "through the origin"}
-
 
 def _order(bound: SpeedBound) -> float:
     """Sort key of a speed for the conservative choice: the number, infinity for a bound that
@@ -30,18 +26,10 @@ def _order(bound: SpeedBound) -> float:
     return bound.speed_rpm if bound.speed_rpm is not None else math.inf
 
 
-def _lof_words(fit: ForceSpeedFit) -> str:
-    lof = fit.lack_of_fit
-    if lof is None or lof.passed is None:
-        return f"{MODEL_WORDS[fit.model]}: lack of fit {lof.note if lof else 'not tested'}"
-    p = f"p = {lof.p_value:.3g}"
-    verdict = "passes" if lof.passed else "fails"
-    return f"{MODEL_WORDS[fit.model]} {verdict} lack of fit ({p})"
-
-
 def choose_model(intercept_fit: ForceSpeedFit,
-                 origin_fit: ForceSpeedFit) -> tuple[ModelName, SpeedBound, str]:
-    """The model the region's permissible speed comes from, that speed, and why (issues 9, 22).
+                 origin_fit: ForceSpeedFit) -> tuple[ModelName, SpeedBound, ModelReason]:
+    """The model the region's permissible speed comes from, that speed, and why (a
+    :class:`~iso15066_report.assessment.record.ModelReason`; the report words it from the fits).
 
     The models are nested: F = b1 x is F = b0 + b1 x with b0 = 0. When the general line (with
     intercept) fails the lack-of-fit test, no straight line describes the data and the
@@ -54,41 +42,27 @@ def choose_model(intercept_fit: ForceSpeedFit,
     """
     fits = [f for f in (intercept_fit, origin_fit) if f.status == "fitted"]
     if not fits:
-        return "origin", origin_fit.tolerance_speed, (
-            "through the origin (Eq. 27); too few distinct speeds for a fit")
+        return "origin", origin_fit.tolerance_speed, ModelReason("too_few_speeds_for_fit",
+                                                                 model="origin")
     general_fails = (intercept_fit.status == "fitted" and intercept_fit.lack_of_fit is not None
                      and intercept_fit.lack_of_fit.passed is False)
     candidates = [] if general_fails else [
         f for f in fits if f.lack_of_fit is None or f.lack_of_fit.passed is not False]
-    tests = "; ".join(_lof_words(f) for f in fits)
-    level = (f"upper tolerance bound ({100 * fits[0].coverage:g} % of contacts, "
-             f"{100 * fits[0].confidence:g} % confidence)")
     if not candidates:
         lower = min(fits, key=lambda f: _order(f.tolerance_speed))
         lof = intercept_fit.lack_of_fit
         why = SpeedReason("lack_of_fit_failed", alpha=lower.alpha,
                           p_value=lof.p_value if lof else None)
         return lower.model, SpeedBound("not determined", None, (why,),
-                                       basis=NOT_DETERMINED_BASIS), (
-            f"{tests}: no line is used; {MODEL_WORDS[lower.model]} is drawn, it has the lower "
-            f"{level} speed")
+                                       basis=NOT_DETERMINED_BASIS), ModelReason(
+            "no_line_fits", model=lower.model)
     chosen = min(candidates, key=lambda f: _order(f.tolerance_speed))
-    speeds = ", ".join(f"{MODEL_WORDS[f.model]} "
-                       f"{_speed_words(f.tolerance_speed)}" for f in candidates)
     if len(candidates) == 2:
-        why = (f"the lower {level} speed of the two models ({speeds}); {tests}")
-    else:
-        left_out = next(f for f in fits if f not in candidates)
-        why = (f"{MODEL_WORDS[chosen.model]}: the only model not contradicted by the data "
-               f"({tests}; {MODEL_WORDS[left_out.model]} left out); its {level} speed "
-               f"{_speed_words(chosen.tolerance_speed)}")
-    return chosen.model, chosen.tolerance_speed, why
-
-
-def _speed_words(bound: SpeedBound) -> str:
-    if bound.speed_rpm is None:
-        return bound.status
-    return f"{speed_text(bound.speed_rpm)}"
+        return chosen.model, chosen.tolerance_speed, ModelReason("lower_of_two_models",
+                                                                 model=chosen.model)
+    left_out = next(f for f in fits if f not in candidates)
+    return chosen.model, chosen.tolerance_speed, ModelReason(
+        "only_model_not_contradicted", model=chosen.model, left_out=left_out.model)
 
 
 def cap_at_failing_trials(permissible: SpeedBound, trials: Sequence[TrialResult],

@@ -31,7 +31,6 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from ...core.standard.speed_axis import speed_text
 from ..record import (CAPPED_AT_TESTED_SPEED, NOT_DETERMINED_BASIS, PASS, SpeedBound,
                       TrialResult)
 from ..record.verdicts import CapReason
@@ -99,22 +98,3 @@ def cap_at_tested_speed(ceiling_rpm: float, trials: Sequence[TrialResult], limit
         rejected.append((speed, bound))
     return SpeedBound("not determined", None, basis=NOT_DETERMINED_BASIS, limit=float(limit),
                       cap_reason=reason, rejected_caps=tuple(rejected))
-
-
-def rejected_words(cap: SpeedBound) -> str:
-    """Why higher passing tested speeds are no cap, or empty (in the response's reason and, in
-    the report, the cap's).
-
-    >>> rejected_words(SpeedBound("bounded", 300.0, rejected_caps=((400.0, 127.47),),
-    ...                           limit=125.0))
-    'at 400 rpm every trial passes but the one-sample tolerance bound of the highest peaks is 127.5 N, above 125 N'
-    """
-    parts = []
-    for speed, bound in cap.rejected_caps:
-        if bound is None:  # a single trial
-            parts.append(f"at {speed_text(speed)} a single trial passes (no tolerance bound from "
-                         "one trial)")
-        else:
-            parts.append(f"at {speed_text(speed)} every trial passes but the one-sample tolerance "
-                         f"bound of the highest peaks is {bound:.1f} N, above {cap.limit:g} N")
-    return "; ".join(parts)

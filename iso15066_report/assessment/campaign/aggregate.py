@@ -112,16 +112,16 @@ def _assess_region(task: _RegionTask, parameters: AnalysisParameters) -> RegionR
     region, rows = task.region, list(task.rows)
     comparison = oe.observer_comparison(rows, task.trace, observer)
     limit, basis = speed_force_limit(region, settings.head_transient_limit)
-    fit_limit, guard_note = guarded_speed_limit(limit, device, settings.decision_rule)
+    fit_limit, guard = guarded_speed_limit(limit, device, settings.decision_rule)
     result = region_assessment(region, rows, comparison, actuator=actuator,
                                controller=controller, alpha=settings.alpha,
                                speed_limit=fit_limit, coverage=settings.coverage,
                                confidence=settings.confidence,
                                operating_speed_rpm=task.operating_speed_rpm,
                                unanalysed=task.unanalysed)
-    if guard_note:
+    if guard is not None:
         result = dataclasses.replace(
-            result, chosen_model_reason=f"{result.chosen_model_reason}; {guard_note}")
+            result, chosen_model_reasons=(*result.chosen_model_reasons, guard))
     lab = region_rules(result, region, rows, device, limit, basis, task.heat_maps,
                        settings.energy_model_correction)
     # A chosen force filter's findings, per trial, on the region page (each a blocker).

@@ -17,7 +17,7 @@ import dataclasses
 from typing import Callable, Sequence
 
 from ...defaults import HEAD_TRANSIENT_LIMIT
-from ..record import DeviceInfo, FAIL, NOT_ASSESSED, PASS, Check, Verdict
+from ..record import DeviceInfo, FAIL, NOT_ASSESSED, PASS, Check, ModelReason, Verdict
 from ...core.standard.iso import BodyArea, BodyRegion
 
 
@@ -264,9 +264,10 @@ def speed_force_limit(region: BodyRegion, head_transient_limit: str = HEAD_TRANS
     return region.transient_force_limit, "transient"
 
 
-def guarded_speed_limit(limit: float, device: "DeviceInfo", rule: str) -> tuple[float, str]:
+def guarded_speed_limit(limit: float, device: "DeviceInfo",
+                        rule: str) -> tuple[float, ModelReason | None]:
     """[N] the force a permissible speed is derived against under the decision rule, and the
-    sentence saying so (empty when it is ``limit`` itself).
+    ``"guarded_acceptance"`` reason saying so (None when it is ``limit`` itself).
 
     Under guarded acceptance (ILAC-G8:2019) a reading F conforms only when F + U(F) <= L, so a
     speed whose upper bound reaches L itself would give readings that are "not proven" (FAIL):
@@ -280,18 +281,19 @@ def guarded_speed_limit(limit: float, device: "DeviceInfo", rule: str) -> tuple[
     >>> round(guarded_speed_limit(220.0, DeviceInfo(force_uncertainty_percent=10.0), GUARDED)[0], 3)
     200.0
     >>> guarded_speed_limit(280.0, DeviceInfo(force_uncertainty=5.0), SIMPLE)
-    (280.0, '')
+    (280.0, None)
     """
     if rule != GUARDED:
-        return limit, ""
+        return limit, None
+    absolute = percent = None
     if device.force_uncertainty is not None and device.force_uncertainty > 0:
         guarded = limit - device.force_uncertainty
-        u = f"U = {device.force_uncertainty:.3g} N"
+        absolute = device.force_uncertainty
     elif device.force_uncertainty_percent is not None and device.force_uncertainty_percent > 0:
         guarded = limit / (1.0 + device.force_uncertainty_percent / 100.0)
-        u = f"U = {device.force_uncertainty_percent:.3g} % of the reading"
+        percent = device.force_uncertainty_percent
     else:
-        return limit, ""
+        return limit, None
     guarded = max(guarded, 0.0)
-    return guarded, (f"speeds derived against {guarded:.1f} N, the largest reading that "
-                     f"conforms to the {limit:.0f} N limit under guarded acceptance ({u})")
+    return guarded, ModelReason("guarded_acceptance", force=guarded, limit=limit,
+                                uncertainty=absolute, uncertainty_percent=percent)

@@ -4,7 +4,8 @@ computation, no file reading beyond JSON. Import the types from this package
 (``from iso15066_report.assessment.record import Analysis``), not from its modules.
 
 Modules: :mod:`.analysis` (the root and the schema), :mod:`.trial`, :mod:`.measurement`,
-:mod:`.fit`, :mod:`.observer`, :mod:`.region` (and the overall result), :mod:`.design`,
+:mod:`.fit`, :mod:`.observer`, :mod:`.region` (and the overall result), :mod:`.region_reasons`
+(why a region's model and response), :mod:`.design`,
 :mod:`.campaign`, :mod:`.plan`, :mod:`.validation`, :mod:`.verdicts`, :mod:`.serialisation`.
 
 May import: :mod:`iso15066_report.core.standard`,
@@ -44,7 +45,10 @@ from .trial import (
 )
 from .measurement import (PlausibilityFlag, PressureMapResult, PressureHeatMap, FilterFinding,
                           ForceModelRatio)
-from .fit import Band, Diagnostic, LackOfFit, ForceSpeedFit
+from .fit import (Band, Diagnostic, DiagnosticCode, DIAGNOSTIC_CODES, LackOfFit, LackOfFitCode,
+                  LACK_OF_FIT_CODES, ForceSpeedFit)
+from .region_reasons import (ModelReason, ModelReasonCode, MODEL_REASON_CODES, ResponseReason,
+                             ResponseReasonCode, RESPONSE_REASON_CODES)
 from .observer import (
     ObserverAggregate,
     Gamma,
@@ -81,6 +85,9 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "REFUTED_BY_FAILING_TRIALS", "Check", "ObserverImpactMetrics", "LevantCheck", "FreeMotionResidual",
            "ImpactResult", "ForceModelRatio", "PlausibilityFlag", "PressureMapResult", "PressureHeatMap",
            "FilterFinding", "TrialResult", "Band", "Diagnostic", "LackOfFit", "ForceSpeedFit",
+           "DiagnosticCode", "DIAGNOSTIC_CODES", "LackOfFitCode", "LACK_OF_FIT_CODES",
+           "ModelReason", "ModelReasonCode", "MODEL_REASON_CODES", "ResponseReason",
+           "ResponseReasonCode", "RESPONSE_REASON_CODES",
            "ObserverAggregate", "Gamma", "Trace", "ObserverMode", "RestSegment",
            "LevantSummary", "FreeMotionSummary", "ObserverComparison", "RegionResult",
            "CampaignKind", "ValidationResult", "ValidationRule",

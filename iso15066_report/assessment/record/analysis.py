@@ -60,7 +60,15 @@ from .plan import NextTests
 from .region import OverallResult, RegionResult
 from .serialisation import SCHEMA_VERSION, Serialisable, dump_json, load_json, type_adapter
 from .trial import TrialResult
+from .fit import DIAGNOSTIC_CODES, LACK_OF_FIT_CODES
+from .region_reasons import MODEL_REASON_CODES, RESPONSE_REASON_CODES
 from .verdicts import SPEED_REASON_CODES
+
+#: The records whose ``code`` the schema publishes with each code's meaning.
+PUBLISHED_CODES: dict[str, dict[str, str]] = {
+    "SpeedReason": SPEED_REASON_CODES, "ModelReason": MODEL_REASON_CODES,
+    "ResponseReason": RESPONSE_REASON_CODES, "LackOfFit": LACK_OF_FIT_CODES,
+    "Diagnostic": DIAGNOSTIC_CODES}
 from ...core.actuator.model import ActuatorParams
 
 
@@ -220,10 +228,10 @@ def json_schema() -> dict[str, Any]:
     (committed as ``metrics.schema.json``; a test fails when the two differ)."""
     schema = type_adapter(Analysis).json_schema(mode="serialization")
     # each reason code with its meaning (the same values as the enum pydantic writes)
-    code = schema["$defs"]["SpeedReason"]["properties"]["code"]
-    assert set(code.pop("enum")) == set(SPEED_REASON_CODES)
-    code["oneOf"] = [{"const": key, "description": meaning}
-                     for key, meaning in SPEED_REASON_CODES.items()]
+    for record, codes in PUBLISHED_CODES.items():
+        code = schema["$defs"][record]["properties"]["code"]
+        assert set(code.pop("enum")) == set(codes), record
+        code["oneOf"] = [{"const": key, "description": meaning} for key, meaning in codes.items()]
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["$id"] = f"https://iso15066-report/metrics.schema.v{SCHEMA_VERSION}.json"
     return schema

@@ -39,6 +39,38 @@ class Band(Serialisable):
     tolerance_upper: tuple[float, ...] = ()
 
 
+#: Why a residual test was not run, or what its failure means (:class:`Diagnostic`), a code the
+#: report puts in words (:mod:`iso15066_report.report.fit_reasons`); empty when it passed.
+DiagnosticCode = Literal["", "too_few_residuals", "residuals_all_equal",
+                         "squared_residuals_all_equal", "not_normal", "variance_changes"]
+#: What each :data:`DiagnosticCode` means (published in metrics.schema.json).
+DIAGNOSTIC_CODES: dict[str, str] = {
+    "": "the test passed (or nothing to say)",
+    "too_few_residuals": "not run: `n` residuals, fewer than the `n_needed` the test needs",
+    "residuals_all_equal": "not run: the residuals are all equal",
+    "squared_residuals_all_equal": "not run: the squared residuals are all equal",
+    "not_normal": "the residuals are not normal (`p_value` below `level`)",
+    "variance_changes": "the residual variance changes with speed (`p_value` below `level`)",
+}
+#: Why a lack-of-fit test was not made, or what its failure means (:class:`LackOfFit`), a code
+#: the report puts in words; empty when it passed.
+LackOfFitCode = Literal["", "no_repeated_speed", "no_lack_of_fit_df", "exact_fit",
+                        "lack_of_fit", "lack_of_fit_exact_repetitions"]
+#: What each :data:`LackOfFitCode` means (published in metrics.schema.json).
+LACK_OF_FIT_CODES: dict[str, str] = {
+    "": "the test passed",
+    "no_repeated_speed": "not tested: no speed was repeated, so there is no pure error",
+    "no_lack_of_fit_df": "not tested: the distinct speeds (`df_lack_of_fit` + `parameters`) "
+                         "leave no degrees of freedom for lack of fit of a line with "
+                         "`parameters` parameters",
+    "exact_fit": "not tested: the line passes through every repeated value exactly",
+    "lack_of_fit": "lack of fit (`p_value` < `alpha`): the straight line does not describe "
+                   "the data",
+    "lack_of_fit_exact_repetitions": "lack of fit: the repetitions agree exactly and the "
+                                     "straight line misses their means",
+}
+
+
 @dataclass(frozen=True)
 class Diagnostic(Serialisable):
     """A residual test: flagged, not hidden, when it fails.
@@ -48,17 +80,26 @@ class Diagnostic(Serialisable):
     name : str
         ``"Shapiro-Wilk normality"`` or ``"Breusch-Pagan heteroscedasticity"``.
     statistic, p_value : float or None
-        None when ``n`` is too small to run the test (``note`` says so).
+        None when ``n`` is too small to run the test (``code`` says so).
     passed : bool or None
-        ``p_value >= 0.05``; None when not run.
-    note : str
+        ``p_value >= level``; None when not run.
+    code : str
+        :data:`DiagnosticCode`: why it was not run or what its failure means (empty when it
+        passed); :data:`DIAGNOSTIC_CODES` gives each code's meaning.
+    n, n_needed : int or None
+        ``"too_few_residuals"``: the residuals there are and the number the test needs.
+    level : float or None
+        [-] the level the test is judged at (0.05); None when it was not run.
     """
 
     name: str
     statistic: float | None
     p_value: float | None
     passed: bool | None
-    note: str = ""
+    code: DiagnosticCode = ""
+    n: int | None = None
+    n_needed: int | None = None
+    level: float | None = None
 
 
 @dataclass(frozen=True)
@@ -73,15 +114,19 @@ class LackOfFit(Serialisable):
     Attributes
     ----------
     statistic, p_value : float or None
-        F and its upper-tail p-value; None when the test cannot be made (``note`` says why).
+        F and its upper-tail p-value; None when the test cannot be made (``code`` says why).
     df_lack_of_fit, df_pure_error : int
         m - p and n - m.
     alpha : float
         [-] the level it is judged at (the analysis' alpha).
     passed : bool or None
         ``p_value >= alpha`` (the line is not contradicted); None when not tested.
-    note : str
-        Why it was not tested, or what a failure means.
+    code : str
+        :data:`LackOfFitCode`: why it was not tested, or what a failure means (empty when it
+        passed); :data:`LACK_OF_FIT_CODES` gives each code's meaning.
+    parameters : int or None
+        p, the line's parameters (2 with intercept, 1 through the origin); None when not
+        given.
     """
 
     statistic: float | None
@@ -90,7 +135,8 @@ class LackOfFit(Serialisable):
     df_pure_error: int
     alpha: float
     passed: bool | None
-    note: str = ""
+    code: LackOfFitCode = ""
+    parameters: int | None = None
 
 
 @dataclass(frozen=True)

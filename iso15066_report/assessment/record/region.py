@@ -10,6 +10,7 @@ from ...core.standard.iso import EnergyModelSpeed
 from ...core.standard.limits import BodyRegion
 from .fit import ForceSpeedFit
 from .observer import ObserverComparison
+from .region_reasons import ModelReason, ResponseReason
 from .serialisation import Serialisable
 from .measurement import PressureHeatMap
 from .validation import CampaignKind, ValidationResult
@@ -51,8 +52,10 @@ class RegionResult(Serialisable):
         one with the lower tolerance speed (the conservative choice); when both fail,
         the one with the lower tolerance speed, shown but not used (``permissible_speed``
         "not determined").
-    chosen_model_reason : str
-        Why, in words (the basis of the permissible speed and the lack-of-fit results).
+    chosen_model_reasons : tuple of ModelReason
+        Why (a code and its numbers each; the report words them from ``fits``: the lack-of-fit
+        results and tolerance speeds), then a ``"guarded_acceptance"`` reason when the speeds
+        are derived against a force under the limit.
     allowed_speed, confidence_speed, conservative_speed, tolerance_speed : SpeedBound
         Copied from the chosen fit.
     energy_model : EnergyModelSpeed or None
@@ -106,11 +109,13 @@ class RegionResult(Serialisable):
         re-impacts), ``("intercept", "origin")``.
     peak_chosen_model : str
         The highest-peak model chosen as for ``chosen_model``.
-    peak_chosen_model_reason : str
+    peak_chosen_model_reasons : tuple of ModelReason
+        Why, as for ``chosen_model_reasons`` (worded from ``peak_fits``).
     first_impact_speed, highest_peak_speed : SpeedBound
         [rpm] the chosen tolerance speed of each response (before any cap).
-    response_reason : str
-        Which response limits ``permissible_speed`` and why, in words.
+    response_reason : ResponseReason or None
+        Which response limits ``permissible_speed`` and why (a code and its numbers); None
+        when no response was compared.
     information_only : bool
         True for a head contact point (skull, forehead, face) of an application that states
         transient head contact is prevented by design: characterisation only, reported for
@@ -131,7 +136,7 @@ class RegionResult(Serialisable):
     max_quasi_static_force: float | None
     fits: tuple[ForceSpeedFit, ...]
     chosen_model: ModelName
-    chosen_model_reason: str
+    chosen_model_reasons: tuple[ModelReason, ...]
     allowed_speed: SpeedBound
     confidence_speed: SpeedBound
     conservative_speed: SpeedBound
@@ -168,10 +173,10 @@ class RegionResult(Serialisable):
     contact_point: str | None = None
     peak_fits: tuple[ForceSpeedFit, ...] = ()
     peak_chosen_model: ModelName = "intercept"
-    peak_chosen_model_reason: str = ""
+    peak_chosen_model_reasons: tuple[ModelReason, ...] = ()
     first_impact_speed: SpeedBound = SpeedBound("insufficient data", None)
     highest_peak_speed: SpeedBound = SpeedBound("insufficient data", None)
-    response_reason: str = ""
+    response_reason: ResponseReason | None = None
     information_only: bool = False
 
     @property

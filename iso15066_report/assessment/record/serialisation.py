@@ -41,7 +41,10 @@ from pydantic import TypeAdapter, ValidationError
 #: status and note), ``FreeMotionSummary.note`` removed; ``RegionResult.body_region`` (the
 #: :class:`BodyRegion` used) replaces its copied ``quasi_static_force_limit``,
 #: ``transient_force_limit``, ``spring_constant``, ``human_mass`` and
-#: ``transient_contact_advised_against``.
+#: ``transient_contact_advised_against``; ``RegionResult.chosen_model_reason`` and
+#: ``peak_chosen_model_reason`` replaced by ``chosen_model_reasons`` and
+#: ``peak_chosen_model_reasons`` (:class:`ModelReason`), ``response_reason`` a
+#: :class:`ResponseReason`, ``LackOfFit.note`` and ``Diagnostic.note`` by their ``code``.
 SCHEMA_VERSION = 10
 
 

@@ -13,12 +13,17 @@ import inspect
 import re
 import typing
 
-from ...assessment.record import (SPEED_REASON_CODES, Analysis, Blocker, OverallResult,
-                                  RegionResult, SpeedBound, SpeedReason, TrialResult)
+from ...assessment.record import (Analysis, Blocker, Diagnostic, LackOfFit, ModelReason,
+                                  OverallResult, RegionResult, ResponseReason, SpeedBound,
+                                  SpeedReason, TrialResult)
+from ...assessment.record.analysis import PUBLISHED_CODES
 from ...core.standard.limits import BodyRegion
 from ...assessment.record import serialisation
 from ...assessment.record.serialisation import SCHEMA_VERSION
 from .docstrings import docstring_attributes, markdown_cell
+
+#: How the table names the empty code (nothing to say).
+EMPTY_CODE = '""'
 
 #: (where the record sits in metrics.json, the record), in reading order.
 RECORDS: tuple[tuple[str, type], ...] = (
@@ -29,6 +34,10 @@ RECORDS: tuple[tuple[str, type], ...] = (
     ("`regions[].body_region`", BodyRegion),
     ("`regions[].permissible_speed` (and every other speed)", SpeedBound),
     ("`regions[].permissible_speed.reasons[]` (and every other speed's)", SpeedReason),
+    ("`regions[].chosen_model_reasons[]` (and `peak_chosen_model_reasons[]`)", ModelReason),
+    ("`regions[].response_reason`", ResponseReason),
+    ("`regions[].fits[].lack_of_fit` (and `peak_fits[]`)", LackOfFit),
+    ("`regions[].fits[].diagnostics[]` (and `peak_fits[]`)", Diagnostic),
     ("`trials[]`", TrialResult),
 )
 
@@ -117,10 +126,11 @@ def metrics_markdown() -> str:
         lines += ["", f"## {where}", "", markdown_cell(_summary(record)), "", "| key | type | meaning |", "|---|---|---|"]
         lines += [f"| `{key}` | {markdown_cell(kind)} | {markdown_cell(meaning)} |"
                   for key, kind, meaning in record_rows(record)]
-        if record is SpeedReason:  # the codes and their meaning
+        codes = PUBLISHED_CODES.get(record.__name__)
+        if codes:  # the codes and their meaning
             lines += ["", "| `code` | meaning |", "|---|---|"]
-            lines += [f"| `{code}` | {markdown_cell(meaning)} |"
-                      for code, meaning in SPEED_REASON_CODES.items()]
+            lines += [f"| `{code or EMPTY_CODE}` | {markdown_cell(meaning)} |"
+                      for code, meaning in codes.items()]
     lines += ["", "## Schema versions", "",
               "`schema_version` is raised whenever a field is added, removed or changes meaning. "
               "Version 1 is the first published layout.", ""]

@@ -1,0 +1,114 @@
+"""Why a body region's model and response are what they are, as codes and numbers the report
+puts in words (:mod:`iso15066_report.report.region_reasons`): which fit model a response's
+speed comes from (:class:`ModelReason`) and which response limits the permissible speed
+(:class:`ResponseReason`). No program logic reads the words: it reads these codes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from .serialisation import Serialisable
+from .verdicts import BoundStatus, ModelName, SpeedBound
+
+#: Why a response's fit model was chosen (:class:`ModelReason`).
+ModelReasonCode = Literal["too_few_speeds_for_fit", "no_line_fits", "lower_of_two_models",
+                          "only_model_not_contradicted", "guarded_acceptance"]
+#: What each :data:`ModelReasonCode` means and which fields of :class:`ModelReason` it uses
+#: (published in metrics.schema.json and docs/metrics-json.md); the sentence is worded from
+#: these and the response's fits (their lack-of-fit tests and tolerance speeds).
+MODEL_REASON_CODES: dict[str, str] = {
+    "too_few_speeds_for_fit": "too few distinct speeds for a fit: the line through the origin "
+                              "(Eq. 27) is shown",
+    "no_line_fits": "the line with intercept fails the lack-of-fit test: no line is used; "
+                    "`model`, the one with the lower tolerance-bound speed, is drawn",
+    "lower_of_two_models": "both models pass (or cannot be given) the lack-of-fit test: "
+                           "`model` has the lower tolerance-bound speed of the two",
+    "only_model_not_contradicted": "`model` is the only model the lack-of-fit test does not "
+                                   "contradict (`left_out` fails it)",
+    "guarded_acceptance": "the speeds are derived against `force` [N], the largest reading "
+                          "that conforms to the `limit` [N] under guarded acceptance (the "
+                          "device's expanded uncertainty `uncertainty` [N] or "
+                          "`uncertainty_percent` [%] of the reading)",
+}
+
+
+@dataclass(frozen=True)
+class ModelReason(Serialisable):
+    """One reason a response's fit model was chosen (a code and the numbers it needs).
+
+    Attributes
+    ----------
+    code : str
+        :data:`ModelReasonCode` (:data:`MODEL_REASON_CODES` gives each code's meaning and the
+        fields it uses; the others keep their defaults).
+    model : str
+        The model chosen (or drawn, ``"no_line_fits"``).
+    left_out : str or None
+        ``"only_model_not_contradicted"``: the model the lack-of-fit test rejects.
+    force, limit : float or None
+        [N] ``"guarded_acceptance"``: the force the speeds are derived against and the limit.
+    uncertainty : float or None
+        [N] ``"guarded_acceptance"``: the device's absolute expanded uncertainty U.
+    uncertainty_percent : float or None
+        [%] ``"guarded_acceptance"``: U as a percentage of the reading (when not absolute).
+    """
+
+    code: ModelReasonCode
+    model: ModelName = "intercept"
+    left_out: ModelName | None = None
+    force: float | None = None
+    limit: float | None = None
+    uncertainty: float | None = None
+    uncertainty_percent: float | None = None
+
+
+#: Which response limits a region's permissible speed and why (:class:`ResponseReason`).
+ResponseReasonCode = Literal["first_impact_no_speed", "first_impact_exceeded_at_zero",
+                             "highest_peak_lack_of_fit", "highest_peak_no_speed",
+                             "highest_peak_limits", "same_speed", "first_impact_limits"]
+#: What each :data:`ResponseReasonCode` means and which fields of :class:`ResponseReason` it
+#: uses (published in metrics.schema.json and docs/metrics-json.md).
+RESPONSE_REASON_CODES: dict[str, str] = {
+    "first_impact_no_speed": "the first-impact line gives no permissible speed",
+    "first_impact_exceeded_at_zero": "the first-impact bound exceeds the limit at zero speed",
+    "highest_peak_lack_of_fit": "the highest-peak line fails the lack-of-fit test, so no line "
+                                "bounds the re-impacts: the speed stands only on tested speeds "
+                                "at or below the first-impact line's `first_speed_rpm` (`cap`: "
+                                "the cap made, with the passing tested speeds that miss the "
+                                "one-sample bound)",
+    "highest_peak_no_speed": "the first-impact line limits it (`first_speed_rpm`); the "
+                             "highest-peak line gives no speed (`peak_status`)",
+    "highest_peak_limits": "the highest-peak line limits it: `peak_speed_rpm`, below the "
+                           "first-impact line's `first_speed_rpm` (re-impacts reach higher "
+                           "forces than the first contact)",
+    "same_speed": "the first-impact and highest-peak lines give the same speed, "
+                  "`first_speed_rpm`",
+    "first_impact_limits": "the first-impact line limits it: `first_speed_rpm`, below the "
+                           "highest-peak line's `peak_speed_rpm`",
+}
+
+
+@dataclass(frozen=True)
+class ResponseReason(Serialisable):
+    """Which response (first impact or highest peak) limits the permissible speed, and why.
+
+    Attributes
+    ----------
+    code : str
+        :data:`ResponseReasonCode` (:data:`RESPONSE_REASON_CODES` gives each code's meaning and
+        the fields it uses; the others keep their defaults).
+    first_speed_rpm, peak_speed_rpm : float or None
+        [rpm] the first-impact and highest-peak lines' chosen tolerance speeds.
+    peak_status : str
+        ``"highest_peak_no_speed"``: the highest-peak speed's status.
+    cap : SpeedBound or None
+        ``"highest_peak_lack_of_fit"``: the cap at a tested speed made.
+    """
+
+    code: ResponseReasonCode
+    first_speed_rpm: float | None = None
+    peak_speed_rpm: float | None = None
+    peak_status: BoundStatus | None = None
+    cap: SpeedBound | None = None
