@@ -3,7 +3,9 @@ residual test's finding (:class:`~iso15066_report.assessment.record.LackOfFit`,
 :class:`~iso15066_report.assessment.record.Diagnostic`), why a response's model was chosen
 (:class:`~iso15066_report.assessment.record.ModelReason`, worded from the response's fits) and
 which response limits the permissible speed
-(:class:`~iso15066_report.assessment.record.ResponseReason`). One function per code; the
+(:class:`~iso15066_report.assessment.record.ResponseReason`) and why a region is a validation
+or a characterisation (:class:`~iso15066_report.assessment.record.CampaignKindReason`). One
+function per code; the
 analysis gives codes and numbers, only this module puts them in words.
 
 >>> from iso15066_report.assessment.record import ModelReason
@@ -16,8 +18,8 @@ from __future__ import annotations
 
 from typing import Callable, Sequence
 
-from ..assessment.record import (Diagnostic, ForceSpeedFit, LackOfFit, ModelReason,
-                                 ResponseReason, SpeedBound)
+from ..assessment.record import (CampaignKindReason, Diagnostic, ForceSpeedFit, LackOfFit,
+                                 ModelReason, ResponseReason, SpeedBound)
 from ..core.standard.speed_axis import speed_text
 from .speed_reasons import rejected_words
 
@@ -180,3 +182,27 @@ RESPONSE_WORDS: dict[str, Callable[[ResponseReason], str]] = {
 def response_words(reason: ResponseReason | None) -> str:
     """Which response limits the permissible speed and why (empty without a reason)."""
     return RESPONSE_WORDS[reason.code](reason) if reason is not None else ""
+
+
+def campaign_kind_words(reason: CampaignKindReason | None) -> str:
+    """Why the region is a validation or a characterisation (empty without a reason).
+
+    >>> campaign_kind_words(CampaignKindReason("speed_sweep", 3000.0, speeds=3))
+    'a speed sweep (3 speeds tested): the permissible speed from the fit, the operating speed 3000 rpm validated against it'
+    """
+    if reason is None:
+        return ""
+    v_op = reason.operating_speed_rpm
+    if reason.code == "validation":
+        return (f"validation: every trial at the operating speed {_rpm(v_op)} "
+                f"({reason.repetitions} repetitions), no speed sweep, so no fit and no "
+                "permissible speed")
+    why = (f"a speed sweep ({reason.speeds} speeds tested)" if reason.code == "speed_sweep" else
+           f"tested at {_rpm(reason.speed_rpm)} only" if reason.code == "single_speed" else
+           "no trial")
+    if v_op is None:
+        return f"{why}; no operating speed given"
+    if reason.code == "speed_sweep":
+        return (f"{why}: the permissible speed from the fit, the operating speed {_rpm(v_op)} "
+                "validated against it")
+    return why

@@ -22,6 +22,7 @@ from iso15066_report.assessment.campaign.pipeline import analyze  # noqa: E402
 from iso15066_report.assessment.verdicts.validation import validation_result  # noqa: E402
 from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.assessment.record import TrialResult  # noqa: E402
+from iso15066_report.report.region_reasons import campaign_kind_words  # noqa: E402
 from iso15066_report.core.standard.iso import body_region  # noqa: E402
 
 SAMPLE = Path(__file__).resolve().parents[2] / "sample_logs"
@@ -98,9 +99,13 @@ def test_a_mixed_campaign_says_which_kind_each_region_is(tmp_path, capsys) -> No
     chest, abdomen = analysis.region("chest"), analysis.region("abdomen")
     assert chest.campaign_kind == "validation" and chest.verdict == "PASS"
     assert abdomen.campaign_kind == "characterisation" and abdomen.validation is None
-    assert "a speed sweep (3 speeds tested)" in abdomen.campaign_kind_reason
+    assert (abdomen.campaign_kind_reason.code, abdomen.campaign_kind_reason.speeds) == (
+        "speed_sweep", 3)
+    assert "a speed sweep (3 speeds tested)" in campaign_kind_words(abdomen.campaign_kind_reason)
+    assert (chest.campaign_kind_reason.code, chest.campaign_kind_reason.repetitions) == (
+        "validation", 3)
     assert "every trial at the operating speed 2450 rpm (3 repetitions)" in \
-        chest.campaign_kind_reason
+        campaign_kind_words(chest.campaign_kind_reason)
     # the maximum permissible speed stands on the characterised region alone
     assert analysis.overall.limiting_region == "abdomen"
     assert analysis.overall.motor_speed_rpm == abdomen.permissible_speed.speed_rpm

@@ -26,11 +26,13 @@ from iso15066_report.assessment.bounds.speed_basis import choose_model
 from iso15066_report.assessment.impacts.limit_checks import GUARDED, guarded_speed_limit
 from iso15066_report.assessment.record import (
     DIAGNOSTIC_CODES, LACK_OF_FIT_CODES, MODEL_REASON_CODES, RESPONSE_REASON_CODES, SCHEMA_FILE,
-    DeviceInfo, DiagnosticCode, LackOfFitCode, ModelReason, ModelReasonCode, RegionResult,
+    CAMPAIGN_KIND_CODES, CampaignKindCode, DeviceInfo, DiagnosticCode, LackOfFitCode, ModelReason, ModelReasonCode, RegionResult,
     ResponseReason, ResponseReasonCode, SpeedBound)
 from iso15066_report.report import region_reasons
-from iso15066_report.report.region_reasons import (diagnostic_words, lack_of_fit_words,
-                                                   model_words, response_words)
+from iso15066_report.assessment.verdicts.validation import validate_region
+from iso15066_report.report.region_reasons import (campaign_kind_words, diagnostic_words,
+                                                   lack_of_fit_words, model_words,
+                                                   response_words)
 
 PACKAGE = Path(__file__).resolve().parents[2] / "iso15066_report"
 LEVEL = "upper tolerance bound (95 % of contacts, 90 % confidence)"
@@ -167,17 +169,45 @@ def test_the_guarded_reason_words_both_kinds_of_uncertainty() -> None:
         "under guarded acceptance (U = 10 % of the reading)")
 
 
+def test_each_campaign_kind_code_against_the_sentence_validate_region_wrote(
+        sample_analysis) -> None:
+    chest = sample_analysis.region("chest")
+    trials = sample_analysis.trials_in(chest)
+    assert campaign_kind_words(chest.campaign_kind_reason) == (
+        "a speed sweep (3 speeds tested): the permissible speed from the fit, the operating "
+        "speed 2450 rpm validated against it")  # the sample's words
+
+    def kind(trial_rows, operating: float | None) -> str:
+        region = dataclasses.replace(chest, operating_speed_rpm=operating)
+        judged = validate_region(region, trial_rows, 275.0, rule="each repetition",
+                                 coverage=0.95, confidence=0.9)
+        return campaign_kind_words(judged.campaign_kind_reason)
+
+    at_2450 = [t for t in trials if t.speed_rpm == 2450.0]
+    assert len(at_2450) == 3
+    assert kind(trials, None) == "a speed sweep (3 speeds tested); no operating speed given"
+    assert kind(at_2450, None) == "tested at 2450 rpm only; no operating speed given"
+    assert kind(at_2450, 3000.0) == "tested at 2450 rpm only"
+    assert kind([], None) == "no trial; no operating speed given"
+    assert kind(at_2450, 2450.0) == (
+        "validation: every trial at the operating speed 2450 rpm (3 repetitions), no speed "
+        "sweep, so no fit and no permissible speed")
+    assert campaign_kind_words(None) == ""
+
+
 def test_every_code_has_words_and_a_published_meaning_and_round_trips(sample_analysis) -> None:
     assert set(typing.get_args(ModelReasonCode)) == set(region_reasons.MODEL_WORDS_OF) == set(
         MODEL_REASON_CODES)
     assert set(typing.get_args(ResponseReasonCode)) == set(region_reasons.RESPONSE_WORDS) == set(
         RESPONSE_REASON_CODES)
     assert set(typing.get_args(LackOfFitCode)) == set(LACK_OF_FIT_CODES)
+    assert set(typing.get_args(CampaignKindCode)) == set(CAMPAIGN_KIND_CODES)
     assert set(typing.get_args(DiagnosticCode)) == set(DIAGNOSTIC_CODES)
     schema = json.loads(Path(SCHEMA_FILE).read_text(encoding="utf-8"))
     for record, codes in (("ModelReason", MODEL_REASON_CODES),
                           ("ResponseReason", RESPONSE_REASON_CODES),
-                          ("LackOfFit", LACK_OF_FIT_CODES), ("Diagnostic", DIAGNOSTIC_CODES)):
+                          ("LackOfFit", LACK_OF_FIT_CODES), ("Diagnostic", DIAGNOSTIC_CODES),
+                          ("CampaignKindReason", CAMPAIGN_KIND_CODES)):
         published = schema["$defs"][record]["properties"]["code"]["oneOf"]
         assert [c["const"] for c in published] == list(codes)
     chest = sample_analysis.region("chest")

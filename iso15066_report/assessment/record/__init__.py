@@ -48,7 +48,8 @@ from .measurement import (PlausibilityFlag, PressureMapResult, PressureHeatMap, 
 from .fit import (Band, Diagnostic, DiagnosticCode, DIAGNOSTIC_CODES, LackOfFit, LackOfFitCode,
                   LACK_OF_FIT_CODES, ForceSpeedFit)
 from .region_reasons import (ModelReason, ModelReasonCode, MODEL_REASON_CODES, ResponseReason,
-                             ResponseReasonCode, RESPONSE_REASON_CODES)
+                             ResponseReasonCode, RESPONSE_REASON_CODES, CampaignKindReason,
+                             CampaignKindCode, CAMPAIGN_KIND_CODES)
 from .observer import (
     ObserverAggregate,
     Gamma,
@@ -87,7 +88,8 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "FilterFinding", "TrialResult", "Band", "Diagnostic", "LackOfFit", "ForceSpeedFit",
            "DiagnosticCode", "DIAGNOSTIC_CODES", "LackOfFitCode", "LACK_OF_FIT_CODES",
            "ModelReason", "ModelReasonCode", "MODEL_REASON_CODES", "ResponseReason",
-           "ResponseReasonCode", "RESPONSE_REASON_CODES",
+           "ResponseReasonCode", "RESPONSE_REASON_CODES", "CampaignKindReason",
+           "CampaignKindCode", "CAMPAIGN_KIND_CODES",
            "ObserverAggregate", "Gamma", "Trace", "ObserverMode", "RestSegment",
            "LevantSummary", "FreeMotionSummary", "ObserverComparison", "RegionResult",
            "CampaignKind", "ValidationResult", "ValidationRule",

@@ -10,7 +10,7 @@ from ...core.standard.iso import EnergyModelSpeed
 from ...core.standard.limits import BodyRegion
 from .fit import ForceSpeedFit
 from .observer import ObserverComparison
-from .region_reasons import ModelReason, ResponseReason
+from .region_reasons import CampaignKindReason, ModelReason, ResponseReason
 from .serialisation import Serialisable
 from .measurement import PressureHeatMap
 from .validation import CampaignKind, ValidationResult
@@ -164,9 +164,10 @@ class RegionResult(Serialisable):
     unanalysed_trials: tuple[tuple[str, float], ...] = ()
     speed_without_unanalysed: SpeedBound | None = None
     #: "validation" (every trial at the operating speed: the repetitions decide, no fit) or
-    #: "characterisation" (a speed sweep), and why.
+    #: "characterisation" (a speed sweep), and why (a code and its numbers; None before the
+    #: region was judged either way).
     campaign_kind: CampaignKind = "characterisation"
-    campaign_kind_reason: str = ""
+    campaign_kind_reason: CampaignKindReason | None = None
     validation: ValidationResult | None = None
     #: The application's contact point this result is about (``[application.contact_points]``;
     #: ``name`` then ends with it); None: the implicit one of (actuator, body region).

@@ -1,7 +1,8 @@
 """Why a body region's model and response are what they are, as codes and numbers the report
 puts in words (:mod:`iso15066_report.report.region_reasons`): which fit model a response's
-speed comes from (:class:`ModelReason`) and which response limits the permissible speed
-(:class:`ResponseReason`). No program logic reads the words: it reads these codes.
+speed comes from (:class:`ModelReason`), which response limits the permissible speed
+(:class:`ResponseReason`) and why the region is a validation or a characterisation
+(:class:`CampaignKindReason`). No program logic reads the words: it reads these codes.
 """
 
 from __future__ import annotations
@@ -112,3 +113,45 @@ class ResponseReason(Serialisable):
     peak_speed_rpm: float | None = None
     peak_status: BoundStatus | None = None
     cap: SpeedBound | None = None
+
+
+#: Why a region is a validation or a characterisation (:class:`CampaignKindReason`).
+CampaignKindCode = Literal["speed_sweep", "single_speed", "no_trial", "validation"]
+#: What each :data:`CampaignKindCode` means and which fields of :class:`CampaignKindReason` it
+#: uses (published in metrics.schema.json and docs/metrics-json.md).
+CAMPAIGN_KIND_CODES: dict[str, str] = {
+    "speed_sweep": "a characterisation: a speed sweep of `speeds` tested speeds; with an "
+                   "`operating_speed_rpm`, the permissible speed from the fit and the operating "
+                   "speed validated against it",
+    "single_speed": "a characterisation: tested at `speed_rpm` only (not the "
+                    "`operating_speed_rpm`, or none given)",
+    "no_trial": "a characterisation without any trial",
+    "validation": "a validation: every trial (`repetitions`) at the `operating_speed_rpm`, no "
+                  "speed sweep, so no fit and no permissible speed",
+}
+
+
+@dataclass(frozen=True)
+class CampaignKindReason(Serialisable):
+    """Why a region is a validation or a characterisation (a code and the numbers it needs).
+
+    Attributes
+    ----------
+    code : str
+        :data:`CampaignKindCode` (:data:`CAMPAIGN_KIND_CODES` gives each code's meaning and the
+        fields it uses; the others keep their defaults).
+    operating_speed_rpm : float or None
+        [rpm] the region's operating speed; None when the application gives none.
+    speeds : int or None
+        ``"speed_sweep"``: the number of distinct tested speeds.
+    speed_rpm : float or None
+        [rpm] ``"single_speed"``: the one tested speed.
+    repetitions : int or None
+        ``"validation"``: the trials at the operating speed.
+    """
+
+    code: CampaignKindCode
+    operating_speed_rpm: float | None = None
+    speeds: int | None = None
+    speed_rpm: float | None = None
+    repetitions: int | None = None

@@ -44,7 +44,8 @@ from pydantic import TypeAdapter, ValidationError
 #: ``transient_contact_advised_against``; ``RegionResult.chosen_model_reason`` and
 #: ``peak_chosen_model_reason`` replaced by ``chosen_model_reasons`` and
 #: ``peak_chosen_model_reasons`` (:class:`ModelReason`), ``response_reason`` a
-#: :class:`ResponseReason`, ``LackOfFit.note`` and ``Diagnostic.note`` by their ``code``.
+#: :class:`ResponseReason`, ``campaign_kind_reason`` a :class:`CampaignKindReason`,
+#: ``LackOfFit.note`` and ``Diagnostic.note`` by their ``code``.
 SCHEMA_VERSION = 10
 
 

@@ -28,7 +28,8 @@ from typing import Sequence
 
 from ...defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE, VALIDATION_RULE
 from ...core.standard import speed_axis
-from ..record import FAIL, NOT_ASSESSED, PASS, Blocker, RegionResult, TrialResult, ValidationResult
+from ..record import (FAIL, NOT_ASSESSED, PASS, Blocker, CampaignKindReason, RegionResult,
+                      TrialResult, ValidationResult)
 from ..bounds.tolerance import one_sample_tolerance_bound, one_sample_tolerance_factor
 
 #: Repetitions at the operating speed a validation needs.
@@ -114,20 +115,15 @@ def validate_region(result: RegionResult, trials: Sequence[TrialResult], limit: 
     v_op = result.operating_speed_rpm
     if not is_validation(trials, v_op) or result.verdict == NOT_ASSESSED:
         speeds = sorted({round(t.speed_rpm, 6) for t in trials})
-        why = (f"a speed sweep ({len(speeds)} speeds tested)" if len(speeds) > 1 else
-               f"tested at {_rpm(speeds[0])} only" if speeds else "no trial")
-        if v_op is None:
-            why += "; no operating speed given"
-        elif len(speeds) > 1:
-            why += f": the permissible speed from the fit, the operating speed {_rpm(v_op)} " \
-                   "validated against it"
+        why = (CampaignKindReason("speed_sweep", v_op, speeds=len(speeds)) if len(speeds) > 1
+               else CampaignKindReason("single_speed", v_op, speed_rpm=speeds[0]) if speeds
+               else CampaignKindReason("no_trial", v_op))
         return dataclasses.replace(result, campaign_kind="characterisation",
                                    campaign_kind_reason=why)
     assert v_op is not None
     found = validation_result(trials, v_op, limit, rule=rule, coverage=coverage,
                               confidence=confidence)
-    why = (f"validation: every trial at the operating speed {_rpm(v_op)} "
-           f"({len(trials)} repetitions), no speed sweep, so no fit and no permissible speed")
+    why = CampaignKindReason("validation", v_op, repetitions=len(trials))
     return dataclasses.replace(result, campaign_kind="validation", campaign_kind_reason=why,
                                validation=found, verdict=found.verdict,
                                verdict_reason=found.reason)

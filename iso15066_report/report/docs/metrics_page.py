@@ -13,7 +13,7 @@ import inspect
 import re
 import typing
 
-from ...assessment.record import (Analysis, Blocker, Diagnostic, LackOfFit, ModelReason,
+from ...assessment.record import (Analysis, Blocker, CampaignKindReason, Diagnostic, LackOfFit, ModelReason,
                                   OverallResult, RegionResult, ResponseReason, SpeedBound,
                                   SpeedReason, TrialResult)
 from ...assessment.record.analysis import PUBLISHED_CODES
@@ -36,6 +36,7 @@ RECORDS: tuple[tuple[str, type], ...] = (
     ("`regions[].permissible_speed.reasons[]` (and every other speed's)", SpeedReason),
     ("`regions[].chosen_model_reasons[]` (and `peak_chosen_model_reasons[]`)", ModelReason),
     ("`regions[].response_reason`", ResponseReason),
+    ("`regions[].campaign_kind_reason`", CampaignKindReason),
     ("`regions[].fits[].lack_of_fit` (and `peak_fits[]`)", LackOfFit),
     ("`regions[].fits[].diagnostics[]` (and `peak_fits[]`)", Diagnostic),
     ("`trials[]`", TrialResult),
