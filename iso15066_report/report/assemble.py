@@ -23,7 +23,7 @@ from .observer_view import observer_setting_rows
 from .method_view import coverage_line, device_rows, method_rows, rule_rows
 from .workflow_view import workflow_rows
 from .region_view import region_view
-from .speed_reasons import blocker_words
+from .blocker_words import blocker_words
 from .speed_words import (
     PROVISIONAL_LEGEND,
     UNSUPPORTED_LEGEND,

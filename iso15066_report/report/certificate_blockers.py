@@ -1,10 +1,16 @@
 """The reasons a campaign cannot pass, as the certificate prints them.
 
-A :class:`~iso15066_report.assessment.record.Blocker`'s message is written for the lab: it names the
-campaign.toml key to change, the model equation a check uses, the observer that found it. The
-certificate speaks to the lab's customer in the standard's words: what is missing or not shown,
-and that the campaign therefore cannot pass. The lab's message stays in metrics.json, the
-terminal summary and the engineering report. Selects and formats; never recomputes.
+A :class:`~iso15066_report.assessment.record.Blocker`'s words for the lab
+(:mod:`.blocker_words`) name the campaign.toml key to change, the model equation a check uses,
+the observer that found it. The certificate speaks to the lab's customer in the standard's
+words: what is missing or not shown, and that the campaign therefore cannot pass. The lab's
+words stay in the terminal summary and the engineering report. The kinds the certificate
+rewords are built from the blocker's fields (its files, counts, ratio, regions and speeds),
+never read back out of a sentence; every other kind's words are already in a safety
+engineer's words and are printed as they are, cleaned by :func:`plain_words`. Its regular
+expressions only clean text: they drop the lab's references (a campaign.toml key, section or
+``[trials]`` list, a model equation) from the words of :mod:`.blocker_words` and the findings
+they quote; none takes a name or a number out of them. Selects and formats; never recomputes.
 """
 
 from __future__ import annotations
@@ -13,16 +19,9 @@ import re
 from collections.abc import Callable
 
 from ..assessment.record import Blocker
-from .speed_reasons import blocker_words
+from .blocker_words import blocker_words, permissible_speeds, shown_files
 
-#: Blocker kinds whose message the certificate rewords; every other kind's message is already
-#: in a safety engineer's words and is printed as it is (after :func:`plain_words`).
-_MISSING = re.compile(r"trial missing: (?P<name>.+?) is listed in")
-_PERMISSIBLE = re.compile(r"permissible speeds: (?P<speeds>.*)$")
-_FILTER = re.compile(r"in (?P<n>\d+) trial\(s\) \((?P<files>.*?)\):")
-_RATIO = re.compile(r"the measured force is (?P<mean>[\d.]+) times .*? accepted "
-                    r"(?P<low>[\d.]+) to (?P<high>[\d.]+)")
-_MISMATCH = re.compile(r"model mismatch in (?P<n>\d+) of (?P<of>\d+) trials \((?P<names>.*?)\):")
+#: What the chosen force filter does, for each force filter kind.
 _FILTER_WHAT = {
     "force_filter_lowers_peak": "lowers the peak forces by more than the accepted amount",
     "force_filter_cutoff_too_low": "has a cut-off frequency too low for the impacts' duration",
@@ -30,35 +29,27 @@ _FILTER_WHAT = {
 }
 
 
-def _group(pattern: re.Pattern[str], message: str, name: str, default: str = "") -> str:
-    found = pattern.search(message)
-    return found.group(name) if found else default
-
-
-def _missing_trial(message: str) -> str:
-    name = _group(_MISSING, message, "name", "a listed trial")
+def _missing_trial(b: Blocker) -> str:
+    name = b.files[0] if b.files else "a listed trial"
     return (f"Trial missing: {name} is listed in the test plan but its recording is absent; "
             "the campaign cannot pass without it.")
 
 
-_REJECTED = re.compile(r"file rejected: (?P<path>[^:(]+?)(?::| \()")
-
-
-def _rejected(message: str) -> str:
-    path = _group(_REJECTED, message, "path", "an input file")
+def _rejected(b: Blocker) -> str:
+    path = b.files[0] if b.files else "an input file"
     return (f"File not accepted: {path} could not be assessed (the reason is in the appendix); "
             "its trial might have failed, so the campaign cannot pass.")
 
 
-def _no_operating_speed(message: str) -> str:
-    speeds = _group(_PERMISSIBLE, message, "speeds")
+def _no_operating_speed(b: Blocker) -> str:
+    speeds = permissible_speeds(b)
     return ("No operating speed of the application was given: the campaign characterises the "
             "maximum permissible speeds" + (f" ({speeds})" if speeds else "")
             + ", it validates no application.")
 
 
-def _uncertainty(message: str) -> str:
-    if "U = 0 without a reason" in message:
+def _uncertainty(b: Blocker) -> str:
+    if b.status == "zero without reason":
         return ("The measurement uncertainty is stated as zero without a reason: the decision "
                 "rule then has no guard band, so the campaign cannot pass until the lab "
                 "states why.")
@@ -67,38 +58,37 @@ def _uncertainty(message: str) -> str:
             "so the campaign cannot pass without it.")
 
 
-def _force_filter(kind: str) -> Callable[[str], str]:
-    def words(message: str) -> str:
-        files = _group(_FILTER, message, "files")
-        return (f"The force filter applied {_FILTER_WHAT[kind]}"
-                + (f" ({files})" if files else "")
-                + ": a filtered peak under the limit does not show that the contact is under "
-                  "it, so the campaign cannot pass on these peaks.")
-    return words
+def _force_filter(b: Blocker) -> str:
+    files = shown_files(b)
+    return (f"The force filter applied {_FILTER_WHAT[b.kind]}"
+            + (f" ({files})" if files else "")
+            + ": a filtered peak under the limit does not show that the contact is under "
+              "it, so the campaign cannot pass on these peaks.")
 
 
-def _model_ratio(message: str) -> str:
-    found = _RATIO.search(message)
-    what = (f" (on average {found.group('mean')} times, accepted {found.group('low')} to "
-            f"{found.group('high')})" if found else "")
+def _model_ratio(b: Blocker) -> str:
+    r = b.ratio
+    what = (f" (on average {r.mean:.3f} times, accepted {1.0 - r.tolerance:.2f} to "
+            f"{1.0 + r.tolerance:.2f})" if r is not None else "")
     return ("The measured forces do not agree with the forces expected from the robot's "
             f"drive{what}: the calibration and unit of the force measuring device, the lever "
             "arm and the robot's parameters must be checked before the campaign can pass.")
 
 
-def _model_mismatch(message: str) -> str:
-    found = _MISMATCH.search(message)
-    where = f" (in {found.group('n')} of {found.group('of')} trials)" if found else ""
+def _model_mismatch(b: Blocker) -> str:
+    where = f" (in {b.count} of {b.of} trials)" if b.count is not None else ""
     return ("The robot's parameters used in the analysis do not describe the tested robot"
             f"{where}: the campaign cannot pass until they do.")
 
 
-def _implausible(message: str) -> str:
+def _implausible(b: Blocker) -> str:
     # The model-consistency check names the equation and the observers' model it uses.
-    return plain_words(message.replace("the observers' model", "the robot's drive model"))
+    return plain_words(blocker_words(b).replace("the observers' model", "the robot's drive model"))
 
 
-_WORDS: dict[str, Callable[[str], str]] = {
+#: Blocker kinds the certificate rewords; every other kind's words are printed as they are
+#: (after :func:`plain_words`).
+_WORDS: dict[str, Callable[[Blocker], str]] = {
     "missing_trial": _missing_trial,
     "rejected_input": _rejected,
     "no_operating_speed": _no_operating_speed,
@@ -106,7 +96,7 @@ _WORDS: dict[str, Callable[[str], str]] = {
     "force_model_ratio_off": _model_ratio,
     "model_mismatch": _model_mismatch,
     "implausible_measurement": _implausible,
-    **{kind: _force_filter(kind) for kind in _FILTER_WHAT},
+    **{kind: _force_filter for kind in _FILTER_WHAT},
 }
 
 #: The lab's references in a sentence, and what the certificate says instead: the trial list
@@ -136,7 +126,8 @@ def plain_words(text: str) -> str:
 
 def certificate_blocker(blocker: Blocker) -> str:
     """One blocker's sentence on the certificate, with a capital and a full stop."""
-    words = _WORDS.get(blocker.kind, plain_words)(blocker_words(blocker))
+    reword = _WORDS.get(blocker.kind)
+    words = reword(blocker) if reword is not None else plain_words(blocker_words(blocker))
     words = words[:1].upper() + words[1:]
     return words if words.endswith(".") else words + "."
 

@@ -1,6 +1,6 @@
 """The sentences of the reasons a speed is what it is
 (:class:`~iso15066_report.assessment.record.SpeedReason`): one function per reason code, and the
-notes built from them (a bound's note, the maximum's, the provisional maximum's, a blocker's).
+notes built from them (a bound's note, the maximum's, the provisional maximum's).
 The analysis gives codes and numbers; only this module puts them in words, so a change of
 wording changes no verdict.
 
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from typing import Callable, Sequence
 
-from ..assessment.record import Blocker, OverallResult, SpeedBound, SpeedReason
+from ..assessment.record import OverallResult, SpeedBound, SpeedReason
 from ..core.standard.speed_axis import speed_text, unit
 
 
@@ -262,23 +262,3 @@ def provisional_words(overall: OverallResult) -> str:
     if not overall.provisional_reasons:
         return ""
     return f"Provisional: {reasons_words(overall.provisional_reasons)}."
-
-
-def blocker_words(blocker: Blocker) -> str:
-    """The blocker's sentence: its message, with the status and reasons of a speed not
-    determined.
-
-    >>> blocker_words(Blocker("speed_not_determined", "maximum permissible speed not determined "
-    ...     "for Chest", speed=SpeedBound("insufficient data", None, (SpeedReason(
-    ...     "too_few_speeds", distinct_speeds=2, needed_speeds=3),))))
-    'maximum permissible speed not determined for Chest: insufficient data (2 distinct speeds (at least 3 needed for a fit with a band))'
-    """
-    bound = blocker.speed
-    if bound is None:
-        return blocker.message
-    note = note_words(bound)
-    if bound.status == "not determined":
-        why = note or bound.status
-    else:
-        why = f"{bound.status} ({note})" if note else bound.status
-    return f"{blocker.message}: {why}"

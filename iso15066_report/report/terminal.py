@@ -12,7 +12,7 @@ from .speed_words import (EXTRAPOLATED_MARK, PROVISIONAL_LEGEND, PROVISIONAL_WOR
                           UNSUPPORTED_LEGEND, extrapolated_legend, region_name, rule_tag,
                           speed)
 from ..core.standard import speed_axis
-from .speed_reasons import blocker_words
+from .blocker_words import blocker_words
 from .view import number, plain, speed_number, text_table
 
 _HEADER = ("Body region", "Trials", "Max force", "Limit", "Permissible speed", "Fit at limit",

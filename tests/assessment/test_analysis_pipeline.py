@@ -37,6 +37,7 @@ from iso15066_report.assessment.campaign.aggregate import assemble
 
 
 from synthetic_trial import ACTUATOR, RPM, make_trial  # noqa: E402
+from iso15066_report.report.blocker_words import blocker_words
 
 
 def test_trial_peak_margin_and_verdict_are_the_hand_values() -> None:
@@ -185,14 +186,14 @@ def test_region_fit_speeds_and_overall_minimum() -> None:
     # The trials carry no pressure input either: a second reason (issue 10), naming the regions;
     # and the face adds the speed it lacks (issue 9).
     kinds = [b.kind for b in overall.blockers]
-    assert kinds[:1] == ["rejected_input"] and "broken.mcap" in overall.blockers[0].message
+    assert kinds[:1] == ["rejected_input"] and "broken.mcap" in blocker_words(overall.blockers[0])
     # no [device] U under guarded acceptance: no guard band, never a PASS (issue 21)
     assert sorted(kinds[1:]) == ["measurement_uncertainty_not_stated", "no_operating_speed",
                                  "pressure_not_assessed", "speed_not_determined"]
     pressure = next(b for b in overall.blockers if b.kind == "pressure_not_assessed")
-    assert "Face, Abdomen, Lower legs" in pressure.message
+    assert "Face, Abdomen, Lower legs" in blocker_words(pressure)
     speed_blocker = next(b for b in overall.blockers if b.kind == "speed_not_determined")
-    assert "Face" in speed_blocker.message
+    assert "Face" in blocker_words(speed_blocker)
     # Without the face: lower legs reach 260 N at 0.020 N/rpm (~13 000 rpm), the abdomen
     # 220 N at 0.030 N/rpm (~7300 rpm), so the abdomen's permissible speed is the maximum.
     overall = _campaign([t for t in trials if t.meta.body_region != "face"]).overall

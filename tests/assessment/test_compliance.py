@@ -8,7 +8,7 @@ import dataclasses
 
 import pytest
 
-from iso15066_report.report.speed_reasons import blocker_words
+from iso15066_report.report.blocker_words import blocker_words
 from iso15066_report.assessment.verdicts.head_contact import head_contact_rule
 
 from iso15066_report.assessment.verdicts import compliance
@@ -141,7 +141,7 @@ def test_a_region_without_a_speed_makes_the_maximum_not_determined() -> None:
     assert overall.status == "not determined"
     assert overall.regions_without_bound == ("neck",)
     assert [b.kind for b in overall.blockers] == ["speed_not_determined", "no_operating_speed"]
-    assert "Neck" in overall.blockers[0].message
+    assert "Neck" in blocker_words(overall.blockers[0])
     # the words come from the blocker's speed (its status and reasons), in the report layer
     assert overall.blockers[0].speed == few.permissible_speed
     assert "insufficient data (2 distinct speeds" in blocker_words(overall.blockers[0])

@@ -24,6 +24,7 @@ from iso15066_report.assessment.campaign.pipeline import analyze  # noqa: E402
 from iso15066_report.io import load_campaign_config, read_trial  # noqa: E402
 from iso15066_report.io.recordings.mcap_io import ROSBAG2_CHUNK_SIZE  # noqa: E402
 from iso15066_report.io.recordings.writer import write_trial  # noqa: E402
+from iso15066_report.report.blocker_words import blocker_words
 
 SOURCE = "chest_02450rpm_r1"
 
@@ -79,7 +80,7 @@ def test_copies_with_a_millinewton_of_noise_are_one_recording(tmp_path):
     analysis = analyze(folder)
     duplicates = [b for b in analysis.overall.blockers if b.kind == "duplicate_recording"]
     assert len(duplicates) == 1 and analysis.overall.verdict == "INCOMPLETE"
-    message = duplicates[0].message
+    message = blocker_words(duplicates[0])
     for name in (f"{SOURCE}.mcap", same_control, other_control):
         assert name in message
     assert "correlating at 1.0000000 and byte-equal control records" in message
@@ -107,7 +108,7 @@ def test_one_pressure_map_for_trials_of_two_speeds_is_a_finding(tmp_path):
     assert next(t for t in analysis.trials if t.trial_id == stem).pressure_map.file \
         == f"{SOURCE}.pressure.csv"
     assert _kinds(analysis) == ["shared_pressure_map"]
-    message = analysis.overall.blockers[0].message
+    message = blocker_words(analysis.overall.blockers[0])
     assert "2450, 3500 rpm" in message and f"{SOURCE}.pressure.csv" in message
     assert analysis.overall.verdict == "INCOMPLETE"
 

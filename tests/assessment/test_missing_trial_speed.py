@@ -40,6 +40,8 @@ from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.assessment.record import OverallResult, SpeedBound, SpeedReason  # noqa: E402
 from iso15066_report.report.speed_reasons import (note_words, provisional_words,  # noqa: E402
                                                   reason_words)
+from iso15066_report.assessment.record import Blocker  # noqa: E402
+from iso15066_report.report.blocker_words import blocker_words  # noqa: E402
 
 
 def _note(bound: dict) -> str:
@@ -138,7 +140,8 @@ def test_campaign_stays_incomplete_exit_2_and_its_maximum_is_provisional(missing
     # the missing trial's pressure map, left without its trial, is an unread look-alike
     # (issue 27 point 6); nothing else keeps the campaign from a PASS
     assert kinds == ["missing_trial", "unread_look_alike"]
-    look = next(b["message"] for b in overall["blockers"] if b["kind"] == "unread_look_alike")
+    look = next(blocker_words(Blocker.from_dict(b)) for b in overall["blockers"]
+                if b["kind"] == "unread_look_alike")
     assert GONE.replace(".mcap", ".pressure.csv") in look
     # The skull is characterisation only: never PASS, never FAIL on the operating speed.
     skull = _region(m, "skull_and_forehead")

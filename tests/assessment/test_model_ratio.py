@@ -18,6 +18,7 @@ from campaign_fuzz import BASE_TRIALS, _map_force, copy_trial, sample_config  # 
 from iso15066_report.defaults import FORCE_MODEL_TOLERANCE  # noqa: E402
 from iso15066_report.assessment.campaign.pipeline import analyze  # noqa: E402
 from iso15066_report.assessment.impacts.plausibility import MAX_MODEL_FACTOR  # noqa: E402
+from iso15066_report.report.blocker_words import blocker_words
 
 
 def _campaign(folder: Path, factor: float, tolerance: float | None = None):
@@ -63,7 +64,7 @@ def test_a_force_read_low_is_caught_by_the_campaign_mean(tmp_path, factor):
     assert ratio.mean == pytest.approx(factor, abs=0.01)
     assert abs(ratio.mean - 1.0) > FORCE_MODEL_TOLERANCE and not ratio.within
     assert _off(analysis) and analysis.overall.verdict != "PASS"
-    message = next(b.message for b in analysis.overall.blockers
+    message = next(blocker_words(b) for b in analysis.overall.blockers
                    if b.kind == "force_model_ratio_off")
     assert f"{ratio.mean:.3f} times" in message and "accepted 0.92 to 1.08" in message
 

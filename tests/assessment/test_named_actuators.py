@@ -32,6 +32,7 @@ from iso15066_report.assessment.impacts import metrics
 from iso15066_report.report.tables import impacts_csv, regions_csv
 from iso15066_report.report.terminal import summary_table
 from iso15066_report.twin.campaign import simulate_campaign
+from iso15066_report.report.blocker_words import blocker_words
 
 A = ActuatorParams()
 B = dataclasses.replace(A, gear_ratio=100.0, reflected_inertia=A.load_inertia + 100.0**2 * A.motor_inertia)
@@ -173,7 +174,7 @@ def test_a_trial_assigned_to_the_wrong_actuator_is_flagged_not_pass(campaigns, t
     assert [f.kind for f in row.flags] == ["actuator_mismatch", "force_model_mismatch"]
     assert row.verdict == "NOT ASSESSED" and row.actuator == "B"
     assert analysis.overall.verdict == "INCOMPLETE"
-    assert any(b.kind == "implausible_measurement" and wrong in b.message
+    assert any(b.kind == "implausible_measurement" and wrong in blocker_words(b)
                for b in analysis.overall.blockers)
     b_region = next(r for r in analysis.regions if r.actuator == "B")
     assert b_region.n_trials == 7  # listed with B, but its checks are not made

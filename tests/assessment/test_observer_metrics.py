@@ -19,6 +19,7 @@ from iso15066_report.io import Trial, TrialMeta, load_campaign_config, read_tria
 from iso15066_report.assessment.impacts.metrics import segment_impacts
 from iso15066_report.core.observers.estimators import ObserverParams, lowpass, run_hosm, run_simple
 from iso15066_report.assessment.trials.trial_analysis import analyze_trial
+from iso15066_report.report.blocker_words import blocker_words
 
 DT = 0.001
 ACTUATOR = ActuatorParams()
@@ -221,7 +222,7 @@ def test_a_campaign_analysed_with_the_wrong_gear_ratio_cannot_pass(tmp_path: Pat
     kinds = [b.kind for b in wrong.overall.blockers]
     assert kinds.count("model_mismatch") == 1
     assert wrong.overall.verdict != "PASS"
-    message = next(b.message for b in wrong.overall.blockers if b.kind == "model_mismatch")
+    message = next(blocker_words(b) for b in wrong.overall.blockers if b.kind == "model_mismatch")
     assert "6 of 6 trials" in message and "probably do not match the hardware" in message
     assert wrong.region("abdomen").observers.free_motion.flagged == tuple(  # type: ignore[union-attr]
         t.trial_id for t in wrong.trials)

@@ -24,6 +24,7 @@ from iso15066_report.core.standard.iso import body_region
 from iso15066_report.io.campaign.application import ApplicationSection
 from iso15066_report.io.campaign.campaign import campaign_config_from_dict
 from iso15066_report.errors import CampaignConfigError
+from iso15066_report.report.blocker_words import blocker_words
 
 ACTUATOR = ActuatorParams()
 NO_OBSERVERS = ObserverComparison((), Gamma(None, 0, ""), None)
@@ -67,7 +68,7 @@ def test_bracketing_campaign_is_characterised_without_an_operating_speed() -> No
     overall = overall_result([region], ACTUATOR)
     assert overall.verdict == "CHARACTERISED"
     assert [b.kind for b in overall.blockers] == ["no_operating_speed"]
-    assert f"Abdomen permissible up to {permissible:.0f} rpm" in overall.blockers[0].message
+    assert f"Abdomen permissible up to {permissible:.0f} rpm" in blocker_words(overall.blockers[0])
 
 
 def test_operating_speed_below_the_crossing_passes_and_trials_above_are_characterisation():

@@ -21,6 +21,7 @@ from iso15066_report.errors import CampaignConfigError  # noqa: E402
 from iso15066_report.io import load_campaign_config  # noqa: E402
 from iso15066_report.io.campaign.discover import skipped_files  # noqa: E402
 from iso15066_report.report.terminal import exit_code  # noqa: E402
+from iso15066_report.report.blocker_words import blocker_words
 
 
 def _kinds(analysis) -> set[str]:
@@ -50,7 +51,7 @@ def test_an_application_region_without_a_trial_is_incomplete(tmp_path):
     # the face's contact is not validated by any trial: not a PASS on the chest's alone
     assert analysis.overall.verdict == "INCOMPLETE"
     assert _kinds(analysis) == {"application_region_not_assessed"}
-    assert "Face" in analysis.overall.blockers[0].message
+    assert "Face" in blocker_words(analysis.overall.blockers[0])
     assert exit_code(analysis) == 4
 
 
@@ -84,7 +85,7 @@ def test_failing_trials_moved_to_a_subfolder_block_the_pass(tmp_path, base):
     # Yet failing evidence is out of sight: never a PASS, the files are named.
     assert analysis.overall.verdict == "INCOMPLETE"
     assert _kinds(analysis) == {"unread_look_alike"}
-    look = next(b.message for b in analysis.overall.blockers if b.kind == "unread_look_alike")
+    look = next(blocker_words(b) for b in analysis.overall.blockers if b.kind == "unread_look_alike")
     for stem in FAILING:
         assert f"old/{stem}.mcap" in look
 
@@ -120,7 +121,7 @@ def test_a_speed_the_result_stands_on_with_two_repetitions_blocks_the_pass(tmp_p
     assert region.permissible_speed.one_sample_bound == pytest.approx(253.25, abs=0.01)
     assert _kinds(analysis) == {"few_repetitions"}
     assert analysis.overall.verdict == "INCOMPLETE"
-    few = next(b.message for b in analysis.overall.blockers if b.kind == "few_repetitions")
+    few = next(blocker_words(b) for b in analysis.overall.blockers if b.kind == "few_repetitions")
     assert "2450 rpm (2)" in few
 
 

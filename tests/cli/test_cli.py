@@ -201,12 +201,12 @@ def test_exit_code_follows_the_overall_verdict_and_rejected_input_wins(
     assert analysis.rejected and exit_code(analysis) == 2
     assert analysis.overall.verdict != "PASS"
     assert any(b.kind == "rejected_input" for b in analysis.overall.blockers)
-    assert exit_code(_judged(clean, ["PASS"] * n, [Blocker("missing_trial", "x")])) == 2
-    assert exit_code(_judged(clean, ["FAIL"] * n, [Blocker("rejected_input", "x")])) == 2
+    assert exit_code(_judged(clean, ["PASS"] * n, [Blocker("missing_trial")])) == 2
+    assert exit_code(_judged(clean, ["FAIL"] * n, [Blocker("rejected_input")])) == 2
     # Nothing fails but a check is missing: INCOMPLETE, 4; only the operating speed: 5.
-    assert exit_code(_judged(clean, ["PASS"] * n, [Blocker("pressure_not_assessed", "x")])) == 4
-    assert exit_code(_judged(clean, ["PASS"] * n, [Blocker("no_operating_speed", "x")])) == 5
-    assert exit_code(_judged(clean, ["FAIL"] * n, [Blocker("no_operating_speed", "x")])) == 1
+    assert exit_code(_judged(clean, ["PASS"] * n, [Blocker("pressure_not_assessed")])) == 4
+    assert exit_code(_judged(clean, ["PASS"] * n, [Blocker("no_operating_speed")])) == 5
+    assert exit_code(_judged(clean, ["FAIL"] * n, [Blocker("no_operating_speed")])) == 1
     assert exit_code(dataclasses.replace(clean, regions=())) == 2  # nothing assessed
     # Regions with trials but no impact anywhere: NOT ASSESSED is never a pass (exit 0).
     assert exit_code(_judged(clean, ["NOT ASSESSED"] * n)) == 2

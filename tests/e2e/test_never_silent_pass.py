@@ -30,6 +30,7 @@ from iso15066_report.assessment.impacts import plausibility  # noqa: E402
 from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.assessment.campaign.pipeline import analyze  # noqa: E402
 from iso15066_report.report.terminal import exit_code, summary_table  # noqa: E402
+from iso15066_report.report.blocker_words import blocker_words
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +74,7 @@ def test_listed_trial_whose_file_is_absent_blocks_the_pass(tmp_path, config):
     assert analysis.missing_trials == (gone,)
     kinds = [b.kind for b in analysis.overall.blockers]
     assert "missing_trial" in kinds and analysis.overall.verdict == "INCOMPLETE"
-    message = next(b.message for b in analysis.overall.blockers if b.kind == "missing_trial")
+    message = next(blocker_words(b) for b in analysis.overall.blockers if b.kind == "missing_trial")
     assert gone in message
     assert exit_code(analysis) == 2  # an input of the campaign is missing
 

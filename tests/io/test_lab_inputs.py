@@ -28,6 +28,7 @@ from iso15066_report.cli import main
 from iso15066_report.errors import CampaignConfigError
 from iso15066_report.io.campaign.campaign import campaign_config_from_dict
 from iso15066_report.assessment.record import AnalysisSettings, DeviceInfo
+from iso15066_report.report.blocker_words import blocker_words
 
 SAMPLE = Path(__file__).resolve().parents[2] / "sample_logs"
 CHEST = [f"chest_02450rpm_r{rep}" for rep in (1, 2, 3)]
@@ -138,7 +139,7 @@ def test_trials_row_contradicting_the_files_record_blocks_the_pass_naming_both(t
     analysis = analyze(_chest(tmp_path / "c", contradict))
     conflicts = [b for b in analysis.overall.blockers if b.kind == "record_conflict"]
     assert len(conflicts) == 1 and analysis.overall.verdict != "PASS"
-    message = conflicts[0].message
+    message = blocker_words(conflicts[0])
     assert message.startswith("chest_02450rpm_r2.mcap: ")
     assert "body region: [trials] row 'abdomen', the file's record 'chest'" in message
     assert "speed rpm: [trials] row 3000.0, the file's record 2450.0" in message

@@ -25,7 +25,8 @@ from iso15066_report.assessment.bounds.speed_basis import (
 from iso15066_report.assessment.record import (SCHEMA_FILE, SPEED_REASON_CODES, SpeedBound,
                                                SpeedReason, SpeedReasonCode)
 from iso15066_report.report import speed_reasons
-from iso15066_report.report.speed_reasons import blocker_words, note_words, reasons_words
+from iso15066_report.report.blocker_words import blocker_words
+from iso15066_report.report.speed_reasons import note_words, reasons_words
 
 PACKAGE = Path(__file__).resolve().parents[2] / "iso15066_report"
 

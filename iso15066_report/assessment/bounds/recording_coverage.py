@@ -91,8 +91,8 @@ def recording_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...]:
     for t in trials:
         mine = [f.message for f in t.flags if f.kind in RECORDING_KINDS]
         if mine:
-            out.append(Blocker(RECORDING_INCOMPLETE,
-                               f"recording incomplete: {t.source_file}: " + "; ".join(mine)))
+            out.append(Blocker(RECORDING_INCOMPLETE, files=(t.source_file,),
+                               details=tuple(mine)))
     return tuple(out)
 
 
@@ -102,18 +102,14 @@ def not_assessed_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...]:
 
     >>> from types import SimpleNamespace as T
     >>> not_assessed_blockers([T(verdict="NOT ASSESSED", flags=(), source_file="a.mcap",
-    ...                          note="no impact detected")])[0].message
-    'trials not assessed: a.mcap (no impact detected); a trial that demonstrates nothing might have failed, as a missing one might, so the campaign cannot pass'
+    ...                          note="no impact detected")])[0].details
+    ('no impact detected',)
     """
     rows = [t for t in trials if t.verdict == NOT_ASSESSED and not t.flags]
     if not rows:
         return ()
-    named = "; ".join(f"{t.source_file} ({t.note or 'a check could not be made'})"
-                      for t in rows[:10]) + (f"; and {len(rows) - 10} more" if len(rows) > 10
-                                             else "")
-    return (Blocker(TRIAL_NOT_ASSESSED,
-                    f"trials not assessed: {named}; a trial that demonstrates nothing might "
-                    "have failed, as a missing one might, so the campaign cannot pass"),)
+    return (Blocker(TRIAL_NOT_ASSESSED, files=tuple(t.source_file for t in rows),
+                    details=tuple(t.note or "" for t in rows)),)
 
 
 def cap_at_unassessed_trials(permissible: SpeedBound, trials: Sequence[TrialResult],

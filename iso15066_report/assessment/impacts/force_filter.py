@@ -236,16 +236,9 @@ def filter_blockers(trials: list[TrialResult] | tuple[TrialResult, ...]) -> tupl
     """One blocker per kind of finding over the campaign's trials (INCOMPLETE, exit 4): the
     verdicts stand on filtered peaks the chosen filter may have lowered."""
     out = []
-    for kind, what in ((LOWERS_PEAK, f"lowers peaks by more than {100 * MAX_PEAK_REDUCTION:g} %"),
-                       (CUTOFF_TOO_LOW, "has a cut-off below what the impacts' duration needs"),
-                       (HIDES_EXCEEDANCE, "brings a recorded peak above the limit under it")):
-        files = [t.source_file for t in trials
-                 if any(f.kind == kind for f in t.force_filter_findings)]
+    for kind in (LOWERS_PEAK, CUTOFF_TOO_LOW, HIDES_EXCEEDANCE):
+        files = tuple(t.source_file for t in trials
+                      if any(f.kind == kind for f in t.force_filter_findings))
         if files:
-            shown = ", ".join(files[:5]) + (f" and {len(files) - 5} more" if len(files) > 5
-                                             else "")
-            out.append(Blocker(kind, (
-                f"the force filter chosen in campaign.toml {what} in {len(files)} trial(s) "
-                f"({shown}): a filtered peak under the limit does not show the contact is; "
-                "raise force_filter_cutoff_hz or set force_filter = \"none\"")))
+            out.append(Blocker(kind, files=files))
     return tuple(out)

@@ -61,10 +61,4 @@ def ratio_blockers(ratio: ForceModelRatio | None) -> tuple[Blocker, ...]:
     tolerance (empty otherwise)."""
     if ratio is None or ratio.within:
         return ()
-    return (Blocker(FORCE_MODEL_RATIO_OFF,
-                    f"the measured force is {ratio.mean:.3f} times what the actuator's model "
-                    f"(Eq. 16, from the encoder and the motor torque) gives, on average over "
-                    f"{ratio.n} trials (sd {ratio.std:.3f}); accepted "
-                    f"{1.0 - ratio.tolerance:.2f} to {1.0 + ratio.tolerance:.2f}: check the "
-                    "force device's calibration and unit, the lever arm and the actuator "
-                    "parameters"),)
+    return (Blocker(FORCE_MODEL_RATIO_OFF, ratio=ratio),)

@@ -45,18 +45,8 @@ def uncertainty_blockers(settings: AnalysisSettings, device: DeviceInfo) -> tupl
     if settings.decision_rule != GUARDED:
         return ()
     status = force_uncertainty_status(device)
-    if status == "not stated":
-        return (Blocker(UNCERTAINTY_NOT_STATED,
-                        "measurement uncertainty not stated: guarded acceptance judges each "
-                        "force plus the device's expanded uncertainty U against its limit, and "
-                        "the campaign gives no U for the force measuring device (state U, or "
-                        "U = 0 with the reason), so it cannot pass"),)
-    if status == "zero without reason":
-        return (Blocker(UNCERTAINTY_NOT_STATED,
-                        "measurement uncertainty stated as U = 0 without a reason: guarded "
-                        "acceptance then has no guard band; the lab must say why U = 0 "
-                        "(campaign.toml [device] force_uncertainty_reason) before the campaign "
-                        "can pass"),)
+    if status in ("not stated", "zero without reason"):
+        return (Blocker(UNCERTAINTY_NOT_STATED, status=status),)
     return ()
 
 

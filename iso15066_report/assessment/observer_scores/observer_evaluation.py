@@ -282,11 +282,7 @@ def model_mismatch_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...
     if not flagged:
         return ()
     worst = max(flagged, key=lambda t: t.free_motion.hosm_relative or 0.0)  # type: ignore[union-attr]
-    names = ", ".join(t.trial_id for t in flagged[:3]) + (", ..." if len(flagged) > 3 else "")
-    return (Blocker(MODEL_MISMATCH_KIND,
-                    f"model mismatch in {len(flagged)} of {len(trials)} trials ({names}): in "
-                    "free motion the HOSM estimate stays up to "
-                    f"{100 * (worst.free_motion.hosm_relative or 0.0):.0f} % of the impact "  # type: ignore[union-attr]
-                    f"peaks away from zero (threshold {100 * fm.FREE_MOTION_THRESHOLD:g} %): "
-                    f"{fm.MODEL_MISMATCH}; the campaign's parameters must describe the tested "
-                    "actuator before it can pass"),)
+    return (Blocker(MODEL_MISMATCH_KIND, trials=tuple(t.trial_id for t in flagged),
+                    count=len(flagged), of=len(trials),
+                    value=worst.free_motion.hosm_relative or 0.0,  # type: ignore[union-attr]
+                    threshold=fm.FREE_MOTION_THRESHOLD),)

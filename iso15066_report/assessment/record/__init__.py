@@ -5,7 +5,7 @@ computation, no file reading beyond JSON. Import the types from this package
 
 Modules: :mod:`.analysis` (the root and the schema), :mod:`.trial`, :mod:`.measurement`,
 :mod:`.fit`, :mod:`.observer`, :mod:`.region` (and the overall result), :mod:`.region_reasons`
-(why a region's model and response), :mod:`.design`,
+(why a region's model and response), :mod:`.blocker`, :mod:`.design`,
 :mod:`.campaign`, :mod:`.plan`, :mod:`.validation`, :mod:`.verdicts`, :mod:`.serialisation`.
 
 May import: :mod:`iso15066_report.core.standard`,
@@ -61,7 +61,8 @@ from .observer import (
     ObserverComparison,
 )
 from .validation import CampaignKind, ValidationResult, ValidationRule
-from .region import RegionResult, Blocker, OverallResult
+from .blocker import BLOCKER_KINDS, Blocker
+from .region import RegionResult, OverallResult
 from .design import BandwidthGrid, ActuatorDesign
 from .campaign import (
     CampaignInfo,
@@ -93,7 +94,7 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "ObserverAggregate", "Gamma", "Trace", "ObserverMode", "RestSegment",
            "LevantSummary", "FreeMotionSummary", "ObserverComparison", "RegionResult",
            "CampaignKind", "ValidationResult", "ValidationRule",
-           "Blocker", "OverallResult", "BandwidthGrid", "ActuatorDesign", "CampaignInfo",
+           "Blocker", "BLOCKER_KINDS", "OverallResult", "BandwidthGrid", "ActuatorDesign", "CampaignInfo",
            "AnalysisSettings", "DeviceInfo", "AnalysisParameters", "ObserverSetting", "InputFile", "RejectedInput",
            "SettingRow", "SkippedInput", "PlannedPoint", "RegionPlan", "NextTests",
            "PackageVersion", "ApplicationInfo", "Analysis", "SCHEMA_FILE", "write_json_schema",

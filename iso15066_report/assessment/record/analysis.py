@@ -62,6 +62,7 @@ from .serialisation import SCHEMA_VERSION, Serialisable, dump_json, load_json, t
 from .trial import TrialResult
 from .fit import DIAGNOSTIC_CODES, LACK_OF_FIT_CODES
 from .region_reasons import CAMPAIGN_KIND_CODES, MODEL_REASON_CODES, RESPONSE_REASON_CODES
+from .blocker import BLOCKER_KINDS
 from .verdicts import SPEED_REASON_CODES
 
 #: The records whose ``code`` the schema publishes with each code's meaning.
@@ -232,6 +233,9 @@ def json_schema() -> dict[str, Any]:
         code = schema["$defs"][record]["properties"]["code"]
         assert set(code.pop("enum")) == set(codes), record
         code["oneOf"] = [{"const": key, "description": meaning} for key, meaning in codes.items()]
+    # each blocker kind with its meaning and the fields it uses
+    schema["$defs"]["Blocker"]["properties"]["kind"]["oneOf"] = [
+        {"const": key, "description": meaning} for key, meaning in BLOCKER_KINDS.items()]
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["$id"] = f"https://iso15066-report/metrics.schema.v{SCHEMA_VERSION}.json"
     return schema

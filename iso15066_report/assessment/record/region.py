@@ -12,6 +12,7 @@ from .fit import ForceSpeedFit
 from .observer import ObserverComparison
 from .region_reasons import CampaignKindReason, ModelReason, ResponseReason
 from .serialisation import Serialisable
+from .blocker import Blocker
 from .measurement import PressureHeatMap
 from .validation import CampaignKind, ValidationResult
 from .verdicts import (BoundStatus, ModelName, OverallVerdict, RegionVerdict, SpeedBound,
@@ -211,29 +212,6 @@ class RegionResult(Serialisable):
             if candidate.model == model:
                 return candidate
         raise KeyError(model)
-
-
-@dataclass(frozen=True)
-class Blocker(Serialisable):
-    """One reason the campaign is not a plain PASS, in words a certification body reads.
-
-    Attributes
-    ----------
-    kind : str
-        A stable key (``"rejected_input"``, ``"missing_trial"``, ``"pressure_not_assessed"``,
-        ``"implausible_measurement"``, ``"speed_not_determined"``, ``"no_operating_speed"``, ...):
-        :func:`iso15066_report.assessment.verdicts.overall.overall_verdict` and the exit code depend on it.
-    message : str
-        The sentence printed on the title page, in the terminal summary and in metrics.json
-        (for ``"speed_not_determined"`` the report adds the status and reasons of ``speed``).
-    speed : SpeedBound or None
-        ``"speed_not_determined"``: the region's permissible speed (its status and reasons say
-        why there is no number); None for the other kinds.
-    """
-
-    kind: str
-    message: str
-    speed: SpeedBound | None = None
 
 
 @dataclass(frozen=True)

@@ -36,9 +36,11 @@ from pydantic import TypeAdapter, ValidationError
 #: 10: codes and numbers instead of sentences: ``SpeedBound.note`` replaced by ``reasons``
 #: (:class:`SpeedReason`, a code and the numbers it needs, the report words them),
 #: ``OverallResult.note``, ``point_note`` and ``provisional_note`` by ``reasons``,
-#: ``point_reasons`` and ``provisional_reasons``, ``Blocker.speed`` (the region's permissible
-#: speed of a ``speed_not_determined`` blocker, whose ``message`` no longer repeats its
-#: status and note), ``FreeMotionSummary.note`` removed; ``RegionResult.body_region`` (the
+#: ``point_reasons`` and ``provisional_reasons``; ``Blocker.message`` removed, a blocker is
+#: its ``kind`` (:data:`BLOCKER_KINDS`) and the names and numbers it found (``files``,
+#: ``details``, ``regions``, ``trials``, ``speed``, ``speeds``, ``at_speeds``,
+#: ``repetitions``, ``needed``, ``count``, ``of``, ``value``, ``threshold``, ``ratio``,
+#: ``status``, ``correlations``, ``byte_equal``); ``FreeMotionSummary.note`` removed; ``RegionResult.body_region`` (the
 #: :class:`BodyRegion` used) replaces its copied ``quasi_static_force_limit``,
 #: ``transient_force_limit``, ``spring_constant``, ``human_mass`` and
 #: ``transient_contact_advised_against``; ``RegionResult.chosen_model_reason`` and

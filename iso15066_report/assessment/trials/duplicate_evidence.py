@@ -29,7 +29,6 @@ from typing import Sequence
 
 import numpy as np
 
-from ...core.standard import speed_axis
 from ...io.recordings.trial import Trial
 from ..record import Blocker, TrialResult
 
@@ -89,11 +88,11 @@ def force_correlation(a: np.ndarray, b: np.ndarray) -> float | None:
     return float(np.dot(x, y)) / energy if energy > 0.0 else None
 
 
-def _pairs(prints: Sequence[RecordingPrint]) -> list[tuple[int, int, str]]:
-    """(i, j, why) of every pair that is one recording: force samples correlating at or above
-    :data:`MIN_DUPLICATE_CORRELATION`. Compared only near equal peak indices (sorted by it), so
-    the work grows with the trials, not their square, and pairs with byte-equal control
-    records (a copy whose force was shifted) as well."""
+def _pairs(prints: Sequence[RecordingPrint]) -> list[tuple[int, int, tuple[float, bool]]]:
+    """(i, j, (r, byte-equal control records)) of every pair that is one recording: force
+    samples correlating at r >= :data:`MIN_DUPLICATE_CORRELATION`. Compared only near equal
+    peak indices (sorted by it), so the work grows with the trials, not their square, and
+    pairs with byte-equal control records (a copy whose force was shifted) as well."""
     candidates = set()
     order = sorted(range(len(prints)), key=lambda k: prints[k].peak_index)
     for pos, i in enumerate(order):
@@ -112,10 +111,7 @@ def _pairs(prints: Sequence[RecordingPrint]) -> list[tuple[int, int, str]]:
         r = force_correlation(a.force, b.force)
         if r is None or r < MIN_DUPLICATE_CORRELATION:
             continue
-        why = f"force samples correlating at {r:.7f}"
-        if a.control_sha256 == b.control_sha256:
-            why += " and byte-equal control records"
-        out.append((i, j, why))
+        out.append((i, j, (r, a.control_sha256 == b.control_sha256)))
     return out
 
 
@@ -129,7 +125,7 @@ def duplicate_blockers(prints: Sequence[RecordingPrint]) -> tuple[Blocker, ...]:
             k = parent[k]
         return k
 
-    reasons: dict[int, set[str]] = {}
+    reasons: dict[int, set[tuple[float, bool]]] = {}
     for i, j, why in _pairs(prints):
         parent[root(j)] = root(i)
         reasons.setdefault(i, set()).add(why)
@@ -140,14 +136,19 @@ def duplicate_blockers(prints: Sequence[RecordingPrint]) -> tuple[Blocker, ...]:
     for members in groups.values():
         if len(members) < 2:
             continue
-        names = sorted(prints[k].source_file for k in members)
-        why = "; ".join(sorted({w for k in members for w in reasons.get(k, ())}))
-        shown = ", ".join(names[:8]) + (f" and {len(names) - 8} more" if len(names) > 8 else "")
-        out.append(Blocker(DUPLICATE_RECORDING,
-                           f"one recording under {len(names)} names ({why}): {shown}; "
-                           "independent repetitions never match so closely, so the campaign "
-                           "cannot pass on them"))
-    return tuple(sorted(out, key=lambda b: b.message))
+        names = tuple(sorted(prints[k].source_file for k in members))
+        pairs = sorted({w for k in members for w in reasons.get(k, ())})
+        out.append(Blocker(DUPLICATE_RECORDING, files=names,
+                           correlations=tuple(r for r, _ in pairs),
+                           byte_equal=tuple(e for _, e in pairs)))
+    return tuple(sorted(out, key=_order))
+
+
+def _order(blocker: Blocker) -> tuple:
+    """The order of the groups: by their size, their correlations (as printed, 7 decimals)
+    and their files, as the report lists them."""
+    shown = sorted({(f"{r:.7f}", e) for r, e in zip(blocker.correlations, blocker.byte_equal)})
+    return str(len(blocker.files)), shown, blocker.files
 
 
 def shared_pressure_map_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...]:
@@ -162,10 +163,7 @@ def shared_pressure_map_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker
         speeds = sorted({t.speed_rpm for t in rows})
         if len(speeds) < 2:
             continue
-        files = sorted({t.pressure_map.file for t in rows if t.pressure_map is not None})
-        out.append(Blocker(SHARED_PRESSURE_MAP,
-                           f"one pressure map ({', '.join(files)}) is used by trials at "
-                           f"{', '.join(f'{s:.0f}' for s in speeds)} {speed_axis.unit()} "
-                           f"({', '.join(sorted(t.source_file for t in rows))}): a map shows "
-                           "one contact, so the pressure at the other speeds is not measured"))
+        files = tuple(sorted({t.pressure_map.file for t in rows if t.pressure_map is not None}))
+        out.append(Blocker(SHARED_PRESSURE_MAP, files=files, at_speeds=tuple(speeds),
+                           trials=tuple(sorted(t.source_file for t in rows))))
     return tuple(out)

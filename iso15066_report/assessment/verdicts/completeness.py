@@ -22,7 +22,6 @@ from __future__ import annotations
 from collections import Counter
 from typing import Iterable, Sequence
 
-from ...core.standard.speed_axis import speed_text
 from ..record import NOT_ASSESSED, Blocker, RegionResult, SkippedInput, TrialResult
 from ...core.standard.iso import BODY_REGIONS
 from .lab_rules import MIN_REPETITIONS
@@ -30,9 +29,6 @@ from .lab_rules import MIN_REPETITIONS
 APPLICATION_REGION_NOT_ASSESSED = "application_region_not_assessed"
 UNREAD_LOOK_ALIKE = "unread_look_alike"
 FEW_REPETITIONS = "few_repetitions"
-
-#: Look-alike files named in one blocker at most (the report's input appendix lists them all).
-NAMED_FILES = 10
 
 
 def untested_application_regions(named: Iterable[str], regions: Sequence[RegionResult]
@@ -49,29 +45,21 @@ def untested_application_regions(named: Iterable[str], regions: Sequence[RegionR
         if key in assessed:
             continue
         name = BODY_REGIONS[key].name if key in BODY_REGIONS else key
-        out.append(Blocker(APPLICATION_REGION_NOT_ASSESSED,
-                           f"{name}: the application gives an operating speed for this body "
-                           "region, but no assessed trial covers it: the contact is not "
-                           "validated (test it, or remove it from the application)"))
+        out.append(Blocker(APPLICATION_REGION_NOT_ASSESSED, regions=(name,)))
     return tuple(out)
 
 
 def unread_look_alike_blockers(skipped: Sequence[SkippedInput]) -> tuple[Blocker, ...]:
     """One ``unread_look_alike`` blocker naming the files that look like trials and are not
-    read (empty when there are none).
+    read (empty when there are none), each with the reason it is not read.
 
-    >>> unread_look_alike_blockers([SkippedInput("old/c_r1.mcap", "in a subfolder")])[0].message
-    'files that look like trials are not read: old/c_r1.mcap (in a subfolder); a trial out of sight might have failed, so the campaign cannot pass: move them into the campaign folder under their proper names, or out of it'
+    >>> unread_look_alike_blockers([SkippedInput("old/c_r1.mcap", "in a subfolder")])[0].files
+    ('old/c_r1.mcap',)
     """
     if not skipped:
         return ()
-    named = "; ".join(f"{f.path} ({f.reason})" for f in skipped[:NAMED_FILES])
-    if len(skipped) > NAMED_FILES:
-        named += f"; and {len(skipped) - NAMED_FILES} more"
-    return (Blocker(UNREAD_LOOK_ALIKE,
-                    f"files that look like trials are not read: {named}; a trial out of sight "
-                    "might have failed, so the campaign cannot pass: move them into the "
-                    "campaign folder under their proper names, or out of it"),)
+    return (Blocker(UNREAD_LOOK_ALIKE, files=tuple(f.path for f in skipped),
+                    details=tuple(f.reason for f in skipped)),)
 
 
 def few_repetitions_blockers(regions: Sequence[RegionResult], trials: Sequence[TrialResult]
@@ -92,10 +80,8 @@ def few_repetitions_blockers(regions: Sequence[RegionResult], trials: Sequence[T
         short = sorted((s, n) for s, n in counts.items() if n < MIN_REPETITIONS)
         if not short:
             continue
-        points = ", ".join(f"{speed_text(s)} ({n})" for s, n in short)
-        out.append(Blocker(FEW_REPETITIONS,
-                           f"{region.name}: fewer than {MIN_REPETITIONS} assessed repetitions "
-                           f"at {points}, at or below its permissible speed of "
-                           f"{speed_text(speed)}: the speed stands on them, so each needs "
-                           f"{MIN_REPETITIONS}"))
+        out.append(Blocker(FEW_REPETITIONS, regions=(region.name,),
+                           speed=region.permissible_speed,
+                           at_speeds=tuple(s for s, _ in short),
+                           repetitions=tuple(n for _, n in short), needed=MIN_REPETITIONS))
     return tuple(out)

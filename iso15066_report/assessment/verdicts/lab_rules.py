@@ -165,10 +165,7 @@ def pressure_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, ...]:
                if r.verdict != NOT_ASSESSED and r.pressure_verdict == NOT_ASSESSED]
     if not missing:
         return ()
-    return (Blocker(PRESSURE_NOT_ASSESSED,
-                    f"pressure not assessed for {', '.join(missing)}: ISO/TS 15066 requires "
-                    "force and pressure below their limits; give a pressure map, a peak "
-                    "pressure or the contact area for every trial"),)
+    return (Blocker(PRESSURE_NOT_ASSESSED, regions=tuple(missing)),)
 
 
 def with_coverage(regions: Sequence[RegionResult], overall: OverallResult) -> OverallResult:

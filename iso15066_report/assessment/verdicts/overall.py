@@ -16,7 +16,7 @@ from ..record import (
 )
 from ...core.standard import speed_axis
 from ...core.standard.iso import BODY_REGIONS, RAD_PER_S_PER_RPM
-from .operating import CHARACTERISED_REGION, OPERATING_SPEED_NOT_CONFIRMED, permissible_words
+from .operating import CHARACTERISED_REGION, OPERATING_SPEED_NOT_CONFIRMED
 from ..bounds.provisional import label_maximum
 from ..bounds.regression import extrapolation_reason
 
@@ -61,16 +61,13 @@ def rejected_input_blockers(rejected: Sequence[RejectedInput]) -> tuple[Blocker,
     """One ``rejected_input`` blocker per rejected file: a trial that could not be read might
     have failed, so the campaign cannot PASS.
 
-    The message names the file (readers' reasons usually begin with it already).
+    It names the file and carries the reader's reason.
 
-    >>> rejected_input_blockers([RejectedInput("a.mcap", "a.mcap: truncated")])[0].message
-    'file rejected: a.mcap: truncated (its trial might have failed, so the campaign cannot pass)'
-    >>> rejected_input_blockers([RejectedInput("b.csv", "NaN in force")])[0].message
-    'file rejected: b.csv: NaN in force (its trial might have failed, so the campaign cannot pass)'
+    >>> blocker = rejected_input_blockers([RejectedInput("b.csv", "NaN in force")])[0]
+    >>> blocker.files, blocker.details
+    (('b.csv',), ('NaN in force',))
     """
-    return tuple(Blocker("rejected_input",
-                         f"file rejected: {_naming(r.path, r.reason)} (its trial might have "
-                         "failed, so the campaign cannot pass)")
+    return tuple(Blocker("rejected_input", files=(r.path,), details=(r.reason,))
                  for r in rejected)
 
 
@@ -78,19 +75,10 @@ def missing_trial_blockers(missing: Sequence[str]) -> tuple[Blocker, ...]:
     """One ``missing_trial`` blocker per ``[trials]`` entry of campaign.toml whose file is
     absent: a listed trial that was not analysed might have failed.
 
-    >>> missing_trial_blockers(["chest_r2.csv"])[0].message
-    'trial missing: chest_r2.csv is listed in [trials] of campaign.toml but the file is absent (the campaign cannot pass without it)'
+    >>> missing_trial_blockers(["chest_r2.csv"])[0].files
+    ('chest_r2.csv',)
     """
-    return tuple(Blocker("missing_trial",
-                         f"trial missing: {name} is listed in [trials] of campaign.toml but the "
-                         "file is absent (the campaign cannot pass without it)")
-                 for name in missing)
-
-
-def _naming(path: str, reason: str) -> str:
-    """``reason``, prefixed with ``path`` unless it already names the file."""
-    name = path.replace("\\", "/").rsplit("/", 1)[-1]
-    return reason if path in reason or name in reason else f"{path}: {reason}"
+    return tuple(Blocker("missing_trial", files=(name,)) for name in missing)
 
 
 def overall_verdict(region_verdicts: Sequence[Verdict],
@@ -106,11 +94,11 @@ def overall_verdict(region_verdicts: Sequence[Verdict],
 
     >>> overall_verdict(["PASS", "NOT ASSESSED"])
     'PASS'
-    >>> overall_verdict(["PASS"], [Blocker("rejected_input", "x")])
+    >>> overall_verdict(["PASS"], [Blocker("rejected_input")])
     'INCOMPLETE'
-    >>> overall_verdict(["FAIL"], [Blocker("rejected_input", "x")])
+    >>> overall_verdict(["FAIL"], [Blocker("rejected_input")])
     'FAIL'
-    >>> overall_verdict(["PASS"], [Blocker(NO_OPERATING_SPEED, "x")])
+    >>> overall_verdict(["PASS"], [Blocker(NO_OPERATING_SPEED)])
     'CHARACTERISED'
     >>> overall_verdict(["FAIL", "NOT PERMISSIBLE"])
     'NOT PERMISSIBLE'
@@ -140,16 +128,16 @@ def speed_not_determined_blockers(regions: Sequence[RegionResult]) -> tuple[Bloc
     """One ``speed_not_determined`` blocker per assessed region whose permissible speed is not
     a number: the campaign's maximum cannot be signed without it.
 
-    The blocker carries the region's permissible speed (``speed``): the report adds its status
-    and reasons to the message.
+    The blocker carries the region's name and permissible speed (``speed``): the report
+    words its status and reasons.
 
     >>> from iso15066_report.assessment.record import SpeedBound
     >>> region = type("R", (), {"name": "Chest", "verdict": "PASS",
     ...     "campaign_kind": "characterisation",
     ...     "permissible_speed": SpeedBound("insufficient data", None)})
     >>> blocker = speed_not_determined_blockers([region])[0]
-    >>> blocker.message, blocker.speed.status
-    ('maximum permissible speed not determined for Chest', 'insufficient data')
+    >>> blocker.regions, blocker.speed.status
+    (('Chest',), 'insufficient data')
     """
     out = []
     for region in regions:
@@ -157,9 +145,7 @@ def speed_not_determined_blockers(regions: Sequence[RegionResult]) -> tuple[Bloc
         if region.verdict == NOT_ASSESSED or bound.speed_rpm is not None \
                 or region.campaign_kind == "validation":  # no sweep, no speed needed
             continue
-        out.append(Blocker(SPEED_NOT_DETERMINED,
-                           f"maximum permissible speed not determined for {region.name}",
-                           speed=bound))
+        out.append(Blocker(SPEED_NOT_DETERMINED, regions=(region.name,), speed=bound))
     return tuple(out)
 
 
@@ -173,16 +159,12 @@ def operating_speed_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, 
     out = []
     unset = [r for r in characterised if r.operating_speed_rpm is None]
     if unset:
-        limits = "; ".join(f"{r.name} {permissible_words(r.permissible_speed)}" for r in unset)
-        keys = ("operating_contact_speed_mm_s or operating_contact_speed"
-                if speed_axis.is_contact() else "operating_speed_rpm or operating_contact_speed")
-        out.append(Blocker(NO_OPERATING_SPEED,
-                           f"no operating speed given (campaign.toml [application] {keys}): "
-                           f"characterised, not validated; permissible speeds: {limits}"))
+        out.append(Blocker(NO_OPERATING_SPEED, regions=tuple(r.name for r in unset),
+                           speeds=tuple(r.permissible_speed for r in unset)))
     for r in characterised:
         if r.operating_speed_rpm is not None and r.permissible_speed.speed_rpm is not None:
-            out.append(Blocker(OPERATING_SPEED_NOT_CONFIRMED,
-                               f"{r.name}: {r.verdict_reason}"))
+            out.append(Blocker(OPERATING_SPEED_NOT_CONFIRMED, regions=(r.name,),
+                               details=(r.verdict_reason,)))
     return tuple(out)
 
 

@@ -93,9 +93,9 @@ def implausible_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...]:
         conflicts = [f.message for f in t.flags if f.kind == RECORD_CONFLICT]
         others = [f.message for f in t.flags
                   if f.kind != RECORD_CONFLICT and f.kind not in RECORDING_KINDS]
-        out += [Blocker(RECORD_CONFLICT, f"{t.source_file}: {m}") for m in conflicts]
+        out += [Blocker(RECORD_CONFLICT, files=(t.source_file,), details=(m,))
+                for m in conflicts]
         if others:
-            out.append(Blocker("implausible_measurement",
-                               f"implausible measurement in {t.source_file}: "
-                               + "; ".join(others)))
+            out.append(Blocker("implausible_measurement", files=(t.source_file,),
+                               details=tuple(others)))
     return tuple(out)

@@ -131,6 +131,6 @@ def validate_region(result: RegionResult, trials: Sequence[TrialResult], limit: 
 
 def validation_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, ...]:
     """One blocker per validation with too few repetitions (INCOMPLETE, never PASS)."""
-    return tuple(Blocker(TOO_FEW_REPETITIONS, f"{r.name}: {r.validation.reason}")
+    return tuple(Blocker(TOO_FEW_REPETITIONS, regions=(r.name,), details=(r.validation.reason,))
                  for r in regions if r.validation is not None
                  and r.validation.verdict == "INCOMPLETE")

@@ -13,9 +13,10 @@ import inspect
 import re
 import typing
 
-from ...assessment.record import (Analysis, Blocker, CampaignKindReason, Diagnostic, LackOfFit, ModelReason,
-                                  OverallResult, RegionResult, ResponseReason, SpeedBound,
-                                  SpeedReason, TrialResult)
+from ...assessment.record import (BLOCKER_KINDS, Analysis, Blocker, CampaignKindReason,
+                                  Diagnostic, LackOfFit, ModelReason, OverallResult,
+                                  RegionResult, ResponseReason, SpeedBound, SpeedReason,
+                                  TrialResult)
 from ...assessment.record.analysis import PUBLISHED_CODES
 from ...core.standard.limits import BodyRegion
 from ...assessment.record import serialisation
@@ -60,12 +61,16 @@ The file is read back losslessly by the package:
 ```python
 from pathlib import Path
 from iso15066_report.assessment.record import Analysis
+from iso15066_report.report.blocker_words import blocker_words
 
 analysis = Analysis.from_json(Path("report/metrics.json").read_text(encoding="utf-8"))
 print(analysis.overall.verdict, analysis.overall.motor_speed_rpm)
 for blocker in analysis.overall.blockers:
-    print(blocker.kind, blocker.message)
+    print(blocker.kind, blocker_words(blocker))
 ```
+
+A blocker holds its kind and the names and numbers it found, no sentence: `blocker_words`
+gives the words the terminal summary and the report print.
 
 or with any JSON tool, e.g. `jq -r '.overall.verdict' report/metrics.json`. The reader is strict:
 an unknown key or another `schema_version` is an error. This package reads and writes
@@ -132,6 +137,10 @@ def metrics_markdown() -> str:
             lines += ["", "| `code` | meaning |", "|---|---|"]
             lines += [f"| `{code or EMPTY_CODE}` | {markdown_cell(meaning)} |"
                       for code, meaning in codes.items()]
+        if record is Blocker:  # the kinds, their meaning and the fields they use
+            lines += ["", "| `kind` | meaning |", "|---|---|"]
+            lines += [f"| `{kind}` | {markdown_cell(meaning)} |"
+                      for kind, meaning in BLOCKER_KINDS.items()]
     lines += ["", "## Schema versions", "",
               "`schema_version` is raised whenever a field is added, removed or changes meaning. "
               "Version 1 is the first published layout.", ""]
