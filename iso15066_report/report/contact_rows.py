@@ -35,7 +35,7 @@ def location_rows(trials: tuple[TrialResult, ...] | list[TrialResult]) -> tuple[
     rows: list[Row] = []
     for number_, t in sorted(seen.items()):
         limit = next((c.limit for c in t.pressures if c.name == "quasi-static pressure"), None)
-        named = not t.location_note.startswith("no location named")
+        named = t.location_source == "named"
         rows.append(("Table A.2 location", f"{number_} {t.location_name}"
                      + ("" if named else " (most conservative)")))
         if limit is not None:

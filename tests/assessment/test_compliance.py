@@ -61,7 +61,7 @@ def test_pressure_uses_the_most_conservative_location_of_the_region() -> None:
     # transient limit is 380 N/cm^2 = 3.8e6 Pa. 200 N on 0.5 cm^2 = 4e6 Pa fails it.
     hands = body_region("hands_and_fingers")
     area, why = limit_checks.resolve_location(hands, None)
-    assert area.number == 25 and "most conservative" in why
+    assert area.number == 25 and why == "most_conservative"
     checks = limit_checks.pressure_checks(area, 200.0 / 0.5e-4, None)
     transient = checks[0]
     assert transient.limit == pytest.approx(3.8e6)

@@ -83,7 +83,7 @@ def test_a_measured_peak_pressure_is_judged_at_the_named_location() -> None:
                                                    location=10))
     row = analyze_trial(trial).result
     assert (row.location, row.location_name) == (10, "Abdominal muscle")
-    assert "named by the trial" in row.location_note
+    assert row.location_source == "named"
     assert row.pressures[0].limit == pytest.approx(280.0e4)
     assert row.force_verdict == "PASS" and row.pressure_verdict == "FAIL"
     assert row.verdict == "FAIL"

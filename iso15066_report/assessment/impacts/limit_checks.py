@@ -14,7 +14,7 @@ Examples
 from __future__ import annotations
 
 import dataclasses
-from typing import Callable, Sequence
+from typing import Callable, Literal, Sequence
 
 from ...defaults import HEAD_TRANSIENT_LIMIT
 from ..record import DeviceInfo, FAIL, NOT_ASSESSED, PASS, Check, ModelReason, Verdict
@@ -77,8 +77,10 @@ def not_assessed_check(name: str, limit: float | None, unit: str, note: str) -> 
     return Check(name, NOT_ASSESSED, None, limit, unit, None, None, note)
 
 
-def resolve_location(region: BodyRegion, location: int | str | None) -> tuple[BodyArea, str]:
-    """The Table A.2 location a trial is judged at, and the sentence saying why.
+def resolve_location(region: BodyRegion, location: int | str | None
+                     ) -> tuple[BodyArea, Literal["named", "most_conservative"]]:
+    """The Table A.2 location a trial is judged at, and why: ``"named"`` or
+    ``"most_conservative"``.
 
     A trial that names its location (number or name) gets it; without one, the region's most
     conservative location (lowest pressure limit) is used and the report says so.
@@ -86,14 +88,11 @@ def resolve_location(region: BodyRegion, location: int | str | None) -> tuple[Bo
     >>> from iso15066_report.core.standard.iso import body_region
     >>> area, why = resolve_location(body_region("chest"), None)
     >>> area.name, why
-    ('Sternum', 'no location named: the most conservative of the region (8 Sternum)')
+    ('Sternum', 'most_conservative')
     """
     if location is None:
-        area = region.most_conservative_area()
-        return area, (f"no location named: the most conservative of the region "
-                      f"({area.number} {area.name})")
-    area = region.area(location)
-    return area, f"location {area.number} {area.name} named by the trial"
+        return region.most_conservative_area(), "most_conservative"
+    return region.area(location), "named"
 
 
 NO_PRESSURE = ("no pressure input (a pressure map beside the trial, [trials] peak_pressure or "

@@ -47,7 +47,8 @@ from pydantic import TypeAdapter, ValidationError
 #: ``peak_chosen_model_reason`` replaced by ``chosen_model_reasons`` and
 #: ``peak_chosen_model_reasons`` (:class:`ModelReason`), ``response_reason`` a
 #: :class:`ResponseReason`, ``campaign_kind_reason`` a :class:`CampaignKindReason`,
-#: ``LackOfFit.note`` and ``Diagnostic.note`` by their ``code``.
+#: ``LackOfFit.note`` and ``Diagnostic.note`` by their ``code``; ``TrialResult.location_note``
+#: by ``location_source`` (``named`` or ``most_conservative``).
 SCHEMA_VERSION = 10
 
 

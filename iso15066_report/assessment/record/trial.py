@@ -244,8 +244,10 @@ class TrialResult(Serialisable):
         Number of the ISO/TS 15066 Table A.2 body location the limits come from.
     location_name : str
         Its name.
-    location_note : str
-        Why that location: named by the trial, or the region's most conservative one.
+    location_source : str
+        Why that location: ``"named"`` (the trial names it in campaign.toml or its record),
+        ``"most_conservative"`` (the trial names none: the region's location with the lowest
+        pressure limit), ``""`` (no location resolved).
     force_verdict : str
         Verdict of the force checks alone (transient and quasi-static).
     pressure_verdict : str
@@ -301,7 +303,7 @@ class TrialResult(Serialisable):
     alignment_correlation: float | None = None
     location: int | None = None
     location_name: str = ""
-    location_note: str = ""
+    location_source: Literal["named", "most_conservative", ""] = ""
     force_verdict: Verdict = "NOT ASSESSED"
     pressure_verdict: Verdict = "NOT ASSESSED"
     pressure_source: str = ""

@@ -16,7 +16,7 @@ and pressure come from), so a check field is declared once, on the record.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Literal, Sequence
 
 from ..impacts import metrics
 from ...errors import CampaignConfigError, UnknownBodyRegionError
@@ -41,8 +41,9 @@ class ContactJudging:
     area : BodyArea
         The Table A.2 location whose limits apply (head regions: at the limit the permissible
         speed is derived against).
-    location_note : str
-        Why this location (the region's most conservative one when the trial names none).
+    location_source : str
+        Why this location: ``"named"`` by the trial, or ``"most_conservative"`` of the region
+        when the trial names none.
     head_note : str
         The head rule's note on each transient check (empty elsewhere).
     rule : str
@@ -62,7 +63,7 @@ class ContactJudging:
     """
 
     area: BodyArea
-    location_note: str
+    location_source: Literal["named", "most_conservative"]
     head_note: str
     rule: str
     device: DeviceInfo
@@ -83,7 +84,7 @@ def contact_judging(trial: Trial, region: BodyRegion, settings: AnalysisSettings
         The trial names a location its body region does not have.
     """
     try:
-        area, location_note = resolve_location(region, trial.meta.location)
+        area, location_source = resolve_location(region, trial.meta.location)
     except UnknownBodyRegionError as error:
         raise CampaignConfigError(f"{trial.meta.source_file}: {error}") from None
     # Head regions: the checks use the same (quasi-static) limit as the permissible speed.
@@ -102,7 +103,7 @@ def contact_judging(trial: Trial, region: BodyRegion, settings: AnalysisSettings
     contact_area = trial.meta.contact_area if peak_pressure is None else None
     if contact_area is not None:
         pressure_source = "force / contact area"
-    return ContactJudging(area=area, location_note=location_note, head_note=head_note,
+    return ContactJudging(area=area, location_source=location_source, head_note=head_note,
                           rule=rule, device=device, correction=correction,
                           map_figures=map_figures, peak_pressure=peak_pressure,
                           contact_area=contact_area, pressure_source=pressure_source)
@@ -226,6 +227,6 @@ def _checked_row(judging: ContactJudging, row: dict[str, Any], *, peak_force: fl
     return TrialResult(**row, **checks, peak_force=peak_force, transient=transient,
                        margin=margin, margin_percent=100.0 * margin / limit,
                        location=area.number, location_name=area.name,
-                       location_note=judging.location_note,
+                       location_source=judging.location_source,
                        pressure_source=judging.pressure_source,
                        pressure_map=judging.map_figures)
