@@ -82,7 +82,7 @@ def build_view(analysis: Analysis) -> ReportView:
     level = band_level(analysis)
     return ReportView(
         title=TITLE,
-        campaign_id=analysis.campaign.campaign_id,
+        campaign_id=analysis.campaign.id,
         campaign_rows=_campaign_rows(analysis),
         overall_verdict=overall.verdict,
         overall_statement=_overall_statement(analysis),
@@ -306,8 +306,8 @@ def _appendix(analysis: Analysis) -> AppendixView:
         ("Tolerance bound", f"{tolerance_words(analysis)}: coverage p = {settings.coverage:g}, "
                             f"confidence 1 - alpha = {settings.confidence:g}"),
         ("Lack-of-fit test level", f"p < {settings.alpha:g} flags a model"),
-        ("Impact threshold", f"{percent(settings.threshold_fraction, 0)} of the trial's peak, "
-                             f"at least {settings.noise_factor:g} x device noise"),
+        ("Impact threshold", f"{percent(settings.force_threshold_fraction, 0)} of the trial's "
+                             f"peak, at least {settings.noise_multiple:g} x device noise"),
         ("Bounces merged within", number(settings.merge_gap, 3, "s")),
         ("Shortest impact", number(settings.min_impact_duration, 3, "s")),
         ("Quasi-static after onset", number(settings.quasi_static_delay, 2, "s")),

@@ -66,7 +66,7 @@ def _identification(analysis: Analysis) -> tuple[Row, ...]:
     campaign = analysis.campaign
     fields = dict(campaign.fields)
     device = analysis.parameters.device
-    rows: list[Row] = [("Campaign", campaign.campaign_id)]
+    rows: list[Row] = [("Campaign", campaign.id)]
     rows += [(label, value) for label, value in application_rows(analysis)
              if label == "Application"]
     if fields.get("site"):
@@ -241,7 +241,7 @@ def build_certificate(analysis: Analysis, campaign_folder: Path | None = None
                  ("approval", "Approval"), ("inputs", "Appendix: inputs and their SHA-256")]
     return CertificateView(
         title=TITLE,
-        campaign_id=analysis.campaign.campaign_id,
+        campaign_id=analysis.campaign.id,
         simulated=SIMULATED if analysis.campaign.simulated else "",
         identification=_identification(analysis),
         verdict=analysis.overall.verdict,

@@ -110,7 +110,7 @@ def _setup_rows(analysis: Analysis, region: RegionResult,
                 trials: tuple[TrialResult, ...] | list[TrialResult]) -> tuple[Row, ...]:
     device = analysis.parameters.device
     rate = dict(device.spring_rates).get(region.key)
-    pad = dict(device.pads).get(region.key)
+    pad = dict(device.pad).get(region.key)
     speeds = sorted({t.speed_rpm for t in trials})
     rows: list[Row] = [("Body region", region.name)]
     if region.actuator is not None:

@@ -100,7 +100,7 @@ def device_rows(device: DeviceInfo) -> tuple[Row, ...]:
         ("Calibration date", device.calibration_date or MISSING),
         ("Calibration certificate", device.certificate or MISSING),
         ("Expanded uncertainty of force",
-         _uncertainty(device.force_uncertainty, device.force_uncertainty_percent, 1.0, "N")
+         _uncertainty(device.force_uncertainty_N, device.force_uncertainty_percent, 1.0, "N")
          + (f" (stated by the lab: {device.force_uncertainty_reason})"
             if device.force_uncertainty_reason else "")),
         ("Expanded uncertainty of pressure",
@@ -109,7 +109,7 @@ def device_rows(device: DeviceInfo) -> tuple[Row, ...]:
     ]
     for key, rate in device.spring_rates:
         rows.append((f"Spring rate, {key.replace('_', ' ')}", number(rate / 1e3, 1, "N/mm")))
-    for key, pad in device.pads:
+    for key, pad in device.pad:
         rows.append((f"Pad, {key.replace('_', ' ')}", pad))
     return tuple(rows)
 
@@ -127,7 +127,7 @@ FILTER_PRACTICE = (
 def filter_text(settings: AnalysisSettings) -> str:
     """The force filter as applied, with what the checks stand on."""
     chosen = describe(settings.force_filter, settings.force_filter_order,
-                      settings.force_filter_cutoff)
+                      settings.force_filter_cutoff_hz)
     if settings.force_filter == "none":
         return chosen
     return (f"{chosen}; applied to the measured force before segmentation, peaks, the force "
@@ -177,8 +177,8 @@ def method_rows(analysis: Analysis) -> tuple[tuple[str, str, str], ...]:
                            f"{rate(control_rates)}", "the recordings"),
         ("Peak force", "highest device sample within each impact", f"{STANDARD} Annex A; {PAS}"),
         ("Impact threshold",
-         f"{100 * settings.threshold_fraction:g}{NBSP}% of the trial's peak and at least "
-         f"{settings.noise_factor:g} x the device noise; spans shorter than "
+         f"{100 * settings.force_threshold_fraction:g}{NBSP}% of the trial's peak and at least "
+         f"{settings.noise_multiple:g} x the device noise; spans shorter than "
          f"{1000 * settings.min_impact_duration:g} ms dropped, gaps under "
          f"{1000 * settings.merge_gap:g} ms merged", PACKAGE),
         ("Quasi-static rule", f"force more than {settings.quasi_static_delay:g} s after onset "

@@ -268,7 +268,7 @@ def _force_filter_note(analysis: Analysis) -> str:
     if settings.force_filter == "none":
         return ""
     chosen = describe_filter(settings.force_filter, settings.force_filter_order,
-                             settings.force_filter_cutoff)
+                             settings.force_filter_cutoff_hz)
     return (f"Force filter chosen in {settings.force_filter_source}: {chosen}. "
             "Peaks, margins, the force after 0.5 s and the fit stand on the filtered force; "
             "Change: the filtered highest peak against the raw one. Filter rules (Method "

@@ -48,7 +48,7 @@ def test_a_trial_inside_the_guard_band_is_not_proven_and_fails_its_region_check(
     guarded acceptance (the trial FAILs), PASS under simple acceptance."""
     trial = make_trial("abdomen", 3000.0, 1, 210.0, noise=0.0)
     trial = trial.replace(meta=dataclasses.replace(trial.meta, peak_pressure=100.0e4))
-    device = DeviceInfo(force_uncertainty=15.0)
+    device = DeviceInfo(force_uncertainty_N=15.0)
     guarded = analyze_trial(trial, device=device).result
     assert guarded.transient.decision == "not proven" and guarded.verdict == "FAIL"
     assert guarded.margin == pytest.approx(220.0 - 210.0 - 15.0, abs=1e-3)
@@ -112,7 +112,7 @@ def _passing_campaign(peak_pressure: float | None, device=None):
                                                                  peak_pressure=peak_pressure)))
     # hand-made forces are exact: U = 0 stated (issue 21: never silently 0)
     device = device if device is not None else DeviceInfo(
-        force_uncertainty=0.0, force_uncertainty_reason="hand-made trials, exact forces")
+        force_uncertainty_N=0.0, force_uncertainty_reason="hand-made trials, exact forces")
     return assemble([analyze_trial(t) for t in trials], [],
                     parameters=AnalysisParameters(ActuatorParams(), ControllerParams(),
                                                   ObserverParams(), AnalysisSettings(), device),

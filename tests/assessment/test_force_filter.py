@@ -33,7 +33,7 @@ CSV_CAMPAIGN = Path(__file__).parents[1] / "csv_campaign"
 
 def _butterworth(cutoff: float, order: int = 2) -> AnalysisSettings:
     return AnalysisSettings(force_filter="butterworth", force_filter_order=order,
-                            force_filter_cutoff=cutoff,
+                            force_filter_cutoff_hz=cutoff,
                             force_filter_source="campaign.toml [analysis]")
 
 
@@ -142,7 +142,7 @@ def test_a_filter_that_alone_brings_a_peak_under_the_limit_keeps_the_campaign_fr
     assert overall_verdict(["PASS"], blockers) == "INCOMPLETE"
     # Without the filter the same samples exceed the limit: the trial fails.
     plain = dataclasses.replace(simple, force_filter="none", force_filter_order=None,
-                                force_filter_cutoff=None)
+                                force_filter_cutoff_hz=None)
     assert analyze_trial(trial, settings=plain).result.verdict == "FAIL"
 
 
@@ -237,7 +237,7 @@ def test_the_report_prints_the_choice_its_source_and_raw_and_filtered_peaks(tmp_
     filtered = analyze(folder)
     settings = filtered.parameters.settings
     assert (settings.force_filter, settings.force_filter_order,
-            settings.force_filter_cutoff) == ("butterworth", 2, 150.0)
+            settings.force_filter_cutoff_hz) == ("butterworth", 2, 150.0)
     rows = {r[0]: r for r in method_rows(filtered)}
     assert rows["Force filter"][1].startswith("Butterworth low-pass, order 2, cut-off 150 Hz, "
                                               "zero phase")

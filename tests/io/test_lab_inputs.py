@@ -58,11 +58,11 @@ def test_guarded_acceptance_without_a_stated_uncertainty_is_never_a_pass() -> No
     # lab's reason: none. Simple acceptance does not use U, so no blocker either.
     assert [b.kind for b in uncertainty_blockers(guarded, DeviceInfo())] == [
         UNCERTAINTY_NOT_STATED]
-    assert uncertainty_blockers(guarded, DeviceInfo(force_uncertainty=0.0))
+    assert uncertainty_blockers(guarded, DeviceInfo(force_uncertainty_N=0.0))
     assert uncertainty_blockers(guarded, DeviceInfo(force_uncertainty_percent=0.0))
-    assert not uncertainty_blockers(guarded, DeviceInfo(force_uncertainty=5.0))
+    assert not uncertainty_blockers(guarded, DeviceInfo(force_uncertainty_N=5.0))
     assert not uncertainty_blockers(guarded, DeviceInfo(
-        force_uncertainty=0.0, force_uncertainty_reason="calibrated within 0.1 N"))
+        force_uncertainty_N=0.0, force_uncertainty_reason="calibrated within 0.1 N"))
     assert not uncertainty_blockers(AnalysisSettings(decision_rule="simple acceptance"),
                                     DeviceInfo())
 

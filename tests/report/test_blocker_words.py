@@ -124,7 +124,7 @@ def cases() -> Iterator[tuple[str, tuple[Blocker, ...]]]:
     yield "u_none", uncertainty.uncertainty_blockers(AnalysisSettings(decision_rule=GUARDED),
                                                      DeviceInfo())
     yield "u_zero", uncertainty.uncertainty_blockers(AnalysisSettings(decision_rule=GUARDED),
-                                                     DeviceInfo(force_uncertainty=0.0))
+                                                     DeviceInfo(force_uncertainty_N=0.0))
     sp = [NS(source_file=f"s{s}.csv", speed_rpm=s, pressure_map=NS(sha256="abc", file="map.csv"))
           for s in (1000.0, 2000.0)]
     yield "shared", de.shared_pressure_map_blockers(sp)  # type: ignore[arg-type]

@@ -159,7 +159,7 @@ def test_each_response_code_against_the_sentence_lower_of_responses_wrote() -> N
 
 
 def test_the_guarded_reason_words_both_kinds_of_uncertainty() -> None:
-    _, absolute = guarded_speed_limit(280.0, DeviceInfo(force_uncertainty=5.0), GUARDED)
+    _, absolute = guarded_speed_limit(280.0, DeviceInfo(force_uncertainty_N=5.0), GUARDED)
     assert model_words((absolute,), ()) == GUARD
     _, percent = guarded_speed_limit(220.0, DeviceInfo(force_uncertainty_percent=10.0), GUARDED)
     assert (percent.force, percent.uncertainty, percent.uncertainty_percent) == (

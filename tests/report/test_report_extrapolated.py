@@ -62,7 +62,7 @@ def analysis():
     return aggregate.assemble(
         [trial_analysis.TrialOutcome(row, None) for row in rows], [],
         # hand-made forces are exact: U = 0 stated (issue 21: never silently 0)
-        parameters=_parameters(DeviceInfo(force_uncertainty=0.0,
+        parameters=_parameters(DeviceInfo(force_uncertainty_N=0.0,
                                           force_uncertainty_reason="hand-made rows")),
         campaign=CampaignInfo("EXTRAP", "bench", (), "logs", None, None, None))
 

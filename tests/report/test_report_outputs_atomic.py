@@ -31,7 +31,7 @@ def analyses():
     """Two analyses whose outputs differ (another campaign id), to tell the sets apart."""
     first = example_analysis()
     second = dataclasses.replace(first, campaign=dataclasses.replace(first.campaign,
-                                                                     campaign_id="second"))
+                                                                     id="second"))
     return first, second
 
 
@@ -65,7 +65,7 @@ def test_force_replaces_only_the_products_files_and_says_so(tmp_path, analyses):
     assert (out / "notes.txt").read_text() == "the user's own notes"  # kept, untouched
     assert (out / "photos" / "rig.txt").read_text() == "a photo, say"
     assert not (out / "report.pdf").exists()  # an old PDF must not stand beside a new HTML
-    assert json.loads((out / "metrics.json").read_text())["campaign"]["campaign_id"] == "second"
+    assert json.loads((out / "metrics.json").read_text())["campaign"]["id"] == "second"
     [line] = lines
     assert "replaced the earlier report" in line and "removed report.pdf" in line
     assert "kept notes.txt, photos" in line
@@ -203,7 +203,7 @@ from example_analysis import example_analysis
 from iso15066_report.report.outputs import write_outputs
 first = example_analysis()
 second = dataclasses.replace(first, campaign=dataclasses.replace(first.campaign,
-                                                                 campaign_id="second"))
+                                                                 id="second"))
 print("ready", flush=True)
 k = 0
 while True:  # until killed
@@ -220,7 +220,7 @@ def _complete_set(folder: Path, others: frozenset[str] = frozenset()) -> str:
         assert hashlib.sha256((folder / entry["path"]).read_bytes()).hexdigest() == entry["sha256"]
     names = {p.name for p in folder.iterdir()} - {MANIFEST} - others
     assert names == {entry["path"] for entry in manifest["files"]}  # no file of another set
-    return json.loads((folder / "metrics.json").read_text())["campaign"]["campaign_id"]
+    return json.loads((folder / "metrics.json").read_text())["campaign"]["id"]
 
 
 def test_sigkill_while_replacing_leaves_the_old_set_or_the_new_one(tmp_path, analyses):
@@ -247,7 +247,7 @@ def test_sigkill_while_replacing_leaves_the_old_set_or_the_new_one(tmp_path, ana
         child.wait()
         child.stdout.close()
         seen.add(_complete_set(out))
-    assert seen <= {"second", analyses[0].campaign.campaign_id}
+    assert seen <= {"second", analyses[0].campaign.id}
     write_outputs(analyses[1], out, formats=HTML, force=True)  # the next run cleans up
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
 
@@ -283,7 +283,7 @@ def test_without_a_folder_exchange_the_files_move_one_by_one_the_manifest_last(
     assert _complete_set(out, frozenset({"notes.txt"})) == "second"
     assert (out / "notes.txt").read_text() == "the user's own notes"
     assert not (out / "report.pdf").exists()
-    assert json.loads((out / "metrics.json").read_text())["campaign"]["campaign_id"] == "second"
+    assert json.loads((out / "metrics.json").read_text())["campaign"]["id"] == "second"
     [line] = lines
     assert "removed report.pdf" in line and "kept notes.txt" in line
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]

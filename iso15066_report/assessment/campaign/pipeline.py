@@ -25,7 +25,7 @@ from .settings_table import settings_rows
 from ...core.observers.estimators import ObserverParams
 from ..record import (
     Analysis, AnalysisParameters, AnalysisSettings, CampaignInfo, DeviceInfo, InputFile,
-    RejectedInput, SkippedInput,
+    RejectedInput, SkippedInput, from_section,
 )
 from ...input_files import inside_folder
 from ...core.standard import speed_axis
@@ -45,35 +45,33 @@ APPROVAL_ROLES = (("Tested by", "tested_by", "tested_date"),
                   ("Approved by", "approved_by", "approved_date"))
 
 
-def _campaign_info(config: CampaignConfig, folder: Path,
+def campaign_info(config: CampaignConfig, folder: Path,
                    photos: tuple[str, ...] = ()) -> CampaignInfo:
-    info = getattr(config, "campaign", None)
-    campaign_id = str(getattr(info, "id", "") or folder.name)
-    device = str(getattr(info, "device", ""))
-    fields = tuple((name, str(getattr(info, name))) for name in ("operator", "site", "date",
-                                                                   "notes")
-                   if getattr(info, name, ""))
-    date = str(getattr(info, "date", "")) or None
-    approvals = tuple((role, str(getattr(info, who, None) or ""),
-                       str(getattr(info, when, None) or ""))
-                      for role, who, when in APPROVAL_ROLES)
-    return CampaignInfo(campaign_id, device, fields, folder.name, None, None, date,
-                        simulated=bool(getattr(info, "simulated", None)),
-                        approvals=approvals, photos=photos)
+    """The record's :class:`CampaignInfo` of ``[campaign]``: its keys copied by name, the
+    id resolved (the folder's name when empty), the printed fields and the approvals
+    derived, the date the lab's until the recordings give theirs, the photos checked."""
+    info = config.campaign
+    return from_section(
+        CampaignInfo, info, id=info.id or folder.name, folder=folder.name,
+        fields=tuple((name, getattr(info, name)) for name in ("operator", "site", "date",
+                                                              "notes") if getattr(info, name)),
+        start_time_ns=None, end_time_ns=None, date=info.date or None, photos=photos,
+        approvals=tuple((role, getattr(info, who) or "", getattr(info, when) or "")
+                        for role, who, when in APPROVAL_ROLES))
 
 
 def analysis_settings(config: CampaignConfig, alpha: float | None,
                       limits: LimitsTable | None = None, coverage: float | None = None,
                       confidence: float | None = None) -> AnalysisSettings:
-    """The analysis settings: the arguments where given, else campaign.toml ``[analysis]``;
-    the tolerance bound's confidence defaults to 1 - alpha.
+    """The analysis settings: the arguments where given, else campaign.toml ``[analysis]``
+    (its keys copied by name); the tolerance bound's confidence defaults to 1 - alpha.
 
     Parameters
     ----------
     config : CampaignConfig
-        The campaign's configuration (its ``[analysis]`` section, when present).
+        The campaign's configuration (its ``[analysis]`` section).
     alpha : float or None
-        [-] significance level of the fits (None: the campaign's, else the default).
+        [-] significance level of the fits (None: the campaign's).
     limits : LimitsTable, optional
         A laboratory's limits table (None: ISO/TS 15066's Table A.2).
     coverage, confidence : float, optional
@@ -85,32 +83,18 @@ def analysis_settings(config: CampaignConfig, alpha: float | None,
     AnalysisSettings
         The settings recorded in metrics.json and used by every trial's analysis.
     """
-    section = getattr(config, "analysis", None)
+    section = config.analysis
     table = limits if limits is not None else LIMITS
-    alpha = float(alpha if alpha is not None else getattr(section, "alpha", defaults.ALPHA))
-    if coverage is None:
-        coverage = getattr(section, "coverage", None)
-    if confidence is None:
-        confidence = getattr(section, "confidence", None)
-    return AnalysisSettings(
-        alpha=alpha,
-        threshold_fraction=float(getattr(section, "force_threshold_fraction",
-                                         defaults.THRESHOLD_FRACTION)),
-        noise_factor=float(getattr(section, "noise_multiple", defaults.NOISE_FACTOR)),
-        decision_rule=str(getattr(section, "decision_rule", defaults.DECISION_RULE)),
-        energy_model_correction=bool(getattr(section, "energy_model_correction",
-                                             defaults.ENERGY_MODEL_CORRECTION)),
-        head_transient_limit=str(getattr(section, "head_transient_limit",
-                                         defaults.HEAD_TRANSIENT_LIMIT)),
-        limits_edition=table.edition,
-        limits_file=Path(table.file).name,
+    alpha = float(alpha if alpha is not None else section.alpha)
+    coverage = coverage if coverage is not None else section.coverage
+    confidence = confidence if confidence is not None else section.confidence
+    return from_section(
+        AnalysisSettings, section, alpha=alpha,
+        limits_edition=table.edition, limits_file=Path(table.file).name,
         limits_sha256=table.sha256,
         limits_laxer=laxer_values(table) if limits is not None else (),
-        force_model_tolerance=float(getattr(section, "force_model_tolerance",
-                                            defaults.FORCE_MODEL_TOLERANCE)),
         coverage=float(coverage if coverage is not None else defaults.DEFAULT_COVERAGE),
         confidence=float(confidence if confidence is not None else 1.0 - alpha),
-        validation_rule=str(getattr(section, "validation_rule", defaults.VALIDATION_RULE)),
         **_force_filter_settings(section),
     )
 
@@ -126,27 +110,22 @@ def _force_filter_settings(section: object) -> dict[str, object]:
         "force_filter": kind,
         "force_filter_order": (int(order) if order is not None else defaults.FORCE_FILTER_ORDER)
         if butterworth else None,
-        "force_filter_cutoff": (float(getattr(section, "force_filter_cutoff_hz"))
-                                if butterworth else None),
+        "force_filter_cutoff_hz": (float(getattr(section, "force_filter_cutoff_hz"))
+                                   if butterworth else None),
         "force_filter_source": "campaign.toml [analysis]" if given else "package default",
     }
 
 
 def device_info(config: CampaignConfig) -> DeviceInfo:
-    """The :class:`DeviceInfo` of ``campaign.toml [device]`` (SI: N, Pa, N/m)."""
+    """The :class:`DeviceInfo` of ``campaign.toml [device]``: its keys copied by name, the
+    name resolved (``[campaign] device`` when empty), the pressure U and the spring rates
+    converted to SI (Pa, N/m)."""
     d = config.device
-    return DeviceInfo(
-        name=d.name or config.campaign.device, serial=d.serial,
-        calibration_date=d.calibration_date, certificate=d.certificate,
-        force_uncertainty=d.force_uncertainty_N,
-        force_uncertainty_percent=d.force_uncertainty_percent,
-        force_uncertainty_reason=d.force_uncertainty_reason or "",
+    return from_section(
+        DeviceInfo, d, name=d.name or config.campaign.device,
         pressure_uncertainty=(None if d.pressure_uncertainty_N_per_cm2 is None
                               else d.pressure_uncertainty_N_per_cm2 * 1.0e4),
-        pressure_uncertainty_percent=d.pressure_uncertainty_percent,
-        spring_rates=tuple((k, v * 1.0e3) for k, v in sorted(d.spring_rate_N_per_mm.items())),
-        pads=tuple(sorted(d.pad.items())),
-    )
+        spring_rates=tuple((k, v * 1.0e3) for k, v in sorted(d.spring_rate_N_per_mm.items())))
 
 
 def campaign_limits(config: CampaignConfig, folder: Path,
@@ -280,7 +259,7 @@ def _analyse(folder: Path, given: Path, toml: Path, config: CampaignConfig, *, j
         return assemble(kept, out,
                         parameters=AnalysisParameters(actuator, controller, observer, settings,
                                                       device),
-                        campaign=_campaign_info(config, folder,
+                        campaign=campaign_info(config, folder,
                                                 tuple(name for name, _ in photos)),
                         files=CampaignFiles(inputs, skipped, missing, listed),
                         limits=table,

@@ -275,19 +275,19 @@ def guarded_speed_limit(limit: float, device: "DeviceInfo",
     and a device without U keep ``limit``.
 
     >>> from iso15066_report.assessment.record import DeviceInfo
-    >>> guarded_speed_limit(280.0, DeviceInfo(force_uncertainty=5.0), GUARDED)[0]
+    >>> guarded_speed_limit(280.0, DeviceInfo(force_uncertainty_N=5.0), GUARDED)[0]
     275.0
     >>> round(guarded_speed_limit(220.0, DeviceInfo(force_uncertainty_percent=10.0), GUARDED)[0], 3)
     200.0
-    >>> guarded_speed_limit(280.0, DeviceInfo(force_uncertainty=5.0), SIMPLE)
+    >>> guarded_speed_limit(280.0, DeviceInfo(force_uncertainty_N=5.0), SIMPLE)
     (280.0, None)
     """
     if rule != GUARDED:
         return limit, None
     absolute = percent = None
-    if device.force_uncertainty is not None and device.force_uncertainty > 0:
-        guarded = limit - device.force_uncertainty
-        absolute = device.force_uncertainty
+    if device.force_uncertainty_N is not None and device.force_uncertainty_N > 0:
+        guarded = limit - device.force_uncertainty_N
+        absolute = device.force_uncertainty_N
     elif device.force_uncertainty_percent is not None and device.force_uncertainty_percent > 0:
         guarded = limit / (1.0 + device.force_uncertainty_percent / 100.0)
         percent = device.force_uncertainty_percent

@@ -60,7 +60,7 @@ def _segment(t: np.ndarray, force: np.ndarray, noise: float,
     merge gap and minimum duration; ``noise`` [N] the device's)."""
     return metrics.segment_impacts(
         t, force, noise_std=noise,
-        threshold_fraction=settings.threshold_fraction, noise_factor=settings.noise_factor,
+        threshold_fraction=settings.force_threshold_fraction, noise_factor=settings.noise_multiple,
         merge_gap=settings.merge_gap, min_duration=settings.min_impact_duration,
     )
 
@@ -79,11 +79,12 @@ def judged_force(trial: Trial, settings: AnalysisSettings) -> tuple[Trial, Judge
     device_rate = median_rate(trial.force_t)
     filtered = settings.force_filter != force_filter.NONE
     if filtered:
-        assert settings.force_filter_order is not None and settings.force_filter_cutoff is not None
-        force_filter.check_cutoff(settings.force_filter_cutoff, device_rate,
+        assert (settings.force_filter_order is not None
+                and settings.force_filter_cutoff_hz is not None)
+        force_filter.check_cutoff(settings.force_filter_cutoff_hz, device_rate,
                                   trial.meta.source_file)
         trial = dataclasses.replace(trial, force=force_filter.lowpass(
-            raw_force, device_rate, settings.force_filter_order, settings.force_filter_cutoff))
+            raw_force, device_rate, settings.force_filter_order, settings.force_filter_cutoff_hz))
     impacts = _segment(trial.force_t, trial.force, noise, settings)
     recorded = _segment(trial.force_t, raw_force, noise, settings) if filtered else impacts
     return trial, JudgedForce(raw=raw_force, noise=noise, rate=device_rate, filtered=filtered,
@@ -103,13 +104,13 @@ def filter_findings(force: JudgedForce, impacts: list[ImpactResult],
          for d in force.impacts],
         [f"impact {i.index} at {d.onset_time:.3f} s (device clock)"
          for i, d in zip(impacts, force.impacts)],
-        float(settings.force_filter_cutoff or 0.0), force.rate, limit))
+        float(settings.force_filter_cutoff_hz or 0.0), force.rate, limit))
 
 
 def no_impact_note(trial: Trial, noise: float, settings: AnalysisSettings) -> str:
     """Why no impact was found: the force never stays above the threshold [N] long enough."""
     threshold = metrics.impact_threshold(trial.force, noise=noise,
-                                         threshold_fraction=settings.threshold_fraction,
-                                         noise_factor=settings.noise_factor)
+                                         threshold_fraction=settings.force_threshold_fraction,
+                                         noise_factor=settings.noise_multiple)
     return (f"no impact detected: the force never stays above {threshold:.3g} N for "
             f"{settings.min_impact_duration * 1000:g} ms")

@@ -8,7 +8,7 @@ Examples
 >>> from iso15066_report.assessment.record import DeviceInfo
 >>> force_uncertainty_status(DeviceInfo())
 'not stated'
->>> force_uncertainty_status(DeviceInfo(force_uncertainty=0.0, force_uncertainty_reason="x"))
+>>> force_uncertainty_status(DeviceInfo(force_uncertainty_N=0.0, force_uncertainty_reason="x"))
 'zero stated'
 >>> force_uncertainty_status(DeviceInfo(force_uncertainty_percent=2.0))
 'stated'
@@ -30,7 +30,7 @@ Status = Literal["stated", "zero stated", "zero without reason", "not stated"]
 def force_uncertainty_status(device: DeviceInfo) -> Status:
     """How the device's force U is stated: a positive U, 0 with the lab's reason, 0 without
     one, or not at all."""
-    value = (device.force_uncertainty if device.force_uncertainty is not None
+    value = (device.force_uncertainty_N if device.force_uncertainty_N is not None
              else device.force_uncertainty_percent)
     if value is None:
         return "not stated"
@@ -62,6 +62,6 @@ def guard_band_words(settings: AnalysisSettings, device: DeviceInfo) -> str:
         return "U = 0 stated without a reason: no guard band, the campaign cannot pass"
     if status == "zero stated":
         return f"no guard band: U = 0 stated by the lab ({device.force_uncertainty_reason.strip()})"
-    if device.force_uncertainty is not None:
-        return f"U = {device.force_uncertainty:.3g} N (k = 2) of force"
+    if device.force_uncertainty_N is not None:
+        return f"U = {device.force_uncertainty_N:.3g} N (k = 2) of force"
     return f"U = {device.force_uncertainty_percent:.3g} % of the force reading (k = 2)"

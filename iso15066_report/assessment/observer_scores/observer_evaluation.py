@@ -185,7 +185,7 @@ def free_motion_residual(trial: Trial, control: Sequence[Impact | None], noise: 
     t = trial.t
     mask = fm.free_motion_mask(t, trial.force_on_control_clock,
                                [c for c in control if c is not None], noise,
-                               noise_factor=settings.noise_factor)
+                               noise_factor=settings.noise_multiple)
     n = int(np.count_nonzero(mask))
     if n == 0:
         return None

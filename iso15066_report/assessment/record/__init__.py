@@ -6,7 +6,8 @@ computation, no file reading beyond JSON. Import the types from this package
 Modules: :mod:`.analysis` (the root and the schema), :mod:`.trial`, :mod:`.measurement`,
 :mod:`.fit`, :mod:`.observer`, :mod:`.region` (and the overall result), :mod:`.region_reasons`
 (why a region's model and response), :mod:`.blocker`, :mod:`.design`,
-:mod:`.campaign`, :mod:`.plan`, :mod:`.validation`, :mod:`.verdicts`, :mod:`.serialisation`.
+:mod:`.campaign`, :mod:`.plan`, :mod:`.validation`, :mod:`.verdicts`, :mod:`.serialisation`,
+:mod:`.from_section` (a record from its campaign.toml section, the shared fields by name).
 
 May import: :mod:`iso15066_report.core.standard`,
 :mod:`iso15066_report.core.actuator`, :mod:`iso15066_report.core.observers` (the parameter types the record
@@ -16,6 +17,7 @@ embeds; pydantic).
 """
 
 from .serialisation import SCHEMA_VERSION
+from .from_section import from_section, shared_fields
 from .verdicts import (
     Verdict,
     PASS,
@@ -98,4 +100,4 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "AnalysisSettings", "DeviceInfo", "AnalysisParameters", "ObserverSetting", "InputFile", "RejectedInput",
            "SettingRow", "SkippedInput", "PlannedPoint", "RegionPlan", "NextTests",
            "PackageVersion", "ApplicationInfo", "Analysis", "SCHEMA_FILE", "write_json_schema",
-           "json_schema"]
+           "json_schema", "from_section", "shared_fields"]

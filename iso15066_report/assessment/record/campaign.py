@@ -19,9 +19,16 @@ from .serialisation import Serialisable
 class CampaignInfo(Serialisable):
     """Who, what and when, from ``campaign.toml`` and the logs (never from the wall clock).
 
+    A field named as a ``[campaign]`` key holds that key's value
+    (:func:`~iso15066_report.assessment.record.from_section.from_section`); where the record
+    holds something else it says so below (resolved or derived).
+
     Attributes
     ----------
-    campaign_id, device : str
+    id : str
+        ``[campaign] id``, resolved: the campaign folder's name when it is empty.
+    device : str
+        ``[campaign] device`` as written.
     fields : tuple of (str, str)
         Every other campaign identifier (operator, site, notes, ...) as printed.
     folder : str
@@ -29,20 +36,24 @@ class CampaignInfo(Serialisable):
     start_time_ns, end_time_ns : int or None
         [ns since epoch] earliest and latest trial start in the logs.
     date : str or None
-        ISO 8601 UTC date (YYYY-MM-DD) of ``start_time_ns``.
+        Resolved: the ISO 8601 UTC date (YYYY-MM-DD) of ``start_time_ns``; without a start
+        time in the logs, ``[campaign] date`` as written (None when empty). The lab's date
+        as written is in ``fields``.
     simulated : bool
         True when ``campaign.toml`` says the recordings are simulated (the virtual twin's):
-        the certificate marks every page "SIMULATED DATA, not a measurement".
+        the certificate marks every page "SIMULATED DATA, not a measurement" (resolved: not
+        given is False).
     approvals : tuple of (str, str, str)
-        (role, name, date) of ``tested``, ``reviewed`` and ``approved`` (``[campaign]``
+        Derived: (role, name, date) of ``tested``, ``reviewed`` and ``approved`` (``[campaign]``
         ``tested_by`` ... ``approved_date``), in that order; an empty name or date is a blank
         line to fill in on the certificate.
     photos : tuple of str
-        Set-up photos, relative to the campaign folder (their SHA-256 are among the inputs,
-        status ``"photo"``).
+        Set-up photos, relative to the campaign folder (resolved: ``[campaign] photos``
+        checked to be images inside the folder; their SHA-256 are among the inputs, status
+        ``"photo"``).
     """
 
-    campaign_id: str
+    id: str
     device: str
     fields: tuple[tuple[str, str], ...]
     folder: str
@@ -58,13 +69,24 @@ class CampaignInfo(Serialisable):
 class AnalysisSettings(Serialisable):
     """Settings of the analysis itself.
 
+    A field named as an ``[analysis]`` key holds that key's value as written
+    (:func:`~iso15066_report.assessment.record.from_section.from_section`): the record and the
+    section differ only where the record holds something else. Resolved: ``alpha``,
+    ``coverage`` and ``confidence`` (the command line, else campaign.toml, else the default;
+    the confidence 1 - alpha), ``force_filter_order`` and ``force_filter_cutoff_hz`` (None
+    without a filter, the order 2 by default). Derived: ``limits_edition``, ``limits_file``,
+    ``limits_sha256`` and ``limits_laxer`` (from the limits table read, ``[analysis] limits``
+    or ``--limits``), ``force_filter_source``. Not campaign.toml keys: ``merge_gap``,
+    ``min_impact_duration``, ``quasi_static_delay``, ``baseline_window``, ``tail_window``,
+    ``observer_discretisation``, ``pressure_smoothing_area``.
+
     Attributes
     ----------
     alpha : float
         [-] band level: (1 - alpha) confidence and prediction bands.
-    threshold_fraction : float
+    force_threshold_fraction : float
         [-] impact threshold as a fraction of the trial's peak force.
-    noise_factor : float
+    noise_multiple : float
         [-] the threshold is at least this many device-noise standard deviations.
     merge_gap : float
         [s] spans above the threshold closer than this are one impact (a bounce).
@@ -101,15 +123,15 @@ class AnalysisSettings(Serialisable):
         zero-phase low-pass of the measured force, :mod:`iso15066_report.assessment.impacts.force_filter`).
     force_filter_order : int or None
         Order N of the Butterworth design (applied forward and backward: effective 2 N).
-    force_filter_cutoff : float or None
+    force_filter_cutoff_hz : float or None
         [Hz] its cut-off frequency.
     force_filter_source : str
         Where the choice comes from: ``"package default"`` or ``"campaign.toml [analysis]"``.
     """
 
     alpha: float = defaults.ALPHA
-    threshold_fraction: float = defaults.THRESHOLD_FRACTION
-    noise_factor: float = defaults.NOISE_FACTOR
+    force_threshold_fraction: float = defaults.THRESHOLD_FRACTION
+    noise_multiple: float = defaults.NOISE_FACTOR
     merge_gap: float = defaults.MERGE_GAP
     min_impact_duration: float = defaults.MIN_IMPACT_DURATION
     quasi_static_delay: float = defaults.QUASI_STATIC_DELAY
@@ -127,7 +149,7 @@ class AnalysisSettings(Serialisable):
     confidence: float = defaults.DEFAULT_CONFIDENCE
     force_filter: Literal["none", "butterworth"] = defaults.FORCE_FILTER
     force_filter_order: int | None = None
-    force_filter_cutoff: float | None = None
+    force_filter_cutoff_hz: float | None = None
     force_filter_source: str = "package default"
     #: What decides a validation at the operating speed: "each repetition" passes
     #: the decision rule (the measuring labs' practice), or "tolerance bound" of their peaks.
@@ -143,11 +165,17 @@ class AnalysisSettings(Serialisable):
 class DeviceInfo(Serialisable):
     """The force/pressure measuring device of the campaign (``campaign.toml [device]``).
 
+    A field named as a ``[device]`` key holds that key's value as written
+    (:func:`~iso15066_report.assessment.record.from_section.from_section`; a table as its
+    pairs sorted by region key). Resolved: ``name`` (``[campaign] device`` when empty).
+    SI-converted: ``pressure_uncertainty`` [Pa] (``pressure_uncertainty_N_per_cm2``) and
+    ``spring_rates`` [N/m] (``spring_rate_N_per_mm``).
+
     Attributes
     ----------
     name, serial, calibration_date, certificate : str
         Identity and calibration (free text, printed in the report).
-    force_uncertainty : float or None
+    force_uncertainty_N : float or None
         [N] expanded uncertainty U (k = 2) of force, absolute.
     force_uncertainty_percent : float or None
         [%] the same as a percentage of the reading (when given so instead).
@@ -155,12 +183,14 @@ class DeviceInfo(Serialisable):
         Why the lab states a force U of 0 (empty otherwise): guarded acceptance without a
         stated U, or with U = 0 and no reason, is never a PASS (:mod:`iso15066_report.assessment.impacts.uncertainty`).
     pressure_uncertainty : float or None
-        [Pa] expanded uncertainty U (k = 2) of pressure, absolute.
+        [Pa] expanded uncertainty U (k = 2) of pressure, absolute (SI-converted from
+        ``[device] pressure_uncertainty_N_per_cm2``).
     pressure_uncertainty_percent : float or None
         [%] the same as a percentage of the reading.
     spring_rates : tuple of (str, float)
-        (region key, [N/m]) the device's spring per body region.
-    pads : tuple of (str, str)
+        (region key, [N/m]) the device's spring per body region (SI-converted from
+        ``[device] spring_rate_N_per_mm``).
+    pad : tuple of (str, str)
         (region key, pad description: material, Shore hardness, thickness).
     """
 
@@ -168,18 +198,18 @@ class DeviceInfo(Serialisable):
     serial: str = ""
     calibration_date: str = ""
     certificate: str = ""
-    force_uncertainty: float | None = None
+    force_uncertainty_N: float | None = None
     force_uncertainty_percent: float | None = None
     force_uncertainty_reason: str = ""
     pressure_uncertainty: float | None = None
     pressure_uncertainty_percent: float | None = None
     spring_rates: tuple[tuple[str, float], ...] = ()
-    pads: tuple[tuple[str, str], ...] = ()
+    pad: tuple[tuple[str, str], ...] = ()
 
     def force_u(self, reading: float) -> float:
         """[N] U (k = 2) of a force reading (0 when the device gives none)."""
-        if self.force_uncertainty is not None:
-            return self.force_uncertainty
+        if self.force_uncertainty_N is not None:
+            return self.force_uncertainty_N
         if self.force_uncertainty_percent is not None:
             return abs(reading) * self.force_uncertainty_percent / 100.0
         return 0.0

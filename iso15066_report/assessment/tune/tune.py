@@ -363,8 +363,9 @@ def tune_campaign(folder: Path | str, *, folds: int = FOLDS, seed: int = 0,
             rejected.append(str(error).replace(f"{folder}/", ""))
     section = getattr(config, "analysis", None)
     settings = AnalysisSettings(
-        threshold_fraction=float(getattr(section, "force_threshold_fraction", THRESHOLD_FRACTION)),
-        noise_factor=float(getattr(section, "noise_multiple", NOISE_FACTOR)))
+        force_threshold_fraction=float(getattr(section, "force_threshold_fraction",
+                                               THRESHOLD_FRACTION)),
+        noise_multiple=float(getattr(section, "noise_multiple", NOISE_FACTOR)))
     reading = time.perf_counter() - started
     result = tune_trials(trials, configured=config.observer, settings=settings, folds=folds,
                          seed=seed, grid=grid, chatter_limit=chatter_limit, rejected=rejected)

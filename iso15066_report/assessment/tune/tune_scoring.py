@@ -131,8 +131,8 @@ def prepare(trial: Trial, settings: AnalysisSettings = AnalysisSettings()) -> Pr
     measured = trial.force_on_control_clock * trial.actuator.lever_arm
     noise = device_noise_std(trial.force)
     device = segment_impacts(trial.force_t, trial.force, noise_std=noise,
-                             threshold_fraction=settings.threshold_fraction,
-                             noise_factor=settings.noise_factor, merge_gap=settings.merge_gap,
+                             threshold_fraction=settings.force_threshold_fraction,
+                             noise_factor=settings.noise_multiple, merge_gap=settings.merge_gap,
                              min_duration=settings.min_impact_duration)
     control = tuple(impact_on_control_clock(t, measured, imp, offset) for imp in device)
     bases = tuple(oe.impact_bases(t, measured, control, settings))
@@ -148,7 +148,7 @@ def prepare(trial: Trial, settings: AnalysisSettings = AnalysisSettings()) -> Pr
                          / trial.actuator.reflected_inertia for i in transient])
     approach = fm.free_motion_mask(t, trial.force_on_control_clock,
                                    [c for c in control if c is not None], noise,
-                                   noise_factor=settings.noise_factor)
+                                   noise_factor=settings.noise_multiple)
     return PreparedTrial(trial, t, dt, measured, control, bases, transient, half_widths, peaks,
                      required, approach)
 
