@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import datetime as dt
 import io
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Sequence
@@ -161,36 +162,68 @@ def fleet_rows(outcomes: Sequence["CampaignOutcome"]) -> list[dict[str, str]]:
 class SeriesPoint:
     """One campaign of a series: its date, maximum speed [rpm] and observer errors."""
 
-    date: str
+    date: dt.date
     campaign_id: str
     max_speed_rpm: float | None
     abs_nu: dict[str, float | None]
 
 
+def calendar_date(text: str) -> dt.date | None:
+    """The calendar day of a campaign's date, or None when it is not an ISO 8601 date.
+
+    The record's date is the recordings' (ISO) when they give one, else the lab's as written in
+    campaign.toml, which may be any text: only an ISO date can be placed on a trend's axis.
+
+    >>> calendar_date("2026-12-22"), calendar_date("2026-12-22T09:30:00")
+    (datetime.date(2026, 12, 22), datetime.date(2026, 12, 22))
+    >>> calendar_date("22.12.2026") is None and calendar_date("") is None
+    True
+    """
+    try:
+        return dt.date.fromisoformat(text)
+    except ValueError:
+        pass
+    try:
+        return dt.datetime.fromisoformat(text).date()
+    except ValueError:
+        return None
+
+
 def series(outcomes: Sequence["CampaignOutcome"]) -> dict[tuple[str, str], list[SeriesPoint]]:
-    """Campaigns grouped by (actuator, controller) label, each group in date order."""
+    """Campaigns grouped by (actuator, controller) label, each group in date order; a campaign
+    without an ISO date is not on a trend (:func:`undated_campaigns` names it)."""
     groups: dict[tuple[str, str], list[SeriesPoint]] = {}
     for outcome in outcomes:
         analysis = _load(outcome)
-        if analysis is None or not analysis.campaign.date:
+        day = calendar_date(analysis.campaign.date or "") if analysis is not None else None
+        if analysis is None or day is None:
             continue
         for name in _actuator_names(analysis):  # each named actuator its own series
             groups.setdefault(actuator_label(analysis, name), []).append(SeriesPoint(
-                analysis.campaign.date, outcome.campaign_id,
+                day, outcome.campaign_id,
                 _actuator(analysis, name)[1].motor_speed_rpm, _abs_nu(analysis)))
     return {k: sorted(v, key=lambda p: (p.date, p.campaign_id)) for k, v in groups.items()}
+
+
+def undated_campaigns(outcomes: Sequence["CampaignOutcome"]) -> list[str]:
+    """The analysed campaigns left off the trends, each with the date it gives ("no date", or
+    the lab's text that is not an ISO date), e.g. ``"C-7 (22.12.2026)"``."""
+    out = []
+    for outcome in outcomes:
+        analysis = _load(outcome)
+        if analysis is not None and calendar_date(analysis.campaign.date or "") is None:
+            out.append(f"{outcome.campaign_id} ({analysis.campaign.date or 'no date'})")
+    return out
 
 
 @in_report_style
 def trend_svg(points: Sequence[SeriesPoint], title: str, figure_id: str) -> str:
     """Maximum permissible speed [rpm] and mean |nu| per observer against campaign date."""
-    import datetime as dt
-
     from matplotlib.figure import Figure
 
     figure = Figure(figsize=(6.6, 4.2), layout="constrained")
     speed_axes, nu_axes = figure.subplots(2, 1, sharex=True)
-    dates = [dt.date.fromisoformat(p.date) for p in points]
+    dates = [p.date for p in points]
     speeds = [p.max_speed_rpm for p in points]
     known = [(d, s) for d, s in zip(dates, speeds) if s is not None]
     if known:
@@ -267,7 +300,8 @@ def fleet_html(outcomes: Sequence["CampaignOutcome"], rows: Sequence[dict[str, s
     template = report_environment().get_template("fleet.html.j2")
     return template.render(counts={**counts, "total": len(outcomes)},
                            columns=[c for c in COLUMNS if c != "folder"],
-                           rows=_page_rows(rows), figures=_trend_figures(outcomes))
+                           rows=_page_rows(rows), figures=_trend_figures(outcomes),
+                           undated=undated_campaigns(outcomes))
 
 
 def write_summary(outcomes: Sequence["CampaignOutcome"], outdir: Path) -> list[Path]:
