@@ -99,8 +99,11 @@ def _region(key: str, trials: list[an.TrialResult], slope: float, allowed: float
         tolerance_speed=tol, permissible_speed=tol,
         energy_model=iso.energy_model_speed(key, actuator.reflected_inertia / 2, 0.145, 222),
         energy_model_reflected=iso.energy_model_speed(key, actuator.reflected_inertia, 0.145, 222),
-        verdict=verdict, verdict_reason="every impact below the limits." if verdict == an.PASS
-        else "at least one impact above the transient limit.",
+        verdict=verdict, verdict_reason=an.VerdictReason(
+            "trials_not_assessed", trials=an.TrialsReason("trials_within", trials=len(trials),
+                                                           assessed=len(trials))
+            if verdict == an.PASS else an.TrialsReason("trials_exceed", trials=len(trials),
+                                                        failing=1, worst=trials[0].trial_id)),
         observers=an.ObserverComparison(aggregates, an.Gamma(0.35, len(trials), "positive: "
                                         "HOSM amplitude per half-width over simple's, minus 1"),
                                         trace),

@@ -17,7 +17,7 @@ from ..assessment.impacts.force_filter import (CUTOFF_TOO_LOW, HIDES_EXCEEDANCE,
                                                MAX_PEAK_REDUCTION)
 from ..assessment.observer_scores.free_motion import MODEL_MISMATCH
 from ..assessment.record import Blocker
-from ..assessment.verdicts.operating import permissible_words
+from .verdict_reasons import permissible_words, verdict_words
 from ..core.standard import speed_axis
 from ..core.standard.speed_axis import speed_text
 from .speed_reasons import note_words
@@ -69,9 +69,13 @@ def no_operating_speed(b: Blocker) -> str:
 
 
 def region_reason(b: Blocker) -> str:
-    """``operating_speed_not_confirmed``, ``validation_repetitions``: the region and the
-    reason its verdict or validation gives."""
+    """``validation_repetitions``: the region and the reason its validation gives."""
     return f"{_one(b.regions)}: {_one(b.details)}"
+
+
+def not_confirmed(b: Blocker) -> str:
+    """``operating_speed_not_confirmed``: the region and its verdict reason."""
+    return f"{_one(b.regions)}: {verdict_words(b.reason) if b.reason is not None else ''}"
 
 
 def speed_not_determined(b: Blocker) -> str:
@@ -223,7 +227,7 @@ WORDS: dict[str, Callable[[Blocker], str]] = {
     "rejected_input": rejected_file,
     "missing_trial": missing_trial,
     "no_operating_speed": no_operating_speed,
-    "operating_speed_not_confirmed": region_reason,
+    "operating_speed_not_confirmed": not_confirmed,
     "validation_repetitions": region_reason,
     "speed_not_determined": speed_not_determined,
     "pressure_not_assessed": pressure_not_assessed,

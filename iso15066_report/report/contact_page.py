@@ -18,6 +18,7 @@ from .speed_reasons import cap_words, note_words, rejected_words
 from .speed_words import energy_speed_words, rule_tag, speed, tolerance_level
 from .table_cells import pressure_cell, quasi_static_cell, reimpact_cell
 from .view import MISSING, NBSP, Row, number, speed_number
+from .verdict_reasons import verdict_words
 
 
 def anchor(region: RegionResult, index: int) -> str:
@@ -237,7 +238,8 @@ def contact_page(analysis: Analysis, region: RegionResult, index: int) -> Contac
         anchor=anchor(region, index),
         name=region.name,
         verdict=region.verdict,
-        reason=plain_words(f"Verdict {region.verdict}: {region.verdict_reason}"),
+        reason=plain_words(f"Verdict {region.verdict}: "
+                           f"{verdict_words(region.verdict_reason, region.validation)}"),
         notes=tuple(notes),
         setup_rows=_setup_rows(analysis, region, trials),
         limit_rows=_limit_rows(region, trials),

@@ -17,6 +17,7 @@ from . import figures
 from .contact_figure import speed_figure
 from .contact_rows import location_rows, pressure_heat_map_figure, speed_force_limit_text
 from .method_view import coverage_line
+from .verdict_reasons import verdict_words
 from .observer_view import observer_caption, observer_notes, observer_rows
 from .view import MISSING, NBSP, RegionView, Row, TrialRow, number, speed_number
 from .text import cut, strip_controls
@@ -81,7 +82,8 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
         key=region.key if region.actuator is None else f"{region.key}-{index}",
         name=region.name,
         verdict=region.verdict,
-        reason=f"Verdict {region.verdict}: {region.verdict_reason}",
+        reason=(f"Verdict {region.verdict}: "
+                f"{verdict_words(region.verdict_reason, region.validation)}"),
         notes=tuple(_region_notes(region, trials)),
         limit_rows=_limit_rows(region, trials),
         speed_rows=_speed_rows(analysis, region, trials),

@@ -38,6 +38,7 @@ from iso15066_report.assessment.campaign.aggregate import assemble
 
 from synthetic_trial import ACTUATOR, RPM, make_trial  # noqa: E402
 from iso15066_report.report.blocker_words import blocker_words
+from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 
 def test_trial_peak_margin_and_verdict_are_the_hand_values() -> None:
@@ -166,7 +167,7 @@ def test_region_fit_speeds_and_overall_minimum() -> None:
     overall = analysis.overall
     face = analysis.region("face")
     assert face.permissible_speed.status == "insufficient data"
-    assert face.transient_contact_advised_against and "not permissible" in face.verdict_reason
+    assert face.transient_contact_advised_against and "not permissible" in verdict_words(face.verdict_reason, face.validation)
     # (seed 8: with seed 7 the lower legs' line with intercept failed lack of fit, p = 0.082,
     # and since issue 22 the origin line nested in it no longer gives their speed)
     assert all(f.lack_of_fit.passed for r in ("abdomen", "lower_legs")
@@ -458,7 +459,7 @@ def test_force_record_ending_in_contact_leaves_the_quasi_static_check_not_assess
               for k, v in enumerate((2000.0, 4000.0, 5000.0))]
     region = _campaign([cut, *others]).regions[0]
     assert region.trials_verdict == "PASS" and region.fits[1].n == 4
-    assert "1 trials not assessed (a check could not be made)" in region.verdict_reason
+    assert "1 trials not assessed (a check could not be made)" in verdict_words(region.verdict_reason, region.validation)
     # The record cut 0.2 s after the only onset is too short to show a re-impact (0.6 s):
     # every check it would pass is NOT ASSESSED, its transient too (issue 27 point 2).
     early = full.replace(force_t=full.force_t[full.force_t < 1.2],

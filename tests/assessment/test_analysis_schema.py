@@ -75,7 +75,8 @@ def example_analysis() -> an.Analysis:
         conservative_speed=an.SpeedBound("not bounded", None),
         energy_model=energy_model_speed("abdomen", 1.2445 / 2, 0.145, 222),
         energy_model_reflected=energy_model_speed("abdomen", 1.2445, 0.145, 222),
-        verdict=an.PASS, verdict_reason="all impacts below the limits", observers=comparison,
+        verdict=an.PASS, verdict_reason=an.VerdictReason("trials_not_assessed", trials=an.TrialsReason(
+            "trials_within", trials=1, assessed=1)), observers=comparison,
     )
     overall = an.OverallResult(an.PASS, "conservative_speed", "bounded", 6500.25, 6500.25 / 222,
                                0.45, "abdomen", 7000.0, "abdomen", ("face",), ())

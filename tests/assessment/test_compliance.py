@@ -17,6 +17,7 @@ from iso15066_report.assessment.verdicts.overall import overall_result
 from iso15066_report.core.actuator.model import ActuatorParams, ControllerParams
 from iso15066_report.assessment.record import Gamma, ObserverComparison, SpeedBound, TrialResult
 from iso15066_report.core.standard.iso import BODY_REGIONS, body_region
+from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 ACTUATOR = ActuatorParams()
 NO_OBSERVERS = ObserverComparison((), Gamma(None, 0, ""), None)
@@ -81,7 +82,7 @@ def test_one_failing_trial_fails_the_region() -> None:
     # At their own speeds the 8000 rpm trial fails; without an operating speed the region is
     # characterised (issue 16), the failing trial named in the reason.
     assert region.trials_verdict == "FAIL" and region.verdict == "CHARACTERISED"
-    assert "1 of 4 trials" in region.verdict_reason and "abdomen_8000_1" in region.verdict_reason
+    assert "1 of 4 trials" in verdict_words(region.verdict_reason, region.validation) and "abdomen_8000_1" in verdict_words(region.verdict_reason, region.validation)
 
 
 def test_region_with_only_trials_without_contact_is_not_assessed() -> None:
@@ -160,12 +161,12 @@ def test_skull_and_face_are_flagged_whatever_the_numbers() -> None:
         # with the standard's words
         region = head_contact_rule(region, None)
         assert region.verdict == "CHARACTERISED" and not region.information_only
-        assert "is not permissible (ISO/TS 15066 A.3.2)" in region.verdict_reason
+        assert "is not permissible (ISO/TS 15066 A.3.2)" in verdict_words(region.verdict_reason, region.validation)
         # an operating speed without the statement: NOT PERMISSIBLE; with it: for information
         at_speed = dataclasses.replace(region, operating_speed_rpm=2000.0)
         assert head_contact_rule(at_speed, None).verdict == "NOT PERMISSIBLE"
         info = head_contact_rule(at_speed, "a fixed guard")
-        assert info.information_only and "for information" in info.verdict_reason
+        assert info.information_only and "for information" in verdict_words(info.verdict_reason, info.validation)
         assert overall_result([info], ACTUATOR).verdict == "NOT ASSESSED"
     assert not _region("chest", [_row("chest", s, 10.0) for s in (1e3, 2e3, 3e3)]
                        ).transient_contact_advised_against

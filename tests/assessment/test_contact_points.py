@@ -20,6 +20,7 @@ from iso15066_report.assessment.campaign.pipeline import analyze
 from iso15066_report.cli import main
 from iso15066_report.errors import CampaignConfigError
 from iso15066_report.io.campaign.campaign import campaign_config_from_dict
+from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 SAMPLE = Path(__file__).resolve().parents[2] / "sample_logs"
 POINTS = {"sternum": ("chest_02450rpm", 8, 2450.0), "pectoral": ("chest_03500rpm", 9, 3500.0)}
@@ -60,7 +61,7 @@ def test_two_chest_contact_points_at_different_speeds_give_two_verdicts(tmp_path
     assert sternum.campaign_kind == pectoral.campaign_kind == "validation"
     assert sternum.verdict == "PASS" and pectoral.verdict == "FAIL"
     assert "2 of 3 repetitions at the operating speed 3500 rpm exceed a limit" in \
-        pectoral.verdict_reason
+        verdict_words(pectoral.verdict_reason, pectoral.validation)
     # each trial is judged at its contact point's Table A.2 location
     assert {t.location for t in analysis.trials if t.contact_point == "sternum"} == {8}
     assert {t.location for t in analysis.trials if t.contact_point == "pectoral"} == {9}

@@ -29,12 +29,20 @@ from iso15066_report.cli import main
 from iso15066_report.errors import CampaignConfigError
 from iso15066_report.io import load_campaign_config
 from iso15066_report.assessment.record import SCHEMA_VERSION, Analysis
+from iso15066_report.core.standard import speed_axis
+from iso15066_report.report.verdict_reasons import verdict_words
 
 LIMIT_N = 280.0  # chest, transient (ISO/TS 15066 Table A.2: 2 x 140 N)
 Z95 = stats.norm.ppf(0.95)
 STERNUM = {"contact_points": {"sternum": {"body_region": "chest",
                                           "operating_contact_speed_mm_s": 200.0}}}
 
+
+
+def _words(region) -> str:
+    """The region's verdict reason as the report words it on this campaign's axis (mm/s)."""
+    with speed_axis.using("contact_speed_mm_s"):
+        return verdict_words(region.verdict_reason, region.validation)
 
 def independent_tolerance_speed(x, y, limit: float, intercept: bool) -> float:
     """The speed where the (0.95, 0.90) regression tolerance bound reaches ``limit``: statsmodels
@@ -148,7 +156,7 @@ def test_no_motor_unit_is_printed_and_the_operating_speed_passes_in_mm_s(sweep, 
     assert region.operating_speed_rpm == 200.0
     assert region.verdict == "PASS" and analysis.overall.verdict == "PASS" and code == 0
     assert "the operating speed 200 mm/s is at or below the maximum permissible speed " \
-           "247 mm/s" in region.verdict_reason
+           "247 mm/s" in _words(region)
     code2, printed, _ = _run(folder, tmp_path / "out", capsys)
     assert code2 == 0
     assert "Maximum permissible speed: 247 mm/s at the contact point" in printed
@@ -182,7 +190,7 @@ def test_no_motor_unit_is_printed_and_the_operating_speed_passes_in_mm_s(sweep, 
     code3, _, failed = _run(above, tmp_path / "out3", capsys)
     assert code3 == 1 and failed.regions[0].verdict == "FAIL"
     assert "the operating speed 260 mm/s is above the maximum permissible speed 247 mm/s" \
-        in failed.regions[0].verdict_reason
+        in _words(failed.regions[0])
 
 
 def test_a_validation_contact_point_passes_at_its_contact_speed(tmp_path, capsys) -> None:
@@ -194,7 +202,7 @@ def test_a_validation_contact_point_passes_at_its_contact_speed(tmp_path, capsys
     region = analysis.regions[0]
     assert region.campaign_kind == "validation"
     assert region.verdict == "PASS" and code == 0
-    assert "180 mm/s" in region.verdict_reason and "rpm" not in printed
+    assert "180 mm/s" in _words(region) and "rpm" not in printed
     assert sorted(t.peak_force for t in analysis.trials) == pytest.approx([190.4, 197.4, 201.4])
 
 

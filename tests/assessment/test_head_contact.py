@@ -22,6 +22,8 @@ from campaign_subset import subset_campaign  # noqa: E402
 
 from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.io.campaign.application import ApplicationSection  # noqa: E402
+from iso15066_report.assessment.record import VerdictReason  # noqa: E402
+from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 SAMPLE = Path(__file__).resolve().parents[2] / "sample_logs"
 SKULL = [f"skull_and_forehead_{v:05d}rpm_r{r}" for v in (300, 400, 500) for r in (1, 2, 3)]
@@ -46,8 +48,10 @@ def test_head_operating_speed_without_the_design_statement_is_not_permissible(tm
     code, metrics, stdout = _analyze(folder, tmp_path / "out")
     skull = metrics["regions"][0]
     assert skull["verdict"] == "NOT PERMISSIBLE"
-    assert skull["verdict_reason"].startswith("not permissible")
-    assert "ISO/TS 15066 A.3.2" in skull["verdict_reason"]
+    assert skull["verdict_reason"]["code"] == "head_not_permissible"
+    words = verdict_words(VerdictReason.from_dict(skull["verdict_reason"]))
+    assert words.startswith("not permissible")
+    assert "ISO/TS 15066 A.3.2" in words
     assert metrics["overall"]["verdict"] == "NOT PERMISSIBLE" and code == 1
     assert "Overall verdict: NOT PERMISSIBLE" in stdout
     html = (tmp_path / "out" / "report.html").read_text(encoding="utf-8")
@@ -61,7 +65,8 @@ def test_the_samples_design_statement_makes_the_head_information_only(tmp_path):
     code, metrics, _ = _analyze(SAMPLE, tmp_path / "out")
     skull = next(r for r in metrics["regions"] if r["key"] == "skull_and_forehead")
     assert skull["information_only"] and skull["verdict"] == "CHARACTERISED"
-    assert "for information" in skull["verdict_reason"]
+    assert skull["verdict_reason"]["code"] == "head_information_only"
+    assert "for information" in verdict_words(VerdictReason.from_dict(skull["verdict_reason"]))
     overall = metrics["overall"]
     assert overall["limiting_region"] != "skull_and_forehead"
     assert overall["motor_speed_rpm"] > 400.0

@@ -34,6 +34,7 @@ import pytest
 from campaign_subset import subset_campaign  # noqa: E402
 
 from iso15066_report.assessment.verdicts.operating import operating_verdict  # noqa: E402
+from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 from iso15066_report.assessment.bounds.provisional import data_concerns, label_maximum  # noqa: E402
 from iso15066_report.assessment.bounds.speed_basis import cap_at_missing_trials  # noqa: E402
 from iso15066_report.cli import main  # noqa: E402
@@ -152,10 +153,10 @@ def test_campaign_stays_incomplete_exit_2_and_its_maximum_is_provisional(missing
         [SimpleNamespace(**t) for t in m["trials"] if t["body_region"] == skull["key"]],
         SpeedBound(**skull["permissible_speed"] | {"rejected_caps": tuple(
             tuple(c) for c in skull["permissible_speed"]["rejected_caps"])}),
-        400.0, "FAIL", "", unanalysed=[(GONE, 400.0)],
+        400.0, "FAIL", None, unanalysed=[(GONE, 400.0)],
         present=SpeedBound(**skull["speed_without_unanalysed"] | {"rejected_caps": tuple(
             tuple(c) for c in skull["speed_without_unanalysed"]["rejected_caps"])}))
-    assert verdict == "CHARACTERISED" and GONE in reason
+    assert verdict == "CHARACTERISED" and GONE in verdict_words(reason)
 
 
 def test_other_regions_keep_the_full_samples_speeds_and_are_not_provisional(missing):
@@ -308,12 +309,12 @@ def test_operating_speed_between_the_provisional_cap_and_the_analysed_trials_spe
     capped = cap_at_missing_trials(present, rows, [("s_r2.mcap", 400.0)])
     args = dict(unanalysed=[("s_r2.mcap", 400.0)], present=present)
     # v_op 400: not validated (its confirmation trial is missing), never PASS, not FAIL
-    verdict, reason, _ = operating_verdict(rows, capped, 400.0, "FAIL", "", **args)
-    assert verdict == "CHARACTERISED" and "s_r2.mcap" in reason
+    verdict, reason, _ = operating_verdict(rows, capped, 400.0, "FAIL", None, **args)
+    assert verdict == "CHARACTERISED" and "s_r2.mcap" in verdict_words(reason)
     # v_op 450 is above what the analysed trials give (400): FAIL as without the missing one
-    assert operating_verdict(rows, capped, 450.0, "FAIL", "", **args)[0] == "FAIL"
+    assert operating_verdict(rows, capped, 450.0, "FAIL", None, **args)[0] == "FAIL"
     # v_op 300, at the cap, below every missing speed: its confirmation trials are all there
-    assert operating_verdict(rows, capped, 300.0, "FAIL", "", **args)[0] == "PASS"
+    assert operating_verdict(rows, capped, 300.0, "FAIL", None, **args)[0] == "PASS"
 
 
 def test_data_concerns_name_each_blocker_that_concerns_the_regions_data():

@@ -25,6 +25,7 @@ from iso15066_report.io.campaign.application import ApplicationSection
 from iso15066_report.io.campaign.campaign import campaign_config_from_dict
 from iso15066_report.errors import CampaignConfigError
 from iso15066_report.report.blocker_words import blocker_words
+from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 ACTUATOR = ActuatorParams()
 NO_OBSERVERS = ObserverComparison((), Gamma(None, 0, ""), None)
@@ -64,7 +65,7 @@ def test_bracketing_campaign_is_characterised_without_an_operating_speed() -> No
     assert region.trials_verdict == "FAIL"  # the 8000 rpm trials exceed 220 N by design
     # Neither PASS nor FAIL: "permissible up to X rpm", and the campaign is CHARACTERISED.
     assert region.verdict == "CHARACTERISED"
-    assert f"permissible up to {permissible:.0f} rpm" in region.verdict_reason
+    assert f"permissible up to {permissible:.0f} rpm" in verdict_words(region.verdict_reason, region.validation)
     overall = overall_result([region], ACTUATOR)
     assert overall.verdict == "CHARACTERISED"
     assert [b.kind for b in overall.blockers] == ["no_operating_speed"]
@@ -80,8 +81,8 @@ def test_operating_speed_below_the_crossing_passes_and_trials_above_are_characte
     # The trials at 6000 and 8000 rpm are characterisation (the 8000 rpm ones fail) ...
     assert region.characterisation_trials == ("abdomen_6000_1", "abdomen_6000_2",
                                               "abdomen_8000_1", "abdomen_8000_2")
-    assert "4 trials above it are characterisation" in region.verdict_reason
-    assert "all 2 trials at it pass" in region.verdict_reason
+    assert "4 trials above it are characterisation" in verdict_words(region.verdict_reason, region.validation)
+    assert "all 2 trials at it pass" in verdict_words(region.verdict_reason, region.validation)
     # ... and do not fail the campaign: PASS with no blocker.
     overall = overall_result([region], ACTUATOR)
     assert overall.verdict == "PASS" and overall.blockers == ()
@@ -93,7 +94,7 @@ def test_operating_speed_above_the_permissible_speed_fails_naming_both_speeds() 
     assert permissible < 7200.0
     assert region.verdict == "FAIL"
     assert (f"the operating speed 7200 rpm is above the maximum permissible speed "
-            f"{permissible:.0f} rpm") in region.verdict_reason
+            f"{permissible:.0f} rpm") in verdict_words(region.verdict_reason, region.validation)
     assert overall_result([region], ACTUATOR).verdict == "FAIL"
 
 
@@ -103,7 +104,7 @@ def test_a_failing_trial_at_or_below_the_operating_speed_fails_the_region() -> N
                                           actuator=ACTUATOR, controller=ControllerParams(),
                                           alpha=0.1, operating_speed_rpm=5000.0)
     assert region.verdict == "FAIL"
-    assert "abdomen_4000_3 at 4000 rpm" in region.verdict_reason
+    assert "abdomen_4000_3 at 4000 rpm" in verdict_words(region.verdict_reason, region.validation)
 
 
 def test_fit_speeds_at_or_above_a_failing_tested_speed_are_marked_unsupported() -> None:
@@ -159,7 +160,7 @@ def test_an_operating_speed_above_every_tested_speed_is_not_a_pass() -> None:
     assert region.permissible_speed.speed_rpm > 6500.0 and region.permissible_speed.extrapolated
     assert region.verdict == "CHARACTERISED"
     # (issue 22: no trial at 6500 rpm confirms it; the lower ones do not)
-    assert "no assessed trial at the operating speed confirms it" in region.verdict_reason
+    assert "no assessed trial at the operating speed confirms it" in verdict_words(region.verdict_reason, region.validation)
     overall = overall_result([region], ACTUATOR)
     assert overall.verdict == "INCOMPLETE"
     assert [b.kind for b in overall.blockers] == ["operating_speed_not_confirmed"]

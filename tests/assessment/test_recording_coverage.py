@@ -20,6 +20,7 @@ from iso15066_report.report.speed_reasons import note_words, provisional_words, 
 from iso15066_report.assessment.campaign.pipeline import analyze  # noqa: E402
 from iso15066_report.assessment.bounds.recording_coverage import MIN_RECORD_AFTER_ONSET  # noqa: E402
 from iso15066_report.io import load_campaign_config, read_trial  # noqa: E402
+from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 AT_2450 = [f"chest_02450rpm_r{r}" for r in (1, 2, 3)]
 ABDOMEN_AT_4000 = [f"abdomen_04000rpm_r{r}" for r in (1, 2, 3)]
@@ -116,6 +117,6 @@ def test_trials_ending_inside_their_re_impact_cap_the_speed_like_missing_ones(tm
     assert "trials not assessed at 4000 rpm" in note_words(abdomen.permissible_speed)
     # the operating speed's confirmation trials might have failed: neither PASS nor FAIL
     assert abdomen.verdict == "CHARACTERISED"
-    assert "not assessed" in abdomen.verdict_reason
+    assert "not assessed" in verdict_words(abdomen.verdict_reason, abdomen.validation)
     assert "trial_not_assessed" in _kinds(analysis)
     assert analysis.overall.verdict == "INCOMPLETE"

@@ -14,6 +14,7 @@ from speed_rules22_cases import assess, independent_tolerance_speed, row  # noqa
 
 from iso15066_report.report.speed_reasons import note_words, provisional_words, reasons_words
 from iso15066_report.assessment.impacts.contact_speed import speed_axis_flags  # noqa: E402
+from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 SPEEDS = (2000.0, 4000.0, 6000.0)
 # Abdomen, 220 N: first impact = highest peak = 0.03 N/rpm x commanded speed +- 1 N.
@@ -68,7 +69,7 @@ def test_confirmation_trials_must_be_at_the_operating_speed() -> None:
     region = assess(rows, operating=3300.0)
     assert region.permissible_speed.speed_rpm > 3300.0
     assert region.verdict == "CHARACTERISED"
-    assert "no assessed trial at the operating speed" in region.verdict_reason
+    assert "no assessed trial at the operating speed" in verdict_words(region.verdict_reason, region.validation)
     # At 4000 rpm (its three trials pass): PASS; 4080 rpm is within 3 % of 4000: PASS too.
     assert assess(rows, operating=4000.0).verdict == "PASS"
     assert assess(rows, operating=4080.0).verdict == "PASS"
@@ -81,7 +82,7 @@ def test_a_not_assessed_confirmation_trial_blocks_pass() -> None:
     rows[k] = dataclasses.replace(rows[k], verdict="NOT ASSESSED")
     region = assess(rows, operating=4000.0)
     assert region.verdict == "CHARACTERISED"
-    assert "not assessed" in region.verdict_reason and rows[k].trial_id in region.verdict_reason
+    assert "not assessed" in verdict_words(region.verdict_reason, region.validation) and rows[k].trial_id in verdict_words(region.verdict_reason, region.validation)
 
 
 def test_lack_of_fit_groups_repetitions_by_tested_speed_when_x_is_the_driven_speed() -> None:
@@ -161,5 +162,5 @@ def test_relabelled_speeds_do_not_raise_a_line_and_ten_percent_blocks_the_pass()
     # (5 % slow), against the driven axis's speed.
     slow = assess([row(s, f, f, r, contact_speed=0.95 * s) for s, f, r in FORCES],
                   operating=4000.0)
-    assert slow.verdict == "PASS" and "driven at 3800 rpm at contact" in slow.verdict_reason
+    assert slow.verdict == "PASS" and "driven at 3800 rpm at contact" in verdict_words(slow.verdict_reason, slow.validation)
     # (Over 10 % apart the trial is not assessed, speed_mismatch: test_never_silent_pass.)

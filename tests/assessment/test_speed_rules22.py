@@ -20,6 +20,7 @@ from iso15066_report.assessment.impacts import limit_checks
 from iso15066_report.assessment.record import Gamma, ObserverComparison, TrialResult
 from iso15066_report.report.region_reasons import response_words
 from iso15066_report.core.standard.iso import body_region
+from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 ACTUATOR = ActuatorParams()
 NO_OBSERVERS = ObserverComparison((), Gamma(None, 0, ""), None)
@@ -56,7 +57,7 @@ def test_three_passes_whose_one_sample_bound_exceeds_the_limit_are_no_cap() -> N
     assert region.peak_fits[0].lack_of_fit.passed is False
     # At its own speed the application does not PASS: 400 rpm is above the 300 rpm cap.
     assert region.verdict == "FAIL"
-    assert "above the maximum permissible speed 300 rpm" in region.verdict_reason
+    assert "above the maximum permissible speed 300 rpm" in verdict_words(region.verdict_reason, region.validation)
 
 
 def test_a_tight_set_at_the_same_speed_is_a_cap_and_passes() -> None:

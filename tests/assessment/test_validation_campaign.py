@@ -24,6 +24,7 @@ from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.assessment.record import TrialResult  # noqa: E402
 from iso15066_report.report.region_reasons import campaign_kind_words  # noqa: E402
 from iso15066_report.core.standard.iso import body_region  # noqa: E402
+from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 SAMPLE = Path(__file__).resolve().parents[2] / "sample_logs"
 K_3 = 5.311  # one-sided 95 % / 90 % one-sample tolerance factor, n = 3 (NIST 7.2.6.3)
@@ -85,7 +86,7 @@ def test_two_repetitions_at_the_operating_speed_are_incomplete(tmp_path) -> None
     analysis = analyze(sample_subset(tmp_path / "c", CHEST[:2]))
     chest = analysis.region("chest")
     assert chest.verdict == "INCOMPLETE" and analysis.overall.verdict == "INCOMPLETE"
-    assert "needs at least 3 assessed repetitions, 2 given" in chest.verdict_reason
+    assert "needs at least 3 assessed repetitions, 2 given" in verdict_words(chest.verdict_reason, chest.validation)
     assert "validation_repetitions" in {b.kind for b in analysis.overall.blockers}
     plan = analysis.plan.regions[0]
     assert [(p.speed_rpm, p.repetitions) for p in plan.points] == [(2450.0, 1)]

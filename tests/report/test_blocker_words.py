@@ -21,7 +21,8 @@ from iso15066_report.assessment.bounds import recording_coverage
 from iso15066_report.assessment.observer_scores import observer_evaluation
 from iso15066_report.assessment.record import (BLOCKER_KINDS, AnalysisSettings, Blocker,
                                                DeviceInfo, ForceModelRatio, RejectedInput,
-                                               SkippedInput, SpeedBound, SpeedReason)
+                                               SkippedInput, SpeedBound, SpeedReason,
+                                               VerdictReason)
 from iso15066_report.assessment.trials import duplicate_evidence as de
 from iso15066_report.assessment.verdicts import (completeness, lab_rules, overall,
                                                  plausibility_verdicts, validation)
@@ -54,12 +55,14 @@ def _speed_cases() -> Iterator[tuple[str, tuple[Blocker, ...]]]:
                          ("Hand", SpeedBound("not bounded", None)))]
     yield "speed_nd", overall.speed_not_determined_blockers(regs)  # type: ignore[arg-type]
     ch = [NS(name="Abdomen", verdict="CHARACTERISED", operating_speed_rpm=None,
-             permissible_speed=SpeedBound("bounded", 3497.6), verdict_reason=""),
+             permissible_speed=SpeedBound("bounded", 3497.6), verdict_reason=None),
           NS(name="Face", verdict="CHARACTERISED", operating_speed_rpm=None,
-             permissible_speed=SpeedBound("not determined", None), verdict_reason=""),
+             permissible_speed=SpeedBound("not determined", None), verdict_reason=None),
           NS(name="Chest", verdict="CHARACTERISED", operating_speed_rpm=2000.0,
              permissible_speed=SpeedBound("bounded", 2500.0),
-             verdict_reason="no trial at or below the operating speed 2000 rpm confirms it")]
+             verdict_reason=VerdictReason("not_confirmed_at_speed", operating_speed_rpm=2000.0,
+                                          driven_rpm=2000.0, speed_rpm=2500.0,
+                                          permissible=SpeedBound("bounded", 2500.0)))]
     yield "opspeed", overall.operating_speed_blockers(ch)  # type: ignore[arg-type]
     # (the words are taken while the generator holds the axis: a contact-speed campaign)
     with speed_axis.using("contact_speed_mm_s"):
@@ -177,8 +180,12 @@ EXPECTED = [
      'maximum permissible speeds (Abdomen permissible up to 3498 rpm; Face maximum '
      'permissible speed not determined), it validates no application.'),
     ('opspeed', 'operating_speed_not_confirmed',
-     'Chest: no trial at or below the operating speed 2000 rpm confirms it',
-     'Chest: no trial at or below the operating speed 2000 rpm confirms it.'),
+     'Chest: the operating speed 2000 rpm is at or below the maximum permissible speed 2500 '
+     'rpm, but no assessed trial at the operating speed confirms it: test at the operating '
+     'speed',
+     'Chest: the operating speed 2000 rpm is at or below the maximum permissible speed 2500 '
+     'rpm, but no assessed trial at the operating speed confirms it: test at the operating '
+     'speed.'),
     ('opspeed_contact', 'no_operating_speed',
      'no operating speed given (campaign.toml [application] operating_contact_speed_mm_s '
      'or operating_contact_speed): characterised, not validated; permissible speeds: '

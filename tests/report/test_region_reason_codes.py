@@ -14,6 +14,7 @@ import ast
 import dataclasses
 import json
 import typing
+from types import SimpleNamespace
 from pathlib import Path
 
 import jsonschema
@@ -28,7 +29,12 @@ from iso15066_report.assessment.record import (
     DIAGNOSTIC_CODES, LACK_OF_FIT_CODES, MODEL_REASON_CODES, RESPONSE_REASON_CODES, SCHEMA_FILE,
     CAMPAIGN_KIND_CODES, CampaignKindCode, DeviceInfo, DiagnosticCode, LackOfFitCode, ModelReason, ModelReasonCode, RegionResult,
     ResponseReason, ResponseReasonCode, SpeedBound)
-from iso15066_report.report import region_reasons
+from iso15066_report.assessment.record import (TRIALS_REASON_CODES, VERDICT_REASON_CODES,
+                                               TrialsReasonCode, VerdictReasonCode)
+from iso15066_report.assessment.verdicts.compliance import trials_verdict_reason
+from iso15066_report.assessment.verdicts.operating import operating_verdict
+from iso15066_report.report import region_reasons, verdict_reasons
+from iso15066_report.report.verdict_reasons import verdict_words
 from iso15066_report.assessment.verdicts.validation import validate_region
 from iso15066_report.report.region_reasons import (campaign_kind_words, diagnostic_words,
                                                    lack_of_fit_words, model_words,
@@ -203,11 +209,17 @@ def test_every_code_has_words_and_a_published_meaning_and_round_trips(sample_ana
     assert set(typing.get_args(LackOfFitCode)) == set(LACK_OF_FIT_CODES)
     assert set(typing.get_args(CampaignKindCode)) == set(CAMPAIGN_KIND_CODES)
     assert set(typing.get_args(DiagnosticCode)) == set(DIAGNOSTIC_CODES)
+    assert set(typing.get_args(VerdictReasonCode)) == set(verdict_reasons.VERDICT_WORDS) == set(
+        VERDICT_REASON_CODES)
+    assert set(typing.get_args(TrialsReasonCode)) == set(verdict_reasons.TRIALS_WORDS) == set(
+        TRIALS_REASON_CODES)
     schema = json.loads(Path(SCHEMA_FILE).read_text(encoding="utf-8"))
     for record, codes in (("ModelReason", MODEL_REASON_CODES),
                           ("ResponseReason", RESPONSE_REASON_CODES),
                           ("LackOfFit", LACK_OF_FIT_CODES), ("Diagnostic", DIAGNOSTIC_CODES),
-                          ("CampaignKindReason", CAMPAIGN_KIND_CODES)):
+                          ("CampaignKindReason", CAMPAIGN_KIND_CODES),
+                          ("VerdictReason", VERDICT_REASON_CODES),
+                          ("TrialsReason", TRIALS_REASON_CODES)):
         published = schema["$defs"][record]["properties"]["code"]["oneOf"]
         assert [c["const"] for c in published] == list(codes)
     chest = sample_analysis.region("chest")
@@ -229,7 +241,11 @@ def test_no_assessment_module_words_a_fit_or_reads_a_reason_text() -> None:
         text = path.read_text(encoding="utf-8")
         for words in ("lack of fit (p", "is drawn, it has the lower", "limit under guarded acceptance (U",
                       "(no re-impact above its first impact)", "not run: n =", "a single trial passes (no "
-                      "tolerance bound"):
+                      "tolerance bound", "trials above it are characterisation, not failing",
+                      "is at or below the maximum permissible speed", "trials at or below the "
+                      "operating speed", "without stating that transient head", "at contact, as "
+                      "its trials were", "is not permissible (ISO/TS 15066 A.3.2)", "give the "
+                      "application's operating speed (campaign"):
             assert words not in text, f"{path.name} builds a sentence of the report: {words!r}"
         for node in ast.walk(ast.parse(text)):
             if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
@@ -244,3 +260,82 @@ def test_no_assessment_module_words_a_fit_or_reads_a_reason_text() -> None:
                 if isinstance(right, ast.Attribute) and (right.attr.endswith("note") or
                                                          right.attr in REGION_REASONS):
                     pytest.fail(f"{path.name}:{node.lineno} searches the text of .{right.attr}")
+
+
+def _row(i: int, speed: float, verdict: str, margin: float = 1.0, fit_speed=None,
+         measured: bool = True) -> SimpleNamespace:
+    return SimpleNamespace(trial_id=f"t{i}_{speed:.0f}", speed_rpm=speed, verdict=verdict,
+                           margin=margin, peak_measured=measured,
+                           fit_speed_rpm=speed if fit_speed is None else fit_speed)
+
+
+def test_each_verdict_code_against_the_sentence_operating_verdict_wrote() -> None:
+    """The sentences schema 10 wrote into ``verdict_reason`` before the codes, for these rows
+    (main at f6b5194 printed exactly these)."""
+    sweep = [_row(1, 1000.0, "PASS"), _row(2, 2000.0, "PASS", fit_speed=1950.0),
+             _row(3, 2000.0, "PASS", fit_speed=1950.0), _row(4, 3000.0, "PASS")]
+    fail = [_row(1, 1000.0, "PASS"), _row(2, 2000.0, "FAIL", -3.0), _row(3, 3000.0, "FAIL", -9.0)]
+    unmade = [_row(1, 1000.0, "PASS"), _row(2, 2000.0, "PASS"), _row(3, 2000.0, "NOT ASSESSED")]
+    below = [_row(1, 1000.0, "PASS"), _row(2, 1960.0, "PASS")]
+    none = [_row(1, 1000.0, "NOT ASSESSED", measured=False)]
+    bound, low = SpeedBound("bounded", 2500.0), SpeedBound("bounded", 1500.0)
+
+    def said(rows, permissible, v_op, **pending):
+        tv, tr = trials_verdict_reason(rows)
+        verdict, why, _ = operating_verdict(rows, permissible, v_op, tv, tr, **pending)
+        return verdict, why.code, verdict_words(why)
+
+    assert said(none, bound, 1000.0) == ("NOT ASSESSED", "trials_not_assessed",
+                                         "no trial of this region has an impact")
+    assert said(sweep, bound, None) == ("CHARACTERISED", "no_operating_speed", (
+        "characterised, not validated: permissible up to 2500 rpm; give the application's "
+        "operating speed (campaign.toml [application]) for a verdict; the trials at their own "
+        "speeds: all 4 assessed trials are within the limits"))
+    assert said(fail, bound, 2000.0) == ("FAIL", "confirmation_trials_fail", (
+        "1 of 2 trials at or below the operating speed 2000 rpm exceed a limit (worst: t2_2000 "
+        "at 2000 rpm); 1 trials above it are characterisation, not failing the verdict"))
+    assert said(sweep, low, 2000.0) == ("FAIL", "above_permissible", (
+        "the operating speed 2000 rpm (driven at 1950 rpm at contact, as its trials were) is "
+        "above the maximum permissible speed 1500 rpm; 1 trials above it are "
+        "characterisation, not failing the verdict"))
+    assert said(sweep, bound, 2000.0, unanalysed=[("gone.mcap", 2000.0)],
+                present=SpeedBound("bounded", 1900.0)) == ("FAIL", "above_permissible", (
+                    "the operating speed 2000 rpm (driven at 1950 rpm at contact, as its trials "
+                    "were) is above the maximum permissible speed the analysed trials give 1900 "
+                    "rpm; 1 trials above it are characterisation, not failing the verdict"))
+    assert said(sweep, low, 1000.0, unanalysed=[("a.mcap", 5e3), ("b.mcap", 5e3)],
+                unassessed=[("y", 5e3)], present=SpeedBound("bounded", 9e3))[2] == (
+        "the operating speed 1000 rpm is at or below the maximum permissible speed 1500 rpm and "
+        "all 1 trials at it pass; 3 trials above it are characterisation, not failing the "
+        "verdict")
+    assert said(sweep, SpeedBound("bounded", 1900.0), 2000.0,
+                unanalysed=[("a.mcap", 5e3), ("b.mcap", 5e3)], unassessed=[("y", 5e3)],
+                present=SpeedBound("bounded", 9e3)) == ("CHARACTERISED", "pending_trials", (
+                    "the operating speed 2000 rpm cannot be validated: a.mcap, b.mcap are "
+                    "listed in campaign.toml [trials] but not analysed (absent or rejected) and "
+                    "y is not assessed (a check could not be made) and might have failed, so the "
+                    "region is provisionally permissible up to 1900 rpm, below the operating "
+                    "speed; run the missing trials and repeat those not assessed; 1 trials above "
+                    "it are characterisation, not failing the verdict"))
+    assert said(sweep, SpeedBound("not determined", None), 2000.0)[1:] == (
+        "no_permissible_speed", "the operating speed 2000 rpm cannot be validated: maximum "
+        "permissible speed not determined; 1 trials above it are characterisation, not "
+        "failing the verdict")
+    assert said(sweep, bound, 1500.0)[1:] == (
+        "not_confirmed_at_speed", "the operating speed 1500 rpm is at or below the maximum "
+        "permissible speed 2500 rpm, but no assessed trial at the operating speed confirms it "
+        "(the 1 trials below it do not confirm it): test at the operating speed; 3 trials "
+        "above it are characterisation, not failing the verdict")
+    assert said(unmade, bound, 2000.0)[1:] == (
+        "confirmation_not_assessed", "the operating speed 2000 rpm is at or below the maximum "
+        "permissible speed 2500 rpm, but 1 of the 2 confirmation trials at it are not assessed "
+        "(t3_2000): a check could not be made, so they might have failed; repeat them")
+    assert said(below, bound, 2000.0)[1:] == (
+        "above_tested_speeds", "the operating speed 2000 rpm is at or below the maximum "
+        "permissible speed 2500 rpm, but above the highest assessed tested speed 1960 rpm: the "
+        "fit is extrapolated there and no trial confirms it; test at or above the operating "
+        "speed")
+    assert said(sweep, bound, 2000.0) == ("PASS", "confirmed", (
+        "the operating speed 2000 rpm (driven at 1950 rpm at contact, as its trials were) is at "
+        "or below the maximum permissible speed 2500 rpm and all 2 trials at it pass; 1 trials "
+        "above it are characterisation, not failing the verdict"))

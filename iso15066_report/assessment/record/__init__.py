@@ -51,7 +51,9 @@ from .fit import (Band, Diagnostic, DiagnosticCode, DIAGNOSTIC_CODES, LackOfFit,
                   LACK_OF_FIT_CODES, ForceSpeedFit)
 from .region_reasons import (ModelReason, ModelReasonCode, MODEL_REASON_CODES, ResponseReason,
                              ResponseReasonCode, RESPONSE_REASON_CODES, CampaignKindReason,
-                             CampaignKindCode, CAMPAIGN_KIND_CODES)
+                             CampaignKindCode, CAMPAIGN_KIND_CODES, TrialsReason,
+                             TrialsReasonCode, TRIALS_REASON_CODES, VerdictReason,
+                             VerdictReasonCode, VERDICT_REASON_CODES)
 from .observer import (
     ObserverAggregate,
     Gamma,
@@ -92,7 +94,8 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "DiagnosticCode", "DIAGNOSTIC_CODES", "LackOfFitCode", "LACK_OF_FIT_CODES",
            "ModelReason", "ModelReasonCode", "MODEL_REASON_CODES", "ResponseReason",
            "ResponseReasonCode", "RESPONSE_REASON_CODES", "CampaignKindReason",
-           "CampaignKindCode", "CAMPAIGN_KIND_CODES",
+           "CampaignKindCode", "CAMPAIGN_KIND_CODES", "TrialsReason", "TrialsReasonCode",
+           "TRIALS_REASON_CODES", "VerdictReason", "VerdictReasonCode", "VERDICT_REASON_CODES",
            "ObserverAggregate", "Gamma", "Trace", "ObserverMode", "RestSegment",
            "LevantSummary", "FreeMotionSummary", "ObserverComparison", "RegionResult",
            "CampaignKind", "ValidationResult", "ValidationRule",

@@ -61,7 +61,8 @@ from .region import OverallResult, RegionResult
 from .serialisation import SCHEMA_VERSION, Serialisable, dump_json, load_json, type_adapter
 from .trial import TrialResult
 from .fit import DIAGNOSTIC_CODES, LACK_OF_FIT_CODES
-from .region_reasons import CAMPAIGN_KIND_CODES, MODEL_REASON_CODES, RESPONSE_REASON_CODES
+from .region_reasons import (CAMPAIGN_KIND_CODES, MODEL_REASON_CODES, RESPONSE_REASON_CODES,
+                             TRIALS_REASON_CODES, VERDICT_REASON_CODES)
 from .blocker import BLOCKER_KINDS
 from .verdicts import SPEED_REASON_CODES
 
@@ -69,7 +70,8 @@ from .verdicts import SPEED_REASON_CODES
 PUBLISHED_CODES: dict[str, dict[str, str]] = {
     "SpeedReason": SPEED_REASON_CODES, "ModelReason": MODEL_REASON_CODES,
     "ResponseReason": RESPONSE_REASON_CODES, "LackOfFit": LACK_OF_FIT_CODES,
-    "Diagnostic": DIAGNOSTIC_CODES, "CampaignKindReason": CAMPAIGN_KIND_CODES}
+    "Diagnostic": DIAGNOSTIC_CODES, "CampaignKindReason": CAMPAIGN_KIND_CODES,
+    "TrialsReason": TRIALS_REASON_CODES, "VerdictReason": VERDICT_REASON_CODES}
 from ...core.actuator.model import ActuatorParams
 
 

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 from .measurement import ForceModelRatio
 from .serialisation import Serialisable
+from .region_reasons import VerdictReason
 from .verdicts import SpeedBound
 
 
@@ -25,7 +26,7 @@ BLOCKER_KINDS: dict[str, str] = {
     "no_operating_speed": "no operating speed is given: the regions `regions` are characterised "
                           "(their permissible speeds `speeds`), not validated",
     "operating_speed_not_confirmed": "no trial at or below the operating speed confirms it: "
-                                     "region `regions[0]`, why `details[0]`",
+                                     "region `regions[0]`, why `reason`",
     "speed_not_determined": "an assessed region has no permissible speed: `regions[0]`, its "
                             "speed `speed` (status and reasons)",
     "pressure_not_assessed": "the pressure of the assessed regions `regions` is not assessed",
@@ -92,9 +93,7 @@ class Blocker(Serialisable):
         reason (``rejected_input``), per file of ``files`` the reason it is not read or not
         assessed (``unread_look_alike``, ``trial_not_assessed``; empty: no reason known), the
         trial's flags (``recording_incomplete``, ``record_conflict``,
-        ``implausible_measurement``), the region's verdict reason
-        (``operating_speed_not_confirmed``), the validation's reason
-        (``too_few_repetitions``).
+        ``implausible_measurement``), the validation's reason (``validation_repetitions``).
     regions : tuple of str
         The printed names of the body regions it concerns.
     trials : tuple of str
@@ -128,6 +127,8 @@ class Blocker(Serialisable):
         (distinct values), ``byte_equal`` beside each.
     byte_equal : tuple of bool
         ``duplicate_recording``: whether that pair's control records are byte-equal too.
+    reason : VerdictReason or None
+        ``operating_speed_not_confirmed``: the region's verdict reason.
     """
 
     kind: str
@@ -148,3 +149,4 @@ class Blocker(Serialisable):
     status: str | None = None
     correlations: tuple[float, ...] = ()
     byte_equal: tuple[bool, ...] = ()
+    reason: VerdictReason | None = None

@@ -10,7 +10,7 @@ from ...core.standard.iso import EnergyModelSpeed
 from ...core.standard.limits import BodyRegion
 from .fit import ForceSpeedFit
 from .observer import ObserverComparison
-from .region_reasons import CampaignKindReason, ModelReason, ResponseReason
+from .region_reasons import CampaignKindReason, ModelReason, ResponseReason, VerdictReason
 from .serialisation import Serialisable
 from .blocker import Blocker
 from .measurement import PressureHeatMap
@@ -69,7 +69,8 @@ class RegionResult(Serialisable):
     verdict : str
         FAIL when any trial fails; PASS when at least one trial is assessed and every assessed
         trial passes; NOT ASSESSED otherwise (no trial could be assessed).
-    verdict_reason : str
+    verdict_reason : VerdictReason
+        Why (a code and the numbers and names it needs; the report words it).
     observers : ObserverComparison
     speed_force_limit : float or None
         [N] the force limit the permissible speeds (fits, energy model) are derived against:
@@ -144,7 +145,7 @@ class RegionResult(Serialisable):
     energy_model: EnergyModelSpeed | None
     energy_model_reflected: EnergyModelSpeed | None
     verdict: RegionVerdict
-    verdict_reason: str
+    verdict_reason: VerdictReason
     observers: ObserverComparison
     speed_force_limit: float | None = None
     speed_limit_basis: str = ""

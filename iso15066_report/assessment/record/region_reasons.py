@@ -155,3 +155,143 @@ class CampaignKindReason(Serialisable):
     speeds: int | None = None
     speed_rpm: float | None = None
     repetitions: int | None = None
+
+
+#: How a region's trials, each at its own speed, came out (:class:`TrialsReason`).
+TrialsReasonCode = Literal["trials_exceed", "trials_within", "no_impact", "not_fully_assessed"]
+#: What each :data:`TrialsReasonCode` means and which fields of :class:`TrialsReason` it uses
+#: (published in metrics.schema.json and docs/metrics-json.md).
+TRIALS_REASON_CODES: dict[str, str] = {
+    "trials_exceed": "`failing` of `trials` trials exceed a limit (the worst, least margin: "
+                     "`worst`)",
+    "trials_within": "all `assessed` assessed trials are within the limits",
+    "no_impact": "no trial of the region has an impact",
+    "not_fully_assessed": "no trial of the region could be fully assessed",
+}
+
+
+@dataclass(frozen=True)
+class TrialsReason(Serialisable):
+    """The verdict of a region's trials, each at its own speed: why (a code and its numbers).
+
+    Attributes
+    ----------
+    code : str
+        :data:`TrialsReasonCode` (:data:`TRIALS_REASON_CODES` gives each code's meaning).
+    trials, failing, assessed : int
+        The region's trials, those that fail, those assessed.
+    worst : str or None
+        ``"trials_exceed"``: the failing trial with the least margin.
+    without_impact, not_assessed : int
+        Trials without an impact, and with one but not assessed (a check could not be made);
+        counted beside a PASS or FAIL.
+    """
+
+    code: TrialsReasonCode
+    trials: int = 0
+    failing: int = 0
+    assessed: int = 0
+    worst: str | None = None
+    without_impact: int = 0
+    not_assessed: int = 0
+
+
+#: Why a region's verdict about its operating speed is what it is (:class:`VerdictReason`).
+VerdictReasonCode = Literal[
+    "trials_not_assessed", "no_operating_speed", "confirmation_trials_fail",
+    "above_permissible", "pending_trials", "no_permissible_speed", "not_confirmed_at_speed",
+    "confirmation_not_assessed", "above_tested_speeds", "confirmed", "validation",
+    "head_information_only", "head_not_permissible"]
+#: What each :data:`VerdictReasonCode` means and which fields of :class:`VerdictReason` it uses
+#: (published in metrics.schema.json and docs/metrics-json.md). ``characterisation`` (the
+#: trials above the operating speed, not failing the verdict) and ``head_transient`` (the
+#: head rule's note) are counted and flagged beside any code.
+VERDICT_REASON_CODES: dict[str, str] = {
+    "trials_not_assessed": "no trial could be assessed: `trials` says why",
+    "no_operating_speed": "characterised, not validated: `permissible` (no operating speed "
+                          "given); `trials`: the trials at their own speeds",
+    "confirmation_trials_fail": "`count` of the `of` trials at or below the "
+                                "`operating_speed_rpm` exceed a limit (worst: `worst` at "
+                                "`worst_speed_rpm`)",
+    "above_permissible": "the `operating_speed_rpm` (driven at `driven_rpm` at contact) is "
+                         "above the maximum permissible speed `speed_rpm` (the one the "
+                         "`given` trials give while others are pending)",
+    "pending_trials": "the `operating_speed_rpm` cannot be validated: `unanalysed` are listed "
+                      "but not analysed, `unassessed` not assessed, and might have failed; "
+                      "`permissible`: the provisional speed",
+    "no_permissible_speed": "the `operating_speed_rpm` cannot be validated: `permissible` "
+                            "gives no speed",
+    "not_confirmed_at_speed": "the `operating_speed_rpm` (driven at `driven_rpm`) is at or "
+                              "below the permissible `speed_rpm`, but no assessed trial at it "
+                              "confirms it (`of`: the trials below it)",
+    "confirmation_not_assessed": "the `operating_speed_rpm` is at or below the permissible "
+                                 "`speed_rpm`, but `count` of the `of` confirmation trials at "
+                                 "it (`trial_ids`) are not assessed",
+    "above_tested_speeds": "the `operating_speed_rpm` is at or below the permissible "
+                           "`speed_rpm`, but above the highest assessed tested speed "
+                           "`tested_rpm`: the fit is extrapolated there",
+    "confirmed": "the `operating_speed_rpm` (driven at `driven_rpm`) is at or below the "
+                 "permissible `speed_rpm` and all `count` trials at it pass",
+    "validation": "a validation: the region's `validation` gives the verdict and why",
+    "head_information_only": "a head contact point the application states is prevented by "
+                             "design (`statement`): characterisation only, for information",
+    "head_not_permissible": "a head contact point given the `operating_speed_rpm` without "
+                            "stating that transient head contact is prevented by design",
+}
+
+
+@dataclass(frozen=True)
+class VerdictReason(Serialisable):
+    """Why a region's verdict about its operating speed is what it is (a code and its numbers).
+
+    Attributes
+    ----------
+    code : str
+        :data:`VerdictReasonCode` (:data:`VERDICT_REASON_CODES` gives each code's meaning and
+        the fields it uses; the others keep their defaults).
+    trials : TrialsReason or None
+        ``"trials_not_assessed"``, ``"no_operating_speed"``: the trials at their own speeds.
+    permissible : SpeedBound or None
+        [rpm] the region's permissible speed.
+    operating_speed_rpm, driven_rpm : float or None
+        [rpm] the operating speed, and as driven at contact (as its trials were).
+    speed_rpm : float or None
+        [rpm] the maximum permissible speed compared with.
+    given : str
+        ``"above_permissible"``: ``"analysed"`` or ``"assessed"`` when the speed is the one
+        those trials give while others are pending; empty otherwise.
+    count, of : int or None
+        The counts the code names.
+    worst : str or None
+        ``"confirmation_trials_fail"``: the failing trial with the least margin.
+    worst_speed_rpm, tested_rpm : float or None
+        [rpm] its speed; ``"above_tested_speeds"``: the highest assessed tested speed.
+    trial_ids, unanalysed, unassessed : tuple of str
+        The trials the code names; ``"pending_trials"``: those listed but not analysed, and
+        those not assessed.
+    characterisation : int
+        Trials above the operating speed: characterisation, not failing the verdict.
+    statement : str or None
+        ``"head_information_only"``: the application's statement.
+    head_transient : bool
+        A head contact point whose verdict stays: transient contact is not permissible there.
+    """
+
+    code: VerdictReasonCode
+    trials: TrialsReason | None = None
+    permissible: SpeedBound | None = None
+    operating_speed_rpm: float | None = None
+    driven_rpm: float | None = None
+    speed_rpm: float | None = None
+    given: str = ""
+    count: int | None = None
+    of: int | None = None
+    worst: str | None = None
+    worst_speed_rpm: float | None = None
+    tested_rpm: float | None = None
+    trial_ids: tuple[str, ...] = ()
+    unanalysed: tuple[str, ...] = ()
+    unassessed: tuple[str, ...] = ()
+    characterisation: int = 0
+    statement: str | None = None
+    head_transient: bool = False

@@ -48,7 +48,9 @@ from pydantic import TypeAdapter, ValidationError
 #: ``peak_chosen_model_reasons`` (:class:`ModelReason`), ``response_reason`` a
 #: :class:`ResponseReason`, ``campaign_kind_reason`` a :class:`CampaignKindReason`,
 #: ``LackOfFit.note`` and ``Diagnostic.note`` by their ``code``; ``TrialResult.location_note``
-#: by ``location_source`` (``named`` or ``most_conservative``).
+#: by ``location_source`` (``named`` or ``most_conservative``); ``RegionResult.verdict_reason``
+#: a :class:`VerdictReason` (its trials' :class:`TrialsReason`), carried by an
+#: ``operating_speed_not_confirmed`` blocker as ``Blocker.reason``.
 SCHEMA_VERSION = 10
 
 

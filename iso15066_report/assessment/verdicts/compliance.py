@@ -32,7 +32,7 @@ from typing import Sequence
 
 from ...core.actuator.model import ActuatorParams, ControllerParams
 from ..record import (FAIL, NOT_ASSESSED, PASS, ObserverComparison, RegionResult, TrialResult,
-                      Verdict)
+                      Verdict, TrialsReason, TrialsReasonCode)
 from ...core.standard import speed_axis
 from ...core.standard.iso import BodyRegion, EnergyModelSpeed, energy_model_speed
 from ..impacts.limit_checks import combine
@@ -116,7 +116,7 @@ def region_assessment(
     )
 
 
-def trials_verdict_reason(trials: Sequence[TrialResult]) -> tuple[Verdict, str]:
+def trials_verdict_reason(trials: Sequence[TrialResult]) -> tuple[Verdict, TrialsReason]:
     """The verdict of a region's trials, each at its own speed, and its reason.
 
     FAIL when any trial fails (the reason names the worst, the least margin [N]), PASS when
@@ -127,22 +127,15 @@ def trials_verdict_reason(trials: Sequence[TrialResult]) -> tuple[Verdict, str]:
     measured = [t for t in trials if t.peak_measured]
     verdict = combine([t.verdict for t in trials])
     failing = [t for t in trials if t.verdict == FAIL]
-    if verdict == FAIL:
-        reason = (f"{len(failing)} of {len(trials)} trials exceed a limit "
-                  f"(worst: {min(failing, key=lambda t: t.margin).trial_id})")
-    elif verdict == PASS:
-        reason = f"all {len(assessed)} assessed trials are within the limits"
-    elif not measured:
-        reason = "no trial of this region has an impact"
-    else:
-        reason = "no trial of this region could be fully assessed"
-    no_impact = len(trials) - len(measured)
-    unmeasured = len(measured) - len(assessed)
-    if verdict != NOT_ASSESSED and no_impact:
-        reason += f"; {no_impact} trials without an impact"
-    if verdict != NOT_ASSESSED and unmeasured:
-        reason += f"; {unmeasured} trials not assessed (a check could not be made)"
-    return verdict, reason
+    code: TrialsReasonCode = ("trials_exceed" if verdict == FAIL else "trials_within"
+                              if verdict == PASS else "not_fully_assessed" if measured
+                              else "no_impact")
+    counted = verdict != NOT_ASSESSED
+    return verdict, TrialsReason(
+        code, trials=len(trials), failing=len(failing), assessed=len(assessed),
+        worst=min(failing, key=lambda t: t.margin).trial_id if failing else None,
+        without_impact=len(trials) - len(measured) if counted else 0,
+        not_assessed=len(measured) - len(assessed) if counted else 0)
 
 
 def energy_model_speeds(region: BodyRegion, actuator: ActuatorParams,

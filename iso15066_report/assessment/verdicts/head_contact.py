@@ -17,8 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from ...core.standard.speed_axis import speed_text
-from ..record import NOT_ASSESSED, NOT_PERMISSIBLE, RegionResult
+from ..record import NOT_ASSESSED, NOT_PERMISSIBLE, RegionResult, VerdictReason
 from .operating import CHARACTERISED_REGION
 
 
@@ -32,20 +31,12 @@ def head_contact_rule(region: RegionResult, prevented_by_design: str | None) -> 
     if prevented_by_design:
         return dataclasses.replace(
             region, information_only=True, verdict=CHARACTERISED_REGION,
-            verdict_reason=(
-                "characterisation only, for information: transient contact with this region "
-                "is not permissible (ISO/TS 15066 A.3.2), and the application states that it is "
-                f"prevented by design ({prevented_by_design}); these trials never set the "
-                "campaign's maximum permissible speed"))
+            verdict_reason=VerdictReason("head_information_only",
+                                         statement=prevented_by_design))
     if region.operating_speed_rpm is not None:
         return dataclasses.replace(
             region, verdict=NOT_PERMISSIBLE,
-            verdict_reason=(
-                f"not permissible: transient contact with this region is not permissible "
-                f"(ISO/TS 15066 A.3.2), and the application gives it an operating speed of "
-                f"{speed_text(region.operating_speed_rpm)} without stating that transient head "
-                "contact is prevented by design; state how the application prevents it, or "
-                "remove the contact point"))
+            verdict_reason=VerdictReason("head_not_permissible",
+                                         operating_speed_rpm=region.operating_speed_rpm))
     return dataclasses.replace(
-        region, verdict_reason=(f"{region.verdict_reason}; transient contact with this region "
-                                "is not permissible (ISO/TS 15066 A.3.2)"))
+        region, verdict_reason=dataclasses.replace(region.verdict_reason, head_transient=True))

@@ -164,7 +164,7 @@ def operating_speed_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, 
     for r in characterised:
         if r.operating_speed_rpm is not None and r.permissible_speed.speed_rpm is not None:
             out.append(Blocker(OPERATING_SPEED_NOT_CONFIRMED, regions=(r.name,),
-                               details=(r.verdict_reason,)))
+                               reason=r.verdict_reason))
     return tuple(out)
 
 

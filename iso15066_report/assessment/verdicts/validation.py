@@ -29,7 +29,7 @@ from typing import Sequence
 from ...defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE, VALIDATION_RULE
 from ...core.standard import speed_axis
 from ..record import (FAIL, NOT_ASSESSED, PASS, Blocker, CampaignKindReason, RegionResult,
-                      TrialResult, ValidationResult)
+                      TrialResult, ValidationResult, VerdictReason)
 from ..bounds.tolerance import one_sample_tolerance_bound, one_sample_tolerance_factor
 
 #: Repetitions at the operating speed a validation needs.
@@ -126,7 +126,7 @@ def validate_region(result: RegionResult, trials: Sequence[TrialResult], limit: 
     why = CampaignKindReason("validation", v_op, repetitions=len(trials))
     return dataclasses.replace(result, campaign_kind="validation", campaign_kind_reason=why,
                                validation=found, verdict=found.verdict,
-                               verdict_reason=found.reason)
+                               verdict_reason=VerdictReason("validation"))
 
 
 def validation_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, ...]:
