@@ -17,7 +17,7 @@ from ..assessment.impacts.force_filter import (CUTOFF_TOO_LOW, HIDES_EXCEEDANCE,
                                                MAX_PEAK_REDUCTION)
 from ..assessment.observer_scores.free_motion import MODEL_MISMATCH
 from ..assessment.record import Blocker
-from .verdict_reasons import permissible_words, verdict_words
+from .verdict_reasons import permissible_words, validation_words, verdict_words
 from ..core.standard import speed_axis
 from ..core.standard.speed_axis import speed_text
 from .speed_reasons import note_words
@@ -70,7 +70,7 @@ def no_operating_speed(b: Blocker) -> str:
 
 def region_reason(b: Blocker) -> str:
     """``validation_repetitions``: the region and the reason its validation gives."""
-    return f"{_one(b.regions)}: {_one(b.details)}"
+    return f"{_one(b.regions)}: {validation_words(b.validation) if b.validation else ''}"
 
 
 def not_confirmed(b: Blocker) -> str:

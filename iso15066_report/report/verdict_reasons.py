@@ -1,7 +1,9 @@
 """The sentences of a body region's verdict reason
 (:class:`~iso15066_report.assessment.record.VerdictReason`, with its trials'
 :class:`~iso15066_report.assessment.record.TrialsReason`): one function per code; the analysis
-gives codes and numbers, only this module puts them in words.
+gives codes and numbers, only this module puts them in words. A validation's reason
+(:class:`~iso15066_report.assessment.record.ValidationReason`) is worded with its result's
+numbers (:func:`validation_words`).
 
 >>> from iso15066_report.assessment.record import TrialsReason
 >>> trials_words(TrialsReason("trials_exceed", trials=4, failing=1, worst="abdomen_8000_1"))
@@ -164,6 +166,48 @@ def head_not_permissible(r: VerdictReason) -> str:
             "contact point")
 
 
+def _statistic(v: ValidationResult) -> str:
+    """The tolerance bound of the repetitions' highest peaks against the limit (empty below 2
+    repetitions)."""
+    if v.bound is None or v.margin is None:
+        return ""
+    share = f"{100 * v.coverage:g} % of contacts, {100 * v.confidence:g} % confidence"
+    return (f"; tolerance bound of the highest peaks ({share}) {v.bound:.1f} N, "
+            f"{abs(v.margin):.1f} N {'above' if v.small_margin else 'below'} {v.limit:.1f} N")
+
+
+def _unmade(v: ValidationResult) -> str:
+    n = v.reason.not_assessed
+    return f"; {n} not assessed" if n else ""
+
+
+#: The words of each validation reason code (before the tolerance bound's).
+VALIDATION_WORDS: dict[str, Callable[[ValidationResult], str]] = {
+    "repetitions_fail": lambda v: (
+        f"{v.reason.failing} of {v.repetitions} repetitions at the operating speed "
+        f"{_rpm(v.speed_rpm)} exceed a limit (worst: {v.reason.worst}){_unmade(v)}"),
+    "too_few_repetitions": lambda v: (
+        f"validation at the operating speed {_rpm(v.speed_rpm)} needs at least "
+        f"{v.reason.needed} assessed repetitions, {v.repetitions} given{_unmade(v)}: run "
+        f"{(v.reason.needed or 0) - v.repetitions} more"),
+    "tolerance_bound_above_limit": lambda v: (
+        f"all {v.repetitions} repetitions at the operating speed {_rpm(v.speed_rpm)} pass, but "
+        "the tolerance bound decides (validation rule) and it is above the limit: conformity "
+        f"of {100 * v.coverage:g} % of contacts is not shown; run more repetitions"
+        f"{_unmade(v)}"),
+    "validated": lambda v: (
+        f"validated at the operating speed {_rpm(v.speed_rpm)}: all {v.repetitions} "
+        "repetitions pass, every impact and the pressure under the decision rule"
+        f"{_unmade(v)}" + ("; passes, small margin: run more repetitions" if v.small_margin
+                           else "")),
+}
+
+
+def validation_words(v: ValidationResult) -> str:
+    """Why a validation's verdict is what it is, with its tolerance bound against the limit."""
+    return VALIDATION_WORDS[v.reason.code](v) + _statistic(v)
+
+
 #: The words of each verdict reason code (``validation`` is worded from the validation).
 VERDICT_WORDS: dict[str, Callable[[VerdictReason], str]] = {
     "trials_not_assessed": lambda r: trials_words(r.trials),
@@ -184,8 +228,10 @@ VERDICT_WORDS: dict[str, Callable[[VerdictReason], str]] = {
 
 def verdict_words(r: VerdictReason, validation: ValidationResult | None = None) -> str:
     """A region's verdict reason in words (``validation``: the region's, for that code)."""
-    words = (validation.reason if validation is not None else "") if r.code == "validation" \
-        else VERDICT_WORDS[r.code](r)
+    if r.code == "validation":
+        words = validation_words(validation) if validation is not None else ""
+    else:
+        words = VERDICT_WORDS[r.code](r)
     if r.characterisation:
         words += (f"; {r.characterisation} trials above it are characterisation, not failing "
                   "the verdict")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from ..assessment.record import Analysis, RegionResult
 from .region_reasons import campaign_kind_words
+from .verdict_reasons import validation_words
 from .view import Row
 
 #: Worst first: the order a region's contact points are summarised in.
@@ -26,7 +27,7 @@ def campaign_kind_rows(analysis: Analysis) -> tuple[Row, ...]:
     assessed = [r for r in analysis.regions if r.verdict != "NOT ASSESSED"]
     if not any(r.validation is not None for r in assessed):
         return ()
-    return tuple((f"Validation, {r.name}", r.validation.reason) if r.validation is not None
+    return tuple((f"Validation, {r.name}", validation_words(r.validation)) if r.validation is not None
                  else (f"Characterisation, {r.name}", campaign_kind_words(r.campaign_kind_reason))
                  for r in assessed)
 

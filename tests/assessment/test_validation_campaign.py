@@ -24,7 +24,7 @@ from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.assessment.record import TrialResult  # noqa: E402
 from iso15066_report.report.region_reasons import campaign_kind_words  # noqa: E402
 from iso15066_report.core.standard.iso import body_region  # noqa: E402
-from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
+from iso15066_report.report.verdict_reasons import validation_words, verdict_words  # noqa: E402
 
 SAMPLE = Path(__file__).resolve().parents[2] / "sample_logs"
 K_3 = 5.311  # one-sided 95 % / 90 % one-sample tolerance factor, n = 3 (NIST 7.2.6.3)
@@ -137,10 +137,10 @@ def test_passing_repetitions_with_a_wide_spread_pass_with_a_small_margin_flag() 
     assert each.verdict == "PASS" and each.small_margin
     assert each.bound == pytest.approx(260.0 + each.factor * 10.0, rel=1e-12)
     assert each.margin == pytest.approx(275.0 - each.bound, rel=1e-12) and each.margin < 0
-    assert "passes, small margin: run more repetitions" in each.reason
+    assert "passes, small margin: run more repetitions" in validation_words(each)
     # Under the tolerance-bound rule the bound decides: not shown to conform, FAIL.
     bounded = validation_result(rows, 2450.0, 275.0, rule="tolerance bound")
-    assert bounded.verdict == "FAIL" and "the tolerance bound decides" in bounded.reason
+    assert bounded.verdict == "FAIL" and "the tolerance bound decides" in validation_words(bounded)
     # With a tight spread (s = 1 N) both rules pass: 260 + 5.311 = 265.3 N <= 275 N.
     tight = [_row(259.0, 1), _row(261.0, 2), _row(260.0, 3)]
     assert validation_result(tight, 2450.0, 275.0, rule="tolerance bound").verdict == "PASS"
@@ -150,5 +150,12 @@ def test_one_failing_repetition_fails_the_validation() -> None:
     # 276 N + U = 5 N > 280 N: "not proven", counted as FAIL under guarded acceptance.
     rows = [_row(250.0, 1), _row(276.0, 2), _row(255.0, 3)]
     found = validation_result(rows, 2450.0, 275.0)
-    assert found.verdict == "FAIL" and "1 of 3 repetitions" in found.reason
-    assert "worst: chest_2" in found.reason
+    assert found.verdict == "FAIL" and "1 of 3 repetitions" in validation_words(found)
+    assert "worst: chest_2" in validation_words(found)
+    assert (found.reason.code, found.reason.failing, found.reason.worst) == (
+        "repetitions_fail", 1, "chest_2")
+    # the words schema 10 wrote before the code (the same numbers: bound and margin of the result)
+    assert validation_words(found) == (
+        "1 of 3 repetitions at the operating speed 2450 rpm exceed a limit (worst: chest_2); "
+        f"tolerance bound of the highest peaks (95 % of contacts, 90 % confidence) "
+        f"{found.bound:.1f} N, {abs(found.margin):.1f} N above 275.0 N")

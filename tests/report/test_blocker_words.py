@@ -22,6 +22,7 @@ from iso15066_report.assessment.observer_scores import observer_evaluation
 from iso15066_report.assessment.record import (BLOCKER_KINDS, AnalysisSettings, Blocker,
                                                DeviceInfo, ForceModelRatio, RejectedInput,
                                                SkippedInput, SpeedBound, SpeedReason,
+                                               ValidationReason, ValidationResult,
                                                VerdictReason)
 from iso15066_report.assessment.trials import duplicate_evidence as de
 from iso15066_report.assessment.verdicts import (completeness, lab_rules, overall,
@@ -92,8 +93,9 @@ def cases() -> Iterator[tuple[str, tuple[Blocker, ...]]]:
         NS(name="Face", verdict="PASS", pressure_verdict="NOT ASSESSED"),
         NS(name="Chest", verdict="PASS", pressure_verdict="NOT ASSESSED")])
     yield "validation", validation.validation_blockers([NS(  # type: ignore[list-item]
-        name="Chest", validation=NS(verdict="INCOMPLETE",
-                                    reason="2 repetitions at 1500 rpm, at least 3 needed"))])
+        name="Chest", validation=ValidationResult(
+            "each repetition", 1500.0, 1, ("chest_1",), (200.0,), 275.0, 0.95, 0.9, None, None,
+            None, False, "INCOMPLETE", ValidationReason("too_few_repetitions", needed=3, not_assessed=1)))])
     yield "app", completeness.untested_application_regions(["face", "made_up"], [])
     sk = [SkippedInput(f"old/c_r{k}.mcap", "in a subfolder") for k in range(12)]
     yield "look1", completeness.unread_look_alike_blockers(sk[:1])
@@ -201,8 +203,10 @@ EXPECTED = [
      'below their limits; give a pressure map, a peak pressure or the contact area for '
      'every trial.'),
     ('validation', 'validation_repetitions',
-     'Chest: 2 repetitions at 1500 rpm, at least 3 needed',
-     'Chest: 2 repetitions at 1500 rpm, at least 3 needed.'),
+     'Chest: validation at the operating speed 1500 rpm needs at least 3 assessed '
+     'repetitions, 1 given; 1 not assessed: run 2 more',
+     'Chest: validation at the operating speed 1500 rpm needs at least 3 assessed '
+     'repetitions, 1 given; 1 not assessed: run 2 more.'),
     ('app', 'application_region_not_assessed',
      'Face: the application gives an operating speed for this body region, but no '
      'assessed trial covers it: the contact is not validated (test it, or remove it from '

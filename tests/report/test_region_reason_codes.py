@@ -29,8 +29,9 @@ from iso15066_report.assessment.record import (
     DIAGNOSTIC_CODES, LACK_OF_FIT_CODES, MODEL_REASON_CODES, RESPONSE_REASON_CODES, SCHEMA_FILE,
     CAMPAIGN_KIND_CODES, CampaignKindCode, DeviceInfo, DiagnosticCode, LackOfFitCode, ModelReason, ModelReasonCode, RegionResult,
     ResponseReason, ResponseReasonCode, SpeedBound)
-from iso15066_report.assessment.record import (TRIALS_REASON_CODES, VERDICT_REASON_CODES,
-                                               TrialsReasonCode, VerdictReasonCode)
+from iso15066_report.assessment.record import (TRIALS_REASON_CODES, VALIDATION_REASON_CODES,
+                                               VERDICT_REASON_CODES, TrialsReasonCode,
+                                               ValidationReasonCode, VerdictReasonCode)
 from iso15066_report.assessment.verdicts.compliance import trials_verdict_reason
 from iso15066_report.assessment.verdicts.operating import operating_verdict
 from iso15066_report.report import region_reasons, verdict_reasons
@@ -213,13 +214,16 @@ def test_every_code_has_words_and_a_published_meaning_and_round_trips(sample_ana
         VERDICT_REASON_CODES)
     assert set(typing.get_args(TrialsReasonCode)) == set(verdict_reasons.TRIALS_WORDS) == set(
         TRIALS_REASON_CODES)
+    assert set(typing.get_args(ValidationReasonCode)) == set(
+        verdict_reasons.VALIDATION_WORDS) == set(VALIDATION_REASON_CODES)
     schema = json.loads(Path(SCHEMA_FILE).read_text(encoding="utf-8"))
     for record, codes in (("ModelReason", MODEL_REASON_CODES),
                           ("ResponseReason", RESPONSE_REASON_CODES),
                           ("LackOfFit", LACK_OF_FIT_CODES), ("Diagnostic", DIAGNOSTIC_CODES),
                           ("CampaignKindReason", CAMPAIGN_KIND_CODES),
                           ("VerdictReason", VERDICT_REASON_CODES),
-                          ("TrialsReason", TRIALS_REASON_CODES)):
+                          ("TrialsReason", TRIALS_REASON_CODES),
+                          ("ValidationReason", VALIDATION_REASON_CODES)):
         published = schema["$defs"][record]["properties"]["code"]["oneOf"]
         assert [c["const"] for c in published] == list(codes)
     chest = sample_analysis.region("chest")
@@ -245,7 +249,8 @@ def test_no_assessment_module_words_a_fit_or_reads_a_reason_text() -> None:
                       "is at or below the maximum permissible speed", "trials at or below the "
                       "operating speed", "without stating that transient head", "at contact, as "
                       "its trials were", "is not permissible (ISO/TS 15066 A.3.2)", "give the "
-                      "application's operating speed (campaign"):
+                      "application's operating speed (campaign", "the tolerance bound decides (validation "
+                      "rule)", "tolerance bound of the highest peaks (", "assessed repetitions, "):
             assert words not in text, f"{path.name} builds a sentence of the report: {words!r}"
         for node in ast.walk(ast.parse(text)):
             if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):

@@ -64,7 +64,8 @@ from .observer import (
     FreeMotionSummary,
     ObserverComparison,
 )
-from .validation import CampaignKind, ValidationResult, ValidationRule
+from .validation import (CampaignKind, ValidationReason, ValidationReasonCode,
+                         VALIDATION_REASON_CODES, ValidationResult, ValidationRule)
 from .blocker import BLOCKER_KINDS, Blocker
 from .region import RegionResult, OverallResult
 from .design import BandwidthGrid, ActuatorDesign
@@ -98,7 +99,8 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "TRIALS_REASON_CODES", "VerdictReason", "VerdictReasonCode", "VERDICT_REASON_CODES",
            "ObserverAggregate", "Gamma", "Trace", "ObserverMode", "RestSegment",
            "LevantSummary", "FreeMotionSummary", "ObserverComparison", "RegionResult",
-           "CampaignKind", "ValidationResult", "ValidationRule",
+           "CampaignKind", "ValidationResult", "ValidationRule", "ValidationReason",
+           "ValidationReasonCode", "VALIDATION_REASON_CODES",
            "Blocker", "BLOCKER_KINDS", "OverallResult", "BandwidthGrid", "ActuatorDesign", "CampaignInfo",
            "AnalysisSettings", "DeviceInfo", "AnalysisParameters", "ObserverSetting", "InputFile", "RejectedInput",
            "SettingRow", "SkippedInput", "PlannedPoint", "RegionPlan", "NextTests",

@@ -64,6 +64,7 @@ from .fit import DIAGNOSTIC_CODES, LACK_OF_FIT_CODES
 from .region_reasons import (CAMPAIGN_KIND_CODES, MODEL_REASON_CODES, RESPONSE_REASON_CODES,
                              TRIALS_REASON_CODES, VERDICT_REASON_CODES)
 from .blocker import BLOCKER_KINDS
+from .validation import VALIDATION_REASON_CODES
 from .verdicts import SPEED_REASON_CODES
 
 #: The records whose ``code`` the schema publishes with each code's meaning.
@@ -71,7 +72,8 @@ PUBLISHED_CODES: dict[str, dict[str, str]] = {
     "SpeedReason": SPEED_REASON_CODES, "ModelReason": MODEL_REASON_CODES,
     "ResponseReason": RESPONSE_REASON_CODES, "LackOfFit": LACK_OF_FIT_CODES,
     "Diagnostic": DIAGNOSTIC_CODES, "CampaignKindReason": CAMPAIGN_KIND_CODES,
-    "TrialsReason": TRIALS_REASON_CODES, "VerdictReason": VERDICT_REASON_CODES}
+    "TrialsReason": TRIALS_REASON_CODES, "VerdictReason": VERDICT_REASON_CODES,
+    "ValidationReason": VALIDATION_REASON_CODES}
 from ...core.actuator.model import ActuatorParams
 
 

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from .measurement import ForceModelRatio
 from .serialisation import Serialisable
 from .region_reasons import VerdictReason
+from .validation import ValidationResult
 from .verdicts import SpeedBound
 
 
@@ -30,8 +31,8 @@ BLOCKER_KINDS: dict[str, str] = {
     "speed_not_determined": "an assessed region has no permissible speed: `regions[0]`, its "
                             "speed `speed` (status and reasons)",
     "pressure_not_assessed": "the pressure of the assessed regions `regions` is not assessed",
-    "validation_repetitions": "a validation has too few repetitions: region `regions[0]`, the "
-                              "validation's reason `details[0]`",
+    "validation_repetitions": "a validation has too few repetitions: region `regions[0]`, its "
+                              "`validation`",
     "application_region_not_assessed": "the application gives an operating speed for region "
                                        "`regions[0]`, but no assessed trial covers it",
     "unread_look_alike": "files that look like trials are not read: `files`, the reason each is "
@@ -93,7 +94,7 @@ class Blocker(Serialisable):
         reason (``rejected_input``), per file of ``files`` the reason it is not read or not
         assessed (``unread_look_alike``, ``trial_not_assessed``; empty: no reason known), the
         trial's flags (``recording_incomplete``, ``record_conflict``,
-        ``implausible_measurement``), the validation's reason (``validation_repetitions``).
+        ``implausible_measurement``).
     regions : tuple of str
         The printed names of the body regions it concerns.
     trials : tuple of str
@@ -129,6 +130,8 @@ class Blocker(Serialisable):
         ``duplicate_recording``: whether that pair's control records are byte-equal too.
     reason : VerdictReason or None
         ``operating_speed_not_confirmed``: the region's verdict reason.
+    validation : ValidationResult or None
+        ``validation_repetitions``: the region's validation (its reason and numbers).
     """
 
     kind: str
@@ -150,3 +153,4 @@ class Blocker(Serialisable):
     correlations: tuple[float, ...] = ()
     byte_equal: tuple[bool, ...] = ()
     reason: VerdictReason | None = None
+    validation: ValidationResult | None = None

@@ -50,7 +50,9 @@ from pydantic import TypeAdapter, ValidationError
 #: ``LackOfFit.note`` and ``Diagnostic.note`` by their ``code``; ``TrialResult.location_note``
 #: by ``location_source`` (``named`` or ``most_conservative``); ``RegionResult.verdict_reason``
 #: a :class:`VerdictReason` (its trials' :class:`TrialsReason`), carried by an
-#: ``operating_speed_not_confirmed`` blocker as ``Blocker.reason``.
+#: ``operating_speed_not_confirmed`` blocker as ``Blocker.reason``; ``ValidationResult.reason``
+#: a :class:`ValidationReason`, carried by a ``validation_repetitions`` blocker with its
+#: validation (``Blocker.validation``).
 SCHEMA_VERSION = 10
 
 

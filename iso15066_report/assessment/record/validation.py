@@ -16,6 +16,53 @@ ValidationRule = Literal["each repetition", "tolerance bound"]
 CampaignKind = Literal["characterisation", "validation"]
 
 
+#: Why a validation's verdict is what it is (:class:`ValidationReason`).
+ValidationReasonCode = Literal["repetitions_fail", "too_few_repetitions",
+                               "tolerance_bound_above_limit", "validated"]
+#: What each :data:`ValidationReasonCode` means and which fields it uses, of
+#: :class:`ValidationReason` and of its :class:`ValidationResult` (published in
+#: metrics.schema.json and docs/metrics-json.md). Every code also counts the trials
+#: `not_assessed` and, with 2 or more repetitions, the result's tolerance `bound` against its
+#: `limit`.
+VALIDATION_REASON_CODES: dict[str, str] = {
+    "repetitions_fail": "`failing` of the `repetitions` at the operating speed `speed_rpm` "
+                        "exceed a limit (worst: `worst`)",
+    "too_few_repetitions": "fewer than `needed` assessed repetitions at the operating speed "
+                           "`speed_rpm`: INCOMPLETE",
+    "tolerance_bound_above_limit": "every repetition passes, but under the \"tolerance bound\" "
+                                   "rule the `bound` above the `limit` decides: FAIL",
+    "validated": "every repetition at the operating speed `speed_rpm` passes (with "
+                 "`small_margin`: the bound is above the limit, run more repetitions)",
+}
+
+
+@dataclass(frozen=True)
+class ValidationReason(Serialisable):
+    """Why a validation's verdict is what it is (a code and the counts it needs; the speed, the
+    repetitions and the tolerance bound are its :class:`ValidationResult`'s).
+
+    Attributes
+    ----------
+    code : str
+        :data:`ValidationReasonCode` (:data:`VALIDATION_REASON_CODES` gives each code's
+        meaning).
+    failing : int
+        ``"repetitions_fail"``: the repetitions that fail.
+    worst : str or None
+        ``"repetitions_fail"``: the failing repetition with the least margin.
+    needed : int or None
+        The assessed repetitions a validation needs.
+    not_assessed : int
+        The region's trials not assessed (a check could not be made).
+    """
+
+    code: ValidationReasonCode
+    failing: int = 0
+    worst: str | None = None
+    needed: int | None = None
+    not_assessed: int = 0
+
+
 @dataclass(frozen=True)
 class ValidationResult(Serialisable):
     """Repetitions of one contact at its operating speed, and the statistical margin.
@@ -48,8 +95,8 @@ class ValidationResult(Serialisable):
         confidence that 95 % of contacts would ("run more repetitions").
     verdict : str
         PASS, FAIL or INCOMPLETE (fewer than 3 repetitions).
-    reason : str
-        The sentence saying why.
+    reason : ValidationReason
+        Why (a code and its counts; the report words it with this result's numbers).
     """
 
     rule: ValidationRule
@@ -65,4 +112,4 @@ class ValidationResult(Serialisable):
     margin: float | None
     small_margin: bool
     verdict: RegionVerdict
-    reason: str
+    reason: ValidationReason

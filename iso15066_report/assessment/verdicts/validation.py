@@ -27,9 +27,8 @@ import math
 from typing import Sequence
 
 from ...defaults import DEFAULT_CONFIDENCE, DEFAULT_COVERAGE, VALIDATION_RULE
-from ...core.standard import speed_axis
 from ..record import (FAIL, NOT_ASSESSED, PASS, Blocker, CampaignKindReason, RegionResult,
-                      TrialResult, ValidationResult, VerdictReason)
+                      TrialResult, ValidationReason, ValidationResult, VerdictReason)
 from ..bounds.tolerance import one_sample_tolerance_bound, one_sample_tolerance_factor
 
 #: Repetitions at the operating speed a validation needs.
@@ -51,10 +50,6 @@ def is_validation(trials: Sequence[TrialResult], operating_speed_rpm: float | No
             and all(at_speed(t.speed_rpm, operating_speed_rpm) for t in trials))
 
 
-def _rpm(value: float) -> str:
-    return speed_axis.speed_text(value)
-
-
 def validation_result(trials: Sequence[TrialResult], operating_speed_rpm: float, limit: float,
                       *, rule: str = VALIDATION_RULE, coverage: float = DEFAULT_COVERAGE,
                       confidence: float = DEFAULT_CONFIDENCE) -> ValidationResult:
@@ -72,40 +67,23 @@ def validation_result(trials: Sequence[TrialResult], operating_speed_rpm: float,
         bound = one_sample_tolerance_bound(peaks, coverage, confidence)
         margin = limit - bound
     small = margin is not None and margin < 0.0
-    share = f"{100 * coverage:g} % of contacts, {100 * confidence:g} % confidence"
-    statistic = ("" if bound is None else
-                 f"; tolerance bound of the highest peaks ({share}) {bound:.1f} N, "
-                 f"{abs(margin):.1f} N {'above' if small else 'below'} {limit:.1f} N")
     failing = [t for t in assessed if t.verdict == FAIL]
-    unmade = len(trials) - n
-    unmade_words = f"; {unmade} not assessed" if unmade else ""
+    counts = dict(needed=MIN_VALIDATION_REPETITIONS, not_assessed=len(trials) - n)
     if failing:
         worst = min(failing, key=lambda t: t.margin)
-        verdict, reason = FAIL, (f"{len(failing)} of {n} repetitions at the operating speed "
-                                 f"{_rpm(operating_speed_rpm)} exceed a limit (worst: "
-                                 f"{worst.trial_id}){unmade_words}")
+        verdict, reason = FAIL, ValidationReason("repetitions_fail", failing=len(failing),
+                                                 worst=worst.trial_id, **counts)
     elif n < MIN_VALIDATION_REPETITIONS:
-        verdict, reason = "INCOMPLETE", (
-            f"validation at the operating speed {_rpm(operating_speed_rpm)} needs at least "
-            f"{MIN_VALIDATION_REPETITIONS} assessed repetitions, {n} given{unmade_words}: run "
-            f"{MIN_VALIDATION_REPETITIONS - n} more")
+        verdict, reason = "INCOMPLETE", ValidationReason("too_few_repetitions", **counts)
     elif rule == TOLERANCE_BOUND and small:
-        verdict, reason = FAIL, (
-            f"all {n} repetitions at the operating speed {_rpm(operating_speed_rpm)} pass, but "
-            f"the tolerance bound decides (validation rule) and it is above the limit: "
-            f"conformity of {100 * coverage:g} % of contacts is not shown; run more "
-            f"repetitions{unmade_words}")
+        verdict, reason = FAIL, ValidationReason("tolerance_bound_above_limit", **counts)
     else:
-        verdict, reason = PASS, (
-            f"validated at the operating speed {_rpm(operating_speed_rpm)}: all {n} "
-            f"repetitions pass, every impact and the pressure under the decision rule"
-            f"{unmade_words}" + ("; passes, small margin: run more repetitions" if small
-                                  else ""))
+        verdict, reason = PASS, ValidationReason("validated", **counts)
     return ValidationResult(
         rule=rule, speed_rpm=float(operating_speed_rpm), repetitions=n,  # type: ignore[arg-type]
         trial_ids=tuple(t.trial_id for t in assessed), highest_peaks=peaks, limit=float(limit),
         coverage=coverage, confidence=confidence, factor=factor, bound=bound, margin=margin,
-        small_margin=small, verdict=verdict, reason=reason + statistic)  # type: ignore[arg-type]
+        small_margin=small, verdict=verdict, reason=reason)  # type: ignore[arg-type]
 
 
 def validate_region(result: RegionResult, trials: Sequence[TrialResult], limit: float, *,
@@ -131,6 +109,6 @@ def validate_region(result: RegionResult, trials: Sequence[TrialResult], limit: 
 
 def validation_blockers(regions: Sequence[RegionResult]) -> tuple[Blocker, ...]:
     """One blocker per validation with too few repetitions (INCOMPLETE, never PASS)."""
-    return tuple(Blocker(TOO_FEW_REPETITIONS, regions=(r.name,), details=(r.validation.reason,))
+    return tuple(Blocker(TOO_FEW_REPETITIONS, regions=(r.name,), validation=r.validation)
                  for r in regions if r.validation is not None
                  and r.validation.verdict == "INCOMPLETE")
