@@ -11,14 +11,13 @@ bags written by rosbags, peak forces F = 20 N + 0.98 N/(mm/s) v + (-6, +1, +5) N
 from __future__ import annotations
 
 import json
-import math
 import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
 import tomli_w
-from scipy import optimize, stats
+from scipy import stats
 
 from contact_speed_campaign import (
     FORCE_U_N, SWEEP_MM_S, peak_force, trial_name, write_campaign,
@@ -31,9 +30,9 @@ from iso15066_report.io import load_campaign_config
 from iso15066_report.assessment.record import SCHEMA_VERSION, Analysis
 from iso15066_report.core.standard import speed_axis
 from iso15066_report.report.verdict_reasons import verdict_words
+from speed_rules22_cases import independent_tolerance_speed  # statsmodels + scipy nct, not ours
 
 LIMIT_N = 280.0  # chest, transient (ISO/TS 15066 Table A.2: 2 x 140 N)
-Z95 = stats.norm.ppf(0.95)
 STERNUM = {"contact_points": {"sternum": {"body_region": "chest",
                                           "operating_contact_speed_mm_s": 200.0}}}
 
@@ -43,25 +42,6 @@ def _words(region) -> str:
     """The region's verdict reason as the report words it on this campaign's axis (mm/s)."""
     with speed_axis.using("contact_speed_mm_s"):
         return verdict_words(region.verdict_reason, region.validation)
-
-def independent_tolerance_speed(x, y, limit: float, intercept: bool) -> float:
-    """The speed where the (0.95, 0.90) regression tolerance bound reaches ``limit``: statsmodels
-    OLS and scipy.stats.nct, k = sqrt(h0) t'(0.90; df, z_0.95 / sqrt(h0))."""
-    import statsmodels.api as sm
-    x = np.asarray(x, float)
-    exog = sm.add_constant(x) if intercept else x[:, None]
-    fit = sm.OLS(np.asarray(y, float), exog).fit()
-    inverse = np.linalg.inv(exog.T @ exog)
-    s = math.sqrt(fit.scale)
-
-    def bound(x0: float) -> float:
-        v = np.array([1.0, x0]) if intercept else np.array([x0])
-        h0 = float(v @ inverse @ v)
-        k = math.sqrt(h0) * stats.nct.ppf(0.90, fit.df_resid, Z95 / math.sqrt(h0))
-        return float(v @ fit.params) + k * s - limit
-
-    return float(optimize.brentq(bound, 1.0, 1e5, xtol=1e-9))
-
 
 def lack_of_fit_p(x, y, intercept: bool) -> float:
     """The F test of the line against the means of the repeated speeds (pure error)."""
