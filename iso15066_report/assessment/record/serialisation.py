@@ -53,6 +53,11 @@ from pydantic import TypeAdapter, ValidationError
 #: ``operating_speed_not_confirmed`` blocker as ``Blocker.reason``; ``ValidationResult.reason``
 #: a :class:`ValidationReason`, carried by a ``validation_repetitions`` blocker with its
 #: validation (``Blocker.validation``).
+#: (10, measurement findings: -)
+#:
+#: (10, checks and trial notes: -)
+#:
+#: (10, plan notes: -)
 SCHEMA_VERSION = 10
 
 
