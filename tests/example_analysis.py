@@ -104,8 +104,7 @@ def _region(key: str, trials: list[an.TrialResult], slope: float, allowed: float
                                                            assessed=len(trials))
             if verdict == an.PASS else an.TrialsReason("trials_exceed", trials=len(trials),
                                                         failing=1, worst=trials[0].trial_id)),
-        observers=an.ObserverComparison(aggregates, an.Gamma(0.35, len(trials), "positive: "
-                                        "HOSM amplitude per half-width over simple's, minus 1"),
+        observers=an.ObserverComparison(aggregates, an.Gamma(0.35, len(trials), "ratio_minus_one"),
                                         trace),
     )
 
@@ -146,7 +145,7 @@ def example_analysis() -> an.Analysis:
         parameters=an.AnalysisParameters(ActuatorParams(), ControllerParams(), ObserverParams(),
                                          an.AnalysisSettings(alpha=ALPHA)),
         inputs=inputs, rejected=rejected, trials=trials, regions=regions,
-        observers=an.ObserverComparison(aggregates, an.Gamma(0.35, 15, "positive"), None),
+        observers=an.ObserverComparison(aggregates, an.Gamma(0.35, 15, "ratio_minus_one"), None),
         overall=an.OverallResult(an.FAIL, "tolerance_speed", "bounded", 4900.0, 4900.0 / 222,
                                  4900.0 / 222 * 2 * math.pi / 60 * 0.145, "face", 6500.0, "face",
                                  tuple(k for k in iso.BODY_REGIONS if k not in assessed), ()),

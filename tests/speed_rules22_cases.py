@@ -14,7 +14,7 @@ from iso15066_report.assessment.record import Gamma, ObserverComparison, TrialRe
 from iso15066_report.core.standard.iso import body_region
 
 ACTUATOR = ActuatorParams()
-NO_OBSERVERS = ObserverComparison((), Gamma(None, 0, ""), None)
+NO_OBSERVERS = ObserverComparison((), Gamma(None, 0), None)
 Z95 = stats.norm.ppf(0.95)
 
 

@@ -20,6 +20,7 @@ from .actuator_view import actuator_views
 from .plan_view import plan_view
 from .max_speed_view import basis_words, max_speed_notes, max_speed_rows
 from .observer_view import observer_setting_rows
+from .observer_words import DISCRETISATION_WORDS, GAMMA_CONVENTION_WORDS
 from .method_view import coverage_line, device_rows, method_rows, rule_rows
 from .workflow_view import workflow_rows
 from .region_view import region_view
@@ -313,9 +314,10 @@ def _appendix(analysis: Analysis) -> AppendixView:
         ("Quasi-static after onset", number(settings.quasi_static_delay, 2, "s")),
         ("Estimate baseline window", number(settings.baseline_window, 3, "s")),
         ("Impact window tail", number(settings.tail_window, 3, "s")),
-        ("Observer discretisation", settings.observer_discretisation),
+        ("Observer discretisation", DISCRETISATION_WORDS[settings.observer_discretisation]),
         *observer_setting_rows(observer, analysis.parameters.observer_sources),
-        ("Sign convention of gamma (Eq. 26)", analysis.observers.gamma.convention),
+        ("Sign convention of gamma (Eq. 26)",
+         GAMMA_CONVENTION_WORDS[analysis.observers.gamma.convention]),
         ("Maximum permissible speed stands on",
          f"{basis_words(analysis)} ({analysis.overall.basis})"),
     )

@@ -11,6 +11,7 @@ from __future__ import annotations
 from ..assessment.observer_scores.free_motion import MODEL_MISMATCH
 from ..core.observers.estimators import ObserverParams
 from ..assessment.record import Gamma, ObserverAggregate, ObserverComparison, ObserverSetting
+from .observer_words import levant_violation_words, smoothing_words
 from .view import MISSING, NBSP, ObserverRow, Row, number, percent
 
 OBSERVER_NAMES = {"simple": "Simple DOB (Eq. 18)", "hosm": "HOSM DOB (Eq. 19-20)"}
@@ -130,7 +131,8 @@ def observer_notes(comparison: ObserverComparison) -> tuple[str, ...]:
     levant = comparison.levant
     if levant is not None and levant.n_impacts:
         if levant.n_violated:
-            named = "; ".join(levant.violated[:NAMED_VIOLATIONS])
+            named = "; ".join(levant_violation_words(v)
+                              for v in levant.violated[:NAMED_VIOLATIONS])
             more = (f"; and {levant.n_violated - NAMED_VIOLATIONS} more"
                     if levant.n_violated > NAMED_VIOLATIONS else "")
             notes.append(
@@ -174,7 +176,8 @@ def observer_caption(comparison: ObserverComparison) -> str:
                  "signals), and identical filtering (the paper's condition, Sections 5.3 and "
                  "5.4: both observers fed the same low-passed current and encoder signals; no "
                  "estimate is filtered afterwards). Transient impacts only.")
-    if comparison.smoothing:
-        parts.append(comparison.smoothing[0].upper() + comparison.smoothing[1:] + ".")
+    smoothing = smoothing_words(comparison.smoothing)
+    if smoothing:
+        parts.append(smoothing[0].upper() + smoothing[1:] + ".")
     parts.append("Definitions on the summary page.")
     return " ".join(parts)

@@ -63,7 +63,7 @@ def example_analysis() -> an.Analysis:
                 for o in ("simple", "hosm"))
     trace = an.Trace("abdomen_3000rpm_r1", "abdomen_3000rpm_r1.mcap", 0, (1.0, 1.01),
                      (0.0, 1.5), (0.0, 1.0), (0.0, 1.2), 5)
-    comparison = an.ObserverComparison(agg, an.Gamma(0.35, 1, "positive"), trace)
+    comparison = an.ObserverComparison(agg, an.Gamma(0.35, 1, "ratio_minus_one"), trace)
     region = an.RegionResult(
         key="abdomen", name="Abdomen",
         body_region=dataclasses.replace(BODY_REGIONS["abdomen"], quasi_static_force_limit=110.0,
@@ -90,7 +90,7 @@ def example_analysis() -> an.Analysis:
                 an.InputFile("bad.mcap", "", "rejected")),
         rejected=(an.RejectedInput("bad.mcap", "truncated MCAP"),),
         trials=(trial,), regions=(region,),
-        observers=an.ObserverComparison(agg, an.Gamma(None, 0, "positive"), None),
+        observers=an.ObserverComparison(agg, an.Gamma(None, 0, "ratio_minus_one"), None),
         overall=overall, versions=(an.PackageVersion("iso15066-report", "0.1.0"),),
     )
 

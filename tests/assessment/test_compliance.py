@@ -20,7 +20,7 @@ from iso15066_report.core.standard.iso import BODY_REGIONS, body_region
 from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 ACTUATOR = ActuatorParams()
-NO_OBSERVERS = ObserverComparison((), Gamma(None, 0, ""), None)
+NO_OBSERVERS = ObserverComparison((), Gamma(None, 0), None)
 
 
 def _row(region: str, speed: float, peak: float, *, verdict: str | None = None,

@@ -28,7 +28,7 @@ from iso15066_report.report.blocker_words import blocker_words
 from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 ACTUATOR = ActuatorParams()
-NO_OBSERVERS = ObserverComparison((), Gamma(None, 0, ""), None)
+NO_OBSERVERS = ObserverComparison((), Gamma(None, 0), None)
 SAMPLE = Path(__file__).resolve().parents[2] / "sample_logs"
 
 

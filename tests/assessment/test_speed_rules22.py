@@ -23,7 +23,7 @@ from iso15066_report.core.standard.iso import body_region
 from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 ACTUATOR = ActuatorParams()
-NO_OBSERVERS = ObserverComparison((), Gamma(None, 0, ""), None)
+NO_OBSERVERS = ObserverComparison((), Gamma(None, 0), None)
 Z95 = stats.norm.ppf(0.95)
 
 

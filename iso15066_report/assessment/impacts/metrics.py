@@ -42,12 +42,6 @@ import numpy as np
 from ...defaults import (BASELINE_WINDOW, MERGE_GAP, MIN_IMPACT_DURATION, NOISE_FACTOR,
                          QUASI_STATIC_DELAY, THRESHOLD_FRACTION)
 
-GAMMA_CONVENTION = (
-    "gamma = (A_hat_HOSM / t_peak_HOSM) / (A_hat_simple / t_peak_simple) - 1, positive when "
-    "HOSM outperforms simple; Eq. 26 as printed (1 - ratio) is its negative"
-)
-
-
 @dataclass(frozen=True)
 class Impact:
     """One impact found in a force record (indices into the arrays given).

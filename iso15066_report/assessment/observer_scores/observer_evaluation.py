@@ -26,45 +26,40 @@ from . import observer_metrics as om
 from ..record import (
     AnalysisSettings,
     Blocker,
+    FilteringCode,
     FreeMotionResidual,
     FreeMotionSummary,
     Gamma,
     ImpactResult,
     LevantCheck,
     LevantSummary,
+    LevantViolation,
     ObserverComparison,
+    ObserverFiltering,
     ObserverImpactMetrics,
     ObserverMode,
+    PeakSmoothing,
     RestSegment,
     Trace,
     TrialResult,
 )
-from ..impacts.metrics import GAMMA_CONVENTION, Impact
+from ..impacts.metrics import Impact
 from ...io.recordings.trial import Trial
 from ...core.observers.estimators import OBSERVERS, ObserverParams, lowpass, run_observer
 
-#: The two comparison modes (keys of the report's observer tables).
-AS_CONFIGURED, IDENTICAL = "as_configured", "identical_filtering"
+#: The two comparison modes (:data:`~iso15066_report.assessment.record.FilteringCode`).
+AS_CONFIGURED: FilteringCode = "as_configured"
+IDENTICAL: FilteringCode = "identical_filtering"
 
 
-def filtering_text(mode: str, observer: ObserverParams) -> str:
-    """Which signals each observer takes in a comparison, in the report's words."""
-    cutoff = f"{observer.lowpass_cutoff:g} Hz"
-    if mode == IDENTICAL:
-        return (f"identical filtering (the paper's condition, Sections 5.3 and 5.4): the same "
-                f"first-order low-pass at {cutoff} on the current and the speed measurement "
-                "fed to both observers (the simple DOB differentiates the low-passed encoder "
-                "speed, Eq. 18; the HOSM takes the low-passed encoder angle, whose rate is that "
-                "speed, and the low-passed current, Eq. 16, 19, 20); no estimate filtered")
-    return (f"as configured: the simple DOB on current and encoder speed low-passed at "
-            f"{cutoff} (Eq. 18), the HOSM on the unfiltered current and encoder angle")
+def filtering(mode: FilteringCode, observer: ObserverParams) -> ObserverFiltering:
+    """Which signals each observer takes in comparison ``mode``, with its cut-off."""
+    return ObserverFiltering(mode, observer.lowpass_cutoff)
 
 
-SMOOTHING_TEXT = (
-    "peaks, peak times, half-widths and Eq. 25 are taken after a zero-phase moving average "
-    f"over 1/{round(1 / om.SMOOTHING_FRACTION)} of each impact's measured half-width (at least "
-    f"{om.MIN_SMOOTHING_SAMPLES} samples), applied alike to the measured torque and the "
-    "estimates, so the HOSM's chattering does not raise its peak; raw peaks are in metrics.json")
+#: How the peaks of every comparison are taken (:mod:`.observer_metrics`, "Smoothed peaks").
+SMOOTHING = PeakSmoothing("zero_phase_moving_average", om.SMOOTHING_FRACTION,
+                          om.MIN_SMOOTHING_SAMPLES)
 
 
 def sample_period(trial: Trial) -> float:
@@ -217,7 +212,8 @@ def free_motion_residual(trial: Trial, control: Sequence[Impact | None], noise: 
 # --------------------------------------------------------------------------- aggregation
 
 
-def _mode(impacts: Sequence[ImpactResult], mode: str, filtering: str) -> ObserverMode:
+def _mode(impacts: Sequence[ImpactResult], mode: FilteringCode,
+          observer: ObserverParams) -> ObserverMode:
     """Aggregates per observer and gamma over ``impacts`` (paired by impact) in one mode."""
     def metrics_of(impact: ImpactResult) -> tuple[ObserverImpactMetrics, ...]:
         return impact.observers if mode == AS_CONFIGURED else impact.identical_filtering
@@ -228,8 +224,8 @@ def _mode(impacts: Sequence[ImpactResult], mode: str, filtering: str) -> Observe
     aggregates = [om.aggregate(name, by_name[name]) for name in OBSERVERS]
     value, n = om.paired_gamma(by_name["hosm"], by_name["simple"])
     absolute, _ = om.paired_gamma(by_name["hosm"], by_name["simple"], absolute=True)
-    return ObserverMode(filtering, tuple(aggregates),
-                        Gamma(value, n, GAMMA_CONVENTION, absolute))
+    return ObserverMode(filtering(mode, observer), tuple(aggregates),
+                        Gamma(value, n, "ratio_minus_one", absolute))
 
 
 def observer_comparison(trials: Sequence[TrialResult], trace: Trace | None,
@@ -237,15 +233,14 @@ def observer_comparison(trials: Sequence[TrialResult], trace: Trace | None,
     """Both modes' aggregates and gamma over the *transient* impacts of ``trials``, the rest
     segments kept out of them, Levant's condition and the free-motion diagnostic."""
     transient = [i for t in trials for i in t.impacts if i.kind == "transient"]
-    configured = _mode(transient, AS_CONFIGURED,
-                       filtering_text(AS_CONFIGURED, observer))
-    identical = _mode(transient, IDENTICAL, filtering_text(IDENTICAL, observer))
+    configured = _mode(transient, AS_CONFIGURED, observer)
+    identical = _mode(transient, IDENTICAL, observer)
     rest = tuple(RestSegment(t.trial_id, i.index, i.onset_time, i.duration, i.peak_force,
                              i.kind_note)
                  for t in trials for i in t.impacts if i.kind == "rest")
     checked = [(t, i) for t in trials for i in t.impacts
                if i.kind == "transient" and i.levant is not None]
-    violated = tuple(f"{t.trial_id} impact {i.index + 1}: N >= {i.levant.required_gain:.0f}"  # type: ignore[union-attr]
+    violated = tuple(LevantViolation(t.trial_id, i.index, i.levant.required_gain)  # type: ignore[union-attr]
                      for t, i in checked if not i.levant.satisfied)  # type: ignore[union-attr]
     levant = LevantSummary(
         hosm_gain=observer.hosm_gain, n_impacts=len(checked), n_violated=len(violated),
@@ -265,7 +260,7 @@ def observer_comparison(trials: Sequence[TrialResult], trace: Trace | None,
     return ObserverComparison(
         aggregates=configured.aggregates, gamma=configured.gamma, trace=trace,
         filtering=configured.filtering, identical_filtering=identical,
-        smoothing=SMOOTHING_TEXT, rest_segments=rest, levant=levant, free_motion=free)
+        smoothing=SMOOTHING, rest_segments=rest, levant=levant, free_motion=free)
 
 
 #: Blocker kind of a flagged free-motion residual (the campaign is INCOMPLETE, not PASS).

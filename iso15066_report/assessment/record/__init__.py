@@ -63,6 +63,15 @@ from .observer import (
     LevantSummary,
     FreeMotionSummary,
     ObserverComparison,
+    ObserverFiltering,
+    FilteringCode,
+    FILTERING_CODES,
+    PeakSmoothing,
+    SmoothingCode,
+    SMOOTHING_CODES,
+    GammaConvention,
+    GAMMA_CONVENTIONS,
+    LevantViolation,
 )
 from .validation import (CampaignKind, ValidationReason, ValidationReasonCode,
                          VALIDATION_REASON_CODES, ValidationResult, ValidationRule)
@@ -81,6 +90,8 @@ from .campaign import (
     SkippedInput,
     PackageVersion,
     ApplicationInfo,
+    ObserverDiscretisation,
+    DISCRETISATION_CODES,
 )
 from .plan import PlannedPoint, RegionPlan, NextTests
 from .analysis import ActuatorAssessment, Analysis, SCHEMA_FILE, write_json_schema, json_schema
@@ -98,7 +109,10 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "CampaignKindCode", "CAMPAIGN_KIND_CODES", "TrialsReason", "TrialsReasonCode",
            "TRIALS_REASON_CODES", "VerdictReason", "VerdictReasonCode", "VERDICT_REASON_CODES",
            "ObserverAggregate", "Gamma", "Trace", "ObserverMode", "RestSegment",
-           "LevantSummary", "FreeMotionSummary", "ObserverComparison", "RegionResult",
+           "LevantSummary", "FreeMotionSummary", "ObserverComparison", "ObserverFiltering",
+           "FilteringCode", "FILTERING_CODES", "PeakSmoothing", "SmoothingCode",
+           "SMOOTHING_CODES", "GammaConvention", "GAMMA_CONVENTIONS", "LevantViolation",
+           "ObserverDiscretisation", "DISCRETISATION_CODES", "RegionResult",
            "CampaignKind", "ValidationResult", "ValidationRule", "ValidationReason",
            "ValidationReasonCode", "VALIDATION_REASON_CODES",
            "Blocker", "BLOCKER_KINDS", "OverallResult", "BandwidthGrid", "ActuatorDesign", "CampaignInfo",

@@ -66,6 +66,8 @@ from .region_reasons import (CAMPAIGN_KIND_CODES, MODEL_REASON_CODES, RESPONSE_R
 from .blocker import BLOCKER_KINDS
 from .validation import VALIDATION_REASON_CODES
 from .verdicts import SPEED_REASON_CODES
+from .observer import FILTERING_CODES, GAMMA_CONVENTIONS, SMOOTHING_CODES
+from .campaign import DISCRETISATION_CODES
 
 #: The records whose ``code`` the schema publishes with each code's meaning.
 PUBLISHED_CODES: dict[str, dict[str, str]] = {
@@ -74,6 +76,11 @@ PUBLISHED_CODES: dict[str, dict[str, str]] = {
     "Diagnostic": DIAGNOSTIC_CODES, "CampaignKindReason": CAMPAIGN_KIND_CODES,
     "TrialsReason": TRIALS_REASON_CODES, "VerdictReason": VERDICT_REASON_CODES,
     "ValidationReason": VALIDATION_REASON_CODES}
+#: Other coded fields the schema publishes with each code's meaning, as (record, field).
+PUBLISHED_FIELD_CODES: dict[tuple[str, str], dict[str, str]] = {
+    ("ObserverFiltering", "code"): FILTERING_CODES, ("PeakSmoothing", "code"): SMOOTHING_CODES,
+    ("Gamma", "convention"): GAMMA_CONVENTIONS,
+    ("AnalysisSettings", "observer_discretisation"): DISCRETISATION_CODES}
 from ...core.actuator.model import ActuatorParams
 
 
@@ -233,9 +240,12 @@ def json_schema() -> dict[str, Any]:
     (committed as ``metrics.schema.json``; a test fails when the two differ)."""
     schema = type_adapter(Analysis).json_schema(mode="serialization")
     # each reason code with its meaning (the same values as the enum pydantic writes)
-    for record, codes in PUBLISHED_CODES.items():
-        code = schema["$defs"][record]["properties"]["code"]
-        assert set(code.pop("enum")) == set(codes), record
+    published = {**{(record, "code"): codes for record, codes in PUBLISHED_CODES.items()},
+                 **PUBLISHED_FIELD_CODES}
+    for (record, field), codes in published.items():
+        code = schema["$defs"][record]["properties"][field]
+        values = code.pop("enum") if "enum" in code else [code.pop("const")]  # one code: const
+        assert set(values) == set(codes), (record, field)
         code["oneOf"] = [{"const": key, "description": meaning} for key, meaning in codes.items()]
     # each blocker kind with its meaning and the fields it uses
     schema["$defs"]["Blocker"]["properties"]["kind"]["oneOf"] = [

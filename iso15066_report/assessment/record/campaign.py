@@ -15,6 +15,17 @@ from ...core.standard.limits_compare import LimitDeviation
 from .serialisation import Serialisable
 
 
+#: How the observers were integrated (:attr:`AnalysisSettings.observer_discretisation`).
+ObserverDiscretisation = Literal["explicit_euler"]
+#: What each :data:`ObserverDiscretisation` means (published in metrics.schema.json).
+DISCRETISATION_CODES: dict[str, str] = {
+    "explicit_euler": "the observers stepped at each recording's own sample period (its "
+                      "median control-loop period): explicit (forward) Euler of the HOSM's "
+                      "Luenberger observer and differentiator; the simple DOB takes backward "
+                      "differences and an exactly discretised low-pass",
+}
+
+
 @dataclass(frozen=True)
 class CampaignInfo(Serialisable):
     """Who, what and when, from ``campaign.toml`` and the logs (never from the wall clock).
@@ -99,7 +110,8 @@ class AnalysisSettings(Serialisable):
     tail_window : float
         [s] the impact window extends this far past the end, for the estimate's lag.
     observer_discretisation : str
-        How the observers were integrated (named in the report).
+        :data:`ObserverDiscretisation`, how the observers were integrated
+        (:data:`DISCRETISATION_CODES` gives its meaning; the report names it).
     decision_rule : str
         ``"guarded acceptance"`` (ILAC-G8:2019 default: PASS when value + U <= limit, FAIL when
         value - U > limit, "not proven" in between and treated as FAIL) or
@@ -137,7 +149,7 @@ class AnalysisSettings(Serialisable):
     quasi_static_delay: float = defaults.QUASI_STATIC_DELAY
     baseline_window: float = defaults.BASELINE_WINDOW
     tail_window: float = defaults.TAIL_WINDOW
-    observer_discretisation: str = "explicit Euler at the log's sample period"
+    observer_discretisation: ObserverDiscretisation = "explicit_euler"
     decision_rule: str = defaults.DECISION_RULE
     head_transient_limit: str = defaults.HEAD_TRANSIENT_LIMIT
     limits_edition: str = ""

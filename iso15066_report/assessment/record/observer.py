@@ -1,12 +1,87 @@
 """How the two observers did, per region and over the campaign: aggregates of the metrics,
 gamma (Eq. 26), a representative trace, the rest segments, Levant and free-motion summaries.
+
+The method of a comparison is codes and numbers (:class:`ObserverFiltering`,
+:class:`PeakSmoothing`, :data:`GammaConvention`, :class:`LevantViolation`); the report puts
+them in words (:mod:`iso15066_report.report.observer_words`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 from .serialisation import Serialisable
+
+#: Which signals each observer of a comparison takes (:class:`ObserverFiltering`).
+FilteringCode = Literal["as_configured", "identical_filtering"]
+#: What each :data:`FilteringCode` means (published in metrics.schema.json and
+#: docs/metrics-json.md).
+FILTERING_CODES: dict[str, str] = {
+    "as_configured": "each observer on its own inputs: the simple DOB (Eq. 18) on the current "
+                     "and the encoder speed, both low-passed at `lowpass_cutoff_hz`; the HOSM on "
+                     "the unfiltered current and encoder angle",
+    "identical_filtering": "the paper's condition (Sections 5.3 and 5.4): both observers fed the "
+                           "same first-order low-pass at `lowpass_cutoff_hz` of the current and "
+                           "the speed measurement (the HOSM re-run on the low-passed encoder "
+                           "angle and current, Eq. 16, 19, 20); no estimate is filtered",
+}
+
+#: How the peaks of a comparison were taken (:class:`PeakSmoothing`).
+SmoothingCode = Literal["zero_phase_moving_average"]
+#: What each :data:`SmoothingCode` means (published in metrics.schema.json).
+SMOOTHING_CODES: dict[str, str] = {
+    "zero_phase_moving_average": "peaks, peak times, half-widths and Eq. 25 taken after a "
+                                 "centred moving average over `half_width_fraction` of each "
+                                 "impact's measured half-width (at least `min_samples` "
+                                 "samples), the same on the measured torque and the estimates; "
+                                 "the raw peaks are kept in the impacts' metrics",
+}
+
+#: The sign convention of gamma (:attr:`Gamma.convention`).
+GammaConvention = Literal["ratio_minus_one"]
+#: What each :data:`GammaConvention` means (published in metrics.schema.json).
+GAMMA_CONVENTIONS: dict[str, str] = {
+    "ratio_minus_one": "(A_hat_HOSM / t_peak_HOSM) / (A_hat_simple / t_peak_simple) - 1: above "
+                       "0 when the HOSM does better than the simple DOB; Eq. 26 as printed "
+                       "in the paper (1 - that ratio) is its negative",
+}
+
+
+@dataclass(frozen=True)
+class ObserverFiltering(Serialisable):
+    """Which signals each observer of a comparison takes: a code and its cut-off.
+
+    Attributes
+    ----------
+    code : str
+        :data:`FilteringCode` (:data:`FILTERING_CODES` gives each code's meaning).
+    lowpass_cutoff_hz : float
+        [Hz] cut-off of the first-order low-pass on the current and the speed measurement
+        (``ObserverParams.lowpass_cutoff``).
+    """
+
+    code: FilteringCode
+    lowpass_cutoff_hz: float
+
+
+@dataclass(frozen=True)
+class PeakSmoothing(Serialisable):
+    """How the peaks of a comparison were taken: a code and its numbers.
+
+    Attributes
+    ----------
+    code : str
+        :data:`SmoothingCode` (:data:`SMOOTHING_CODES` gives its meaning).
+    half_width_fraction : float
+        [-] the moving average's window over the impact's measured half-width (0.1).
+    min_samples : int
+        The shortest window, in samples.
+    """
+
+    code: SmoothingCode
+    half_width_fraction: float
+    min_samples: int
 
 
 @dataclass(frozen=True)
@@ -55,7 +130,8 @@ class Gamma(Serialisable):
     n_impacts : int
         Paired impacts it stands on.
     convention : str
-        The sign convention in words (Eq. 26 as printed is the negative of ``value``).
+        :data:`GammaConvention`, the sign convention (:data:`GAMMA_CONVENTIONS` gives its
+        meaning; Eq. 26 as printed is the negative of ``value``).
     absolute_value : float or None
         [-] the same ratio with the amplitude ``1 - |nu|`` instead of ``1 + nu``: an
         overestimated peak costs as much as an underestimated one (the signed ``value``
@@ -65,7 +141,7 @@ class Gamma(Serialisable):
 
     value: float | None
     n_impacts: int
-    convention: str
+    convention: GammaConvention = "ratio_minus_one"
     absolute_value: float | None = None
 
 
@@ -103,13 +179,13 @@ class ObserverMode(Serialisable):
 
     Attributes
     ----------
-    filtering : str
-        How the estimates were filtered, in words.
+    filtering : ObserverFiltering
+        Which signals each observer takes.
     aggregates : tuple of ObserverAggregate
     gamma : Gamma
     """
 
-    filtering: str
+    filtering: ObserverFiltering
     aggregates: tuple[ObserverAggregate, ...]
     gamma: Gamma
 
@@ -140,6 +216,25 @@ class RestSegment(Serialisable):
 
 
 @dataclass(frozen=True)
+class LevantViolation(Serialisable):
+    """A transient impact on which Levant's condition fails (``required_gain > hosm_gain``).
+
+    Attributes
+    ----------
+    trial_id : str
+        The trial (its ``TrialResult.trial_id``).
+    impact_index : int
+        0-based, as in the trial's impacts.
+    required_gain : float
+        [rad/s^3] the ``max |d tau_d/dt| / J_hat`` of the impact (its ``LevantCheck``).
+    """
+
+    trial_id: str
+    impact_index: int
+    required_gain: float
+
+
+@dataclass(frozen=True)
 class LevantSummary(Serialisable):
     """Levant's condition over the transient impacts of a comparison.
 
@@ -151,15 +246,15 @@ class LevantSummary(Serialisable):
         Transient impacts checked, and those with ``required_gain > hosm_gain``.
     max_required_gain : float or None
         [rad/s^3] the largest ``max |d tau_d/dt| / J_hat`` of them.
-    violated : tuple of str
-        ``"<trial> impact <k>"`` for each violation, in table order.
+    violated : tuple of LevantViolation
+        Each violation, in table order.
     """
 
     hosm_gain: float
     n_impacts: int
     n_violated: int
     max_required_gain: float | None
-    violated: tuple[str, ...] = ()
+    violated: tuple[LevantViolation, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -192,19 +287,19 @@ class ObserverComparison(Serialisable):
     Attributes
     ----------
     aggregates : tuple of ObserverAggregate
-        As configured (``filtering``): the simple DOB on low-passed inputs, the HOSM on
-        unfiltered ones.
+        As configured (``filtering``, ``"as_configured"``): the simple DOB on low-passed
+        inputs, the HOSM on unfiltered ones.
     gamma : Gamma
         Eq. 26 on the same basis as ``aggregates``.
     trace : Trace or None
         A representative impact (None for the campaign-wide comparison).
-    filtering : str
-        How the estimates of ``aggregates`` were filtered, in words.
+    filtering : ObserverFiltering or None
+        Which signals each observer of ``aggregates`` takes.
     identical_filtering : ObserverMode or None
         The same impacts with both observers fed the same low-passed current and speed
         (the paper's condition; the HOSM re-run on the low-passed inputs).
-    smoothing : str
-        How the peaks were taken (the moving average), in words.
+    smoothing : PeakSmoothing or None
+        How the peaks were taken (the moving average).
     rest_segments : tuple of RestSegment
         Impacts kept out of the averages (quasi-static rests), reported here.
     levant : LevantSummary or None
@@ -214,9 +309,9 @@ class ObserverComparison(Serialisable):
     aggregates: tuple[ObserverAggregate, ...]
     gamma: Gamma
     trace: Trace | None
-    filtering: str = ""
+    filtering: ObserverFiltering | None = None
     identical_filtering: ObserverMode | None = None
-    smoothing: str = ""
+    smoothing: PeakSmoothing | None = None
     rest_segments: tuple[RestSegment, ...] = ()
     levant: LevantSummary | None = None
     free_motion: FreeMotionSummary | None = None

@@ -58,6 +58,14 @@ from pydantic import TypeAdapter, ValidationError
 #: (10, checks and trial notes: -)
 #:
 #: (10, plan notes: -)
+#:
+#: (10, observer method statements) ``ObserverComparison.filtering`` and
+#: ``ObserverMode.filtering`` an :class:`ObserverFiltering` (``code`` ``as_configured`` or
+#: ``identical_filtering``, ``lowpass_cutoff_hz``), ``ObserverComparison.smoothing`` a
+#: :class:`PeakSmoothing` (``half_width_fraction``, ``min_samples``), ``Gamma.convention`` the
+#: code ``ratio_minus_one``, ``LevantSummary.violated`` of :class:`LevantViolation`
+#: (``trial_id``, ``impact_index``, ``required_gain``), ``AnalysisSettings.observer_discretisation``
+#: the code ``explicit_euler``.
 SCHEMA_VERSION = 10
 
 

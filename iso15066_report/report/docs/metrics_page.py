@@ -17,7 +17,9 @@ from ...assessment.record import (BLOCKER_KINDS, Analysis, Blocker, CampaignKind
                                   Diagnostic, LackOfFit, ModelReason, OverallResult,
                                   RegionResult, ResponseReason, SpeedBound, SpeedReason,
                                   TrialResult)
-from ...assessment.record.analysis import PUBLISHED_CODES
+from ...assessment.record import (Gamma, LevantViolation, ObserverComparison,
+                                  ObserverFiltering, PeakSmoothing)
+from ...assessment.record.analysis import PUBLISHED_CODES, PUBLISHED_FIELD_CODES
 from ...core.standard.limits import BodyRegion
 from ...assessment.record import serialisation
 from ...assessment.record.serialisation import SCHEMA_VERSION
@@ -41,6 +43,11 @@ RECORDS: tuple[tuple[str, type], ...] = (
     ("`regions[].fits[].lack_of_fit` (and `peak_fits[]`)", LackOfFit),
     ("`regions[].fits[].diagnostics[]` (and `peak_fits[]`)", Diagnostic),
     ("`trials[]`", TrialResult),
+    ("`observers` (and `regions[].observers`)", ObserverComparison),
+    ("`observers.filtering` (and `observers.identical_filtering.filtering`)", ObserverFiltering),
+    ("`observers.smoothing`", PeakSmoothing),
+    ("`observers.gamma` (and `observers.identical_filtering.gamma`)", Gamma),
+    ("`observers.levant.violated[]`", LevantViolation),
 )
 
 _INTRO = """\
@@ -132,9 +139,12 @@ def metrics_markdown() -> str:
         lines += ["", f"## {where}", "", markdown_cell(_summary(record)), "", "| key | type | meaning |", "|---|---|---|"]
         lines += [f"| `{key}` | {markdown_cell(kind)} | {markdown_cell(meaning)} |"
                   for key, kind, meaning in record_rows(record)]
-        codes = PUBLISHED_CODES.get(record.__name__)
-        if codes:  # the codes and their meaning
-            lines += ["", "| `code` | meaning |", "|---|---|"]
+        coded = [(field, codes) for (name, field), codes in PUBLISHED_FIELD_CODES.items()
+                 if name == record.__name__]
+        if record.__name__ in PUBLISHED_CODES:
+            coded.insert(0, ("code", PUBLISHED_CODES[record.__name__]))
+        for field, codes in coded:  # the codes and their meaning
+            lines += ["", f"| `{field}` | meaning |", "|---|---|"]
             lines += [f"| `{code or EMPTY_CODE}` | {markdown_cell(meaning)} |"
                       for code, meaning in codes.items()]
         if record is Blocker:  # the kinds, their meaning and the fields they use
