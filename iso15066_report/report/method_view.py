@@ -104,7 +104,7 @@ def device_rows(device: DeviceInfo) -> tuple[Row, ...]:
          + (f" (stated by the lab: {device.force_uncertainty_reason})"
             if device.force_uncertainty_reason else "")),
         ("Expanded uncertainty of pressure",
-         _uncertainty(device.pressure_uncertainty, device.pressure_uncertainty_percent, 1.0e4,
+         _uncertainty(device.pressure_uncertainty_Pa, device.pressure_uncertainty_percent, 1.0e4,
                       "N/cm\u00b2")),
     ]
     for key, rate in device.spring_rates:

@@ -54,7 +54,7 @@ DEVICE = {
     "force_uncertainty_percent": (2.0, "force_uncertainty_percent", 2.0),
     "force_uncertainty_reason": ("traceable to zero", "force_uncertainty_reason",
                                  "traceable to zero"),
-    "pressure_uncertainty_N_per_cm2": (1.5, "pressure_uncertainty", 1.5e4),  # N/cm^2 -> Pa
+    "pressure_uncertainty_N_per_cm2": (1.5, "pressure_uncertainty_Pa", 1.5e4),  # N/cm^2 -> Pa
     "pressure_uncertainty_percent": (3.0, "pressure_uncertainty_percent", 3.0),
     "spring_rate_N_per_mm": ({"chest": 25.0}, "spring_rates", (("chest", 25.0e3),)),  # N/m
     "pad": ({"chest": "Sylomer SR 450"}, "pad", (("chest", "Sylomer SR 450"),)),

@@ -123,7 +123,7 @@ def device_info(config: CampaignConfig) -> DeviceInfo:
     d = config.device
     return from_section(
         DeviceInfo, d, name=d.name or config.campaign.device,
-        pressure_uncertainty=(None if d.pressure_uncertainty_N_per_cm2 is None
+        pressure_uncertainty_Pa=(None if d.pressure_uncertainty_N_per_cm2 is None
                               else d.pressure_uncertainty_N_per_cm2 * 1.0e4),
         spring_rates=tuple((k, v * 1.0e3) for k, v in sorted(d.spring_rate_N_per_mm.items())))
 

@@ -180,7 +180,7 @@ class DeviceInfo(Serialisable):
     A field named as a ``[device]`` key holds that key's value as written
     (:func:`~iso15066_report.assessment.record.from_section.from_section`; a table as its
     pairs sorted by region key). Resolved: ``name`` (``[campaign] device`` when empty).
-    SI-converted: ``pressure_uncertainty`` [Pa] (``pressure_uncertainty_N_per_cm2``) and
+    SI-converted: ``pressure_uncertainty_Pa`` [Pa] (``pressure_uncertainty_N_per_cm2``) and
     ``spring_rates`` [N/m] (``spring_rate_N_per_mm``).
 
     Attributes
@@ -194,7 +194,7 @@ class DeviceInfo(Serialisable):
     force_uncertainty_reason : str
         Why the lab states a force U of 0 (empty otherwise): guarded acceptance without a
         stated U, or with U = 0 and no reason, is never a PASS (:mod:`iso15066_report.assessment.impacts.uncertainty`).
-    pressure_uncertainty : float or None
+    pressure_uncertainty_Pa : float or None
         [Pa] expanded uncertainty U (k = 2) of pressure, absolute (SI-converted from
         ``[device] pressure_uncertainty_N_per_cm2``).
     pressure_uncertainty_percent : float or None
@@ -213,7 +213,7 @@ class DeviceInfo(Serialisable):
     force_uncertainty_N: float | None = None
     force_uncertainty_percent: float | None = None
     force_uncertainty_reason: str = ""
-    pressure_uncertainty: float | None = None
+    pressure_uncertainty_Pa: float | None = None
     pressure_uncertainty_percent: float | None = None
     spring_rates: tuple[tuple[str, float], ...] = ()
     pad: tuple[tuple[str, str], ...] = ()
@@ -228,8 +228,8 @@ class DeviceInfo(Serialisable):
 
     def pressure_u(self, reading: float) -> float:
         """[Pa] U (k = 2) of a pressure reading (0 when the device gives none)."""
-        if self.pressure_uncertainty is not None:
-            return self.pressure_uncertainty
+        if self.pressure_uncertainty_Pa is not None:
+            return self.pressure_uncertainty_Pa
         if self.pressure_uncertainty_percent is not None:
             return abs(reading) * self.pressure_uncertainty_percent / 100.0
         return 0.0
