@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from ..assessment.record import NextTests, PlannedPoint, RegionPlan
 from ..core.standard import speed_axis
+from .plan_words import (basis_words, bracket_words, confirmation_basis_words, criterion_words,
+                         limit_words, notes_words, point_words)
 from .view import (MISSING, NBSP, PlanPointRow, PlanRegionRow, PlanView, number, percent,
                    plain, speed_number, text_table)
 
@@ -32,17 +34,19 @@ def _tested(plan: RegionPlan) -> str:
 def confirmation_text(plan: RegionPlan) -> str:
     """The confirmation set in words: speed, rule, and the predicted chance that it passes."""
     point = next((p for p in plan.points if p.purpose == "confirmation"), None)
+    basis = confirmation_basis_words(plan)
     if point is None and plan.confirmation_speed_rpm is not None:
-        return f"{_speed(plan.confirmation_speed_rpm)} ({plan.confirmation_basis})"
+        return f"{_speed(plan.confirmation_speed_rpm)} ({basis})"
     if point is None:
-        return plan.note or plan.confirmation_basis
-    rule = (f"each of {point.repetitions} trials at or below {number(plan.limit - plan.force_uncertainty, 1, 'N')} "
-            f"({plan.limit_name} limit {number(plan.limit, 0, 'N')} less U = "
+        return notes_words(plan) or basis
+    rule = (f"each of {point.repetitions} trials at or below "
+            f"{number(plan.limit - plan.force_uncertainty, 1, 'N')} "
+            f"({limit_words(plan)} limit {number(plan.limit, 0, 'N')} less U = "
             f"{number(plan.force_uncertainty, 1, 'N')})")
     chance = ("" if plan.confirmation_pass_probability is None else
               f"; today's fit predicts all pass with probability "
               f"{percent(plan.confirmation_pass_probability, 0)}")
-    return f"{_speed(point.speed_rpm)} ({plan.confirmation_basis}): {rule}{chance}"
+    return f"{_speed(point.speed_rpm)} ({basis}): {rule}{chance}"
 
 
 def _point_row(plan: RegionPlan, point: PlannedPoint, first: bool) -> PlanPointRow:
@@ -52,7 +56,7 @@ def _point_row(plan: RegionPlan, point: PlannedPoint, first: bool) -> PlanPointR
         speed=_speed(point.speed_rpm),
         trials=str(point.repetitions),
         predicted_force=number(point.predicted_force, 1, "N"),
-        note=point.note,
+        note=point_words(point, plan),
     )
 
 
@@ -67,27 +71,28 @@ def plan_view(plan: NextTests) -> PlanView:
             point_speed=_speed(r.point_speed_rpm),
             bound_speed=_speed(r.bound_speed_rpm),
             expected_bound=_speed(r.expected_bound_speed_rpm),
-            bracket=("yes" if r.bracketed else f"no: {r.bracket_note}"),
+            bracket=("yes" if r.bracketed else f"no: {bracket_words(r)}"),
             confirmation=confirmation_text(r),
         )
         for r in plan.regions
     )
     # A starting design's note is its confirmation line already.
-    notes = tuple(f"{r.name}: {r.note}" for r in plan.regions
-                  if r.note and r.status != "starting design")
+    notes = tuple(f"{r.name}: {notes_words(r)}" for r in plan.regions
+                  if r.notes and r.status != "starting design")
     intro = (
         "The tests that would settle each region's permissible speed, in the order to run "
         "them: bracket the speed where the force reaches the limit when the tested speeds do "
         "not yet lie on both sides of it, then the design trials that shrink the bound at the "
         "limit the most, then the confirmation set at the speed finally chosen. Basis: the "
-        f"{plan.basis}. Predicted forces are today's fit; rerun the plan after each round."
+        f"{basis_words(plan)}. Predicted forces are today's fit; rerun the plan after each "
+        "round."
     )
     settings = (
         ("Design budget", f"{plan.budget} trials per region"),
         ("Trials per bracket and design point", str(plan.repetitions)),
         ("Confirmation set", f"{plan.confirmation_repetitions} trials"),
     )
-    return PlanView(intro=intro, criterion=f"Design criterion: {plan.criterion}.",
+    return PlanView(intro=intro, criterion=f"Design criterion: {criterion_words(plan)}.",
                     points=points, regions=regions, notes=notes, settings=settings,
                     simulate_command=plan.simulate_command or (
                         NO_TWIN if speed_axis.is_contact() else MISSING))
@@ -110,8 +115,8 @@ def rehearsal_line(plan: NextTests) -> str:
 def plan_table(plan: NextTests) -> str:
     """The plan on the terminal: points, then per region the estimates, then the command."""
     view = plan_view(plan)
-    lines = [f"Next tests (basis: {plan.basis}; design budget {plan.budget} trials per region, "
-             f"{plan.repetitions} per point)", ""]
+    lines = [f"Next tests (basis: {basis_words(plan)}; design budget {plan.budget} trials per "
+             f"region, {plan.repetitions} per point)", ""]
     lines += text_table(("Body region", "Purpose", "Speed", "Trials", "Predicted force", "Why"),
                         [(p.region, p.purpose, p.speed, p.trials, p.predicted_force, p.note)
                          for p in view.points], {2, 3, 4})

@@ -18,6 +18,7 @@ from typing import Any, Iterable, Sequence
 from ..core.standard import iso, speed_axis
 from ..assessment.record import Analysis, ForceSpeedFit, ModelName, NextTests, RegionResult
 from ..core.observers.estimators import OBSERVERS
+from .plan_words import point_words
 from .region_reasons import model_words
 from .speed_reasons import note_words
 from .text import csv_cell
@@ -237,7 +238,8 @@ def plan_csv(plan: NextTests) -> str:
                 r.key, p.purpose, p.speed_rpm, p.repetitions, p.predicted_force, r.limit,
                 r.force_uncertainty, r.point_speed_rpm, r.bound_speed_rpm,
                 r.expected_bound_speed_rpm, r.bracketed,
-                r.confirmation_pass_probability if p.purpose == "confirmation" else None, p.note,
+                r.confirmation_pass_probability if p.purpose == "confirmation" else None,
+                point_words(p, r),
             ])
             names.append(r.actuator)
     if not any(r.actuator is not None for r in plan.regions):

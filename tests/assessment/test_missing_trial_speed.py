@@ -43,6 +43,8 @@ from iso15066_report.report.speed_reasons import (note_words, provisional_words,
                                                   reason_words)
 from iso15066_report.assessment.record import Blocker  # noqa: E402
 from iso15066_report.report.blocker_words import blocker_words  # noqa: E402
+from iso15066_report.assessment.record import PointReason  # noqa: E402
+from iso15066_report.report.plan_words import point_reason_words  # noqa: E402
 
 
 def _note(bound: dict) -> str:
@@ -216,7 +218,9 @@ def test_plan_runs_the_missing_trial_first(missing):
                 if r["key"] == "skull_and_forehead")
     first = plan["points"][0]
     assert (first["purpose"], first["speed_rpm"], first["repetitions"]) == ("missing", 400.0, 1)
-    assert GONE in first["note"]
+    assert first["reason"] == {"code": "not_analysed", "fraction": None, "speed_rpm": None,
+                               "failing_rpm": None, "trials": [GONE], "needed": None}
+    assert GONE in point_reason_words(PointReason.from_dict(first["reason"]))
     # the missing trial completes the confirmation set at 400 rpm (2 present, passing + 1):
     # no second set of 3 planned there
     assert not any(p["purpose"] == "confirmation" and p["speed_rpm"] == 400.0

@@ -25,6 +25,7 @@ from iso15066_report.io.campaign.application import ApplicationSection
 from iso15066_report.io.campaign.campaign import campaign_config_from_dict
 from iso15066_report.errors import CampaignConfigError
 from iso15066_report.report.blocker_words import blocker_words
+from iso15066_report.report.plan_words import notes_words
 from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 ACTUATOR = ActuatorParams()
@@ -266,7 +267,8 @@ def test_a_trial_failing_below_the_fitted_bound_caps_the_permissible_speed(tmp_p
     assert skull_plan.status == "capped" and skull_plan.bracketed
     assert [(p.speed_rpm, p.purpose) for p in skull_plan.points] == [(450.0, "bracket")]
     assert skull_plan.expected_bound_speed_rpm == 450.0
-    assert "cannot raise it" in skull_plan.note
+    assert skull_plan.notes[-1].code == "capped" and skull_plan.notes[-1].middle_rpm == 450.0
+    assert "cannot raise it" in notes_words(skull_plan)
     # The chest's trials fail at 3500 rpm too, above its first-impact bound (3408 rpm): the fit
     # explains them, so nothing is marked.
     assert chest.first_impact_speed.speed_rpm < 3500.0 and not chest.allowed_speed.unsupported

@@ -33,6 +33,8 @@ import numpy as np
 import pytest
 
 from iso15066_report.cli import main
+from iso15066_report.assessment.record import RegionPlan
+from iso15066_report.report.plan_words import confirmation_basis_words
 
 REPO = Path(__file__).resolve().parents[2]
 SAMPLE = REPO / "sample_logs"
@@ -274,7 +276,8 @@ def test_sample_maximum_speed_is_bracketed_by_tested_speeds_in_every_region(
     operating = {r["key"]: r["operating_speed_rpm"] for r in m["regions"]}
     for plan in m["plan"]["regions"]:
         assert plan["confirmation_speed_rpm"] == operating[plan["key"]]
-        assert "done: 3 trials" in plan["confirmation_basis"]
+        assert plan["confirmation_reason"] == {"code": "operating_speed", "done": 3}
+        assert "done: 3 trials" in confirmation_basis_words(RegionPlan.from_dict(plan))
         assert "confirmation" not in {p["purpose"] for p in plan["points"]}
 
 

@@ -21,7 +21,7 @@ them:
 A region whose trials fail at a tested speed at or below the fit's point estimate is
 **capped** (the permissible speed lies below the failing speed, cap): tests above the
 failing speed cannot raise it, so its plan is the midpoint between the cap and the failing speed
-and the confirmation, and the note says what must change to go higher (:mod:`.plan_capped`).
+and the confirmation, and its notes say what must change to go higher (:mod:`.plan_capped`).
 
 A region with trials listed in campaign.toml ``[trials]`` but not analysed (absent or rejected)
 runs them **first** (purpose "missing"): its permissible speed is provisional and capped below
@@ -45,11 +45,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ...defaults import (DEFAULT_BUDGET, DEFAULT_CONFIDENCE, DEFAULT_COVERAGE, DEFAULT_REPETITIONS,
-                         MIN_CONFIRMATION)
+from ...defaults import DEFAULT_BUDGET, DEFAULT_REPETITIONS, MIN_CONFIRMATION
 from ...core.standard import speed_axis
-from ...core.standard.speed_axis import speed_text
-from ..record import Analysis, NextTests, PlannedPoint, RegionPlan, RegionResult
+from ..record import (Analysis, BracketReason, ConfirmationReason, LimitBasis, NextTests,
+                      PlanNote, PlannedPoint, PointReason, PriorSource, RegionPlan, RegionResult)
 from .plan_capped import capped_plan
 from .plan_command import simulate_command
 from .plan_confirmation import confirmation_set
@@ -69,42 +68,13 @@ from .plan_design import (
 
 #: Bracket points: this fraction below the bound speed, above the point estimate.
 BRACKET_BELOW, BRACKET_ABOVE = 0.85, 1.15
-#: The design's candidate window, as fractions of the point estimate.
+#: The design's candidate window, as fractions of the point estimate, and its candidate speeds.
 WINDOW = (0.75, 1.25)
+CANDIDATES = 11
 #: Starting design, as fractions of the prior estimate of the crossing.
 STARTING_DESIGN = (0.7, 1.0, 1.3)
 #: The bound the plan shrinks: the one-sided regression tolerance bound.
 BASIS: BasisName = "tolerance"
-
-
-def basis_words(alpha: float, basis: BasisName = BASIS, coverage: float = DEFAULT_COVERAGE,
-                confidence: float = DEFAULT_CONFIDENCE) -> str:
-    """The bound the permissible speed stands on, in words (level and sidedness).
-
-    >>> basis_words(0.1)
-    'one-sided tolerance bound: 95 % of contacts at 90 % confidence'
-    >>> basis_words(0.1, "prediction")
-    'upper end of the two-sided 90 % prediction band (one-sided 95 %)'
-    """
-    if basis == "prediction":
-        return (f"upper end of the two-sided {100 * (1 - alpha):g} % prediction band "
-                f"(one-sided {100 * (1 - alpha / 2):g} %)")
-    return (f"one-sided tolerance bound: {100 * coverage:g} % of contacts at "
-            f"{100 * confidence:g} % confidence")
-
-
-def criterion_words(alpha: float, basis: BasisName = BASIS, coverage: float = DEFAULT_COVERAGE,
-                    confidence: float = DEFAULT_CONFIDENCE) -> str:
-    """How the design trials were chosen, in words (printed with the plan)."""
-    return (
-        f"design trials maximise the speed at which the "
-        f"{basis_words(alpha, basis, coverage, confidence)} reaches "
-        "the limit, predicted with today's fit (coefficients and residual spread) and the "
-        "planned speeds' leverage and degrees of freedom, the lower over the intercept and "
-        "through-origin models; equivalently they minimise the variance of the inverse "
-        "prediction at the crossing (c-optimal design). Candidates: 11 speeds from "
-        f"{WINDOW[0]:g} to {WINDOW[1]:g} x the point estimate; greedy choice, then exchange"
-    )
 
 
 # --------------------------------------------------------------------------- what the record holds
@@ -119,12 +89,13 @@ def fit_points(analysis: Analysis, region: RegionResult) -> tuple[np.ndarray, np
             np.array([t.fit_force for t in trials], dtype=np.float64))
 
 
-def speed_limit(region: RegionResult) -> tuple[float, str]:
+def speed_limit(region: RegionResult) -> tuple[float, LimitBasis]:
     """[N] the limit the region's permissible speed is derived against (the head's quasi-static
-    limit by default), and its name."""
+    limit by default), and which limit it is."""
     if region.speed_force_limit is None:
-        return region.transient_force_limit, "transient force"
-    return region.speed_force_limit, f"{region.speed_limit_basis or 'transient'} force"
+        return region.transient_force_limit, "transient"
+    return (region.speed_force_limit,
+            "quasi-static" if region.speed_limit_basis == "quasi-static" else "transient")
 
 
 def bound_speed(analysis: Analysis, region: RegionResult) -> float | None:
@@ -174,20 +145,25 @@ def line_fits(region: RegionResult) -> list[LineFit]:
     return out
 
 
+#: [mm/s] ISO 10218-1's reduced speed for collaborative operation: the prior estimate of a
+#: contact-speed campaign without a tested speed (no actuator, no energy model).
+REDUCED_SPEED_MM_S = 250.0
+
+
 def _prior_speed(region: RegionResult, x: np.ndarray, y: np.ndarray, limit: float
-                 ) -> tuple[float, str]:
+                 ) -> tuple[float, PriorSource]:
     """[rpm] a first guess of the crossing without a usable fit, and where it comes from."""
     if x.size and float(x @ y) > 0:
         slope = float(x @ y) / float(x @ x)
-        return limit / slope, "the line through the origin of the data so far"
+        return limit / slope, "origin_line"
     if region.energy_model is None or region.energy_model_reflected is None:
         # a contact-speed campaign: no actuator, no energy model; the highest speed tested,
         # else ISO 10218-1's reduced speed for collaborative operation
         if x.size:
-            return float(np.max(x)), "the highest tested speed (no actuator: no energy model)"
-        return 250.0, "ISO 10218-1's reduced speed 250 mm/s (no actuator: no energy model)"
+            return float(np.max(x)), "highest_tested"
+        return REDUCED_SPEED_MM_S, "reduced_speed"
     energy = min(region.energy_model.motor_speed_rpm, region.energy_model_reflected.motor_speed_rpm)
-    return energy, "the energy model (Eq. 1-3, the lower of J_d and J_hat)"
+    return energy, "energy_model"
 
 
 def _starting_design(region: RegionResult, common: dict, x: np.ndarray, y: np.ndarray,
@@ -202,37 +178,36 @@ def _starting_design(region: RegionResult, common: dict, x: np.ndarray, y: np.nd
     operating speed."""
     prior, source = _prior_speed(region, x, y, limit)
     points = tuple(PlannedPoint(round_near(f * prior), repetitions, "bracket", None,
-                                f"{f:g} x the prior estimate {speed_text(prior)}")
+                                PointReason("prior_estimate", fraction=f, speed_rpm=prior))
                    for f in STARTING_DESIGN)
-    why = "no fit with a rising force yet" if not fitted else "the fit gives no speed at the limit"
+    why = BracketReason("no_speed_at_limit" if fitted else "no_rising_fit", speed_rpm=prior,
+                        prior=source)
     return RegionPlan(
         **common, status="starting design", point_speed_rpm=point, bound_speed_rpm=bound,
-        bracketed=False, bracket_note=f"{why}: a starting design around {speed_text(prior)} "
-        f"({source})", expected_bound_speed_rpm=None, window_rpm=(),
-        confirmation_speed_rpm=target, confirmation_basis="after a fit: plan again",
-        confirmation_pass_probability=None, points=points,
-        note="run these, then plan again: the design and the confirmation need a fit",
+        bracketed=False, bracket_reasons=(why,), expected_bound_speed_rpm=None, window_rpm=(),
+        confirmation_speed_rpm=target, confirmation_reason=ConfirmationReason("after_a_fit"),
+        confirmation_pass_probability=None, points=points, notes=(PlanNote("plan_again"),),
     )
 
 
 def _bracket_points(chosen: LineFit, tested: tuple[float, ...], point: float, bound: float,
-                    repetitions: int) -> tuple[list[PlannedPoint], list[str]]:
+                    repetitions: int) -> tuple[list[PlannedPoint], list[BracketReason]]:
     """Step 1, bracket: the points that make the tested speeds [rpm] bracket the crossing (one
     at or below the bound speed ``bound``, one at or above the point estimate ``point``, both
     [rpm]), and what each one was missing (empty when the data bracket it already)."""
     planned: list[PlannedPoint] = []
-    notes = []
+    missing = []
     if not (bool(tested) and tested[0] <= bound):
         speed = round_down(BRACKET_BELOW * bound) if bound > 0 else round_down(0.5 * point)
         planned.append(PlannedPoint(speed, repetitions, "bracket", chosen.mean(speed),
-                                    f"below the bound speed {speed_text(bound)}"))
-        notes.append(f"no tested speed at or below the bound speed ({speed_text(bound)})")
+                                    PointReason("below_bound_speed", speed_rpm=bound)))
+        missing.append(BracketReason("none_at_or_below_bound", speed_rpm=bound))
     if not (bool(tested) and tested[-1] >= point):
         speed = round_up(BRACKET_ABOVE * point)
         planned.append(PlannedPoint(speed, repetitions, "bracket", chosen.mean(speed),
-                                    f"above the point estimate {speed_text(point)}"))
-        notes.append(f"no tested speed at or above the point estimate ({speed_text(point)})")
-    return planned, notes
+                                    PointReason("above_point_estimate", speed_rpm=point)))
+        missing.append(BracketReason("none_at_or_above_point", speed_rpm=point))
+    return planned, missing
 
 
 def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repetitions: int,
@@ -245,17 +220,17 @@ def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repeti
             repetitions=repetitions, confirmation_repetitions=confirmation_repetitions)
         return missing_first(analysis, region, later, confirmation_repetitions)
     if region.validation is not None:
-        limit, limit_name = speed_limit(region)
-        return validation_plan(region, limit, limit_name, force_uncertainty(analysis, limit))
+        limit, limit_basis = speed_limit(region)
+        return validation_plan(region, limit, limit_basis, force_uncertainty(analysis, limit))
     alpha, coverage, confidence = levels(analysis)
-    limit, limit_name = speed_limit(region)
+    limit, limit_basis = speed_limit(region)
     x, y = fit_points(analysis, region)
     tested = tuple(sorted({float(v) for v in x}))
     fits = line_fits(region)
     chosen = next((f for f in fits if f.model == region.chosen_model), None)
     u = force_uncertainty(analysis, limit)
     target = region.operating_speed_rpm  # [application], this region's (and actuator's)
-    common = dict(key=region.key, name=region.name, limit=limit, limit_name=limit_name,
+    common = dict(key=region.key, name=region.name, limit=limit, limit_basis=limit_basis,
                   n_trials=int(x.size), tested_speeds_rpm=tested, force_uncertainty=u,
                   actuator=region.actuator)
     point = region.allowed_speed.speed_rpm
@@ -268,28 +243,28 @@ def plan_region(analysis: Analysis, region: RegionResult, *, budget: int, repeti
     if failing is not None and region.allowed_speed.unsupported:  # the fit is refuted
         return capped_plan(analysis, region, common, chosen, x, point, bound, failing,
                            target, repetitions, confirmation_repetitions, u)
-    planned, notes = _bracket_points(chosen, tested, point, bound, repetitions)
-    bracket_note = ("the tested speeds bracket the crossing" if not notes else
-                    "; ".join(notes))
+    planned, missing = _bracket_points(chosen, tested, point, bound, repetitions)
     fixed = [float(v) for v in x] + [p.speed_rpm for p in planned for _ in range(p.repetitions)]
     window = (round_near(WINDOW[0] * point), round_near(WINDOW[1] * point))
     design, expected = optimal_design(
-        fits, fixed, candidate_grid(*window), budget, repetitions, limit - u, alpha=alpha,
-        coverage=coverage, confidence=confidence, basis=BASIS)
+        fits, fixed, candidate_grid(*window, CANDIDATES), budget, repetitions, limit - u,
+        alpha=alpha, coverage=coverage, confidence=confidence, basis=BASIS)
     for speed, count in design:
         planned.append(PlannedPoint(speed, count, "design", chosen.mean(speed),
-                                    "shrinks the bound at the limit"))
+                                    PointReason("design")))
     if expected is None:
         expected = worst_crossing(fits, fixed, limit - u, alpha=alpha, coverage=coverage,
                                   confidence=confidence, basis=BASIS)
-    confirm, basis, probability, note = confirmation_set(
+    confirm, basis, probability, notes = confirmation_set(
         analysis, region, chosen, x, bound, target, confirmation_repetitions, u, planned, limit)
     return RegionPlan(
         **common, status="planned", point_speed_rpm=point, bound_speed_rpm=bound,
-        bracketed=not notes, bracket_note=bracket_note, expected_bound_speed_rpm=expected,
+        bracketed=not missing,
+        bracket_reasons=tuple(missing) or (BracketReason("bracketed"),),
+        expected_bound_speed_rpm=expected,
         window_rpm=window, confirmation_speed_rpm=confirm if confirm > 0 else None,
-        confirmation_basis=basis, confirmation_pass_probability=probability,
-        points=tuple(planned), note=note,
+        confirmation_reason=basis, confirmation_pass_probability=probability,
+        points=tuple(planned), notes=notes,
     )
 
 
@@ -365,6 +340,6 @@ def plan_tests(
     alpha, coverage, confidence = levels(analysis)
     return NextTests(budget=budget, repetitions=repetitions,
                     confirmation_repetitions=confirmation_repetitions,
-                    basis=basis_words(alpha, BASIS, coverage, confidence),
-                    criterion=criterion_words(alpha, BASIS, coverage, confidence), regions=regions,
-                    simulate_command=command, twin_file=twin or "")
+                    basis=BASIS, alpha=alpha, coverage=coverage, confidence=confidence,
+                    criterion="c_optimal", window=WINDOW, candidates=CANDIDATES,
+                    regions=regions, simulate_command=command, twin_file=twin or "")

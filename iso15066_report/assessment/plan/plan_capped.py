@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...core.standard.speed_axis import speed_text
-from ..record import Analysis, PlannedPoint, RegionPlan, RegionResult
+from ..record import (Analysis, BracketReason, PlanNote, PlannedPoint, PointReason, RegionPlan,
+                      RegionResult)
 from .plan_confirmation import confirmation_set
 from .plan_design import LineFit, round_near
 
@@ -30,26 +30,19 @@ def capped_plan(analysis: Analysis, region: RegionResult, common: dict, chosen: 
     if bound < middle < failing:
         planned.append(PlannedPoint(
             middle, repetitions, "bracket", chosen.mean(middle),
-            f"between {speed_text(bound)} (every trial passes) and {speed_text(failing)} "
-            "(trials fail): narrows the cap"))
+            PointReason("narrows_cap", speed_rpm=bound, failing_rpm=failing)))
     expected = middle if planned else bound
-    confirm, basis, probability, note = confirmation_set(
+    confirm, basis, probability, notes = confirmation_set(
         analysis, region, chosen, x, bound, target, confirmation_repetitions, u, planned,
         common["limit"])
-    why = (f"the permissible speed is capped at {speed_text(bound)} by trials failing at "
-           f"{speed_text(failing)}, below the first-impact fit's crossing "
-           f"({speed_text(point)}): tests above {speed_text(failing)} cannot raise it; to go "
-           "higher, remove what fails there "
-           "(see the region's trial table, e.g. re-impacts), then test again"
-           + (f"; the bound after the plan ({speed_text(middle)}) holds only if every trial at "
-              f"{speed_text(middle)} passes" if planned else ""))
+    why = PlanNote("capped", speed_rpm=bound, failing_rpm=failing, point_rpm=point,
+                   middle_rpm=middle if planned else None)
     return RegionPlan(
         **common, status="capped", point_speed_rpm=point, bound_speed_rpm=bound,
         bracketed=True,
-        bracket_note=(f"bracketed by tested speeds {speed_text(bound)} (every trial passes) and "
-                      f"{speed_text(failing)} (trials fail)"),
+        bracket_reasons=(BracketReason("capped", speed_rpm=bound, failing_rpm=failing),),
         expected_bound_speed_rpm=expected, window_rpm=(bound, failing),
-        confirmation_speed_rpm=confirm if confirm > 0 else None, confirmation_basis=basis,
+        confirmation_speed_rpm=confirm if confirm > 0 else None, confirmation_reason=basis,
         confirmation_pass_probability=probability, points=tuple(planned),
-        note=f"{note}; {why}" if note else why,
+        notes=(*notes, why),
     )

@@ -8,9 +8,8 @@ import math
 
 import numpy as np
 
-from ...core.standard import speed_axis
-from ...core.standard.speed_axis import speed_text
-from ..record import Analysis, PlannedPoint, RegionResult
+from ..record import (Analysis, ConfirmationReason, ConfirmationReasonCode, PlanNote,
+                      PlannedPoint, PointReason, RegionResult)
 from .plan_design import LineFit, round_down
 from ..bounds.tolerance import design_inverse, leverage
 
@@ -35,9 +34,10 @@ def pass_probability(fit: LineFit, x: np.ndarray, speed: float, allowed: float,
 def confirmation_set(analysis: Analysis, region: RegionResult, chosen: LineFit, x: np.ndarray,
                      bound: float, target: float | None, confirmation_repetitions: int, u: float,
                      planned: list[PlannedPoint], limit: float
-                     ) -> tuple[float, str, float | None, str]:
-    """Where the confirmation set runs, why, its pass probability and a note; appends the
-    confirmation point to ``planned`` unless it is done already (every trial there passes).
+                     ) -> tuple[float, ConfirmationReason, float | None, tuple[PlanNote, ...]]:
+    """Where the confirmation set runs, why, its pass probability and its notes (none or
+    one); appends the confirmation point to ``planned`` unless it is done already (every trial
+    there passes).
 
     Parameters
     ----------
@@ -54,24 +54,25 @@ def confirmation_set(analysis: Analysis, region: RegionResult, chosen: LineFit, 
     limit : float
         [N] the limit the region's permissible speed is derived against.
     """
+    code: ConfirmationReasonCode
     if target is not None:
-        confirm, basis = target, "the application's operating speed"
+        confirm, code = target, "operating_speed"
     else:
-        confirm, basis = round_down(bound), "today's bound speed, rounded down"
-    note = ""
+        confirm, code = round_down(bound), "bound_rounded_down"
+    notes: tuple[PlanNote, ...] = ()
     if target is not None and target > bound:
-        note = (f"the operating speed {target:g} {speed_axis.unit()} is above today's bound speed "
-                f"{speed_text(bound)}: the confirmation is not expected to pass")
+        notes = (PlanNote("operating_above_bound", speed_rpm=target, bound_rpm=bound),)
     probability = None
+    basis = ConfirmationReason(code)
     done = [t for t in analysis.trials_in(region) if abs(t.speed_rpm - confirm) < 0.5]
     if confirm > 0 and len(done) >= confirmation_repetitions and all(
             t.verdict == "PASS" for t in done):
-        basis += f"; done: {len(done)} trials at {confirm:g} {speed_axis.unit()}, all PASS"
+        basis = ConfirmationReason(code, done=len(done))
     elif confirm > 0:
         planned.append(PlannedPoint(
             confirm, confirmation_repetitions, "confirmation", chosen.mean(confirm),
-            f"each trial at or below {limit - u:g} N (limit {limit:g} N less U = {u:g} N)"))
+            PointReason("confirmation")))
         probability = pass_probability(chosen, x, confirm, limit - u, confirmation_repetitions)
     else:
-        note = note or "no speed to confirm: the bound is at zero speed"
-    return confirm, basis, probability, note
+        notes = notes or (PlanNote("bound_at_zero"),)
+    return confirm, basis, probability, notes

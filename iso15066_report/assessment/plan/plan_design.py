@@ -32,8 +32,10 @@ from typing import Literal, Sequence
 import numpy as np
 
 from ..bounds.tolerance import design_inverse, leverage, tolerance_factor
+from ..record import PlanBasis
 
-BasisName = Literal["prediction", "tolerance"]
+#: The bound a design is judged by (:data:`~iso15066_report.assessment.record.PlanBasis`).
+BasisName = PlanBasis
 ModelName = Literal["intercept", "origin"]
 
 

@@ -8,8 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from ...core.standard.speed_axis import speed_text
-from ..record import Analysis, PlannedPoint, RegionPlan, RegionResult
+from ..record import Analysis, PlanNote, PlannedPoint, PointReason, RegionPlan, RegionResult
 
 
 def missing_first(analysis: Analysis, region: RegionResult, later: RegionPlan,
@@ -26,7 +25,7 @@ def missing_first(analysis: Analysis, region: RegionResult, later: RegionPlan,
     first = tuple(PlannedPoint(
         rpm, len(names), "missing",
         None if fit.slope is None else (fit.intercept or 0.0) + fit.slope * rpm,
-        f"listed in campaign.toml [trials] but not analysed: {', '.join(names)}")
+        PointReason("not_analysed", trials=tuple(names)))
         for rpm, names in sorted(by_speed.items()))
     trials = analysis.trials_in(region)
 
@@ -36,11 +35,9 @@ def missing_first(analysis: Analysis, region: RegionResult, later: RegionPlan,
         return (point.purpose == "confirmation" and point.speed_rpm in by_speed
                 and len(passing) + len(by_speed[point.speed_rpm]) >= confirmation_repetitions)
 
-    shown = (f"{speed_text(present.speed_rpm)}" if present.speed_rpm is not None
-             else present.status)
-    why = (f"run the listed trials not analysed first ({sum(p.repetitions for p in first)}): "
-           f"until then the permissible speed is provisional, capped below them; the rest of "
-           f"the plan stands on the analysed trials' {shown} and holds only if they pass")
+    why = PlanNote("missing_first", speed_rpm=present.speed_rpm,
+                   count=sum(p.repetitions for p in first),
+                   status=None if present.speed_rpm is not None else present.status)
     return dataclasses.replace(later, points=first + tuple(p for p in later.points
                                                            if not completed(p)),
-                               note=f"{why}; {later.note}" if later.note else why)
+                               notes=(why, *later.notes))

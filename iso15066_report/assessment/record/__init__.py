@@ -6,7 +6,8 @@ computation, no file reading beyond JSON. Import the types from this package
 Modules: :mod:`.analysis` (the root and the schema), :mod:`.trial`, :mod:`.measurement`,
 :mod:`.fit`, :mod:`.observer`, :mod:`.region` (and the overall result), :mod:`.region_reasons`
 (why a region's model and response), :mod:`.blocker`, :mod:`.design`,
-:mod:`.campaign`, :mod:`.plan`, :mod:`.validation`, :mod:`.verdicts`, :mod:`.serialisation`,
+:mod:`.campaign`, :mod:`.plan` (and :mod:`.plan_reasons`: why the next tests are what they
+are), :mod:`.validation`, :mod:`.verdicts`, :mod:`.serialisation`,
 :mod:`.from_section` (a record from its campaign.toml section, the shared fields by name).
 
 May import: :mod:`iso15066_report.core.standard`,
@@ -93,7 +94,11 @@ from .campaign import (
     ObserverDiscretisation,
     DISCRETISATION_CODES,
 )
-from .plan import PlannedPoint, RegionPlan, NextTests
+from .plan import PlannedPoint, RegionPlan, NextTests, PlanBasis, DesignCriterion, LimitBasis
+from .plan_reasons import (PointReason, PointReasonCode, POINT_REASON_CODES, BracketReason,
+                           BracketReasonCode, BRACKET_REASON_CODES, PriorSource,
+                           ConfirmationReason, ConfirmationReasonCode,
+                           CONFIRMATION_REASON_CODES, PlanNote, PlanNoteCode, PLAN_NOTE_CODES)
 from .analysis import ActuatorAssessment, Analysis, SCHEMA_FILE, write_json_schema, json_schema
 
 __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "NOT_ASSESSED", "OverallVerdict",
@@ -118,5 +123,9 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "Blocker", "BLOCKER_KINDS", "OverallResult", "BandwidthGrid", "ActuatorDesign", "CampaignInfo",
            "AnalysisSettings", "DeviceInfo", "AnalysisParameters", "ObserverSetting", "InputFile", "RejectedInput",
            "SettingRow", "SkippedInput", "PlannedPoint", "RegionPlan", "NextTests",
+           "PlanBasis", "DesignCriterion", "LimitBasis", "PointReason", "PointReasonCode",
+           "POINT_REASON_CODES", "BracketReason", "BracketReasonCode", "BRACKET_REASON_CODES",
+           "PriorSource", "ConfirmationReason", "ConfirmationReasonCode",
+           "CONFIRMATION_REASON_CODES", "PlanNote", "PlanNoteCode", "PLAN_NOTE_CODES",
            "PackageVersion", "ApplicationInfo", "Analysis", "SCHEMA_FILE", "write_json_schema",
            "json_schema", "from_section", "shared_fields"]

@@ -57,6 +57,7 @@ from .design import ActuatorDesign
 from .measurement import ForceModelRatio
 from .observer import ObserverComparison
 from .plan import NextTests
+from .plan_reasons import PLAN_REASON_CODES
 from .region import OverallResult, RegionResult
 from .serialisation import SCHEMA_VERSION, Serialisable, dump_json, load_json, type_adapter
 from .trial import TrialResult
@@ -75,7 +76,7 @@ PUBLISHED_CODES: dict[str, dict[str, str]] = {
     "ResponseReason": RESPONSE_REASON_CODES, "LackOfFit": LACK_OF_FIT_CODES,
     "Diagnostic": DIAGNOSTIC_CODES, "CampaignKindReason": CAMPAIGN_KIND_CODES,
     "TrialsReason": TRIALS_REASON_CODES, "VerdictReason": VERDICT_REASON_CODES,
-    "ValidationReason": VALIDATION_REASON_CODES}
+    "ValidationReason": VALIDATION_REASON_CODES, **PLAN_REASON_CODES}
 #: Other coded fields the schema publishes with each code's meaning, as (record, field).
 PUBLISHED_FIELD_CODES: dict[tuple[str, str], dict[str, str]] = {
     ("ObserverFiltering", "code"): FILTERING_CODES, ("PeakSmoothing", "code"): SMOOTHING_CODES,

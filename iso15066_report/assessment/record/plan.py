@@ -7,7 +7,21 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+from .plan_reasons import BracketReason, ConfirmationReason, PlanNote, PointReason
 from .serialisation import Serialisable
+
+#: The bound a plan shrinks (:attr:`NextTests.basis`): ``"tolerance"`` the one-sided regression
+#: tolerance bound (`coverage` of contacts at `confidence`), ``"prediction"`` the upper end of
+#: the two-sided (1 - `alpha`) prediction band.
+PlanBasis = Literal["prediction", "tolerance"]
+#: How a plan's design trials are chosen (:attr:`NextTests.criterion`): ``"c_optimal"`` they
+#: maximise the speed at which the bound reaches the limit, predicted with today's fit and the
+#: planned speeds' leverage and degrees of freedom, the lower over both models (the least
+#: variance of the inverse prediction at the crossing), over a grid of candidate speeds, greedy
+#: choice then exchange.
+DesignCriterion = Literal["c_optimal"]
+#: Which of a region's limits its plan is derived against (:attr:`RegionPlan.limit_basis`).
+LimitBasis = Literal["transient", "quasi-static"]
 
 
 @dataclass(frozen=True)
@@ -26,15 +40,15 @@ class PlannedPoint(Serialisable):
         limit, or the confirmation set at the chosen speed.
     predicted_force : float or None
         [N] today's fit at this speed (None without a fit).
-    note : str
-        Why this point (in words).
+    reason : PointReason
+        Why this point (a code and its numbers; the report words it).
     """
 
     speed_rpm: float
     repetitions: int
     purpose: Literal["missing", "bracket", "design", "confirmation"]
     predicted_force: float | None
-    note: str = ""
+    reason: PointReason
 
 
 @dataclass(frozen=True)
@@ -47,14 +61,15 @@ class RegionPlan(Serialisable):
         Body region.
     status : {"planned", "starting design", "capped", "validation"}
         "starting design" when the data give no usable fit yet (the speeds then come from the
-        prior estimate, ``note`` says which); "capped" when trials fail at a tested speed at
-        or below the fit's point estimate, so the permissible speed is capped below it and the
-        only useful new test lies between the cap and the failing speed; "validation" for a
-        contact point validated at its operating speed (no sweep: more repetitions there only
-        when it has too few or a small margin).
+        prior estimate, ``bracket_reasons`` say which); "capped" when trials fail at a tested
+        speed at or below the fit's point estimate, so the permissible speed is capped below it
+        and the only useful new test lies between the cap and the failing speed; "validation"
+        for a contact point validated at its operating speed (no sweep: more repetitions there
+        only when it has too few or a small margin).
     limit : float
         [N] the force limit the permissible speed is derived against.
-    limit_name : str
+    limit_basis : {"transient", "quasi-static"}
+        Which of the region's limits ``limit`` is.
     n_trials : int
         Trials in today's fit.
     tested_speeds_rpm : tuple of float
@@ -64,7 +79,9 @@ class RegionPlan(Serialisable):
     bracketed : bool
         Whether the tested speeds already bracket the crossing (one at or below the bound
         speed, one at or above the point estimate).
-    bracket_note : str
+    bracket_reasons : tuple of BracketReason
+        Whether they bracket it, or what is missing (one or two reasons), or why a starting
+        design.
     expected_bound_speed_rpm : float or None
         [rpm] the bound speed predicted after the bracket and design trials (today's
         coefficients and residual spread, the planned design's leverage and degrees of freedom).
@@ -72,8 +89,9 @@ class RegionPlan(Serialisable):
         [rpm] (lowest, highest) speed of the design's candidate grid; empty without one.
     confirmation_speed_rpm : float or None
         [rpm] where the confirmation set runs.
-    confirmation_basis : str
-        Why that speed (the application's operating speed, or the bound rounded down).
+    confirmation_reason : ConfirmationReason
+        Why that speed (the application's operating speed, or the bound rounded down), and
+        whether the set is done already.
     force_uncertainty : float
         [N] expanded uncertainty U of the device at the limit; each confirmation trial must
         stay at or below ``limit - U``.
@@ -82,7 +100,8 @@ class RegionPlan(Serialisable):
         today's fit (normal prediction distribution); None without a fit.
     points : tuple of PlannedPoint
         In the order to run them: bracket, design, confirmation.
-    note : str
+    notes : tuple of PlanNote
+        What the lab should know about the plan (none, one or a few; the report joins them).
     actuator : str or None
         The named actuator (``[actuators.NAME]``) whose region this is; None for the
         campaign's single unnamed ``[actuator]``. Its tests run on that actuator only.
@@ -92,21 +111,21 @@ class RegionPlan(Serialisable):
     name: str
     status: Literal["planned", "starting design", "capped", "validation"]
     limit: float
-    limit_name: str
+    limit_basis: LimitBasis
     n_trials: int
     tested_speeds_rpm: tuple[float, ...]
     point_speed_rpm: float | None
     bound_speed_rpm: float | None
     bracketed: bool
-    bracket_note: str
+    bracket_reasons: tuple[BracketReason, ...]
     expected_bound_speed_rpm: float | None
     window_rpm: tuple[float, ...]
     confirmation_speed_rpm: float | None
-    confirmation_basis: str
+    confirmation_reason: ConfirmationReason
     force_uncertainty: float
     confirmation_pass_probability: float | None
     points: tuple[PlannedPoint, ...]
-    note: str = ""
+    notes: tuple[PlanNote, ...] = ()
     actuator: str | None = None
 
 
@@ -123,10 +142,23 @@ class NextTests(Serialisable):
         Trials per bracket and design point.
     confirmation_repetitions : int
         Trials of the confirmation set (at least 3).
-    basis : str
-        The bound the plan shrinks, in words.
-    criterion : str
-        How the design was chosen, in words.
+    basis : {"tolerance", "prediction"}
+        The bound the plan shrinks (:data:`PlanBasis`): ``"tolerance"`` the one-sided
+        regression tolerance bound (``coverage`` of contacts at ``confidence``),
+        ``"prediction"`` the upper end of the two-sided (1 - ``alpha``) prediction band.
+    alpha : float
+        [-] the bands' level (``"prediction"``: the two-sided (1 - alpha) band).
+    coverage, confidence : float
+        [-] ``"tolerance"``: the share of contacts the bound covers, at this confidence.
+    criterion : {"c_optimal"}
+        How the design was chosen (:data:`DesignCriterion`): ``"c_optimal"`` the design
+        trials maximise the speed at which the bound reaches the limit (the least variance of
+        the inverse prediction at the crossing), over ``candidates`` speeds of ``window``.
+    window : tuple of float
+        [-] the design's candidate speeds run from ``window[0]`` to ``window[1]`` x each
+        region's point estimate.
+    candidates : int
+        Candidate speeds of that window.
     regions : tuple of RegionPlan
     simulate_command : str
         The ``iso15066-report simulate`` command that runs the campaign with the plan on the
@@ -139,8 +171,13 @@ class NextTests(Serialisable):
     budget: int
     repetitions: int
     confirmation_repetitions: int
-    basis: str
-    criterion: str
+    basis: PlanBasis
+    alpha: float
+    coverage: float
+    confidence: float
+    criterion: DesignCriterion
+    window: tuple[float, ...]
+    candidates: int
     regions: tuple[RegionPlan, ...]
     simulate_command: str
     twin_file: str = ""

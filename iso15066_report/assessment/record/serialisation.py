@@ -57,7 +57,12 @@ from pydantic import TypeAdapter, ValidationError
 #:
 #: (10, checks and trial notes: -)
 #:
-#: (10, plan notes: -)
+#: (10, plan notes) ``PlannedPoint.note`` replaced by ``reason`` (:class:`PointReason`),
+#: ``RegionPlan.bracket_note`` by ``bracket_reasons`` (:class:`BracketReason`),
+#: ``confirmation_basis`` by ``confirmation_reason`` (:class:`ConfirmationReason`), ``note``
+#: by ``notes`` (:class:`PlanNote`), ``limit_name`` by ``limit_basis``; ``NextTests.basis``
+#: and ``criterion`` codes, with ``alpha``, ``coverage``, ``confidence``, ``window`` and
+#: ``candidates``.
 #:
 #: (10, observer method statements) ``ObserverComparison.filtering`` and
 #: ``ObserverMode.filtering`` an :class:`ObserverFiltering` (``code`` ``as_configured`` or

@@ -20,6 +20,9 @@ from ...assessment.record import (BLOCKER_KINDS, Analysis, Blocker, CampaignKind
 from ...assessment.record import (Gamma, LevantViolation, ObserverComparison,
                                   ObserverFiltering, PeakSmoothing)
 from ...assessment.record.analysis import PUBLISHED_CODES, PUBLISHED_FIELD_CODES
+from ...assessment.record.plan import NextTests, PlannedPoint, RegionPlan
+from ...assessment.record.plan_reasons import (BracketReason, ConfirmationReason, PlanNote,
+                                               PointReason)
 from ...core.standard.limits import BodyRegion
 from ...assessment.record import serialisation
 from ...assessment.record.serialisation import SCHEMA_VERSION
@@ -48,6 +51,13 @@ RECORDS: tuple[tuple[str, type], ...] = (
     ("`observers.smoothing`", PeakSmoothing),
     ("`observers.gamma` (and `observers.identical_filtering.gamma`)", Gamma),
     ("`observers.levant.violated[]`", LevantViolation),
+    ("`plan` (the next tests)", NextTests),
+    ("`plan.regions[]`", RegionPlan),
+    ("`plan.regions[].points[]`", PlannedPoint),
+    ("`plan.regions[].points[].reason`", PointReason),
+    ("`plan.regions[].bracket_reasons[]`", BracketReason),
+    ("`plan.regions[].confirmation_reason`", ConfirmationReason),
+    ("`plan.regions[].notes[]`", PlanNote),
 )
 
 _INTRO = """\
@@ -93,8 +103,11 @@ when the campaign names several), and each region's verdict and speed are in `re
 def _type_text(annotation: typing.Any) -> str:
     text = annotation if isinstance(annotation, str) else getattr(annotation, "__name__", "")
     text = re.sub(r"tuple\[(\w+), \.\.\.\]", r"list of \1", str(text))
-    return text.replace(" | None", " or null").replace("str", "string").replace(
-        "float", "number").replace("int", "integer").replace("bool", "true/false")
+    text = text.replace(" | None", " or null")
+    for python, json_type in (("str", "string"), ("float", "number"), ("int", "integer"),
+                              ("bool", "true/false")):  # whole words: PlannedPoint keeps its int
+        text = re.sub(rf"\b{python}\b", json_type, text)
+    return text
 
 
 def record_rows(record: type) -> list[tuple[str, str, str]]:
