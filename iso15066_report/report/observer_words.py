@@ -73,7 +73,10 @@ GAMMA_CONVENTION_WORDS: dict[str, str] = {
 #: The observers' discretisation in words
 #: (:data:`~iso15066_report.assessment.record.ObserverDiscretisation`).
 DISCRETISATION_WORDS: dict[str, str] = {
-    "explicit_euler": "explicit Euler at the log's sample period",
+    "log_sample_period": "at the log's sample period: the simple DOB with backward differences "
+                         "of the encoder and a first-order low-pass discretised exactly "
+                         "(zero-order hold), the HOSM with explicit (forward) Euler of the "
+                         "Luenberger observer and the Levant differentiator (Eq. 19)",
 }
 
 

@@ -48,7 +48,13 @@ SMOOTHING = ("peaks, peak times, half-widths and Eq. 25 are taken after a zero-p
              "does not raise its peak; raw peaks are in metrics.json")
 CONVENTION = ("gamma = (A_hat_HOSM / t_peak_HOSM) / (A_hat_simple / t_peak_simple) - 1, positive "
               "when HOSM outperforms simple; Eq. 26 as printed (1 - ratio) is its negative")
-DISCRETISATION = "explicit Euler at the log's sample period"
+# The discretisation row names both observers (it read "explicit Euler at the log's sample
+# period" before the codes, true of the HOSM only: kernels.simple_step takes backward differences
+# of the encoder and an exactly discretised low-pass).
+DISCRETISATION = ("at the log's sample period: the simple DOB with backward differences of the "
+                  "encoder and a first-order low-pass discretised exactly (zero-order hold), the "
+                  "HOSM with explicit (forward) Euler of the Luenberger observer and the Levant "
+                  "differentiator (Eq. 19)")
 
 
 def test_the_sample_prints_the_words_schema_10_wrote_before_the_codes(sample_analysis) -> None:

@@ -16,10 +16,10 @@ from .serialisation import Serialisable
 
 
 #: How the observers were integrated (:attr:`AnalysisSettings.observer_discretisation`).
-ObserverDiscretisation = Literal["explicit_euler"]
+ObserverDiscretisation = Literal["log_sample_period"]
 #: What each :data:`ObserverDiscretisation` means (published in metrics.schema.json).
 DISCRETISATION_CODES: dict[str, str] = {
-    "explicit_euler": "the observers stepped at each recording's own sample period (its "
+    "log_sample_period": "the observers stepped at each recording's own sample period (its "
                       "median control-loop period): explicit (forward) Euler of the HOSM's "
                       "Luenberger observer and differentiator; the simple DOB takes backward "
                       "differences and an exactly discretised low-pass",
@@ -149,7 +149,7 @@ class AnalysisSettings(Serialisable):
     quasi_static_delay: float = defaults.QUASI_STATIC_DELAY
     baseline_window: float = defaults.BASELINE_WINDOW
     tail_window: float = defaults.TAIL_WINDOW
-    observer_discretisation: ObserverDiscretisation = "explicit_euler"
+    observer_discretisation: ObserverDiscretisation = "log_sample_period"
     decision_rule: str = defaults.DECISION_RULE
     head_transient_limit: str = defaults.HEAD_TRANSIENT_LIMIT
     limits_edition: str = ""

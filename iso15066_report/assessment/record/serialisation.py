@@ -70,7 +70,7 @@ from pydantic import TypeAdapter, ValidationError
 #: :class:`PeakSmoothing` (``half_width_fraction``, ``min_samples``), ``Gamma.convention`` the
 #: code ``ratio_minus_one``, ``LevantSummary.violated`` of :class:`LevantViolation`
 #: (``trial_id``, ``impact_index``, ``required_gain``), ``AnalysisSettings.observer_discretisation``
-#: the code ``explicit_euler``.
+#: the code ``log_sample_period``.
 SCHEMA_VERSION = 10
 
 

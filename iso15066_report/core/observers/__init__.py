@@ -11,11 +11,11 @@ an observer first runs, plain Python where numba is not installed).
 """
 
 from .estimators import (  # the public observer API
-    DISCRETISATION, OBSERVERS, ObserverName, ObserverOutput, ObserverParams, lowpass, run_hosm,
+    OBSERVERS, ObserverName, ObserverOutput, ObserverParams, lowpass, run_hosm,
     run_observer, run_simple,
 )
 from .streaming import HosmObserver, SimpleObserver
 
-__all__ = ["DISCRETISATION", "OBSERVERS", "HosmObserver", "ObserverName",
+__all__ = ["OBSERVERS", "HosmObserver", "ObserverName",
            "ObserverOutput", "ObserverParams", "SimpleObserver", "lowpass",
            "run_hosm", "run_observer", "run_simple"]

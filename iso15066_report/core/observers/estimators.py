@@ -41,8 +41,10 @@ errors ``e1 = theta_L - z1``, ``e2 = theta_L' - z2`` obey ``e1' = e2 - l1 e1`` a
 ``v3 ~ e1''``: the printed sign of Eq. 20 is right for the printed D. The corrected load speed
 ``z2 + e2 = z2 + v2 + l1 v1`` feeds the friction model and is the observer's speed output.
 
-Discretisation (:data:`DISCRETISATION`): explicit (forward) Euler of the Luenberger observer and
-of Eq. 19 at the log's own sample period (the paper's timing study used backward Euler).
+Discretisation, at the log's own sample period: the simple DOB takes backward differences of the
+encoder and a first-order low-pass discretised exactly (zero-order hold); the HOSM explicit
+(forward) Euler of the Luenberger observer and of Eq. 19 (the paper's timing study used backward
+Euler).
 
 Choice of N: Levant's differentiator of order 2 is exact when ``N >= sup |e1'''|``, and
 ``e1''' = -tau_d' / J - l1 e1'' - l2 e1'``, so N must exceed about ``max |tau_d'| / J`` (the
@@ -78,14 +80,6 @@ from ..actuator.model import ActuatorParams
 
 ObserverName = Literal["simple", "hosm"]
 OBSERVERS: tuple[ObserverName, ...] = ("simple", "hosm")
-
-#: How each observer is discretised, for the report (see the module notes).
-DISCRETISATION: dict[str, str] = {
-    "simple": "backward differences of the encoder; first-order low-pass discretised exactly "
-    "(zero-order hold) at the log's sample period",
-    "hosm": "explicit (forward) Euler of the Luenberger observer and the Levant differentiator "
-    "(Eq. 19) at the log's sample period",
-}
 
 
 @dataclass(frozen=True)
