@@ -16,7 +16,8 @@ import typing
 from ...assessment.record import (BLOCKER_KINDS, Analysis, Blocker, CampaignKindReason,
                                   Diagnostic, LackOfFit, ModelReason, OverallResult,
                                   RegionResult, ResponseReason, SpeedBound, SpeedReason,
-                                  TrialResult)
+                                  TrialResult, TrialsReason, VerdictReason)
+from ...assessment.record.validation import ValidationReason, ValidationResult
 from ...assessment.record import (Gamma, LevantViolation, ObserverComparison,
                                   ObserverFiltering, PeakSmoothing)
 from ...assessment.record.analysis import PUBLISHED_CODES, PUBLISHED_FIELD_CODES
@@ -43,6 +44,10 @@ RECORDS: tuple[tuple[str, type], ...] = (
     ("`regions[].chosen_model_reasons[]` (and `peak_chosen_model_reasons[]`)", ModelReason),
     ("`regions[].response_reason`", ResponseReason),
     ("`regions[].campaign_kind_reason`", CampaignKindReason),
+    ("`regions[].verdict_reason`", VerdictReason),
+    ("`regions[].verdict_reason.trials`", TrialsReason),
+    ("`regions[].validation`", ValidationResult),
+    ("`regions[].validation.reason`", ValidationReason),
     ("`regions[].fits[].lack_of_fit` (and `peak_fits[]`)", LackOfFit),
     ("`regions[].fits[].diagnostics[]` (and `peak_fits[]`)", Diagnostic),
     ("`trials[]`", TrialResult),
