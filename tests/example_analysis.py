@@ -24,7 +24,8 @@ ALPHA = 0.1
 
 def _check(name: str, value: float | None, limit: float) -> an.Check:
     if value is None:
-        return an.Check(name, an.PASS, None, limit, "N", None, None, "no contact beyond 0.5 s")
+        return an.Check(name, an.PASS, None, limit, "N", None, None,
+                        (an.CheckReason("contact_ended"),))
     margin = limit - value
     return an.Check(name, an.PASS if margin >= 0 else an.FAIL, value, limit, "N", margin,
                     100 * margin / limit)

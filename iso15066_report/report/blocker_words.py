@@ -17,6 +17,7 @@ from ..assessment.impacts.force_filter import (CUTOFF_TOO_LOW, HIDES_EXCEEDANCE,
                                                MAX_PEAK_REDUCTION)
 from ..assessment.observer_scores.free_motion import MODEL_MISMATCH
 from ..assessment.record import Blocker
+from .check_words import reason_words
 from .verdict_reasons import permissible_words, validation_words, verdict_words
 from ..core.standard import speed_axis
 from ..core.standard.speed_axis import speed_text
@@ -132,8 +133,10 @@ def recording_incomplete(b: Blocker) -> str:
 
 def trials_not_assessed(b: Blocker) -> str:
     """``trial_not_assessed``: the trials (with why each is not assessed)."""
+    why = [reason_words(r) if r is not None else "" for r in b.trial_reasons]
+    why += [""] * (len(b.files) - len(why))
     named = _first([f"{f} ({n or 'a check could not be made'})"
-                    for f, n in zip(b.files, b.details)], NAMED_FILES, "; ", "; and {} more")
+                    for f, n in zip(b.files, why)], NAMED_FILES, "; ", "; and {} more")
     return (f"trials not assessed: {named}; a trial that demonstrates nothing might have "
             "failed, as a missing one might, so the campaign cannot pass")
 

@@ -38,6 +38,7 @@ from iso15066_report.assessment.campaign.aggregate import assemble
 
 from synthetic_trial import ACTUATOR, RPM, make_trial  # noqa: E402
 from iso15066_report.report.blocker_words import blocker_words
+from iso15066_report.report.check_words import check_words, trial_words
 from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 
@@ -115,7 +116,8 @@ def test_device_clock_offset_is_applied_before_comparing() -> None:
 def test_trial_without_contact_is_not_assessed_and_kept_out_of_the_fit() -> None:
     row = analyze_trial(make_trial("abdomen", 3000.0, 1, 0.0, noise=0.5)).result
     assert row.impacts == () and row.verdict == "NOT ASSESSED"
-    assert "no impact detected" in row.note
+    assert row.reason is not None and row.reason.code == "no_impact_detected"
+    assert "no impact detected" in trial_words(row)
 
 
 def _campaign(trials: list[Trial]) -> Analysis:
@@ -450,7 +452,8 @@ def test_force_record_ending_in_contact_leaves_the_quasi_static_check_not_assess
     impact = row.impacts[1]
     assert impact.transient.verdict == "PASS"  # 180 N x sin(pi/3) seen, below 220 N
     assert impact.quasi_static.verdict == "NOT ASSESSED"
-    assert "ends in contact" in impact.quasi_static.note
+    assert [r.code for r in impact.quasi_static.reasons] == ["record_ends_in_contact"]
+    assert "ends in contact" in check_words(impact.quasi_static)
     assert impact.verdict == "NOT ASSESSED" and row.verdict == "NOT ASSESSED"
     assert row.quasi_static.verdict == "NOT ASSESSED"  # the trial's worst quasi-static check
     assert analyze_trial(full).result.verdict == "PASS"
@@ -480,7 +483,8 @@ def test_a_head_contact_between_the_quasi_static_and_transient_limit_fails_by_de
     assert default.transient.limit == 130.0
     assert default.transient.value == pytest.approx(200.0, rel=1e-3)
     assert default.transient.verdict == "FAIL" and default.verdict == "FAIL"
-    assert "quasi-static limit" in default.transient.note
+    assert [r.code for r in default.transient.reasons] == ["head_quasi_static_limit"]
+    assert "quasi-static limit" in check_words(default.transient)
     transient = analyze_trial(trial, settings=AnalysisSettings(head_transient_limit="transient"))
     assert transient.result.transient.limit == 260.0
     assert transient.result.transient.verdict == "PASS"

@@ -9,13 +9,15 @@ import dataclasses
 import pytest
 
 from iso15066_report.report.blocker_words import blocker_words
+from iso15066_report.report.check_words import check_words
 from iso15066_report.assessment.verdicts.head_contact import head_contact_rule
 
 from iso15066_report.assessment.verdicts import compliance
 from iso15066_report.assessment.impacts import limit_checks
 from iso15066_report.assessment.verdicts.overall import overall_result
 from iso15066_report.core.actuator.model import ActuatorParams, ControllerParams
-from iso15066_report.assessment.record import Gamma, ObserverComparison, SpeedBound, TrialResult
+from iso15066_report.assessment.record import (CheckReason, Gamma, ObserverComparison, SpeedBound,
+                                               TrialResult)
 from iso15066_report.core.standard.iso import BODY_REGIONS, body_region
 from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
@@ -29,7 +31,7 @@ def _row(region: str, speed: float, peak: float, *, verdict: str | None = None,
     check = limit_checks.force_check(limit_checks.TRANSIENT_FORCE, peak, limit)
     if verdict == "NOT ASSESSED":  # a trial without contact: no check made (as the pipeline)
         check = limit_checks.not_assessed_check(limit_checks.TRANSIENT_FORCE, limit, "N",
-                                                "no impact")
+                                                (CheckReason("no_impact"),))
     quasi = limit_checks.force_check(limit_checks.QUASI_STATIC_FORCE, None,
                                      body_region(region).quasi_static_force_limit)
     return TrialResult(
@@ -72,7 +74,8 @@ def test_pressure_uses_the_most_conservative_location_of_the_region() -> None:
     # Without any pressure input both checks are NOT ASSESSED, never a pass (issue 10).
     missing = limit_checks.pressure_checks(area, None, None)
     assert [c.verdict for c in missing] == ["NOT ASSESSED", "NOT ASSESSED"]
-    assert "pressure not assessed" in missing[0].note
+    assert [r.code for r in missing[0].reasons] == ["no_pressure_input"]
+    assert "pressure not assessed" in check_words(missing[0])
 
 
 def test_one_failing_trial_fails_the_region() -> None:

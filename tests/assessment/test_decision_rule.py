@@ -16,6 +16,7 @@ from iso15066_report.assessment.impacts import limit_checks
 from iso15066_report.assessment.record import DeviceInfo
 from iso15066_report.core.standard.iso import body_region
 from iso15066_report.assessment.trials.trial_analysis import analyze_trial
+from iso15066_report.report.check_words import check_words
 
 from synthetic_trial import make_trial  # noqa: E402
 
@@ -176,11 +177,12 @@ def test_energy_model_correction_is_off_by_default_and_printed_when_on() -> None
     trial = make_trial("chest", 3000.0, 1, 250.0, noise=0.0)
     device = DeviceInfo(spring_rates=(("chest", 30.0e3),))
     off = analyze_trial(trial, device=device).result
-    assert off.transient.value == pytest.approx(250.0, rel=1e-5) and off.transient.note == ""
+    assert off.transient.value == pytest.approx(250.0, rel=1e-5) and off.transient.reasons == ()
     on = analyze_trial(trial, settings=AnalysisSettings(energy_model_correction=True),
                        device=device).result
     assert on.transient.value == pytest.approx(250.0 * (25 / 30) ** 0.5, rel=1e-5)
-    assert "250.0 N measured x sqrt(K / k_device)" in on.transient.note
+    assert [r.code for r in on.transient.reasons] == ["energy_model_correction"]
+    assert "250.0 N measured x sqrt(K / k_device)" in check_words(on.transient)
     assert on.peak_force == off.peak_force  # the fit's data stay the measured forces
 
 

@@ -20,6 +20,7 @@ from iso15066_report.assessment.impacts.metrics import segment_impacts
 from iso15066_report.core.observers.estimators import ObserverParams, lowpass, run_hosm, run_simple
 from iso15066_report.assessment.trials.trial_analysis import analyze_trial
 from iso15066_report.report.blocker_words import blocker_words
+from iso15066_report.report.check_words import impact_kind_words
 
 DT = 0.001
 ACTUATOR = ActuatorParams()
@@ -90,7 +91,8 @@ def test_a_slow_rest_on_the_pad_is_a_rest_segment_kept_out_of_the_averages() -> 
     outcome = analyze_trial(_held_trial(force, duration=3.5))
     kinds = [i.kind for i in outcome.result.impacts]
     assert kinds == ["transient", "rest"]
-    assert "rest on the pad" in outcome.result.impacts[1].kind_note
+    assert outcome.result.impacts[1].rest_window is not None
+    assert "rest on the pad" in impact_kind_words(outcome.result.impacts[1])
     comparison = oe.observer_comparison([outcome.result], None)
     assert [a.n_impacts for a in comparison.aggregates] == [1, 1]  # the transient only
     assert [(r.impact_index, round(r.peak_force)) for r in comparison.rest_segments] == [(1, 80)]

@@ -20,8 +20,9 @@ from iso15066_report.assessment.impacts.limit_checks import GUARDED
 from iso15066_report.assessment.bounds import recording_coverage
 from iso15066_report.assessment.observer_scores import observer_evaluation
 from iso15066_report.assessment.record import (BLOCKER_KINDS, AnalysisSettings, Blocker,
-                                               DeviceInfo, ForceModelRatio, RejectedInput,
-                                               SkippedInput, SpeedBound, SpeedReason,
+                                               CheckReason, DeviceInfo, ForceModelRatio,
+                                               RejectedInput, SkippedInput, SpeedBound,
+                                               SpeedReason,
                                                ValidationReason, ValidationResult,
                                                VerdictReason)
 from iso15066_report.assessment.trials import duplicate_evidence as de
@@ -32,6 +33,8 @@ from iso15066_report.report.blocker_words import WORDS, blocker_words
 from iso15066_report.report.certificate_blockers import certificate_blocker, certificate_blockers
 
 REPO = Path(__file__).resolve().parents[2]
+#: A trial without an impact, as the analysis words it (threshold 1.52 N, 10 ms).
+NONE = "no impact detected: the force never stays above 1.52 N for 10 ms"
 
 
 def _flag(kind: str, message: str) -> NS:
@@ -113,8 +116,9 @@ def cases() -> Iterator[tuple[str, tuple[Blocker, ...]]]:
     yield "recording", recording_coverage.recording_blockers([NS(  # type: ignore[list-item]
         source_file="b.csv", flags=(_flag(kinds[0], "the recording ends 0.200 s after"),
                                     _flag(kinds[-1], "starts late")))])
+    none = CheckReason("no_impact_detected", threshold=1.52, min_duration=0.01)
     na = [NS(verdict="NOT ASSESSED", flags=(), source_file=f"t{k}.mcap",
-             note=None if k % 2 else "no impact detected") for k in range(12)]
+             reason=None if k % 2 else none) for k in range(12)]
     yield "na", recording_coverage.not_assessed_blockers(na)  # type: ignore[arg-type]
     fm = _free_motion
     yield "mismatch", observer_evaluation.model_mismatch_blockers(  # type: ignore[arg-type]
@@ -265,18 +269,16 @@ EXPECTED = [
      'recording incomplete: b.csv: the recording ends 0.200 s after; starts late',
      'Recording incomplete: b.csv: the recording ends 0.200 s after; starts late.'),
     ('na', 'trial_not_assessed',
-     'trials not assessed: t0.mcap (no impact detected); t1.mcap (a check could not be '
-     'made); t2.mcap (no impact detected); t3.mcap (a check could not be made); t4.mcap '
-     '(no impact detected); t5.mcap (a check could not be made); t6.mcap (no impact '
-     'detected); t7.mcap (a check could not be made); t8.mcap (no impact detected); '
-     't9.mcap (a check could not be made); and 2 more; a trial that demonstrates nothing '
-     'might have failed, as a missing one might, so the campaign cannot pass',
-     'Trials not assessed: t0.mcap (no impact detected); t1.mcap (a check could not be '
-     'made); t2.mcap (no impact detected); t3.mcap (a check could not be made); t4.mcap '
-     '(no impact detected); t5.mcap (a check could not be made); t6.mcap (no impact '
-     'detected); t7.mcap (a check could not be made); t8.mcap (no impact detected); '
-     't9.mcap (a check could not be made); and 2 more; a trial that demonstrates nothing '
-     'might have failed, as a missing one might, so the campaign cannot pass.'),
+     f'trials not assessed: t0.mcap ({NONE}); t1.mcap (a check could not be made); t2.mcap '
+     f'({NONE}); t3.mcap (a check could not be made); t4.mcap ({NONE}); t5.mcap (a check '
+     f'could not be made); t6.mcap ({NONE}); t7.mcap (a check could not be made); t8.mcap '
+     f'({NONE}); t9.mcap (a check could not be made); and 2 more; a trial that demonstrates '
+     'nothing might have failed, as a missing one might, so the campaign cannot pass',
+     f'Trials not assessed: t0.mcap ({NONE}); t1.mcap (a check could not be made); t2.mcap '
+     f'({NONE}); t3.mcap (a check could not be made); t4.mcap ({NONE}); t5.mcap (a check '
+     f'could not be made); t6.mcap ({NONE}); t7.mcap (a check could not be made); t8.mcap '
+     f'({NONE}); t9.mcap (a check could not be made); and 2 more; a trial that demonstrates '
+     'nothing might have failed, as a missing one might, so the campaign cannot pass.'),
     ('mismatch', 'model_mismatch',
      'model mismatch in 4 of 5 trials (id0.3, id0.12, id0.5, ...): in free motion the '
      'HOSM estimate stays up to 50 % of the impact peaks away from zero (threshold 5 %): '

@@ -306,7 +306,8 @@ def test_not_assessed_region_and_trial_are_never_counted_or_printed_as_passing(
 
     face = next(r for r in analysis.regions if r.key == "face")
     no_check = an.Check("transient force", an.NOT_ASSESSED, None, 130.0, "N", None, None,
-                        "no impact detected")
+                        (an.CheckReason("no_impact_detected", threshold=1.5,
+                                        min_duration=0.01),))
     trials = tuple(dataclasses.replace(t, verdict=an.NOT_ASSESSED, transient=no_check,
                                        impacts=())
                    if t.body_region == "face" else t for t in analysis.trials)

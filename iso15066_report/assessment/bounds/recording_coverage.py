@@ -101,15 +101,18 @@ def not_assessed_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...]:
     (a flagged trial has its own blocker): no impact found, a check that could not be made.
 
     >>> from types import SimpleNamespace as T
-    >>> not_assessed_blockers([T(verdict="NOT ASSESSED", flags=(), source_file="a.mcap",
-    ...                          note="no impact detected")])[0].details
-    ('no impact detected',)
+    >>> from iso15066_report.assessment.record import CheckReason
+    >>> none = CheckReason("no_impact_detected", threshold=1.5, min_duration=0.01)
+    >>> b = not_assessed_blockers([T(verdict="NOT ASSESSED", flags=(), source_file="a.mcap",
+    ...                              reason=none)])[0]
+    >>> b.files, [r.code for r in b.trial_reasons]
+    (('a.mcap',), ['no_impact_detected'])
     """
     rows = [t for t in trials if t.verdict == NOT_ASSESSED and not t.flags]
     if not rows:
         return ()
     return (Blocker(TRIAL_NOT_ASSESSED, files=tuple(t.source_file for t in rows),
-                    details=tuple(t.note or "" for t in rows)),)
+                    trial_reasons=tuple(t.reason for t in rows)),)
 
 
 def cap_at_unassessed_trials(permissible: SpeedBound, trials: Sequence[TrialResult],

@@ -17,7 +17,8 @@ import dataclasses
 from typing import Callable, Literal, Sequence
 
 from ...defaults import HEAD_TRANSIENT_LIMIT
-from ..record import DeviceInfo, FAIL, NOT_ASSESSED, PASS, Check, ModelReason, Verdict
+from ..record import (DeviceInfo, FAIL, NOT_ASSESSED, PASS, Check, CheckReason, ModelReason,
+                      Verdict)
 from ...core.standard.iso import BodyArea, BodyRegion
 
 
@@ -34,7 +35,8 @@ DECISION_RULES = (GUARDED, SIMPLE)
 
 
 def force_check(name: str, value: float | None, limit: float, unit: str = "N",
-                note: str = "", *, uncertainty: float = 0.0, rule: str = SIMPLE) -> Check:
+                reasons: tuple[CheckReason, ...] = (), *, uncertainty: float = 0.0,
+                rule: str = SIMPLE) -> Check:
     """A limit check under a decision rule of ILAC-G8:2019; margin in ``unit`` and %.
 
     - simple acceptance: PASS when ``value <= limit``; margin ``limit - value``;
@@ -43,11 +45,12 @@ def force_check(name: str, value: float | None, limit: float, unit: str = "N",
       treated as FAIL (the measurement cannot show conformity); margin ``limit - (value + U)``.
 
     ``value`` None (nothing to measure, e.g. contact ended before 0.5 s) passes with no margin
-    and the ``note`` as the reason.
+    and the ``reasons`` as the reason. A check "not proven" without other reasons gets the
+    ``"not_proven"`` one.
 
     >>> c = force_check("transient force", 210.0, 220.0, uncertainty=15.0, rule=GUARDED)
-    >>> c.verdict, c.decision, c.margin
-    ('FAIL', 'not proven', -5.0)
+    >>> c.verdict, c.decision, c.margin, [r.code for r in c.reasons]
+    ('FAIL', 'not proven', -5.0, ['not_proven'])
     >>> force_check("transient force", 210.0, 220.0, uncertainty=15.0).verdict
     'PASS'
     """
@@ -57,7 +60,7 @@ def force_check(name: str, value: float | None, limit: float, unit: str = "N",
         raise ValueError(f"expanded uncertainty must be >= 0, got {uncertainty}")
     u = float(uncertainty) if uncertainty else None
     if value is None:
-        return Check(name, PASS, None, limit, unit, None, None, note, u)
+        return Check(name, PASS, None, limit, unit, None, None, reasons, u)
     guard = float(uncertainty) if rule == GUARDED else 0.0
     margin = limit - (value + guard)
     if value - guard > limit:
@@ -66,15 +69,16 @@ def force_check(name: str, value: float | None, limit: float, unit: str = "N",
         verdict, decision = PASS, "conforming"
     else:  # limit - U < value <= limit + U under guarded acceptance
         verdict, decision = FAIL, "not proven"
-        note = note or (f"not proven: the value plus its expanded uncertainty U = "
-                        f"{uncertainty:.3g} {unit} exceeds the limit (guarded acceptance)")
+        reasons = reasons or (CheckReason("not_proven", uncertainty=float(uncertainty),
+                                          unit=unit),)
     return Check(name, verdict, float(value), float(limit), unit, float(margin),
-                 100.0 * margin / limit, note, u, decision)
+                 100.0 * margin / limit, reasons, u, decision)
 
 
-def not_assessed_check(name: str, limit: float | None, unit: str, note: str) -> Check:
-    """A check that could not be made (``note`` says why)."""
-    return Check(name, NOT_ASSESSED, None, limit, unit, None, None, note)
+def not_assessed_check(name: str, limit: float | None, unit: str,
+                       reasons: tuple[CheckReason, ...]) -> Check:
+    """A check that could not be made (``reasons`` say why)."""
+    return Check(name, NOT_ASSESSED, None, limit, unit, None, None, reasons)
 
 
 def resolve_location(region: BodyRegion, location: int | str | None
@@ -95,8 +99,9 @@ def resolve_location(region: BodyRegion, location: int | str | None
     return region.area(location), "named"
 
 
-NO_PRESSURE = ("no pressure input (a pressure map beside the trial, [trials] peak_pressure or "
-               "contact_area): pressure not assessed")
+NO_PRESSURE = (CheckReason("no_pressure_input"),)
+#: The quasi-static check's reason when the contact lasted less than 0.5 s.
+CONTACT_ENDED = (CheckReason("contact_ended"),)
 
 
 def _no_uncertainty(value: float) -> float:
@@ -104,8 +109,10 @@ def _no_uncertainty(value: float) -> float:
 
 
 def pressure_checks(area: BodyArea, peak_pressure: float | None,
-                    quasi_static_pressure: float | None, *, source: str = "",
-                    quasi_static_note: str = "", quasi_static_measured: bool = True,
+                    quasi_static_pressure: float | None, *,
+                    source: tuple[CheckReason, ...] = (),
+                    quasi_static_reasons: tuple[CheckReason, ...] = (),
+                    quasi_static_measured: bool = True,
                     uncertainty: Callable[[float], float] = _no_uncertainty,
                     rule: str = SIMPLE) -> tuple[Check, Check]:
     """Transient and quasi-static pressure checks [Pa] at one Table A.2 location.
@@ -119,8 +126,10 @@ def pressure_checks(area: BodyArea, peak_pressure: float | None,
         checks are NOT ASSESSED (never a pass).
     quasi_static_pressure : float or None
         [Pa] pressure more than 0.5 s after onset; None when the contact ended sooner.
-    source : str
-        Where the pressure comes from (printed as the checks' note).
+    source : tuple of CheckReason
+        Where the pressure comes from (the checks' reasons).
+    quasi_static_reasons : tuple of CheckReason
+        Why the quasi-static pressure is not measured (with ``quasi_static_measured`` False).
     quasi_static_measured : bool
         False when the force record ends in contact before 0.5 s: the quasi-static check is
         NOT ASSESSED.
@@ -131,9 +140,10 @@ def pressure_checks(area: BodyArea, peak_pressure: float | None,
 
     >>> from iso15066_report.core.standard.iso import body_region
     >>> sternum = body_region("chest").area(8)
-    >>> t, q = pressure_checks(sternum, 2.0e6, None, source="contact area")
-    >>> t.verdict, t.limit, q.verdict, q.note
-    ('PASS', 2400000.0, 'PASS', 'no contact beyond 0.5 s')
+    >>> area = (CheckReason("force_over_contact_area"),)
+    >>> t, q = pressure_checks(sternum, 2.0e6, None, source=area)
+    >>> t.verdict, t.limit, t.reasons == area, q.verdict, [r.code for r in q.reasons]
+    ('PASS', 2400000.0, True, 'PASS', ['contact_ended'])
     >>> pressure_checks(sternum, None, None)[0].verdict
     'NOT ASSESSED'
     """
@@ -146,10 +156,10 @@ def pressure_checks(area: BodyArea, peak_pressure: float | None,
                             "Pa", source, uncertainty=uncertainty(peak_pressure), rule=rule)
     if quasi_static_pressure is None and not quasi_static_measured:
         quasi = not_assessed_check(QUASI_STATIC_PRESSURE, area.quasi_static_pressure_limit, "Pa",
-                                   quasi_static_note)
+                                   quasi_static_reasons)
     elif quasi_static_pressure is None:
         quasi = force_check(QUASI_STATIC_PRESSURE, None, area.quasi_static_pressure_limit, "Pa",
-                            "no contact beyond 0.5 s")
+                            CONTACT_ENDED)
     else:
         quasi = force_check(QUASI_STATIC_PRESSURE, quasi_static_pressure,
                             area.quasi_static_pressure_limit, "Pa", source,
@@ -203,42 +213,43 @@ def worst_check(checks: Sequence[Check], name: str, limit: float | None, unit: s
         return worst
     if checks:
         return checks[0]
-    return not_assessed_check(name, limit, unit, "no impact")
+    return not_assessed_check(name, limit, unit, (CheckReason("no_impact"),))
 
 
 HEAD_LIMITS = ("quasi-static", "transient")
 
 
 def judged_area(region: BodyRegion, area: BodyArea,
-                head_transient_limit: str = HEAD_TRANSIENT_LIMIT) -> tuple[BodyArea, str]:
-    """The location whose limits a trial's checks use, and a note when they differ from Table A.2.
+                head_transient_limit: str = HEAD_TRANSIENT_LIMIT
+                ) -> tuple[BodyArea, tuple[CheckReason, ...]]:
+    """The location whose limits a trial's checks use, and the reason when they differ from
+    Table A.2 (``"head_quasi_static_limit"``; none otherwise).
 
     For the regions where ISO/TS 15066 does not permit transient contact (skull and forehead,
     face) under the default ``head_transient_limit = "quasi-static"``, a contact is judged
     against the quasi-static force and pressure limits (no transient multiplier): the same limit
     the region's permissible speed is derived against (:func:`speed_force_limit`), so no trial
-    passes at a force the permissible speed would not allow. Conservative; the note says so.
+    passes at a force the permissible speed would not allow. Conservative; the reason says so.
 
     >>> from iso15066_report.core.standard.iso import body_region
     >>> skull = body_region("skull")
-    >>> area, note = judged_area(skull, skull.areas[0])
+    >>> area, reasons = judged_area(skull, skull.areas[0])
     >>> area.transient_force_limit, area.transient_pressure_limit == area.quasi_static_pressure_limit
     (130.0, True)
     >>> judged_area(skull, skull.areas[0], "transient")[0].transient_force_limit
     260.0
     >>> chest = body_region("chest")
     >>> judged_area(chest, chest.areas[0])[0].transient_force_limit, judged_area(chest, chest.areas[0])[1]
-    (280.0, '')
+    (280.0, ())
     """
     if head_transient_limit not in HEAD_LIMITS:
         raise ValueError(f"head_transient_limit must be one of {HEAD_LIMITS}, got "
                          f"{head_transient_limit!r}")
     if not (region.transient_contact_advised_against and head_transient_limit == "quasi-static"):
-        return area, ""
+        return area, ()
     judged = dataclasses.replace(area, transient_force_limit=area.quasi_static_force_limit,
                                  transient_pressure_limit=area.quasi_static_pressure_limit)
-    return judged, ("judged at the quasi-static limit: ISO/TS 15066 does not permit transient "
-                    "contact with this region ([analysis] head_transient_limit)")
+    return judged, (CheckReason("head_quasi_static_limit"),)
 
 
 def speed_force_limit(region: BodyRegion, head_transient_limit: str = HEAD_TRANSIENT_LIMIT

@@ -4,7 +4,7 @@ The chosen low-pass (``[analysis] force_filter``) replaces the recorded samples 
 after it (segmentation, peaks, quasi-static force, fit, the observers' reference); the impacts
 are segmented in the judged force and, with a filter, in the recorded samples too, because what
 the device resolved is judged on its own samples (:func:`filter_findings`: what the filter did to
-each impact). Without any impact the trial says why (:func:`no_impact_note`).
+each impact). Without any impact the trial says why (:func:`no_impact_reason`).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import numpy as np
 
 from . import force_filter, metrics
 from ...io.recordings.trial import Trial
-from ..record import AnalysisSettings, FilterFinding, ImpactResult
+from ..record import AnalysisSettings, CheckReason, FilterFinding, ImpactResult
 
 
 def median_rate(t: np.ndarray) -> float:
@@ -107,10 +107,18 @@ def filter_findings(force: JudgedForce, impacts: list[ImpactResult],
         float(settings.force_filter_cutoff_hz or 0.0), force.rate, limit))
 
 
-def no_impact_note(trial: Trial, noise: float, settings: AnalysisSettings) -> str:
-    """Why no impact was found: the force never stays above the threshold [N] long enough."""
+def no_impact_reason(trial: Trial, noise: float, settings: AnalysisSettings) -> CheckReason:
+    """Why no impact was found (``"no_impact_detected"``): the force never stays above the
+    threshold [N] for the shortest impact duration [s]."""
     threshold = metrics.impact_threshold(trial.force, noise=noise,
                                          threshold_fraction=settings.force_threshold_fraction,
                                          noise_factor=settings.noise_multiple)
-    return (f"no impact detected: the force never stays above {threshold:.3g} N for "
-            f"{settings.min_impact_duration * 1000:g} ms")
+    return CheckReason("no_impact_detected", threshold=float(threshold),
+                       min_duration=float(settings.min_impact_duration))
+
+
+def no_impact_warning(reason: CheckReason) -> str:
+    """The trial's warning (``TrialResult.warnings``) for ``reason``: the words the report gives
+    the reason (:func:`iso15066_report.report.check_words.reason_words`)."""
+    return (f"no impact detected: the force never stays above {reason.threshold:.3g} N for "
+            f"{(reason.min_duration or 0.0) * 1000:g} ms")

@@ -236,7 +236,7 @@ def observer_comparison(trials: Sequence[TrialResult], trace: Trace | None,
     configured = _mode(transient, AS_CONFIGURED, observer)
     identical = _mode(transient, IDENTICAL, observer)
     rest = tuple(RestSegment(t.trial_id, i.index, i.onset_time, i.duration, i.peak_force,
-                             i.kind_note)
+                             i.rest_window)
                  for t in trials for i in t.impacts if i.kind == "rest")
     checked = [(t, i) for t in trials for i in t.impacts
                if i.kind == "transient" and i.levant is not None]

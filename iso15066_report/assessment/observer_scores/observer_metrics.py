@@ -111,8 +111,9 @@ class ImpactBasis:
         Moving-average length for this impact.
     smoothing_window : float
         [s] ``smoothing_samples x dt``.
-    note : str
-        Why a rest segment is one.
+    rest_window : float or None
+        [s] a rest segment: the measured torque does not fall below half its peak within this
+        long after onset (the window it was followed in); None for a transient impact.
     """
 
     kind: ImpactKind
@@ -120,7 +121,7 @@ class ImpactBasis:
     measured_half_width: float | None
     smoothing_samples: int
     smoothing_window: float
-    note: str = ""
+    rest_window: float | None = None
 
 
 def impact_basis(t: np.ndarray, measured_torque: np.ndarray, impact: Impact, *,
@@ -146,10 +147,7 @@ def impact_basis(t: np.ndarray, measured_torque: np.ndarray, impact: Impact, *,
         n = smoothing_samples(fraction * width, dt)
         return ImpactBasis("transient", (start, stop), width, n, n * dt)
     n = smoothing_samples(fraction * (t[stop - 1] - t[start]) / 2.0, dt)
-    note = ("the measured torque does not fall below half its peak within "
-            f"{t[stop - 1] - t[start]:.2f} s of onset: a quasi-static rest on the pad, not a "
-            "transient impact")
-    return ImpactBasis("rest", (start, stop), None, n, n * dt, note)
+    return ImpactBasis("rest", (start, stop), None, n, n * dt, float(t[stop - 1] - t[start]))
 
 
 def scoring_window(t: np.ndarray, impact: Impact, next_onset: int | None = None,

@@ -5,9 +5,9 @@ computation, no file reading beyond JSON. Import the types from this package
 
 Modules: :mod:`.analysis` (the root and the schema), :mod:`.trial`, :mod:`.measurement`,
 :mod:`.fit`, :mod:`.observer`, :mod:`.region` (and the overall result), :mod:`.region_reasons`
-(why a region's model and response), :mod:`.blocker`, :mod:`.design`,
-:mod:`.campaign`, :mod:`.plan` (and :mod:`.plan_reasons`: why the next tests are what they
-are), :mod:`.validation`, :mod:`.verdicts`, :mod:`.serialisation`,
+(why a region's model and response), :mod:`.check_reasons` (why a limit check is what it is),
+:mod:`.blocker`, :mod:`.design`, :mod:`.campaign`, :mod:`.plan` (and :mod:`.plan_reasons`: why
+the next tests are what they are), :mod:`.validation`, :mod:`.verdicts`, :mod:`.serialisation`,
 :mod:`.from_section` (a record from its campaign.toml section, the shared fields by name).
 
 May import: :mod:`iso15066_report.core.standard`,
@@ -43,6 +43,7 @@ from .verdicts import (
     CAPPED_AT_TESTED_SPEED,
     NOT_DETERMINED_BASIS,
 )
+from .check_reasons import CheckReason, CheckReasonCode, CHECK_REASON_CODES
 from .trial import (
     ObserverImpactMetrics, LevantCheck, FreeMotionResidual, ImpactResult, TrialResult,
 )
@@ -105,7 +106,8 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "RegionVerdict", "INCOMPLETE", "CHARACTERISED", "NOT_PERMISSIBLE", "BoundStatus", "ModelName",
            "SpeedBasis", "TOLERANCE_BOUND", "CAPPED_AT_TESTED_SPEED", "NOT_DETERMINED_BASIS",
            "SpeedBound", "SpeedReason", "SpeedReasonCode", "SPEED_REASON_CODES", "EXTRAPOLATED",
-           "REFUTED_BY_FAILING_TRIALS", "Check", "ObserverImpactMetrics", "LevantCheck", "FreeMotionResidual",
+           "REFUTED_BY_FAILING_TRIALS", "Check", "CheckReason", "CheckReasonCode",
+           "CHECK_REASON_CODES", "ObserverImpactMetrics", "LevantCheck", "FreeMotionResidual",
            "ImpactResult", "ForceModelRatio", "PlausibilityFlag", "PressureMapResult", "PressureHeatMap",
            "FilterFinding", "TrialResult", "Band", "Diagnostic", "LackOfFit", "ForceSpeedFit",
            "DiagnosticCode", "DIAGNOSTIC_CODES", "LackOfFitCode", "LACK_OF_FIT_CODES",

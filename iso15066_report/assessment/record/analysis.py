@@ -65,6 +65,7 @@ from .fit import DIAGNOSTIC_CODES, LACK_OF_FIT_CODES
 from .region_reasons import (CAMPAIGN_KIND_CODES, MODEL_REASON_CODES, RESPONSE_REASON_CODES,
                              TRIALS_REASON_CODES, VERDICT_REASON_CODES)
 from .blocker import BLOCKER_KINDS
+from .check_reasons import CHECK_REASON_CODES
 from .validation import VALIDATION_REASON_CODES
 from .verdicts import SPEED_REASON_CODES
 from .observer import FILTERING_CODES, GAMMA_CONVENTIONS, SMOOTHING_CODES
@@ -76,7 +77,8 @@ PUBLISHED_CODES: dict[str, dict[str, str]] = {
     "ResponseReason": RESPONSE_REASON_CODES, "LackOfFit": LACK_OF_FIT_CODES,
     "Diagnostic": DIAGNOSTIC_CODES, "CampaignKindReason": CAMPAIGN_KIND_CODES,
     "TrialsReason": TRIALS_REASON_CODES, "VerdictReason": VERDICT_REASON_CODES,
-    "ValidationReason": VALIDATION_REASON_CODES, **PLAN_REASON_CODES}
+    "ValidationReason": VALIDATION_REASON_CODES, "CheckReason": CHECK_REASON_CODES,
+    **PLAN_REASON_CODES}
 #: Other coded fields the schema publishes with each code's meaning, as (record, field).
 PUBLISHED_FIELD_CODES: dict[tuple[str, str], dict[str, str]] = {
     ("ObserverFiltering", "code"): FILTERING_CODES, ("PeakSmoothing", "code"): SMOOTHING_CODES,

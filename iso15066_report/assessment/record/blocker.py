@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .check_reasons import CheckReason
 from .measurement import ForceModelRatio
 from .serialisation import Serialisable
 from .region_reasons import VerdictReason
@@ -42,8 +43,8 @@ BLOCKER_KINDS: dict[str, str] = {
                        "permissible speed `speed`",
     "recording_incomplete": "the recording of `files[0]` may miss a contact: its findings "
                             "`details`",
-    "trial_not_assessed": "trials `files` could not be assessed (why each: `details`, empty: a "
-                          "check could not be made)",
+    "trial_not_assessed": "trials `files` could not be assessed (why each: `trial_reasons`, "
+                          "null: a check could not be made)",
     "record_conflict": "the [trials] row of `files[0]` contradicts the file's record: "
                        "`details[0]`",
     "implausible_measurement": "the measurement of `files[0]` is implausible: its flags "
@@ -91,9 +92,8 @@ class Blocker(Serialisable):
         the pressure map files (``shared_pressure_map``). All of them: the report shortens.
     details : tuple of str
         The findings it collects, each in the words of the check that made it: the reader's
-        reason (``rejected_input``), per file of ``files`` the reason it is not read or not
-        assessed (``unread_look_alike``, ``trial_not_assessed``; empty: no reason known), the
-        trial's flags (``recording_incomplete``, ``record_conflict``,
+        reason (``rejected_input``), per file of ``files`` the reason it is not read
+        (``unread_look_alike``), the trial's flags (``recording_incomplete``, ``record_conflict``,
         ``implausible_measurement``).
     regions : tuple of str
         The printed names of the body regions it concerns.
@@ -132,6 +132,9 @@ class Blocker(Serialisable):
         ``operating_speed_not_confirmed``: the region's verdict reason.
     validation : ValidationResult or None
         ``validation_repetitions``: the region's validation (its reason and numbers).
+    trial_reasons : tuple of (CheckReason or None)
+        ``trial_not_assessed``: per file of ``files`` why its trial is not assessed (the
+        trial's ``reason``; None: a check could not be made).
     """
 
     kind: str
@@ -154,3 +157,4 @@ class Blocker(Serialisable):
     byte_equal: tuple[bool, ...] = ()
     reason: VerdictReason | None = None
     validation: ValidationResult | None = None
+    trial_reasons: tuple[CheckReason | None, ...] = ()

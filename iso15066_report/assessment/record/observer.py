@@ -203,8 +203,9 @@ class RestSegment(Serialisable):
         [s] control clock.
     peak_force : float
         [N]
-    note : str
-        Why it is a rest segment.
+    window : float or None
+        [s] why it is a rest: the measured torque does not fall below half its peak within
+        this long after onset (the impact's ``rest_window``; the report words it).
     """
 
     trial_id: str
@@ -212,7 +213,7 @@ class RestSegment(Serialisable):
     onset_time: float
     duration: float
     peak_force: float
-    note: str
+    window: float | None
 
 
 @dataclass(frozen=True)

@@ -55,7 +55,9 @@ from pydantic import TypeAdapter, ValidationError
 #: validation (``Blocker.validation``).
 #: (10, measurement findings: -)
 #:
-#: (10, checks and trial notes: -)
+#: ``Check.note`` replaced by ``reasons`` (:class:`CheckReason`), ``TrialResult.note`` by
+#: ``reason``, ``ImpactResult.kind_note`` by ``rest_window`` and ``RestSegment.note`` by
+#: ``window``; a ``trial_not_assessed`` blocker carries ``trial_reasons``.
 #:
 #: (10, plan notes) ``PlannedPoint.note`` replaced by ``reason`` (:class:`PointReason`),
 #: ``RegionPlan.bracket_note`` by ``bracket_reasons`` (:class:`BracketReason`),

@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+from .check_reasons import CheckReason
 from .measurement import FilterFinding, PlausibilityFlag, PressureMapResult
 from .serialisation import Serialisable
 from .verdicts import Check, NOT_ASSESSED, Verdict
@@ -153,8 +154,10 @@ class ImpactResult(Serialisable):
         ``"transient"`` (the measured torque rises to a peak and falls below half of it within
         0.5 s of onset) or ``"rest"`` (a quasi-static rest on the pad): observer aggregates
         stand on transient impacts only.
-    kind_note : str
-        Why an impact is a rest segment.
+    rest_window : float or None
+        [s] a rest: the measured torque does not fall below half its peak within this long
+        after onset (the window it was followed in; the report words why it is a rest); None
+        for a transient impact.
     smoothing_window : float or None
         [s] zero-phase moving average applied to measured torque and estimates before peaks.
     levant : LevantCheck or None
@@ -181,7 +184,7 @@ class ImpactResult(Serialisable):
     verdict: Verdict
     observers: tuple[ObserverImpactMetrics, ...]
     kind: Literal["transient", "rest"] = "transient"
-    kind_note: str = ""
+    rest_window: float | None = None
     smoothing_window: float | None = None
     levant: LevantCheck | None = None
     identical_filtering: tuple[ObserverImpactMetrics, ...] = ()
@@ -228,11 +231,12 @@ class TrialResult(Serialisable):
         FAIL if any check of the trial fails; PASS when every check of every impact was made
         and passed; NOT ASSESSED otherwise (no impact, or a check that could not be made).
     impacts : tuple of ImpactResult
-        Empty when no impact was found (``note`` says so).
+        Empty when no impact was found (``reason`` says so).
     warnings : tuple of str
         Reader warnings and analysis findings (no impact, diagnostics).
-    note : str
-        One sentence when something about the trial needs saying (e.g. "no impact detected").
+    reason : CheckReason or None
+        Why a trial without an impact is NOT ASSESSED (``"no_impact_detected"``, with the
+        threshold; its checks carry the same reason); None otherwise.
     free_motion : FreeMotionResidual or None
         Model-fit diagnostic (None when the trial has no free-motion samples or no impact).
     flags : tuple of PlausibilityFlag
@@ -297,7 +301,7 @@ class TrialResult(Serialisable):
     verdict: Verdict
     impacts: tuple[ImpactResult, ...]
     warnings: tuple[str, ...] = ()
-    note: str = ""
+    reason: CheckReason | None = None
     free_motion: FreeMotionResidual | None = None
     flags: tuple[PlausibilityFlag, ...] = ()
     alignment_correlation: float | None = None

@@ -8,6 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+from .check_reasons import CheckReason
 from .serialisation import Serialisable
 
 
@@ -288,8 +289,10 @@ class Check(Serialisable):
         after the expanded uncertainty, ``limit - (value + U)``.
     margin_percent : float or None
         [%] ``100 * margin / limit``.
-    note : str
-        Why a check is NOT ASSESSED or passes without a value.
+    reasons : tuple of CheckReason
+        Why a check is NOT ASSESSED, passes without a value or fails unproven, where its
+        pressure comes from, a correction of its value: codes and numbers, in order (the
+        report words them, :mod:`iso15066_report.report.check_words`).
     uncertainty : float or None
         [unit] expanded uncertainty U (k = 2) of ``value`` the decision used; None when the
         device gives none (then U = 0).
@@ -306,6 +309,6 @@ class Check(Serialisable):
     unit: str
     margin: float | None
     margin_percent: float | None
-    note: str = ""
+    reasons: tuple[CheckReason, ...] = ()
     uncertainty: float | None = None
     decision: str = ""

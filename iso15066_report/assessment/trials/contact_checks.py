@@ -23,13 +23,13 @@ from ...errors import CampaignConfigError, UnknownBodyRegionError
 from ...io.recordings.pressure_map import PressureMap
 from ..impacts.pressure_figures import pressure_map_figures
 from ...io.recordings.trial import Trial
-from ..record import (NOT_ASSESSED, AnalysisSettings, Check, DeviceInfo, ImpactResult,
-                      PressureMapResult, TrialResult)
+from ..record import (NOT_ASSESSED, AnalysisSettings, Check, CheckReason, DeviceInfo,
+                      ImpactResult, PressureMapResult, TrialResult)
 from ...core.standard.iso import BodyArea, BodyRegion
-from ..verdicts.lab_rules import correction_note, energy_model_correction
-from ..impacts.limit_checks import (QUASI_STATIC_FORCE, TRANSIENT_FORCE, combine_checks,
-                                    force_check, judged_area, not_assessed_check, pressure_checks,
-                                    resolve_location, worst_check)
+from ..verdicts.lab_rules import correction_reasons, energy_model_correction
+from ..impacts.limit_checks import (CONTACT_ENDED, QUASI_STATIC_FORCE, TRANSIENT_FORCE,
+                                    combine_checks, force_check, judged_area, not_assessed_check,
+                                    pressure_checks, resolve_location, worst_check)
 
 
 @dataclass(frozen=True)
@@ -44,8 +44,8 @@ class ContactJudging:
     location_source : str
         Why this location: ``"named"`` by the trial, or ``"most_conservative"`` of the region
         when the trial names none.
-    head_note : str
-        The head rule's note on each transient check (empty elsewhere).
+    head_reasons : tuple of CheckReason
+        The head rule's reason on each transient check (none elsewhere).
     rule : str
         The decision rule of ILAC-G8:2019.
     device : DeviceInfo
@@ -60,11 +60,13 @@ class ContactJudging:
         [m^2] the area the pressure is the force over (only without a peak pressure).
     pressure_source : str
         Where the pressure comes from (empty: no pressure input).
+    pressure_reasons : tuple of CheckReason
+        The same as the pressure checks' reason (none without a pressure input).
     """
 
     area: BodyArea
     location_source: Literal["named", "most_conservative"]
-    head_note: str
+    head_reasons: tuple[CheckReason, ...]
     rule: str
     device: DeviceInfo
     correction: float
@@ -72,6 +74,7 @@ class ContactJudging:
     peak_pressure: float | None
     contact_area: float | None
     pressure_source: str
+    pressure_reasons: tuple[CheckReason, ...] = ()
 
 
 def contact_judging(trial: Trial, region: BodyRegion, settings: AnalysisSettings,
@@ -88,7 +91,7 @@ def contact_judging(trial: Trial, region: BodyRegion, settings: AnalysisSettings
     except UnknownBodyRegionError as error:
         raise CampaignConfigError(f"{trial.meta.source_file}: {error}") from None
     # Head regions: the checks use the same (quasi-static) limit as the permissible speed.
-    area, head_note = judged_area(region, area, settings.head_transient_limit)
+    area, head_reasons = judged_area(region, area, settings.head_transient_limit)
     rule = settings.decision_rule
     correction = energy_model_correction(region, device, settings.energy_model_correction)
     map_figures = (pressure_map_figures(pressure_map, settings.pressure_smoothing_area)
@@ -96,17 +99,21 @@ def contact_judging(trial: Trial, region: BodyRegion, settings: AnalysisSettings
     if map_figures is not None:
         peak_pressure: float | None = map_figures.smoothed_peak
         pressure_source = f"pressure map {map_figures.file} (peak over 1 cm^2)"
+        source: tuple[CheckReason, ...] = (CheckReason("pressure_map", file=map_figures.file),)
     elif trial.meta.peak_pressure is not None:
         peak_pressure, pressure_source = trial.meta.peak_pressure, "[trials] peak_pressure"
+        source = (CheckReason("measured_peak_pressure"),)
     else:
-        peak_pressure, pressure_source = None, ""
+        peak_pressure, pressure_source, source = None, "", ()
     contact_area = trial.meta.contact_area if peak_pressure is None else None
     if contact_area is not None:
         pressure_source = "force / contact area"
-    return ContactJudging(area=area, location_source=location_source, head_note=head_note,
-                          rule=rule, device=device, correction=correction,
-                          map_figures=map_figures, peak_pressure=peak_pressure,
-                          contact_area=contact_area, pressure_source=pressure_source)
+        source = (CheckReason("force_over_contact_area"),)
+    return ContactJudging(area=area, location_source=location_source,
+                          head_reasons=head_reasons, rule=rule, device=device,
+                          correction=correction, map_figures=map_figures,
+                          peak_pressure=peak_pressure, contact_area=contact_area,
+                          pressure_source=pressure_source, pressure_reasons=source)
 
 
 def impact_checks(judging: ContactJudging, impact: metrics.Impact, quasi_static: float | None,
@@ -130,30 +137,29 @@ def impact_checks(judging: ContactJudging, impact: metrics.Impact, quasi_static:
                                       judging.rule)
     judged_peak = impact.peak_force * correction
     transient = force_check(TRANSIENT_FORCE, judged_peak, area.transient_force_limit,
-                            note="; ".join(n for n in (correction_note(
-                                impact.peak_force, correction), judging.head_note) if n),
+                            reasons=correction_reasons(impact.peak_force, correction)
+                            + judging.head_reasons,
                             uncertainty=device.force_u(judged_peak), rule=rule)
     qs_judged = None if quasi_static is None else quasi_static * correction
     # No force after 0.5 s passes only when the contact ended; a force record that ends
     # while still in contact has not measured it (a salvaged truncated file).
     measured_qs = quasi_static is not None or impact.end < force_samples - 1
-    qs_note = ("contact ended within 0.5 s of onset" if measured_qs else
-               f"the force record ends in contact {impact.duration:.3f} s after onset: the "
-               "force after 0.5 s is not measured")
+    qs_reasons = (CONTACT_ENDED if measured_qs else
+                  (CheckReason("record_ends_in_contact", duration=float(impact.duration)),))
     quasi = (force_check(QUASI_STATIC_FORCE, qs_judged, area.quasi_static_force_limit,
-                         note=(correction_note(quasi_static, correction)
-                               if quasi_static is not None else qs_note),
+                         reasons=(correction_reasons(quasi_static, correction)
+                                  if quasi_static is not None else qs_reasons),
                          uncertainty=device.force_u(qs_judged) if qs_judged is not None
                          else 0.0, rule=rule) if measured_qs else
              not_assessed_check(QUASI_STATIC_FORCE, area.quasi_static_force_limit, "N",
-                                qs_note))
+                                qs_reasons))
     # Per impact only from a contact area; a map or a peak pressure is one per trial.
     pressures: tuple[Check, ...] = ()
     if judging.contact_area is not None:
         pressures = pressure_checks(
             area, impact.peak_force / judging.contact_area,
             None if quasi_static is None else quasi_static / judging.contact_area,
-            source=judging.pressure_source, quasi_static_note=qs_note,
+            source=judging.pressure_reasons, quasi_static_reasons=qs_reasons,
             quasi_static_measured=measured_qs, uncertainty=device.pressure_u, rule=rule)
     return transient, quasi, pressures
 
@@ -183,8 +189,8 @@ def trial_checks(judging: ContactJudging, impacts: Sequence[ImpactResult], /,
         # beyond 0.5 s (conservative).
         trial_peak = peak_pressure
         trial_qs = None if quasi_static is None else peak_pressure
-    pressures = pressure_checks(area, trial_peak, trial_qs, source=judging.pressure_source,
-                                quasi_static_note=quasi.note,
+    pressures = pressure_checks(area, trial_peak, trial_qs, source=judging.pressure_reasons,
+                                quasi_static_reasons=quasi.reasons,
                                 quasi_static_measured=measured_qs,
                                 uncertainty=judging.device.pressure_u, rule=judging.rule)
     force_verdict = combine_checks([combine_checks([i.transient.verdict,
@@ -201,19 +207,20 @@ def trial_checks(judging: ContactJudging, impacts: Sequence[ImpactResult], /,
                         pressure_verdict=pressure_verdict)
 
 
-def no_impact_checks(judging: ContactJudging, peak_force: float, note: str, /,
+def no_impact_checks(judging: ContactJudging, peak_force: float, reason: CheckReason, /,
                      **row: Any) -> TrialResult:
     """The row of a trial without any impact: NOT ASSESSED (no contact happened, so it
-    demonstrates nothing), ``note`` saying why; ``peak_force`` [N] of the whole record;
-    ``row`` as in :func:`trial_checks`."""
+    demonstrates nothing), ``reason`` saying why (the trial's and its checks');
+    ``peak_force`` [N] of the whole record; ``row`` as in :func:`trial_checks`."""
     area = judging.area
     return _checked_row(
         judging, row, peak_force=peak_force, quasi_static_force=None,
-        transient=not_assessed_check(TRANSIENT_FORCE, area.transient_force_limit, "N", note),
+        transient=not_assessed_check(TRANSIENT_FORCE, area.transient_force_limit, "N",
+                                     (reason,)),
         quasi_static=not_assessed_check(QUASI_STATIC_FORCE, area.quasi_static_force_limit,
-                                        "N", note),
+                                        "N", (reason,)),
         pressures=(), verdict=NOT_ASSESSED, force_verdict=NOT_ASSESSED,
-        pressure_verdict=NOT_ASSESSED, note=note)
+        pressure_verdict=NOT_ASSESSED, reason=reason)
 
 
 def _checked_row(judging: ContactJudging, row: dict[str, Any], *, peak_force: float,

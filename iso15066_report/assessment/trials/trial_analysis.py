@@ -38,7 +38,7 @@ from .duplicate_evidence import RecordingPrint, recording_print
 from ..impacts.limit_checks import combine_checks
 from ..observer_scores.observer_metrics import ImpactBasis
 from ..impacts.trial_force import (JudgedForce, filter_findings, judged_force, median_rate,
-                                   no_impact_note)
+                                   no_impact_reason, no_impact_warning)
 
 
 #: Points a representative trace keeps at most (JSON size).
@@ -125,9 +125,9 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
         # The fit takes the first impact; a harder re-impact is checked and said in words.
         warnings.append(f"re-impact of {reimpact:.1f} N above the first impact's "
                         f"{first_force:.1f} N: the controller drives into the body again")
-    note = "" if impacts else no_impact_note(trial, force.noise, settings)
-    if not impacts:
-        warnings.append(note)
+    no_impact = None if impacts else no_impact_reason(trial, force.noise, settings)
+    if no_impact is not None:
+        warnings.append(no_impact_warning(no_impact))
     free_motion = _free_motion(trial, scoring, force.noise, impacts, settings)
     if free_motion is not None and free_motion.flagged:
         warnings.append(f"model fit: {free_motion.note}")
@@ -135,7 +135,7 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
                       warnings)
     result = (trial_checks(judging, impacts, **row) if impacts else
               no_impact_checks(judging, float(np.max(trial.force)) if trial.force.size
-                               else 0.0, note, **row))
+                               else 0.0, no_impact, **row))
     result = plausibility_verdicts.apply_flags(
         result,
         plausibility.trial_flags(trial, force.impacts, scoring.control,
@@ -260,7 +260,7 @@ def _impact_results(trial: Trial, judging: ContactJudging, force: JudgedForce,
             verdict=combine_checks([c.verdict for c in (transient, quasi, *pressures)]),
             observers=per_mode[oe.AS_CONFIGURED],
             kind=basis.kind if basis is not None else "transient",
-            kind_note=basis.note if basis is not None else "",
+            rest_window=basis.rest_window if basis is not None else None,
             smoothing_window=basis.smoothing_window if basis is not None else None,
             levant=observed[1] if observed is not None else None,
             identical_filtering=per_mode[oe.IDENTICAL], raw_peak_force=raw_peak,

@@ -29,6 +29,7 @@ from ...core.standard.speed_axis import speed_text
 from ..record import (
     NOT_ASSESSED,
     Blocker,
+    CheckReason,
     OverallResult,
     DeviceInfo,
     PressureHeatMap,
@@ -100,12 +101,13 @@ def energy_model_correction(region: BodyRegion, device: DeviceInfo, enabled: boo
     return float((region.spring_constant / rate) ** 0.5)
 
 
-def correction_note(measured: float, factor: float) -> str:
-    """The check's note when the energy-model correction changed the value (else empty)."""
+def correction_reasons(measured: float, factor: float) -> tuple[CheckReason, ...]:
+    """The check's ``"energy_model_correction"`` reason when the correction changed the value
+    (none otherwise)."""
     if factor == 1.0:
-        return ""
-    return (f"energy-model correction: {measured * factor:.1f} N = {measured:.1f} N measured "
-            f"x sqrt(K / k_device) = x {factor:.4f}")
+        return ()
+    return (CheckReason("energy_model_correction", measured=float(measured),
+                        factor=float(factor)),)
 
 
 def region_rules(result: RegionResult, region: BodyRegion, trials: Sequence[TrialResult],

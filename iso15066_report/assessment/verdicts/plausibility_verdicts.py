@@ -13,7 +13,8 @@ from __future__ import annotations
 import dataclasses
 from typing import Sequence
 
-from ..record import NOT_ASSESSED, PASS, Blocker, Check, ImpactResult, PlausibilityFlag, TrialResult
+from ..record import (NOT_ASSESSED, PASS, Blocker, Check, CheckReason, ImpactResult,
+                      PlausibilityFlag, TrialResult)
 from ..impacts.limit_checks import combine_checks
 from ..impacts.plausibility import RECORD_CONFLICT
 from ..bounds.recording_coverage import RECORDING_KINDS
@@ -25,13 +26,13 @@ QUASI_STATIC_ONLY = frozenset({"force_record_short"})
 PRESSURE_ONLY = frozenset({"pressure_map_mismatch"})
 
 
-def _unassess(check: Check, why: str) -> Check:
-    """``check`` NOT ASSESSED with ``why`` in its note when it would PASS; otherwise unchanged
-    (a FAIL stays a FAIL)."""
+def _unassess(check: Check, why: Sequence[PlausibilityFlag]) -> Check:
+    """``check`` NOT ASSESSED, the flags ``why`` its reason, when it would PASS; otherwise
+    unchanged (a FAIL stays a FAIL)."""
     if check.verdict != PASS:
         return check
-    note = f"implausible measurement: {why}"
-    return dataclasses.replace(check, verdict=NOT_ASSESSED, note=note)
+    reason = CheckReason("implausible_measurement", flags=tuple(why))
+    return dataclasses.replace(check, verdict=NOT_ASSESSED, reasons=(reason,))
 
 
 def _checks(transient: Check, quasi: Check, pressures: Sequence[Check],
@@ -40,17 +41,16 @@ def _checks(transient: Check, quasi: Check, pressures: Sequence[Check],
     ``flags``: a :data:`PRESSURE_ONLY` kind unmakes the pressure checks only, a
     :data:`QUASI_STATIC_ONLY` kind the quasi-static ones (force and pressure), every other kind
     all of them (:func:`_unassess`)."""
-    pressure_only = "; ".join(f.message for f in flags if f.kind in PRESSURE_ONLY)
+    pressure_only = [f for f in flags if f.kind in PRESSURE_ONLY]
     if pressure_only:
         pressures = tuple(_unassess(p, pressure_only) for p in pressures)
         flags = [f for f in flags if f.kind not in PRESSURE_ONLY]
         if not flags:
             return transient, quasi, pressures
-    every = [f.message for f in flags if f.kind not in QUASI_STATIC_ONLY]
-    all_kinds = "; ".join(f.message for f in flags)
+    every = [f for f in flags if f.kind not in QUASI_STATIC_ONLY]
+    all_kinds = list(flags)
     if every:
-        why = "; ".join(every)
-        return (_unassess(transient, why), _unassess(quasi, all_kinds),
+        return (_unassess(transient, every), _unassess(quasi, all_kinds),
                 tuple(_unassess(p, all_kinds) for p in pressures))
     quasi_pressures = tuple(_unassess(p, all_kinds) if "quasi-static" in p.name else p
                             for p in pressures)

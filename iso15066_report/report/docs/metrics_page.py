@@ -14,7 +14,7 @@ import re
 import typing
 
 from ...assessment.record import (BLOCKER_KINDS, Analysis, Blocker, CampaignKindReason,
-                                  Diagnostic, LackOfFit, ModelReason, OverallResult,
+                                  CheckReason, Diagnostic, LackOfFit, ModelReason, OverallResult,
                                   RegionResult, ResponseReason, SpeedBound, SpeedReason,
                                   TrialResult, TrialsReason, VerdictReason)
 from ...assessment.record.validation import ValidationReason, ValidationResult
@@ -51,6 +51,7 @@ RECORDS: tuple[tuple[str, type], ...] = (
     ("`regions[].fits[].lack_of_fit` (and `peak_fits[]`)", LackOfFit),
     ("`regions[].fits[].diagnostics[]` (and `peak_fits[]`)", Diagnostic),
     ("`trials[]`", TrialResult),
+    ("`trials[].transient.reasons[]` (and every check's; `trials[].reason`)", CheckReason),
     ("`observers` (and `regions[].observers`)", ObserverComparison),
     ("`observers.filtering` (and `observers.identical_filtering.filtering`)", ObserverFiltering),
     ("`observers.smoothing`", PeakSmoothing),
@@ -107,7 +108,7 @@ when the campaign names several), and each region's verdict and speed are in `re
 
 def _type_text(annotation: typing.Any) -> str:
     text = annotation if isinstance(annotation, str) else getattr(annotation, "__name__", "")
-    text = re.sub(r"tuple\[(\w+), \.\.\.\]", r"list of \1", str(text))
+    text = re.sub(r"tuple\[([\w |]+), \.\.\.\]", r"list of \1", str(text))
     text = text.replace(" | None", " or null")
     for python, json_type in (("str", "string"), ("float", "number"), ("int", "integer"),
                               ("bool", "true/false")):  # whole words: PlannedPoint keeps its int
