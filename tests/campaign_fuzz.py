@@ -23,6 +23,7 @@ from iso15066_report.io import campaign_toml_text, load_campaign_config
 from iso15066_report.io.campaign.campaign import CampaignConfig
 from iso15066_report.assessment.campaign.pipeline import analysis_settings
 from iso15066_report.assessment.trials.trial_files import process_file
+from iso15066_report.report.finding_words import filter_finding_words, flag_words
 
 SAMPLE = Path(__file__).resolve().parent / "csv_campaign"  # the CSV campaign (the twin, CSV pairs)
 #: Clean trials that pass on their own (abdomen, peaks 77-153 N below the 220 N limit).
@@ -255,8 +256,8 @@ def outcome(folder: Path, name: str) -> Outcome:
     # with the flags, it keeps the trial's PASS from being a PASS of the campaign.
     kinds = (tuple(f.kind for f in result.flags)
              + tuple(f.kind for f in result.force_filter_findings))
-    messages = [f.message for f in result.flags] + [f.message for f in
-                                                     result.force_filter_findings]
+    messages = ([flag_words(f) for f in result.flags]
+                + [filter_finding_words(f) for f in result.force_filter_findings])
     return Outcome(False, result.verdict, kinds, "; ".join(messages))
 
 

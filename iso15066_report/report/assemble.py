@@ -25,6 +25,7 @@ from .method_view import coverage_line, device_rows, method_rows, rule_rows
 from .workflow_view import workflow_rows
 from .region_view import region_view
 from .blocker_words import blocker_words
+from .trial_warnings import trial_warnings
 from .speed_words import (
     PROVISIONAL_LEGEND,
     UNSUPPORTED_LEGEND,
@@ -236,7 +237,7 @@ def rejected_line(path: str, reason: str) -> str:
 
 
 def _warnings(analysis: Analysis) -> tuple[str, ...]:
-    out = [f"{t.source_file}: {w}" for t in analysis.trials for w in t.warnings]
+    out = [f"{t.source_file}: {w}" for t in analysis.trials for w in trial_warnings(t)]
     out += ["rejected " + rejected_line(r.path, r.reason) for r in analysis.rejected]
     out += [f"not read: {f.path}: {f.reason}" for f in analysis.skipped]
     return tuple(out)

@@ -15,9 +15,9 @@ from typing import Callable, Sequence
 
 from ..assessment.impacts.force_filter import (CUTOFF_TOO_LOW, HIDES_EXCEEDANCE, LOWERS_PEAK,
                                                MAX_PEAK_REDUCTION)
-from ..assessment.observer_scores.free_motion import MODEL_MISMATCH
 from ..assessment.record import Blocker
 from .check_words import reason_words
+from .finding_words import MODEL_MISMATCH, flag_words
 from .verdict_reasons import permissible_words, validation_words, verdict_words
 from ..core.standard import speed_axis
 from ..core.standard.speed_axis import speed_text
@@ -128,7 +128,7 @@ def few_repetitions(b: Blocker) -> str:
 
 def recording_incomplete(b: Blocker) -> str:
     """``recording_incomplete``: the trial and its recording's findings."""
-    return f"recording incomplete: {_one(b.files)}: " + "; ".join(b.details)
+    return f"recording incomplete: {_one(b.files)}: " + "; ".join(map(flag_words, b.flags))
 
 
 def trials_not_assessed(b: Blocker) -> str:
@@ -142,13 +142,14 @@ def trials_not_assessed(b: Blocker) -> str:
 
 
 def record_conflict(b: Blocker) -> str:
-    """``record_conflict``: the trial and how its ``[trials]`` row contradicts its file."""
-    return f"{_one(b.files)}: {_one(b.details)}"
+    """``record_conflict``: the trial and how its ``[trials]`` row contradicts its file (the
+    reader's message)."""
+    return f"{_one(b.files)}: {flag_words(b.flags[0]) if b.flags else ''}"
 
 
 def implausible(b: Blocker) -> str:
     """``implausible_measurement``: the trial and every plausibility flag."""
-    return f"implausible measurement in {_one(b.files)}: " + "; ".join(b.details)
+    return f"implausible measurement in {_one(b.files)}: " + "; ".join(map(flag_words, b.flags))
 
 
 def model_mismatch(b: Blocker) -> str:

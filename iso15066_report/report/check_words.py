@@ -12,13 +12,9 @@ from __future__ import annotations
 
 from typing import Callable
 
-from ..assessment.record import Check, CheckReason, ImpactResult, PlausibilityFlag, TrialResult
+from ..assessment.record import Check, CheckReason, ImpactResult, TrialResult
 from ..assessment.record import RestSegment
-
-
-def flag_words(flag: PlausibilityFlag) -> str:
-    """The sentence of one plausibility flag."""
-    return flag.message
+from .finding_words import flag_words
 
 
 def _correction(r: CheckReason, unit: str) -> str:

@@ -19,6 +19,7 @@ from .speed_words import energy_speed_words, rule_tag, speed, tolerance_level
 from .table_cells import pressure_cell, quasi_static_cell, reimpact_cell
 from .view import MISSING, NBSP, Row, number, speed_number
 from .verdict_reasons import verdict_words
+from .trial_warnings import is_speed_axis_flag, region_flags
 
 
 def anchor(region: RegionResult, index: int) -> str:
@@ -174,11 +175,6 @@ def speed_axis_note(trials: tuple[TrialResult, ...] | list[TrialResult]) -> str:
             "two (conservative).")
 
 
-def _is_speed_axis_flag(flag: str, trials: tuple[TrialResult, ...] | list[TrialResult]) -> bool:
-    return any(flag.startswith(f"{t.trial_id}: the encoder speed before contact")
-               for t in trials)
-
-
 #: Why a permissible speed is a tested speed rather than the line's, in the certificate's
 #: words (the analysis's note, with the lines' numbers, is the engineering report's).
 _CAP_BECAUSE = {
@@ -229,7 +225,8 @@ def basis_sentence(analysis: Analysis, region: RegionResult) -> str:
 def contact_page(analysis: Analysis, region: RegionResult, index: int) -> ContactPage:
     trials = analysis.trials_in(region)
     notes: list[str] = []  # (no transient limit for the head: the Limits table says so)
-    notes += [plain_words(f) for f in region.flags if not _is_speed_axis_flag(f, trials)]
+    notes += [plain_words(f) for f in region_flags(analysis, region)
+              if not is_speed_axis_flag(f, trials)]
     axis = speed_axis_note(trials)
     if axis:
         notes.append(axis)

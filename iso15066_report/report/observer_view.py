@@ -8,7 +8,7 @@ Never recomputes a metric.
 
 from __future__ import annotations
 
-from ..assessment.observer_scores.free_motion import MODEL_MISMATCH
+from .finding_words import MODEL_MISMATCH
 from ..core.observers.estimators import ObserverParams
 from ..assessment.record import Gamma, ObserverAggregate, ObserverComparison, ObserverSetting
 from .observer_words import levant_violation_words, smoothing_words

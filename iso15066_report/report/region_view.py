@@ -18,6 +18,7 @@ from .contact_figure import speed_figure
 from .contact_rows import location_rows, pressure_heat_map_figure, speed_force_limit_text
 from .method_view import coverage_line
 from .verdict_reasons import verdict_words
+from .trial_warnings import region_flags
 from .observer_view import observer_caption, observer_notes, observer_rows
 from .view import MISSING, NBSP, RegionView, Row, TrialRow, number, speed_number
 from .text import cut, strip_controls
@@ -102,7 +103,7 @@ def region_view(analysis: Analysis, region: RegionResult, index: int) -> RegionV
                f"model ({MODEL_NAMES[region.chosen_model]}): "
                f"{_sentence(model_words(region.chosen_model_reasons, region.fits))}"),
         coverage=coverage_line(region.force_verdict, region.pressure_verdict),
-        flags=region.flags,
+        flags=region_flags(analysis, region),
         pressure_svg=pressure_heat_map_figure(region, trials, index),
         pressure_caption=_pressure_caption(region, trials),
         force_filter=_force_filter_note(analysis),

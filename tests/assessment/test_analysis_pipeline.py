@@ -39,6 +39,7 @@ from iso15066_report.assessment.campaign.aggregate import assemble
 from synthetic_trial import ACTUATOR, RPM, make_trial  # noqa: E402
 from iso15066_report.report.blocker_words import blocker_words
 from iso15066_report.report.check_words import check_words, trial_words
+from iso15066_report.report.trial_warnings import trial_warnings
 from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
 
 
@@ -296,7 +297,7 @@ def test_fit_takes_first_impacts_and_a_harder_reimpact_still_fails_the_trial() -
     assert row.peak_force == pytest.approx(240.0, abs=0.5) and row.verdict == "FAIL"
     assert row.reimpact_above_first
     assert any("re-impact of 240" in w and "drives into the body again" in w
-               for w in row.warnings)
+               for w in trial_warnings(row))
     fit = analysis.region("abdomen").fit("origin")
     # Through the origin on (2000, 60), (3000, 90), (4000, 120): exactly 0.03 N/rpm.
     assert fit.slope == pytest.approx(0.03, rel=2e-3)

@@ -24,6 +24,7 @@ from iso15066_report.assessment.trials.trial_analysis import analyze_trial
 from iso15066_report.errors import CampaignConfigError
 from iso15066_report.io.campaign.campaign import campaign_config_from_dict
 from iso15066_report.assessment.record import AnalysisSettings
+from iso15066_report.report.finding_words import filter_finding_words
 
 from campaign_subset import subset_campaign  # noqa: E402
 from synthetic_trial import make_trial  # noqa: E402
@@ -116,7 +117,8 @@ def test_an_over_aggressive_cut_off_is_flagged_and_keeps_the_campaign_from_a_pas
     kinds = {f.kind for f in row.force_filter_findings}
     assert kinds == {force_filter.LOWERS_PEAK, force_filter.CUTOFF_TOO_LOW}
     assert 0.05 < (row.raw_peak_force - row.peak_force) / row.raw_peak_force < 0.3
-    assert any("below 4 / half-width = 20 Hz" in f.message for f in row.force_filter_findings)
+    assert any("below 4 / half-width = 20 Hz" in filter_finding_words(f)
+               for f in row.force_filter_findings)
     blockers = force_filter.filter_blockers([row])
     assert {b.kind for b in blockers} == kinds
     assert overall_verdict(["PASS"], blockers) == "INCOMPLETE"
@@ -136,7 +138,7 @@ def test_a_filter_that_alone_brings_a_peak_under_the_limit_keeps_the_campaign_fr
     assert (row.raw_peak_force - row.peak_force) / row.raw_peak_force < 0.02
     assert row.verdict == "PASS"  # the trial's own check, on the filtered peak
     assert [f.kind for f in row.force_filter_findings] == [force_filter.HIDES_EXCEEDANCE]
-    assert "exceeds the 220 N limit" in row.force_filter_findings[0].message
+    assert "exceeds the 220 N limit" in filter_finding_words(row.force_filter_findings[0])
     blockers = force_filter.filter_blockers([row])
     assert [b.kind for b in blockers] == [force_filter.HIDES_EXCEEDANCE]
     assert overall_verdict(["PASS"], blockers) == "INCOMPLETE"
@@ -149,9 +151,12 @@ def test_a_filter_that_alone_brings_a_peak_under_the_limit_keeps_the_campaign_fr
 def test_an_impact_too_short_for_the_devices_rate_has_no_admissible_cut_off() -> None:
     """A half-width of 3 ms at 2 kHz needs f_c >= 4 / 3 ms = 1333 Hz, above the 1 kHz Nyquist
     frequency: no low-pass keeps that peak on this device, whatever the cut-off."""
-    findings = force_filter.impact_findings(100.0, 100.0, 0.003, 900.0, 2000.0, "impact 0")
+    findings = force_filter.impact_findings(100.0, 100.0, 0.003, 900.0, 2000.0, 0, 0.5)
     assert [f.kind for f in findings] == [force_filter.CUTOFF_TOO_LOW]
-    assert "1333 Hz, not below the device's Nyquist frequency 1000 Hz" in findings[0].message
+    assert findings[0].needed_cutoff == pytest.approx(4 / 0.003)
+    assert findings[0].nyquist == 1000.0
+    assert ("1333 Hz, not below the device's Nyquist frequency 1000 Hz"
+            in filter_finding_words(findings[0]))
 
 
 def test_only_the_peaks_a_verdict_stands_on_are_held_to_the_rules() -> None:
@@ -160,11 +165,13 @@ def test_only_the_peaks_a_verdict_stands_on_are_held_to_the_rules() -> None:
     and the highest one are."""
     peaks = [(220.0, 219.0), (48.4, 47.3)]
     widths = [0.05, 0.05]
-    labels = ["impact 0", "impact 1"]
-    assert force_filter.trial_findings(peaks, widths, labels, 200.0, 2000.0) == ()
+    impacts = [(0, 1.0), (1, 1.6)]
+    assert force_filter.trial_findings(peaks, widths, impacts, 200.0, 2000.0) == ()
     peaks[0] = (220.0, 210.0)  # the verdict-setting peak lowered by 4.5 %
-    found = force_filter.trial_findings(peaks, widths, labels, 200.0, 2000.0)
-    assert [f.message.split(":")[0] for f in found] == ["impact 0"]
+    found = force_filter.trial_findings(peaks, widths, impacts, 200.0, 2000.0)
+    assert [(f.impact, f.time) for f in found] == [(0, 1.0)]
+    assert [filter_finding_words(f).split(":")[0] for f in found] == [
+        "impact 0 at 1.000 s (device clock)"]
 
 
 def test_a_cut_off_at_or_above_nyquist_rejects_the_trial_naming_campaign_toml() -> None:
@@ -308,8 +315,8 @@ def test_the_cut_off_rule_takes_the_narrowest_recorded_contact_of_a_merged_impac
          + np.where((t > 0.5) & (t < 0.54), 100.0, 0.0))
     width = force_filter.recorded_half_width(f, 1e3, 200, 540, [(201, 299), (501, 539)])
     assert width == pytest.approx(0.039)
-    kinds = [x.kind for x in force_filter.impact_findings(100.0, 99.5, width, 50.0, 1e3, "i")]
+    kinds = [x.kind for x in force_filter.impact_findings(100.0, 99.5, width, 50.0, 1e3, 0, 0.2)]
     assert kinds == [force_filter.CUTOFF_TOO_LOW]
     # Over the merged span (0.339 s) 50 Hz would have met 4 / w = 11.8 Hz.
     assert force_filter.impact_findings(100.0, 99.5, force_filter.half_width(f, 1e3, 200, 540),
-                                        50.0, 1e3, "i") == ()
+                                        50.0, 1e3, 0, 0.2) == ()

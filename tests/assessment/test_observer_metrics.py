@@ -21,6 +21,8 @@ from iso15066_report.core.observers.estimators import ObserverParams, lowpass, r
 from iso15066_report.assessment.trials.trial_analysis import analyze_trial
 from iso15066_report.report.blocker_words import blocker_words
 from iso15066_report.report.check_words import impact_kind_words
+from iso15066_report.report.finding_words import free_motion_words
+from iso15066_report.report.trial_warnings import trial_warnings
 
 DT = 0.001
 ACTUATOR = ActuatorParams()
@@ -190,8 +192,9 @@ def test_wrong_gear_ratio_is_flagged_by_the_free_motion_residual(name: str) -> N
     assert right.n_samples > 300 and not right.flagged
     assert right.hosm_relative is not None and right.hosm_relative < 0.03
     assert wrong.flagged and wrong.hosm_relative > fm.FREE_MOTION_THRESHOLD  # type: ignore[operator]
-    assert "probably do not match the hardware" in wrong.note
-    assert any("model fit" in w for w in wrong_result.warnings)
+    assert "probably do not match the hardware" in free_motion_words(wrong)
+    assert any("model fit" in w for w in trial_warnings(wrong_result))
+    assert not any("model fit" in w for w in wrong_result.warnings)  # the reader's only
     # A flagged mismatch is a blocker: the campaign cannot be a plain PASS (COMMON.md).
     blockers = oe.model_mismatch_blockers([wrong_result])
     assert [b.kind for b in blockers] == ["model_mismatch"]

@@ -102,5 +102,5 @@ def test_metrics_are_the_same_bytes_however_the_campaign_folder_is_given(root: P
     (flag,) = mcap["flags"]
     assert flag["kind"] == "actuator_mismatch"
     assert "[actuator] of campaign.toml it is analysed with: coulomb_friction 0.007 -> 0.0065" \
-        in flag["message"]
+        in flag["detail"]
     assert str(root) not in reference and "camp/" not in reference

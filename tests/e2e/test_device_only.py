@@ -23,6 +23,7 @@ from bag_writer import write_bag  # noqa: E402
 from iso15066_report.assessment.campaign.pipeline import analyze  # noqa: E402
 from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.io import load_campaign_config, read_trial  # noqa: E402
+from iso15066_report.report.trial_warnings import trial_warnings  # noqa: E402
 
 SAMPLE = Path(__file__).resolve().parents[2] / "sample_logs"
 CONFIG = load_campaign_config(SAMPLE / "campaign.toml")
@@ -78,7 +79,7 @@ def test_device_only_trials_give_the_verdict_from_the_force(tmp_path, kind, full
     # no observer figures, no free-motion check, and no warning per impact about them
     assert all(not i.observers and t.free_motion is None
                for t in analysis.trials for i in t.impacts)
-    assert not any("observer" in w for t in analysis.trials for w in t.warnings)
+    assert not any("observer" in w for t in analysis.trials for w in trial_warnings(t))
     # validated at the operating speed from force and pressure: PASS, exit 0
     assert analysis.region("chest").verdict == "PASS" and analysis.overall.verdict == "PASS"
     assert analysis.region("chest").pressure_verdict == "PASS"

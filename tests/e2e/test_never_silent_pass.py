@@ -31,6 +31,7 @@ from iso15066_report.cli import main  # noqa: E402
 from iso15066_report.assessment.campaign.pipeline import analyze  # noqa: E402
 from iso15066_report.report.terminal import exit_code, summary_table  # noqa: E402
 from iso15066_report.report.blocker_words import blocker_words
+from iso15066_report.report.finding_words import flag_words
 
 
 @pytest.fixture(scope="module")
@@ -162,7 +163,7 @@ def _one(tmp_path, config, name=BASE_TRIALS[0], change=None, **entry):
 
 def _flag(trial, kind):
     matches = [f for f in trial.flags if f.kind == kind]
-    assert matches, [f.message for f in trial.flags]
+    assert matches, [flag_words(f) for f in trial.flags]
     return matches[0]
 
 
@@ -179,14 +180,15 @@ def test_force_in_another_unit_read_as_newton_is_flagged_with_its_factor(
     flag = _flag(trial, "force_model_mismatch")
     # the twin's measured / model factor is 1.000 +- 0.006, so the flag shows the unit's factor
     assert flag.value == pytest.approx(factor, rel=0.02)
-    assert f"as if {unit} read as N" in flag.message
+    assert f"as if {unit} read as N" in flag_words(flag)
     _not_pass(analysis, trial)
 
 
 def test_flat_top_at_the_maximum_is_saturated(tmp_path, config):
     analysis, trial = _one(tmp_path, config, change=lambda f: np.minimum(f, 60.0))
     flag = _flag(trial, "saturated")
-    assert flag.value >= plausibility.SATURATION_RUN and "60 N" in flag.message
+    assert flag.value >= plausibility.SATURATION_RUN and flag.force == 60.0
+    assert "60 N" in flag_words(flag)
     _not_pass(analysis, trial)
 
 
@@ -224,7 +226,7 @@ def test_force_device_at_20_hz_cannot_resolve_the_peak(tmp_path, config):
 
 def test_weak_alignment_correlation_is_flagged():
     flag = plausibility.correlation_flag(0.62)
-    assert flag.kind == "weak_alignment" and "0.620" in flag.message
+    assert flag.kind == "weak_alignment" and "0.620" in flag_words(flag)
     assert plausibility.correlation_flag(0.996) is None  # the twin's lowest
 
 

@@ -12,17 +12,18 @@ from collections.abc import Iterator
 from pathlib import Path
 from types import SimpleNamespace as NS
 
+import numpy as np
 import pytest
 
 from iso15066_report import analyze
-from iso15066_report.assessment.impacts import force_filter, model_ratio, uncertainty
+from iso15066_report.assessment.impacts import force_filter, model_ratio, plausibility, uncertainty
 from iso15066_report.assessment.impacts.limit_checks import GUARDED
 from iso15066_report.assessment.bounds import recording_coverage
 from iso15066_report.assessment.observer_scores import observer_evaluation
 from iso15066_report.assessment.record import (BLOCKER_KINDS, AnalysisSettings, Blocker,
                                                CheckReason, DeviceInfo, ForceModelRatio,
-                                               RejectedInput, SkippedInput, SpeedBound,
-                                               SpeedReason,
+                                               PlausibilityFlag, RejectedInput, SkippedInput,
+                                               SpeedBound, SpeedReason,
                                                ValidationReason, ValidationResult,
                                                VerdictReason)
 from iso15066_report.assessment.trials import duplicate_evidence as de
@@ -35,10 +36,6 @@ from iso15066_report.report.certificate_blockers import certificate_blocker, cer
 REPO = Path(__file__).resolve().parents[2]
 #: A trial without an impact, as the analysis words it (threshold 1.52 N, 10 ms).
 NONE = "no impact detected: the force never stays above 1.52 N for 10 ms"
-
-
-def _flag(kind: str, message: str) -> NS:
-    return NS(kind=kind, message=message)
 
 
 def _free_motion(relative: float, flagged: bool = True) -> NS:
@@ -104,18 +101,23 @@ def cases() -> Iterator[tuple[str, tuple[Blocker, ...]]]:
     yield "look1", completeness.unread_look_alike_blockers(sk[:1])
     yield "look12", completeness.unread_look_alike_blockers(sk)
     yield from _few_cases()
-    trials = [NS(source_file="a.csv", flags=(
-                  _flag("record_conflict", "the [trials] row says 2000 rpm, the file 2500 rpm"),
-                  _flag("x", "force above the observers' model (Eq. 16) by 40 %"),
-                  _flag("y", "listed in campaign.toml [trials] twice"))),
-              NS(source_file="b.csv", flags=(
-                  _flag("recording_short", "the recording ends 0.200 s after"),))]
+    conflict = plausibility.record_conflict_flag(NS(  # type: ignore[arg-type]
+        record_conflict="the [trials] row says 2000 rpm, the file 2500 rpm"))
+    # k = 1.96 over the impact at 1.234 s (a 222:1 trial listed under a 100:1 actuator)
+    model = PlausibilityFlag("force_model_mismatch", 1.96, plausibility.MAX_MODEL_FACTOR,
+                             time=1.234)
+    # (a recording finding is the recording_incomplete blocker's, not an implausible one)
+    trials = [NS(source_file="a.csv", flags=(conflict, model,
+                                             plausibility.correlation_flag(0.62))),
+              NS(source_file="b.csv", flags=recording_coverage.recording_flags(NS(  # type: ignore[arg-type]
+                  salvaged=False, clock_offset=None, t=np.array([0.0, 1.0]),
+                  force_t=np.array([0.0, 1.0])), 0.8))]
     yield "implausible", plausibility_verdicts.implausible_blockers(  # type: ignore[arg-type]
         trials)
-    kinds = sorted(recording_coverage.RECORDING_KINDS)
     yield "recording", recording_coverage.recording_blockers([NS(  # type: ignore[list-item]
-        source_file="b.csv", flags=(_flag(kinds[0], "the recording ends 0.200 s after"),
-                                    _flag(kinds[-1], "starts late")))])
+        source_file="b.csv", flags=recording_coverage.recording_flags(NS(  # type: ignore[arg-type]
+            salvaged=True, clock_offset=None, t=np.array([0.0, 1.0]),
+            force_t=np.array([0.0, 1.0])), 0.8))])
     none = CheckReason("no_impact_detected", threshold=1.52, min_duration=0.01)
     na = [NS(verdict="NOT ASSESSED", flags=(), source_file=f"t{k}.mcap",
              reason=None if k % 2 else none) for k in range(12)]
@@ -261,13 +263,27 @@ EXPECTED = [
      'a.csv: the [trials] row says 2000 rpm, the file 2500 rpm',
      'A.csv: the row says 2000 rpm, the file 2500 rpm.'),
     ('implausible', 'implausible_measurement',
-     "implausible measurement in a.csv: force above the observers' model (Eq. 16) by 40 "
-     '%; listed in campaign.toml [trials] twice',
-     "Implausible measurement in a.csv: force above the robot's drive model by 40 %; "
-     'listed in the test plan twice.'),
+     "implausible measurement in a.csv: measured force x lever arm is 1.96 times the contact "
+     "torque the observers' model gives from the encoder and the motor torque (Eq. 16) over "
+     "the impact at 1.234 s; accepted 1/1.5 to 1.5: check [mapping.units] force, the lever "
+     "arm and the pairing of the files; weak alignment: the force and the model contact "
+     "torque correlate at only 0.620 (below 0.8): is the force file this trial's?",
+     "Implausible measurement in a.csv: measured force x lever arm is 1.96 times the contact "
+     "torque the robot's drive model gives from the encoder and the motor torque over the "
+     "impact at 1.234 s; accepted 1/1.5 to 1.5: check force, the lever arm and the pairing "
+     "of the files; weak alignment: the force and the model contact torque correlate at "
+     "only 0.620 (below 0.8): is the force file this trial's?."),
     ('recording', 'recording_incomplete',
-     'recording incomplete: b.csv: the recording ends 0.200 s after; starts late',
-     'Recording incomplete: b.csv: the recording ends 0.200 s after; starts late.'),
+     "recording incomplete: b.csv: the file is truncated and only its intact part was read: "
+     "what followed the cut (a re-impact, the force after 0.5 s) is not known, so the trial "
+     "supports no verdict; record it again; the recording ends 0.200 s after the first "
+     "contact's onset at 0.800 s, less than the 0.6 s in which a re-impact comes: a later "
+     "contact may be missing; record until the link rests",
+     "Recording incomplete: b.csv: the file is truncated and only its intact part was read: "
+     "what followed the cut (a re-impact, the force after 0.5 s) is not known, so the trial "
+     "supports no verdict; record it again; the recording ends 0.200 s after the first "
+     "contact's onset at 0.800 s, less than the 0.6 s in which a re-impact comes: a later "
+     "contact may be missing; record until the link rests."),
     ('na', 'trial_not_assessed',
      f'trials not assessed: t0.mcap ({NONE}); t1.mcap (a check could not be made); t2.mcap '
      f'({NONE}); t3.mcap (a check could not be made); t4.mcap ({NONE}); t5.mcap (a check '
@@ -456,7 +472,9 @@ def _every_field() -> Blocker:
                    repetitions=(2, 1), needed=3, count=4, of=5, value=0.5, threshold=0.25,
                    ratio=ForceModelRatio(n=3, mean=0.8, std=0.01, minimum=0.79, maximum=0.81,
                                          tolerance=0.15, within=False),
-                   status="not stated", correlations=(0.9999999,), byte_equal=(True,))
+                   status="not stated", correlations=(0.9999999,), byte_equal=(True,),
+                   flags=(PlausibilityFlag("tare_offset", 12.5, 9.0, force=180.0),
+                          PlausibilityFlag("record_conflict", None, None, detail="a row")))
 
 
 def test_blocker_round_trip() -> None:

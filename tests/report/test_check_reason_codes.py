@@ -25,7 +25,6 @@ import pytest
 from iso15066_report.assessment.bounds import recording_coverage
 from iso15066_report.assessment.impacts import limit_checks
 from iso15066_report.assessment.impacts.limit_checks import GUARDED
-from iso15066_report.assessment.impacts.trial_force import no_impact_warning
 from iso15066_report.assessment.record import (
     CHECK_REASON_CODES, SCHEMA_FILE, Check, CheckReason, CheckReasonCode, ImpactResult,
     PlausibilityFlag, RestSegment, TrialResult)
@@ -35,6 +34,7 @@ from iso15066_report.assessment.verdicts.lab_rules import correction_reasons
 from iso15066_report.core.standard.iso import body_region
 from iso15066_report.report import check_words as cw
 from iso15066_report.report.blocker_words import blocker_words
+from iso15066_report.report.trial_warnings import trial_warnings
 from iso15066_report.report.check_words import (check_words, impact_kind_words, reason_words,
                                                 rest_segment_words, trial_words)
 
@@ -52,8 +52,10 @@ REST = ("the measured torque does not fall below half its peak within 0.50 s of 
         "quasi-static rest on the pad, not a transient impact")
 
 
-def _flag(kind: str, message: str) -> PlausibilityFlag:
-    return PlausibilityFlag(kind, message, None, None)
+#: A flat top of 4 samples at 300 N from 1.2846 s, and a 2.5 N tare offset (1 N allowed)
+#: before a 20 N peak: two flags with their figures.
+CLIPPED = PlausibilityFlag("saturated", 4.0, 3.0, time=1.2846, force=300.0)
+TARE = PlausibilityFlag("tare_offset", 2.5, 1.0, force=20.0)
 
 
 def test_the_sample_words_its_checks_as_main_wrote_them(sample_analysis) -> None:
@@ -159,7 +161,7 @@ def test_a_trial_without_an_impact_carries_the_threshold_and_its_blocker_words_i
     assert row.reason.min_duration == 0.01
     assert trial_words(row) == NO_IMPACT
     assert check_words(row.transient) == check_words(row.quasi_static) == NO_IMPACT
-    assert NO_IMPACT in row.warnings and no_impact_warning(row.reason) == NO_IMPACT
+    assert NO_IMPACT in trial_warnings(row) and NO_IMPACT not in row.warnings
     unmade = dataclasses.replace(row, source_file="b.mcap", reason=None)
     blocker, = recording_coverage.not_assessed_blockers([row, unmade])
     assert blocker.trial_reasons == (row.reason, None) and blocker.details == ()
@@ -185,10 +187,13 @@ def test_a_record_ending_in_contact_and_a_flag_word_the_duration_and_the_flags()
     assert first.quasi_static.reasons == (CheckReason("implausible_measurement", flags=(short,)),)
     assert check_words(first.quasi_static) == f"implausible measurement: {cw.flag_words(short)}"
     # two flags on a passing check: each flag's words, in order, after one prefix
-    a, b = _flag("saturated", "clipped at 300 N"), _flag("tare_offset", "2.5 N before contact")
-    flagged = plausibility_verdicts.apply_flags(row, [a, b])
+    flagged = plausibility_verdicts.apply_flags(row, [CLIPPED, TARE])
     assert check_words(flagged.impacts[0].transient) == (
-        "implausible measurement: clipped at 300 N; 2.5 N before contact")
+        "implausible measurement: saturated force: 4 consecutive samples at the maximum 300 N "
+        "from t = 1.2846 s (device clock), a flat top; the true peak may be higher (at most 2 "
+        "equal samples at the maximum are accepted); tare offset: the force before contact "
+        "(median over 200 ms before onset) is 2.5 N, more than 1 N from zero (5% of the peak "
+        "20 N, at least 1 N): zero the device before the test")
 
 
 def test_a_rest_on_the_pad_carries_its_window() -> None:
@@ -210,7 +215,7 @@ def test_every_code_has_words_and_a_published_meaning_and_round_trips(sample_ana
     jsonschema.Draft202012Validator({**schema["$defs"]["TrialResult"],
                                      "$defs": schema["$defs"]}).validate(data)
     flagged = Check("transient force", "NOT ASSESSED", None, 220.0, "N", None, None,
-                    (CheckReason("implausible_measurement", flags=(_flag("saturated", "x"),)),))
+                    (CheckReason("implausible_measurement", flags=(CLIPPED,)),))
     assert Check.from_dict(flagged.to_dict()) == flagged
     with pytest.raises(ValueError, match="code"):
         Check.from_dict({**flagged.to_dict(), "reasons": [{"code": "no contact"}]})
@@ -245,8 +250,7 @@ def test_no_assessment_module_words_a_check_or_passes_a_note() -> None:
                      {k.arg for k in node.keywords} if isinstance(node, ast.Call) else set())
             assert not names & {"kind_note", "head_note", "quasi_static_note"}, (
                 f"{path.name}:{node.lineno}")
-    # the no-impact warning is worded once more in the assessment (TrialResult.warnings): it
-    # must stay the report's words of the same reason
+    # the no-impact warning the report lists is the report's words of the same reason
     reason = CheckReason("no_impact_detected", threshold=0.613, min_duration=0.025)
-    assert no_impact_warning(reason) == reason_words(reason) == (
+    assert reason_words(reason) == (
         "no impact detected: the force never stays above 0.613 N for 25 ms")

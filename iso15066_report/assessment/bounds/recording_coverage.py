@@ -68,31 +68,23 @@ def recording_flags(trial: Trial, first_onset: float | None) -> tuple[Plausibili
     first impact (None: no impact, nothing to cover)."""
     flags = []
     if trial.salvaged:
-        flags.append(PlausibilityFlag(
-            RECORDING_SALVAGED,
-            "the file is truncated and only its intact part was read: what followed the cut "
-            "(a re-impact, the force after 0.5 s) is not known, so the trial supports no "
-            "verdict; record it again", None, None))
+        flags.append(PlausibilityFlag(RECORDING_SALVAGED, None, None))
     if first_onset is not None:
         after = recorded_after(trial, first_onset)
         if after < MIN_RECORD_AFTER_ONSET:
-            flags.append(PlausibilityFlag(
-                RECORDING_SHORT,
-                f"the recording ends {after:.3f} s after the first contact's onset at "
-                f"{first_onset:.3f} s, less than the {MIN_RECORD_AFTER_ONSET:g} s in which a "
-                "re-impact comes: a later contact may be missing; record until the link "
-                "rests", after, MIN_RECORD_AFTER_ONSET))
+            flags.append(PlausibilityFlag(RECORDING_SHORT, after, MIN_RECORD_AFTER_ONSET,
+                                          time=float(first_onset)))
     return tuple(flags)
 
 
 def recording_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...]:
-    """One ``recording_incomplete`` blocker per trial with a finding of this module."""
+    """One ``recording_incomplete`` blocker per trial with a finding of this module, carrying
+    those flags."""
     out = []
     for t in trials:
-        mine = [f.message for f in t.flags if f.kind in RECORDING_KINDS]
+        mine = tuple(f for f in t.flags if f.kind in RECORDING_KINDS)
         if mine:
-            out.append(Blocker(RECORDING_INCOMPLETE, files=(t.source_file,),
-                               details=tuple(mine)))
+            out.append(Blocker(RECORDING_INCOMPLETE, files=(t.source_file,), flags=mine))
     return tuple(out)
 
 

@@ -125,8 +125,7 @@ def _assess_region(task: _RegionTask, parameters: AnalysisParameters) -> RegionR
     lab = region_rules(result, region, rows, device, limit, basis, task.heat_maps,
                        settings.energy_model_correction)
     # A chosen force filter's findings, per trial, on the region page (each a blocker).
-    lab["flags"] = lab["flags"] + tuple(f"{t.trial_id}: {f.message}" for t in rows
-                                        for f in t.force_filter_findings)
+    lab["force_filter_trials"] = tuple(t.source_file for t in rows if t.force_filter_findings)
     # Commanded and measured contact speed more than 3 % apart.
     lab["flags"] = lab["flags"] + contact_speed.speed_axis_flags(rows)
     result = head_contact_rule(dataclasses.replace(result, **lab), task.head_prevented)

@@ -163,44 +163,38 @@ def recorded_half_width(force: np.ndarray, sample_rate: float, onset: int, end: 
 
 
 def impact_findings(raw_peak: float, filtered_peak: float, width: float, cutoff: float,
-                    sample_rate: float, label: str, limit: float | None = None
+                    sample_rate: float, impact: int, time: float, limit: float | None = None
                     ) -> tuple[FilterFinding, ...]:
-    """A :class:`FilterFinding` (blocker kind, sentence) for each rule a chosen filter breaks
-    on one impact (see the module docstring; ``limit`` [N]: the force limit the impact is
-    judged against, None: not checked); empty when it breaks none.
+    """A :class:`FilterFinding` (blocker kind, figures) for each rule a chosen filter breaks
+    on impact number ``impact`` (onset ``time`` [s] on the device clock; see the module
+    docstring; ``limit`` [N]: the force limit the impact is judged against, None: not
+    checked); empty when it breaks none.
 
-    >>> impact_findings(200.0, 199.0, 0.02, 300.0, 2000.0, "impact 0", 220.0)
+    >>> impact_findings(200.0, 199.0, 0.02, 300.0, 2000.0, 0, 1.0, 220.0)
     ()
-    >>> [f.kind for f in impact_findings(200.0, 180.0, 0.02, 100.0, 2000.0, "impact 0")]
+    >>> [f.kind for f in impact_findings(200.0, 180.0, 0.02, 100.0, 2000.0, 0, 1.0)]
     ['force_filter_lowers_peak', 'force_filter_cutoff_too_low']
-    >>> [f.kind for f in impact_findings(221.0, 219.0, 0.02, 300.0, 2000.0, "impact 0", 220.0)]
+    >>> [f.kind for f in impact_findings(221.0, 219.0, 0.02, 300.0, 2000.0, 0, 1.0, 220.0)]
     ['force_filter_hides_exceedance']
     """
-    findings: list[FilterFinding] = []
-    if limit is not None and raw_peak > limit >= filtered_peak:
-        findings.append(FilterFinding(HIDES_EXCEEDANCE, (
-            f"{label}: the recorded peak {raw_peak:.1f} N exceeds the {limit:g} N limit, the "
-            f"filtered peak {filtered_peak:.1f} N does not: the filter alone brings it under "
-            "the limit, which the measured samples do not show")))
-    reduction = (raw_peak - filtered_peak) / raw_peak if raw_peak > 0 else 0.0
-    if reduction > MAX_PEAK_REDUCTION:
-        findings.append(FilterFinding(LOWERS_PEAK, (
-            f"{label}: the force filter lowers the peak from {raw_peak:.1f} N to "
-            f"{filtered_peak:.1f} N ({100 * reduction:.1f} %, more than "
-            f"{100 * MAX_PEAK_REDUCTION:g} %): the filter removes part of the measured peak")))
     needed = HALF_WIDTH_CYCLES / width if width > 0 else float("inf")
     nyquist = 0.5 * sample_rate
+
+    def finding(kind: str, beyond_nyquist: bool = False) -> FilterFinding:
+        return FilterFinding(kind, impact, time, raw_peak, filtered_peak, limit, width,
+                             needed if width > 0 else None, cutoff,
+                             nyquist if beyond_nyquist else None)
+
+    findings: list[FilterFinding] = []
+    if limit is not None and raw_peak > limit >= filtered_peak:
+        findings.append(finding(HIDES_EXCEEDANCE))
+    reduction = (raw_peak - filtered_peak) / raw_peak if raw_peak > 0 else 0.0
+    if reduction > MAX_PEAK_REDUCTION:
+        findings.append(finding(LOWERS_PEAK))
     if needed >= nyquist:
-        findings.append(FilterFinding(CUTOFF_TOO_LOW, (
-            f"{label}: the impact's half-width {1000 * width:.1f} ms needs a cut-off of at "
-            f"least {HALF_WIDTH_CYCLES:g} / half-width = {needed:.0f} Hz, not below the "
-            f"device's Nyquist frequency {nyquist:.0f} Hz: no low-pass keeps this peak at this "
-            "sampling rate")))
+        findings.append(finding(CUTOFF_TOO_LOW, beyond_nyquist=True))
     elif cutoff < needed:
-        findings.append(FilterFinding(CUTOFF_TOO_LOW, (
-            f"{label}: the cut-off {cutoff:g} Hz is below {HALF_WIDTH_CYCLES:g} / half-width "
-            f"= {needed:.0f} Hz the impact's half-width {1000 * width:.1f} ms needs (a "
-            "half-sine keeps its peak within 0.7 % only above it)")))
+        findings.append(finding(CUTOFF_TOO_LOW))
     return tuple(findings)
 
 
@@ -221,15 +215,15 @@ def verdict_impacts(peaks: list[tuple[float, float]] | tuple[tuple[float, float]
     return tuple(sorted({0, raw, filtered}))
 
 
-def trial_findings(peaks: list[tuple[float, float]], widths: list[float], labels: list[str],
-                   cutoff: float, sample_rate: float, limit: float | None = None
-                   ) -> tuple[FilterFinding, ...]:
+def trial_findings(peaks: list[tuple[float, float]], widths: list[float],
+                   impacts: list[tuple[int, float]], cutoff: float, sample_rate: float,
+                   limit: float | None = None) -> tuple[FilterFinding, ...]:
     """:func:`impact_findings` over the impacts of :func:`verdict_impacts` (``peaks``: (raw,
-    filtered) [N], ``widths``: half-widths [s], ``labels``: the impacts' names, ``limit``:
-    [N] the transient limit the peaks are judged against)."""
+    filtered) [N], ``widths``: half-widths [s], ``impacts``: each impact's index and onset [s]
+    on the device clock, ``limit``: [N] the transient limit the peaks are judged against)."""
     return tuple(f for k in verdict_impacts(peaks)
                  for f in impact_findings(peaks[k][0], peaks[k][1], widths[k], cutoff,
-                                          sample_rate, labels[k], limit))
+                                          sample_rate, impacts[k][0], impacts[k][1], limit))
 
 
 def filter_blockers(trials: list[TrialResult] | tuple[TrialResult, ...]) -> tuple[Blocker, ...]:

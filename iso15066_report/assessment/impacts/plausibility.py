@@ -13,7 +13,8 @@ without the simple DOB's low-pass) gives the contact torque from the encoder and
 torque alone, :func:`~iso15066_report.io.recordings.align.model_contact_torque`. The measured force times
 the lever arm must match it up to a factor near 1 (:data:`MAX_MODEL_FACTOR`).
 
-Tolerances (module constants, printed in each flag's message):
+Each flag carries its figures, not a sentence (the report words it,
+:mod:`iso15066_report.report.finding_words`). Tolerances (module constants):
 """
 
 from __future__ import annotations
@@ -104,13 +105,8 @@ def pressure_map_flag(map_force: float | None, peak_force: float) -> Plausibilit
         return None
     if map_force >= MIN_MAP_FORCE_FRACTION * peak_force:
         return None
-    return PlausibilityFlag(
-        "pressure_map_mismatch",
-        f"the pressure map's force (pressure x cell area summed) is {map_force:.4g} N, "
-        f"{map_force / peak_force:.2g} times the trial's peak force {peak_force:.4g} N "
-        f"(accepted at least {MIN_MAP_FORCE_FRACTION:g}): is the map this trial's, in N/cm^2, "
-        "and did it register? The pressure checks are not assessed",
-        map_force, MIN_MAP_FORCE_FRACTION * peak_force)
+    return PlausibilityFlag("pressure_map_mismatch", map_force,
+                            MIN_MAP_FORCE_FRACTION * peak_force, force=peak_force)
 
 
 def longest_run_at_maximum(force: np.ndarray) -> tuple[int, int]:
@@ -130,13 +126,8 @@ def saturation_flag(force_t: np.ndarray, force: np.ndarray) -> PlausibilityFlag 
     run, first = longest_run_at_maximum(force)
     if run < SATURATION_RUN:
         return None
-    peak = float(force[first])
-    return PlausibilityFlag(
-        "saturated",
-        f"saturated force: {run} consecutive samples at the maximum {peak:.6g} N from "
-        f"t = {force_t[first]:.4f} s (device clock), a flat top; the true peak may be higher "
-        f"(at most {SATURATION_RUN - 1} equal samples at the maximum are accepted)",
-        float(run), float(SATURATION_RUN))
+    return PlausibilityFlag("saturated", float(run), float(SATURATION_RUN),
+                            time=float(force_t[first]), force=float(force[first]))
 
 
 def rise_samples_flag(impact: metrics.Impact, device_rate: float) -> PlausibilityFlag | None:
@@ -144,15 +135,10 @@ def rise_samples_flag(impact: metrics.Impact, device_rate: float) -> Plausibilit
     samples = impact.peak - impact.onset
     if samples >= MIN_RISE_SAMPLES:
         return None
-    rise = impact.peak_time - impact.onset_time
-    needed = MIN_RISE_SAMPLES / rise if rise > 0 else math.inf
-    need = "a faster device" if not math.isfinite(needed) else f"at least {needed:.4g} Hz"
-    return PlausibilityFlag(
-        "device_too_slow",
-        f"force device too slow for the impact at {impact.onset_time:.3f} s: {samples} "
-        f"sample(s) from onset to peak ({rise * 1e3:.3g} ms at {device_rate:.4g} Hz); "
-        f"{MIN_RISE_SAMPLES} are needed to resolve the peak within 1.2 %, so {need}",
-        float(samples), float(MIN_RISE_SAMPLES))
+    return PlausibilityFlag("device_too_slow", float(samples), float(MIN_RISE_SAMPLES),
+                            time=float(impact.onset_time),
+                            duration=float(impact.peak_time - impact.onset_time),
+                            rate=float(device_rate))
 
 
 def tare_flag(force_t: np.ndarray, force: np.ndarray,
@@ -161,13 +147,8 @@ def tare_flag(force_t: np.ndarray, force: np.ndarray,
     before, gap = TARE_WINDOW
     if impact.onset == 0:  # above the threshold from the first sample: no contact-free part
         start = force[force_t <= force_t[0] + before]
-        level = float(np.median(start))
-        return PlausibilityFlag(
-            "tare_offset",
-            f"the force record starts above the impact threshold {impact.threshold:.4g} N "
-            f"(median {level:.4g} N over its first {before * 1e3:.0f} ms): a tare offset or a "
-            "record started in contact; zero the device and record from before the contact",
-            level, impact.threshold)
+        return PlausibilityFlag("tare_offset", float(np.median(start)),
+                                float(impact.threshold), at_start=True)
     window = (force_t >= impact.onset_time - before) & (force_t <= impact.onset_time - gap)
     if np.count_nonzero(window) < 5:
         window = np.arange(force.size) < impact.onset
@@ -177,13 +158,7 @@ def tare_flag(force_t: np.ndarray, force: np.ndarray,
     allowed = max(MAX_TARE_FRACTION * abs(impact.peak_force), MAX_TARE_FORCE)
     if abs(baseline) <= allowed:
         return None
-    return PlausibilityFlag(
-        "tare_offset",
-        f"tare offset: the force before contact (median over {before * 1e3:.0f} ms before "
-        f"onset) is {baseline:.4g} N, more than {allowed:.3g} N from zero "
-        f"({MAX_TARE_FRACTION:.0%} of the peak {impact.peak_force:.4g} N, at least "
-        f"{MAX_TARE_FORCE:g} N): zero the device before the test",
-        baseline, allowed)
+    return PlausibilityFlag("tare_offset", baseline, allowed, force=float(impact.peak_force))
 
 
 def model_factor(trial: Trial, onset_time: float, end_time: float) -> float | None:
@@ -211,29 +186,15 @@ def model_factor_flag(trial: Trial, onset_time: float, end_time: float) -> Plaus
     k = model_factor(trial, onset_time, end_time)
     if k is None or 1.0 / MAX_MODEL_FACTOR <= k <= MAX_MODEL_FACTOR:
         return None
-    units = {"lbf read as N": 1 / 4.448222, "daN read as N": 0.1, "kN read as N": 0.001,
-             "N read as lbf": 4.448222, "N read as daN": 10.0}
-    guess = min(units, key=lambda name: abs(math.log(k / units[name])))
-    hint = (f" (as if {guess}: x {units[guess]:.4g})"
-            if abs(math.log(k / units[guess])) < math.log(1.25) else "")
-    return PlausibilityFlag(
-        "force_model_mismatch",
-        f"measured force x lever arm is {k:.3g} times the contact torque the observers' model "
-        f"gives from the encoder and the motor torque (Eq. 16) over the impact at "
-        f"{onset_time:.3f} s{hint}; accepted 1/{MAX_MODEL_FACTOR:g} to {MAX_MODEL_FACTOR:g}: "
-        "check [mapping.units] force, the lever arm and the pairing of the files",
-        k, MAX_MODEL_FACTOR)
+    return PlausibilityFlag("force_model_mismatch", k, MAX_MODEL_FACTOR,
+                            time=float(onset_time))
 
 
 def correlation_flag(correlation: float | None) -> PlausibilityFlag | None:
     """A weak clock-alignment correlation (the force may belong to another trial)."""
     if correlation is None or correlation >= WEAK_CORRELATION:
         return None
-    return PlausibilityFlag(
-        "weak_alignment",
-        f"weak alignment: the force and the model contact torque correlate at only "
-        f"{correlation:.3f} (below {WEAK_CORRELATION:g}): is the force file this trial's?",
-        correlation, WEAK_CORRELATION)
+    return PlausibilityFlag("weak_alignment", correlation, WEAK_CORRELATION)
 
 
 def encoder_speed_rpm(trial: Trial, onset_time: float) -> float | None:
@@ -252,20 +213,12 @@ def speed_flag(trial: Trial, onset_time: float) -> PlausibilityFlag | None:
     commanded = float(trial.meta.speed_rpm)
     measured = encoder_speed_rpm(trial, onset_time)
     if measured is None:
-        return PlausibilityFlag(
-            "speed_not_measured",
-            f"the speed at impact cannot be measured: fewer than 3 control samples in the "
-            f"{SPEED_WINDOW[0] * 1e3:.0f} ms before the onset at {onset_time:.3f} s",
-            None, MAX_SPEED_DEVIATION)
+        return PlausibilityFlag("speed_not_measured", None, MAX_SPEED_DEVIATION,
+                                time=float(onset_time))
     deviation = abs(measured - commanded) / commanded
     if deviation <= MAX_SPEED_DEVIATION:
         return None
-    return PlausibilityFlag(
-        "speed_mismatch",
-        f"the encoder speed before contact is {measured:.5g} rpm, the commanded speed "
-        f"{commanded:.5g} rpm ({deviation:.0%} apart, accepted {MAX_SPEED_DEVIATION:.0%}): "
-        "check speed_rpm of the trial",
-        measured, commanded)
+    return PlausibilityFlag("speed_mismatch", measured, commanded)
 
 
 def coverage_flag(trial: Trial) -> PlausibilityFlag | None:
@@ -275,13 +228,8 @@ def coverage_flag(trial: Trial) -> PlausibilityFlag | None:
     early_end = float(trial.t[-1] - (trial.force_t[-1] + offset))
     if max(late_start, early_end) <= MAX_FORCE_SHORTFALL:
         return None
-    where = (f"ends {early_end:.3f} s before" if early_end >= late_start
-             else f"starts {late_start:.3f} s after")
-    return PlausibilityFlag(
-        "force_record_short",
-        f"the force record {where} the control record (accepted {MAX_FORCE_SHORTFALL:g} s): "
-        "a later contact may be missing, so the quasi-static checks are not assessed",
-        max(late_start, early_end), MAX_FORCE_SHORTFALL)
+    return PlausibilityFlag("force_record_short", max(late_start, early_end),
+                            MAX_FORCE_SHORTFALL, at_start=early_end < late_start)
 
 
 def actuator_flag(trial: Trial) -> PlausibilityFlag | None:
@@ -291,7 +239,7 @@ def actuator_flag(trial: Trial) -> PlausibilityFlag | None:
     reflected inertia."""
     if not trial.actuator_mismatch:
         return None
-    return PlausibilityFlag("actuator_mismatch", trial.actuator_mismatch, None, None)
+    return PlausibilityFlag("actuator_mismatch", None, None, detail=trial.actuator_mismatch)
 
 
 def record_conflict_flag(trial: Trial) -> PlausibilityFlag | None:
@@ -300,7 +248,7 @@ def record_conflict_flag(trial: Trial) -> PlausibilityFlag | None:
     repetition the trial stands for is in doubt."""
     if not trial.record_conflict:
         return None
-    return PlausibilityFlag(RECORD_CONFLICT, trial.record_conflict, None, None)
+    return PlausibilityFlag(RECORD_CONFLICT, None, None, detail=trial.record_conflict)
 
 
 def trial_flags(trial: Trial, device_impacts: Sequence[metrics.Impact],

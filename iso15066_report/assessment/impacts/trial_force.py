@@ -102,8 +102,7 @@ def filter_findings(force: JudgedForce, impacts: list[ImpactResult],
         [force_filter.recorded_half_width(force.raw, force.rate, d.onset, d.end,
                                           [(r.onset, r.end) for r in force.recorded_impacts])
          for d in force.impacts],
-        [f"impact {i.index} at {d.onset_time:.3f} s (device clock)"
-         for i, d in zip(impacts, force.impacts)],
+        [(i.index, float(d.onset_time)) for i, d in zip(impacts, force.impacts)],
         float(settings.force_filter_cutoff_hz or 0.0), force.rate, limit))
 
 
@@ -115,10 +114,3 @@ def no_impact_reason(trial: Trial, noise: float, settings: AnalysisSettings) -> 
                                          noise_factor=settings.noise_multiple)
     return CheckReason("no_impact_detected", threshold=float(threshold),
                        min_duration=float(settings.min_impact_duration))
-
-
-def no_impact_warning(reason: CheckReason) -> str:
-    """The trial's warning (``TrialResult.warnings``) for ``reason``: the words the report gives
-    the reason (:func:`iso15066_report.report.check_words.reason_words`)."""
-    return (f"no impact detected: the force never stays above {reason.threshold:.3g} N for "
-            f"{(reason.min_duration or 0.0) * 1000:g} ms")

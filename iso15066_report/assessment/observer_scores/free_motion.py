@@ -25,9 +25,6 @@ FREE_MOTION_START = 0.05
 #: sample campaign's 30 trials it is 0.2 to 2.4 % with the right parameters and 8.3 to 76 % when
 #: the gear ratio is set to 160 instead of 222.
 FREE_MOTION_THRESHOLD = 0.05
-#: The sentence a flagged free-motion residual carries.
-MODEL_MISMATCH = ("the actuator or friction parameters (gear ratio, reflected inertia, friction, "
-                  "gravity torque, torque constant) probably do not match the hardware")
 
 
 def free_motion_mask(t: np.ndarray, force: np.ndarray, impacts: Sequence[Impact], noise: float,

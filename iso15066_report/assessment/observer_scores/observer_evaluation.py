@@ -196,16 +196,11 @@ def free_motion_residual(trial: Trial, control: Sequence[Impact | None], noise: 
     hosm_relative = relative(rms["hosm"])
     threshold = fm.FREE_MOTION_THRESHOLD
     flagged = hosm_relative is not None and hosm_relative > threshold
-    note = ""
-    if flagged:
-        note = (f"in free motion the HOSM estimate keeps an RMS of {rms['hosm']:.2f} N m, "
-                f"{100 * hosm_relative:.1f} % of the mean impact peak (threshold "  # type: ignore[operator]
-                f"{100 * threshold:g} %): {fm.MODEL_MISMATCH}")
     return FreeMotionResidual(
         n_samples=n, duration=n * dt, smoothing_window=samples * dt,
         reference_peak=reference_peak, simple_rms=rms["simple"], hosm_rms=rms["hosm"],
         simple_relative=relative(rms["simple"]), hosm_relative=hosm_relative,
-        threshold=threshold, flagged=bool(flagged), note=note,
+        threshold=threshold, flagged=bool(flagged),
     )
 
 

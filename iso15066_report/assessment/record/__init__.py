@@ -47,8 +47,8 @@ from .check_reasons import CheckReason, CheckReasonCode, CHECK_REASON_CODES
 from .trial import (
     ObserverImpactMetrics, LevantCheck, FreeMotionResidual, ImpactResult, TrialResult,
 )
-from .measurement import (PlausibilityFlag, PressureMapResult, PressureHeatMap, FilterFinding,
-                          ForceModelRatio)
+from .measurement import (PlausibilityFlag, FLAG_KINDS, PressureMapResult, PressureHeatMap,
+                          FilterFinding, FILTER_FINDING_KINDS, ForceModelRatio)
 from .fit import (Band, Diagnostic, DiagnosticCode, DIAGNOSTIC_CODES, LackOfFit, LackOfFitCode,
                   LACK_OF_FIT_CODES, ForceSpeedFit)
 from .region_reasons import (ModelReason, ModelReasonCode, MODEL_REASON_CODES, ResponseReason,
@@ -108,8 +108,9 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "SpeedBound", "SpeedReason", "SpeedReasonCode", "SPEED_REASON_CODES", "EXTRAPOLATED",
            "REFUTED_BY_FAILING_TRIALS", "Check", "CheckReason", "CheckReasonCode",
            "CHECK_REASON_CODES", "ObserverImpactMetrics", "LevantCheck", "FreeMotionResidual",
-           "ImpactResult", "ForceModelRatio", "PlausibilityFlag", "PressureMapResult", "PressureHeatMap",
-           "FilterFinding", "TrialResult", "Band", "Diagnostic", "LackOfFit", "ForceSpeedFit",
+           "ImpactResult", "ForceModelRatio", "PlausibilityFlag", "FLAG_KINDS", "PressureMapResult",
+           "PressureHeatMap", "FilterFinding", "FILTER_FINDING_KINDS", "TrialResult", "Band",
+           "Diagnostic", "LackOfFit", "ForceSpeedFit",
            "DiagnosticCode", "DIAGNOSTIC_CODES", "LackOfFitCode", "LACK_OF_FIT_CODES",
            "ModelReason", "ModelReasonCode", "MODEL_REASON_CODES", "ResponseReason",
            "ResponseReasonCode", "RESPONSE_REASON_CODES", "CampaignKindReason",

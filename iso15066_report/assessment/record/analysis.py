@@ -54,7 +54,7 @@ from .campaign import (
     RejectedInput, SettingRow, SkippedInput,
 )
 from .design import ActuatorDesign
-from .measurement import ForceModelRatio
+from .measurement import FILTER_FINDING_KINDS, FLAG_KINDS, ForceModelRatio
 from .observer import ObserverComparison
 from .plan import NextTests
 from .plan_reasons import PLAN_REASON_CODES
@@ -84,6 +84,11 @@ PUBLISHED_FIELD_CODES: dict[tuple[str, str], dict[str, str]] = {
     ("ObserverFiltering", "code"): FILTERING_CODES, ("PeakSmoothing", "code"): SMOOTHING_CODES,
     ("Gamma", "convention"): GAMMA_CONVENTIONS,
     ("AnalysisSettings", "observer_discretisation"): DISCRETISATION_CODES}
+#: The records whose ``kind`` the schema publishes with each kind's meaning and the fields it
+#: uses.
+PUBLISHED_KINDS: dict[str, dict[str, str]] = {
+    "Blocker": BLOCKER_KINDS, "PlausibilityFlag": FLAG_KINDS,
+    "FilterFinding": FILTER_FINDING_KINDS}
 from ...core.actuator.model import ActuatorParams
 
 
@@ -250,9 +255,10 @@ def json_schema() -> dict[str, Any]:
         values = code.pop("enum") if "enum" in code else [code.pop("const")]  # one code: const
         assert set(values) == set(codes), (record, field)
         code["oneOf"] = [{"const": key, "description": meaning} for key, meaning in codes.items()]
-    # each blocker kind with its meaning and the fields it uses
-    schema["$defs"]["Blocker"]["properties"]["kind"]["oneOf"] = [
-        {"const": key, "description": meaning} for key, meaning in BLOCKER_KINDS.items()]
+    # each blocker, flag and filter finding kind with its meaning and the fields it uses
+    for record, kinds in PUBLISHED_KINDS.items():
+        schema["$defs"][record]["properties"]["kind"]["oneOf"] = [
+            {"const": key, "description": meaning} for key, meaning in kinds.items()]
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["$id"] = f"https://iso15066-report/metrics.schema.v{SCHEMA_VERSION}.json"
     return schema

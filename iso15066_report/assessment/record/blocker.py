@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .check_reasons import CheckReason
-from .measurement import ForceModelRatio
+from .measurement import ForceModelRatio, PlausibilityFlag
 from .serialisation import Serialisable
 from .region_reasons import VerdictReason
 from .validation import ValidationResult
@@ -42,13 +42,13 @@ BLOCKER_KINDS: dict[str, str] = {
                        "tested speeds `at_speeds` (`repetitions` each) at or below its "
                        "permissible speed `speed`",
     "recording_incomplete": "the recording of `files[0]` may miss a contact: its findings "
-                            "`details`",
+                            "`flags` (kinds recording_salvaged, recording_short)",
     "trial_not_assessed": "trials `files` could not be assessed (why each: `trial_reasons`, "
                           "null: a check could not be made)",
     "record_conflict": "the [trials] row of `files[0]` contradicts the file's record: "
-                       "`details[0]`",
+                       "`flags[0]` (kind record_conflict, the reader's message its detail)",
     "implausible_measurement": "the measurement of `files[0]` is implausible: its flags "
-                               "`details`",
+                               "`flags`",
     "model_mismatch": "the free-motion residual of `count` of `of` trials (`trials`) is "
                       "flagged: the largest `value` of the impact peaks, above `threshold`",
     "force_model_ratio_off": "the measured-to-model force ratio `ratio` lies outside its "
@@ -93,8 +93,12 @@ class Blocker(Serialisable):
     details : tuple of str
         The findings it collects, each in the words of the check that made it: the reader's
         reason (``rejected_input``), per file of ``files`` the reason it is not read
-        (``unread_look_alike``), the trial's flags (``recording_incomplete``, ``record_conflict``,
-        ``implausible_measurement``).
+        (``unread_look_alike``).
+    flags : tuple of PlausibilityFlag
+        The trial's plausibility flags it stands on, each a kind and its figures
+        (:data:`~iso15066_report.assessment.record.measurement.FLAG_KINDS`):
+        ``recording_incomplete`` (the recording findings), ``record_conflict`` (the one
+        conflict), ``implausible_measurement`` (every other flag of the trial).
     regions : tuple of str
         The printed names of the body regions it concerns.
     trials : tuple of str
@@ -140,6 +144,7 @@ class Blocker(Serialisable):
     kind: str
     files: tuple[str, ...] = ()
     details: tuple[str, ...] = ()
+    flags: tuple[PlausibilityFlag, ...] = ()
     regions: tuple[str, ...] = ()
     trials: tuple[str, ...] = ()
     speed: SpeedBound | None = None

@@ -10,26 +10,89 @@ from dataclasses import dataclass
 from .serialisation import Serialisable
 
 
+#: Each plausibility flag kind, what it means and the fields of :class:`PlausibilityFlag` it
+#: uses (published in metrics.schema.json and docs/metrics-json.md; the sentence of each is in
+#: :mod:`iso15066_report.report.finding_words`). Times are the control clock's unless named.
+FLAG_KINDS: dict[str, str] = {
+    "record_conflict": "the campaign.toml [trials] row contradicts the file's own record: the "
+                       "reader's message `detail` names both values",
+    "actuator_mismatch": "the file's record names another actuator, or other actuator "
+                         "parameters, than the trial is analysed with: the reader's message "
+                         "`detail`",
+    "saturated": "`value` consecutive samples (accepted: fewer than `limit`) at the record's "
+                 "maximum `force` [N] from `time` [s, device clock]: a flat top, clipped",
+    "weak_alignment": "the force and the model contact torque correlate at only `value`, "
+                      "below `limit`: the force file may be another trial's",
+    "force_record_short": "the force record starts late (`at_start`) or ends early by `value` "
+                          "[s] against the control record, more than `limit` [s]: only the "
+                          "quasi-static checks are not assessed",
+    "device_too_slow": "`value` device samples from onset to peak (`limit` needed) of the "
+                       "impact at `time` [s, device clock]: a rise of `duration` [s] at "
+                       "`rate` [Hz]",
+    "tare_offset": "the force before contact is `value` [N], more than `limit` [N] from zero "
+                   "(the impact's peak `force` [N]); `at_start`: the record starts above the "
+                   "impact threshold `limit` [N], its first samples' median `value` [N]",
+    "force_model_mismatch": "measured force x lever arm is `value` times the model contact "
+                            "torque (Eq. 16) over the impact at `time` [s], accepted 1/`limit` "
+                            "to `limit`",
+    "speed_not_measured": "the speed at the impact at `time` [s] cannot be measured (too few "
+                          "control samples before it; `limit` the accepted deviation)",
+    "speed_mismatch": "the encoder speed before contact `value` and the commanded speed "
+                      "`limit` (rpm, or the campaign's speed unit) are more than the accepted "
+                      "fraction apart",
+    "pressure_map_mismatch": "the pressure map's force `value` [N] is below `limit` [N], the "
+                             "accepted fraction of the trial's peak force `force` [N]: only the "
+                             "pressure checks are not assessed",
+    "recording_salvaged": "the file is truncated and only its intact part was read",
+    "recording_short": "the recording ends `value` [s] after the first contact's onset at "
+                       "`time` [s], less than `limit` [s]",
+}
+
+
 @dataclass(frozen=True)
 class PlausibilityFlag(Serialisable):
-    """One implausible-measurement finding on a trial, with the figure that shows it.
+    """One implausible-measurement finding on a trial: its kind and the figures that show it
+    (no sentence: the report words each kind, :mod:`iso15066_report.report.finding_words`).
 
     Attributes
     ----------
     kind : str
-        ``"saturated"``, ``"force_model_mismatch"``, ``"tare_offset"``, ``"weak_alignment"``,
-        ``"speed_mismatch"``, ``"speed_not_measured"``, ``"device_too_slow"`` or
-        ``"force_record_short"``.
-    message : str
-        One sentence naming the figure, the tolerance and what to check.
+        One of :data:`FLAG_KINDS` (``"saturated"``, ``"force_model_mismatch"``,
+        ``"tare_offset"``, ``"weak_alignment"``, ``"speed_mismatch"``, ``"speed_not_measured"``,
+        ``"device_too_slow"``, ``"force_record_short"``, ``"pressure_map_mismatch"``,
+        ``"actuator_mismatch"``, ``"record_conflict"``, ``"recording_salvaged"``,
+        ``"recording_short"``), which also gives the fields each kind uses.
     value, limit : float or None
-        The figure and the tolerance it was held against (units in ``message``).
+        The figure and the tolerance it was held against, in the kind's units
+        (:data:`FLAG_KINDS`).
+    time : float or None
+        [s] when: the impact's onset (``device_too_slow`` on the device clock,
+        ``force_model_mismatch``, ``speed_not_measured`` and ``recording_short`` on the control
+        clock), the flat top's first sample (``saturated``, device clock).
+    force : float or None
+        [N] ``saturated``: the record's maximum; ``tare_offset``: the impact's peak;
+        ``pressure_map_mismatch``: the trial's peak force.
+    duration : float or None
+        [s] ``device_too_slow``: the rise from onset to peak.
+    rate : float or None
+        [Hz] ``device_too_slow``: the force device's sampling rate.
+    at_start : bool
+        ``tare_offset``: the record starts above the impact threshold (no contact-free part);
+        ``force_record_short``: the force record starts late (else it ends early).
+    detail : str
+        ``record_conflict``, ``actuator_mismatch``: the reader's message about the file
+        (an io message naming what differs, kept as the reader wrote it); empty otherwise.
     """
 
     kind: str
-    message: str
     value: float | None
     limit: float | None
+    time: float | None = None
+    force: float | None = None
+    duration: float | None = None
+    rate: float | None = None
+    at_start: bool = False
+    detail: str = ""
 
 
 @dataclass(frozen=True)
@@ -93,21 +156,64 @@ class PressureHeatMap(Serialisable):
     decimation: int = 1
 
 
+#: Each force filter finding kind (the blocker kind it raises), what it means and the fields
+#: of :class:`FilterFinding` it uses (the sentence of each is in
+#: :mod:`iso15066_report.report.finding_words`).
+FILTER_FINDING_KINDS: dict[str, str] = {
+    "force_filter_hides_exceedance": "the recorded peak `raw_peak` [N] exceeds the `limit` [N], "
+                                     "the filtered peak `filtered_peak` [N] does not",
+    "force_filter_lowers_peak": "the filter lowers the peak from `raw_peak` to `filtered_peak` "
+                                "[N], by more than the accepted fraction",
+    "force_filter_cutoff_too_low": "the impact's half-width `half_width` [s] needs a cut-off "
+                                   "of at least `needed_cutoff` [Hz]: the chosen `cutoff` [Hz] "
+                                   "is below it, or (`nyquist` given) no low-pass keeps the "
+                                   "peak below the device's Nyquist frequency `nyquist` [Hz]",
+}
+
+
 @dataclass(frozen=True)
 class FilterFinding(Serialisable):
-    """A rule a chosen force filter breaks on one impact (:mod:`iso15066_report.assessment.impacts.force_filter`).
+    """A rule a chosen force filter breaks on one impact (:mod:`iso15066_report.assessment.impacts.force_filter`):
+    its kind and figures (no sentence: the report words it,
+    :mod:`iso15066_report.report.finding_words`).
 
     Attributes
     ----------
     kind : str
-        ``"force_filter_lowers_peak"``, ``"force_filter_cutoff_too_low"`` or
-        ``"force_filter_hides_exceedance"`` (the blocker kind).
-    message : str
-        One sentence naming the impact, the figures and the rule.
+        One of :data:`FILTER_FINDING_KINDS`: ``"force_filter_lowers_peak"``,
+        ``"force_filter_cutoff_too_low"`` or ``"force_filter_hides_exceedance"`` (the
+        blocker kind).
+    impact : int
+        The impact's index (``ImpactResult.index``).
+    time : float
+        [s] the impact's onset on the device clock.
+    raw_peak, filtered_peak : float
+        [N] its peak in the samples as recorded and after the filter.
+    limit : float or None
+        [N] the force limit the impact is judged against (``force_filter_hides_exceedance``).
+    half_width : float
+        [s] the recorded contact's full width at half maximum.
+    needed_cutoff : float or None
+        [Hz] the lowest cut-off that keeps a half-sine of that width within 0.7 %
+        (``HALF_WIDTH_CYCLES / half_width``; None for a zero width: no cut-off would).
+    cutoff : float
+        [Hz] the chosen cut-off.
+    nyquist : float or None
+        [Hz] ``force_filter_cutoff_too_low``: the device's Nyquist frequency when
+        ``needed_cutoff`` is not below it (then no low-pass can keep the peak at that sampling
+        rate); None otherwise.
     """
 
     kind: str
-    message: str
+    impact: int
+    time: float
+    raw_peak: float
+    filtered_peak: float
+    limit: float | None
+    half_width: float
+    needed_cutoff: float | None
+    cutoff: float
+    nyquist: float | None = None
 
 
 @dataclass(frozen=True)

@@ -82,7 +82,12 @@ class RegionResult(Serialisable):
         had a pressure input).
     flags : tuple of str
         Findings a lab must see: fewer than 3 repetitions at a measuring point, the device
-        spring rate more than 10 % from the region's K, an energy-model correction applied.
+        spring rate more than 10 % from the region's K, an energy-model correction applied,
+        then the commanded and measured contact speed more than 3 % apart (the report names
+        the force filter findings of ``force_filter_trials`` before those).
+    force_filter_trials : tuple of str
+        The source files of the region's trials whose chosen force filter breaks a rule
+        (their ``TrialResult.force_filter_findings``), in table order.
     energy_model_lower : str
         ``"J_hat"`` or ``"J_d"``: which energy-model speed is the lower, the one set beside the
         measured speed (empty without an actuator).
@@ -152,6 +157,7 @@ class RegionResult(Serialisable):
     force_verdict: Verdict = "NOT ASSESSED"
     pressure_verdict: Verdict = "NOT ASSESSED"
     flags: tuple[str, ...] = ()
+    force_filter_trials: tuple[str, ...] = ()
     energy_model_lower: str = ""
     pressure_heat_map: PressureHeatMap | None = None
     tolerance_speed: SpeedBound = SpeedBound("insufficient data", None)

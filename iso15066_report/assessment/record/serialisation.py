@@ -53,7 +53,13 @@ from pydantic import TypeAdapter, ValidationError
 #: ``operating_speed_not_confirmed`` blocker as ``Blocker.reason``; ``ValidationResult.reason``
 #: a :class:`ValidationReason`, carried by a ``validation_repetitions`` blocker with its
 #: validation (``Blocker.validation``).
-#: (10, measurement findings: -)
+#: Measurement findings are a kind and figures: ``PlausibilityFlag.message`` removed (``time``,
+#: ``force``, ``duration``, ``rate``, ``at_start`` and the reader's ``detail`` added),
+#: ``FilterFinding.message`` removed (``impact``, ``time``, the peaks, ``limit``,
+#: ``half_width``, ``needed_cutoff``, ``cutoff``, ``nyquist`` added),
+#: ``FreeMotionResidual.note`` removed; ``TrialResult.warnings`` holds only the reader's
+#: warnings (``python_warnings`` and ``ImpactResult.outside_control_onset`` added);
+#: ``Blocker.flags`` and ``RegionResult.force_filter_trials`` added.
 #:
 #: ``Check.note`` replaced by ``reasons`` (:class:`CheckReason`), ``TrialResult.note`` by
 #: ``reason``, ``ImpactResult.kind_note`` by ``rest_window`` and ``RestSegment.note`` by

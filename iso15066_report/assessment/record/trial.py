@@ -104,9 +104,8 @@ class FreeMotionResidual(Serialisable):
     threshold : float
         [-] ``hosm_relative`` above it is flagged.
     flagged : bool
-        True when the HOSM residual exceeds the threshold: the model does not fit the data.
-    note : str
-        The sentence the report prints when flagged (names the probable cause).
+        True when the HOSM residual exceeds the threshold: the model does not fit the data
+        (the report names the probable cause, :mod:`iso15066_report.report.finding_words`).
     """
 
     n_samples: int
@@ -119,7 +118,6 @@ class FreeMotionResidual(Serialisable):
     hosm_relative: float | None
     threshold: float
     flagged: bool
-    note: str = ""
 
 
 @dataclass(frozen=True)
@@ -168,6 +166,10 @@ class ImpactResult(Serialisable):
     raw_peak_force : float or None
         [N] the impact's peak in the device's samples as recorded, when a force filter was
         chosen (``peak_force`` is then the filtered peak); None without a filter.
+    outside_control_onset : float or None
+        [s] the impact's onset on the device clock when it lies outside the control record
+        (no observer metrics; its times above are then the device clock's plus the clock
+        offset); None inside it, and on a device-only trial (no control record).
     """
 
     index: int
@@ -189,6 +191,7 @@ class ImpactResult(Serialisable):
     levant: LevantCheck | None = None
     identical_filtering: tuple[ObserverImpactMetrics, ...] = ()
     raw_peak_force: float | None = None
+    outside_control_onset: float | None = None
 
 
 @dataclass(frozen=True)
@@ -233,7 +236,9 @@ class TrialResult(Serialisable):
     impacts : tuple of ImpactResult
         Empty when no impact was found (``reason`` says so).
     warnings : tuple of str
-        Reader warnings and analysis findings (no impact, diagnostics).
+        The reader's warnings about the file (io messages, paths relative to the campaign
+        folder); the analysis's findings are typed fields the report words (``flags``,
+        ``force_filter_findings``, ``free_motion``, ``reimpact_force``, ``reason``, ...).
     reason : CheckReason or None
         Why a trial without an impact is NOT ASSESSED (``"no_impact_detected"``, with the
         threshold; its checks carry the same reason); None otherwise.
@@ -330,6 +335,9 @@ class TrialResult(Serialisable):
     #: the encoder and the motor torque) on the trial's largest impact (least squares,
     #: :func:`iso15066_report.assessment.impacts.plausibility.model_factor`); None without one.
     model_force_ratio: float | None = None
+    #: Python warnings (numpy, pandas, ...) raised while the file was read and analysed, one
+    #: line each: the warning's category and message (the report lists them after the rest).
+    python_warnings: tuple[str, ...] = ()
 
     @property
     def fit_speed_rpm(self) -> float:

@@ -38,7 +38,7 @@ from .duplicate_evidence import RecordingPrint, recording_print
 from ..impacts.limit_checks import combine_checks
 from ..observer_scores.observer_metrics import ImpactBasis
 from ..impacts.trial_force import (JudgedForce, filter_findings, judged_force, median_rate,
-                                   no_impact_reason, no_impact_warning)
+                                   no_impact_reason)
 
 
 #: Points a representative trace keeps at most (JSON size).
@@ -115,24 +115,12 @@ def analyze_trial(trial: Trial, observer: ObserverParams = ObserverParams(),
     trial, force = judged_force(trial, settings)
     measured = trial.force_on_control_clock * trial.actuator.lever_arm
     scoring = _observer_scoring(trial, observer, settings, measured, force.impacts)
-    warnings: list[str] = list(trial.warnings)
     impacts, trace = _impact_results(trial, judging, force, scoring, measured, observer,
-                                     settings, warnings)
+                                     settings)
     findings = filter_findings(force, impacts, settings, judging.area.transient_force_limit)
-    warnings.extend(f.message for f in findings)
-    first_force, reimpact = _first_and_reimpact(impacts)
-    if first_force is not None and reimpact is not None and reimpact > first_force:
-        # The fit takes the first impact; a harder re-impact is checked and said in words.
-        warnings.append(f"re-impact of {reimpact:.1f} N above the first impact's "
-                        f"{first_force:.1f} N: the controller drives into the body again")
     no_impact = None if impacts else no_impact_reason(trial, force.noise, settings)
-    if no_impact is not None:
-        warnings.append(no_impact_warning(no_impact))
     free_motion = _free_motion(trial, scoring, force.noise, impacts, settings)
-    if free_motion is not None and free_motion.flagged:
-        warnings.append(f"model fit: {free_motion.note}")
-    row = _row_fields(trial, region.key, force, scoring, impacts, findings, free_motion,
-                      warnings)
+    row = _row_fields(trial, region.key, force, scoring, impacts, findings, free_motion)
     result = (trial_checks(judging, impacts, **row) if impacts else
               no_impact_checks(judging, float(np.max(trial.force)) if trial.force.size
                                else 0.0, no_impact, **row))
@@ -223,11 +211,10 @@ def _impact_observers(trial: Trial, scoring: _ObserverScoring, position: int,
 
 def _impact_results(trial: Trial, judging: ContactJudging, force: JudgedForce,
                     scoring: _ObserverScoring, measured: np.ndarray, observer: ObserverParams,
-                    settings: AnalysisSettings, warnings: list[str]
-                    ) -> tuple[list[ImpactResult], Trace | None]:
-    """Every impact's row (times on the control clock [s], checks, observer metrics) and the
-    trace of the largest transient impact with observer metrics; appends to ``warnings`` each
-    impact outside the control record."""
+                    settings: AnalysisSettings) -> tuple[list[ImpactResult], Trace | None]:
+    """Every impact's row (times on the control clock [s], checks, observer metrics; its
+    device-clock onset when it lies outside the control record) and the trace of the largest
+    transient impact with observer metrics."""
     offset = _clock_offset(trial)
     impacts: list[ImpactResult] = []
     trace: Trace | None = None
@@ -242,9 +229,7 @@ def _impact_results(trial: Trial, judging: ContactJudging, force: JudgedForce,
         per_mode: dict[str, tuple[ObserverImpactMetrics, ...]] = (
             observed[0] if observed is not None else {mode: () for mode in scoring.scored})
         # device-only: said once for the campaign ("not assessed: no motor signals")
-        if observed is None and trial.motor_signals:
-            warnings.append(f"impact {position} at {imp.onset_time:.3f} s (device clock) lies "
-                            "outside the control record: no observer metrics")
+        outside = float(imp.onset_time) if observed is None and trial.motor_signals else None
         if observed is not None and basis is not None and ctl is not None and (
                 basis.kind == "transient" and imp.peak_force > largest):
             largest = imp.peak_force
@@ -264,6 +249,7 @@ def _impact_results(trial: Trial, judging: ContactJudging, force: JudgedForce,
             smoothing_window=basis.smoothing_window if basis is not None else None,
             levant=observed[1] if observed is not None else None,
             identical_filtering=per_mode[oe.IDENTICAL], raw_peak_force=raw_peak,
+            outside_control_onset=outside,
         ))
     return impacts, trace
 
@@ -288,7 +274,7 @@ def _free_motion(trial: Trial, scoring: _ObserverScoring, noise: float,
 
 def _row_fields(trial: Trial, region_key: str, force: JudgedForce, scoring: _ObserverScoring,
                 impacts: list[ImpactResult], findings: list[FilterFinding],
-                free_motion: FreeMotionResidual | None, warnings: list[str]) -> dict[str, Any]:
+                free_motion: FreeMotionResidual | None) -> dict[str, Any]:
     """The fields of the trial's :class:`TrialResult` that its checks do not set
     (:func:`.contact_checks.trial_checks` sets those), before its plausibility flags."""
     first_force, reimpact = _first_and_reimpact(impacts)
@@ -300,7 +286,7 @@ def _row_fields(trial: Trial, region_key: str, force: JudgedForce, scoring: _Obs
         repetition=int(meta.repetition), online_observer=meta.online_observer,
         start_time_ns=meta.start_time_ns, clock_offset=trial.clock_offset,
         sample_rate=median_rate(trial.t), device_sample_rate=force.rate,
-        noise_std=force.noise, impacts=tuple(impacts), warnings=tuple(warnings),
+        noise_std=force.noise, impacts=tuple(impacts), warnings=trial.warnings,
         free_motion=free_motion, first_impact_force=first_force, reimpact_force=reimpact,
         actuator=meta.actuator,
         raw_peak_force=(None if not force.filtered else

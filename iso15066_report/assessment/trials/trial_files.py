@@ -59,8 +59,8 @@ def process_file(path: Path, config: CampaignConfig, observer: ObserverParams,
         return item
     notes = tuple(dict.fromkeys(f"{w.category.__name__}: {' '.join(str(w.message).split())}"
                                 for w in caught))
-    return dataclasses.replace(item, result=dataclasses.replace(
-        item.result, warnings=item.result.warnings + notes))
+    return dataclasses.replace(item, result=dataclasses.replace(item.result,
+                                                                python_warnings=notes))
 
 
 def _process_file(path: Path, config: CampaignConfig, observer: ObserverParams,

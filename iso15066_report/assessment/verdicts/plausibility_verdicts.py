@@ -80,22 +80,20 @@ def apply_flags(result: TrialResult, flags: Sequence[PlausibilityFlag]) -> Trial
     return dataclasses.replace(
         result, transient=transient, quasi_static=quasi, pressures=pressures, verdict=verdict,
         pressure_verdict=pressure_verdict,
-        impacts=tuple(impacts), flags=tuple(flags),
-        warnings=result.warnings + tuple(f.message for f in flags))
+        impacts=tuple(impacts), flags=tuple(flags))
 
 
 def implausible_blockers(trials: Sequence[TrialResult]) -> tuple[Blocker, ...]:
-    """One ``implausible_measurement`` blocker per flagged trial, naming the file and every
-    flag: the campaign is INCOMPLETE (never PASS) until the measurement is explained; a
+    """One ``implausible_measurement`` blocker per flagged trial, naming the file and carrying
+    every flag: the campaign is INCOMPLETE (never PASS) until the measurement is explained; a
     ``[trials]`` row contradicting the file's record is its own ``record_conflict`` blocker."""
     out = []
     for t in trials:
-        conflicts = [f.message for f in t.flags if f.kind == RECORD_CONFLICT]
-        others = [f.message for f in t.flags
-                  if f.kind != RECORD_CONFLICT and f.kind not in RECORDING_KINDS]
-        out += [Blocker(RECORD_CONFLICT, files=(t.source_file,), details=(m,))
-                for m in conflicts]
+        conflicts = [f for f in t.flags if f.kind == RECORD_CONFLICT]
+        others = tuple(f for f in t.flags
+                       if f.kind != RECORD_CONFLICT and f.kind not in RECORDING_KINDS)
+        out += [Blocker(RECORD_CONFLICT, files=(t.source_file,), flags=(f,)) for f in conflicts]
         if others:
             out.append(Blocker("implausible_measurement", files=(t.source_file,),
-                               details=tuple(others)))
+                               flags=others))
     return tuple(out)

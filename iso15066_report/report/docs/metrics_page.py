@@ -13,14 +13,15 @@ import inspect
 import re
 import typing
 
-from ...assessment.record import (BLOCKER_KINDS, Analysis, Blocker, CampaignKindReason,
-                                  CheckReason, Diagnostic, LackOfFit, ModelReason, OverallResult,
-                                  RegionResult, ResponseReason, SpeedBound, SpeedReason,
-                                  TrialResult, TrialsReason, VerdictReason)
+from ...assessment.record import (Analysis, Blocker, CampaignKindReason, CheckReason,
+                                  Diagnostic, FilterFinding, LackOfFit, ModelReason,
+                                  OverallResult, PlausibilityFlag, RegionResult, ResponseReason,
+                                  SpeedBound, SpeedReason, TrialResult, TrialsReason,
+                                  VerdictReason)
 from ...assessment.record.validation import ValidationReason, ValidationResult
 from ...assessment.record import (Gamma, LevantViolation, ObserverComparison,
                                   ObserverFiltering, PeakSmoothing)
-from ...assessment.record.analysis import PUBLISHED_CODES, PUBLISHED_FIELD_CODES
+from ...assessment.record.analysis import PUBLISHED_CODES, PUBLISHED_FIELD_CODES, PUBLISHED_KINDS
 from ...assessment.record.plan import NextTests, PlannedPoint, RegionPlan
 from ...assessment.record.plan_reasons import (BracketReason, ConfirmationReason, PlanNote,
                                                PointReason)
@@ -52,6 +53,8 @@ RECORDS: tuple[tuple[str, type], ...] = (
     ("`regions[].fits[].diagnostics[]` (and `peak_fits[]`)", Diagnostic),
     ("`trials[]`", TrialResult),
     ("`trials[].transient.reasons[]` (and every check's; `trials[].reason`)", CheckReason),
+    ("`trials[].flags[]` (and `overall.blockers[].flags[]`)", PlausibilityFlag),
+    ("`trials[].force_filter_findings[]`", FilterFinding),
     ("`observers` (and `regions[].observers`)", ObserverComparison),
     ("`observers.filtering` (and `observers.identical_filtering.filtering`)", ObserverFiltering),
     ("`observers.smoothing`", PeakSmoothing),
@@ -166,10 +169,10 @@ def metrics_markdown() -> str:
             lines += ["", f"| `{field}` | meaning |", "|---|---|"]
             lines += [f"| `{code or EMPTY_CODE}` | {markdown_cell(meaning)} |"
                       for code, meaning in codes.items()]
-        if record is Blocker:  # the kinds, their meaning and the fields they use
+        kinds = PUBLISHED_KINDS.get(record.__name__)
+        if kinds:  # the kinds, their meaning and the fields they use
             lines += ["", "| `kind` | meaning |", "|---|---|"]
-            lines += [f"| `{kind}` | {markdown_cell(meaning)} |"
-                      for kind, meaning in BLOCKER_KINDS.items()]
+            lines += [f"| `{kind}` | {markdown_cell(meaning)} |" for kind, meaning in kinds.items()]
     lines += ["", "## Schema versions", "",
               "`schema_version` is raised whenever a field is added, removed or changes meaning. "
               "Version 1 is the first published layout.", ""]
