@@ -106,7 +106,7 @@ def test_a_trial_with_its_map_is_judged_on_the_smoothed_peak(tmp_path: Path) -> 
     assert row.pressure_map is not None and row.pressure_map.raw_peak == pytest.approx(80e4)
     assert row.pressures[0].value == pytest.approx(35.0e4) and row.pressures[0].limit == 280e4
     assert row.pressure_verdict == "PASS" and row.verdict == "PASS"
-    assert row.pressure_source.startswith("pressure map t1.pressure.csv")
+    assert row.pressure_source == "pressure_map" and row.pressure_map.file == "t1.pressure.csv"
     assert outcome.heat_map is not None and outcome.heat_map.values[2][2] == 80.0
 
 

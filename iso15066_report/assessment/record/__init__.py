@@ -46,6 +46,7 @@ from .verdicts import (
 from .check_reasons import CheckReason, CheckReasonCode, CHECK_REASON_CODES
 from .trial import (
     ObserverImpactMetrics, LevantCheck, FreeMotionResidual, ImpactResult, TrialResult,
+    PressureSource, PRESSURE_SOURCES,
 )
 from .measurement import (PlausibilityFlag, FLAG_KINDS, PressureMapResult, PressureHeatMap,
                           FilterFinding, FILTER_FINDING_KINDS, ForceModelRatio)
@@ -109,7 +110,7 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "REFUTED_BY_FAILING_TRIALS", "Check", "CheckReason", "CheckReasonCode",
            "CHECK_REASON_CODES", "ObserverImpactMetrics", "LevantCheck", "FreeMotionResidual",
            "ImpactResult", "ForceModelRatio", "PlausibilityFlag", "FLAG_KINDS", "PressureMapResult",
-           "PressureHeatMap", "FilterFinding", "FILTER_FINDING_KINDS", "TrialResult", "Band",
+           "PressureHeatMap", "FilterFinding", "FILTER_FINDING_KINDS", "TrialResult", "PressureSource", "PRESSURE_SOURCES", "Band",
            "Diagnostic", "LackOfFit", "ForceSpeedFit",
            "DiagnosticCode", "DIAGNOSTIC_CODES", "LackOfFitCode", "LACK_OF_FIT_CODES",
            "ModelReason", "ModelReasonCode", "MODEL_REASON_CODES", "ResponseReason",

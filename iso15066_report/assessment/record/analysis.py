@@ -60,7 +60,7 @@ from .plan import NextTests
 from .plan_reasons import PLAN_REASON_CODES
 from .region import OverallResult, RegionResult
 from .serialisation import SCHEMA_VERSION, Serialisable, dump_json, load_json, type_adapter
-from .trial import TrialResult
+from .trial import PRESSURE_SOURCES, TrialResult
 from .fit import DIAGNOSTIC_CODES, LACK_OF_FIT_CODES
 from .region_reasons import (CAMPAIGN_KIND_CODES, MODEL_REASON_CODES, RESPONSE_REASON_CODES,
                              TRIALS_REASON_CODES, VERDICT_REASON_CODES)
@@ -83,7 +83,8 @@ PUBLISHED_CODES: dict[str, dict[str, str]] = {
 PUBLISHED_FIELD_CODES: dict[tuple[str, str], dict[str, str]] = {
     ("ObserverFiltering", "code"): FILTERING_CODES, ("PeakSmoothing", "code"): SMOOTHING_CODES,
     ("Gamma", "convention"): GAMMA_CONVENTIONS,
-    ("AnalysisSettings", "observer_discretisation"): DISCRETISATION_CODES}
+    ("AnalysisSettings", "observer_discretisation"): DISCRETISATION_CODES,
+    ("TrialResult", "pressure_source"): PRESSURE_SOURCES}
 #: The records whose ``kind`` the schema publishes with each kind's meaning and the fields it
 #: uses.
 PUBLISHED_KINDS: dict[str, dict[str, str]] = {

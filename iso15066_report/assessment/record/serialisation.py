@@ -63,7 +63,8 @@ from pydantic import TypeAdapter, ValidationError
 #:
 #: ``Check.note`` replaced by ``reasons`` (:class:`CheckReason`), ``TrialResult.note`` by
 #: ``reason``, ``ImpactResult.kind_note`` by ``rest_window`` and ``RestSegment.note`` by
-#: ``window``; a ``trial_not_assessed`` blocker carries ``trial_reasons``.
+#: ``window``; a ``trial_not_assessed`` blocker carries ``trial_reasons``;
+#: ``TrialResult.pressure_source`` a code (:data:`PressureSource`).
 #:
 #: (10, plan notes) ``PlannedPoint.note`` replaced by ``reason`` (:class:`PointReason`),
 #: ``RegionPlan.bracket_note`` by ``bracket_reasons`` (:class:`BracketReason`),

@@ -12,6 +12,17 @@ from .measurement import FilterFinding, PlausibilityFlag, PressureMapResult
 from .serialisation import Serialisable
 from .verdicts import Check, NOT_ASSESSED, Verdict
 
+#: Where a trial's pressure came from (:attr:`TrialResult.pressure_source`).
+PressureSource = Literal["pressure_map", "measured_peak_pressure", "force_over_contact_area", ""]
+#: What each :data:`PressureSource` means (published in metrics.schema.json).
+PRESSURE_SOURCES: dict[str, str] = {
+    "pressure_map": "the peak over about 1 cm^2 of the trial's pressure map (`pressure_map`)",
+    "measured_peak_pressure": "the peak pressure the lab measured (`[trials] peak_pressure`)",
+    "force_over_contact_area": "the trial's force over its contact area (`[trials] "
+                               "contact_area`)",
+    "": "no pressure input: the pressure checks are not made",
+}
+
 
 @dataclass(frozen=True)
 class ObserverImpactMetrics(Serialisable):
@@ -263,8 +274,9 @@ class TrialResult(Serialisable):
         Verdict of the pressure checks alone; NOT ASSESSED when the trial has no pressure input
         (``verdict`` then covers force only, and the campaign cannot PASS).
     pressure_source : str
-        Where the pressure came from: ``"pressure map FILE"``, ``"[trials] peak_pressure"``,
-        ``"force / contact area"``, or empty (none).
+        Where the pressure came from: ``"pressure_map"`` (the file: ``pressure_map.file``),
+        ``"measured_peak_pressure"``, ``"force_over_contact_area"``, or empty (none);
+        :data:`PRESSURE_SOURCES` gives each code's meaning.
     pressure_map : PressureMapResult or None
         The figures of the trial's pressure map, when it has one.
     first_impact_force : float or None
@@ -315,7 +327,7 @@ class TrialResult(Serialisable):
     location_source: Literal["named", "most_conservative", ""] = ""
     force_verdict: Verdict = "NOT ASSESSED"
     pressure_verdict: Verdict = "NOT ASSESSED"
-    pressure_source: str = ""
+    pressure_source: PressureSource = ""
     pressure_map: PressureMapResult | None = None
     first_impact_force: float | None = None
     reimpact_force: float | None = None

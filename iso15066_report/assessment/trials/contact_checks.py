@@ -24,7 +24,7 @@ from ...io.recordings.pressure_map import PressureMap
 from ..impacts.pressure_figures import pressure_map_figures
 from ...io.recordings.trial import Trial
 from ..record import (NOT_ASSESSED, AnalysisSettings, Check, CheckReason, DeviceInfo,
-                      ImpactResult, PressureMapResult, TrialResult)
+                      ImpactResult, PressureMapResult, PressureSource, TrialResult)
 from ...core.standard.iso import BodyArea, BodyRegion
 from ..verdicts.lab_rules import correction_reasons, energy_model_correction
 from ..impacts.limit_checks import (CONTACT_ENDED, QUASI_STATIC_FORCE, TRANSIENT_FORCE,
@@ -59,7 +59,8 @@ class ContactJudging:
     contact_area : float or None
         [m^2] the area the pressure is the force over (only without a peak pressure).
     pressure_source : str
-        Where the pressure comes from (empty: no pressure input).
+        Where the pressure comes from, a :data:`~iso15066_report.assessment.record.trial.PressureSource`
+        code (empty: no pressure input).
     pressure_reasons : tuple of CheckReason
         The same as the pressure checks' reason (none without a pressure input).
     """
@@ -73,7 +74,7 @@ class ContactJudging:
     map_figures: PressureMapResult | None
     peak_pressure: float | None
     contact_area: float | None
-    pressure_source: str
+    pressure_source: PressureSource
     pressure_reasons: tuple[CheckReason, ...] = ()
 
 
@@ -98,16 +99,16 @@ def contact_judging(trial: Trial, region: BodyRegion, settings: AnalysisSettings
                    if pressure_map is not None else None)
     if map_figures is not None:
         peak_pressure: float | None = map_figures.smoothed_peak
-        pressure_source = f"pressure map {map_figures.file} (peak over 1 cm^2)"
+        pressure_source: PressureSource = "pressure_map"
         source: tuple[CheckReason, ...] = (CheckReason("pressure_map", file=map_figures.file),)
     elif trial.meta.peak_pressure is not None:
-        peak_pressure, pressure_source = trial.meta.peak_pressure, "[trials] peak_pressure"
+        peak_pressure, pressure_source = trial.meta.peak_pressure, "measured_peak_pressure"
         source = (CheckReason("measured_peak_pressure"),)
     else:
         peak_pressure, pressure_source, source = None, "", ()
     contact_area = trial.meta.contact_area if peak_pressure is None else None
     if contact_area is not None:
-        pressure_source = "force / contact area"
+        pressure_source = "force_over_contact_area"
         source = (CheckReason("force_over_contact_area"),)
     return ContactJudging(area=area, location_source=location_source,
                           head_reasons=head_reasons, rule=rule, device=device,
