@@ -19,7 +19,7 @@ from .speed_words import energy_speed_words, rule_tag, speed, tolerance_level
 from .table_cells import pressure_cell, quasi_static_cell, reimpact_cell
 from .view import MISSING, NBSP, Row, number, speed_number
 from .verdict_reasons import verdict_words
-from .trial_warnings import is_speed_axis_flag, region_flags
+from .trial_warnings import region_flags
 
 
 def anchor(region: RegionResult, index: int) -> str:
@@ -225,8 +225,7 @@ def basis_sentence(analysis: Analysis, region: RegionResult) -> str:
 def contact_page(analysis: Analysis, region: RegionResult, index: int) -> ContactPage:
     trials = analysis.trials_in(region)
     notes: list[str] = []  # (no transient limit for the head: the Limits table says so)
-    notes += [plain_words(f) for f in region_flags(analysis, region)
-              if not is_speed_axis_flag(f, trials)]
+    notes += [plain_words(f) for f in region_flags(analysis, region, contact_speed=False)]
     axis = speed_axis_note(trials)
     if axis:
         notes.append(axis)

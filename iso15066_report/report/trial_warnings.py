@@ -5,11 +5,10 @@ analysis keeps only the reader's warnings in ``TrialResult.warnings``.
 
 from __future__ import annotations
 
-from typing import Sequence
-
-from ..assessment.record import Analysis, RegionResult, TrialResult
+from ..assessment.record import Analysis, RegionFlag, RegionResult, TrialResult
 from .check_words import reason_words
 from .finding_words import filter_finding_words, flag_words, free_motion_words
+from .region_flag_words import region_flag_words
 
 
 def reimpact_words(trial: TrialResult) -> str:
@@ -39,21 +38,24 @@ def trial_warnings(trial: TrialResult) -> tuple[str, ...]:
     return (*out, *trial.python_warnings)
 
 
-def is_speed_axis_flag(flag: str, trials: Sequence[TrialResult]) -> bool:
+def is_speed_axis_flag(flag: RegionFlag) -> bool:
     """Whether a region flag is a trial's commanded and measured contact speed apart (the
     certificate says those once, for the region)."""
-    return any(flag.startswith(f"{t.trial_id}: the encoder speed before contact")
-               for t in trials)
+    return flag.code == "contact_speed_differs"
 
 
-def region_flags(analysis: Analysis, region: RegionResult) -> tuple[str, ...]:
-    """The findings a lab must see on a region's page: its flags, with the force filter
-    findings of its trials (``trial_id: finding``) before the contact speed flags."""
+def region_flags(analysis: Analysis, region: RegionResult,
+                 contact_speed: bool = True) -> tuple[str, ...]:
+    """The findings a lab must see on a region's page: its flags in words, with the force
+    filter findings of its trials (``trial_id: finding``) before the contact speed flags
+    (left out with ``contact_speed=False``: the certificate says those once)."""
     trials = analysis.trials_in(region)
     by_file = {t.source_file: t for t in reversed(trials)}
     filtered = [f"{by_file[name].trial_id}: {filter_finding_words(f)}"
                 for name in region.force_filter_trials if name in by_file
                 for f in by_file[name].force_filter_findings]
-    at = next((k for k, flag in enumerate(region.flags) if is_speed_axis_flag(flag, trials)),
+    at = next((k for k, flag in enumerate(region.flags) if is_speed_axis_flag(flag)),
               len(region.flags))
-    return (*region.flags[:at], *filtered, *region.flags[at:])
+    speed = [f for f in region.flags[at:] if contact_speed or not is_speed_axis_flag(f)]
+    return (*map(region_flag_words, region.flags[:at]), *filtered,
+            *map(region_flag_words, speed))

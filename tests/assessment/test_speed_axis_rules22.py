@@ -15,6 +15,7 @@ from speed_rules22_cases import assess, independent_tolerance_speed, row  # noqa
 from iso15066_report.report.speed_reasons import note_words, provisional_words, reasons_words
 from iso15066_report.assessment.impacts.contact_speed import speed_axis_flags  # noqa: E402
 from iso15066_report.report.verdict_reasons import verdict_words  # noqa: E402
+from iso15066_report.report.region_flag_words import region_flag_words  # noqa: E402
 
 SPEEDS = (2000.0, 4000.0, 6000.0)
 # Abdomen, 220 N: first impact = highest peak = 0.03 N/rpm x commanded speed +- 1 N.
@@ -39,7 +40,10 @@ def test_a_five_percent_slow_encoder_lowers_the_permissible_speed_by_five_percen
     assert fast.permissible_speed.speed_rpm == pytest.approx(v_cmd, rel=1e-12)
     # A difference over 3 % is flagged, naming both speeds; 2 % is not.
     flags = speed_axis_flags(slow_rows)
-    assert len(flags) == 9 and "-5.0 %" in flags[0] and "more than 3 %" in flags[0]
+    assert len(flags) == 9 and {f.code for f in flags} == {"contact_speed_differs"}
+    assert flags[0].difference == pytest.approx(-0.05) and flags[0].tolerance == 0.03
+    assert "-5.0 %" in region_flag_words(flags[0])
+    assert "more than 3 %" in region_flag_words(flags[0])
     assert speed_axis_flags([row(2000.0, 60.0, 60.0, 1, contact_speed=1960.0)]) == ()
     # Device-only trials (no encoder): the commanded speed.
     none = assess([row(s, f, f, r) for s, f, r in FORCES])
@@ -148,7 +152,7 @@ def test_a_cap_stands_at_the_speed_really_driven_and_relabelled_speeds_do_not_ra
     assert relabelled.tested_speed_rpm == pytest.approx(428.0)
     assert relabelled.speed_rpm == pytest.approx(base.speed_rpm, rel=1e-12)
     flags = speed_axis_flags(_cap_rows(1.07))
-    assert len(flags) == 9 and all("-6.5 %" in f for f in flags)
+    assert len(flags) == 9 and all("-6.5 %" in region_flag_words(f) for f in flags)
 
 
 def test_relabelled_speeds_do_not_raise_a_line_and_ten_percent_blocks_the_pass() -> None:

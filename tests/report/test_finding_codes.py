@@ -22,7 +22,7 @@ from iso15066_report.assessment.impacts.metrics import Impact
 from iso15066_report.assessment.record import (FILTER_FINDING_KINDS, FLAG_KINDS, Blocker,
                                                CheckReason,
                                                FilterFinding, FreeMotionResidual,
-                                               PlausibilityFlag, TrialResult)
+                                               PlausibilityFlag, RegionFlag, TrialResult)
 from iso15066_report.assessment.verdicts import plausibility_verdicts
 from iso15066_report.report import finding_words as fw
 from iso15066_report.report import trial_warnings as tw
@@ -235,16 +235,24 @@ def test_region_flags_name_the_filter_findings_before_the_speed_flags(sample_ana
     (finding,) = force_filter.impact_findings(200.0, 199.0, 0.02, 100.0, 2000.0, 0, 1.0)
     speed = (f"{first.trial_id}: the encoder speed before contact, 2010 rpm, differs from the "
              "commanded 2000 rpm by +0.5 % (more than 3 %)")
+    few = ("Chest: fewer than 3 repetitions at 2000 rpm (2): three per measuring point is what "
+           "labs do")
     changed = dataclasses.replace(
-        region, flags=("Chest: 2 repetitions at 2000 rpm", speed),
+        region, flags=(RegionFlag("few_repetitions", region="Chest", speeds=(2000.0,),
+                                  counts=(2,), minimum=3),
+                       RegionFlag("contact_speed_differs", trial_id=first.trial_id,
+                                  commanded_rpm=2000.0, measured_rpm=2010.0,
+                                  difference=0.005, tolerance=0.03)),
         force_filter_trials=(first.source_file,))
     analysis = dataclasses.replace(
         sample_analysis, regions=(changed, *sample_analysis.regions[1:]),
         trials=tuple(dataclasses.replace(t, force_filter_findings=(finding,))
                      if t is first else t for t in sample_analysis.trials))
     assert tw.region_flags(analysis, changed) == (
-        "Chest: 2 repetitions at 2000 rpm",
-        f"{first.trial_id}: {fw.filter_finding_words(finding)}", speed)
+        few, f"{first.trial_id}: {fw.filter_finding_words(finding)}", speed)
+    # the certificate says the contact speed once, for the region: without the flag
+    assert tw.region_flags(analysis, changed, contact_speed=False) == (
+        few, f"{first.trial_id}: {fw.filter_finding_words(finding)}")
 
 
 def test_blockers_carry_the_flags_and_word_them() -> None:

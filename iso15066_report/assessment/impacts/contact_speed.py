@@ -18,7 +18,7 @@ from typing import Sequence
 import numpy as np
 
 from ...io.recordings.trial import Trial
-from ..record import TrialResult
+from ..record import RegionFlag, TrialResult
 
 #: [s] the contact speed a trial's fit uses is the encoder's over this window before the first
 #: impact's onset.
@@ -55,15 +55,15 @@ def speed_difference(commanded_rpm: float, measured_rpm: float | None) -> float 
 
 
 
-def speed_axis_flags(trials: Sequence[TrialResult]) -> tuple[str, ...]:
-    """One finding per trial whose measured contact speed differs from the commanded one by
-    more than :data:`SPEED_DIFFERENCE_FLAG` (the fit then uses the lower of the two)."""
+def speed_axis_flags(trials: Sequence[TrialResult]) -> tuple[RegionFlag, ...]:
+    """One ``"contact_speed_differs"`` flag per trial whose measured contact speed differs
+    from the commanded one by more than :data:`SPEED_DIFFERENCE_FLAG` (the fit then uses the
+    lower of the two)."""
     out = []
     for t in trials:
         d = speed_difference(t.speed_rpm, t.contact_speed_rpm)
         if d is not None and abs(d) > SPEED_DIFFERENCE_FLAG:
-            out.append(f"{t.trial_id}: the encoder speed before contact, "
-                       f"{t.contact_speed_rpm:.0f} rpm, differs from the commanded "
-                       f"{t.speed_rpm:.0f} rpm by {100 * d:+.1f} % (more than "
-                       f"{100 * SPEED_DIFFERENCE_FLAG:g} %)")
+            out.append(RegionFlag("contact_speed_differs", trial_id=t.trial_id,
+                                  commanded_rpm=t.speed_rpm, measured_rpm=t.contact_speed_rpm,
+                                  difference=d, tolerance=SPEED_DIFFERENCE_FLAG))
     return tuple(out)

@@ -5,7 +5,8 @@ computation, no file reading beyond JSON. Import the types from this package
 
 Modules: :mod:`.analysis` (the root and the schema), :mod:`.trial`, :mod:`.measurement`,
 :mod:`.fit`, :mod:`.observer`, :mod:`.region` (and the overall result), :mod:`.region_reasons`
-(why a region's model and response), :mod:`.check_reasons` (why a limit check is what it is),
+(why a region's model and response), :mod:`.region_flags` (the findings on a region's page),
+:mod:`.check_reasons` (why a limit check is what it is),
 :mod:`.blocker`, :mod:`.design`, :mod:`.campaign`, :mod:`.plan` (and :mod:`.plan_reasons`: why
 the next tests are what they are), :mod:`.validation`, :mod:`.verdicts`, :mod:`.serialisation`,
 :mod:`.from_section` (a record from its campaign.toml section, the shared fields by name).
@@ -44,6 +45,7 @@ from .verdicts import (
     NOT_DETERMINED_BASIS,
 )
 from .check_reasons import CheckReason, CheckReasonCode, CHECK_REASON_CODES
+from .region_flags import RegionFlag, RegionFlagCode, REGION_FLAG_CODES
 from .trial import (
     ObserverImpactMetrics, LevantCheck, FreeMotionResidual, ImpactResult, TrialResult,
     PressureSource, PRESSURE_SOURCES,
@@ -113,6 +115,7 @@ __all__ = ["ActuatorAssessment", "SCHEMA_VERSION", "Verdict", "PASS", "FAIL", "N
            "PressureHeatMap", "FilterFinding", "FILTER_FINDING_KINDS", "TrialResult", "PressureSource", "PRESSURE_SOURCES", "Band",
            "Diagnostic", "LackOfFit", "ForceSpeedFit",
            "DiagnosticCode", "DIAGNOSTIC_CODES", "LackOfFitCode", "LACK_OF_FIT_CODES",
+           "RegionFlag", "RegionFlagCode", "REGION_FLAG_CODES",
            "ModelReason", "ModelReasonCode", "MODEL_REASON_CODES", "ResponseReason",
            "ResponseReasonCode", "RESPONSE_REASON_CODES", "CampaignKindReason",
            "CampaignKindCode", "CAMPAIGN_KIND_CODES", "TrialsReason", "TrialsReasonCode",

@@ -66,6 +66,7 @@ from .region_reasons import (CAMPAIGN_KIND_CODES, MODEL_REASON_CODES, RESPONSE_R
                              TRIALS_REASON_CODES, VERDICT_REASON_CODES)
 from .blocker import BLOCKER_KINDS
 from .check_reasons import CHECK_REASON_CODES
+from .region_flags import REGION_FLAG_CODES
 from .validation import VALIDATION_REASON_CODES
 from .verdicts import SPEED_REASON_CODES
 from .observer import FILTERING_CODES, GAMMA_CONVENTIONS, SMOOTHING_CODES
@@ -78,6 +79,7 @@ PUBLISHED_CODES: dict[str, dict[str, str]] = {
     "Diagnostic": DIAGNOSTIC_CODES, "CampaignKindReason": CAMPAIGN_KIND_CODES,
     "TrialsReason": TRIALS_REASON_CODES, "VerdictReason": VERDICT_REASON_CODES,
     "ValidationReason": VALIDATION_REASON_CODES, "CheckReason": CHECK_REASON_CODES,
+    "RegionFlag": REGION_FLAG_CODES,
     **PLAN_REASON_CODES}
 #: Other coded fields the schema publishes with each code's meaning, as (record, field).
 PUBLISHED_FIELD_CODES: dict[tuple[str, str], dict[str, str]] = {

@@ -10,6 +10,7 @@ from ...core.standard.iso import EnergyModelSpeed
 from ...core.standard.limits import BodyRegion
 from .fit import ForceSpeedFit
 from .observer import ObserverComparison
+from .region_flags import RegionFlag
 from .region_reasons import CampaignKindReason, ModelReason, ResponseReason, VerdictReason
 from .serialisation import Serialisable
 from .blocker import Blocker
@@ -80,9 +81,10 @@ class RegionResult(Serialisable):
     force_verdict, pressure_verdict : str
         The region's verdict on force alone and on pressure alone (NOT ASSESSED when no trial
         had a pressure input).
-    flags : tuple of str
-        Findings a lab must see: fewer than 3 repetitions at a measuring point, the device
-        spring rate more than 10 % from the region's K, an energy-model correction applied,
+    flags : tuple of RegionFlag
+        Findings a lab must see, each a code and its numbers (the report words them): fewer
+        than 3 repetitions at a measuring point, the device spring rate more than 10 % from
+        the region's K, an energy-model correction applied (or asked for and not applied),
         then the commanded and measured contact speed more than 3 % apart (the report names
         the force filter findings of ``force_filter_trials`` before those).
     force_filter_trials : tuple of str
@@ -156,7 +158,7 @@ class RegionResult(Serialisable):
     speed_limit_basis: str = ""
     force_verdict: Verdict = "NOT ASSESSED"
     pressure_verdict: Verdict = "NOT ASSESSED"
-    flags: tuple[str, ...] = ()
+    flags: tuple[RegionFlag, ...] = ()
     force_filter_trials: tuple[str, ...] = ()
     energy_model_lower: str = ""
     pressure_heat_map: PressureHeatMap | None = None

@@ -80,6 +80,12 @@ from pydantic import TypeAdapter, ValidationError
 #: code ``ratio_minus_one``, ``LevantSummary.violated`` of :class:`LevantViolation`
 #: (``trial_id``, ``impact_index``, ``required_gain``), ``AnalysisSettings.observer_discretisation``
 #: the code ``log_sample_period``.
+#:
+#: (10, region flags) ``RegionResult.flags``: each a :class:`RegionFlag` (``code``
+#: ``few_repetitions``, ``spring_rate_differs``, ``energy_model_correction``,
+#: ``energy_model_correction_not_applied`` or ``contact_speed_differs``, with ``region``,
+#: ``trial_id``, ``speeds``, ``counts``, ``minimum``, ``rate``, ``spring_constant``,
+#: ``difference``, ``tolerance``, ``factor``, ``commanded_rpm``, ``measured_rpm``), was a sentence.
 SCHEMA_VERSION = 10
 
 

@@ -25,7 +25,6 @@ import dataclasses
 from collections import Counter
 from typing import Any, Mapping, Sequence
 
-from ...core.standard.speed_axis import speed_text
 from ..record import (
     NOT_ASSESSED,
     Blocker,
@@ -33,6 +32,7 @@ from ..record import (
     OverallResult,
     DeviceInfo,
     PressureHeatMap,
+    RegionFlag,
     RegionResult,
     TrialResult,
 )
@@ -45,42 +45,44 @@ MIN_REPETITIONS = 3
 SPRING_RATE_TOLERANCE = 0.10
 
 
-def repetition_flags(trials: Sequence[TrialResult], region_name: str) -> tuple[str, ...]:
-    """One sentence naming the speeds with fewer than :data:`MIN_REPETITIONS` trials.
+def repetition_flags(trials: Sequence[TrialResult], region_name: str) -> tuple[RegionFlag, ...]:
+    """One ``"few_repetitions"`` flag naming the speeds with fewer than
+    :data:`MIN_REPETITIONS` trials (none when every speed has them).
 
     >>> from types import SimpleNamespace as T
-    >>> repetition_flags([T(speed_rpm=2000.0), T(speed_rpm=2000.0), T(speed_rpm=3000.0)], "Chest")
-    ('Chest: fewer than 3 repetitions at 2000 rpm (2), 3000 rpm (1): three per measuring point is what labs do',)
+    >>> (flag,) = repetition_flags([T(speed_rpm=2000.0), T(speed_rpm=2000.0),
+    ...                             T(speed_rpm=3000.0)], "Chest")
+    >>> flag.code, flag.region, flag.speeds, flag.counts, flag.minimum
+    ('few_repetitions', 'Chest', (2000.0, 3000.0), (2, 1), 3)
     """
     counts = Counter(round(t.speed_rpm, 6) for t in trials)
     short = [(speed, n) for speed, n in sorted(counts.items()) if n < MIN_REPETITIONS]
     if not short:
         return ()
-    points = ", ".join(f"{speed_text(speed)} ({n})" for speed, n in short)
-    return (f"{region_name}: fewer than {MIN_REPETITIONS} repetitions at {points}: three per "
-            "measuring point is what labs do",)
+    return (RegionFlag("few_repetitions", region=region_name,
+                       speeds=tuple(float(speed) for speed, _ in short),
+                       counts=tuple(n for _, n in short), minimum=MIN_REPETITIONS),)
 
 
-def spring_rate_flag(region: BodyRegion, device: DeviceInfo) -> str:
-    """The sentence flagging a device spring more than 10 % from the region's K (Table A.3),
-    empty when within or not given.
+def spring_rate_flag(region: BodyRegion, device: DeviceInfo) -> RegionFlag | None:
+    """The ``"spring_rate_differs"`` flag of a device spring more than 10 % from the region's
+    K (Table A.3), None when within or not given.
 
     >>> from iso15066_report.core.standard.iso import body_region
-    >>> spring_rate_flag(body_region("chest"), DeviceInfo(spring_rates=(("chest", 30e3),)))
-    'Chest: the device spring rate 30 N/mm differs from K = 25 N/mm (Table A.3) by +20 %, more than 10 %: the measured force does not represent this body region'
+    >>> flag = spring_rate_flag(body_region("chest"), DeviceInfo(spring_rates=(("chest", 30e3),)))
+    >>> flag.code, flag.rate, flag.spring_constant, round(flag.difference, 3)
+    ('spring_rate_differs', 30000.0, 25000.0, 0.2)
     >>> spring_rate_flag(body_region("chest"), DeviceInfo(spring_rates=(("chest", 26e3),)))
-    ''
     """
     rate = device.spring_rate(region.key)
     if rate is None:
-        return ""
+        return None
     difference = (rate - region.spring_constant) / region.spring_constant
     if abs(difference) <= SPRING_RATE_TOLERANCE:
-        return ""
-    return (f"{region.name}: the device spring rate {rate / 1e3:.3g} N/mm differs from "
-            f"K = {region.spring_constant_n_per_mm:.3g} N/mm (Table A.3) by "
-            f"{100 * difference:+.0f} %, more than {100 * SPRING_RATE_TOLERANCE:.0f} %: the "
-            "measured force does not represent this body region")
+        return None
+    return RegionFlag("spring_rate_differs", region=region.name, rate=float(rate),
+                      spring_constant=float(region.spring_constant),
+                      difference=float(difference), tolerance=SPRING_RATE_TOLERANCE)
 
 
 def energy_model_correction(region: BodyRegion, device: DeviceInfo, enabled: bool) -> float:
@@ -125,16 +127,13 @@ def region_rules(result: RegionResult, region: BodyRegion, trials: Sequence[Tria
     measured = [t for t in judged if t.peak_measured]
     flags = list(repetition_flags(trials, region.name))
     spring = spring_rate_flag(region, device)
-    if spring:
+    if spring is not None:
         flags.append(spring)
     if settings_correction:
         factor = energy_model_correction(region, device, True)
-        flags.append(
-            f"{region.name}: energy-model correction applied to the limit checks, measured "
-            f"forces x sqrt(K / k_device) = x {factor:.4f} (the force-speed fit uses the "
-            "measured forces)" if factor != 1.0 else
-            f"{region.name}: energy-model correction asked for, but [device] gives no spring "
-            "rate for this region: not applied")
+        flags.append(RegionFlag("energy_model_correction", region=region.name, factor=factor)
+                     if factor != 1.0 else
+                     RegionFlag("energy_model_correction_not_applied", region=region.name))
     reflected, shaped = result.energy_model_reflected, result.energy_model
     lower = ("" if reflected is None or shaped is None else  # no actuator: no energy model
              "J_hat" if reflected.motor_speed_rpm <= shaped.motor_speed_rpm else "J_d")

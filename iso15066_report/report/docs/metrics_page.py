@@ -15,7 +15,8 @@ import typing
 
 from ...assessment.record import (Analysis, Blocker, CampaignKindReason, CheckReason,
                                   Diagnostic, FilterFinding, LackOfFit, ModelReason,
-                                  OverallResult, PlausibilityFlag, RegionResult, ResponseReason,
+                                  OverallResult, PlausibilityFlag, RegionFlag, RegionResult,
+                                  ResponseReason,
                                   SpeedBound, SpeedReason, TrialResult, TrialsReason,
                                   VerdictReason)
 from ...assessment.record.validation import ValidationReason, ValidationResult
@@ -49,6 +50,7 @@ RECORDS: tuple[tuple[str, type], ...] = (
     ("`regions[].verdict_reason.trials`", TrialsReason),
     ("`regions[].validation`", ValidationResult),
     ("`regions[].validation.reason`", ValidationReason),
+    ("`regions[].flags[]`", RegionFlag),
     ("`regions[].fits[].lack_of_fit` (and `peak_fits[]`)", LackOfFit),
     ("`regions[].fits[].diagnostics[]` (and `peak_fits[]`)", Diagnostic),
     ("`trials[]`", TrialResult),
