@@ -111,6 +111,11 @@ def test_the_energy_model_correction_words_its_factor_as_main_did(sample_analysi
     assert _words(without) == (
         f"{name}: energy-model correction asked for, but [device] gives no spring rate for "
         "this region: not applied",)
+    # a device spring equal to K: sqrt(K / K) = 1, applied and changing nothing (main said
+    # "gives no spring rate for this region" although the device gave one)
+    equal = flags(DeviceInfo(spring_rates=((key, region.spring_constant),)))
+    assert [(f.code, f.factor) for f in equal] == [("energy_model_correction", 1.0)]
+    assert _words(equal)[0].endswith("= x 1.0000 (the force-speed fit uses the measured forces)")
     off = lab_rules.region_rules(region, region.body_region, trials, DeviceInfo(), 280.0,
                                  "transient", {}, False)["flags"]
     assert off == ()  # the correction off (the default): nothing to flag

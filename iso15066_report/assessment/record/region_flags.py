@@ -28,8 +28,8 @@ REGION_FLAG_CODES: dict[str, str] = {
                                "sqrt(K / k_device) = x `factor` (the energy-model correction; "
                                "the force-speed fit keeps the measured forces)",
     "energy_model_correction_not_applied": "the energy-model correction is on, but [device] "
-                                           "gives no spring rate for `region` (or its K): the "
-                                           "correction changes nothing",
+                                           "gives no spring rate for `region`: the correction "
+                                           "changes nothing",
     "contact_speed_differs": "trial `trial_id`'s encoder speed `measured_rpm` just before "
                              "contact is `difference` (relative) off its commanded "
                              "`commanded_rpm`, more than `tolerance` (the fit takes the lower "

@@ -130,9 +130,11 @@ def region_rules(result: RegionResult, region: BodyRegion, trials: Sequence[Tria
     if spring is not None:
         flags.append(spring)
     if settings_correction:
+        # A device spring equal to K gives the factor 1: applied, changing nothing (not "no
+        # spring rate").
         factor = energy_model_correction(region, device, True)
         flags.append(RegionFlag("energy_model_correction", region=region.name, factor=factor)
-                     if factor != 1.0 else
+                     if device.spring_rate(region.key) is not None else
                      RegionFlag("energy_model_correction_not_applied", region=region.name))
     reflected, shaped = result.energy_model_reflected, result.energy_model
     lower = ("" if reflected is None or shaped is None else  # no actuator: no energy model
