@@ -24,6 +24,8 @@ the one-trial command ended by ``os._exit`` right after ``main`` against the nor
 (the console script's, after ``gc.freeze``), and that shutdown without the freeze;
 ``import scipy.signal``; ``import numba`` plus the first call of the compiled HOSM step (from
 numba's on-disk cache); compiling the report's templates (what jinja2's bytecode cache saved).
+Last, what the console script's collector thresholds (``cli.GC_THRESHOLDS``) save on each
+command, against the same run with Python's defaults.
 """
 
 from __future__ import annotations
@@ -88,9 +90,36 @@ TRICKS = {
 }
 
 
+def default_thresholds(command: list[str]) -> list[str]:
+    """``command`` (``-m iso15066_report.cli ...``) run by the console script with Python's
+    default collector thresholds instead of ``cli.GC_THRESHOLDS``."""
+    return ["-c", "import sys\nimport iso15066_report.cli as cli\n"
+            "cli.GC_THRESHOLDS = (700, 10, 10)\n"
+            f"sys.argv = ['iso15066-report', *{command[2:]!r}]\ncli.run()"]
+
+
+def thresholds(commands: dict[str, list[str]], runs: int, cwd: Path) -> None:
+    """Print what the console script's collector thresholds save, per command (interleaved
+    runs, this tree)."""
+    print(f"what the console script's collector thresholds (cli.GC_THRESHOLDS) save "
+          f"(median of {runs} processes, wall / CPU):")
+    for case, command in commands.items():
+        normal, default = [], []
+        for _ in range(runs):
+            normal.append(timed(REPO, command, cwd))
+            default.append(timed(REPO, default_thresholds(command), cwd))
+        print(f"  {case}: "
+              f"{statistics.median(w for w, _ in default) - statistics.median(w for w, _ in normal):+.2f} s"
+              f" / {statistics.median(c for _, c in default) - statistics.median(c for _, c in normal):+.2f} s"
+              f" ({statistics.median(w for w, _ in default):.2f} s with Python's defaults)")
+
+
 def tricks(one_trial: list[str], runs: int, cwd: Path) -> None:
     """Print the cost of each removed trick in this tree (see the module docstring)."""
-    exit_now = ["-c", "import os, sys\nfrom iso15066_report.cli import main\n"
+    # both variants set the console script's collector thresholds, as cli.run does
+    same_gc = ("import gc\nfrom iso15066_report.cli import GC_THRESHOLDS\n"
+               "gc.set_threshold(*GC_THRESHOLDS)\n")
+    exit_now = ["-c", same_gc + "import os, sys\nfrom iso15066_report.cli import main\n"
                 f"code = main({one_trial[2:]!r})\nsys.stdout.flush()\nos._exit(code)"]
     print(f"what each removed trick cost (this tree, median of {runs} processes, wall / CPU):")
     normal = [timed(REPO, one_trial, cwd) for _ in range(runs)]
@@ -100,7 +129,7 @@ def tricks(one_trial: list[str], runs: int, cwd: Path) -> None:
           f" / {statistics.median(c for _, c in normal) - statistics.median(c for _, c in skipped):+.2f} s")
     # the console script freezes the heap out of the collector before the normal shutdown
     # (cli.run); without that the last collections traverse it
-    unfrozen = ["-c", "import sys\nfrom iso15066_report.cli import main\n"
+    unfrozen = ["-c", same_gc + "import sys\nfrom iso15066_report.cli import main\n"
                 f"code = main({one_trial[2:]!r})\nsys.stdout.flush()\nsys.exit(code)"]
     plain = [timed(REPO, unfrozen, cwd) for _ in range(runs)]
     print(f"  the same shutdown without gc.freeze (what the freeze saves): "
@@ -165,6 +194,7 @@ def main() -> None:
                   f"(bound {bounds[case]}x)")
         if not args.skip_tricks:
             tricks(commands["one trial"]["this tree"], args.runs, work)
+            thresholds({case: commands[case]["this tree"] for case in cases}, args.runs, work)
     finally:
         if base.exists():
             subprocess.run(["git", "-C", str(REPO), "worktree", "remove", "--force", str(base)],

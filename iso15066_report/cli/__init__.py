@@ -90,18 +90,29 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERNAL
 
 
+#: The console script's thresholds of the cyclic garbage collector (``gc.set_threshold``;
+#: Python's defaults are 700, 10, 10), see :func:`run`.
+GC_THRESHOLDS = (50_000, 20, 20)
+
+
 def run() -> None:
     """The console script: :func:`main`; its exit code is the process's (the interpreter
     shuts down normally: atexit handlers run, buffers are flushed).
 
-    Before the shutdown every object is frozen out of the cyclic garbage collector
-    (``gc.freeze``): the interpreter's last collections then skip the heap that numba, scipy
-    and matplotlib left (0.5 s of a 3.6 s one-trial command on the 2-core machine,
-    ``benchmarks/library_tricks.py``); the modules are still torn down and the atexit handlers
-    still run, unlike ``os._exit``.
+    The cyclic garbage collector runs its youngest generation after every
+    :data:`GC_THRESHOLDS` [0] new container objects instead of Python's 700 (the older ones
+    after 20 of those): the command imports numba, scipy and matplotlib, hundreds of thousands
+    of long-lived objects, and the default traverses them again and again while they load. It
+    still collects (reference cycles, matplotlib's figures); the peak memory of the sample's
+    analysis stays the same. Before the shutdown every object is frozen out of the collector
+    (``gc.freeze``): the interpreter's last collections then skip that heap. The modules are
+    still torn down and the atexit handlers still run, unlike ``os._exit``. What each buys is
+    measured by ``benchmarks/library_tricks.py`` (docs/benchmarks.md). Only the console script
+    sets these, never an importer of the package.
     """
     import gc
 
+    gc.set_threshold(*GC_THRESHOLDS)
     code = main()
     gc.freeze()
     try:

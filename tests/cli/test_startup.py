@@ -101,3 +101,29 @@ def test_console_script_runs_the_atexit_handlers(tmp_path):
     assert done.returncode == 0
     assert done.stdout.splitlines()[-1] == "atexit handler ran"
     assert done.stdout.splitlines()[0].startswith("iso15066-report ")  # --version came first
+
+
+def test_only_the_console_script_sets_the_collector_thresholds(tmp_path):
+    """cli.run raises the collector's thresholds for the command (benchmarks/library_tricks.py
+    says what that saves); a program that imports the package, or calls ``main``, keeps its
+    own: the thresholds are process state, not the library's to change."""
+    folder = _one_trial(tmp_path)
+    code = (
+        "import gc, json, sys\n"
+        "default = gc.get_threshold()\n"
+        "import iso15066_report.cli as cli\n"
+        "import iso15066_report.assessment.campaign.pipeline\n"
+        "imported = gc.get_threshold()\n"
+        f"cli.main(['analyze', {str(folder)!r}, '-o', 'out', '--format', 'html', '--quiet'])\n"
+        "after_main = gc.get_threshold()\n"
+        "cli.main = lambda argv=None: 0  # the console script without the analysis\n"
+        "try:\n"
+        "    cli.run()\n"
+        "except SystemExit:\n"
+        "    pass\n"
+        "print(json.dumps([default, imported, after_main, gc.get_threshold(),\n"
+        "                  list(cli.GC_THRESHOLDS)]))\n")
+    default, imported, after_main, after_run, wanted = json.loads(
+        _python(code, tmp_path).stdout.splitlines()[-1])
+    assert imported == default and after_main == default
+    assert after_run == wanted and wanted[0] > default[0]  # fewer young collections
