@@ -59,10 +59,9 @@ class ContactJudging:
     contact_area : float or None
         [m^2] the area the pressure is the force over (only without a peak pressure).
     pressure_source : str
-        Where the pressure comes from, a :data:`~iso15066_report.assessment.record.trial.PressureSource`
-        code (empty: no pressure input).
-    pressure_reasons : tuple of CheckReason
-        The same as the pressure checks' reason (none without a pressure input).
+        Where the pressure comes from, a
+        :data:`~iso15066_report.assessment.record.trial.PressureSource` code (empty: no pressure
+        input).
     """
 
     area: BodyArea
@@ -75,7 +74,16 @@ class ContactJudging:
     peak_pressure: float | None
     contact_area: float | None
     pressure_source: PressureSource
-    pressure_reasons: tuple[CheckReason, ...] = ()
+
+    @property
+    def pressure_reasons(self) -> tuple[CheckReason, ...]:
+        """The pressure checks' reason: the pressure source as a :class:`CheckReason` (none
+        without a pressure input)."""
+        if not self.pressure_source:
+            return ()
+        if self.pressure_source == "pressure_map" and self.map_figures is not None:
+            return (CheckReason("pressure_map", file=self.map_figures.file),)
+        return (CheckReason(self.pressure_source),)
 
 
 def contact_judging(trial: Trial, region: BodyRegion, settings: AnalysisSettings,
@@ -100,21 +108,18 @@ def contact_judging(trial: Trial, region: BodyRegion, settings: AnalysisSettings
     if map_figures is not None:
         peak_pressure: float | None = map_figures.smoothed_peak
         pressure_source: PressureSource = "pressure_map"
-        source: tuple[CheckReason, ...] = (CheckReason("pressure_map", file=map_figures.file),)
     elif trial.meta.peak_pressure is not None:
         peak_pressure, pressure_source = trial.meta.peak_pressure, "measured_peak_pressure"
-        source = (CheckReason("measured_peak_pressure"),)
     else:
-        peak_pressure, pressure_source, source = None, "", ()
+        peak_pressure, pressure_source = None, ""
     contact_area = trial.meta.contact_area if peak_pressure is None else None
     if contact_area is not None:
         pressure_source = "force_over_contact_area"
-        source = (CheckReason("force_over_contact_area"),)
     return ContactJudging(area=area, location_source=location_source,
                           head_reasons=head_reasons, rule=rule, device=device,
                           correction=correction, map_figures=map_figures,
                           peak_pressure=peak_pressure, contact_area=contact_area,
-                          pressure_source=pressure_source, pressure_reasons=source)
+                          pressure_source=pressure_source)
 
 
 def impact_checks(judging: ContactJudging, impact: metrics.Impact, quasi_static: float | None,
